@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.25)
+project(starcal VERSION 0.1.0 LANGUAGES CXX)
+
+# Which parts to build. A firmware build (cross toolchain) only wants the
+# flight runtime and its tests; the host build wants everything.
+option(STARCAL_BUILD_GROUND "Build the ground fitter and the starcal CLI (needs Eigen)" ON)
+option(STARCAL_BUILD_TESTS "Build the test suite" ON)
+option(STARCAL_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OpenCV)" OFF)
+option(STARCAL_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+# Strict warnings for every flight-facing translation unit.
+set(STARCAL_FLIGHT_WARNINGS -Wall -Wextra -Wconversion -Wshadow -Werror)
+
+add_subdirectory(common)
+add_subdirectory(flight)
+if(STARCAL_BUILD_GROUND)
+  add_subdirectory(ground)
+endif()
+if(STARCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STARCAL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,22 @@
+// starcal: star-tracker calibration on the ground, and the flight runtime's
+// table tools. Subcommands register themselves (command.hpp).
+#include "command.hpp"
+
+#include <exception>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"starcal: net zone-division star tracker calibration (Jin He et al. 2017)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "starcal 0.1.0");
+  for (const auto& setup : starcal::app::command_registry()) setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "starcal: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
