@@ -27,3 +27,17 @@ endif()
 if(STARCAL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# ---- issue 4 (firmware targets): begin -------------------------------------
+# Bare-metal test images, golden-data check, size probes (tests/firmware) and
+# the consumer examples (tests/consumer). Bare-metal presets turn
+# STARCAL_BUILD_TESTS off (no GoogleTest there) and this on.
+option(STARCAL_BUILD_FIRMWARE_TESTS "Build tests/firmware and tests/consumer" ${STARCAL_BUILD_TESTS})
+if(STARCAL_BUILD_FIRMWARE_TESTS)
+  enable_testing()
+  add_subdirectory(tests/firmware)
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_subdirectory(tests/consumer)
+  endif()
+endif()
+# ---- issue 4 (firmware targets): end ---------------------------------------

@@ -6,3 +6,10 @@ target_include_directories(starcal_common INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(starcal_common INTERFACE cxx_std_17)
+
+# ---- install / export (issue 4): exported as starcal::common ----
+include(GNUInstallDirs)
+set_target_properties(starcal_common PROPERTIES EXPORT_NAME common)
+install(TARGETS starcal_common EXPORT starcalTargets COMPONENT flight)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT flight
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")

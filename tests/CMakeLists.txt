@@ -14,6 +14,17 @@ if(STARCAL_FLIGHT_TEST_SOURCES)
   add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})
   target_link_libraries(starcal_flight_tests PRIVATE starcal::flight GTest::gtest_main)
   target_compile_options(starcal_flight_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS})
+  # Bit-identical float results across x86-64, PowerPC and AArch64
+  # (test_golden_bits.cpp): no fused multiply-add contraction, which GCC does
+  # by default in C++ where the ISA has FMA. Target-wide: the runtime is
+  # header-only, and inline functions instantiated in several test files must
+  # be compiled the same way (the linker keeps one copy).
+  target_compile_options(starcal_flight_tests PRIVATE -ffp-contract=off)
+  if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
+    # QEMU 7.2 qemu-ppc traps glibc's ISA 3.0 mffs forms (sin, cos, atan2, ...
+    # in the fixtures): emulate them; see the file's header (issue 4).
+    target_sources(starcal_flight_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
+  endif()
   gtest_discover_tests(starcal_flight_tests DISCOVERY_TIMEOUT 120)
 endif()
 
@@ -30,3 +41,9 @@ if(STARCAL_BUILD_GROUND)
     gtest_discover_tests(starcal_ground_tests DISCOVERY_TIMEOUT 120)
   endif()
 endif()
+
+# ---- Reliability (issue 7): libFuzzer targets, see tests/fuzz/ and docs/reliability.md ----
+if(STARCAL_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+# ---- end of reliability section ----

@@ -1,0 +1,7 @@
+# Benchmarks (Google Benchmark). Built only with -DSTARCAL_BUILD_BENCH=ON.
+find_package(benchmark REQUIRED)
+
+# The ground fitter end to end on a 30 x 30-node, 50-frames-per-node campaign.
+add_executable(starcal_bench_fitter bench_fitter.cpp)
+target_link_libraries(starcal_bench_fitter PRIVATE starcal::ground benchmark::benchmark_main)
+target_compile_options(starcal_bench_fitter PRIVATE -Wall -Wextra)

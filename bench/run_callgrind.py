@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""Deterministic instruction counts per star (issue 5), under callgrind.
+
+For each counting driver (one per -march: x86-64-v3 = AVX2+FMA, x86-64 =
+baseline SSE2, no FMA), each scalar (f64, f32, fixed) and each mode (call =
+one star per call, batch = 1024-star batches), runs
+
+    valgrind --tool=callgrind DRIVER MODE KIND TABLE N
+
+with N and 2N stars and reports (Ir(2N) - Ir(N)) / N: the fixed costs
+(process start, table load, reading the inputs) cancel exactly. Writes JSON.
+
+usage: run_callgrind.py --out counts.json --tables DIR --driver v3=PATH --driver base=PATH [--n 8192]
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+
+def total_ir(outfile):
+    with open(outfile) as f:
+        for line in f:
+            m = re.match(r"^(summary|totals):\s+(\d+)", line)
+            if m:
+                return int(m.group(2))
+    raise RuntimeError(f"no summary line in {outfile}")
+
+
+def count(driver, mode, kind, table, n, workdir):
+    out = os.path.join(workdir, f"cg.{os.path.basename(driver)}.{mode}.{kind}.{n}.out")
+    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out, driver, mode, kind, table, str(n)]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        sys.stderr.write(r.stdout + r.stderr)
+        raise RuntimeError("callgrind run failed: " + " ".join(cmd))
+    return total_ir(out)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--tables", required=True, help="folder with table_f64.bin, table_f32.bin, table_fixed.bin")
+    ap.add_argument("--driver", action="append", required=True, help="NAME=PATH")
+    ap.add_argument("--n", type=int, default=8192)
+    args = ap.parse_args()
+    result = {"method": "callgrind Ir, (Ir(2N) - Ir(N)) / N", "n": args.n, "drivers": {}}
+    with tempfile.TemporaryDirectory() as work:
+        for spec in args.driver:
+            name, path = spec.split("=", 1)
+            per = {}
+            for mode in ("call", "batch"):
+                per[mode] = {}
+                for kind in ("f64", "f32", "fixed"):
+                    table = os.path.join(args.tables, f"table_{kind}.bin")
+                    a = count(path, mode, kind, table, args.n, work)
+                    b = count(path, mode, kind, table, 2 * args.n, work)
+                    per[mode][kind] = round((b - a) / args.n, 2)
+                    print(f"{name:5s} {mode:5s} {kind:5s}: {per[mode][kind]:8.2f} instructions/star", flush=True)
+            result["drivers"][name] = per
+    with open(args.out, "w") as f:
+        json.dump(result, f, indent=2)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,65 @@
+// Status codes shared by the flight runtime and the ground tools (SPEC §5:
+// loading "returns a status"; `apply` writes the per-star status column).
+#pragma once
+
+#include <cstdint>
+
+namespace starcal::common {
+
+/// Result of decoding / validating / activating / scrubbing a packed table.
+/// The numeric values are part of the interface (telemetry); never renumber.
+enum class TableStatus : std::uint8_t {
+  kOk = 0,
+  kTooShort = 1,            ///< buffer shorter than the header, or than the size the header declares
+  kBadMagic = 2,            ///< not a starcal table
+  kBadVersion = 3,          ///< format version this runtime does not read
+  kBadScalarKind = 4,       ///< unknown scalar kind, or width byte disagrees with the kind
+  kSizeMismatch = 5,        ///< declared total size differs from the size the dimensions imply
+  kBadCrc = 6,              ///< CRC-32 mismatch (corrupted in transit or, for verify(), in RAM)
+  kDimensionOutOfRange = 7, ///< mesh or detector dimensions outside what the format allows
+  kExceedsCapacity = 8,     ///< mesh larger than this runtime's compile-time capacity
+  kNonFinite = 9,           ///< a stored floating value is NaN or infinite
+  kOutOfRange = 10,         ///< a value outside its documented range (or unrepresentable in fixed point)
+  kBadMesh = 11,            ///< folded / non-convex / wrongly ordered cell
+  kLookupUnbounded = 12,    ///< the affine index guess is too poor for the bounded cell walk
+  kReservedNonZero = 13,    ///< a reserved field or Q byte is not what the kind requires
+  kNoActiveTable = 14,      ///< activate/verify/correct with no (valid) table
+  kSlotBusy = 15,           ///< a reader still uses the slot a new load would overwrite; retry later
+  kNothingToActivate = 16,  ///< activate() without a validated pending load
+};
+
+/// Human-readable name of a TableStatus (static storage, never null).
+constexpr const char* table_status_name(TableStatus s) {
+  switch (s) {
+    case TableStatus::kOk: return "ok";
+    case TableStatus::kTooShort: return "too_short";
+    case TableStatus::kBadMagic: return "bad_magic";
+    case TableStatus::kBadVersion: return "bad_version";
+    case TableStatus::kBadScalarKind: return "bad_scalar_kind";
+    case TableStatus::kSizeMismatch: return "size_mismatch";
+    case TableStatus::kBadCrc: return "bad_crc";
+    case TableStatus::kDimensionOutOfRange: return "dimension_out_of_range";
+    case TableStatus::kExceedsCapacity: return "exceeds_capacity";
+    case TableStatus::kNonFinite: return "non_finite";
+    case TableStatus::kOutOfRange: return "out_of_range";
+    case TableStatus::kBadMesh: return "bad_mesh";
+    case TableStatus::kLookupUnbounded: return "lookup_unbounded";
+    case TableStatus::kReservedNonZero: return "reserved_nonzero";
+    case TableStatus::kNoActiveTable: return "no_active_table";
+    case TableStatus::kSlotBusy: return "slot_busy";
+    case TableStatus::kNothingToActivate: return "nothing_to_activate";
+  }
+  return "unknown";
+}
+
+/// Per-star status: bit flags, several may hold at once (the `status` column
+/// of `apply`). 0 = ok.
+using StarStatus = std::uint8_t;
+inline constexpr StarStatus kStarOk = 0u;
+inline constexpr StarStatus kStarExtrapolated = 1u;  ///< outside the node mesh: border cell by clamped index
+inline constexpr StarStatus kStarFlaggedCell = 2u;   ///< the cell has a synthesised corner or is disabled
+inline constexpr StarStatus kStarOffDetector = 4u;   ///< centroid outside [-0.5, W-0.5) x [-0.5, H-0.5)
+inline constexpr StarStatus kStarNonFinite = 8u;     ///< NaN/inf input: output is the zero vector
+inline constexpr StarStatus kStarNoTable = 16u;      ///< no active table: output is the zero vector
+
+}  // namespace starcal::common

@@ -1,0 +1,132 @@
+// Bounded-time cell lookup on the zone mesh (seed §1.2; docs/design.md "Cell
+// lookup"): an affine guess of the lattice index, then at most
+// kMaxLookupSteps one-cell moves decided by the signs of the four edge tests,
+// and a final check. Constant work per star, no search over the mesh.
+//
+// Edge test side(a, b, p) = (b - a) x (p - a): for an edge a -> b, positive
+// when p is to its left. With nodes ordered i up x and j up y, a cell
+// (i,j) has corners A=(i,j), B=(i+1,j), C=(i,j+1), D=(i+1,j+1) and contains
+// p when side(A,C) <= 0, side(B,D) >= 0, side(A,B) >= 0, side(C,D) <= 0.
+// A shared edge is always evaluated with the same node order, so two
+// neighbouring cells agree on which side of it a point lies (in fixed point
+// exactly; in float/double up to the compiler's evaluation of one formula).
+//
+// Rim rule (SPEC §3; the same rule as the ground's zone_correction, so that
+// the runtime reproduces the fitter everywhere): a point in no cell (the walk
+// is blocked at the border, or, unreachable for validated tables, still
+// moving after kMaxLookupSteps steps) is flagged extrapolated and gets the
+// cell of the CLAMPED LATTICE INDEX, never the nearest cell:
+//   i = #{ c in 1..nx-2 : mean x of node column c <= x },
+//   j = #{ r in 1..ny-2 : mean y of node row r    <= y }.
+// A point left of column 1 uses cell column 0, right of column nx-2 uses
+// nx-2; the thresholds are single comparisons, so float/fixed/double can
+// only disagree for points within rounding of a column/row mean.
+#pragma once
+
+#include <cstdint>
+#include <type_traits>
+
+#include "starcal/flight/coefficient_table.hpp"
+
+namespace starcal::flight {
+
+struct CellHit {
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+  bool extrapolated = false;
+};
+
+template <typename Table>
+using LookupAcc = std::conditional_t<Table::Repr::kFixed, std::int64_t, typename Table::Px>;
+
+/// Side of p relative to the directed edge a -> b (see above). Fixed point:
+/// Q16 differences below 2^30 in magnitude (decoder bounds nodes to
+/// [-W/2, 1.5 W] and the corrector clamps p to [-W/4, 1.25 W], W <= 8192),
+/// so each product is below 2^60 and the difference below 2^61.
+template <typename Acc, typename Px>
+inline Acc edge_side(Px ax, Px ay, Px bx, Px by, Px px, Px py) {
+  return (static_cast<Acc>(bx) - static_cast<Acc>(ax)) * (static_cast<Acc>(py) - static_cast<Acc>(ay)) -
+         (static_cast<Acc>(by) - static_cast<Acc>(ay)) * (static_cast<Acc>(px) - static_cast<Acc>(ax));
+}
+
+/// The affine guess of the cell index, clamped into the valid cell range.
+template <typename Table>
+inline void guess_cell(const Table& t, typename Table::Px x, typename Table::Px y, std::int32_t& i, std::int32_t& j) {
+  const std::int32_t imax = t.info.nx - 2;
+  const std::int32_t jmax = t.info.ny - 2;
+  if constexpr (Table::Repr::kFixed) {
+    // u in Q16 cells: Q30 slope * Q16 px -> Q46, rounded to Q16.
+    std::int64_t u = fx::round_shift(static_cast<std::int64_t>(t.ux) * x + static_cast<std::int64_t>(t.uy) * y, 30) + t.u0;
+    std::int64_t v = fx::round_shift(static_cast<std::int64_t>(t.vx) * x + static_cast<std::int64_t>(t.vy) * y, 30) + t.v0;
+    u = fx::clamp_i64(u, 0, static_cast<std::int64_t>(imax) * 65536);
+    v = fx::clamp_i64(v, 0, static_cast<std::int64_t>(jmax) * 65536);
+    i = static_cast<std::int32_t>(u >> 16);
+    j = static_cast<std::int32_t>(v >> 16);
+  } else {
+    using T = typename Table::Px;
+    T u = t.ux * x + t.uy * y + t.u0;
+    T v = t.vx * x + t.vy * y + t.v0;
+    const T ui = static_cast<T>(imax);
+    const T vj = static_cast<T>(jmax);
+    // Clamp in the floating domain first: the int conversion of a huge or
+    // negative value would be undefined.
+    u = u > T(0) ? (u < ui ? u : ui) : T(0);
+    v = v > T(0) ? (v < vj ? v : vj) : T(0);
+    i = static_cast<std::int32_t>(u);
+    j = static_cast<std::int32_t>(v);
+  }
+}
+
+/// The cell of point (x, y) (measured centroid, px), by bounded walk.
+template <typename Table>
+inline CellHit locate_cell(const Table& t, typename Table::Px x, typename Table::Px y) {
+  using Acc = LookupAcc<Table>;
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t imax = nx - 2;
+  const std::int32_t jmax = t.info.ny - 2;
+  CellHit hit;
+  guess_cell(t, x, y, hit.i, hit.j);
+  bool settled = false;
+  bool blocked = false;
+  for (std::int32_t step = 0; step <= kMaxLookupSteps; ++step) {
+    const std::int32_t a = hit.j * nx + hit.i;  // A=(i,j); B=a+1; C=a+nx; D=a+nx+1
+    const std::int32_t c = a + nx;
+    const auto& X = t.node_x;
+    const auto& Y = t.node_y;
+    const Acc s_left = edge_side<Acc>(X[a], Y[a], X[c], Y[c], x, y);
+    const Acc s_right = edge_side<Acc>(X[a + 1], Y[a + 1], X[c + 1], Y[c + 1], x, y);
+    const Acc s_bottom = edge_side<Acc>(X[a], Y[a], X[a + 1], Y[a + 1], x, y);
+    const Acc s_top = edge_side<Acc>(X[c], Y[c], X[c + 1], Y[c + 1], x, y);
+    const std::int32_t di = (s_left > Acc(0)) ? -1 : ((s_right < Acc(0)) ? 1 : 0);
+    const std::int32_t dj = (s_bottom < Acc(0)) ? -1 : ((s_top > Acc(0)) ? 1 : 0);
+    std::int32_t ni = hit.i + di;
+    std::int32_t nj = hit.j + dj;
+    ni = ni < 0 ? 0 : (ni > imax ? imax : ni);
+    nj = nj < 0 ? 0 : (nj > jmax ? jmax : nj);
+    if (ni == hit.i && nj == hit.j) {
+      settled = true;
+      blocked = (di != 0) || (dj != 0);
+      break;
+    }
+    if (step == kMaxLookupSteps) break;
+    hit.i = ni;
+    hit.j = nj;
+  }
+  hit.extrapolated = blocked || !settled;
+  if (hit.extrapolated) {
+    std::int32_t ci = 0;
+    std::int32_t cj = 0;
+    // Bounded by the compile-time capacity; only rim stars pay for it.
+    for (std::int32_t c = 1; c + 1 < static_cast<std::int32_t>(Table::kMaxNx) && c <= imax; ++c) {
+      ci += (t.col_mean_x[c] <= x) ? 1 : 0;
+    }
+    for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= jmax; ++r) {
+      cj += (t.row_mean_y[r] <= y) ? 1 : 0;
+    }
+    hit.i = ci;
+    hit.j = cj;
+  }
+  return hit;
+}
+
+}  // namespace starcal::flight

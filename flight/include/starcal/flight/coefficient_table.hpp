@@ -1,0 +1,193 @@
+// The decoded, validated coefficient table in the runtime's own
+// representation, with compile-time capacity (no heap): what the corrector
+// reads. Produced only by decode_table() (table_decoder.hpp).
+//
+// Representation per runtime scalar:
+//   double / float : every field in that type.
+//   FixedPx (Q16)  : integers with fixed Q formats (see TableRepr<FixedPx> and
+//                    the range analysis in corrector.hpp).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "starcal/common/crc32.hpp"
+#include "starcal/common/table_layout.hpp"
+#include "starcal/flight/fixed.hpp"
+#include "starcal/flight/stored_number.hpp"
+
+namespace starcal::flight {
+
+/// Walk steps of the bounded cell lookup (affine guess, then at most this
+/// many one-cell moves and a final check). The decoder refuses a table whose
+/// guess is not within kMaxLookupSteps-1 cells at every cell centre.
+inline constexpr std::int32_t kMaxLookupSteps = 3;
+
+template <typename Scalar>
+struct TableRepr;
+
+template <typename T>
+struct FloatRepr {
+  using Px = T;        // pixel positions and lengths
+  using Coef = T;      // corrections, px
+  using Mul = T;       // 1/px factors
+  using GuessLin = T;  // cells per px
+  using GuessOff = T;  // cells
+  using Vec = T;       // star vector components
+  static constexpr bool kFixed = false;
+};
+template <>
+struct TableRepr<double> : FloatRepr<double> {};
+template <>
+struct TableRepr<float> : FloatRepr<float> {};
+
+/// Fixed-point representation (Q formats of corrector.hpp's range analysis).
+template <>
+struct TableRepr<FixedPx> {
+  using Px = std::int32_t;        // Q16
+  using Coef = std::int32_t;      // Q20
+  using Mul = ScaledMul;          // m * 2^-shift
+  using GuessLin = std::int32_t;  // Q30
+  using GuessOff = std::int32_t;  // Q16
+  using Vec = FixedUnit;          // Q30
+  static constexpr bool kFixed = true;
+  static constexpr std::int32_t kQPx = 16;
+  static constexpr std::int32_t kQCoef = 20;
+  static constexpr std::int32_t kQGuessLin = 30;
+  static constexpr std::int32_t kQGuessOff = 16;
+  static constexpr int kMulBitsInvScale = 31;
+  static constexpr int kMulBitsInvCell = 31;
+  static constexpr int kMulBitsInvF = 30;
+  static constexpr std::int32_t kMaxDetector = 8192;   // px
+  static constexpr std::int64_t kMaxPolyCoef = 256;    // px, |rx[k]|, |ry[k]|
+  static constexpr std::int64_t kMaxCellCoef = 512;    // px, |g|
+  static constexpr std::int64_t kMaxCorrection = 2048; // px, clamp of the total Δ
+  static constexpr std::int64_t kMaxLocal = 32;        // |s|, |t| clamp (cells)
+};
+
+/// Header facts kept with the decoded table (for telemetry and inspect).
+struct TableInfo {
+  std::uint16_t format_version = 0;
+  common::ScalarKind stored_kind = common::ScalarKind::kF64;
+  std::uint16_t detector_width = 0;
+  std::uint16_t detector_height = 0;
+  std::int32_t nx = 0;
+  std::int32_t ny = 0;
+  std::uint8_t lookup_steps = 0;
+  std::uint32_t total_size = 0;
+  std::uint32_t stored_crc = 0;  ///< the packed table's CRC-32 (identifies the table)
+};
+
+template <typename C>
+struct CellCoeffs {
+  C gx[4];  ///< Δx = gx0 + gx1·s + gx2·t + gx3·s·t (local form of eq. 8)
+  C gy[4];
+};
+
+template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
+struct CoefficientTable {
+  static_assert(MaxNx >= common::kMinMeshDim && MaxNy >= common::kMinMeshDim, "capacity below 2x2 nodes");
+  static_assert(MaxNx <= common::kMaxMeshDim && MaxNy <= common::kMaxMeshDim, "capacity above the format limit");
+  using Repr = TableRepr<Scalar>;
+  using Px = typename Repr::Px;
+  using Coef = typename Repr::Coef;
+  using Mul = typename Repr::Mul;
+  static constexpr std::size_t kMaxNx = MaxNx;
+  static constexpr std::size_t kMaxNy = MaxNy;
+  static constexpr std::size_t kMaxNodes = MaxNx * MaxNy;
+  static constexpr std::size_t kMaxCells = (MaxNx - 1u) * (MaxNy - 1u);
+  /// Bound on any table this capacity can hold (checked before a size field is used).
+  static constexpr std::size_t kMaxTableBytes = common::max_table_size(MaxNx, MaxNy);
+
+  TableInfo info{};
+
+  // Polynomial (eq. 7) in normalised coordinates.
+  Px centre_x{}, centre_y{};
+  Mul inv_scale{};
+  Coef rx[9]{}, ry[9]{};
+
+  // Pinhole (eq. 4, 10).
+  Px f{}, x0{}, y0{};
+  Mul inv_f{};  ///< derived at load: 1/f
+
+  // Affine lattice-index guess for the bounded cell walk.
+  typename Repr::GuessLin ux{}, uy{}, vx{}, vy{};
+  typename Repr::GuessOff u0{}, v0{};
+
+  // Detector: valid centroids lie in [lo, hi) (pixel centres at integers).
+  Px det_lo_x{}, det_hi_x{}, det_lo_y{}, det_hi_y{};
+  // Fixed point only: inputs are clamped into this box before any arithmetic
+  // (the range analysis depends on it); such stars are flagged off-detector.
+  Px box_lo_x{}, box_hi_x{}, box_lo_y{}, box_hi_y{};
+
+  // Zone mesh (eq. 8): nodes j*nx + i, cells j*(nx-1) + i.
+  Mul inv_cell{};
+  Px node_x[kMaxNodes]{};
+  Px node_y[kMaxNodes]{};
+  // Derived at load, for the rim rule: mean x of each node column, mean y of
+  // each node row (the ground's zone_correction uses the same means).
+  Px col_mean_x[MaxNx]{};
+  Px row_mean_y[MaxNy]{};
+  CellCoeffs<Coef> cell[kMaxCells]{};
+  std::uint8_t cell_flags[kMaxCells]{};
+};
+
+namespace detail {
+template <typename T>
+std::uint32_t crc_feed(std::uint32_t state, const T* p, std::size_t count) {
+  static_assert(std::is_trivially_copyable<T>::value, "object bytes must be defined");
+  return common::crc32_update(state, reinterpret_cast<const std::uint8_t*>(p), sizeof(T) * count);
+}
+}  // namespace detail
+
+/// CRC-32 over the decoded table's used content, member by member (never the
+/// padding between members). The scrub (TableStore::verify) compares it with
+/// the value recorded at load, so that an upset in the decoded coefficients
+/// in RAM is caught, not only one in the packed bytes.
+template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
+std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
+  using detail::crc_feed;
+  std::uint32_t s = common::kCrc32Init;
+  const std::uint32_t hdr[9] = {t.info.format_version, static_cast<std::uint32_t>(t.info.stored_kind),
+                                t.info.detector_width, t.info.detector_height,
+                                static_cast<std::uint32_t>(t.info.nx), static_cast<std::uint32_t>(t.info.ny),
+                                t.info.lookup_steps, t.info.total_size, t.info.stored_crc};
+  s = crc_feed(s, hdr, 9);
+  s = crc_feed(s, &t.centre_x, 1);
+  s = crc_feed(s, &t.centre_y, 1);
+  s = crc_feed(s, &t.inv_scale, 1);
+  s = crc_feed(s, t.rx, 9);
+  s = crc_feed(s, t.ry, 9);
+  s = crc_feed(s, &t.f, 1);
+  s = crc_feed(s, &t.x0, 1);
+  s = crc_feed(s, &t.y0, 1);
+  s = crc_feed(s, &t.inv_f, 1);
+  s = crc_feed(s, &t.ux, 1);
+  s = crc_feed(s, &t.uy, 1);
+  s = crc_feed(s, &t.vx, 1);
+  s = crc_feed(s, &t.vy, 1);
+  s = crc_feed(s, &t.u0, 1);
+  s = crc_feed(s, &t.v0, 1);
+  const typename TableRepr<Scalar>::Px bounds[8] = {t.det_lo_x, t.det_hi_x, t.det_lo_y, t.det_hi_y,
+                                                    t.box_lo_x, t.box_hi_x, t.box_lo_y, t.box_hi_y};
+  s = crc_feed(s, bounds, 8);
+  s = crc_feed(s, &t.inv_cell, 1);
+  const std::size_t nx = static_cast<std::size_t>(t.info.nx);
+  const std::size_t ny = static_cast<std::size_t>(t.info.ny);
+  const bool dims_ok = nx >= 2u && ny >= 2u && nx <= MaxNx && ny <= MaxNy;
+  const std::size_t nodes = dims_ok ? nx * ny : 0u;
+  const std::size_t cells = dims_ok ? (nx - 1u) * (ny - 1u) : 0u;
+  s = crc_feed(s, t.node_x, nodes);
+  s = crc_feed(s, t.node_y, nodes);
+  s = crc_feed(s, t.col_mean_x, dims_ok ? nx : 0u);
+  s = crc_feed(s, t.row_mean_y, dims_ok ? ny : 0u);
+  for (std::size_t c = 0; c < cells; ++c) {  // bounded by kMaxCells
+    s = crc_feed(s, t.cell[c].gx, 4);
+    s = crc_feed(s, t.cell[c].gy, 4);
+  }
+  s = crc_feed(s, t.cell_flags, cells);
+  return common::crc32_final(s);
+}
+
+}  // namespace starcal::flight

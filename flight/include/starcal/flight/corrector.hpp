@@ -1,0 +1,210 @@
+// Correction of star centroids and their unit vectors: the global
+// polynomial (seed eq. 7), the cell's bilinear term (eq. 8, local form), and
+// the star vector (eq. 10). One star per call, or a bounded batch.
+//
+//   x' = x + Δx_poly(xn, yn) + Δx_cell(s, t)       (likewise y')
+//   xn = (x - cx)·inv_scale,  s = (x - node_x(i,j))·inv_cell
+//   L  = normalize(-(x' - x0), -(y' - y0), f)
+//
+// The cell is the one containing the MEASURED centroid (the nodes are
+// measured centroids). Work per star is constant: no loop depends on data
+// beyond the bounded cell walk (cell_lookup.hpp).
+//
+// Per-star status flags (common/status.hpp): extrapolated (outside the mesh:
+// border cell by clamped index), flagged cell (synthesised corner or disabled;
+// a disabled cell's bilinear term is zero, so the polynomial alone applies),
+// off the detector (corrected at the nearest point of the box [-W/4, 1.25W] x
+// [-H/4, 1.25H], which contains the detector; x_px/y_px are then the
+// corrected box point), non-finite input (output: the input echoed and the
+// zero vector).
+//
+// ---------------------------------------------------------------------------
+// Fixed-point range analysis (runtime scalar FixedPx = Q16 pixels; the
+// decoder enforces every premise, returning kOutOfRange otherwise):
+//   premises: W, H <= 8192 px; nodes in [-W/2, 1.5W]; centre, x0, y0 in the
+//   box [-W/4, 1.25W] x [-H/4, 1.25H]; f >= 1.5·max(W, H); |rx|,|ry| <= 256 px;
+//   |g| <= 512 px; |guess slopes| <= 1 cell/px; |guess offsets| <= 16384.
+//   input  x, y: clamped into the box (stars outside are flagged off-detector),
+//          so |x| < 1.25·8192 < 2^14 px, raw Q16 < 2^30.
+//   xn, yn (Q29): dx·m, dx < 2^30 raw, m < 2^31 -> product < 2^61; then
+//          clamped to ±1.5 (the detector itself maps inside ±1.5, checked).
+//   monomials (Q29): |m_k| <= 1.5^3 = 3.375 < 4.
+//   Δ_poly: Σ r_k·m_k in Q49 (Q20·Q29): Σ|r_k||m_k| <= 256·23.25 px -> < 2^62.
+//   s, t (Q20): (x - node) < 2^15 px -> raw·m < 2^62; clamped to ±32 cells.
+//   s·t (Q20) <= 1024 -> raw < 2^31; g·(s, t, st) in Q40 < 2^59 each.
+//   Δ total (Q20): clamped to ±2048 px.
+//   ex = x0 - x' (Q18): |ex| < 1.5·8192 + 2048 < 2^14 px -> raw < 2^32;
+//          a = ex·(1/f) with 1/f = m·2^-sh, m < 2^30 -> product < 2^62.
+//   a, b = ex/f, ey/f (Q30): |a| <= 1.5W/f <= 1 on the box; clamped to ±1.
+//   n = 1 + a² + b² in [1, 3] (Q30, raw < 2^32 in int64); r = n^-1/2 by
+//          multiply-only Newton (fixed.hpp); L = (a·r, b·r, r) in Q30.
+// Resolution: Q16 input (7.6e-6 px), Q18 ex (3.8e-6 px): for f ≈ 3000 px
+// about 0.0005″ each; Q29/Q30 terms below 1e-9. Measured max against double:
+// see tests/flight/test_precision.cpp.
+// ---------------------------------------------------------------------------
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "starcal/common/status.hpp"
+#include "starcal/flight/cell_lookup.hpp"
+#include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/star_vector.hpp"
+
+namespace starcal::flight {
+
+/// Largest batch one correct_batch() call processes; count is data, so it is
+/// clamped to this and the number actually processed is returned.
+inline constexpr std::size_t kMaxBatchStars = 4096u;
+
+/// The floating-point path (double or float).
+template <typename T, std::size_t NX, std::size_t NY,
+          typename = std::enable_if_t<std::is_floating_point<T>::value>>
+inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
+  CorrectedStar<T, T> r;
+  r.x_px = x;
+  r.y_px = y;
+  if (!(std::isfinite(x) && std::isfinite(y))) {
+    r.status = common::kStarNonFinite;
+    return r;
+  }
+  common::StarStatus st = common::kStarOk;
+  if (!(x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y)) {
+    // Off the detector: flagged, and corrected at the nearest point of the
+    // box [-W/4, 1.25W] x [-H/4, 1.25H] (as in fixed point), so that even an
+    // absurd finite centroid gets a finite unit vector.
+    st |= common::kStarOffDetector;
+    x = x < t.box_lo_x ? t.box_lo_x : (x > t.box_hi_x ? t.box_hi_x : x);
+    y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
+  }
+
+  // Eq. 7, re-associated around the shared squares so that both dependency
+  // chains are short:  Δ = xn·(r0 + r2·xn + r3·yn + r5·xn² + r7·yn²)
+  //                      + yn·(r1 + r4·yn + r6·xn² + r8·yn²)
+  const T xn = (x - t.centre_x) * t.inv_scale;
+  const T yn = (y - t.centre_y) * t.inv_scale;
+  const T x2 = xn * xn;
+  const T y2 = yn * yn;
+  const T* a = t.rx;
+  const T* b = t.ry;
+  const T pax = (a[0] + a[2] * xn + a[3] * yn) + (a[5] * x2 + a[7] * y2);
+  const T pbx = (a[1] + a[4] * yn) + (a[6] * x2 + a[8] * y2);
+  const T pay = (b[0] + b[2] * xn + b[3] * yn) + (b[5] * x2 + b[7] * y2);
+  const T pby = (b[1] + b[4] * yn) + (b[6] * x2 + b[8] * y2);
+  const T dpx = xn * pax + yn * pbx;
+  const T dpy = xn * pay + yn * pby;
+
+  // Eq. 8 in the cell's local form.
+  const CellHit hit = locate_cell(t, x, y);
+  const std::size_t ci = static_cast<std::size_t>(hit.j * (t.info.nx - 1) + hit.i);
+  const std::size_t ni = static_cast<std::size_t>(hit.j * t.info.nx + hit.i);
+  if (hit.extrapolated) st |= common::kStarExtrapolated;
+  if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
+  const CellCoeffs<T>& g = t.cell[ci];
+  const T s = (x - t.node_x[ni]) * t.inv_cell;
+  const T u = (y - t.node_y[ni]) * t.inv_cell;
+  const T dcx = (g.gx[0] + g.gx[1] * s) + u * (g.gx[2] + g.gx[3] * s);
+  const T dcy = (g.gy[0] + g.gy[1] * s) + u * (g.gy[2] + g.gy[3] * s);
+
+  r.x_px = x + (dpx + dcx);
+  r.y_px = y + (dpy + dcy);
+
+  // Eq. 10.
+  const T ex = t.x0 - r.x_px;
+  const T ey = t.y0 - r.y_px;
+  const T inv_norm = T(1) / std::sqrt(ex * ex + ey * ey + t.f * t.f);
+  r.v.x = ex * inv_norm;
+  r.v.y = ey * inv_norm;
+  r.v.z = t.f * inv_norm;
+  r.status = st;
+  return r;
+}
+
+/// The fixed-point path (see the range analysis above). No float anywhere.
+template <std::size_t NX, std::size_t NY>
+inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx xin,
+                                                      FixedPx yin) {
+  using R = TableRepr<FixedPx>;
+  using fx::round_shift;
+  CorrectedStar<FixedPx, FixedUnit> r;
+  common::StarStatus st = common::kStarOk;
+  std::int64_t x = xin.raw();
+  std::int64_t y = yin.raw();
+  if (!(x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y)) st |= common::kStarOffDetector;
+  x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);
+  y = fx::clamp_i64(y, t.box_lo_y, t.box_hi_y);
+
+  // Eq. 7 in Q29 normalised coordinates, Q49 accumulation, one rounding.
+  constexpr std::int64_t kNormClamp = 805306368;  // 1.5 in Q29
+  const std::int32_t sh_n = t.inv_scale.shift - 13;  // Q16·(m 2^-shift) -> Q29
+  const std::int64_t xn = fx::clamp_i64(round_shift((x - t.centre_x) * t.inv_scale.m, sh_n), -kNormClamp, kNormClamp);
+  const std::int64_t yn = fx::clamp_i64(round_shift((y - t.centre_y) * t.inv_scale.m, sh_n), -kNormClamp, kNormClamp);
+  const std::int64_t x2 = round_shift(xn * xn, 29);
+  const std::int64_t xy = round_shift(xn * yn, 29);
+  const std::int64_t y2 = round_shift(yn * yn, 29);
+  const std::int64_t m[9] = {xn, yn, x2, xy, y2, round_shift(x2 * xn, 29), round_shift(x2 * yn, 29),
+                             round_shift(xn * y2, 29), round_shift(y2 * yn, 29)};
+  std::int64_t accx = 0;
+  std::int64_t accy = 0;
+  for (int k = 0; k < 9; ++k) {
+    accx += static_cast<std::int64_t>(t.rx[k]) * m[k];
+    accy += static_cast<std::int64_t>(t.ry[k]) * m[k];
+  }
+  const std::int64_t dpx = round_shift(accx, 29);  // Q20
+  const std::int64_t dpy = round_shift(accy, 29);
+
+  // Eq. 8, local form, Q20.
+  const std::int32_t xi = static_cast<std::int32_t>(x);
+  const std::int32_t yi = static_cast<std::int32_t>(y);
+  const CellHit hit = locate_cell(t, xi, yi);
+  const std::size_t ci = static_cast<std::size_t>(hit.j * (t.info.nx - 1) + hit.i);
+  const std::size_t ni = static_cast<std::size_t>(hit.j * t.info.nx + hit.i);
+  if (hit.extrapolated) st |= common::kStarExtrapolated;
+  if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
+  constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
+  const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
+  const std::int64_t s = fx::clamp_i64(round_shift((x - t.node_x[ni]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
+  const std::int64_t u = fx::clamp_i64(round_shift((y - t.node_y[ni]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
+  const std::int64_t su = round_shift(s * u, 20);
+  const CellCoeffs<std::int32_t>& g = t.cell[ci];
+  const std::int64_t dcx = g.gx[0] + round_shift(g.gx[1] * s + g.gx[2] * u + g.gx[3] * su, 20);
+  const std::int64_t dcy = g.gy[0] + round_shift(g.gy[1] * s + g.gy[2] * u + g.gy[3] * su, 20);
+
+  constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
+  const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20
+  const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
+  r.x_px = FixedPx::from_raw(fx::saturate_i32(x + round_shift(dx, 4)));
+  r.y_px = FixedPx::from_raw(fx::saturate_i32(y + round_shift(dy, 4)));
+
+  // Eq. 10 via a = -(x'-x0)/f, b = -(y'-y0)/f: L = (a, b, 1)/sqrt(1 + a² + b²).
+  const std::int64_t ex = (static_cast<std::int64_t>(t.x0) - x) * 4 - round_shift(dx, 2);  // Q18
+  const std::int64_t ey = (static_cast<std::int64_t>(t.y0) - y) * 4 - round_shift(dy, 2);
+  const std::int32_t sh_f = t.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
+  constexpr std::int64_t kOne = 1073741824;  // 1.0 in Q30
+  const std::int64_t av = fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne);
+  const std::int64_t bv = fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne);
+  const std::int64_t n = kOne + round_shift(av * av + bv * bv, 30);
+  const std::int64_t rn = fx::rsqrt_q30(n);
+  r.v.x = FixedUnit::from_raw(fx::saturate_i32(round_shift(av * rn, 30)));
+  r.v.y = FixedUnit::from_raw(fx::saturate_i32(round_shift(bv * rn, 30)));
+  r.v.z = FixedUnit::from_raw(fx::saturate_i32(rn));
+  r.status = st;
+  return r;
+}
+
+/// Corrects min(count, kMaxBatchStars) stars from x[k], y[k] into out[k];
+/// returns how many were processed (the caller loops for more).
+template <typename Scalar, std::size_t NX, std::size_t NY>
+inline std::size_t correct_batch(const CoefficientTable<Scalar, NX, NY>& t, const Scalar* x, const Scalar* y,
+                                 std::size_t count,
+                                 CorrectedStar<Scalar, typename TableRepr<Scalar>::Vec>* out) {
+  if (x == nullptr || y == nullptr || out == nullptr) return 0u;
+  const std::size_t n = count < kMaxBatchStars ? count : kMaxBatchStars;
+  for (std::size_t k = 0; k < n; ++k) out[k] = correct_star(t, x[k], y[k]);
+  return n;
+}
+
+}  // namespace starcal::flight

@@ -1,0 +1,193 @@
+// 32-bit fixed-point arithmetic for processors without an FPU (Cortex-M3).
+//
+// Fixed<Q> holds value = raw * 2^-Q in an int32_t. Products and quotients go
+// through 64-bit intermediates, round to nearest (ties away from zero) and
+// saturate to the int32 range instead of wrapping. Nothing here touches float
+// or double: on a soft-float target the fixed path links no floating-point
+// library code (host-only conversions live in fixed_convert.hpp).
+//
+// Shifts: left shifts of negative values are undefined in C++17, so scaling up
+// multiplies by a power of two instead; right shifts of negative values are
+// implementation-defined, and every supported compiler (g++, clang++,
+// arm-none-eabi-g++) defines them as arithmetic, which static_assert checks.
+#pragma once
+
+#include <cstdint>
+
+namespace starcal::flight {
+
+static_assert((-8 >> 1) == -4, "arithmetic right shift of negative integers expected");
+
+namespace fx {
+
+inline constexpr std::int64_t kI32Max = 2147483647LL;
+inline constexpr std::int64_t kI32Min = -2147483648LL;
+
+/// Clamps a 64-bit value into the int32 range.
+constexpr std::int32_t saturate_i32(std::int64_t v) {
+  return static_cast<std::int32_t>(v > kI32Max ? kI32Max : (v < kI32Min ? kI32Min : v));
+}
+
+constexpr std::int64_t clamp_i64(std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/// 2^s as int64 (0 <= s <= 62).
+constexpr std::int64_t pow2(int s) { return static_cast<std::int64_t>(1) << s; }
+
+/// round(v / 2^s), ties away from zero, for 0 <= s <= 62. Symmetric rounding
+/// keeps the error of a negated input the negation of the error.
+constexpr std::int64_t round_shift(std::int64_t v, int s) {
+  if (s <= 0) return v;
+  const std::int64_t half = pow2(s - 1);
+  return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
+}
+
+/// Number of significant bits of a non-negative value (0 for 0).
+constexpr int bit_length(std::uint64_t v) {
+  int n = 0;
+  for (int k = 0; k < 64 && v != 0u; ++k) {  // bounded: at most 64 halvings
+    v >>= 1;
+    ++n;
+  }
+  return n;
+}
+
+/// floor(sqrt(v)) for any 64-bit value: the digit-by-digit method, exactly
+/// 32 iterations (constant time, no division, no float).
+constexpr std::uint32_t isqrt_u64(std::uint64_t v) {
+  std::uint64_t rem = v;
+  std::uint64_t root = 0;
+  std::uint64_t bit = static_cast<std::uint64_t>(1) << 62;
+  for (int k = 0; k < 32; ++k) {
+    if (rem >= root + bit) {
+      rem -= root + bit;
+      root = (root >> 1) + bit;
+    } else {
+      root >>= 1;
+    }
+    bit >>= 2;
+  }
+  return static_cast<std::uint32_t>(root);
+}
+
+/// 1/sqrt(n) for n in [1, 3] given in Q30 (raw in [2^30, 3*2^30]); result in
+/// Q30, in [0.577, 1]. A 4-segment chord start (relative error <= 2.3 %)
+/// and three Newton steps y <- y(3 - n y^2)/2 (error 2.3e-2 -> 8e-4 -> 1e-6
+/// -> 1.5e-12) leave only the Q30 rounding (~1e-9). Multiplies only: no
+/// division, constant time. Out-of-domain inputs are clamped into [1, 3].
+constexpr std::int32_t rsqrt_q30(std::int64_t n) {
+  constexpr std::int64_t kOne = pow2(30);
+  // n^-1/2 at n = 1, 1.5, 2, 2.5, 3, in Q30.
+  constexpr std::int64_t kKnot[5] = {1073741824LL, 876706528LL, 759250125LL, 679093957LL, 619925131LL};
+  n = clamp_i64(n, kOne, 3 * kOne);
+  const std::int64_t off = n - kOne;                    // [0, 2^31]
+  std::int64_t seg = off >> 29;                         // segment width 0.5 = 2^29
+  if (seg > 3) seg = 3;
+  const std::int64_t frac = off - seg * pow2(29);       // [0, 2^29]
+  const std::int64_t y0 = kKnot[seg];
+  const std::int64_t y1 = kKnot[seg + 1];
+  std::int64_t y = y0 + round_shift((y1 - y0) * frac, 29);
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t y2 = round_shift(y * y, 30);        // <= 2^30
+    const std::int64_t ny2 = round_shift(n * y2, 30);      // ~ 2^30
+    y = round_shift(y * (3 * kOne - ny2), 31);
+  }
+  return saturate_i32(y);
+}
+
+}  // namespace fx
+
+/// value = raw * 2^-Q, 32-bit, saturating.
+template <int Q>
+class Fixed {
+  static_assert(Q >= 0 && Q <= 30, "Fixed<Q>: 0 <= Q <= 30");
+
+ public:
+  using Raw = std::int32_t;
+  static constexpr int kFracBits = Q;
+
+  constexpr Fixed() = default;
+
+  static constexpr Fixed from_raw(std::int32_t raw) {
+    Fixed f;
+    f.raw_ = raw;
+    return f;
+  }
+  /// Saturating conversion from an integer.
+  static constexpr Fixed from_int(std::int32_t v) {
+    return from_raw(fx::saturate_i32(static_cast<std::int64_t>(v) * fx::pow2(Q)));
+  }
+  /// The exact ratio num/den (den != 0), rounded; for constants without float.
+  static constexpr Fixed from_ratio(std::int32_t num, std::int32_t den) {
+    const std::int64_t n = static_cast<std::int64_t>(num) * fx::pow2(Q);
+    const std::int64_t d = den;
+    const std::int64_t q = ((n < 0) != (d < 0)) ? (n - d / 2) / d : (n + d / 2) / d;
+    return from_raw(fx::saturate_i32(q));
+  }
+  static constexpr Fixed max() { return from_raw(2147483647); }
+  static constexpr Fixed lowest() { return from_raw(-2147483647 - 1); }
+  static constexpr Fixed epsilon() { return from_raw(1); }
+
+  constexpr std::int32_t raw() const { return raw_; }
+
+  friend constexpr Fixed operator+(Fixed a, Fixed b) {
+    return from_raw(fx::saturate_i32(static_cast<std::int64_t>(a.raw_) + b.raw_));
+  }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) {
+    return from_raw(fx::saturate_i32(static_cast<std::int64_t>(a.raw_) - b.raw_));
+  }
+  friend constexpr Fixed operator-(Fixed a) { return from_raw(fx::saturate_i32(-static_cast<std::int64_t>(a.raw_))); }
+  /// 64-bit product, rounded to nearest, saturated.
+  friend constexpr Fixed operator*(Fixed a, Fixed b) {
+    return from_raw(fx::saturate_i32(fx::round_shift(static_cast<std::int64_t>(a.raw_) * b.raw_, Q)));
+  }
+  /// Rounded quotient; division by zero saturates towards the dividend's sign.
+  friend constexpr Fixed operator/(Fixed a, Fixed b) {
+    if (b.raw_ == 0) return a.raw_ >= 0 ? max() : lowest();
+    const std::int64_t n = static_cast<std::int64_t>(a.raw_) * fx::pow2(Q);
+    const std::int64_t d = b.raw_;
+    const std::int64_t q = ((n < 0) != (d < 0)) ? (n - d / 2) / d : (n + d / 2) / d;
+    return from_raw(fx::saturate_i32(q));
+  }
+  Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  Fixed& operator*=(Fixed b) { return *this = *this * b; }
+
+  friend constexpr bool operator==(Fixed a, Fixed b) { return a.raw_ == b.raw_; }
+  friend constexpr bool operator!=(Fixed a, Fixed b) { return a.raw_ != b.raw_; }
+  friend constexpr bool operator<(Fixed a, Fixed b) { return a.raw_ < b.raw_; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.raw_ <= b.raw_; }
+  friend constexpr bool operator>(Fixed a, Fixed b) { return a.raw_ > b.raw_; }
+  friend constexpr bool operator>=(Fixed a, Fixed b) { return a.raw_ >= b.raw_; }
+
+  /// Changes the Q format with rounding and saturation.
+  template <int Q2>
+  constexpr Fixed<Q2> as() const {
+    if constexpr (Q2 >= Q) {
+      return Fixed<Q2>::from_raw(fx::saturate_i32(static_cast<std::int64_t>(raw_) * fx::pow2(Q2 - Q)));
+    } else {
+      return Fixed<Q2>::from_raw(fx::saturate_i32(fx::round_shift(raw_, Q - Q2)));
+    }
+  }
+
+ private:
+  std::int32_t raw_ = 0;
+};
+
+/// sqrt of a non-negative value (negative -> 0), integer square root of the
+/// value scaled by 2^Q: sqrt(raw * 2^-Q) = sqrt(raw * 2^Q) * 2^-Q.
+template <int Q>
+constexpr Fixed<Q> sqrt(Fixed<Q> a) {
+  if (a.raw() <= 0) return Fixed<Q>{};
+  const std::uint64_t scaled = static_cast<std::uint64_t>(a.raw()) << Q;
+  const std::uint32_t r = fx::isqrt_u64(scaled);
+  return Fixed<Q>::from_raw(fx::saturate_i32(static_cast<std::int64_t>(r)));
+}
+
+/// The runtime's fixed-point scalar: pixel quantities in Q16 (range +-32768 px,
+/// resolution 1.5e-5 px). Star vector components come out in Fixed<30>.
+using FixedPx = Fixed<16>;
+using FixedUnit = Fixed<30>;
+
+}  // namespace starcal::flight

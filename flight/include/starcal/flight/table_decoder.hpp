@@ -1,0 +1,345 @@
+// Decoding and validating a packed table (common/table_layout.hpp) into a
+// CoefficientTable of the runtime's scalar. Any stored kind loads into any
+// runtime scalar; every value is checked finite and in range for the target
+// representation. Nothing is trusted before it is bounded: the header is
+// checked structurally (common/table_header.hpp), the capacity, then the
+// CRC, then the content.
+//
+// Content checks after the CRC, in order:
+//   reserved bytes zero, Q bytes zero unless kFixed (<= kMaxQ then)  -> kReservedNonZero
+//   lookup_steps in [1, kMaxLookupSteps]                              -> kLookupUnbounded
+//   detector dimensions in [kMinDetectorDim, kMaxDetectorDim]          -> kDimensionOutOfRange
+//   every scalar finite                                                -> kNonFinite
+//   every scalar representable and within the fixed-point runtime's
+//   documented ranges (applied to EVERY runtime, so that all runtimes accept
+//   the same tables): |rx|,|ry| <= 256 px, |g| <= 512 px, |guess slopes| <= 1,
+//   |guess offsets| <= 16384, px values <= 32767; inv_scale, inv_cell > 0;
+//   nodes in [-W/2, 1.5W] x [-H/2, 1.5H]; centre, x0, y0 in [-W/4, 1.25W] x
+//   [-H/4, 1.25H]; f >= 1.5·max(W, H); the detector inside |xn|,|yn| <= 1.5;
+//   cell flags known; fixed point only: W, H <= 8192                   -> kOutOfRange
+//   every enabled cell strictly convex, counter-clockwise A->B->D->C    -> kBadMesh
+//   index guess within kMaxLookupSteps-1 cells at every cell centre    -> kLookupUnbounded
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "starcal/common/status.hpp"
+#include "starcal/common/table_header.hpp"
+#include "starcal/common/table_layout.hpp"
+#include "starcal/flight/cell_lookup.hpp"
+#include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/stored_number.hpp"
+
+namespace starcal::flight {
+
+namespace detail {
+
+using common::TableStatus;
+
+/// Stored number -> runtime field, floating runtimes. The magnitude limits
+/// are the fixed-point runtime's (TableRepr<FixedPx>), applied to every
+/// runtime so that no runtime accepts a table another one refuses.
+template <typename T>
+struct FieldCodec {
+  using F = TableRepr<FixedPx>;
+  static TableStatus real(const StoredNumber& n, T& out, double max_abs) {
+    if (!n.finite) return TableStatus::kNonFinite;
+    const double d = number_to_double(n);
+    // Range first: converting a double beyond float's range is undefined.
+    if (!(d <= max_abs && d >= -max_abs)) return TableStatus::kOutOfRange;
+    out = static_cast<T>(d);
+    return TableStatus::kOk;
+  }
+  static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, 32767.0); }
+  static TableStatus poly_coef(const StoredNumber& n, T& out) {
+    return real(n, out, static_cast<double>(F::kMaxPolyCoef));
+  }
+  static TableStatus cell_coef(const StoredNumber& n, T& out) {
+    return real(n, out, static_cast<double>(F::kMaxCellCoef));
+  }
+  static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, 1.0); }
+  static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, 16384.0); }
+  static TableStatus inv_scale(const StoredNumber& n, T& out) { return positive(n, out); }
+  static TableStatus inv_cell(const StoredNumber& n, T& out) { return positive(n, out); }
+  static TableStatus positive(const StoredNumber& n, T& out) {
+    const TableStatus s = real(n, out, 65536.0);
+    if (s != TableStatus::kOk) return s;
+    return out > T(0) ? TableStatus::kOk : TableStatus::kOutOfRange;
+  }
+};
+
+/// Stored number -> runtime field, fixed-point runtime (Q formats of TableRepr<FixedPx>).
+template <>
+struct FieldCodec<FixedPx> {
+  using R = TableRepr<FixedPx>;
+  static TableStatus fixed(const StoredNumber& n, std::int32_t q, std::int64_t max_abs, std::int32_t& out) {
+    if (!n.finite) return TableStatus::kNonFinite;
+    std::int64_t v = 0;
+    if (!number_to_fixed_raw(n, q, max_abs, v)) return TableStatus::kOutOfRange;
+    out = static_cast<std::int32_t>(v);
+    return TableStatus::kOk;
+  }
+  static TableStatus px(const StoredNumber& n, std::int32_t& out) { return fixed(n, R::kQPx, fx::kI32Max, out); }
+  static TableStatus poly_coef(const StoredNumber& n, std::int32_t& out) {
+    return fixed(n, R::kQCoef, R::kMaxPolyCoef * fx::pow2(R::kQCoef), out);
+  }
+  static TableStatus cell_coef(const StoredNumber& n, std::int32_t& out) {
+    return fixed(n, R::kQCoef, R::kMaxCellCoef * fx::pow2(R::kQCoef), out);
+  }
+  static TableStatus guess_lin(const StoredNumber& n, std::int32_t& out) {
+    return fixed(n, R::kQGuessLin, fx::pow2(30), out);
+  }
+  static TableStatus guess_off(const StoredNumber& n, std::int32_t& out) {
+    return fixed(n, R::kQGuessOff, 16384 * fx::pow2(16), out);
+  }
+  static TableStatus scaled(const StoredNumber& n, int bits, std::int32_t min_shift, ScaledMul& out) {
+    if (!n.finite) return TableStatus::kNonFinite;
+    if (!number_to_scaled(n, bits, out)) return TableStatus::kOutOfRange;  // zero or negative
+    // The corrector shifts by (shift - min_shift + 1), which must lie in [1, 62].
+    if (out.shift < min_shift || out.shift > min_shift + 61) return TableStatus::kOutOfRange;
+    return TableStatus::kOk;
+  }
+  static TableStatus inv_scale(const StoredNumber& n, ScaledMul& out) { return scaled(n, R::kMulBitsInvScale, 14, out); }
+  static TableStatus inv_cell(const StoredNumber& n, ScaledMul& out) { return scaled(n, R::kMulBitsInvCell, 5, out); }
+};
+
+}  // namespace detail
+
+/// Decodes and validates `len` bytes into `t`. On any status but kOk the
+/// content of `t` is unspecified (TableStore only ever decodes into its
+/// inactive slot). Bounded: every loop runs over at most the capacity.
+template <typename Scalar, std::size_t NX, std::size_t NY>
+common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, CoefficientTable<Scalar, NX, NY>& t) {
+  using common::TableStatus;
+  using Table = CoefficientTable<Scalar, NX, NY>;
+  using Repr = typename Table::Repr;
+  using Px = typename Table::Px;
+  using Codec = detail::FieldCodec<Scalar>;
+  using Acc = LookupAcc<Table>;
+
+  common::TableHeader h;
+  TableStatus st = common::parse_table_header(bytes, len, h);
+  if (st != TableStatus::kOk) return st;
+  if (h.nx > NX || h.ny > NY) return TableStatus::kExceedsCapacity;
+  if (!common::table_crc_ok(bytes, h)) return TableStatus::kBadCrc;
+
+  const auto kind = static_cast<common::ScalarKind>(h.kind);
+  const bool is_fixed = kind == common::ScalarKind::kFixed;
+  const std::uint8_t qs[6] = {h.q_px, h.q_coef, h.q_inv_scale, h.q_inv_cell, h.q_guess_lin, h.q_guess_off};
+  if (h.reserved8 != 0u || h.reserved32 != 0u) return TableStatus::kReservedNonZero;
+  for (int k = 0; k < 6; ++k) {
+    if (is_fixed ? (qs[k] > common::kMaxQ) : (qs[k] != 0u)) return TableStatus::kReservedNonZero;
+  }
+  if (h.lookup_steps < 1u || h.lookup_steps > kMaxLookupSteps) return TableStatus::kLookupUnbounded;
+  if (h.detector_width < common::kMinDetectorDim || h.detector_width > common::kMaxDetectorDim ||
+      h.detector_height < common::kMinDetectorDim || h.detector_height > common::kMaxDetectorDim) {
+    return TableStatus::kDimensionOutOfRange;
+  }
+  const std::int32_t W = h.detector_width;
+  const std::int32_t H = h.detector_height;
+  if constexpr (Repr::kFixed) {
+    if (W > Repr::kMaxDetector || H > Repr::kMaxDetector) return TableStatus::kOutOfRange;
+  }
+
+  const common::TableGeometry& g = h.geometry;
+  const std::int32_t nx = h.nx;
+  const std::int32_t ny = h.ny;
+  const std::size_t nodes = g.nodes;
+  const std::size_t cells = g.cells;
+  auto num = [&](std::size_t index) {
+    const std::int32_t q = header_q(h, common::q_class_of(index, nodes));
+    return read_stored(bytes + common::scalar_offset(g, index), kind, q);
+  };
+
+  // Finite first (so a NaN anywhere reports kNonFinite), then convert.
+  for (std::size_t k = 0; k < g.scalar_count; ++k) {  // bounded by the capacity's scalar count
+    if (!num(k).finite) return TableStatus::kNonFinite;
+  }
+
+  t.info.format_version = h.version;
+  t.info.stored_kind = kind;
+  t.info.detector_width = h.detector_width;
+  t.info.detector_height = h.detector_height;
+  t.info.nx = nx;
+  t.info.ny = ny;
+  t.info.lookup_steps = h.lookup_steps;
+  t.info.total_size = h.total_size;
+  t.info.stored_crc = h.stored_crc;
+
+#define STARCAL_DECODE(expr)                   \
+  do {                                         \
+    st = (expr);                               \
+    if (st != TableStatus::kOk) return st;     \
+  } while (0)
+  namespace sc = common::sc;
+  STARCAL_DECODE(Codec::px(num(sc::kCentreX), t.centre_x));
+  STARCAL_DECODE(Codec::px(num(sc::kCentreY), t.centre_y));
+  STARCAL_DECODE(Codec::inv_scale(num(sc::kInvScale), t.inv_scale));
+  for (std::size_t k = 0; k < 9u; ++k) {
+    STARCAL_DECODE(Codec::poly_coef(num(sc::kRx + k), t.rx[k]));
+    STARCAL_DECODE(Codec::poly_coef(num(sc::kRy + k), t.ry[k]));
+  }
+  STARCAL_DECODE(Codec::px(num(sc::kF), t.f));
+  STARCAL_DECODE(Codec::px(num(sc::kX0), t.x0));
+  STARCAL_DECODE(Codec::px(num(sc::kY0), t.y0));
+  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessUx), t.ux));
+  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessUy), t.uy));
+  STARCAL_DECODE(Codec::guess_off(num(sc::kGuessU0), t.u0));
+  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessVx), t.vx));
+  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessVy), t.vy));
+  STARCAL_DECODE(Codec::guess_off(num(sc::kGuessV0), t.v0));
+  STARCAL_DECODE(Codec::inv_cell(num(sc::kInvCell), t.inv_cell));
+  for (std::size_t k = 0; k < nodes; ++k) {
+    STARCAL_DECODE(Codec::px(num(g.node_x_index + k), t.node_x[k]));
+    STARCAL_DECODE(Codec::px(num(g.node_y_index + k), t.node_y[k]));
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    for (std::size_t m = 0; m < 4u; ++m) {
+      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + m), t.cell[c].gx[m]));
+      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + 4u + m), t.cell[c].gy[m]));
+    }
+    const std::uint8_t flags = bytes[g.flags_offset + c];
+    if ((flags & ~0x03u) != 0u) return TableStatus::kOutOfRange;
+    t.cell_flags[c] = flags;
+    if ((flags & 0x02u) != 0u) {  // kCellDisabled: the polynomial alone applies
+      for (std::size_t m = 0; m < 4u; ++m) {
+        t.cell[c].gx[m] = typename Table::Coef{};
+        t.cell[c].gy[m] = typename Table::Coef{};
+      }
+    }
+  }
+  for (std::size_t k = g.flags_offset + cells; k < g.crc_offset; ++k) {
+    if (bytes[k] != 0u) return TableStatus::kReservedNonZero;  // padding
+  }
+#undef STARCAL_DECODE
+
+  // Pixel-valued constants in the runtime representation: v = W·num/den px.
+  auto px_frac = [](std::int32_t dim, std::int32_t numer, std::int32_t denom) -> Px {
+    if constexpr (Repr::kFixed) {
+      return static_cast<Px>(static_cast<std::int64_t>(dim) * 65536 * numer / denom);
+    } else {
+      return static_cast<Px>(static_cast<Px>(dim) * static_cast<Px>(numer) / static_cast<Px>(denom));
+    }
+  };
+  t.det_lo_x = px_frac(1, -1, 2);
+  t.det_lo_y = t.det_lo_x;
+  t.det_hi_x = static_cast<Px>(px_frac(W, 1, 1) - px_frac(1, 1, 2));
+  t.det_hi_y = static_cast<Px>(px_frac(H, 1, 1) - px_frac(1, 1, 2));
+  t.box_lo_x = px_frac(W, -1, 4);
+  t.box_hi_x = px_frac(W, 5, 4);
+  t.box_lo_y = px_frac(H, -1, 4);
+  t.box_hi_y = px_frac(H, 5, 4);
+
+  const Px node_lo_x = px_frac(W, -1, 2), node_hi_x = px_frac(W, 3, 2);
+  const Px node_lo_y = px_frac(H, -1, 2), node_hi_y = px_frac(H, 3, 2);
+  if (!(t.f > Px{})) return TableStatus::kOutOfRange;
+  for (std::size_t k = 0; k < nodes; ++k) {
+    if (!(t.node_x[k] >= node_lo_x && t.node_x[k] <= node_hi_x && t.node_y[k] >= node_lo_y &&
+          t.node_y[k] <= node_hi_y)) {
+      return TableStatus::kOutOfRange;
+    }
+  }
+
+  // Column and row means for the rim rule (same summation order as the ground).
+  for (std::int32_t c = 0; c < nx; ++c) {
+    if constexpr (Repr::kFixed) {
+      std::int64_t sum = 0;
+      for (std::int32_t j = 0; j < ny; ++j) sum += t.node_x[j * nx + c];
+      t.col_mean_x[c] = static_cast<Px>(sum >= 0 ? (sum + ny / 2) / ny : -((-sum + ny / 2) / ny));
+    } else {
+      Px sum = Px(0);
+      for (std::int32_t j = 0; j < ny; ++j) sum += t.node_x[j * nx + c];
+      t.col_mean_x[c] = sum / static_cast<Px>(ny);
+    }
+  }
+  for (std::int32_t r = 0; r < ny; ++r) {
+    if constexpr (Repr::kFixed) {
+      std::int64_t sum = 0;
+      for (std::int32_t i = 0; i < nx; ++i) sum += t.node_y[r * nx + i];
+      t.row_mean_y[r] = static_cast<Px>(sum >= 0 ? (sum + nx / 2) / nx : -((-sum + nx / 2) / nx));
+    } else {
+      Px sum = Px(0);
+      for (std::int32_t i = 0; i < nx; ++i) sum += t.node_y[r * nx + i];
+      t.row_mean_y[r] = sum / static_cast<Px>(nx);
+    }
+  }
+
+  // Premises of the fixed-point range analysis (corrector.hpp), checked for
+  // every runtime so that all accept and refuse the same tables.
+  auto in_box = [&](Px xv, Px yv) {
+    return xv >= t.box_lo_x && xv <= t.box_hi_x && yv >= t.box_lo_y && yv <= t.box_hi_y;
+  };
+  if (!in_box(t.centre_x, t.centre_y) || !in_box(t.x0, t.y0)) return TableStatus::kOutOfRange;
+  const std::int32_t maxdim = W > H ? W : H;
+  if (!(t.f >= px_frac(maxdim, 3, 2))) return TableStatus::kOutOfRange;  // field of view <= 37 degrees
+  if constexpr (Repr::kFixed) {
+    // 1/f = 2^16/F (F = f in Q16), as m·2^-shift with a 30-bit m.
+    const std::int64_t F = t.f;
+    if (!scaled_from_parts((fx::pow2(62) + F / 2) / F, 16 - 62, Repr::kMulBitsInvF, t.inv_f)) {
+      return TableStatus::kOutOfRange;
+    }
+    if (t.inv_f.shift < 13 || t.inv_f.shift > 74) return TableStatus::kOutOfRange;
+    // The detector must map inside the ±1.5 clamp of the normalised coordinates.
+    const std::int32_t sh_n = t.inv_scale.shift - 13;
+    const std::int64_t corner_dx[2] = {t.det_lo_x - static_cast<std::int64_t>(t.centre_x),
+                                       t.det_hi_x - static_cast<std::int64_t>(t.centre_x)};
+    const std::int64_t corner_dy[2] = {t.det_lo_y - static_cast<std::int64_t>(t.centre_y),
+                                       t.det_hi_y - static_cast<std::int64_t>(t.centre_y)};
+    for (int k = 0; k < 2; ++k) {
+      const std::int64_t xn = fx::round_shift(corner_dx[k] * t.inv_scale.m, sh_n);
+      const std::int64_t yn = fx::round_shift(corner_dy[k] * t.inv_scale.m, sh_n);
+      if (xn > 805306368 || xn < -805306368 || yn > 805306368 || yn < -805306368) return TableStatus::kOutOfRange;
+    }
+  } else {
+    t.inv_f = static_cast<Px>(1) / t.f;
+    const Px lim = static_cast<Px>(1.5);
+    const Px cxs[2] = {(t.det_lo_x - t.centre_x) * t.inv_scale, (t.det_hi_x - t.centre_x) * t.inv_scale};
+    const Px cys[2] = {(t.det_lo_y - t.centre_y) * t.inv_scale, (t.det_hi_y - t.centre_y) * t.inv_scale};
+    for (int k = 0; k < 2; ++k) {
+      if (!(cxs[k] <= lim && cxs[k] >= -lim && cys[k] <= lim && cys[k] >= -lim)) return TableStatus::kOutOfRange;
+    }
+  }
+
+  // Mesh: every cell strictly convex and counter-clockwise A -> B -> D -> C.
+  for (std::int32_t j = 0; j + 1 < ny; ++j) {
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
+      const auto& X = t.node_x;
+      const auto& Y = t.node_y;
+      // A disabled cell (the fitter found it degenerate) adds no term and is
+      // exempt; the packer's dense lookup check covers the walk around it.
+      if ((t.cell_flags[static_cast<std::size_t>(j * (nx - 1) + i)] & 0x02u) != 0u) continue;
+      if (!(edge_side<Acc>(X[a], Y[a], X[b], Y[b], X[d], Y[d]) > Acc(0)) ||
+          !(edge_side<Acc>(X[b], Y[b], X[d], Y[d], X[c], Y[c]) > Acc(0)) ||
+          !(edge_side<Acc>(X[d], Y[d], X[c], Y[c], X[a], Y[a]) > Acc(0)) ||
+          !(edge_side<Acc>(X[c], Y[c], X[a], Y[a], X[b], Y[b]) > Acc(0))) {
+        return TableStatus::kBadMesh;
+      }
+    }
+  }
+  // Bounded lookup: the guess at each cell centre is within K-1 cells.
+  for (std::int32_t j = 0; j + 1 < ny; ++j) {
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
+      Px cx{}, cy{};
+      if constexpr (Repr::kFixed) {
+        cx = static_cast<Px>((static_cast<std::int64_t>(t.node_x[a]) + t.node_x[b] + t.node_x[c] + t.node_x[d]) / 4);
+        cy = static_cast<Px>((static_cast<std::int64_t>(t.node_y[a]) + t.node_y[b] + t.node_y[c] + t.node_y[d]) / 4);
+      } else {
+        cx = static_cast<Px>((t.node_x[a] + t.node_x[b] + t.node_x[c] + t.node_x[d]) * static_cast<Px>(0.25));
+        cy = static_cast<Px>((t.node_y[a] + t.node_y[b] + t.node_y[c] + t.node_y[d]) * static_cast<Px>(0.25));
+      }
+      std::int32_t gi = 0, gj = 0;
+      guess_cell(t, cx, cy, gi, gj);
+      const std::int32_t di = gi > i ? gi - i : i - gi;
+      const std::int32_t dj = gj > j ? gj - j : j - gj;
+      if (di > kMaxLookupSteps - 1 || dj > kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
+    }
+  }
+  return TableStatus::kOk;
+}
+
+}  // namespace starcal::flight

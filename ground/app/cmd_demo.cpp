@@ -1,0 +1,74 @@
+// starcal demo [--out DIR]: the whole chain on the built-in paper-like sensor:
+// simulate, fit (through the files, as a user would), and print the seed's
+// Table 1 with our figures beside the paper's.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "starcal/ground/atomic_file.hpp"
+#include "starcal/ground/fit_command.hpp"
+#include "starcal/ground/simulator.hpp"
+
+namespace {
+
+struct PaperRow {
+  const char* key;
+  const char* label;
+  double x, y;
+};
+constexpr PaperRow kPaper[] = {{"radial", "Radial distortion formula", 13.6, 16.2},
+                               {"polynomial", "Polynomial", 11.2, 10.8},
+                               {"zone", "Proposed method (zone division)", 7.3, 8.6},
+                               {"neural_net", "Neural net", 7.8, 9.0}};
+
+void run(const std::string& out_dir) {
+  using namespace starcal::ground;
+  const std::filesystem::path dir(out_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
+  const SensorModel sensor = preset_sensor("paper");
+  const SimulationConfig cfg = preset_config("paper");
+  const SimulatedCampaign sim = simulate(sensor, cfg);
+  write_file_atomically(dir / "campaign.csv", rows_to_csv(sim.campaign, "starcal demo: paper preset, one row per frame"));
+  write_file_atomically(dir / "validation.csv", rows_to_csv(sim.validation, "starcal demo: validation points"));
+  write_file_atomically(dir / "truth.json", truth_json(sim).dump(2) + "\n");
+  FitCommandOptions o;
+  o.campaign = dir / "campaign.csv";
+  o.validation = dir / "validation.csv";
+  o.table = dir / "table.bin";
+  o.report = dir / "report.json";
+  o.plots = dir / "plots";
+  const FitCommandResult r = run_fit_command(o);
+  std::cout << r.summary << "\n";
+  std::printf("Table 1 (seed): calibration residual, 3 sigma, arcsec, on the %s (%zu points)\n",
+              r.fit.validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation",
+              r.fit.validation_points.size());
+  std::printf("%-34s %16s %16s\n", "Calibration method", "paper x / y", "starcal x / y");
+  for (const auto& row : kPaper) {
+    const MethodResult* m = r.fit.method(row.key);
+    char ours[64];
+    if (m != nullptr) {
+      std::snprintf(ours, sizeof ours, "%6.2f / %-6.2f", m->validation.x_3sigma_arcsec, m->validation.y_3sigma_arcsec);
+    } else {
+      std::snprintf(ours, sizeof ours, "n/a (issue 6)");
+    }
+    std::printf("%-34s %6.1f / %-6.1f   %s\n", row.label, row.x, row.y, ours);
+  }
+  std::printf("Boundary jump (3 sigma): paper 0.144\", starcal %.3f\"\n", r.fit.jump.three_sigma_arcsec);
+  std::printf("Attitude estimate, N = %d stars (zone): paper 1.7 / 2.0\", starcal %.2f / %.2f\"\n", r.fit.stars,
+              r.fit.attitude_x_3sigma_arcsec, r.fit.attitude_y_3sigma_arcsec);
+  std::printf("Outputs in %s: campaign.csv, validation.csv, truth.json, table.bin, report.json, plots/\n", dir.string().c_str());
+}
+
+starcal::app::Registration reg{[](CLI::App& app) {
+  auto out = std::make_shared<std::string>("demo-out");
+  auto* sub = app.add_subcommand("demo", "Simulate the paper's sensor, fit it, write table/report/plots, print Table 1");
+  sub->add_option("--out", *out, "output folder")->capture_default_str();
+  sub->callback([out] { run(*out); });
+}};
+
+}  // namespace

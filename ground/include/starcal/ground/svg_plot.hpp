@@ -1,0 +1,52 @@
+// A small SVG writer for the fitter's plots (residual vectors over the field,
+// boundary jumps) and later ones (star trails, attitude): a frame with data
+// axes, ticks, labels, a title and a legend; primitives in data coordinates.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace starcal::ground {
+
+class SvgPlot {
+ public:
+  SvgPlot(int width_px, int height_px, std::string title);
+
+  /// Data ranges and axis labels (with units). y_down: y grows downwards,
+  /// as on a detector (pixel rows).
+  void set_axes(double x_min, double x_max, double y_min, double y_max, std::string x_label, std::string y_label,
+                bool y_down = false);
+
+  void line(double x1, double y1, double x2, double y2, std::string_view colour, double width_px = 1.0);
+  void polyline(const std::vector<std::pair<double, double>>& points, std::string_view colour, double width_px = 1.0);
+  /// An arrow from (x, y) by (dx, dy), all in data units (scale vectors beforehand).
+  void arrow(double x, double y, double dx, double dy, std::string_view colour, double width_px = 1.0);
+  void dot(double x, double y, double radius_px, std::string_view colour);
+  /// Text at a data position.
+  void text(double x, double y, std::string_view s, int size_px = 11, std::string_view colour = "#000");
+  /// A legend line (drawn in the top-right corner, in order of calls).
+  void legend(std::string label, std::string colour);
+  /// A note line under the title.
+  void note(std::string s);
+
+  std::string str() const;
+
+ private:
+  double px(double x) const;
+  double py(double y) const;
+  int w_, h_;
+  std::string title_;
+  double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
+  bool y_down_ = false;
+  std::string xl_, yl_;
+  std::string body_;
+  std::vector<std::pair<std::string, std::string>> legend_;
+  std::vector<std::string> notes_;
+};
+
+/// "Nice" tick positions covering [lo, hi].
+std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+
+}  // namespace starcal::ground

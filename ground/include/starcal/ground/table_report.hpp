@@ -1,0 +1,43 @@
+// Ground-side helpers around the packed table: reading a table file,
+// scalar-kind names, and the human-readable description `starcal inspect`
+// prints. The bytes are checked by the flight decoder itself (no second
+// parser); only the raw header fields are read through common/.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "starcal/common/status.hpp"
+#include "starcal/common/table_layout.hpp"
+
+namespace starcal::ground {
+
+/// "f64", "f32", "fixed" (or "unknown(N)").
+std::string scalar_kind_name(std::uint8_t kind);
+/// Parses "f64" | "f32" | "fixed".
+std::optional<common::ScalarKind> parse_scalar_kind(std::string_view name);
+
+/// The whole file; throws std::runtime_error("PATH:0: reason") when it cannot be read.
+std::vector<std::uint8_t> read_table_file(const std::filesystem::path& path);
+
+/// Validation of the bytes by the flight decoder, per runtime scalar.
+struct TableCheck {
+  common::TableStatus as_f64 = common::TableStatus::kOk;
+  common::TableStatus as_f32 = common::TableStatus::kOk;
+  common::TableStatus as_fixed = common::TableStatus::kOk;
+  /// The verdict: the decoder status for the table's own stored kind's
+  /// natural runtime (f64 -> double, f32 -> float, fixed -> fixed point), or
+  /// the header status when the kind is unreadable.
+  common::TableStatus status = common::TableStatus::kOk;
+};
+TableCheck check_table(std::span<const std::uint8_t> bytes);
+
+/// Every header field, the mesh, a coefficient summary and the verdict.
+std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check);
+
+}  // namespace starcal::ground

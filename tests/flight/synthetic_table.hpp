@@ -1,0 +1,214 @@
+// In-test model and packer for the flight tests: builds a packed table from
+// a synthetic, rotated and distorted mesh with the common/ encoder only (no
+// Eigen, no ground code: these tests also run under qemu-user), and an
+// independent double reference of the correction with an exhaustive
+// point-in-quadrilateral cell search.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <ostream>
+#include <random>
+#include <vector>
+
+#include "starcal/common/table_encoder.hpp"
+#include "starcal/common/status.hpp"
+#include "starcal/common/table_layout.hpp"
+
+namespace starcal::common {
+inline std::ostream& operator<<(std::ostream& os, TableStatus s) { return os << table_status_name(s); }
+}  // namespace starcal::common
+
+namespace starcal::testing {
+
+struct SyntheticModel {
+  std::uint16_t width = 1024, height = 1024;
+  std::uint16_t nx = 10, ny = 10;
+  double f = 2900.0, x0 = 515.3, y0 = 508.7;
+  double centre_x = 515.3, centre_y = 508.7, inv_scale = 1.0 / 512.0;
+  double rx[9] = {}, ry[9] = {};
+  double inv_cell = 0.01;
+  std::vector<double> node_x, node_y, gx, gy;
+  std::vector<std::uint8_t> flags;
+  double guess[6] = {};
+
+  std::size_t cells() const { return static_cast<std::size_t>(nx - 1) * static_cast<std::size_t>(ny - 1); }
+};
+
+struct MeshShape {
+  double rotation = 0.0176;   // rad
+  double spacing = 100.0;     // px between nodes
+  double distortion = 2e-7;   // radial k: r' = r (1 + k r²)
+  double skew = 1e-4;         // non-axisymmetric term
+  double jitter = 0.0;        // px of random node noise
+  double cx = 512.0, cy = 512.0;
+};
+
+inline SyntheticModel make_model(std::uint16_t nx, std::uint16_t ny, const MeshShape& shape, std::uint32_t seed) {
+  SyntheticModel m;
+  m.nx = nx;
+  m.ny = ny;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double c = std::cos(shape.rotation), s = std::sin(shape.rotation);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const double gxl = (i - (nx - 1) / 2.0) * shape.spacing;
+      const double gyl = (j - (ny - 1) / 2.0) * shape.spacing;
+      double px = c * gxl - s * gyl;
+      double py = s * gxl + c * gyl;
+      const double r2 = px * px + py * py;
+      px *= 1.0 + shape.distortion * r2;
+      py *= 1.0 + shape.distortion * r2;
+      px += shape.skew * py * py * 1e-2;
+      py += shape.skew * px * px * 1e-2 * 0.5;
+      m.node_x.push_back(shape.cx + px + shape.jitter * u(rng));
+      m.node_y.push_back(shape.cy + py + shape.jitter * u(rng));
+    }
+  }
+  for (int k = 0; k < 9; ++k) {
+    const double scale = k < 2 ? 3.0 : (k < 5 ? 1.5 : 0.8);
+    m.rx[k] = scale * u(rng);
+    m.ry[k] = scale * u(rng);
+  }
+  m.inv_cell = 1.0 / shape.spacing;
+  for (std::size_t cidx = 0; cidx < m.cells(); ++cidx) {
+    for (int k = 0; k < 4; ++k) {
+      m.gx.push_back(0.4 * u(rng));
+      m.gy.push_back(0.4 * u(rng));
+    }
+    m.flags.push_back(0u);
+  }
+  common::fit_index_guess(m.node_x.data(), m.node_y.data(), nx, ny, m.guess);
+  return m;
+}
+
+inline SyntheticModel default_model(std::uint32_t seed = 1u) { return make_model(10, 10, MeshShape{}, seed); }
+
+inline common::TableSource source_of(const SyntheticModel& m) {
+  common::TableSource s;
+  s.detector_width = m.width;
+  s.detector_height = m.height;
+  s.nx = m.nx;
+  s.ny = m.ny;
+  s.centre_x = m.centre_x;
+  s.centre_y = m.centre_y;
+  s.inv_scale = m.inv_scale;
+  s.rx = m.rx;
+  s.ry = m.ry;
+  s.f = m.f;
+  s.x0 = m.x0;
+  s.y0 = m.y0;
+  for (int k = 0; k < 6; ++k) s.guess[k] = m.guess[k];
+  s.inv_cell = m.inv_cell;
+  s.node_x = m.node_x.data();
+  s.node_y = m.node_y.data();
+  s.gx = m.gx.data();
+  s.gy = m.gy.data();
+  s.cell_flags = m.flags.data();
+  s.lookup_steps = 3;
+  return s;
+}
+
+inline std::vector<std::uint8_t> pack(const SyntheticModel& m, common::ScalarKind kind) {
+  std::vector<std::uint8_t> out(common::encoded_table_size(kind, m.nx, m.ny));
+  std::size_t written = 0;
+  const common::EncodeError e = common::encode_table(source_of(m), kind, out.data(), out.size(), written);
+  if (e != common::EncodeError::kNone) out.clear();
+  return out;
+}
+
+// ---- independent double reference -----------------------------------------
+
+inline double side(double ax, double ay, double bx, double by, double px, double py) {
+  return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+}
+
+/// All cells containing (x, y) by the exact test (edges inclusive): -1 if none.
+/// Returns the first; `count` gets how many contain it.
+inline int exact_cell(const SyntheticModel& m, double x, double y, int* count = nullptr) {
+  int first = -1, n = 0;
+  for (int j = 0; j + 1 < m.ny; ++j) {
+    for (int i = 0; i + 1 < m.nx; ++i) {
+      const int a = j * m.nx + i, b = a + 1, c = a + m.nx, d = c + 1;
+      const auto& X = m.node_x;
+      const auto& Y = m.node_y;
+      if (side(X[a], Y[a], X[c], Y[c], x, y) <= 0 && side(X[b], Y[b], X[d], Y[d], x, y) >= 0 &&
+          side(X[a], Y[a], X[b], Y[b], x, y) >= 0 && side(X[c], Y[c], X[d], Y[d], x, y) <= 0) {
+        if (first < 0) first = j * (m.nx - 1) + i;
+        ++n;
+      }
+    }
+  }
+  if (count != nullptr) *count = n;
+  return first;
+}
+
+/// The rim rule of the ground's zone_correction: clamped lattice index from
+/// the interior column / row means.
+inline int rim_cell(const SyntheticModel& m, double x, double y) {
+  int ci = 0, cj = 0;
+  for (int c = 1; c <= m.nx - 2; ++c) {
+    double s = 0.0;
+    for (int j = 0; j < m.ny; ++j) s += m.node_x[j * m.nx + c];
+    if (s / m.ny <= x) ++ci;
+  }
+  for (int r = 1; r <= m.ny - 2; ++r) {
+    double s = 0.0;
+    for (int i = 0; i < m.nx; ++i) s += m.node_y[r * m.nx + i];
+    if (s / m.nx <= y) ++cj;
+  }
+  return cj * (m.nx - 1) + ci;
+}
+
+/// Whether cell index ci contains (x, y) (edges inclusive).
+inline bool cell_contains(const SyntheticModel& m, int ci, double x, double y) {
+  const int i = ci % (m.nx - 1), j = ci / (m.nx - 1);
+  const int a = j * m.nx + i, b = a + 1, c = a + m.nx, d = c + 1;
+  const auto& X = m.node_x;
+  const auto& Y = m.node_y;
+  return side(X[a], Y[a], X[c], Y[c], x, y) <= 0 && side(X[b], Y[b], X[d], Y[d], x, y) >= 0 &&
+         side(X[a], Y[a], X[b], Y[b], x, y) >= 0 && side(X[c], Y[c], X[d], Y[d], x, y) <= 0;
+}
+
+/// Reference corrected pixel with the given cell (straightforward eq. 7 + 8).
+inline void reference_correct(const SyntheticModel& m, int ci, double x, double y, double& xc, double& yc) {
+  const double xn = (x - m.centre_x) * m.inv_scale, yn = (y - m.centre_y) * m.inv_scale;
+  const double mono[9] = {xn, yn, xn * xn, xn * yn, yn * yn, xn * xn * xn, xn * xn * yn, xn * yn * yn, yn * yn * yn};
+  double dx = 0, dy = 0;
+  for (int k = 0; k < 9; ++k) {
+    dx += m.rx[k] * mono[k];
+    dy += m.ry[k] * mono[k];
+  }
+  const int i = ci % (m.nx - 1), j = ci / (m.nx - 1);
+  const int a = j * m.nx + i;
+  const double s = (x - m.node_x[a]) * m.inv_cell, t = (y - m.node_y[a]) * m.inv_cell;
+  const double* gx = &m.gx[4 * ci];
+  const double* gy = &m.gy[4 * ci];
+  const bool disabled = (m.flags[ci] & 2u) != 0u;
+  if (!disabled) {
+    dx += gx[0] + gx[1] * s + gx[2] * t + gx[3] * s * t;
+    dy += gy[0] + gy[1] * s + gy[2] * t + gy[3] * s * t;
+  }
+  xc = x + dx;
+  yc = y + dy;
+}
+
+inline void reference_vector(const SyntheticModel& m, double xc, double yc, double v[3]) {
+  const double ex = -(xc - m.x0), ey = -(yc - m.y0), ez = m.f;
+  const double n = std::sqrt(ex * ex + ey * ey + ez * ez);
+  v[0] = ex / n;
+  v[1] = ey / n;
+  v[2] = ez / n;
+}
+
+/// Angle between two vectors, arcseconds (atan2 of |a x b| and a.b: exact for tiny angles).
+inline double angle_arcsec(const double a[3], const double b[3]) {
+  const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+  const double cr = std::sqrt(cx * cx + cy * cy + cz * cz);
+  const double dt = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  return std::atan2(cr, dt) * 206264.80624709636;
+}
+
+}  // namespace starcal::testing

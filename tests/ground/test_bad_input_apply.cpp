@@ -1,0 +1,392 @@
+// Bad-input matrix of `starcal apply`, `starcal inspect` and `starcal
+// export-c` (issue 7), one test per case, through the real CLI. The table is
+// the fit of a small simulated campaign (test_bad_input_util.hpp), or one
+// crafted with the common/ primitives (tests/flight/test_faults_table.hpp)
+// when a case needs a table the fitter would never write.
+#include <cmath>
+
+#include "../flight/test_faults_table.hpp"
+#include "test_bad_input_util.hpp"
+
+namespace {
+
+using namespace starcal::badinput;
+using starcal::common::ScalarKind;
+
+std::string centroids_csv(const std::string& eol = "\n") {
+  std::string s = "x_px,y_px" + eol;
+  for (int k = 0; k < 30; ++k) {
+    s += std::to_string(20.0 + 33.1 * k) + "," + std::to_string(1000.0 - 31.7 * k) + eol;
+  }
+  return s;
+}
+
+struct OutRow {
+  double x = 0, y = 0, vx = 0, vy = 0, vz = 0;
+  int status = -1;
+};
+
+std::vector<OutRow> parse_output(const std::string& text, std::string* header = nullptr) {
+  std::vector<OutRow> rows;
+  bool first = true;
+  for (const auto& l : lines_of(text)) {
+    if (l.empty() || l[0] == '#') continue;
+    if (first) {
+      if (header) *header = l;
+      first = false;
+      continue;
+    }
+    const auto f = split(l);
+    if (f.size() < 6) {
+      rows.push_back({});
+      continue;
+    }
+    rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), std::stoi(f[5])});
+  }
+  return rows;
+}
+
+class ApplyBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fit_baseline().ok) << fit_baseline().why;
+    fs::create_directories(out_dir());
+    table_ = in_dir() / "table.bin";
+    write_bytes(table_, fit_baseline().table);
+    plain_ = write("centroids.csv", centroids_csv());
+  }
+  fs::path in_dir() const { return tmp_.path(); }
+  fs::path out_dir() const { return tmp_.path() / "out"; }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = in_dir() / name;
+    write_text(p, text);
+    return p;
+  }
+  fs::path write_table(const std::string& name, const std::vector<std::uint8_t>& bytes) {
+    const fs::path p = in_dir() / name;
+    write_bytes(p, bytes);
+    return p;
+  }
+  RunResult apply(const fs::path& input, const fs::path& table, const std::string& extra = "") {
+    return run_cli("apply --table " + quote(table) + " " + quote(input) + " --out " + quote(out_dir() / "o.csv") +
+                       (extra.empty() ? "" : " " + extra),
+                   in_dir());
+  }
+  RunResult apply(const fs::path& input) { return apply(input, table_); }
+  std::string plain_output() {
+    static std::string cached;
+    if (cached.empty()) {
+      TempDir d("badinput-apply-plain");
+      const RunResult r = run_cli("apply --table " + quote(table_) + " " + quote(plain_) + " --out " +
+                                      quote(d / "o.csv"),
+                                  d.path());
+      EXPECT_EQ(r.status, 0) << r.all();
+      cached = read_text(d / "o.csv");
+    }
+    return cached;
+  }
+  void expect_same_output(const RunResult& r) {
+    ASSERT_EQ(r.status, 0) << r.all();
+    EXPECT_EQ(read_text(out_dir() / "o.csv"), plain_output());
+    EXPECT_EQ(entries(out_dir()).size(), 1u) << joined(entries(out_dir()));
+  }
+  TempDir tmp_{"badinput-apply"};
+  fs::path table_, plain_;
+};
+
+// --- the centroid file --------------------------------------------------------
+
+TEST_F(ApplyBadInput, PlainFileGivesOneRowPerStarInOrder) {
+  const RunResult r = apply(plain_);
+  ASSERT_EQ(r.status, 0) << r.all();
+  std::string header;
+  const auto rows = parse_output(read_text(out_dir() / "o.csv"), &header);
+  EXPECT_EQ(header, "x_px,y_px,vx,vy,vz,status");
+  ASSERT_EQ(rows.size(), 30u);
+  for (const auto& o : rows) {
+    EXPECT_NEAR(std::sqrt(o.vx * o.vx + o.vy * o.vy + o.vz * o.vz), 1.0, 1e-6);
+    EXPECT_GE(o.status, 0);
+  }
+}
+
+TEST_F(ApplyBadInput, EmptyFileIsRefused) {
+  const auto p = write("empty.csv", "");
+  expect_refused(apply(p), p, 1, {{"empty", "no header"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, HeaderOnlyIsRefusedOrGivesAnEmptyTable) {
+  const auto p = write("header.csv", "x_px,y_px\n");
+  const RunResult r = apply(p);
+  if (r.status == 0) {
+    std::string header;
+    EXPECT_TRUE(parse_output(read_text(out_dir() / "o.csv"), &header).empty());
+    EXPECT_EQ(header, "x_px,y_px,vx,vy,vz,status");
+  } else {
+    expect_refused(r, p, 1, {{"no data", "no rows"}}, out_dir());
+  }
+}
+
+TEST_F(ApplyBadInput, UnknownColumnNamesAreRefused) {
+  const auto p = write("unknown.csv", "x,y\n1,2\n");
+  expect_refused(apply(p), p, 1, {{"x_px"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, MissingColumnIsRefused) {
+  const auto p = write("missing.csv", "x_px,flux\n1,2\n");
+  expect_refused(apply(p), p, 1, {{"y_px"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, DuplicatedColumnIsRefused) {
+  const auto p = write("dup.csv", "x_px,y_px,y_px\n1,2,3\n");
+  expect_refused(apply(p), p, 1, {{"y_px"}, {"more than once", "duplicate"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, ReorderedColumnsGiveTheSameOutput) {
+  std::string s = "y_px,x_px\n";
+  for (const auto& l : lines_of(centroids_csv())) {
+    if (l == "x_px,y_px") continue;
+    const auto f = split(l);
+    s += f[1] + "," + f[0] + "\n";
+  }
+  expect_same_output(apply(write("reordered.csv", s)));
+}
+
+TEST_F(ApplyBadInput, ExtraColumnsGiveTheSameOutput) {
+  std::string s = "id,x_px,flux,y_px\n";
+  int k = 0;
+  for (const auto& l : lines_of(centroids_csv())) {
+    if (l == "x_px,y_px") continue;
+    const auto f = split(l);
+    s += std::to_string(k++) + "," + f[0] + ",1234.5," + f[1] + "\n";
+  }
+  expect_same_output(apply(write("extra.csv", s)));
+}
+
+TEST_F(ApplyBadInput, CrlfLineEndsGiveTheSameOutput) {
+  expect_same_output(apply(write("crlf.csv", centroids_csv("\r\n"))));
+}
+
+TEST_F(ApplyBadInput, Utf8BomGivesTheSameOutput) {
+  expect_same_output(apply(write("bom.csv", "\xEF\xBB\xBF" + centroids_csv())));
+}
+
+TEST_F(ApplyBadInput, NonNumericFieldIsRefused) {
+  const auto p = write("text.csv", "x_px,y_px\n1,2\n3,4\nfive,6\n");
+  expect_refused(apply(p), p, 4, {{"x_px"}, {"not a number"}}, out_dir());
+}
+
+// Non-finite centroids: either the whole file is refused at that line, or the
+// star gets the non-finite status bit (8) and the zero vector; never garbage.
+void expect_non_finite_handled(const RunResult& r, const fs::path& p, int line, const fs::path& out_dir,
+                               std::size_t row) {
+  if (r.status != 0) {
+    expect_refused(r, p, line, {{"finite", "nan", "inf"}}, out_dir);
+    return;
+  }
+  const auto rows = parse_output(read_text(out_dir / "o.csv"));
+  ASSERT_GT(rows.size(), row);
+  EXPECT_NE(rows[row].status & 8, 0) << "non-finite centroid without the non-finite status";
+  EXPECT_EQ(rows[row].vx, 0.0);
+  EXPECT_EQ(rows[row].vy, 0.0);
+  EXPECT_EQ(rows[row].vz, 0.0);
+}
+
+TEST_F(ApplyBadInput, NaNIsRefusedOrFlagged) {
+  const auto p = write("nan.csv", "x_px,y_px\n1,2\nnan,6\n");
+  expect_non_finite_handled(apply(p), p, 3, out_dir(), 1);
+}
+
+TEST_F(ApplyBadInput, InfinityIsRefusedOrFlagged) {
+  const auto p = write("inf.csv", "x_px,y_px\n1,2\n3,-inf\n");
+  expect_non_finite_handled(apply(p), p, 3, out_dir(), 1);
+}
+
+TEST_F(ApplyBadInput, AbsurdMagnitudesAreFlaggedOffDetectorWithFiniteVectors) {
+  const auto p = write("absurd.csv", "x_px,y_px\n1e30,500\n500,-1e300\n-4e9,7e12\n1.7e308,1.7e308\n");
+  const RunResult r = apply(p);
+  ASSERT_EQ(r.status, 0) << r.all();
+  const auto rows = parse_output(read_text(out_dir() / "o.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  for (const auto& o : rows) {
+    EXPECT_NE(o.status & 4, 0) << "off-detector centroid without the off-detector status";
+    EXPECT_TRUE(std::isfinite(o.vx) && std::isfinite(o.vy) && std::isfinite(o.vz));
+    EXPECT_NEAR(std::sqrt(o.vx * o.vx + o.vy * o.vy + o.vz * o.vz), 1.0, 1e-6);
+  }
+}
+
+TEST_F(ApplyBadInput, OverflowingNumberIsRefused) {
+  const auto p = write("overflow.csv", "x_px,y_px\n1,2\n1e400,2\n");
+  expect_refused(apply(p), p, 3, {{"x_px"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, EveryScalarGivesTheSameStarsWithinItsPrecision) {
+  const auto ref = parse_output(plain_output());
+  for (const char* scalar : {"f32", "fixed"}) {
+    const RunResult r = apply(plain_, table_, std::string("--scalar ") + scalar);
+    ASSERT_EQ(r.status, 0) << scalar << ": " << r.all();
+    const auto rows = parse_output(read_text(out_dir() / "o.csv"));
+    ASSERT_EQ(rows.size(), ref.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      EXPECT_EQ(rows[k].status, ref[k].status) << scalar << " star " << k;
+      EXPECT_NEAR(rows[k].vx, ref[k].vx, 1e-6) << scalar << " star " << k;
+      EXPECT_NEAR(rows[k].vy, ref[k].vy, 1e-6) << scalar << " star " << k;
+    }
+  }
+}
+
+// --- the table ----------------------------------------------------------------
+
+TEST_F(ApplyBadInput, MissingTableIsRefused) {
+  const fs::path t = in_dir() / "no-such-table.bin";
+  expect_refused(apply(plain_, t), t, 0, {{""}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, EmptyTableIsRefused) {
+  const auto t = write_table("empty.bin", {});
+  expect_refused(apply(plain_, t), t, 0, {{"short", "empty", "too_short"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, TruncatedTableIsRefused) {
+  auto bytes = fit_baseline().table;
+  for (std::size_t len : {std::size_t{10}, std::size_t{35}, bytes.size() / 2, bytes.size() - 1}) {
+    const auto t = write_table("trunc.bin", std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(len)));
+    expect_refused(apply(plain_, t), t, 0, {{"short", "truncated", "too_short", "size"}}, out_dir());
+  }
+}
+
+TEST_F(ApplyBadInput, AlteredTableIsRefused) {
+  auto bytes = fit_baseline().table;
+  bytes[bytes.size() / 3] ^= 0x10u;
+  const auto t = write_table("altered.bin", bytes);
+  expect_refused(apply(plain_, t), t, 0, {{"crc"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, TableWithBadMagicIsRefused) {
+  auto bytes = fit_baseline().table;
+  bytes[0] = 'X';
+  const auto t = write_table("magic.bin", bytes);
+  expect_refused(apply(plain_, t), t, 0, {{"magic"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, TableForALargerMeshThanTheRuntimeCapacityIsRefused) {
+  starcal::faultgen::TableSpec s;
+  s.kind = ScalarKind::kF32;
+  s.nx = 128;  // the format's limit; more than any runtime capacity the CLI compiles
+  s.ny = 128;
+  s.margin_px = 2.0;
+  const auto t = write_table("huge.bin", starcal::faultgen::make_table(s));
+  const RunResult r = apply(plain_, t);
+  if (r.status == 0) {
+    GTEST_SKIP() << "apply's runtime capacity holds a 128 x 128 mesh";
+  }
+  expect_refused(r, t, 0, {{"capacity"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, ResealedTableWithANaNIsRefused) {
+  starcal::faultgen::TableSpec s;
+  auto bytes = starcal::faultgen::make_table(s);
+  const auto g = starcal::common::table_geometry(8, s.nx, s.ny);
+  starcal::common::put_f64(bytes.data() + starcal::common::scalar_offset(g, g.cell_index + 5), std::nan(""));
+  starcal::faultgen::reseal(bytes);
+  const auto t = write_table("nan.bin", bytes);
+  expect_refused(apply(plain_, t), t, 0, {{"finite", "non_finite"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, OutputThatCannotBeWrittenLeavesNothing) {
+  write_text(out_dir() / "a-file", "x");
+  const fs::path o = out_dir() / "a-file" / "o.csv";
+  const RunResult r = run_cli("apply --table " + quote(table_) + " " + quote(plain_) + " --out " + quote(o), in_dir());
+  expect_refused(r, o, 0, {{"cannot", "not a directory", "error"}}, out_dir(), {"a-file"});
+}
+
+TEST_F(ApplyBadInput, ExistingOutputSurvivesAFailedApply) {
+  write_text(out_dir() / "o.csv", "old");
+  const auto p = write("text.csv", "x_px,y_px\n1,2\nthree,4\n");
+  expect_refused(apply(p), p, 3, {{"not a number"}}, out_dir(), {"o.csv"});
+  EXPECT_EQ(read_text(out_dir() / "o.csv"), "old");
+}
+
+// --- inspect --------------------------------------------------------------------
+
+class InspectBadInput : public ApplyBadInput {
+ protected:
+  RunResult inspect(const fs::path& t) { return run_cli("inspect " + quote(t), in_dir()); }
+};
+
+TEST_F(InspectBadInput, FittedTableIsVerified) {
+  const RunResult r = inspect(table_);
+  EXPECT_EQ(r.status, 0) << r.all();
+  EXPECT_NE(lower(r.output).find("crc"), std::string::npos) << r.output;
+}
+
+TEST_F(InspectBadInput, CraftedTablesOfEveryKindAreVerified) {
+  for (ScalarKind k : {ScalarKind::kF64, ScalarKind::kF32, ScalarKind::kFixed}) {
+    starcal::faultgen::TableSpec s;
+    s.kind = k;
+    const auto t = write_table("kind.bin", starcal::faultgen::make_table(s));
+    const RunResult r = inspect(t);
+    EXPECT_EQ(r.status, 0) << "kind " << int(k) << ": " << r.all();
+  }
+}
+
+TEST_F(InspectBadInput, EmptyFileIsRefused) {
+  const auto t = write_table("empty.bin", {});
+  expect_refused(inspect(t), t, 0, {{"short", "empty", "too_short"}}, out_dir());
+}
+
+TEST_F(InspectBadInput, MissingFileIsRefused) {
+  const fs::path t = in_dir() / "nothing.bin";
+  expect_refused(inspect(t), t, 0, {{""}}, out_dir());
+}
+
+TEST_F(InspectBadInput, TruncatedTableIsRefusedAtEveryLength) {
+  const auto bytes = fit_baseline().table;
+  for (std::size_t len = 0; len < bytes.size(); len += (len < 64 ? 1 : 97)) {
+    const auto t = write_table("trunc.bin", std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(len)));
+    const RunResult r = inspect(t);
+    ASSERT_NE(r.status, 0) << "length " << len << " accepted";
+    ASSERT_LT(r.status, 128) << "length " << len << " crashed: " << r.all();
+    ASSERT_NE(r.errors.find("trunc.bin"), std::string::npos) << r.errors;
+  }
+}
+
+TEST_F(InspectBadInput, AlteredByteIsRefusedWithTheCrcReason) {
+  auto bytes = fit_baseline().table;
+  bytes[bytes.size() - 20] ^= 0x01u;
+  const auto t = write_table("altered.bin", bytes);
+  expect_refused(inspect(t), t, 0, {{"crc"}}, out_dir());
+}
+
+TEST_F(InspectBadInput, ResealedTableWithAFoldedCellIsRefused) {
+  starcal::faultgen::TableSpec s;
+  auto bytes = starcal::faultgen::make_table(s);
+  const auto g = starcal::common::table_geometry(8, s.nx, s.ny);
+  std::vector<std::uint8_t> a(bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 6)),
+                              bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 7)));
+  std::copy(bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 7)),
+            bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 8)),
+            bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 6)));
+  std::copy(a.begin(), a.end(), bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 7)));
+  starcal::faultgen::reseal(bytes);
+  const auto t = write_table("folded.bin", bytes);
+  expect_refused(inspect(t), t, 0, {{"mesh", "bad_mesh", "convex", "fold"}}, out_dir());
+}
+
+// --- export-c -------------------------------------------------------------------
+
+TEST_F(InspectBadInput, ExportOfAnAlteredTableWritesNothing) {
+  auto bytes = fit_baseline().table;
+  bytes[40] ^= 0x80u;
+  const auto t = write_table("altered.bin", bytes);
+  const RunResult r = run_cli("export-c " + quote(t) + " --out " + quote(out_dir() / "table.h") + " --symbol tbl", in_dir());
+  expect_refused(r, t, 0, {{"crc"}}, out_dir());
+}
+
+TEST_F(InspectBadInput, ExportToAPathThatCannotBeWrittenLeavesNothing) {
+  write_text(out_dir() / "a-file", "x");
+  const fs::path h = out_dir() / "a-file" / "table.h";
+  const RunResult r = run_cli("export-c " + quote(table_) + " --out " + quote(h) + " --symbol tbl", in_dir());
+  expect_refused(r, h, 0, {{"cannot", "not a directory", "error"}}, out_dir(), {"a-file"});
+}
+
+}  // namespace

@@ -1,0 +1,139 @@
+// The `starcal` CLI contracts of issue 2 (SPEC §5-§6): simulate, fit, demo;
+// bad input → exit != 0, "file:line: reason", and no output file at all.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& tag) {
+    dir = fs::temp_directory_path() / ("starcal-fitcli-" + tag + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+int run(const std::string& args, const fs::path& out, const fs::path& err) {
+  const std::string cmd = std::string("'") + STARCAL_CLI + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+int files_in(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.is_regular_file() ? 1 : 0;
+  return n;
+}
+
+void expect_rejected(const std::string& name, const std::string& text, const std::string& expected) {
+  Scratch s("bad-" + name);
+  const fs::path in = s.dir / (name + ".csv");
+  std::ofstream(in) << text;
+  const fs::path out = s.dir / "out";
+  fs::create_directories(out);
+  const int rc = run("fit '" + in.string() + "' --table '" + (out / "t.bin").string() + "' --report '" +
+                         (out / "r.json").string() + "'",
+                     s.dir / "stdout", s.dir / "stderr");
+  EXPECT_NE(rc, 0) << name;
+  const std::string err = slurp(s.dir / "stderr");
+  EXPECT_NE(err.find(in.string() + ":" + expected), std::string::npos) << name << ": " << err;
+  EXPECT_EQ(files_in(out), 0) << name << ": an output file was left";
+}
+
+TEST(FitCli, BadInputGivesFileLineReasonAndNoOutput) {
+  const std::string h = "azimuth_deg,elevation_deg,x_px,y_px\n";
+  expect_rejected("nonnumeric", h + "0,0,1,2\n0,0,abc,2\n", "3: column 'x_px': 'abc' is not a number");
+  expect_rejected("nonfinite", h + "0,0,1,2\n0,0,nan,2\n", "3: column 'x_px': 'nan' is not finite");
+  expect_rejected("malformed", h + "0,0,1,2\n0,0,1\n", "3: expected 4 fields");
+  expect_rejected("nolattice", h + "0,0,1,2\n0,0,1,2\n1,1,2,3\n1,1,2,3\n", "2: no lattice");
+  expect_rejected("empty", "", "1: empty file");
+  std::string one = h;
+  for (int a = -1; a <= 1; ++a)
+    for (int e = -1; e <= 1; ++e) {
+      const std::string row = std::to_string(a) + "," + std::to_string(e) + "," + std::to_string(512 + 50 * a) + "," +
+                              std::to_string(512 - 50 * e) + "\n";
+      one += row;
+      if (a != 1 || e != 1) one += row;
+    }
+  expect_rejected("singleframe", one, "18: node (azimuth 1, elevation 1 deg) has a single frame");
+}
+
+TEST(FitCli, MissingFileAndUnwritableOutputLeaveNothing) {
+  Scratch s("missing");
+  EXPECT_NE(run("fit '" + (s.dir / "nope.csv").string() + "' --table '" + (s.dir / "t.bin").string() + "' --report '" +
+                    (s.dir / "r.json").string() + "'",
+                s.dir / "o", s.dir / "e"),
+            0);
+  EXPECT_FALSE(fs::exists(s.dir / "t.bin"));
+  EXPECT_FALSE(fs::exists(s.dir / "r.json"));
+}
+
+TEST(FitCli, SimulateFitAndReportKeys) {
+  Scratch s("ok");
+  ASSERT_EQ(run("simulate --out '" + (s.dir / "sim").string() + "' --seed 3", s.dir / "o1", s.dir / "e1"), 0)
+      << slurp(s.dir / "e1");
+  ASSERT_TRUE(fs::exists(s.dir / "sim" / "truth.json"));
+  const std::string common = "fit '" + (s.dir / "sim" / "campaign.csv").string() + "' --table '" + (s.dir / "t.bin").string() +
+                             "' --report '" + (s.dir / "r.json").string() + "'";
+  ASSERT_EQ(run(common + " --validation '" + (s.dir / "sim" / "validation.csv").string() + "'", s.dir / "o2", s.dir / "e2"), 0)
+      << slurp(s.dir / "e2");
+  const auto j = nlohmann::json::parse(slurp(s.dir / "r.json"));
+  for (const char* k : {"f_px", "x0_px", "y0_px"}) EXPECT_TRUE(j["intrinsics"][k].is_number()) << k;
+  for (const char* k : {"phi1", "phi2", "phi3"}) EXPECT_TRUE(j["alignment_rad"][k].is_number()) << k;
+  for (const char* m : {"radial", "polynomial", "zone"}) {
+    for (const char* set : {"train", "validation"}) {
+      EXPECT_TRUE(j["methods"][m][set]["x_3sigma_arcsec"].is_number()) << m << set;
+      EXPECT_TRUE(j["methods"][m][set]["y_3sigma_arcsec"].is_number()) << m << set;
+    }
+  }
+  EXPECT_EQ(j["validation"]["kind"], "validation_set");
+  EXPECT_TRUE(j["boundary_jump_3sigma_arcsec"].is_number());
+  EXPECT_EQ(j["attitude_estimate"]["stars"], 18);
+  EXPECT_TRUE(j["attitude_estimate"]["x_3sigma_arcsec"].is_number());
+  EXPECT_TRUE(fs::exists(s.dir / "t.bin"));
+  EXPECT_GT(fs::file_size(s.dir / "t.bin"), 0u);
+  EXPECT_TRUE(fs::exists(s.dir / "r-plots" / "zone-residuals.svg"));
+  EXPECT_TRUE(fs::exists(s.dir / "r-plots" / "boundary-jump.svg"));
+  // Without a validation set: cross-validation, said so.
+  ASSERT_EQ(run(common + " --scalar f32 --stars 9", s.dir / "o3", s.dir / "e3"), 0) << slurp(s.dir / "e3");
+  const auto k = nlohmann::json::parse(slurp(s.dir / "r.json"));
+  EXPECT_EQ(k["validation"]["kind"], "cross_validation");
+  EXPECT_EQ(k["attitude_estimate"]["stars"], 9);
+  EXPECT_EQ(k["table"]["scalar"], "f32");
+}
+
+TEST(FitCli, DemoPrintsTable1) {
+  Scratch s("demo");
+  ASSERT_EQ(run("demo --out '" + (s.dir / "d").string() + "'", s.dir / "o", s.dir / "e"), 0) << slurp(s.dir / "e");
+  const std::string out = slurp(s.dir / "o");
+  EXPECT_NE(out.find("Table 1"), std::string::npos);
+  EXPECT_NE(out.find("Proposed method"), std::string::npos);
+  EXPECT_NE(out.find("7.3 / 8.6"), std::string::npos);
+  for (const char* f : {"campaign.csv", "validation.csv", "truth.json", "table.bin", "report.json"}) {
+    EXPECT_TRUE(fs::exists(s.dir / "d" / f)) << f;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,80 @@
+#!/bin/sh
+# Code size and worst-case stack of the flight runtime's correction path, per
+# cross target, as a Markdown table for the README (issue 4).
+#
+# Usage: toolchains/size-table.sh [BUILD_ROOT]   (default: <repo>/build)
+#
+# Reads BUILD_ROOT/<preset>/tests/firmware/size-probe.manifest for the presets
+# cortex-m7, cortex-m3, ppc-be and aarch64 (written at configure time by
+# tests/firmware/CMakeLists.txt; each names the probe object size_probe.cpp,
+# compiled -Os with -fstack-usage -fcallgraph-info=su, its nm, and the extern
+# "C" entry points that wrap the runtime). For each entry point:
+#   .text  = sum of `nm -S` sizes of the object's functions reachable from the
+#            entry in GCC's call graph (the runtime code the entry pulls in;
+#            most of it is inlined into the entry itself);
+#   stack  = worst case over call chains of the frames GCC reports (.su
+#            figures, summed along the .ci call graph);
+#   lib    = functions outside the object that the chain calls (libgcc soft
+#            float, libm sqrt): their own code and stack are not included.
+# If README.md has the markers <!-- size-table:begin --> and
+# <!-- size-table:end -->, the table replaces what is between them; otherwise
+# it is printed and written to BUILD_ROOT/size-table.md.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(dirname "$here")
+root=${1:-$repo/build}
+readme=$repo/README.md
+out=$root/size-table.md
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+{
+  echo "| target | scalar | entry point | .text (bytes) | worst-case stack (bytes) | library calls not counted |"
+  echo "|---|---|---|---:|---:|---|"
+} > "$tmp/table"
+rows=0
+for preset in cortex-m7 cortex-m3 ppc-be aarch64; do
+  m=$root/$preset/tests/firmware/size-probe.manifest
+  if [ ! -f "$m" ]; then
+    echo "| $preset | - | (not built: run \`cmake --workflow --preset $preset\`) | | | |" >> "$tmp/table"
+    continue
+  fi
+  # manifest: KEY=VALUE lines (target, nm, object, ci, entries, flags)
+  target=$(sed -n 's/^target=//p' "$m"); nm=$(sed -n 's/^nm=//p' "$m")
+  obj=$(sed -n 's/^object=//p' "$m"); entries=$(sed -n 's/^entries=//p' "$m")
+  ci=$(echo "$obj" | sed 's/\.[^./]*$/.ci/')
+  if [ ! -f "$obj" ] || [ ! -f "$ci" ]; then
+    echo "| $target | - | (probe object not built) | | | |" >> "$tmp/table"
+    continue
+  fi
+  "$nm" -S --defined-only "$obj" > "$tmp/nm"
+  awk -f "$here/callgraph-stack.awk" -v entries="$entries" "$tmp/nm" "$ci" > "$tmp/res"
+  while read -r _ name _ stack _ code _ funcs _ ext flags; do
+    # entry names: starcal_probe_<what>_<scalar>
+    what=$(echo "$name" | sed 's/^starcal_probe_//; s/_[^_]*$//')
+    scalar=$(echo "$name" | sed 's/^.*_//')
+    [ -n "${flags:-}" ] && stack="$stack ($flags)"
+    libs=$(echo "$ext" | tr ',' '\n' | sort | tr '\n' ' ' | sed 's/ $//; s/ /, /g')
+    echo "| $target | $scalar | $what | $code | $stack | $libs |" >> "$tmp/table"
+    rows=$((rows + 1))
+  done < "$tmp/res"
+done
+{
+  echo ""
+  echo "Measured by \`toolchains/size-table.sh\` on the probe object \`tests/firmware/size_probe.cpp\`"
+  echo "(GCC 12, \`-Os\`, \`-ffunction-sections\`; stack from \`-fstack-usage\` summed along \`-fcallgraph-info\`)."
+} >> "$tmp/table"
+
+mkdir -p "$root"
+cp "$tmp/table" "$out"
+if [ -f "$readme" ] && grep -q '<!-- size-table:begin -->' "$readme" && grep -q '<!-- size-table:end -->' "$readme"; then
+  awk -v tf="$tmp/table" '
+    /<!-- size-table:begin -->/ { print; while ((getline l < tf) > 0) print l; skip = 1; next }
+    /<!-- size-table:end -->/ { skip = 0 }
+    !skip { print }' "$readme" > "$tmp/readme"
+  if ! cmp -s "$tmp/readme" "$readme"; then cp "$tmp/readme" "$readme"; fi
+  echo "size-table: README.md updated ($rows rows); copy in $out"
+else
+  cat "$tmp/table"
+  echo "size-table: README.md has no size-table markers; table written to $out"
+fi
