@@ -43,7 +43,9 @@ def medians(path):
         name = b.get("run_name", b["name"])
         unit = b.get("time_unit", "ns")
         scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}[unit]
-        out[name] = dict(b, real_ns=b["real_time"] * scale)
+        # CPU time of the process: on a shared, loaded machine wall time also
+        # counts the time other processes held the core.
+        out[name] = dict(b, real_ns=b["cpu_time"] * scale, wall_ns=b["real_time"] * scale)
     return out, data.get("context", {})
 
 

@@ -63,7 +63,7 @@ set_tests_properties(bench.timings PROPERTIES LABELS bench FIXTURES_SETUP bench_
 
 if(TARGET starcal_bench_fitter)
   add_test(NAME bench.fitter
-    COMMAND starcal_bench_fitter --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+    COMMAND starcal_bench_fitter --benchmark_filter=BM_FitCampaign30x30$ --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
             --benchmark_out=${STARCAL_BENCH_OUT}/gbench_fitter.json --benchmark_out_format=json)
   set_tests_properties(bench.fitter PROPERTIES LABELS bench FIXTURES_SETUP bench_fitter)
 endif()

@@ -46,7 +46,7 @@ def table(s):
     for k in ("f64", "f32", "fixed"):
         row(f"starcal, `correct_batch` of 1024, {names[k]}", s["starcal_batch_ns"].get(k), ipb.get(k))
     for k in ("f64", "f32"):
-        row(f"starcal batch prototype (grid lookup, vectorised), {names[k]}", s["proto_batch_ns"].get(k))
+        row(f"starcal batch prototype (grid cell lookup; g++ 12 did not vectorise it yet), {names[k]}", s["proto_batch_ns"].get(k))
     for coef in ("k5", "k14"):
         n = coef[1:]
         acc_key = f"opencv_{coef}"

@@ -32,7 +32,11 @@ def total_ir(outfile):
 
 def count(driver, mode, kind, table, n, workdir):
     out = os.path.join(workdir, f"cg.{os.path.basename(driver)}.{mode}.{kind}.{n}.out")
-    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out, driver, mode, kind, table, str(n)]
+    # Collect only inside the timed loops (the input generation is per star
+    # too, so the N/2N difference alone would not remove it).
+    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out,
+           "--toggle-collect=*run_calls*", "--toggle-collect=*run_batches*",
+           driver, mode, kind, table, str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
         sys.stderr.write(r.stdout + r.stderr)

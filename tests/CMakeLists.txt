@@ -47,3 +47,10 @@ if(STARCAL_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 # ---- end of reliability section ----
+
+# ---- Flight runtime (issue 3): every common/ and flight/ header compiles alone and together
+# with g++ and clang++ under the flight flags; see tests/header_check/ ----
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(header_check)
+endif()
+# ---- end of flight runtime section ----

@@ -54,7 +54,11 @@ for preset in cortex-m7 cortex-m3 ppc-be aarch64; do
     what=$(echo "$name" | sed 's/^starcal_probe_//; s/_[^_]*$//')
     scalar=$(echo "$name" | sed 's/^.*_//')
     [ -n "${flags:-}" ] && stack="$stack ($flags)"
-    libs=$(echo "$ext" | tr ',' '\n' | sort | tr '\n' ' ' | sed 's/ $//; s/ /, /g')
+    # libgcc soft-float helpers (__aeabi_f*/d*, __*sf*/__*df*) are summarised as a count
+    nsoft=$(echo "$ext" | tr ',' '\n' | grep -cE '^__aeabi_[fdil]2[fdi]|^__aeabi_[fd](add|sub|mul|div|cmp|rsub)' || true)
+    libs=$(echo "$ext" | tr ',' '\n' | grep -vE '^__aeabi_[fdil]2[fdi]|^__aeabi_[fd](add|sub|mul|div|cmp|rsub)' | grep -v '^-$' | sort | tr '\n' ' ' | sed 's/ $//; s/ /, /g')
+    if [ "$nsoft" -gt 0 ]; then libs="${libs:+$libs, }$nsoft soft-float helpers"; fi
+    [ -z "$libs" ] && libs="-"
     echo "| $target | $scalar | $what | $code | $stack | $libs |" >> "$tmp/table"
     rows=$((rows + 1))
   done < "$tmp/res"

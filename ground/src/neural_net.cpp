@@ -454,4 +454,6 @@ const bool kNeuralNetRegistered = [] {
 }();
 }  // namespace
 
+bool neural_net_model_registered() { return kNeuralNetRegistered; }
+
 }  // namespace starcal::ground

@@ -12,6 +12,7 @@
 #include "starcal/ground/atomic_file.hpp"
 #include "starcal/ground/evaluation.hpp"
 #include "starcal/ground/geometry.hpp"
+#include "starcal/ground/neural_net.hpp"
 #include "starcal/ground/table_writer.hpp"
 
 namespace starcal::ground {
@@ -88,6 +89,7 @@ const SkyMethodSummary* SkyPipelineResult::method(std::string_view name) const {
 }
 
 SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
+  if (!neural_net_model_registered()) throw std::logic_error("sky: the neural-net model is not registered");
   SkyPipelineResult r;
   r.options = opt;
   const auto t0 = std::chrono::steady_clock::now();

@@ -269,17 +269,32 @@ TEST_F(ApplyBadInput, TableWithBadMagicIsRefused) {
 }
 
 TEST_F(ApplyBadInput, TableForALargerMeshThanTheRuntimeCapacityIsRefused) {
+  // apply's runtime is compiled for the format's limit (128 x 128 nodes): a
+  // correctly sealed table one node wider must be refused, not read past.
   starcal::faultgen::TableSpec s;
   s.kind = ScalarKind::kF32;
-  s.nx = 128;  // the format's limit; more than any runtime capacity the CLI compiles
-  s.ny = 128;
+  s.nx = 129;
+  s.ny = 4;
   s.margin_px = 2.0;
   const auto t = write_table("huge.bin", starcal::faultgen::make_table(s));
+  expect_refused(apply(plain_, t), t, 0, {{"capacity", "dimension"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, TableAtTheRuntimeCapacityIsAccepted) {
+  starcal::faultgen::TableSpec s;
+  s.kind = ScalarKind::kFixed;
+  s.nx = 128;
+  s.ny = 128;
+  s.margin_px = 2.0;
+  s.width_px = 4096;
+  s.height_px = 4096;
+  s.f_px = 12000.0;
+  s.x0_px = 2047.5;
+  s.y0_px = 2047.5;
+  const auto t = write_table("largest.bin", starcal::faultgen::make_table(s));
   const RunResult r = apply(plain_, t);
-  if (r.status == 0) {
-    GTEST_SKIP() << "apply's runtime capacity holds a 128 x 128 mesh";
-  }
-  expect_refused(r, t, 0, {{"capacity"}}, out_dir());
+  ASSERT_EQ(r.status, 0) << r.all();
+  EXPECT_EQ(parse_output(read_text(out_dir() / "o.csv")).size(), 30u);
 }
 
 TEST_F(ApplyBadInput, ResealedTableWithANaNIsRefused) {

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "paper_fixture.hpp"
+#include <Eigen/Geometry>
+
 #include "starcal/ground/geometry.hpp"
 
 namespace {

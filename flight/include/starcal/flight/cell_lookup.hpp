@@ -49,6 +49,14 @@ inline Acc edge_side(Px ax, Px ay, Px bx, Px by, Px px, Px py) {
          (static_cast<Acc>(by) - static_cast<Acc>(ay)) * (static_cast<Acc>(px) - static_cast<Acc>(ax));
 }
 
+/// side(p) of a precomputed edge line: a·x + b·y + c (exact in fixed point:
+/// |a|,|b| < 2^30, |x|,|y| < 2^30, |c| < 2^61, sum < 2^62).
+template <typename Acc, typename Edge, typename Px>
+inline Acc edge_line_side(const Edge& e, Px x, Px y) {
+  return static_cast<Acc>(e.a) * static_cast<Acc>(x) + static_cast<Acc>(e.b) * static_cast<Acc>(y) +
+         static_cast<Acc>(e.c);
+}
+
 /// The affine guess of the cell index, clamped into the valid cell range.
 template <typename Table>
 inline void guess_cell(const Table& t, typename Table::Px x, typename Table::Px y, std::int32_t& i, std::int32_t& j) {
@@ -89,14 +97,15 @@ inline CellHit locate_cell(const Table& t, typename Table::Px x, typename Table:
   bool settled = false;
   bool blocked = false;
   for (std::int32_t step = 0; step <= kMaxLookupSteps; ++step) {
-    const std::int32_t a = hit.j * nx + hit.i;  // A=(i,j); B=a+1; C=a+nx; D=a+nx+1
-    const std::int32_t c = a + nx;
-    const auto& X = t.node_x;
-    const auto& Y = t.node_y;
-    const Acc s_left = edge_side<Acc>(X[a], Y[a], X[c], Y[c], x, y);
-    const Acc s_right = edge_side<Acc>(X[a + 1], Y[a + 1], X[c + 1], Y[c + 1], x, y);
-    const Acc s_bottom = edge_side<Acc>(X[a], Y[a], X[a + 1], Y[a + 1], x, y);
-    const Acc s_top = edge_side<Acc>(X[c], Y[c], X[c + 1], Y[c + 1], x, y);
+    // Edges of cell (i,j): left v(i,j), right v(i+1,j), bottom h(i,j), top h(i,j+1).
+    const auto& L = t.vedge[hit.j * nx + hit.i];
+    const auto& Rt = t.vedge[hit.j * nx + hit.i + 1];
+    const auto& B = t.hedge[hit.j * (nx - 1) + hit.i];
+    const auto& T = t.hedge[(hit.j + 1) * (nx - 1) + hit.i];
+    const Acc s_left = edge_line_side<Acc>(L, x, y);
+    const Acc s_right = edge_line_side<Acc>(Rt, x, y);
+    const Acc s_bottom = edge_line_side<Acc>(B, x, y);
+    const Acc s_top = edge_line_side<Acc>(T, x, y);
     const std::int32_t di = (s_left > Acc(0)) ? -1 : ((s_right < Acc(0)) ? 1 : 0);
     const std::int32_t dj = (s_bottom < Acc(0)) ? -1 : ((s_top > Acc(0)) ? 1 : 0);
     std::int32_t ni = hit.i + di;

@@ -30,6 +30,8 @@ struct TableRepr;
 template <typename T>
 struct FloatRepr {
   using Px = T;        // pixel positions and lengths
+  using EdgeA = T;     // edge line slopes (px)
+  using EdgeC = T;     // edge line offsets (px²)
   using Coef = T;      // corrections, px
   using Mul = T;       // 1/px factors
   using GuessLin = T;  // cells per px
@@ -46,6 +48,8 @@ struct TableRepr<float> : FloatRepr<float> {};
 template <>
 struct TableRepr<FixedPx> {
   using Px = std::int32_t;        // Q16
+  using EdgeA = std::int32_t;     // Q16 node differences
+  using EdgeC = std::int64_t;     // Q32
   using Coef = std::int32_t;      // Q20
   using Mul = ScaledMul;          // m * 2^-shift
   using GuessLin = std::int32_t;  // Q30
@@ -69,7 +73,7 @@ struct TableRepr<FixedPx> {
 /// Header facts kept with the decoded table (for telemetry and inspect).
 struct TableInfo {
   std::uint16_t format_version = 0;
-  common::ScalarKind stored_kind = common::ScalarKind::kF64;
+  common::ScalarKind stored_kind{};  // zero until decoded (keeps static tables in .bss)
   std::uint16_t detector_width = 0;
   std::uint16_t detector_height = 0;
   std::int32_t nx = 0;
@@ -77,6 +81,17 @@ struct TableInfo {
   std::uint8_t lookup_steps = 0;
   std::uint32_t total_size = 0;
   std::uint32_t stored_crc = 0;  ///< the packed table's CRC-32 (identifies the table)
+};
+
+/// A mesh edge A -> B as a line: side(p) = a·px + b·py + c = (B - A) x (p - A),
+/// positive when p is left of A -> B. Precomputed at load so that an edge test
+/// costs two multiply-adds, and so that the two cells sharing an edge
+/// evaluate literally the same expression on the same numbers.
+template <typename A, typename C>
+struct EdgeLine {
+  A a;
+  A b;
+  C c;
 };
 
 template <typename C>
@@ -97,6 +112,9 @@ struct CoefficientTable {
   static constexpr std::size_t kMaxNy = MaxNy;
   static constexpr std::size_t kMaxNodes = MaxNx * MaxNy;
   static constexpr std::size_t kMaxCells = (MaxNx - 1u) * (MaxNy - 1u);
+  static constexpr std::size_t kMaxVEdges = MaxNx * (MaxNy - 1u);  ///< (i,j)->(i,j+1), index j*nx+i
+  static constexpr std::size_t kMaxHEdges = (MaxNx - 1u) * MaxNy;  ///< (i,j)->(i+1,j), index j*(nx-1)+i
+  using Edge = EdgeLine<typename Repr::EdgeA, typename Repr::EdgeC>;
   /// Bound on any table this capacity can hold (checked before a size field is used).
   static constexpr std::size_t kMaxTableBytes = common::max_table_size(MaxNx, MaxNy);
 
@@ -129,6 +147,9 @@ struct CoefficientTable {
   // each node row (the ground's zone_correction uses the same means).
   Px col_mean_x[MaxNx]{};
   Px row_mean_y[MaxNy]{};
+  // Derived at load: the mesh edges as lines, for the cell walk.
+  Edge vedge[kMaxVEdges]{};
+  Edge hedge[kMaxHEdges]{};
   CellCoeffs<Coef> cell[kMaxCells]{};
   std::uint8_t cell_flags[kMaxCells]{};
 };
@@ -182,6 +203,8 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   s = crc_feed(s, t.node_y, nodes);
   s = crc_feed(s, t.col_mean_x, dims_ok ? nx : 0u);
   s = crc_feed(s, t.row_mean_y, dims_ok ? ny : 0u);
+  s = crc_feed(s, t.vedge, dims_ok ? nx * (ny - 1u) : 0u);
+  s = crc_feed(s, t.hedge, dims_ok ? (nx - 1u) * ny : 0u);
   for (std::size_t c = 0; c < cells; ++c) {  // bounded by kMaxCells
     s = crc_feed(s, t.cell[c].gx, 4);
     s = crc_feed(s, t.cell[c].gy, 4);

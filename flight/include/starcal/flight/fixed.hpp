@@ -35,12 +35,12 @@ constexpr std::int64_t clamp_i64(std::int64_t v, std::int64_t lo, std::int64_t h
 /// 2^s as int64 (0 <= s <= 62).
 constexpr std::int64_t pow2(int s) { return static_cast<std::int64_t>(1) << s; }
 
-/// round(v / 2^s), ties away from zero, for 0 <= s <= 62. Symmetric rounding
-/// keeps the error of a negated input the negation of the error.
+/// round(v / 2^s) to nearest, ties towards +infinity, for 1 <= s <= 62
+/// (s <= 0 returns v): one add and one arithmetic shift, branch-free, which
+/// matters on the per-star path (~40 of these per star).
 constexpr std::int64_t round_shift(std::int64_t v, int s) {
   if (s <= 0) return v;
-  const std::int64_t half = pow2(s - 1);
-  return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
+  return (v + pow2(s - 1)) >> s;
 }
 
 /// Number of significant bits of a non-negative value (0 for 0).

@@ -243,6 +243,34 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     }
   }
 
+  // Edge lines for the walk: side = a·x + b·y + c with a = -(By-Ay),
+  // b = Bx-Ax, c = (By-Ay)·Ax - (Bx-Ax)·Ay (exact integers in fixed point;
+  // computed in double, then rounded, for float).
+  auto make_edge = [&](std::int32_t ia, std::int32_t ib) {
+    typename Table::Edge e{};
+    if constexpr (Repr::kFixed) {
+      const std::int64_t dx = static_cast<std::int64_t>(t.node_x[ib]) - t.node_x[ia];
+      const std::int64_t dy = static_cast<std::int64_t>(t.node_y[ib]) - t.node_y[ia];
+      e.a = static_cast<std::int32_t>(-dy);
+      e.b = static_cast<std::int32_t>(dx);
+      e.c = dy * t.node_x[ia] - dx * t.node_y[ia];
+    } else {
+      const double ax = static_cast<double>(t.node_x[ia]), ay = static_cast<double>(t.node_y[ia]);
+      const double dx = static_cast<double>(t.node_x[ib]) - ax;
+      const double dy = static_cast<double>(t.node_y[ib]) - ay;
+      e.a = static_cast<Px>(-dy);
+      e.b = static_cast<Px>(dx);
+      e.c = static_cast<Px>(dy * ax - dx * ay);
+    }
+    return e;
+  };
+  for (std::int32_t j = 0; j + 1 < ny; ++j) {
+    for (std::int32_t i = 0; i < nx; ++i) t.vedge[j * nx + i] = make_edge(j * nx + i, (j + 1) * nx + i);
+  }
+  for (std::int32_t j = 0; j < ny; ++j) {
+    for (std::int32_t i = 0; i + 1 < nx; ++i) t.hedge[j * (nx - 1) + i] = make_edge(j * nx + i, j * nx + i + 1);
+  }
+
   // Column and row means for the rim rule (same summation order as the ground).
   for (std::int32_t c = 0; c < nx; ++c) {
     if constexpr (Repr::kFixed) {

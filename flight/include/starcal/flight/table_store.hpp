@@ -80,25 +80,25 @@ class TableStore {
   /// pending until activate(). On failure the active table is untouched and
   /// nothing is pending.
   common::TableStatus load(const std::uint8_t* bytes, std::size_t len) {
-    const std::int32_t active = active_.load();
+    const std::int32_t active = active_.load() - 1;  // -1: none
     const std::int32_t target = active == 0 ? 1 : 0;
     Slot& s = slots_[target];
-    pending_ = -1;
+    pending_ = 0;
     s.valid = false;
     if (s.readers.load() != 0u) return common::TableStatus::kSlotBusy;
     const common::TableStatus st = decode_table(bytes, len, s.table);
     if (st != common::TableStatus::kOk) return st;
     s.decoded_crc = decoded_crc(s.table);
     s.valid = true;
-    pending_ = target;
+    pending_ = target + 1;
     return common::TableStatus::kOk;
   }
 
   /// Makes the pending table active (one atomic store).
   common::TableStatus activate() {
-    if (pending_ < 0 || !slots_[pending_].valid) return common::TableStatus::kNothingToActivate;
+    if (pending_ <= 0 || !slots_[pending_ - 1].valid) return common::TableStatus::kNothingToActivate;
     active_.store(pending_);
-    pending_ = -1;
+    pending_ = 0;
     return common::TableStatus::kOk;
   }
 
@@ -110,20 +110,20 @@ class TableStore {
   /// Scrub: kOk when the active table's decoded content still has the CRC it
   /// had when loaded; kBadCrc on an upset (the caller reloads the table).
   common::TableStatus verify() const {
-    const std::int32_t active = active_.load();
+    const std::int32_t active = active_.load() - 1;
     if (active < 0) return common::TableStatus::kNoActiveTable;
     const Slot& s = slots_[active];
     return decoded_crc(s.table) == s.decoded_crc ? common::TableStatus::kOk : common::TableStatus::kBadCrc;
   }
 
-  bool has_active() const { return active_.load() >= 0; }
+  bool has_active() const { return active_.load() > 0; }
 
   /// Pins the active table for reading (bounded retry, see the header).
   Reader acquire() const {
     for (int attempt = 0; attempt < kAcquireAttempts; ++attempt) {
       const std::int32_t a = active_.load();
-      if (a < 0) return Reader{};
-      Slot& s = slots_[a];
+      if (a <= 0) return Reader{};
+      Slot& s = slots_[a - 1];
       s.readers.fetch_add(1u);
       if (active_.load() == a) return Reader(&s.table, &s.readers);
       s.readers.fetch_sub(1u);
@@ -136,14 +136,14 @@ class TableStore {
   /// use acquire().
   const Table* active_unguarded() const {
     const std::int32_t a = active_.load();
-    return a < 0 ? nullptr : &slots_[a].table;
+    return a <= 0 ? nullptr : &slots_[a - 1].table;
   }
 
   /// Test/fault-injection access to the active slot's decoded table (to
   /// simulate a RAM upset for verify()). Not for flight use.
   Table* active_for_fault_injection() {
     const std::int32_t a = active_.load();
-    return a < 0 ? nullptr : &slots_[a].table;
+    return a <= 0 ? nullptr : &slots_[a - 1].table;
   }
 
  private:
@@ -156,9 +156,11 @@ class TableStore {
   static_assert(std::atomic<std::uint32_t>::is_always_lock_free, "reader counts must be lock-free");
   static_assert(std::atomic<std::int32_t>::is_always_lock_free, "the active index must be lock-free");
 
+  // Everything starts as zero, so a static TableStore lives in .bss (no
+  // initialised copy in flash). active_/pending_: 0 = none, k = slot k-1.
   mutable Slot slots_[2];
-  std::atomic<std::int32_t> active_{-1};
-  std::int32_t pending_ = -1;  // writer-only
+  std::atomic<std::int32_t> active_{0};
+  std::int32_t pending_ = 0;  // writer-only
 };
 
 }  // namespace starcal::flight

@@ -155,6 +155,12 @@ class NeuralNetFitter final : public ModelFitter {
   NeuralNetOptions options_;
 };
 
+/// True once the NeuralNetFitter is registered (it registers itself during
+/// static initialisation of neural_net.cpp). Calling this from code that is
+/// always linked (the sky pipeline does) also makes sure the linker keeps
+/// that object file out of the static library, so `fit` lists the net.
+bool neural_net_model_registered();
+
 /// Fits the net to the present nodes of a residual field.
 NeuralNetDistortion fit_neural_net(const ResidualField& field, const NeuralNetOptions& options);
 
