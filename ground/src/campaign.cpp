@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numeric>
 #include <stdexcept>
@@ -87,43 +88,58 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuth(s) and " + std::to_string(nel) +
              " distinct elevation(s); a campaign needs a lattice of at least 3 x 3");
   }
-  // Frames per node.
-  std::vector<std::vector<std::size_t>> frames_of(static_cast<std::size_t>(naz * nel));
-  for (std::size_t k = 0; k < rows.size(); ++k) frames_of[static_cast<std::size_t>(ia_of[k] * nel + ie_of[k])].push_back(k);
+  // A lattice uses every azimuth at at least half the elevations (checked
+  // below), so it has at least naz*nel/2 distinct nodes, each with a frame:
+  // more lattice points than twice the frames is no lattice. Refused here,
+  // before the naz x nel grid is allocated and before naz*nel can overflow
+  // (reliability finding: 50 000 scattered points exhausted the memory).
+  if (static_cast<std::size_t>(naz) * static_cast<std::size_t>(nel) > 2u * rows.size()) {
+    fail(source, lines[0],
+         "no lattice: the frames use " + std::to_string(naz) + " distinct azimuths and " + std::to_string(nel) +
+             " distinct elevations, more than " + std::to_string(rows.size()) +
+             " frames can cover; the points are off any lattice");
+  }
+  // Occupancy of the lattice, from the distinct (az, el) pairs only: a
+  // scatter of points has as many distinct values as points, and a dense
+  // naz × nel table of it would not fit in memory.
+  std::vector<std::size_t> first_line_az(static_cast<std::size_t>(naz), SIZE_MAX);
+  std::vector<std::size_t> first_line_el(static_cast<std::size_t>(nel), SIZE_MAX);
+  std::vector<std::uint64_t> keys(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    keys[k] = static_cast<std::uint64_t>(ia_of[k]) * static_cast<std::uint64_t>(nel) + static_cast<std::uint64_t>(ie_of[k]);
+    auto& fa = first_line_az[static_cast<std::size_t>(ia_of[k])];
+    auto& fe = first_line_el[static_cast<std::size_t>(ie_of[k])];
+    fa = std::min(fa, lines[k]);
+    fe = std::min(fe, lines[k]);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<int> used_az(static_cast<std::size_t>(naz), 0), used_el(static_cast<std::size_t>(nel), 0);
+  for (std::uint64_t key : keys) {
+    ++used_az[static_cast<std::size_t>(key / static_cast<std::uint64_t>(nel))];
+    ++used_el[static_cast<std::size_t>(key % static_cast<std::uint64_t>(nel))];
+  }
   // A point off the lattice shows up as an azimuth (or elevation) value that
   // only a few nodes use.
   for (int a = 0; a < naz; ++a) {
-    int used = 0;
-    std::size_t first = 0;
-    for (int e = 0; e < nel; ++e) {
-      const auto& f = frames_of[static_cast<std::size_t>(a * nel + e)];
-      if (!f.empty()) {
-        if (used == 0 || lines[f.front()] < first) first = lines[f.front()];
-        ++used;
-      }
-    }
+    const int used = used_az[static_cast<std::size_t>(a)];
     if (2 * used < nel || used < 2) {
-      fail(source, first,
+      fail(source, first_line_az[static_cast<std::size_t>(a)],
            "point off the lattice: azimuth " + fmt(c.azimuths_deg[static_cast<std::size_t>(a)]) + " deg is used by only " +
                std::to_string(used) + " of " + std::to_string(nel) + " elevations");
     }
   }
   for (int e = 0; e < nel; ++e) {
-    int used = 0;
-    std::size_t first = 0;
-    for (int a = 0; a < naz; ++a) {
-      const auto& f = frames_of[static_cast<std::size_t>(a * nel + e)];
-      if (!f.empty()) {
-        if (used == 0 || lines[f.front()] < first) first = lines[f.front()];
-        ++used;
-      }
-    }
+    const int used = used_el[static_cast<std::size_t>(e)];
     if (2 * used < naz || used < 2) {
-      fail(source, first,
+      fail(source, first_line_el[static_cast<std::size_t>(e)],
            "point off the lattice: elevation " + fmt(c.elevations_deg[static_cast<std::size_t>(e)]) +
                " deg is used by only " + std::to_string(used) + " of " + std::to_string(naz) + " azimuths");
     }
   }
+  // Now naz·nel ≤ 2·(distinct nodes) ≤ 2·rows: the dense table is bounded.
+  std::vector<std::vector<std::size_t>> frames_of(static_cast<std::size_t>(naz * nel));
+  for (std::size_t k = 0; k < rows.size(); ++k) frames_of[static_cast<std::size_t>(ia_of[k] * nel + ie_of[k])].push_back(k);
   c.nodes.resize(frames_of.size());
   std::size_t present = 0;
   for (int a = 0; a < naz; ++a) {

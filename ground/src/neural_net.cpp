@@ -421,7 +421,7 @@ NeuralNetOptions default_table1_neural_net_options() {
   NeuralNetOptions o;
   o.hidden = {10};
   o.holdout_fraction = 0.15;
-  o.restarts = 6;
+  o.restarts = 3;
   return o;
 }
 

@@ -257,8 +257,8 @@ TEST_F(FitBadInput, ScatteredPointsWithNoLatticeAreRefusedQuickly) {
   std::string text = base().header + "\n";
   text.reserve(50000 * 40);
   for (int k = 0; k < 50000; ++k) {
-    const double a = -9.0 + 18.0 * ((k * 7919) % 50000) / 50000.0;
-    const double e = -9.0 + 18.0 * ((k * 104729) % 50000) / 50000.0;
+    const double a = -9.0 + 18.0 * static_cast<double>((k * 7919LL) % 50000) / 50000.0;
+    const double e = -9.0 + 18.0 * static_cast<double>((k * 104729LL) % 50000) / 50000.0;
     text += std::to_string(a) + "," + std::to_string(e) + "," + std::to_string(511.5 - 55.0 * a) + "," +
             std::to_string(511.5 - 55.0 * e) + "\n";
   }

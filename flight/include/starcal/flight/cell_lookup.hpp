@@ -28,12 +28,25 @@
 
 #include "starcal/flight/coefficient_table.hpp"
 
+// Hot-path helpers must inline into the per-star function (a call costs ~25
+// instructions of the ~150 budget); the rare slow path must not.
+#if defined(__GNUC__) || defined(__clang__)
+#define STARCAL_HOT_INLINE inline __attribute__((always_inline))
+#define STARCAL_COLD __attribute__((noinline, cold))
+#else
+#define STARCAL_HOT_INLINE inline
+#define STARCAL_COLD
+#endif
+
 namespace starcal::flight {
 
 struct CellHit {
   std::int32_t i = 0;
   std::int32_t j = 0;
   bool extrapolated = false;
+  /// j*(nx-1) + i
+  std::int32_t cell() const { return cell_index; }
+  std::int32_t cell_index = 0;
 };
 
 template <typename Table>
@@ -52,14 +65,14 @@ inline Acc edge_side(Px ax, Px ay, Px bx, Px by, Px px, Px py) {
 /// side(p) of a precomputed edge line: a·x + b·y + c (exact in fixed point:
 /// |a|,|b| < 2^30, |x|,|y| < 2^30, |c| < 2^61, sum < 2^62).
 template <typename Acc, typename Edge, typename Px>
-inline Acc edge_line_side(const Edge& e, Px x, Px y) {
+STARCAL_HOT_INLINE Acc edge_line_side(const Edge& e, Px x, Px y) {
   return static_cast<Acc>(e.a) * static_cast<Acc>(x) + static_cast<Acc>(e.b) * static_cast<Acc>(y) +
          static_cast<Acc>(e.c);
 }
 
 /// The affine guess of the cell index, clamped into the valid cell range.
 template <typename Table>
-inline void guess_cell(const Table& t, typename Table::Px x, typename Table::Px y, std::int32_t& i, std::int32_t& j) {
+STARCAL_HOT_INLINE void guess_cell(const Table& t, typename Table::Px x, typename Table::Px y, std::int32_t& i, std::int32_t& j) {
   const std::int32_t imax = t.info.nx - 2;
   const std::int32_t jmax = t.info.ny - 2;
   if constexpr (Table::Repr::kFixed) {
@@ -78,22 +91,26 @@ inline void guess_cell(const Table& t, typename Table::Px x, typename Table::Px 
     const T vj = static_cast<T>(jmax);
     // Clamp in the floating domain first: the int conversion of a huge or
     // negative value would be undefined.
-    u = u > T(0) ? (u < ui ? u : ui) : T(0);
-    v = v > T(0) ? (v < vj ? v : vj) : T(0);
+    // (written so that it compiles to min/max; NaN cannot reach here)
+    u = u < ui ? u : ui;
+    u = u > T(0) ? u : T(0);
+    v = v < vj ? v : vj;
+    v = v > T(0) ? v : T(0);
     i = static_cast<std::int32_t>(u);
     j = static_cast<std::int32_t>(v);
   }
 }
 
-/// The cell of point (x, y) (measured centroid, px), by bounded walk.
+namespace detail {
+
+/// The bounded walk from the guessed cell `hit` (slow path: the guessed cell
+/// did not contain the point), then the rim rule.
 template <typename Table>
-inline CellHit locate_cell(const Table& t, typename Table::Px x, typename Table::Px y) {
+STARCAL_COLD CellHit walk_to_cell(const Table& t, typename Table::Px x, typename Table::Px y, CellHit hit) {
   using Acc = LookupAcc<Table>;
   const std::int32_t nx = t.info.nx;
   const std::int32_t imax = nx - 2;
   const std::int32_t jmax = t.info.ny - 2;
-  CellHit hit;
-  guess_cell(t, x, y, hit.i, hit.j);
   bool settled = false;
   bool blocked = false;
   for (std::int32_t step = 0; step <= kMaxLookupSteps; ++step) {
@@ -135,7 +152,32 @@ inline CellHit locate_cell(const Table& t, typename Table::Px x, typename Table:
     hit.i = ci;
     hit.j = cj;
   }
+  hit.cell_index = hit.j * (nx - 1) + hit.i;
   return hit;
+}
+
+}  // namespace detail
+
+/// The cell of point (x, y) (measured centroid, px): the guessed cell when it
+/// contains the point (the common case: two multiply-adds per edge), else the
+/// bounded walk and the rim rule.
+template <typename Table>
+STARCAL_HOT_INLINE CellHit locate_cell(const Table& t, typename Table::Px x, typename Table::Px y) {
+  using Acc = LookupAcc<Table>;
+  const std::int32_t nx = t.info.nx;
+  CellHit hit;
+  guess_cell(t, x, y, hit.i, hit.j);
+  const std::int32_t v = hit.j * nx + hit.i;
+  const std::int32_t h = v - hit.j;  // j*(nx-1) + i
+  const bool inside = !(edge_line_side<Acc>(t.vedge[v], x, y) > Acc(0)) &&
+                      !(edge_line_side<Acc>(t.vedge[v + 1], x, y) < Acc(0)) &&
+                      !(edge_line_side<Acc>(t.hedge[h], x, y) < Acc(0)) &&
+                      !(edge_line_side<Acc>(t.hedge[h + nx - 1], x, y) > Acc(0));
+  if (inside) {
+    hit.cell_index = h;
+    return hit;
+  }
+  return detail::walk_to_cell(t, x, y, hit);
 }
 
 }  // namespace starcal::flight

@@ -94,10 +94,12 @@ struct EdgeLine {
   C c;
 };
 
-template <typename C>
+template <typename C, typename P>
 struct CellCoeffs {
   C gx[4];  ///< Δx = gx0 + gx1·s + gx2·t + gx3·s·t (local form of eq. 8)
   C gy[4];
+  P ax;     ///< the cell's origin node (i, j), copied here so that one index
+  P ay;     ///< reaches everything the bilinear term needs
 };
 
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
@@ -150,7 +152,7 @@ struct CoefficientTable {
   // Derived at load: the mesh edges as lines, for the cell walk.
   Edge vedge[kMaxVEdges]{};
   Edge hedge[kMaxHEdges]{};
-  CellCoeffs<Coef> cell[kMaxCells]{};
+  CellCoeffs<Coef, Px> cell[kMaxCells]{};
   std::uint8_t cell_flags[kMaxCells]{};
 };
 
@@ -208,6 +210,8 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   for (std::size_t c = 0; c < cells; ++c) {  // bounded by kMaxCells
     s = crc_feed(s, t.cell[c].gx, 4);
     s = crc_feed(s, t.cell[c].gy, 4);
+    s = crc_feed(s, &t.cell[c].ax, 1);
+    s = crc_feed(s, &t.cell[c].ay, 1);
   }
   s = crc_feed(s, t.cell_flags, cells);
   return common::crc32_final(s);

@@ -64,15 +64,16 @@ inline constexpr std::size_t kMaxBatchStars = 4096u;
 template <typename T, std::size_t NX, std::size_t NY,
           typename = std::enable_if_t<std::is_floating_point<T>::value>>
 inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
-  CorrectedStar<T, T> r;
-  r.x_px = x;
-  r.y_px = y;
-  if (!(std::isfinite(x) && std::isfinite(y))) {
-    r.status = common::kStarNonFinite;
-    return r;
-  }
   common::StarStatus st = common::kStarOk;
+  // One range test covers NaN too (every comparison with NaN is false).
   if (!(x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y)) {
+    if (!(std::isfinite(x) && std::isfinite(y))) {
+      CorrectedStar<T, T> bad;
+      bad.x_px = x;
+      bad.y_px = y;
+      bad.status = common::kStarNonFinite;
+      return bad;
+    }
     // Off the detector: flagged, and corrected at the nearest point of the
     // box [-W/4, 1.25W] x [-H/4, 1.25H] (as in fixed point), so that even an
     // absurd finite centroid gets a finite unit vector.
@@ -99,23 +100,25 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
 
   // Eq. 8 in the cell's local form.
   const CellHit hit = locate_cell(t, x, y);
-  const std::size_t ci = static_cast<std::size_t>(hit.j * (t.info.nx - 1) + hit.i);
-  const std::size_t ni = static_cast<std::size_t>(hit.j * t.info.nx + hit.i);
+  const std::size_t ci = static_cast<std::size_t>(hit.cell_index);
   if (hit.extrapolated) st |= common::kStarExtrapolated;
   if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
-  const CellCoeffs<T>& g = t.cell[ci];
-  const T s = (x - t.node_x[ni]) * t.inv_cell;
-  const T u = (y - t.node_y[ni]) * t.inv_cell;
+  const CellCoeffs<T, T>& g = t.cell[ci];
+  const T s = (x - g.ax) * t.inv_cell;
+  const T u = (y - g.ay) * t.inv_cell;
   const T dcx = (g.gx[0] + g.gx[1] * s) + u * (g.gx[2] + g.gx[3] * s);
   const T dcy = (g.gy[0] + g.gy[1] * s) + u * (g.gy[2] + g.gy[3] * s);
 
-  r.x_px = x + (dpx + dcx);
-  r.y_px = y + (dpy + dcy);
+  const T xc = x + (dpx + dcx);
+  const T yc = y + (dpy + dcy);
 
   // Eq. 10.
-  const T ex = t.x0 - r.x_px;
-  const T ey = t.y0 - r.y_px;
+  const T ex = t.x0 - xc;
+  const T ey = t.y0 - yc;
   const T inv_norm = T(1) / std::sqrt(ex * ex + ey * ey + t.f * t.f);
+  CorrectedStar<T, T> r;
+  r.x_px = xc;
+  r.y_px = yc;
   r.v.x = ex * inv_norm;
   r.v.y = ey * inv_norm;
   r.v.z = t.f * inv_norm;
@@ -160,16 +163,15 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   const std::int32_t xi = static_cast<std::int32_t>(x);
   const std::int32_t yi = static_cast<std::int32_t>(y);
   const CellHit hit = locate_cell(t, xi, yi);
-  const std::size_t ci = static_cast<std::size_t>(hit.j * (t.info.nx - 1) + hit.i);
-  const std::size_t ni = static_cast<std::size_t>(hit.j * t.info.nx + hit.i);
+  const std::size_t ci = static_cast<std::size_t>(hit.cell_index);
   if (hit.extrapolated) st |= common::kStarExtrapolated;
   if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
+  const CellCoeffs<std::int32_t, std::int32_t>& g = t.cell[ci];
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
-  const std::int64_t s = fx::clamp_i64(round_shift((x - t.node_x[ni]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
-  const std::int64_t u = fx::clamp_i64(round_shift((y - t.node_y[ni]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
+  const std::int64_t s = fx::clamp_i64(round_shift((x - g.ax) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
+  const std::int64_t u = fx::clamp_i64(round_shift((y - g.ay) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
   const std::int64_t su = round_shift(s * u, 20);
-  const CellCoeffs<std::int32_t>& g = t.cell[ci];
   const std::int64_t dcx = g.gx[0] + round_shift(g.gx[1] * s + g.gx[2] * u + g.gx[3] * su, 20);
   const std::int64_t dcy = g.gy[0] + round_shift(g.gy[1] * s + g.gy[2] * u + g.gy[3] * su, 20);
 

@@ -266,6 +266,10 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   };
   for (std::int32_t j = 0; j + 1 < ny; ++j) {
     for (std::int32_t i = 0; i < nx; ++i) t.vedge[j * nx + i] = make_edge(j * nx + i, (j + 1) * nx + i);
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      t.cell[j * (nx - 1) + i].ax = t.node_x[j * nx + i];
+      t.cell[j * (nx - 1) + i].ay = t.node_y[j * nx + i];
+    }
   }
   for (std::int32_t j = 0; j < ny; ++j) {
     for (std::int32_t i = 0; i + 1 < nx; ++i) t.hedge[j * (nx - 1) + i] = make_edge(j * nx + i, j * nx + i + 1);

@@ -33,7 +33,7 @@ struct NeuralNetOptions {
   double holdout_fraction = 0.15;  ///< share of the samples held out for early stopping (0: none)
   int max_epochs = 1000;         ///< trainlm's default
   int max_fail = 6;              ///< trainlm's default: epochs without held-out improvement before stopping
-  int restarts = 6;              ///< independent initialisations; the best on the held-out samples wins
+  int restarts = 3;              ///< independent initialisations; the best on the held-out samples wins
   std::uint64_t seed = 20170610; ///< initialisation and hold-out split
 };
 
@@ -139,7 +139,7 @@ class NeuralNetDistortion final : public DistortionModel {
 };
 
 /// The default options of the Table 1 baseline (one hidden layer of 10 tanh
-/// neurons, trainlm-style LM, 15 % held out, 6 restarts).
+/// neurons, trainlm-style LM, 15 % held out, 3 restarts).
 NeuralNetOptions default_table1_neural_net_options();
 
 class NeuralNetFitter final : public ModelFitter {
