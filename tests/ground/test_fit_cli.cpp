@@ -116,12 +116,19 @@ TEST(FitCli, SimulateFitAndReportKeys) {
   EXPECT_GT(fs::file_size(s.dir / "t.bin"), 0u);
   EXPECT_TRUE(fs::exists(s.dir / "r-plots" / "zone-residuals.svg"));
   EXPECT_TRUE(fs::exists(s.dir / "r-plots" / "boundary-jump.svg"));
-  // Without a validation set: cross-validation, said so.
-  ASSERT_EQ(run(common + " --scalar f32 --stars 9", s.dir / "o3", s.dir / "e3"), 0) << slurp(s.dir / "e3");
+  // Without a validation set: cross-validation, said so (a small lattice: every
+  // registered model is refitted once per node).
+  ASSERT_EQ(run("simulate --out '" + (s.dir / "small").string() + "' --lattice 6 --frames 4", s.dir / "o4", s.dir / "e4"), 0);
+  ASSERT_EQ(run("fit '" + (s.dir / "small" / "campaign.csv").string() + "' --table '" + (s.dir / "t.bin").string() +
+                    "' --report '" + (s.dir / "r.json").string() + "' --scalar f32 --stars 9",
+                s.dir / "o3", s.dir / "e3"),
+            0)
+      << slurp(s.dir / "e3");
   const auto k = nlohmann::json::parse(slurp(s.dir / "r.json"));
   EXPECT_EQ(k["validation"]["kind"], "cross_validation");
   EXPECT_EQ(k["attitude_estimate"]["stars"], 9);
   EXPECT_EQ(k["table"]["scalar"], "f32");
+  EXPECT_EQ(k["core"]["widened"], true);  // ±3° holds only 2 x 2 nodes of a 6 x 6 lattice over ±9°
 }
 
 TEST(FitCli, DemoPrintsTable1) {
