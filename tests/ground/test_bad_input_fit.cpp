@@ -334,7 +334,7 @@ TEST_F(FitBadInput, ReportOutputThatCannotBeWrittenLeavesNoTableEither) {
   const RunResult r = run_cli("fit " + quote(camp) + " --table " + quote(out_dir() / "t.bin") + " --report " +
                                   quote(report),
                               in_dir());
-  expect_refused(r, report, 0, {{"cannot", "not a directory", "error"}}, out_dir(), {"a-file"});
+  expect_refused(r, report.parent_path(), 0, {{"cannot", "not a directory", "error"}}, out_dir(), {"a-file"});
 }
 
 TEST_F(FitBadInput, PlotFolderThatCannotBeWrittenLeavesNothing) {
@@ -368,7 +368,7 @@ TEST_F(FitBadInput, ReportFailureKeepsAnEarlierTableAsItWas) {
   const RunResult r = run_cli("fit " + quote(camp) + " --table " + quote(out_dir() / "t.bin") + " --report " +
                                   quote(report),
                               in_dir());
-  expect_refused(r, report, 0, {{"cannot", "not a directory", "error"}}, out_dir(), {"a-file", "t.bin"});
+  expect_refused(r, report.parent_path(), 0, {{"cannot", "not a directory", "error"}}, out_dir(), {"a-file", "t.bin"});
   ASSERT_TRUE(fs::exists(out_dir() / "t.bin")) << "the earlier table was deleted";
   EXPECT_EQ(read_text(out_dir() / "t.bin"), "table of an earlier run") << "the earlier table was replaced";
 }

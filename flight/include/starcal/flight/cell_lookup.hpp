@@ -180,4 +180,179 @@ STARCAL_HOT_INLINE CellHit locate_cell(const Table& t, typename Table::Px x, typ
   return detail::walk_to_cell(t, x, y, hit);
 }
 
+/// Grid entry of an on-detector point (det_lo <= x < det_hi, likewise y):
+/// a cell index below Table::kMaxCells when its bin lies inside one cell,
+/// else a larger value (kGridSlow: use locate_cell). The bin index of an
+/// on-detector point is in range by construction (build_lookup_grid); the
+/// final index is clamped to the capacity all the same.
+template <typename Table>
+STARCAL_HOT_INLINE std::uint32_t grid_entry(const Table& t, typename Table::Px x, typename Table::Px y) {
+  std::uint32_t bx = 0;
+  std::uint32_t by = 0;
+  if constexpr (Table::Repr::kFixed) {
+    bx = static_cast<std::uint32_t>((static_cast<std::int64_t>(x) - t.det_lo_x) >> (t.grid_kx + 16));
+    by = static_cast<std::uint32_t>((static_cast<std::int64_t>(y) - t.det_lo_y) >> (t.grid_ky + 16));
+  } else {
+    bx = static_cast<std::uint32_t>(static_cast<std::int32_t>((x - t.det_lo_x) * t.grid_inv_wx));
+    by = static_cast<std::uint32_t>(static_cast<std::int32_t>((y - t.det_lo_y) * t.grid_inv_wy));
+  }
+  std::uint32_t k = by * static_cast<std::uint32_t>(t.grid_nx) + bx;
+  constexpr std::uint32_t kLast = static_cast<std::uint32_t>(Table::kGridCapX * Table::kGridCapY - 1u);
+  k = k < kLast ? k : kLast;
+  return t.grid[k];
+}
+
+namespace detail {
+
+/// Grid entry of a bin [x0, x1] x [y0, y1] whose centre lies outside the
+/// mesh: the rim cell, extrapolated, when no cell can contain any point of
+/// the bin (for every cell whose node bounding box meets the bin, one of its
+/// edges has the whole bin strictly outside; no disabled cell nearby) and
+/// every point of the bin gets the same rim-rule index (no column / row mean
+/// within the bin). Then locate_cell answers that: a point in no cell's four
+/// half-planes never settles, so it is flagged and given the rim-rule cell.
+/// Otherwise kGridSlow.
+template <typename Table, typename Clear>
+inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::Px x0, typename Table::Px x1,
+                                               typename Table::Px y0, typename Table::Px y1, const Clear& clear) {
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t imax = nx - 2;
+  const std::int32_t jmax = t.info.ny - 2;
+  std::int32_t ci0 = 0, ci1 = 0, cj0 = 0, cj1 = 0;
+  for (std::int32_t c = 1; c + 1 < static_cast<std::int32_t>(Table::kMaxNx) && c <= imax; ++c) {
+    ci0 += (t.col_mean_x[c] <= x0) ? 1 : 0;
+    ci1 += (t.col_mean_x[c] <= x1) ? 1 : 0;
+  }
+  for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= jmax; ++r) {
+    cj0 += (t.row_mean_y[r] <= y0) ? 1 : 0;
+    cj1 += (t.row_mean_y[r] <= y1) ? 1 : 0;
+  }
+  if (ci0 != ci1 || cj0 != cj1) return Table::kGridSlow;
+  const typename Table::Px cxs[4] = {x0, x1, x0, x1};
+  const typename Table::Px cys[4] = {y0, y0, y1, y1};
+  for (std::int32_t j = 0; j <= jmax; ++j) {
+    for (std::int32_t i = 0; i <= imax; ++i) {
+      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
+      auto lo = [](auto p, auto q, auto r, auto s) {
+        auto m = p < q ? p : q;
+        m = m < r ? m : r;
+        return m < s ? m : s;
+      };
+      auto hi = [](auto p, auto q, auto r, auto s) {
+        auto m = p > q ? p : q;
+        m = m > r ? m : r;
+        return m > s ? m : s;
+      };
+      const auto& X = t.node_x;
+      const auto& Y = t.node_y;
+      if (lo(X[a], X[b], X[c], X[d]) > x1 || hi(X[a], X[b], X[c], X[d]) < x0 || lo(Y[a], Y[b], Y[c], Y[d]) > y1 ||
+          hi(Y[a], Y[b], Y[c], Y[d]) < y0) {
+        continue;  // bounding boxes apart
+      }
+      if ((t.cell_flags[j * (nx - 1) + i] & 0x02u) != 0u) return Table::kGridSlow;
+      const std::int32_t v = a;
+      const std::int32_t h = v - j;
+      bool out_l = true, out_r = true, out_b = true, out_t = true;
+      for (int k = 0; k < 4; ++k) {
+        out_l = out_l && clear(t.vedge[v], cxs[k], cys[k], 1);
+        out_r = out_r && clear(t.vedge[v + 1], cxs[k], cys[k], -1);
+        out_b = out_b && clear(t.hedge[h], cxs[k], cys[k], -1);
+        out_t = out_t && clear(t.hedge[h + nx - 1], cxs[k], cys[k], 1);
+      }
+      if (!(out_l || out_r || out_b || out_t)) return Table::kGridSlow;
+    }
+  }
+  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(cj0 * (nx - 1) + ci0) |
+                                                Table::kGridExtrapolated);
+}
+
+}  // namespace detail
+
+/// Builds the lookup grid (load time; bounded by the grid capacity). A bin
+/// records cell c only when its rectangle, enlarged by 1/64 bin, lies inside
+/// c's four edge half-planes with a margin above the rounding of the edge
+/// test (exact in fixed point), and c and its neighbours are enabled: then
+/// every point the bin can receive satisfies c's edge tests and no other
+/// cell's (neighbours share the very same edge expressions), i.e. the exact
+/// point-in-quadrilateral search answers c, and so does locate_cell.
+template <typename Table>
+inline void build_lookup_grid(Table& t) {
+  using Px = typename Table::Px;
+  using Acc = LookupAcc<Table>;
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t ny = t.info.ny;
+  const std::int32_t W = t.info.detector_width;
+  const std::int32_t H = t.info.detector_height;
+  // Smallest bin 2^k px (k >= 0) with floor(W / 2^k) + 1 bins within the capacity.
+  auto pick = [](std::int32_t dim, std::int32_t cap, std::int32_t& k, std::int32_t& n) {
+    k = 0;
+    for (std::int32_t s = 0; s < 24; ++s) {  // bounded
+      k = s;
+      if ((dim >> s) + 1 <= cap) break;
+    }
+    n = (dim >> k) + 1;
+  };
+  pick(W, static_cast<std::int32_t>(Table::kGridCapX), t.grid_kx, t.grid_nx);
+  pick(H, static_cast<std::int32_t>(Table::kGridCapY), t.grid_ky, t.grid_ny);
+  // Always within the capacity: W, H <= 65535 and a capacity of >= 16 bins.
+  static_assert(Table::kGridCapX >= 16u && Table::kGridCapY >= 16u, "grid capacity");
+  const std::int32_t imax = nx - 2;
+  const std::int32_t jmax = ny - 2;
+  // Bin corners and the enlargement, in the table's Px.
+  auto coord = [&](Px lo, std::int32_t k, std::int32_t b, std::int32_t sixty4ths) -> Px {
+    // lo + (b + sixty4ths/64) * 2^k px
+    if constexpr (Table::Repr::kFixed) {
+      return static_cast<Px>(static_cast<std::int64_t>(lo) + (static_cast<std::int64_t>(b) * 64 + sixty4ths) *
+                                                                  (static_cast<std::int64_t>(1) << (k + 10)));
+    } else {
+      return static_cast<Px>(lo + static_cast<Px>(static_cast<std::int64_t>(b) * 64 + sixty4ths) *
+                                      static_cast<Px>(static_cast<std::int64_t>(1) << k) / static_cast<Px>(64));
+    }
+  };
+  if constexpr (!Table::Repr::kFixed) {
+    t.grid_inv_wx = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_kx);
+    t.grid_inv_wy = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_ky);
+  }
+  auto enabled = [&](std::int32_t i, std::int32_t j) {
+    if (i < 0 || j < 0 || i > imax || j > jmax) return true;
+    return (t.cell_flags[j * (nx - 1) + i] & 0x02u) == 0u;
+  };
+  auto absv = [](Acc v) { return v < Acc(0) ? -v : v; };
+  // side > margin (sign = +1) or side < -margin (sign = -1) for one edge at one point.
+  auto clear = [&](const typename Table::Edge& e, Px px, Px py, int sign) {
+    const Acc v = edge_line_side<Acc>(e, px, py);
+    Acc tol = Acc(0);
+    if constexpr (!Table::Repr::kFixed) {
+      tol = static_cast<Acc>(1e-5) * (absv(e.a * px) + absv(e.b * py) + absv(e.c));
+    }
+    return sign > 0 ? (v > tol) : (v < -tol);
+  };
+  for (std::int32_t by = 0; by < t.grid_ny; ++by) {
+    for (std::int32_t bx = 0; bx < t.grid_nx; ++bx) {
+      typename Table::GridEntry entry = Table::kGridSlow;
+      const Px x0 = coord(t.det_lo_x, t.grid_kx, bx, -1), x1 = coord(t.det_lo_x, t.grid_kx, bx + 1, 1);
+      const Px y0 = coord(t.det_lo_y, t.grid_ky, by, -1), y1 = coord(t.det_lo_y, t.grid_ky, by + 1, 1);
+      const Px xm = coord(t.det_lo_x, t.grid_kx, bx, 32), ym = coord(t.det_lo_y, t.grid_ky, by, 32);
+      const CellHit hit = locate_cell(t, xm, ym);
+      bool ok = !hit.extrapolated;
+      for (std::int32_t dj = -1; dj <= 1 && ok; ++dj) {
+        for (std::int32_t di = -1; di <= 1 && ok; ++di) ok = enabled(hit.i + di, hit.j + dj);
+      }
+      if (ok) {
+        const std::int32_t v = hit.j * nx + hit.i;
+        const std::int32_t h = v - hit.j;
+        const Px cxs[4] = {x0, x1, x0, x1};
+        const Px cys[4] = {y0, y0, y1, y1};
+        for (int c = 0; c < 4 && ok; ++c) {
+          ok = clear(t.vedge[v], cxs[c], cys[c], -1) && clear(t.vedge[v + 1], cxs[c], cys[c], 1) &&
+               clear(t.hedge[h], cxs[c], cys[c], 1) && clear(t.hedge[h + nx - 1], cxs[c], cys[c], -1);
+        }
+      }
+      if (ok) entry = static_cast<typename Table::GridEntry>(hit.cell_index);
+      if (hit.extrapolated) entry = detail::rim_bin_entry(t, x0, x1, y0, y1, clear);
+      t.grid[by * t.grid_nx + bx] = entry;
+    }
+  }
+}
+
 }  // namespace starcal::flight

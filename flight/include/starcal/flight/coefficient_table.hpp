@@ -154,6 +154,30 @@ struct CoefficientTable {
   Edge hedge[kMaxHEdges]{};
   CellCoeffs<Coef, Px> cell[kMaxCells]{};
   std::uint8_t cell_flags[kMaxCells]{};
+
+  // Derived at load (build_lookup_grid, cell_lookup.hpp): a lookup grid over
+  // the detector [det_lo, det_hi) in square-ish bins of 2^grid_kx x 2^grid_ky
+  // px. A bin whose whole (slightly enlarged) rectangle lies strictly inside
+  // one enabled cell, with enabled neighbours, records that cell; every other
+  // bin wholly outside the mesh within one rim-rule interval records the rim
+  // cell, extrapolated. Every other
+  // bin records kGridSlow and its stars take the exact lookup (affine guess,
+  // edge tests, walk, rim rule). Same cell either way; one load instead of
+  // the guess and the edge tests for most stars. Row-major, grid_nx per row.
+  static constexpr std::size_t kGridCapX = 8u * MaxNx < 128u ? 8u * MaxNx : 128u;
+  static constexpr std::size_t kGridCapY = 8u * MaxNy < 128u ? 8u * MaxNy : 128u;
+  // Entry: cell index in bits 0-14, bit 15 = extrapolated (a bin wholly
+  // outside the mesh, within one rim-rule index interval); an index field
+  // >= kMaxCells (kGridSlow) sends the star to the exact lookup.
+  using GridEntry = std::uint16_t;
+  static constexpr GridEntry kGridSlow = 0xFFFFu;
+  static constexpr std::uint32_t kGridCellMask = 0x7FFFu;
+  static constexpr std::uint32_t kGridExtrapolated = 0x8000u;
+  static_assert(kMaxCells < kGridCellMask, "cell index must fit a grid entry");
+  std::int32_t grid_kx = 0, grid_ky = 0;  ///< bin width / height = 2^k px
+  std::int32_t grid_nx = 0, grid_ny = 0;  ///< bins used per row / column (0: no grid)
+  Px grid_inv_wx{}, grid_inv_wy{};        ///< float only: 2^-k exactly
+  GridEntry grid[kGridCapX * kGridCapY]{};
 };
 
 namespace detail {
@@ -214,6 +238,14 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
     s = crc_feed(s, &t.cell[c].ay, 1);
   }
   s = crc_feed(s, t.cell_flags, cells);
+  const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};
+  s = crc_feed(s, gdims, 4);
+  s = crc_feed(s, &t.grid_inv_wx, 1);
+  s = crc_feed(s, &t.grid_inv_wy, 1);
+  const bool grid_ok = t.grid_nx >= 0 && t.grid_ny >= 0 &&
+                       static_cast<std::size_t>(t.grid_nx) <= CoefficientTable<Scalar, MaxNx, MaxNy>::kGridCapX &&
+                       static_cast<std::size_t>(t.grid_ny) <= CoefficientTable<Scalar, MaxNx, MaxNy>::kGridCapY;
+  s = crc_feed(s, t.grid, grid_ok ? static_cast<std::size_t>(t.grid_nx) * static_cast<std::size_t>(t.grid_ny) : 0u);
   return common::crc32_final(s);
 }
 

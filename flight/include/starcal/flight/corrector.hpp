@@ -64,9 +64,13 @@ inline constexpr std::size_t kMaxBatchStars = 4096u;
 template <typename T, std::size_t NX, std::size_t NY,
           typename = std::enable_if_t<std::is_floating_point<T>::value>>
 inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
+  using Table = CoefficientTable<T, NX, NY>;
   common::StarStatus st = common::kStarOk;
+  std::uint32_t ci = 0;
   // One range test covers NaN too (every comparison with NaN is false).
-  if (!(x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y)) {
+  if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
+    ci = grid_entry(t, x, y);
+  } else {
     if (!(std::isfinite(x) && std::isfinite(y))) {
       CorrectedStar<T, T> bad;
       bad.x_px = x;
@@ -80,6 +84,15 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
     st |= common::kStarOffDetector;
     x = x < t.box_lo_x ? t.box_lo_x : (x > t.box_hi_x ? t.box_hi_x : x);
     y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
+    ci = Table::kGridSlow;
+  }
+  if ((ci & Table::kGridCellMask) < Table::kMaxCells) {
+    st |= static_cast<common::StarStatus>(ci >> 15);  // kGridExtrapolated -> kStarExtrapolated
+    ci &= Table::kGridCellMask;
+  } else {
+    const CellHit hit = locate_cell(t, x, y);
+    ci = static_cast<std::uint32_t>(hit.cell_index);
+    if (hit.extrapolated) st |= common::kStarExtrapolated;
   }
 
   // Eq. 7, re-associated around the shared squares so that both dependency
@@ -99,9 +112,6 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   const T dpy = xn * pay + yn * pby;
 
   // Eq. 8 in the cell's local form.
-  const CellHit hit = locate_cell(t, x, y);
-  const std::size_t ci = static_cast<std::size_t>(hit.cell_index);
-  if (hit.extrapolated) st |= common::kStarExtrapolated;
   if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
   const CellCoeffs<T, T>& g = t.cell[ci];
   const T s = (x - g.ax) * t.inv_cell;
@@ -136,9 +146,15 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   common::StarStatus st = common::kStarOk;
   std::int64_t x = xin.raw();
   std::int64_t y = yin.raw();
-  if (!(x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y)) st |= common::kStarOffDetector;
-  x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);
-  y = fx::clamp_i64(y, t.box_lo_y, t.box_hi_y);
+  using Table = CoefficientTable<FixedPx, NX, NY>;
+  std::uint32_t ci = Table::kGridSlow;
+  if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
+    ci = grid_entry(t, xin.raw(), yin.raw());
+  } else {
+    st |= common::kStarOffDetector;
+    x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);
+    y = fx::clamp_i64(y, t.box_lo_y, t.box_hi_y);
+  }
 
   // Eq. 7 in Q29 normalised coordinates, Q49 accumulation, one rounding.
   constexpr std::int64_t kNormClamp = 805306368;  // 1.5 in Q29
@@ -162,9 +178,14 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   // Eq. 8, local form, Q20.
   const std::int32_t xi = static_cast<std::int32_t>(x);
   const std::int32_t yi = static_cast<std::int32_t>(y);
-  const CellHit hit = locate_cell(t, xi, yi);
-  const std::size_t ci = static_cast<std::size_t>(hit.cell_index);
-  if (hit.extrapolated) st |= common::kStarExtrapolated;
+  if ((ci & Table::kGridCellMask) < Table::kMaxCells) {
+    st |= static_cast<common::StarStatus>(ci >> 15);  // kGridExtrapolated -> kStarExtrapolated
+    ci &= Table::kGridCellMask;
+  } else {
+    const CellHit hit = locate_cell(t, xi, yi);
+    ci = static_cast<std::uint32_t>(hit.cell_index);
+    if (hit.extrapolated) st |= common::kStarExtrapolated;
+  }
   if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
   const CellCoeffs<std::int32_t, std::int32_t>& g = t.cell[ci];
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;

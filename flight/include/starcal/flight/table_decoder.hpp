@@ -371,6 +371,7 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       if (di > kMaxLookupSteps - 1 || dj > kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
     }
   }
+  build_lookup_grid(t);
   return TableStatus::kOk;
 }
 
