@@ -53,6 +53,23 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   const std::string report_text = r.report.dump(2) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
+  // Before writing anything: every output must have a folder to go into, so
+  // that a bad report path cannot leave a new table (or destroy an old one).
+  for (const auto& out : {o.table, o.report}) {
+    const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(parent, ec)) {
+      throw std::runtime_error(out.string() + ": cannot write: " + parent.string() + " is not a folder");
+    }
+  }
+  {
+    std::error_code ec;
+    const std::filesystem::path pp = plots_dir.has_parent_path() ? plots_dir.parent_path() : std::filesystem::path(".");
+    if (std::filesystem::exists(plots_dir, ec) ? !std::filesystem::is_directory(plots_dir, ec)
+                                               : !std::filesystem::is_directory(pp, ec)) {
+      throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder (report " + o.report.string() + ")");
+    }
+  }
   // Write: table, plots, then the report; undo on failure.
   bool created_dir = false;
   try {
