@@ -35,7 +35,10 @@ def count(driver, mode, kind, table, n, workdir):
     # Collect only inside the timed loops (the input generation is per star
     # too, so the N/2N difference alone would not remove it).
     cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out,
-           "--toggle-collect=*run_calls*", "--toggle-collect=*run_batches*",
+           # Anchored at the end of the signature: "*run_calls*" also matches
+           # g++'s "[clone .cold]" part, and entering it toggled collection OFF
+           # (the walk/rim slow path went uncounted).
+           "--toggle-collect=*run_calls*long)", "--toggle-collect=*run_batches*Vec>*)",
            driver, mode, kind, table, str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:

@@ -100,6 +100,8 @@ struct CellCoeffs {
   C gy[4];
   P ax;     ///< the cell's origin node (i, j), copied here so that one index
   P ay;     ///< reaches everything the bilinear term needs
+  P as;     ///< float/double only, derived at load: ax·inv_cell, ay·inv_cell, so
+  P at;     ///< that s = x·inv_cell - as is one multiply-add
 };
 
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
@@ -130,6 +132,9 @@ struct CoefficientTable {
   // Pinhole (eq. 4, 10).
   Px f{}, x0{}, y0{};
   Mul inv_f{};  ///< derived at load: 1/f
+  // Float/double only, derived at load: centre·inv_scale (xn = x·inv_scale -
+  // centre_xs, one multiply-add) and f².
+  Px centre_xs{}, centre_ys{}, f_sq{};
 
   // Affine lattice-index guess for the bounded cell walk.
   typename Repr::GuessLin ux{}, uy{}, vx{}, vy{};
@@ -210,6 +215,9 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   s = crc_feed(s, &t.x0, 1);
   s = crc_feed(s, &t.y0, 1);
   s = crc_feed(s, &t.inv_f, 1);
+  s = crc_feed(s, &t.centre_xs, 1);
+  s = crc_feed(s, &t.centre_ys, 1);
+  s = crc_feed(s, &t.f_sq, 1);
   s = crc_feed(s, &t.ux, 1);
   s = crc_feed(s, &t.uy, 1);
   s = crc_feed(s, &t.vx, 1);
@@ -236,6 +244,8 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
     s = crc_feed(s, t.cell[c].gy, 4);
     s = crc_feed(s, &t.cell[c].ax, 1);
     s = crc_feed(s, &t.cell[c].ay, 1);
+    s = crc_feed(s, &t.cell[c].as, 1);
+    s = crc_feed(s, &t.cell[c].at, 1);
   }
   s = crc_feed(s, t.cell_flags, cells);
   const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};

@@ -98,8 +98,8 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   // Eq. 7, re-associated around the shared squares so that both dependency
   // chains are short:  Δ = xn·(r0 + r2·xn + r3·yn + r5·xn² + r7·yn²)
   //                      + yn·(r1 + r4·yn + r6·xn² + r8·yn²)
-  const T xn = (x - t.centre_x) * t.inv_scale;
-  const T yn = (y - t.centre_y) * t.inv_scale;
+  const T xn = x * t.inv_scale - t.centre_xs;
+  const T yn = y * t.inv_scale - t.centre_ys;
   const T x2 = xn * xn;
   const T y2 = yn * yn;
   const T* a = t.rx;
@@ -114,8 +114,8 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   // Eq. 8 in the cell's local form.
   if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
   const CellCoeffs<T, T>& g = t.cell[ci];
-  const T s = (x - g.ax) * t.inv_cell;
-  const T u = (y - g.ay) * t.inv_cell;
+  const T s = x * t.inv_cell - g.as;
+  const T u = y * t.inv_cell - g.at;
   const T dcx = (g.gx[0] + g.gx[1] * s) + u * (g.gx[2] + g.gx[3] * s);
   const T dcy = (g.gy[0] + g.gy[1] * s) + u * (g.gy[2] + g.gy[3] * s);
 
@@ -125,7 +125,7 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   // Eq. 10.
   const T ex = t.x0 - xc;
   const T ey = t.y0 - yc;
-  const T inv_norm = T(1) / std::sqrt(ex * ex + ey * ey + t.f * t.f);
+  const T inv_norm = T(1) / std::sqrt(ex * ex + ey * ey + t.f_sq);
   CorrectedStar<T, T> r;
   r.x_px = xc;
   r.y_px = yc;
@@ -199,8 +199,10 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
   const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20
   const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
-  r.x_px = FixedPx::from_raw(fx::saturate_i32(x + round_shift(dx, 4)));
-  r.y_px = FixedPx::from_raw(fx::saturate_i32(y + round_shift(dy, 4)));
+  // No saturation needed (range analysis): |x| < 1.25·8192 px = 2^29.4 raw,
+  // |Δ| <= 2048 px = 2^27 raw, so the sum is below 2^30.
+  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + round_shift(dx, 4)));
+  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + round_shift(dy, 4)));
 
   // Eq. 10 via a = -(x'-x0)/f, b = -(y'-y0)/f: L = (a, b, 1)/sqrt(1 + a² + b²).
   const std::int64_t ex = (static_cast<std::int64_t>(t.x0) - x) * 4 - round_shift(dx, 2);  // Q18
@@ -211,9 +213,10 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   const std::int64_t bv = fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne);
   const std::int64_t n = kOne + round_shift(av * av + bv * bv, 30);
   const std::int64_t rn = fx::rsqrt_q30(n);
-  r.v.x = FixedUnit::from_raw(fx::saturate_i32(round_shift(av * rn, 30)));
-  r.v.y = FixedUnit::from_raw(fx::saturate_i32(round_shift(bv * rn, 30)));
-  r.v.z = FixedUnit::from_raw(fx::saturate_i32(rn));
+  // |a|, |b| <= 2^30 and rn <= 2^30 (rsqrt_q30 of n >= 1): |a·rn| >> 30 <= 2^30.
+  r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(round_shift(av * rn, 30)));
+  r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(round_shift(bv * rn, 30)));
+  r.v.z = FixedUnit::from_raw(static_cast<std::int32_t>(rn));
   r.status = st;
   return r;
 }

@@ -72,23 +72,26 @@ constexpr std::uint32_t isqrt_u64(std::uint64_t v) {
 }
 
 /// 1/sqrt(n) for n in [1, 3] given in Q30 (raw in [2^30, 3*2^30]); result in
-/// Q30, in [0.577, 1]. A 4-segment chord start (relative error <= 2.3 %)
-/// and three Newton steps y <- y(3 - n y^2)/2 (error 2.3e-2 -> 8e-4 -> 1e-6
-/// -> 1.5e-12) leave only the Q30 rounding (~1e-9). Multiplies only: no
+/// Q30, in [0.577, 1]. A 16-segment chord start (relative error <= 1.5e-3)
+/// and two Newton steps y <- y(3 - n y^2)/2 (error 1.5e-3 -> 3.3e-6 ->
+/// 1.6e-11) leave only the Q30 rounding (~1e-9). Multiplies only: no
 /// division, constant time. Out-of-domain inputs are clamped into [1, 3].
 constexpr std::int32_t rsqrt_q30(std::int64_t n) {
   constexpr std::int64_t kOne = pow2(30);
-  // n^-1/2 at n = 1, 1.5, 2, 2.5, 3, in Q30.
-  constexpr std::int64_t kKnot[5] = {1073741824LL, 876706528LL, 759250125LL, 679093957LL, 619925131LL};
+  // n^-1/2 at n = 1 + k/8, k = 0..16, in Q30.
+  constexpr std::int64_t kKnot[17] = {1073741824LL, 1012333500LL, 960383883LL, 915690104LL, 876706528LL,
+                                      842312387LL,  811672525LL,  784150157LL, 759250125LL, 736580814LL,
+                                      715827883LL,  696735698LL,  679093957LL, 662727842LL, 647490682LL,
+                                      633258380LL,  619925131LL};
   n = clamp_i64(n, kOne, 3 * kOne);
   const std::int64_t off = n - kOne;                    // [0, 2^31]
-  std::int64_t seg = off >> 29;                         // segment width 0.5 = 2^29
-  if (seg > 3) seg = 3;
-  const std::int64_t frac = off - seg * pow2(29);       // [0, 2^29]
+  std::int64_t seg = off >> 27;                         // segment width 1/8 = 2^27
+  if (seg > 15) seg = 15;
+  const std::int64_t frac = off - seg * pow2(27);       // [0, 2^27]
   const std::int64_t y0 = kKnot[seg];
   const std::int64_t y1 = kKnot[seg + 1];
-  std::int64_t y = y0 + round_shift((y1 - y0) * frac, 29);
-  for (int k = 0; k < 3; ++k) {
+  std::int64_t y = y0 + round_shift((y1 - y0) * frac, 27);
+  for (int k = 0; k < 2; ++k) {
     const std::int64_t y2 = round_shift(y * y, 30);        // <= 2^30
     const std::int64_t ny2 = round_shift(n * y2, 30);      // ~ 2^30
     y = round_shift(y * (3 * kOne - ny2), 31);

@@ -371,6 +371,15 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       if (di > kMaxLookupSteps - 1 || dj > kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
     }
   }
+  if constexpr (!Repr::kFixed) {
+    t.centre_xs = t.centre_x * t.inv_scale;
+    t.centre_ys = t.centre_y * t.inv_scale;
+    t.f_sq = t.f * t.f;
+    for (std::size_t c = 0; c < static_cast<std::size_t>((nx - 1) * (ny - 1)); ++c) {  // bounded by kMaxCells
+      t.cell[c].as = t.cell[c].ax * t.inv_cell;
+      t.cell[c].at = t.cell[c].ay * t.inv_cell;
+    }
+  }
   build_lookup_grid(t);
   return TableStatus::kOk;
 }
