@@ -8,10 +8,3 @@ target_compile_options(starcal_bench_fitter PRIVATE -Wall -Wextra)
 
 # Issue 5: per-star correction benchmarks, peers, callgrind counts, summary.json.
 include(${CMAKE_CURRENT_SOURCE_DIR}/perf.cmake)
-
-# perf.cmake compiles starcal_ground with -march=${STARCAL_BENCH_MARCH}; a
-# consumer compiled without it sees other Eigen alignment (EIGEN_MAX_ALIGN_BYTES)
-# and so other layouts of the ground structs: build the fitter benchmark the same way.
-if(DEFINED STARCAL_BENCH_MARCH)
-  target_compile_options(starcal_bench_fitter PRIVATE -march=${STARCAL_BENCH_MARCH})
-endif()

@@ -17,7 +17,9 @@ set(STARCAL_PERF_FLAGS -fno-math-errno -fno-trapping-math)
 
 # The host build of the ground code that the bench links (the fitter benchmark
 # measures it too).
-target_compile_options(starcal_ground PRIVATE -march=${STARCAL_BENCH_MARCH})
+# PUBLIC: every consumer (starcal, the benchmarks) must see the same Eigen
+# alignment (EIGEN_MAX_ALIGN_BYTES follows -march), or struct layouts differ.
+target_compile_options(starcal_ground PUBLIC -march=${STARCAL_BENCH_MARCH})
 
 add_executable(starcal_bench
   ${STARCAL_PERF_DIR}/bench_main.cpp

@@ -1,6 +1,7 @@
-// The radial distortion baseline of seed Table 1: odd radial terms about the
-// fitted principal point, no linear term (the focal length carries that):
-//   Δ = (x − x0, y − y0)·(k1 r² + k2 r⁴ + k3 r⁶),  r = |(x − x0, y − y0)|·inv_scale.
+// The radial distortion baseline of seed Table 1: odd radial terms about a
+// distortion centre (fitted, starting at the principal point), no linear term
+// (the focal length carries that):
+//   Δ = (x − cx, y − cy)·(k1 r² + k2 r⁴ + k3 r⁶),  r = |(x − cx, y − cy)|·inv_scale.
 #pragma once
 
 #include <array>
