@@ -30,6 +30,7 @@
 #include <cstring>
 
 #include "starcal/flight/fixed_convert.hpp"
+#include "starcal/common/byte_order.hpp"
 #include "starcal/flight/runtime.hpp"
 
 #include "golden/golden_types.h"
@@ -68,16 +69,8 @@ inline double dist3(double ax, double ay, double az, const starcal_golden_star& 
   const double ely = (ax - g.rvx) / g.rvz;
   return std::fmax(std::fabs(elx), std::fabs(ely));
 }
-inline std::uint32_t bits(float v) {
-  std::uint32_t u = 0;
-  std::memcpy(&u, &v, sizeof u);
-  return u;
-}
-inline std::uint64_t bits(double v) {
-  std::uint64_t u = 0;
-  std::memcpy(&u, &v, sizeof u);
-  return u;
-}
+inline std::uint32_t bits(float v) { return starcal::common::f32_bits(v); }
+inline std::uint64_t bits(double v) { return starcal::common::f64_bits(v); }
 inline void print_max(const char* what, double max_rad, double tol_rad) {
   std::printf("  %-28s max %.3e arcsec (bound %.3e)\n", what, max_rad / kArcsec, tol_rad / kArcsec);
 }
