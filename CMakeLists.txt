@@ -25,6 +25,7 @@ if(STARCAL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(STARCAL_BUILD_BENCH)
+  enable_testing()  # the bench runs are ctest tests (label "bench")
   add_subdirectory(bench)
 endif()
 

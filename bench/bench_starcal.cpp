@@ -3,10 +3,11 @@
 // float and fixed point:
 //   starcal/call/S     one star per call, independent stars (1024 per iteration)
 //   starcal/latency/S  the next input depends on the previous output
-//   starcal/batch/S    flight::correct_batch over 1024 stars
+//   starcal/batch/S    flight::correct_batch over 1024 stars (array of structs)
+//   starcal/frame/S    flight::correct_frame over 1024 stars (the vectorised
+//                      structure-of-arrays batch; its pass-2 share is reported)
 //   starcal/load_verify/S  TableStore::load_and_activate + verify of the packed table
 //   starcal/load/S, starcal/verify/S  the two parts
-// plus the batch prototype of bench/fast_batch.hpp (proto/batch/S).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -17,7 +18,6 @@
 
 #include <Eigen/Geometry>
 
-#include "fast_batch.hpp"
 #include "fixture.hpp"
 #include "flight_access.hpp"
 #include "naive.hpp"
@@ -121,19 +121,34 @@ void starcal_batch(benchmark::State& state) {
 }
 
 template <typename S>
-void proto_batch(benchmark::State& state) {
+void starcal_frame(benchmark::State& state) {
   const Table<S>& t = active_table<S>();
-  const auto grid = std::make_unique<FastGrid<S>>();
-  if (!build_fast_grid(t, *grid)) throw std::runtime_error("bench: fast grid does not build");
   const Inputs<S>& in = inputs<S>();
-  FastOut<S> out;
+  const auto frame = std::make_unique<flight::StarFrame<S, kBatch>>();
   for (auto _ : state) {
-    fast_batch(t, *grid, in.x.data(), in.y.data(), kBatch, out);
-    benchmark::DoNotOptimize(out.vx);
+    const std::size_t n = flight::correct_frame(t, in.x.data(), in.y.data(), kBatch, *frame);
+    benchmark::DoNotOptimize(n);
+    benchmark::DoNotOptimize(frame->vx);
     benchmark::ClobberMemory();
   }
   set_stars(state);
-  state.counters["fallback_share"] = static_cast<double>(out.fallbacks) / kBatch;
+  // Share of the stars that pass 1 left to the exact path (pass 2).
+  int redo = 0;
+  for (int k = 0; k < kBatch; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    typename Table<S>::Px px{}, py{};
+    if constexpr (std::is_same_v<S, flight::FixedPx>) {
+      px = in.x[i].raw();
+      py = in.y[i].raw();
+    } else {
+      px = in.x[i];
+      py = in.y[i];
+    }
+    const bool on = px >= t.det_lo_x && px < t.det_hi_x && py >= t.det_lo_y && py < t.det_hi_y;
+    const auto e = on ? flight::grid_entry(t, px, py) : Table<S>::kGridSlow;
+    redo += (flight::grid_cell(t, e, px, py) == Table<S>::kGridSlow) ? 1 : 0;
+  }
+  state.counters["exact_path_share"] = static_cast<double>(redo) / kBatch;
 }
 
 template <typename S>
@@ -229,14 +244,12 @@ void check_and_measure_flight(BenchData& d) {
                             {"points", a.points}};
   }
   // Agreement over the benchmark's stars (max angle between vectors, arcsec).
-  double naive_max = 0.0, f32_max = 0.0, fixed_max = 0.0, proto_max = 0.0;
+  double naive_max = 0.0, f32_max = 0.0, fixed_max = 0.0, frame_max = 0.0;
   auto angle = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return std::atan2(a.cross(b).norm(), a.dot(b)) * ground::kArcsecPerRad;
   };
-  const auto grid32 = std::make_unique<FastGrid<float>>();
-  build_fast_grid(active_table<float>(), *grid32);
-  FastOut<float> fo;
-  fast_batch(active_table<float>(), *grid32, inputs<float>().x.data(), inputs<float>().y.data(), kBatch, fo);
+  const auto fo = std::make_unique<flight::StarFrame<float, kBatch>>();
+  flight::correct_frame(active_table<float>(), inputs<float>().x.data(), inputs<float>().y.data(), kBatch, *fo);
   int naive_cell_mismatch = 0;
   for (int k = 0; k < kBatch; ++k) {
     const auto i = static_cast<std::size_t>(k);
@@ -251,11 +264,11 @@ void check_and_measure_flight(BenchData& d) {
     }
     f32_max = std::max(f32_max, angle(ref, flight_vector(float{}, x, y)));
     fixed_max = std::max(fixed_max, angle(ref, flight_vector(flight::FixedPx{}, x, y)));
-    proto_max = std::max(proto_max, angle(ref, Eigen::Vector3d(fo.vx[i], fo.vy[i], fo.vz[i])));
+    frame_max = std::max(frame_max, angle(ref, Eigen::Vector3d(fo->vx[i], fo->vy[i], fo->vz[i])));
   }
   d.accuracy["agreement_max_arcsec_vs_flight_f64"] = {
       {"naive_inside_mesh", naive_max}, {"flight_f32", f32_max}, {"flight_fixed", fixed_max},
-      {"proto_batch_f32", proto_max}, {"rim_stars_excluded_for_naive", naive_cell_mismatch}};
+      {"flight_frame_f32", frame_max}, {"rim_stars_excluded_for_naive", naive_cell_mismatch}};
   if (naive_max > 1e-6) throw std::runtime_error("bench: naive baseline disagrees with the flight runtime");
 }
 
@@ -272,8 +285,9 @@ BENCHMARK(starcal_latency<FixedPx>)->Name("starcal/latency/fixed");
 BENCHMARK(starcal_batch<double>)->Name("starcal/batch/f64");
 BENCHMARK(starcal_batch<float>)->Name("starcal/batch/f32");
 BENCHMARK(starcal_batch<FixedPx>)->Name("starcal/batch/fixed");
-BENCHMARK(proto_batch<double>)->Name("proto/batch/f64");
-BENCHMARK(proto_batch<float>)->Name("proto/batch/f32");
+BENCHMARK(starcal_frame<double>)->Name("starcal/frame/f64");
+BENCHMARK(starcal_frame<float>)->Name("starcal/frame/f32");
+BENCHMARK(starcal_frame<FixedPx>)->Name("starcal/frame/fixed");
 namespace {
 void load_verify_f64(benchmark::State& s) { starcal_load<double>(s, 0); }
 void load_verify_f32(benchmark::State& s) { starcal_load<float>(s, 0); }

@@ -1,10 +1,11 @@
 // Instruction-counting driver (issue 5), flight runtime only: loads a packed
 // table through TableStore and corrects N stars, one per call ("call") or in
-// flight::correct_batch calls of 1024 ("batch"). Run under callgrind with N
+// flight::correct_batch calls of 1024 ("batch"), or flight::correct_frame
+// calls of 1024 ("frame", the vectorised SoA batch). Run under callgrind with N
 // and 2N by bench/run_callgrind.py: the difference / N is the per-star cost
 // with every fixed cost (start-up, load, input generation) removed.
 //
-//   starcal_count_{v3,base} call|batch f64|f32|fixed TABLE.bin N
+//   starcal_count_{v3,base} call|batch|frame f64|f32|fixed TABLE.bin N
 //
 // Inputs: a fixed LCG over the detector (the same sequence for every run), so
 // counts are exactly reproducible.
@@ -47,7 +48,19 @@ __attribute__((noinline)) std::uint64_t run_batches(const Table<S>& t, const S* 
 }
 
 template <typename S>
-int run(bool batch, const std::vector<std::uint8_t>& bytes, std::size_t n) {
+__attribute__((noinline)) std::uint64_t run_frames(const Table<S>& t, const S* x, const S* y, std::size_t n,
+                                                   starcal::flight::StarFrame<S, 1024>& out) {
+  std::uint64_t acc = 0;
+  for (std::size_t k = 0; k < n; k += 1024) {
+    const std::size_t m = n - k < 1024 ? n - k : 1024;
+    acc += starcal::flight::correct_frame(t, x + k, y + k, m, out);
+    asm volatile("" : : "r"(&out) : "memory");
+  }
+  return acc;
+}
+
+template <typename S>
+int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
   auto store = std::make_unique<Store<S>>();
   const auto st = store->load_and_activate(bytes.data(), bytes.size());
   if (st != starcal::common::TableStatus::kOk) {
@@ -67,7 +80,10 @@ int run(bool batch, const std::vector<std::uint8_t>& bytes, std::size_t n) {
     y[k] = starcal::bench::to_scalar<S>(v * h);
   }
   std::vector<Result<S>> out(1024);
-  const std::uint64_t acc = batch ? run_batches(t, x.data(), y.data(), n, out.data()) : run_calls(t, x.data(), y.data(), n);
+  auto frame = std::make_unique<starcal::flight::StarFrame<S, 1024>>();
+  const std::uint64_t acc = mode == 2   ? run_frames(t, x.data(), y.data(), n, *frame)
+                            : mode == 1 ? run_batches(t, x.data(), y.data(), n, out.data())
+                                        : run_calls(t, x.data(), y.data(), n);
   std::printf("%llu\n", static_cast<unsigned long long>(acc));
   return 0;
 }
@@ -76,10 +92,10 @@ int run(bool batch, const std::vector<std::uint8_t>& bytes, std::size_t n) {
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    std::fprintf(stderr, "usage: %s call|batch f64|f32|fixed TABLE.bin N\n", argv[0]);
+    std::fprintf(stderr, "usage: %s call|batch|frame f64|f32|fixed TABLE.bin N\n", argv[0]);
     return 2;
   }
-  const bool batch = std::strcmp(argv[1], "batch") == 0;
+  const int mode = std::strcmp(argv[1], "frame") == 0 ? 2 : (std::strcmp(argv[1], "batch") == 0 ? 1 : 0);
   std::FILE* f = std::fopen(argv[3], "rb");
   if (f == nullptr) {
     std::fprintf(stderr, "cannot open %s\n", argv[3]);
@@ -91,9 +107,9 @@ int main(int argc, char** argv) {
   while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.insert(bytes.end(), buf, buf + got);
   std::fclose(f);
   const std::size_t n = static_cast<std::size_t>(std::strtoull(argv[4], nullptr, 10));
-  if (std::strcmp(argv[2], "f64") == 0) return run<double>(batch, bytes, n);
-  if (std::strcmp(argv[2], "f32") == 0) return run<float>(batch, bytes, n);
-  if (std::strcmp(argv[2], "fixed") == 0) return run<starcal::flight::FixedPx>(batch, bytes, n);
+  if (std::strcmp(argv[2], "f64") == 0) return run<double>(mode, bytes, n);
+  if (std::strcmp(argv[2], "f32") == 0) return run<float>(mode, bytes, n);
+  if (std::strcmp(argv[2], "fixed") == 0) return run<starcal::flight::FixedPx>(mode, bytes, n);
   std::fprintf(stderr, "unknown scalar %s\n", argv[2]);
   return 2;
 }

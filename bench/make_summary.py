@@ -24,7 +24,8 @@ FLOPS = {
     "eq8_cell_term": 16,    # s, u (2+2), dcx, dcy (6+6)
     "sum_and_apply": 4,     # x + (dpx + dcx), likewise y
     "eq10_star_vector": 12, # ex, ey (2), ex^2+ey^2+f^2 (5, f*f included), sqrt (1), 1/. (1), three products (3)
-    "grid_lookup": 4,       # prototype bin index: two (x - lo) * inv_bin
+    "grid_lookup": 4,       # bin index: two (x - lo) * inv_bin
+    "split_edge_test": 4,   # a*x + b*y + c on the bin's split edge (computed for every star in the frame)
     "walk_lookup_per_step": 28,  # flight::locate_cell: four edge tests, 7 each
     "walk_guess": 8,        # affine index guess, 4 per axis
 }
@@ -80,14 +81,18 @@ def main():
 
     S = {}
     kinds = ("f64", "f32", "fixed")
-    for what in ("call", "latency", "batch"):
+    for what in ("call", "latency"):
         S[f"starcal_{what}_ns"] = {k: per_star(b, f"starcal/{what}/{k}") for k in kinds}
-    S["proto_batch_ns"] = {"f64": per_star(b, "proto/batch/f64"), "f32": per_star(b, "proto/batch/f32"), "fixed": None,
-                           "note": "bench/fast_batch.hpp: grid cell lookup + vectorised arithmetic (proposal)"}
-    for k in ("f64", "f32"):
-        r = b.get(f"proto/batch/{k}")
+    # The batch of record is flight::correct_frame (SoA, vectorised pass 1);
+    # flight::correct_batch (array of CorrectedStar, the scalar loop) beside it.
+    S["starcal_batch_ns"] = {k: per_star(b, f"starcal/frame/{k}") for k in kinds}
+    S["starcal_batch_ns"]["note"] = "flight::correct_frame, 1024 stars into a StarFrame (SoA)"
+    for k in kinds:
+        r = b.get(f"starcal/frame/{k}")
         if r is not None:
-            S["proto_batch_ns"][f"fallback_share_{k}"] = round(r.get("fallback_share", 0.0), 4)
+            S["starcal_batch_ns"][f"exact_path_share_{k}"] = round(r.get("exact_path_share", 0.0), 4)
+    S["starcal_batch_aos_ns"] = {k: per_star(b, f"starcal/batch/{k}") for k in kinds}
+    S["starcal_batch_aos_ns"]["note"] = "flight::correct_batch, 1024 stars into CorrectedStar[] (scalar loop)"
 
     def cv(mode, k, coef):
         return per_star(b, f"opencv/{mode}/{k}/k:{coef}")
@@ -115,7 +120,9 @@ def main():
     S["instructions_per_star"] = {k: drv.get("v3", {}).get("call", {}).get(k) for k in kinds}
     S["instructions_per_star"]["note"] = "callgrind Ir, one star per call, -O3 -march=x86-64-v3 (FMA); (Ir(2N)-Ir(N))/N"
     S["instructions_per_star_no_fma"] = {k: drv.get("base", {}).get("call", {}).get(k) for k in kinds}
-    S["instructions_per_star_batch"] = {k: drv.get("v3", {}).get("batch", {}).get(k) for k in kinds}
+    S["instructions_per_star_batch"] = {k: drv.get("v3", {}).get("frame", {}).get(k) for k in kinds}
+    S["instructions_per_star_batch"]["note"] = "correct_frame, 1024 per call, x86-64-v3 (AVX2 gathers)"
+    S["instructions_per_star_batch_aos"] = {k: drv.get("v3", {}).get("batch", {}).get(k) for k in kinds}
 
     # Peak and floor.
     peak = {}
@@ -123,10 +130,11 @@ def main():
         rates = [b[n]["gflop_per_s"] for n in (f"peak/fma/{k}/512bit", f"peak/fma/{k}/256bit") if n in b]
         peak[k] = round(max(rates), 2) if rates else None
     S["peak_gflop_per_s"] = dict(peak, note="measured: 12 independent FMA chains, best of 512/256-bit vectors")
-    S["flops_per_star"] = {"f64": FLOPS_CORRECTION + FLOPS["grid_lookup"], "f32": FLOPS_CORRECTION + FLOPS["grid_lookup"],
+    frame_flops = FLOPS_CORRECTION + FLOPS["grid_lookup"] + FLOPS["split_edge_test"]
+    S["flops_per_star"] = {"f64": frame_flops, "f32": frame_flops,
                            "fixed": None, "correction_only": FLOPS_CORRECTION, "breakdown": FLOPS,
                            "with_walk_lookup_one_step": FLOPS_CORRECTION + FLOPS["walk_guess"] + FLOPS["walk_lookup_per_step"],
-                           "note": "per star, counted from flight/corrector.hpp; the batch floor uses the grid lookup (4 FLOPs); sqrt and divide count 1 each"}
+                           "note": "per star, counted from flight/corrector.hpp and frame_corrector.hpp: the correction, the bin index and the split-edge test; sqrt and divide count 1 each"}
     S["floor_batch_ns"] = {k: (round(S["flops_per_star"][k] / peak[k], 3) if peak.get(k) else None) for k in ("f64", "f32")}
     S["floor_batch_ns"]["fixed"] = None
 
@@ -135,16 +143,14 @@ def main():
     S["accuracy"] = acc
 
     sb = S["starcal_batch_ns"]
-    best_batch_f32 = min(x for x in (sb["f32"], S["proto_batch_ns"]["f32"]) if x is not None) if (sb["f32"] or S["proto_batch_ns"]["f32"]) else None
     ocb = S["opencv_batch_ns"]
     ocb_fast = min(x for x in (ocb["k5"]["f64"], ocb["k14"]["f64"], ocb["k5"]["f32"], ocb["k14"]["f32"]) if x is not None) if ocb["f64"] else None
     occ_fast = min(x for x in (S["opencv_call_ns"]["k5"]["f64"], S["opencv_call_ns"]["k14"]["f64"]) if x is not None) if S["opencv_call_ns"]["f64"] else None
     call64 = S["starcal_call_ns"]["f64"]
     ratios = {
         "opencv_batch_fastest_over_starcal_batch_f32": ratio(ocb_fast, sb["f32"]),
-        "opencv_batch_fastest_over_proto_batch_f32": ratio(ocb_fast, S["proto_batch_ns"]["f32"]),
+        "opencv_batch_fastest_over_starcal_batch_aos_f32": ratio(ocb_fast, S["starcal_batch_aos_ns"]["f32"]),
         "starcal_batch_f32_over_floor": ratio(sb["f32"], S["floor_batch_ns"]["f32"]),
-        "proto_batch_f32_over_floor": ratio(S["proto_batch_ns"]["f32"], S["floor_batch_ns"]["f32"]),
         "opencv_batch_fastest_over_starcal_call_f64": ratio(ocb_fast, call64),
         "opencv_call_fastest_over_starcal_call_f64": ratio(occ_fast, call64),
         "naive_over_starcal_call_f64": ratio(S["naive_ns"]["f64"], call64),
@@ -168,10 +174,8 @@ def main():
         return None if v is None else v <= x
 
     S["targets"] = [
-        t("batch f32 vs OpenCV batch (flight::correct_batch)", ratios["opencv_batch_fastest_over_starcal_batch_f32"], ">= 25x", ge(ratios["opencv_batch_fastest_over_starcal_batch_f32"], 25)),
-        t("batch f32 vs OpenCV batch (prototype)", ratios["opencv_batch_fastest_over_proto_batch_f32"], ">= 25x", ge(ratios["opencv_batch_fastest_over_proto_batch_f32"], 25)),
-        t("batch f32 / FLOP floor (flight::correct_batch)", ratios["starcal_batch_f32_over_floor"], "<= 3x", le(ratios["starcal_batch_f32_over_floor"], 3)),
-        t("batch f32 / FLOP floor (prototype)", ratios["proto_batch_f32_over_floor"], "<= 3x", le(ratios["proto_batch_f32_over_floor"], 3)),
+        t("batch f32 vs OpenCV batch (flight::correct_frame)", ratios["opencv_batch_fastest_over_starcal_batch_f32"], ">= 25x", ge(ratios["opencv_batch_fastest_over_starcal_batch_f32"], 25)),
+        t("batch f32 / FLOP floor (flight::correct_frame)", ratios["starcal_batch_f32_over_floor"], "<= 3x", le(ratios["starcal_batch_f32_over_floor"], 3)),
         t("call f64 vs OpenCV batch per point", ratios["opencv_batch_fastest_over_starcal_call_f64"], ">= 5x", ge(ratios["opencv_batch_fastest_over_starcal_call_f64"], 5)),
         t("call f64 vs OpenCV one point per call", ratios["opencv_call_fastest_over_starcal_call_f64"], ">= 30x", ge(ratios["opencv_call_fastest_over_starcal_call_f64"], 30)),
         t("instructions/star f64, FMA (x86-64-v3)", ips["f64"], "<= 150", le(ips["f64"], 150)),

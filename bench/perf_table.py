@@ -43,10 +43,11 @@ def table(s):
         row(f"starcal, one star per call, {names[k]}", call.get(k), ips.get(k), acc_of(f"starcal_{k}"))
     for k in ("f64", "f32", "fixed"):
         row(f"starcal, dependent chain (latency), {names[k]}", s["starcal_latency_ns"].get(k))
+    ipa = s.get("instructions_per_star_batch_aos", {})
     for k in ("f64", "f32", "fixed"):
-        row(f"starcal, `correct_batch` of 1024, {names[k]}", s["starcal_batch_ns"].get(k), ipb.get(k))
-    for k in ("f64", "f32"):
-        row(f"starcal batch prototype (grid cell lookup; g++ 12 did not vectorise it yet), {names[k]}", s["proto_batch_ns"].get(k))
+        row(f"starcal, `correct_frame` of 1024 (SoA, vectorised), {names[k]}", s["starcal_batch_ns"].get(k), ipb.get(k))
+    for k in ("f64", "f32", "fixed"):
+        row(f"starcal, `correct_batch` of 1024 (scalar loop), {names[k]}", s.get("starcal_batch_aos_ns", {}).get(k), ipa.get(k))
     for coef in ("k5", "k14"):
         n = coef[1:]
         acc_key = f"opencv_{coef}"

@@ -3,7 +3,8 @@
 
 For each counting driver (one per -march: x86-64-v3 = AVX2+FMA, x86-64 =
 baseline SSE2, no FMA), each scalar (f64, f32, fixed) and each mode (call =
-one star per call, batch = 1024-star batches), runs
+one star per call, batch = 1024-star correct_batch calls, frame = 1024-star
+correct_frame calls), runs
 
     valgrind --tool=callgrind DRIVER MODE KIND TABLE N
 
@@ -39,6 +40,7 @@ def count(driver, mode, kind, table, n, workdir):
            # g++'s "[clone .cold]" part, and entering it toggled collection OFF
            # (the walk/rim slow path went uncounted).
            "--toggle-collect=*run_calls*long)", "--toggle-collect=*run_batches*Vec>*)",
+           "--toggle-collect=*run_frames*1024ul>&)",
            driver, mode, kind, table, str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
@@ -59,7 +61,7 @@ def main():
         for spec in args.driver:
             name, path = spec.split("=", 1)
             per = {}
-            for mode in ("call", "batch"):
+            for mode in ("call", "batch", "frame"):
                 per[mode] = {}
                 for kind in ("f64", "f32", "fixed"):
                     table = os.path.join(args.tables, f"table_{kind}.bin")

@@ -28,6 +28,27 @@ if(STARCAL_FLIGHT_TEST_SOURCES)
   gtest_discover_tests(starcal_flight_tests DISCOVERY_TIMEOUT 120)
 endif()
 
+# The frame batch (issue 5): its own executable, built with what lets the
+# compiler vectorise pass 1 (-O3, no errno from sqrt, and the host's vector
+# gathers when not cross-compiling), so that the vector code is what the
+# bit-for-bit comparison with correct_star() checks. -ffp-contract=off as
+# above: the frame and correct_star() must round alike.
+add_executable(starcal_frame_tests ${CMAKE_CURRENT_SOURCE_DIR}/frame/test_frame_corrector.cpp)
+target_link_libraries(starcal_frame_tests PRIVATE starcal::flight GTest::gtest_main)
+target_compile_options(starcal_frame_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS} -ffp-contract=off
+                       -O3 -fno-math-errno -fno-trapping-math)
+if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native STARCAL_HAVE_MARCH_NATIVE)
+  if(STARCAL_HAVE_MARCH_NATIVE)
+    target_compile_options(starcal_frame_tests PRIVATE -march=native)
+  endif()
+endif()
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
+  target_sources(starcal_frame_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
+endif()
+gtest_discover_tests(starcal_frame_tests DISCOVERY_TIMEOUT 120)
+
 # Ground tests: fitter, simulator, CLI contracts.
 if(STARCAL_BUILD_GROUND)
   file(GLOB STARCAL_GROUND_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ground/*.cpp)

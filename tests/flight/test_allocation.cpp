@@ -96,6 +96,7 @@ long count_allocations(sc::ScalarKind kind) {
   using Out = sf::CorrectedStar<Scalar, typename sf::TableRepr<Scalar>::Vec>;
   static Scalar xs[256], ys[256];
   static Out out[256];
+  static sf::StarFrame<Scalar, 256> frame;
   const auto bytes = st::pack(st::default_model(), kind);  // allocates: outside the window
   for (int k = 0; k < 256; ++k) {
     const double x = 3.7 * k, y = 1023.0 - 3.9 * k;
@@ -120,6 +121,7 @@ long count_allocations(sc::ScalarKind kind) {
       const auto one = sf::correct_star(*reader.table(), xs[10], ys[10]);
       ok = ok && one.status == 0u;
       ok = ok && sf::correct_batch(*reader.table(), xs, ys, 256, out) == 256u;
+      ok = ok && sf::correct_frame(*reader.table(), xs, ys, 256, frame) == 256u;
     }
   }
   ok = ok && store.verify() == sc::TableStatus::kOk;
@@ -143,7 +145,7 @@ TEST(Allocation, CounterSeesAllocations) {
   EXPECT_GE(g_allocs.load(), 2);
 }
 
-TEST(Allocation, NoneInLoadActivateVerifyCorrectBatch) {
+TEST(Allocation, NoneInLoadActivateVerifyCorrectBatchFrame) {
   EXPECT_EQ(count_allocations<double>(sc::ScalarKind::kF64), 0);
   EXPECT_EQ(count_allocations<float>(sc::ScalarKind::kF32), 0);
   EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kFixed), 0);

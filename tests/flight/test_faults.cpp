@@ -183,8 +183,8 @@ TYPED_TEST(FlightFaults, VerifyCatchesABitFlipInEachDecodedField) {
     std::vector<std::pair<const char*, std::pair<void*, std::size_t>>> fields = {
         {"node_x[7]", {&t->node_x[7], sizeof t->node_x[7]}},
         {"node_y[0]", {&t->node_y[0], sizeof t->node_y[0]}},
-        {"cell[4].gx[1]", {&t->cell[4].gx[1], sizeof t->cell[4].gx[1]}},
-        {"cell[19].gy[3]", {&t->cell[19].gy[3], sizeof t->cell[19].gy[3]}},
+        {"cell[4].gx[1]", {&t->cell(4)[flight::CellWord::gx(1)], sizeof t->cell_words[0]}},
+        {"cell[19].gy[3]", {&t->cell(19)[flight::CellWord::gy(3)], sizeof t->cell_words[0]}},
         {"rx[5]", {&t->rx[5], sizeof t->rx[5]}},
         {"ry[0]", {&t->ry[0], sizeof t->ry[0]}},
         {"f", {&t->f, sizeof t->f}},

@@ -216,10 +216,10 @@ TEST(TableStore, ScrubCatchesRamUpsetInDecodedCoefficients) {
   EXPECT_EQ(store.verify(), TableStatus::kOk);
   auto* t = store.active_for_fault_injection();
   ASSERT_NE(t, nullptr);
-  const double saved = t->cell[17].gy[2];
-  t->cell[17].gy[2] = std::nextafter(saved, 1e9);  // one-bit upset
+  const double saved = t->cell(17)[starcal::flight::CellWord::gy(2)];
+  t->cell(17)[starcal::flight::CellWord::gy(2)] = std::nextafter(saved, 1e9);  // one-bit upset
   EXPECT_EQ(store.verify(), TableStatus::kBadCrc);
-  t->cell[17].gy[2] = saved;
+  t->cell(17)[starcal::flight::CellWord::gy(2)] = saved;
   EXPECT_EQ(store.verify(), TableStatus::kOk);
   t->node_x[3] += 1.0;
   EXPECT_EQ(store.verify(), TableStatus::kBadCrc);

@@ -23,7 +23,9 @@
 // only disagree for points within rounding of a column/row mean.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "starcal/flight/coefficient_table.hpp"
@@ -39,6 +41,28 @@
 #endif
 
 namespace starcal::flight {
+
+/// a = w[i], b = w[i + 1]. With kPair, for float on a little-endian host, as
+/// one 64-bit load (memcpy, no aliasing question): a vectorising compiler then
+/// fetches both with one 64-bit gather instead of two 32-bit ones, which on
+/// x86 costs about half. Same values either way. (Array and index rather than
+/// a pointer: indexed loads are what compilers turn into gathers.)
+template <bool kPair, typename T, std::size_t N>
+STARCAL_HOT_INLINE void load_pair(const T (&w)[N], std::int32_t i, T& a, T& b) {
+#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  if constexpr (kPair && std::is_same<T, float>::value) {
+    std::uint64_t both = 0;
+    std::memcpy(&both, &w[i], sizeof both);
+    const std::uint32_t lo = static_cast<std::uint32_t>(both);
+    const std::uint32_t hi = static_cast<std::uint32_t>(both >> 32);
+    std::memcpy(&a, &lo, sizeof a);
+    std::memcpy(&b, &hi, sizeof b);
+    return;
+  }
+#endif
+  a = w[i];
+  b = w[i + 1];
+}
 
 struct CellHit {
   std::int32_t i = 0;
@@ -115,10 +139,10 @@ STARCAL_COLD CellHit walk_to_cell(const Table& t, typename Table::Px x, typename
   bool blocked = false;
   for (std::int32_t step = 0; step <= kMaxLookupSteps; ++step) {
     // Edges of cell (i,j): left v(i,j), right v(i+1,j), bottom h(i,j), top h(i,j+1).
-    const auto& L = t.vedge[hit.j * nx + hit.i];
-    const auto& Rt = t.vedge[hit.j * nx + hit.i + 1];
-    const auto& B = t.hedge[hit.j * (nx - 1) + hit.i];
-    const auto& T = t.hedge[(hit.j + 1) * (nx - 1) + hit.i];
+    const auto L = t.vedge(hit.j * nx + hit.i);
+    const auto Rt = t.vedge(hit.j * nx + hit.i + 1);
+    const auto B = t.hedge(hit.j * (nx - 1) + hit.i);
+    const auto T = t.hedge((hit.j + 1) * (nx - 1) + hit.i);
     const Acc s_left = edge_line_side<Acc>(L, x, y);
     const Acc s_right = edge_line_side<Acc>(Rt, x, y);
     const Acc s_bottom = edge_line_side<Acc>(B, x, y);
@@ -169,10 +193,10 @@ STARCAL_HOT_INLINE CellHit locate_cell(const Table& t, typename Table::Px x, typ
   guess_cell(t, x, y, hit.i, hit.j);
   const std::int32_t v = hit.j * nx + hit.i;
   const std::int32_t h = v - hit.j;  // j*(nx-1) + i
-  const bool inside = !(edge_line_side<Acc>(t.vedge[v], x, y) > Acc(0)) &&
-                      !(edge_line_side<Acc>(t.vedge[v + 1], x, y) < Acc(0)) &&
-                      !(edge_line_side<Acc>(t.hedge[h], x, y) < Acc(0)) &&
-                      !(edge_line_side<Acc>(t.hedge[h + nx - 1], x, y) > Acc(0));
+  const bool inside = !(edge_line_side<Acc>(t.vedge(v), x, y) > Acc(0)) &&
+                      !(edge_line_side<Acc>(t.vedge(v + 1), x, y) < Acc(0)) &&
+                      !(edge_line_side<Acc>(t.hedge(h), x, y) < Acc(0)) &&
+                      !(edge_line_side<Acc>(t.hedge(h + nx - 1), x, y) > Acc(0));
   if (inside) {
     hit.cell_index = h;
     return hit;
@@ -180,11 +204,10 @@ STARCAL_HOT_INLINE CellHit locate_cell(const Table& t, typename Table::Px x, typ
   return detail::walk_to_cell(t, x, y, hit);
 }
 
-/// Grid entry of an on-detector point (det_lo <= x < det_hi, likewise y):
-/// a cell index below Table::kMaxCells when its bin lies inside one cell,
-/// else a larger value (kGridSlow: use locate_cell). The bin index of an
-/// on-detector point is in range by construction (build_lookup_grid); the
-/// final index is clamped to the capacity all the same.
+/// Grid entry of an on-detector point (det_lo <= x < det_hi, likewise y); see
+/// CoefficientTable::GridEntry. The bin index of an on-detector point is in
+/// range by construction (build_lookup_grid); the final index is clamped to
+/// the capacity all the same.
 template <typename Table>
 STARCAL_HOT_INLINE std::uint32_t grid_entry(const Table& t, typename Table::Px x, typename Table::Px y) {
   std::uint32_t bx = 0;
@@ -200,6 +223,41 @@ STARCAL_HOT_INLINE std::uint32_t grid_entry(const Table& t, typename Table::Px x
   constexpr std::uint32_t kLast = static_cast<std::uint32_t>(Table::kGridCapX * Table::kGridCapY - 1u);
   k = k < kLast ? k : kLast;
   return t.grid[k];
+}
+
+/// The cell of a split grid entry e (kGridSplit set) for the point (x, y):
+/// `cell` on the positive side of the split edge, `cell + step` on the
+/// negative side, kGridSlow on the edge itself (the exact lookup decides).
+/// Branch-free, so that a batch loop can evaluate it for every star (for an
+/// entry without the split bit it reads edge 0 and its answer is unused).
+template <bool kPairLoads = false, typename Table>
+STARCAL_HOT_INLINE std::uint32_t split_cell(const Table& t, std::uint32_t e, typename Table::Px x,
+                                            typename Table::Px y) {
+  using Acc = LookupAcc<Table>;
+  const std::uint32_t k = e >> Table::kGridEdgeShift;
+  const std::int32_t ki = static_cast<std::int32_t>(k);
+  typename Table::Edge line{};
+  load_pair<kPairLoads>(t.edge_ab, 2 * ki, line.a, line.b);
+  line.c = t.edge_c[ki];
+  const Acc side = edge_line_side<Acc>(line, x, y);
+  // Selects by masks rather than ?: so that a vectorising compiler keeps the
+  // whole function in registers (no branch, no masked load).
+  const std::uint32_t horizontal = 0u - static_cast<std::uint32_t>(k >= static_cast<std::uint32_t>(Table::kMaxVEdges));
+  const std::uint32_t step = (1u & ~horizontal) | (static_cast<std::uint32_t>(1 - t.info.nx) & horizontal);  // -(nx-1)
+  const std::uint32_t negative = 0u - static_cast<std::uint32_t>(side < Acc(0));
+  const std::uint32_t tie = 0u - static_cast<std::uint32_t>(side == Acc(0));
+  const std::uint32_t picked = (e & Table::kGridCellMask) + (step & negative);
+  return (picked & ~tie) | (Table::kGridSlow & tie);
+}
+
+/// The cell of an on-detector point from its grid entry: the cell index, or
+/// kGridSlow when only the exact lookup (locate_cell) can tell. The status
+/// flags of a resolved entry are (e >> kGridStatusShift) & 3.
+template <typename Table>
+STARCAL_HOT_INLINE std::uint32_t grid_cell(const Table& t, std::uint32_t e, typename Table::Px x,
+                                           typename Table::Px y) {
+  if ((e & Table::kGridSplit) != 0u) return split_cell(t, e, x, y);
+  return e & Table::kGridCellMask;
 }
 
 namespace detail {
@@ -254,16 +312,17 @@ inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::P
       const std::int32_t h = v - j;
       bool out_l = true, out_r = true, out_b = true, out_t = true;
       for (int k = 0; k < 4; ++k) {
-        out_l = out_l && clear(t.vedge[v], cxs[k], cys[k], 1);
-        out_r = out_r && clear(t.vedge[v + 1], cxs[k], cys[k], -1);
-        out_b = out_b && clear(t.hedge[h], cxs[k], cys[k], -1);
-        out_t = out_t && clear(t.hedge[h + nx - 1], cxs[k], cys[k], 1);
+        out_l = out_l && clear(t.vedge(v), cxs[k], cys[k], 1);
+        out_r = out_r && clear(t.vedge(v + 1), cxs[k], cys[k], -1);
+        out_b = out_b && clear(t.hedge(h), cxs[k], cys[k], -1);
+        out_t = out_t && clear(t.hedge(h + nx - 1), cxs[k], cys[k], 1);
       }
       if (!(out_l || out_r || out_b || out_t)) return Table::kGridSlow;
     }
   }
-  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(cj0 * (nx - 1) + ci0) |
-                                                Table::kGridExtrapolated);
+  const std::int32_t rim = cj0 * (nx - 1) + ci0;
+  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated |
+                                                (t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u));
 }
 
 }  // namespace detail
@@ -317,6 +376,16 @@ inline void build_lookup_grid(Table& t) {
     if (i < 0 || j < 0 || i > imax || j > jmax) return true;
     return (t.cell_flags[j * (nx - 1) + i] & 0x02u) == 0u;
   };
+  auto neighbourhood_enabled = [&](std::int32_t i, std::int32_t j) {
+    bool ok = true;
+    for (std::int32_t dj = -1; dj <= 1; ++dj) {
+      for (std::int32_t di = -1; di <= 1; ++di) ok = ok && enabled(i + di, j + dj);
+    }
+    return ok;
+  };
+  auto flag_bit = [&](std::int32_t i, std::int32_t j) {
+    return t.cell_flags[j * (nx - 1) + i] != 0u ? Table::kGridFlagged : 0u;
+  };
   auto absv = [](Acc v) { return v < Acc(0) ? -v : v; };
   // side > margin (sign = +1) or side < -margin (sign = -1) for one edge at one point.
   auto clear = [&](const typename Table::Edge& e, Px px, Px py, int sign) {
@@ -327,6 +396,20 @@ inline void build_lookup_grid(Table& t) {
     }
     return sign > 0 ? (v > tol) : (v < -tol);
   };
+  // Every corner of the bin strictly inside cell (i, j)'s edges, but for its
+  // edge `skip` (0 left, 1 right, 2 bottom, 3 top; -1: all four).
+  auto bin_inside = [&](std::int32_t i, std::int32_t j, const Px* cxs, const Px* cys, std::int32_t skip) {
+    const std::int32_t v = j * nx + i;
+    const std::int32_t h = v - j;
+    bool ok = true;
+    for (int c = 0; c < 4 && ok; ++c) {
+      ok = (skip == 0 || clear(t.vedge(v), cxs[c], cys[c], -1)) &&
+           (skip == 1 || clear(t.vedge(v + 1), cxs[c], cys[c], 1)) &&
+           (skip == 2 || clear(t.hedge(h), cxs[c], cys[c], 1)) &&
+           (skip == 3 || clear(t.hedge(h + nx - 1), cxs[c], cys[c], -1));
+    }
+    return ok;
+  };
   for (std::int32_t by = 0; by < t.grid_ny; ++by) {
     for (std::int32_t bx = 0; bx < t.grid_nx; ++bx) {
       typename Table::GridEntry entry = Table::kGridSlow;
@@ -334,21 +417,34 @@ inline void build_lookup_grid(Table& t) {
       const Px y0 = coord(t.det_lo_y, t.grid_ky, by, -1), y1 = coord(t.det_lo_y, t.grid_ky, by + 1, 1);
       const Px xm = coord(t.det_lo_x, t.grid_kx, bx, 32), ym = coord(t.det_lo_y, t.grid_ky, by, 32);
       const CellHit hit = locate_cell(t, xm, ym);
-      bool ok = !hit.extrapolated;
-      for (std::int32_t dj = -1; dj <= 1 && ok; ++dj) {
-        for (std::int32_t di = -1; di <= 1 && ok; ++di) ok = enabled(hit.i + di, hit.j + dj);
-      }
-      if (ok) {
-        const std::int32_t v = hit.j * nx + hit.i;
-        const std::int32_t h = v - hit.j;
-        const Px cxs[4] = {x0, x1, x0, x1};
-        const Px cys[4] = {y0, y0, y1, y1};
-        for (int c = 0; c < 4 && ok; ++c) {
-          ok = clear(t.vedge[v], cxs[c], cys[c], -1) && clear(t.vedge[v + 1], cxs[c], cys[c], 1) &&
-               clear(t.hedge[h], cxs[c], cys[c], 1) && clear(t.hedge[h + nx - 1], cxs[c], cys[c], -1);
+      const Px cxs[4] = {x0, x1, x0, x1};
+      const Px cys[4] = {y0, y0, y1, y1};
+      if (!hit.extrapolated && neighbourhood_enabled(hit.i, hit.j)) {
+        if (bin_inside(hit.i, hit.j, cxs, cys, -1)) {
+          entry = static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(hit.cell_index) |
+                                                         flag_bit(hit.i, hit.j));
+        } else {
+          // A split across one edge of the centre's cell: the neighbour n
+          // across edge side `e` (0 left, 1 right, 2 bottom, 3 top), whose
+          // edge back to this cell is side `back`.
+          const std::int32_t di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1}, back[4] = {1, 0, 3, 2};
+          for (std::int32_t e = 0; e < 4 && entry == Table::kGridSlow; ++e) {
+            const std::int32_t ni = hit.i + di[e], nj = hit.j + dj[e];
+            if (ni < 0 || nj < 0 || ni > imax || nj > jmax) continue;
+            if (!neighbourhood_enabled(ni, nj) || flag_bit(ni, nj) != flag_bit(hit.i, hit.j)) continue;
+            if (!bin_inside(hit.i, hit.j, cxs, cys, e) || !bin_inside(ni, nj, cxs, cys, back[e])) continue;
+            // Base cell: left of a vertical edge (step +1), above a
+            // horizontal one (step -(nx-1)); see split_cell().
+            const std::int32_t bi = e == 0 ? ni : hit.i;
+            const std::int32_t bj = e == 3 ? nj : hit.j;
+            const std::int32_t edge = e < 2 ? bj * nx + bi + 1
+                                            : static_cast<std::int32_t>(Table::kMaxVEdges) + bj * (nx - 1) + bi;
+            entry = static_cast<typename Table::GridEntry>(
+                static_cast<std::uint32_t>(bj * (nx - 1) + bi) | flag_bit(hit.i, hit.j) | Table::kGridSplit |
+                (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
+          }
         }
       }
-      if (ok) entry = static_cast<typename Table::GridEntry>(hit.cell_index);
       if (hit.extrapolated) entry = detail::rim_bin_entry(t, x0, x1, y0, y1, clear);
       t.grid[by * t.grid_nx + bx] = entry;
     }

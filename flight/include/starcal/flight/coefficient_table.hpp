@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "starcal/common/crc32.hpp"
+#include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/stored_number.hpp"
@@ -94,15 +95,20 @@ struct EdgeLine {
   C c;
 };
 
-template <typename C, typename P>
-struct CellCoeffs {
-  C gx[4];  ///< Δx = gx0 + gx1·s + gx2·t + gx3·s·t (local form of eq. 8)
-  C gy[4];
-  P ax;     ///< the cell's origin node (i, j), copied here so that one index
-  P ay;     ///< reaches everything the bilinear term needs
-  P as;     ///< float/double only, derived at load: ax·inv_cell, ay·inv_cell, so
-  P at;     ///< that s = x·inv_cell - as is one multiply-add
+/// Word offsets of one cell's record in CoefficientTable::cell_words. The x
+/// and y coefficients of each term sit side by side, so that a vectorised
+/// float batch fetches both with one 64-bit gather (frame_corrector.hpp).
+struct CellWord {
+  static constexpr std::int32_t kCount = 12;
+  /// Δx = gx0 + gx1·s + gx2·t + gx3·s·t (eq. 8, local form), likewise Δy.
+  static constexpr std::int32_t gx(std::int32_t m) { return 2 * m; }
+  static constexpr std::int32_t gy(std::int32_t m) { return 2 * m + 1; }
+  static constexpr std::int32_t kAs = 8;   ///< float/double only, derived at load: ax·inv_cell and
+  static constexpr std::int32_t kAt = 9;   ///< ay·inv_cell, so that s = x·inv_cell - as is one multiply-add
+  static constexpr std::int32_t kAx = 10;  ///< the cell's origin node (i, j), copied here so that
+  static constexpr std::int32_t kAy = 11;  ///< one index reaches everything the term needs
 };
+static_assert(CellWord::gy(0) == CellWord::gx(0) + 1 && CellWord::kAt == CellWord::kAs + 1, "pairs adjacent");
 
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
 struct CoefficientTable {
@@ -154,31 +160,70 @@ struct CoefficientTable {
   // each node row (the ground's zone_correction uses the same means).
   Px col_mean_x[MaxNx]{};
   Px row_mean_y[MaxNy]{};
-  // Derived at load: the mesh edges as lines, for the cell walk.
-  Edge vedge[kMaxVEdges]{};
-  Edge hedge[kMaxHEdges]{};
-  CellCoeffs<Coef, Px> cell[kMaxCells]{};
+  // Derived at load: the mesh edges as lines, for the cell walk and the split
+  // bins of the lookup grid, vertical edges first (index j*nx + i), then
+  // horizontal ones (kMaxVEdges + j*(nx-1) + i), so that a grid entry names
+  // any edge with one index (kGridEdgeShift). Structure of arrays: a
+  // vectorised batch gathers each coefficient with one instruction.
+  static constexpr std::size_t kMaxEdges = kMaxVEdges + kMaxHEdges;
+  // a and b side by side (edge_ab[2k], edge_ab[2k + 1]): one 64-bit gather
+  // in the float batch.
+  typename Repr::EdgeA edge_ab[2u * kMaxEdges]{};
+  typename Repr::EdgeC edge_c[kMaxEdges]{};
+  Edge edge(std::int32_t k) const { return Edge{edge_ab[2 * k], edge_ab[2 * k + 1], edge_c[k]}; }
+  Edge vedge(std::int32_t k) const { return edge(k); }
+  Edge hedge(std::int32_t k) const { return edge(static_cast<std::int32_t>(kMaxVEdges) + k); }
+  void set_edge(std::int32_t k, const Edge& e) {
+    edge_ab[2 * k] = e.a;
+    edge_ab[2 * k + 1] = e.b;
+    edge_c[k] = e.c;
+  }
+  // Per cell, CellWord::kCount words (the bilinear coefficients and the
+  // origin node; Coef and Px are one type in every representation), one flat
+  // array so that one index reaches a cell's record and a vectorised batch
+  // can gather from it: cell_words[ci * CellWord::kCount + CellWord::gx(m)].
+  static_assert(std::is_same<Coef, Px>::value, "cell words hold coefficients and positions");
+  Coef cell_words[kMaxCells * static_cast<std::size_t>(CellWord::kCount)]{};
+  Coef* cell(std::size_t ci) { return cell_words + ci * static_cast<std::size_t>(CellWord::kCount); }
+  const Coef* cell(std::size_t ci) const { return cell_words + ci * static_cast<std::size_t>(CellWord::kCount); }
   std::uint8_t cell_flags[kMaxCells]{};
 
   // Derived at load (build_lookup_grid, cell_lookup.hpp): a lookup grid over
   // the detector [det_lo, det_hi) in square-ish bins of 2^grid_kx x 2^grid_ky
-  // px. A bin whose whole (slightly enlarged) rectangle lies strictly inside
-  // one enabled cell, with enabled neighbours, records that cell; every other
-  // bin wholly outside the mesh within one rim-rule interval records the rim
-  // cell, extrapolated. Every other
-  // bin records kGridSlow and its stars take the exact lookup (affine guess,
-  // edge tests, walk, rim rule). Same cell either way; one load instead of
-  // the guess and the edge tests for most stars. Row-major, grid_nx per row.
-  static constexpr std::size_t kGridCapX = 8u * MaxNx < 128u ? 8u * MaxNx : 128u;
-  static constexpr std::size_t kGridCapY = 8u * MaxNy < 128u ? 8u * MaxNy : 128u;
-  // Entry: cell index in bits 0-14, bit 15 = extrapolated (a bin wholly
-  // outside the mesh, within one rim-rule index interval); an index field
-  // >= kMaxCells (kGridSlow) sends the star to the exact lookup.
-  using GridEntry = std::uint16_t;
-  static constexpr GridEntry kGridSlow = 0xFFFFu;
-  static constexpr std::uint32_t kGridCellMask = 0x7FFFu;
-  static constexpr std::uint32_t kGridExtrapolated = 0x8000u;
-  static_assert(kMaxCells < kGridCellMask, "cell index must fit a grid entry");
+  // px, so that most stars find their cell with one load. A bin records
+  //   - one cell, when its (slightly enlarged) rectangle lies strictly inside
+  //     that enabled cell, with enabled neighbours;
+  //   - a split: two neighbouring cells and the one mesh edge between them,
+  //     when the rectangle lies inside their union and crosses only that
+  //     edge: the star takes `cell` when side(edge) > 0, `cell + step` when
+  //     side(edge) < 0 (step +1 across a vertical edge, -(nx-1) across a
+  //     horizontal one), and the exact lookup on a tie;
+  //   - the rim cell, extrapolated, when the rectangle is wholly outside the
+  //     mesh within one rim-rule interval;
+  //   - kGridSlow otherwise: the exact lookup (affine guess, edge tests, walk,
+  //     rim rule).
+  // Same cell as the exact lookup in every case. Row-major, grid_nx per row.
+  // Bins per axis: 8 per mesh column up to 128, plus one so that a detector
+  // of 2^n px gets 2^n / bin + 1 bins at the finer power of two (W = 1024 at
+  // capacity >= 16: 8-px bins, 129 of them). Finer bins leave fewer stars to
+  // the exact lookup (only bins crossed by two edges or the mesh border).
+  static constexpr std::size_t kGridCapX = (8u * MaxNx < 128u ? 8u * MaxNx : 128u) + 1u;
+  static constexpr std::size_t kGridCapY = (8u * MaxNy < 128u ? 8u * MaxNy : 128u) + 1u;
+  // Entry: bits 0-13 cell index (kGridSlow: none), bit 14 extrapolated, bit 15
+  // flagged cell (both bits are the star's status flags as they stand), bit 16
+  // split, bits 17-31 the split edge's index in `edges`.
+  using GridEntry = std::uint32_t;
+  static constexpr std::uint32_t kGridCellMask = 0x3FFFu;
+  static constexpr GridEntry kGridSlow = kGridCellMask;
+  static constexpr std::uint32_t kGridStatusShift = 14u;
+  static constexpr std::uint32_t kGridExtrapolated = 1u << 14;
+  static constexpr std::uint32_t kGridFlagged = 1u << 15;
+  static constexpr std::uint32_t kGridSplit = 1u << 16;
+  static constexpr std::uint32_t kGridEdgeShift = 17u;
+  static_assert(kMaxCells < kGridSlow, "cell index must fit a grid entry");
+  static_assert(kMaxVEdges + kMaxHEdges <= (1u << (32u - kGridEdgeShift)), "edge index must fit a grid entry");
+  static_assert(common::kStarExtrapolated == 1u && common::kStarFlaggedCell == 2u,
+                "grid entry status bits are the star status flags");
   std::int32_t grid_kx = 0, grid_ky = 0;  ///< bin width / height = 2^k px
   std::int32_t grid_nx = 0, grid_ny = 0;  ///< bins used per row / column (0: no grid)
   Px grid_inv_wx{}, grid_inv_wy{};        ///< float only: 2^-k exactly
@@ -237,16 +282,14 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   s = crc_feed(s, t.node_y, nodes);
   s = crc_feed(s, t.col_mean_x, dims_ok ? nx : 0u);
   s = crc_feed(s, t.row_mean_y, dims_ok ? ny : 0u);
-  s = crc_feed(s, t.vedge, dims_ok ? nx * (ny - 1u) : 0u);
-  s = crc_feed(s, t.hedge, dims_ok ? (nx - 1u) * ny : 0u);
-  for (std::size_t c = 0; c < cells; ++c) {  // bounded by kMaxCells
-    s = crc_feed(s, t.cell[c].gx, 4);
-    s = crc_feed(s, t.cell[c].gy, 4);
-    s = crc_feed(s, &t.cell[c].ax, 1);
-    s = crc_feed(s, &t.cell[c].ay, 1);
-    s = crc_feed(s, &t.cell[c].as, 1);
-    s = crc_feed(s, &t.cell[c].at, 1);
-  }
+  using TableT = CoefficientTable<Scalar, MaxNx, MaxNy>;
+  const std::size_t vedges = dims_ok ? nx * (ny - 1u) : 0u;
+  const std::size_t hedges = dims_ok ? (nx - 1u) * ny : 0u;
+  s = crc_feed(s, t.edge_ab, 2u * vedges);
+  s = crc_feed(s, t.edge_c, vedges);
+  s = crc_feed(s, t.edge_ab + 2u * TableT::kMaxVEdges, 2u * hedges);
+  s = crc_feed(s, t.edge_c + TableT::kMaxVEdges, hedges);
+  s = crc_feed(s, t.cell_words, cells * static_cast<std::size_t>(CellWord::kCount));
   s = crc_feed(s, t.cell_flags, cells);
   const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};
   s = crc_feed(s, gdims, 4);

@@ -60,41 +60,15 @@ namespace starcal::flight {
 /// clamped to this and the number actually processed is returned.
 inline constexpr std::size_t kMaxBatchStars = 4096u;
 
-/// The floating-point path (double or float).
-template <typename T, std::size_t NX, std::size_t NY,
-          typename = std::enable_if_t<std::is_floating_point<T>::value>>
-inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
-  using Table = CoefficientTable<T, NX, NY>;
-  common::StarStatus st = common::kStarOk;
-  std::uint32_t ci = 0;
-  // One range test covers NaN too (every comparison with NaN is false).
-  if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
-    ci = grid_entry(t, x, y);
-  } else {
-    if (!(std::isfinite(x) && std::isfinite(y))) {
-      CorrectedStar<T, T> bad;
-      bad.x_px = x;
-      bad.y_px = y;
-      bad.status = common::kStarNonFinite;
-      return bad;
-    }
-    // Off the detector: flagged, and corrected at the nearest point of the
-    // box [-W/4, 1.25W] x [-H/4, 1.25H] (as in fixed point), so that even an
-    // absurd finite centroid gets a finite unit vector.
-    st |= common::kStarOffDetector;
-    x = x < t.box_lo_x ? t.box_lo_x : (x > t.box_hi_x ? t.box_hi_x : x);
-    y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
-    ci = Table::kGridSlow;
-  }
-  if ((ci & Table::kGridCellMask) < Table::kMaxCells) {
-    st |= static_cast<common::StarStatus>(ci >> 15);  // kGridExtrapolated -> kStarExtrapolated
-    ci &= Table::kGridCellMask;
-  } else {
-    const CellHit hit = locate_cell(t, x, y);
-    ci = static_cast<std::uint32_t>(hit.cell_index);
-    if (hit.extrapolated) st |= common::kStarExtrapolated;
-  }
+namespace detail {
 
+/// Eq. 7, 8 and 10 for a centroid (x, y) in cell ci with status st so far
+/// (floating point). The one body of the correction: correct_star() and the
+/// frame batch (frame_corrector.hpp) both call it, so that they agree bit for
+/// bit and a batch loop over it vectorises (no branch, no call).
+template <bool kPairLoads = false, typename T, std::size_t NX, std::size_t NY>
+STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T, NX, NY>& t, T x, T y,
+                                                      std::uint32_t ci, common::StarStatus st) {
   // Eq. 7, re-associated around the shared squares so that both dependency
   // chains are short:  Δ = xn·(r0 + r2·xn + r3·yn + r5·xn² + r7·yn²)
   //                      + yn·(r1 + r4·yn + r6·xn² + r8·yn²)
@@ -111,13 +85,22 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   const T dpx = xn * pax + yn * pbx;
   const T dpy = xn * pay + yn * pby;
 
-  // Eq. 8 in the cell's local form.
-  if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
-  const CellCoeffs<T, T>& g = t.cell[ci];
-  const T s = x * t.inv_cell - g.as;
-  const T u = y * t.inv_cell - g.at;
-  const T dcx = (g.gx[0] + g.gx[1] * s) + u * (g.gx[2] + g.gx[3] * s);
-  const T dcy = (g.gy[0] + g.gy[1] * s) + u * (g.gy[2] + g.gy[3] * s);
+  // Eq. 8 in the cell's local form (the layout keeps gxm, gym adjacent and
+  // as, at adjacent; static_asserts in coefficient_table.hpp). Indexed from the flat array with a
+  // 32-bit index: the form a vectorising compiler turns into gathers; with
+  // kPairLoads (the float batch) each x/y coefficient pair is one 64-bit load.
+  const auto& w = t.cell_words;
+  const std::int32_t c = static_cast<std::int32_t>(ci) * CellWord::kCount;
+  T gx0, gy0, gx1, gy1, gx2, gy2, gx3, gy3, as, at;
+  load_pair<kPairLoads>(w, c + CellWord::gx(0), gx0, gy0);
+  load_pair<kPairLoads>(w, c + CellWord::gx(1), gx1, gy1);
+  load_pair<kPairLoads>(w, c + CellWord::gx(2), gx2, gy2);
+  load_pair<kPairLoads>(w, c + CellWord::gx(3), gx3, gy3);
+  load_pair<kPairLoads>(w, c + CellWord::kAs, as, at);
+  const T s = x * t.inv_cell - as;
+  const T u = y * t.inv_cell - at;
+  const T dcx = (gx0 + gx1 * s) + u * (gx2 + gx3 * s);
+  const T dcy = (gy0 + gy1 * s) + u * (gy2 + gy3 * s);
 
   const T xc = x + (dpx + dcx);
   const T yc = y + (dpy + dcy);
@@ -136,6 +119,45 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   return r;
 }
 
+}  // namespace detail
+
+/// The floating-point path (double or float).
+template <typename T, std::size_t NX, std::size_t NY,
+          typename = std::enable_if_t<std::is_floating_point<T>::value>>
+inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
+  using Table = CoefficientTable<T, NX, NY>;
+  common::StarStatus st = common::kStarOk;
+  std::uint32_t e = Table::kGridSlow;
+  // One range test covers NaN too (every comparison with NaN is false).
+  if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
+    e = grid_entry(t, x, y);
+  } else {
+    if (!(std::isfinite(x) && std::isfinite(y))) {
+      CorrectedStar<T, T> bad;
+      bad.x_px = x;
+      bad.y_px = y;
+      bad.status = common::kStarNonFinite;
+      return bad;
+    }
+    // Off the detector: flagged, and corrected at the nearest point of the
+    // box [-W/4, 1.25W] x [-H/4, 1.25H] (as in fixed point), so that even an
+    // absurd finite centroid gets a finite unit vector.
+    st |= common::kStarOffDetector;
+    x = x < t.box_lo_x ? t.box_lo_x : (x > t.box_hi_x ? t.box_hi_x : x);
+    y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
+  }
+  std::uint32_t ci = grid_cell(t, e, x, y);
+  if (ci != Table::kGridSlow) {
+    st |= static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u);
+  } else {
+    const CellHit hit = locate_cell(t, x, y);
+    ci = static_cast<std::uint32_t>(hit.cell_index);
+    if (hit.extrapolated) st |= common::kStarExtrapolated;
+    if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
+  }
+  return detail::correct_in_cell(t, x, y, ci, st);
+}
+
 /// The fixed-point path (see the range analysis above). No float anywhere.
 template <std::size_t NX, std::size_t NY>
 inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx xin,
@@ -147,9 +169,9 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   std::int64_t x = xin.raw();
   std::int64_t y = yin.raw();
   using Table = CoefficientTable<FixedPx, NX, NY>;
-  std::uint32_t ci = Table::kGridSlow;
+  std::uint32_t e = Table::kGridSlow;
   if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
-    ci = grid_entry(t, xin.raw(), yin.raw());
+    e = grid_entry(t, xin.raw(), yin.raw());
   } else {
     st |= common::kStarOffDetector;
     x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);
@@ -178,23 +200,25 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   // Eq. 8, local form, Q20.
   const std::int32_t xi = static_cast<std::int32_t>(x);
   const std::int32_t yi = static_cast<std::int32_t>(y);
-  if ((ci & Table::kGridCellMask) < Table::kMaxCells) {
-    st |= static_cast<common::StarStatus>(ci >> 15);  // kGridExtrapolated -> kStarExtrapolated
-    ci &= Table::kGridCellMask;
+  std::uint32_t ci = grid_cell(t, e, xi, yi);
+  if (ci != Table::kGridSlow) {
+    st |= static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u);
   } else {
     const CellHit hit = locate_cell(t, xi, yi);
     ci = static_cast<std::uint32_t>(hit.cell_index);
     if (hit.extrapolated) st |= common::kStarExtrapolated;
+    if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
   }
-  if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
-  const CellCoeffs<std::int32_t, std::int32_t>& g = t.cell[ci];
+  const std::int32_t* g = t.cell(ci);
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
-  const std::int64_t s = fx::clamp_i64(round_shift((x - g.ax) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
-  const std::int64_t u = fx::clamp_i64(round_shift((y - g.ay) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
+  const std::int64_t s = fx::clamp_i64(round_shift((x - g[CellWord::kAx]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
+  const std::int64_t u = fx::clamp_i64(round_shift((y - g[CellWord::kAy]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
   const std::int64_t su = round_shift(s * u, 20);
-  const std::int64_t dcx = g.gx[0] + round_shift(g.gx[1] * s + g.gx[2] * u + g.gx[3] * su, 20);
-  const std::int64_t dcy = g.gy[0] + round_shift(g.gy[1] * s + g.gy[2] * u + g.gy[3] * su, 20);
+  const std::int64_t dcx =
+      g[CellWord::gx(0)] + round_shift(g[CellWord::gx(1)] * s + g[CellWord::gx(2)] * u + g[CellWord::gx(3)] * su, 20);
+  const std::int64_t dcy =
+      g[CellWord::gy(0)] + round_shift(g[CellWord::gy(1)] * s + g[CellWord::gy(2)] * u + g[CellWord::gy(3)] * su, 20);
 
   constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
   const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20

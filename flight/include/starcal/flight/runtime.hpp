@@ -7,6 +7,8 @@
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/corrector.hpp"
 #include "starcal/flight/fixed.hpp"
+#include "starcal/flight/frame_corrector.hpp"
+#include "starcal/flight/star_frame.hpp"
 #include "starcal/flight/star_vector.hpp"
 #include "starcal/flight/table_decoder.hpp"
 #include "starcal/flight/table_store.hpp"

@@ -198,16 +198,16 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   }
   for (std::size_t c = 0; c < cells; ++c) {
     for (std::size_t m = 0; m < 4u; ++m) {
-      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + m), t.cell[c].gx[m]));
-      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + 4u + m), t.cell[c].gy[m]));
+      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + m), t.cell(c)[CellWord::gx(static_cast<std::int32_t>(m))]));
+      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + 4u + m), t.cell(c)[CellWord::gy(static_cast<std::int32_t>(m))]));
     }
     const std::uint8_t flags = bytes[g.flags_offset + c];
     if ((flags & ~0x03u) != 0u) return TableStatus::kOutOfRange;
     t.cell_flags[c] = flags;
     if ((flags & 0x02u) != 0u) {  // kCellDisabled: the polynomial alone applies
       for (std::size_t m = 0; m < 4u; ++m) {
-        t.cell[c].gx[m] = typename Table::Coef{};
-        t.cell[c].gy[m] = typename Table::Coef{};
+        t.cell(c)[CellWord::gx(static_cast<std::int32_t>(m))] = typename Table::Coef{};
+        t.cell(c)[CellWord::gy(static_cast<std::int32_t>(m))] = typename Table::Coef{};
       }
     }
   }
@@ -265,14 +265,14 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     return e;
   };
   for (std::int32_t j = 0; j + 1 < ny; ++j) {
-    for (std::int32_t i = 0; i < nx; ++i) t.vedge[j * nx + i] = make_edge(j * nx + i, (j + 1) * nx + i);
+    for (std::int32_t i = 0; i < nx; ++i) t.set_edge(j * nx + i, make_edge(j * nx + i, (j + 1) * nx + i));
     for (std::int32_t i = 0; i + 1 < nx; ++i) {
-      t.cell[j * (nx - 1) + i].ax = t.node_x[j * nx + i];
-      t.cell[j * (nx - 1) + i].ay = t.node_y[j * nx + i];
+      t.cell(static_cast<std::size_t>(j * (nx - 1) + i))[CellWord::kAx] = t.node_x[j * nx + i];
+      t.cell(static_cast<std::size_t>(j * (nx - 1) + i))[CellWord::kAy] = t.node_y[j * nx + i];
     }
   }
   for (std::int32_t j = 0; j < ny; ++j) {
-    for (std::int32_t i = 0; i + 1 < nx; ++i) t.hedge[j * (nx - 1) + i] = make_edge(j * nx + i, j * nx + i + 1);
+    for (std::int32_t i = 0; i + 1 < nx; ++i) t.set_edge(static_cast<std::int32_t>(Table::kMaxVEdges) + j * (nx - 1) + i, make_edge(j * nx + i, j * nx + i + 1));
   }
 
   // Column and row means for the rim rule (same summation order as the ground).
@@ -376,8 +376,8 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     t.centre_ys = t.centre_y * t.inv_scale;
     t.f_sq = t.f * t.f;
     for (std::size_t c = 0; c < static_cast<std::size_t>((nx - 1) * (ny - 1)); ++c) {  // bounded by kMaxCells
-      t.cell[c].as = t.cell[c].ax * t.inv_cell;
-      t.cell[c].at = t.cell[c].ay * t.inv_cell;
+      t.cell(c)[CellWord::kAs] = t.cell(c)[CellWord::kAx] * t.inv_cell;
+      t.cell(c)[CellWord::kAt] = t.cell(c)[CellWord::kAy] * t.inv_cell;
     }
   }
   build_lookup_grid(t);

@@ -1,0 +1,138 @@
+// The frame batch: a frame of centroids corrected into a StarFrame (SoA), with
+// answers bit-identical to correct_star() star by star.
+//
+// Why a second batch: correct_batch() is a loop over correct_star(), whose
+// per-star branches (grid bin, split edge, exact lookup, off-detector clamp)
+// keep a compiler from vectorising it. Here the common case is one
+// branch-free loop over the frame:
+//   pass 1, every star: grid bin -> entry -> cell (split edges resolved by
+//          their side test, split_cell()), then eq. 7, 8, 10 through the same
+//          detail::correct_in_cell() as correct_star(); stars whose cell the
+//          grid cannot give (slow bins, ties on a split edge, off-detector or
+//          non-finite centroids) are marked;
+//   pass 2, the marked stars only: correct_star(), the exact path.
+// With vector gathers (AVX2, AVX-512, SVE) g++ and clang vectorise pass 1 at
+// -O3 (or -O2 -ftree-vectorize) with -fno-math-errno (so that sqrt is one
+// instruction); without them it is a plain loop of the same cost as
+// correct_batch(). Fixed point takes the scalar loop: 64-bit products do not
+// vectorise usefully.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "starcal/flight/cell_lookup.hpp"
+#include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/corrector.hpp"
+#include "starcal/flight/star_frame.hpp"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define STARCAL_RESTRICT __restrict__
+#else
+#define STARCAL_RESTRICT
+#endif
+// The pass-1 loop carries no dependence between stars (outputs are written
+// once, at index k, and are never read in the loop); g++ cannot prove it
+// through the table's gathers, so it is told.
+#if defined(__clang__)
+#define STARCAL_INDEPENDENT_LOOP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define STARCAL_INDEPENDENT_LOOP _Pragma("GCC ivdep")
+#else
+#define STARCAL_INDEPENDENT_LOOP
+#endif
+
+namespace starcal::flight {
+
+namespace detail {
+
+/// Pass-1 marker in StarFrame::status: the star needs the exact path. Never a
+/// final status (pass 2 overwrites every marked star).
+inline constexpr std::uint16_t kFrameRedo = 0x8000u;
+
+template <typename Frame, typename Star>
+inline void store_star(Frame& out, std::size_t k, const Star& r) {
+  out.x_px[k] = r.x_px;
+  out.y_px[k] = r.y_px;
+  out.vx[k] = r.v.x;
+  out.vy[k] = r.v.y;
+  out.vz[k] = r.v.z;
+  out.status[k] = r.status;
+}
+
+/// Pass 1 of correct_frame() (floating point). Its own function so that the
+/// restrict-qualified parameters tell the compiler that the outputs alias
+/// neither the inputs nor the table (else it cannot vectorise the loop).
+template <typename T, std::size_t NX, std::size_t NY>
+inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, const T* STARCAL_RESTRICT x,
+                       const T* STARCAL_RESTRICT y, std::size_t n, T* STARCAL_RESTRICT ox, T* STARCAL_RESTRICT oy,
+                       T* STARCAL_RESTRICT ovx, T* STARCAL_RESTRICT ovy, T* STARCAL_RESTRICT ovz,
+                       std::uint16_t* STARCAL_RESTRICT ost) {
+  using Table = CoefficientTable<T, NX, NY>;
+  const Table& t = *tp;
+  const T lo_x = t.det_lo_x, hi_x = t.det_hi_x, lo_y = t.det_lo_y, hi_y = t.det_hi_y;
+  const T bin_max_x = static_cast<T>(t.grid_nx - 1), bin_max_y = static_cast<T>(t.grid_ny - 1);
+  const std::int32_t grid_nx = t.grid_nx;
+  STARCAL_INDEPENDENT_LOOP
+  for (std::size_t k = 0; k < n; ++k) {
+    const T xk = x[k];
+    const T yk = y[k];
+    // false for NaN; & rather than && keeps it one vector mask
+    const bool on = (xk >= lo_x) & (xk < hi_x) & (yk >= lo_y) & (yk < hi_y);
+    // Bin of the star, clamped into the grid (NaN -> 0): every lane reads a
+    // valid entry; off-detector lanes are redone in pass 2.
+    T bx = (xk - lo_x) * t.grid_inv_wx;
+    T by = (yk - lo_y) * t.grid_inv_wy;
+    bx = bx > T(0) ? bx : T(0);
+    by = by > T(0) ? by : T(0);
+    bx = bx < bin_max_x ? bx : bin_max_x;
+    by = by < bin_max_y ? by : bin_max_y;
+    // Loaded unconditionally (a masked gather is slower or unsupported), then
+    // replaced for off-detector lanes.
+    const std::uint32_t entry = t.grid[static_cast<std::int32_t>(by) * grid_nx + static_cast<std::int32_t>(bx)];
+    const std::uint32_t e = on ? entry : Table::kGridSlow;
+    const std::uint32_t split = split_cell<true>(t, e, xk, yk);
+    // A bitwise select: with ?: the compiler sinks split_cell() into a branch
+    // and its gathers become masked loads, which it does not vectorise.
+    static_assert(Table::kGridSplit == (1u << 16), "split bit");
+    const std::uint32_t use_split = 0u - ((e >> 16) & 1u);  // kGridSplit -> all ones
+    const std::uint32_t ci = (split & use_split) | (e & Table::kGridCellMask & ~use_split);
+    const bool redo = ci == Table::kGridSlow;
+    // Masked so that the compiler knows the index range and gathers with
+    // 32-bit indices (else it widens the index arithmetic to 64 bits).
+    const std::uint32_t cell = (redo ? 0u : ci) & Table::kGridCellMask;
+    const CorrectedStar<T, T> r = detail::correct_in_cell<true>(
+        t, xk, yk, cell, static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u));
+    ox[k] = r.x_px;
+    oy[k] = r.y_px;
+    ovx[k] = r.v.x;
+    ovy[k] = r.v.y;
+    ovz[k] = r.v.z;
+    ost[k] = redo ? kFrameRedo : r.status;
+  }
+}
+
+}  // namespace detail
+
+/// Corrects min(count, Capacity) centroids x[k], y[k] into out (out.count is
+/// set); returns how many were processed (the caller loops for more).
+template <typename Scalar, std::size_t NX, std::size_t NY, std::size_t Capacity>
+inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, const Scalar* x, const Scalar* y, std::size_t count,
+                                 StarFrame<Scalar, Capacity>& out) {
+  out.count = 0u;
+  if (x == nullptr || y == nullptr) return 0u;
+  const std::size_t n = count < Capacity ? count : Capacity;
+  if constexpr (TableRepr<Scalar>::kFixed) {
+    for (std::size_t k = 0; k < n; ++k) detail::store_star(out, k, correct_star(t, x[k], y[k]));
+  } else {
+    detail::frame_pass(&t, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (out.status[k] == detail::kFrameRedo) detail::store_star(out, k, correct_star(t, x[k], y[k]));
+    }
+  }
+  out.count = n;
+  return n;
+}
+
+}  // namespace starcal::flight
