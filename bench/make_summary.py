@@ -137,6 +137,10 @@ def main():
                            "note": "per star, counted from flight/corrector.hpp and frame_corrector.hpp: the correction, the bin index and the split-edge test; sqrt and divide count 1 each"}
     S["floor_batch_ns"] = {k: (round(S["flops_per_star"][k] / peak[k], 3) if peak.get(k) else None) for k in ("f64", "f32")}
     S["floor_batch_ns"]["fixed"] = None
+    # The loads the frame's pass 1 needs per star, through data-dependent
+    # indices (vector gathers), timed alone: bench/lookup_floor.cpp.
+    S["lookup_floor_batch_ns"] = {"f32": per_star(b, "floor/lookup/f32"), "f64": None, "fixed": None,
+                                  "note": "bench/lookup_floor.cpp: 1 grid entry + 1 split edge + 5 coefficient pairs per star, gathered, no arithmetic"}
 
     S["fitter"] = {name: {"median_ms": round(r["real_ns"] / 1e6, 3)} for name, r in fit.items()}
     S["fitter"]["note"] = "bench/bench_fitter.cpp (issue 2): fit of a 30x30-node campaign"
@@ -151,6 +155,8 @@ def main():
         "opencv_batch_fastest_over_starcal_batch_f32": ratio(ocb_fast, sb["f32"]),
         "opencv_batch_fastest_over_starcal_batch_aos_f32": ratio(ocb_fast, S["starcal_batch_aos_ns"]["f32"]),
         "starcal_batch_f32_over_floor": ratio(sb["f32"], S["floor_batch_ns"]["f32"]),
+        "starcal_batch_f32_over_lookup_floor": ratio(sb["f32"], S["lookup_floor_batch_ns"]["f32"]),
+        "lookup_floor_over_flop_floor_f32": ratio(S["lookup_floor_batch_ns"]["f32"], S["floor_batch_ns"]["f32"]),
         "opencv_batch_fastest_over_starcal_call_f64": ratio(ocb_fast, call64),
         "opencv_call_fastest_over_starcal_call_f64": ratio(occ_fast, call64),
         "naive_over_starcal_call_f64": ratio(S["naive_ns"]["f64"], call64),

@@ -24,6 +24,7 @@ target_compile_options(starcal_ground PUBLIC -march=${STARCAL_BENCH_MARCH})
 add_executable(starcal_bench
   ${STARCAL_PERF_DIR}/bench_main.cpp
   ${STARCAL_PERF_DIR}/peak_flops.cpp
+  ${STARCAL_PERF_DIR}/lookup_floor.cpp
   ${STARCAL_PERF_DIR}/fixture.cpp
   ${STARCAL_PERF_DIR}/opencv_peer.cpp
   ${STARCAL_PERF_DIR}/bench_peers.cpp
@@ -65,9 +66,10 @@ set_tests_properties(bench.timings PROPERTIES LABELS bench FIXTURES_SETUP bench_
 
 if(TARGET starcal_bench_fitter)
   add_test(NAME bench.fitter
-    COMMAND starcal_bench_fitter --benchmark_filter=BM_FitCampaign30x30$ --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+    COMMAND starcal_bench_fitter --benchmark_filter=^BM_FitCampaign30x30/ --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
             --benchmark_out=${STARCAL_BENCH_OUT}/gbench_fitter.json --benchmark_out_format=json)
-  set_tests_properties(bench.fitter PROPERTIES LABELS bench FIXTURES_SETUP bench_fitter)
+  set_tests_properties(bench.fitter PROPERTIES LABELS bench FIXTURES_SETUP bench_fitter
+                       FAIL_REGULAR_EXPRESSION "Failed to match any benchmarks")
 endif()
 
 if(STARCAL_VALGRIND)

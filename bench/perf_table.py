@@ -61,8 +61,10 @@ def table(s):
     pk = s.get("peak_gflop_per_s", {})
     out += rows
     out.append("")
+    lf = s.get("lookup_floor_batch_ns", {}).get("f32")
     out.append(f"FLOPs per star: {fl.get('f32')} (batch floor {fmt(fb.get('f32'), 3)} ns float, {fmt(fb.get('f64'), 3)} ns double "
                f"at a measured peak of {fmt(pk.get('f32'))} / {fmt(pk.get('f64'))} GFLOP/s). "
+               f"Lookup floor (the frame's gathered table loads alone, bench/lookup_floor.cpp): {fmt(lf, 3)} ns float. "
                f"Instructions per star without FMA (x86-64): "
                + ", ".join(f"{names[k]} {fmt(s.get('instructions_per_star_no_fma', {}).get(k), 0)}" for k in ("f64", "f32", "fixed"))
                + ". Table load + verify: " + ", ".join(f"{names[k]} {fmt(s['load_verify_us'].get(k))} µs" for k in ("f64", "f32", "fixed")) + ".")

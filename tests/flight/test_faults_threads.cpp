@@ -15,6 +15,7 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
+#include "runtime_scalars.hpp"
 #include "test_faults_table.hpp"
 
 namespace {
@@ -26,14 +27,7 @@ using common::TableStatus;
 constexpr std::size_t kCap = 10;
 constexpr int kStars = 48;
 
-template <typename S>
-S to_scalar(double v) {
-  if constexpr (std::is_same<S, flight::FixedPx>::value) {
-    return flight::fixed_from_double<16>(v);
-  } else {
-    return static_cast<S>(v);
-  }
-}
+using starcal::testing::to_scalar;
 
 template <typename S>
 struct Frame {

@@ -16,6 +16,7 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
+#include "../flight/runtime_scalars.hpp"
 #include "../flight/synthetic_table.hpp"
 
 namespace sf = starcal::flight;
@@ -26,14 +27,7 @@ namespace {
 
 constexpr std::size_t kFrame = 2048;
 
-template <typename S>
-S to_scalar(double v) {
-  if constexpr (std::is_same<S, sf::FixedPx>::value) {
-    return sf::fixed_from_double<16>(v);
-  } else {
-    return static_cast<S>(v);
-  }
-}
+using st::to_scalar;
 
 template <typename V>
 bool same_bits(const V& a, const V& b) {
@@ -52,13 +46,6 @@ template <typename S, std::size_t N>
 Rig<S, N>& rig() {
   static Rig<S, N> r;  // large: static, not on the stack
   return r;
-}
-
-template <typename S>
-sc::ScalarKind kind_of() {
-  if constexpr (std::is_same<S, double>::value) return sc::ScalarKind::kF64;
-  if constexpr (std::is_same<S, float>::value) return sc::ScalarKind::kF32;
-  return sc::ScalarKind::kFixed;
 }
 
 /// Centroids that reach every branch: uniform over the detector, mesh nodes
@@ -97,7 +84,7 @@ std::vector<double> probe_points(const st::SyntheticModel& m, std::uint32_t seed
 template <typename S, std::size_t N>
 void expect_frame_equals_single(const st::SyntheticModel& m, std::uint32_t seed) {
   auto& r = rig<S, N>();
-  const auto bytes = st::pack(m, kind_of<S>());
+  const auto bytes = st::pack(m, st::stored_kind_of<S>());
   ASSERT_FALSE(bytes.empty());
   ASSERT_EQ(sf::decode_table(bytes.data(), bytes.size(), r.table), sc::TableStatus::kOk);
   std::vector<double> yd;
@@ -158,7 +145,7 @@ TYPED_TEST(FrameCorrector, EqualsCorrectStarWithFlaggedAndDisabledCells) {
 TYPED_TEST(FrameCorrector, CountCapacityAndNullPointers) {
   using S = TypeParam;
   auto& r = rig<S, 10>();
-  const auto bytes = st::pack(st::default_model(), kind_of<S>());
+  const auto bytes = st::pack(st::default_model(), st::stored_kind_of<S>());
   ASSERT_EQ(sf::decode_table(bytes.data(), bytes.size(), r.table), sc::TableStatus::kOk);
   for (std::size_t k = 0; k < kFrame + 8; ++k) {
     r.xs[k] = to_scalar<S>(0.37 * static_cast<double>(k % 2000));

@@ -28,6 +28,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include "starcal/common/status.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 
 // Hot-path helpers must inline into the per-star function (a call costs ~25
@@ -260,6 +261,24 @@ STARCAL_HOT_INLINE std::uint32_t grid_cell(const Table& t, std::uint32_t e, type
   return e & Table::kGridCellMask;
 }
 
+/// The cell of point (x, y) whose grid entry is e (kGridSlow for a point off
+/// the detector), adding its extrapolated / flagged-cell flags to st: the
+/// grid's answer when it has one, else the exact lookup.
+template <typename Table>
+STARCAL_HOT_INLINE std::uint32_t cell_of(const Table& t, std::uint32_t e, typename Table::Px x, typename Table::Px y,
+                                         common::StarStatus& st) {
+  const std::uint32_t ci = grid_cell(t, e, x, y);
+  if (ci != Table::kGridSlow) {
+    st = static_cast<common::StarStatus>(st | ((e >> Table::kGridStatusShift) & 3u));
+    return ci;
+  }
+  const CellHit hit = locate_cell(t, x, y);
+  const std::uint32_t exact = static_cast<std::uint32_t>(hit.cell_index);
+  if (hit.extrapolated) st = static_cast<common::StarStatus>(st | common::kStarExtrapolated);
+  if (t.cell_flags[exact] != 0u) st = static_cast<common::StarStatus>(st | common::kStarFlaggedCell);
+  return exact;
+}
+
 namespace detail {
 
 /// Grid entry of a bin [x0, x1] x [y0, y1] whose centre lies outside the
@@ -289,7 +308,10 @@ inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::P
   const typename Table::Px cxs[4] = {x0, x1, x0, x1};
   const typename Table::Px cys[4] = {y0, y0, y1, y1};
   for (std::int32_t j = 0; j <= jmax; ++j) {
+    // Row band of cells j (node rows j and j+1): a superset of every cell box.
+    if ((t.row_hi_y[j] < y0 && t.row_hi_y[j + 1] < y0) || (t.row_lo_y[j] > y1 && t.row_lo_y[j + 1] > y1)) continue;
     for (std::int32_t i = 0; i <= imax; ++i) {
+      if ((t.col_hi_x[i] < x0 && t.col_hi_x[i + 1] < x0) || (t.col_lo_x[i] > x1 && t.col_lo_x[i + 1] > x1)) continue;
       const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
       auto lo = [](auto p, auto q, auto r, auto s) {
         auto m = p < q ? p : q;
@@ -351,6 +373,22 @@ inline void build_lookup_grid(Table& t) {
     }
     n = (dim >> k) + 1;
   };
+  for (std::int32_t i = 0; i < nx; ++i) {  // column / row extents (rim_bin_entry)
+    t.col_lo_x[i] = t.col_hi_x[i] = t.node_x[i];
+    for (std::int32_t j = 1; j < ny; ++j) {
+      const Px v = t.node_x[j * nx + i];
+      t.col_lo_x[i] = v < t.col_lo_x[i] ? v : t.col_lo_x[i];
+      t.col_hi_x[i] = v > t.col_hi_x[i] ? v : t.col_hi_x[i];
+    }
+  }
+  for (std::int32_t j = 0; j < ny; ++j) {
+    t.row_lo_y[j] = t.row_hi_y[j] = t.node_y[j * nx];
+    for (std::int32_t i = 1; i < nx; ++i) {
+      const Px v = t.node_y[j * nx + i];
+      t.row_lo_y[j] = v < t.row_lo_y[j] ? v : t.row_lo_y[j];
+      t.row_hi_y[j] = v > t.row_hi_y[j] ? v : t.row_hi_y[j];
+    }
+  }
   pick(W, static_cast<std::int32_t>(Table::kGridCapX), t.grid_kx, t.grid_nx);
   pick(H, static_cast<std::int32_t>(Table::kGridCapY), t.grid_ky, t.grid_ny);
   // Always within the capacity: W, H <= 65535 and a capacity of >= 16 bins.

@@ -160,6 +160,13 @@ struct CoefficientTable {
   // each node row (the ground's zone_correction uses the same means).
   Px col_mean_x[MaxNx]{};
   Px row_mean_y[MaxNy]{};
+  // Derived at load, used only while building the lookup grid: the x extent
+  // of each node column and the y extent of each node row, so that a grid
+  // bin is tested only against the cells whose bands it meets.
+  Px col_lo_x[MaxNx]{};
+  Px col_hi_x[MaxNx]{};
+  Px row_lo_y[MaxNy]{};
+  Px row_hi_y[MaxNy]{};
   // Derived at load: the mesh edges as lines, for the cell walk and the split
   // bins of the lookup grid, vertical edges first (index j*nx + i), then
   // horizontal ones (kMaxVEdges + j*(nx-1) + i), so that a grid entry names

@@ -146,15 +146,7 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
     x = x < t.box_lo_x ? t.box_lo_x : (x > t.box_hi_x ? t.box_hi_x : x);
     y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
   }
-  std::uint32_t ci = grid_cell(t, e, x, y);
-  if (ci != Table::kGridSlow) {
-    st |= static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u);
-  } else {
-    const CellHit hit = locate_cell(t, x, y);
-    ci = static_cast<std::uint32_t>(hit.cell_index);
-    if (hit.extrapolated) st |= common::kStarExtrapolated;
-    if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
-  }
+  const std::uint32_t ci = cell_of(t, e, x, y, st);
   return detail::correct_in_cell(t, x, y, ci, st);
 }
 
@@ -200,15 +192,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   // Eq. 8, local form, Q20.
   const std::int32_t xi = static_cast<std::int32_t>(x);
   const std::int32_t yi = static_cast<std::int32_t>(y);
-  std::uint32_t ci = grid_cell(t, e, xi, yi);
-  if (ci != Table::kGridSlow) {
-    st |= static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u);
-  } else {
-    const CellHit hit = locate_cell(t, xi, yi);
-    ci = static_cast<std::uint32_t>(hit.cell_index);
-    if (hit.extrapolated) st |= common::kStarExtrapolated;
-    if (t.cell_flags[ci] != 0u) st |= common::kStarFlaggedCell;
-  }
+  const std::uint32_t ci = cell_of(t, e, xi, yi, st);
   const std::int32_t* g = t.cell(ci);
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
