@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """summary.json (issue 5) -> the README's performance table (markdown).
 
-Prints the table; and, unless --no-readme, writes it into README.md between
-<!-- perf-table:begin --> and <!-- perf-table:end --> when both markers exist.
+Prints the table; and, unless --no-readme, writes it into README.md and
+docs/performance.md between <!-- perf-table:begin --> and
+<!-- perf-table:end -->, and the issue's targets (summary["targets"]) into
+docs/performance.md between <!-- perf-targets:begin --> and
+<!-- perf-targets:end -->, where the markers exist.
 
-usage: perf_table.py build/bench/bench/summary.json [--readme README.md] [--no-readme]
+usage: perf_table.py build/bench/bench/summary.json [--readme README.md] [--doc docs/performance.md] [--no-readme]
 """
 import argparse
 import json
@@ -75,28 +78,54 @@ def table(s):
     return "\n".join(out) + "\n"
 
 
+def targets(s):
+    out = ["| target (issue 5) | measured | required | met |", "|---|---:|---:|---|"]
+    for t in s.get("targets", []):
+        v = t["value"]
+        shown = ("yes" if v else "no") if isinstance(v, bool) else fmt(v)
+        met = "—" if t["met"] is None else ("yes" if t["met"] else "**no**")
+        out.append(f"| {t['target']} | {shown} | {t['required']} | {met} |")
+    m = s.get("machine", {})
+    ctx = m.get("gbench_context", {})
+    out.append("")
+    out.append(f"Run: {ctx.get('date', '?')}, {m.get('cpu', '?')}, {ctx.get('num_cpus', '?')} cores at "
+               f"{ctx.get('mhz_per_cpu', '?')} MHz, load average {', '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}.")
+    return "\n".join(out) + "\n"
+
+
+def splice(path, begin, end, md):
+    if not os.path.exists(path):
+        return
+    with open(path) as f:
+        text = f.read()
+    b, e = text.find(begin), text.find(end)
+    if b < 0 or e < b:
+        return
+    new = text[: b + len(begin)] + "\n" + md + text[e:]
+    if new != text:
+        with open(path, "w") as f:
+            f.write(new)
+        sys.stderr.write(f"perf_table: updated {os.path.normpath(path)}\n")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("summary")
     ap.add_argument("--readme", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "README.md"))
+    ap.add_argument("--doc", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "performance.md"))
     ap.add_argument("--no-readme", action="store_true")
     args = ap.parse_args()
     with open(args.summary) as f:
         s = json.load(f)
     md = table(s)
     sys.stdout.write(md)
-    if args.no_readme or not os.path.exists(args.readme):
+    tg = targets(s)
+    sys.stdout.write("\n" + tg)
+    if args.no_readme:
         return
-    with open(args.readme) as f:
-        text = f.read()
-    b, e = text.find(BEGIN), text.find(END)
-    if b < 0 or e < b:
-        return
-    new = text[: b + len(BEGIN)] + "\n" + md + text[e:]
-    if new != text:
-        with open(args.readme, "w") as f:
-            f.write(new)
-        sys.stderr.write(f"perf_table: updated {os.path.normpath(args.readme)}\n")
+    splice(args.readme, BEGIN, END, md)
+    splice(args.doc, BEGIN, END, md)
+    splice(args.doc, "<!-- perf-targets:begin -->", "<!-- perf-targets:end -->", tg)
 
 
 if __name__ == "__main__":

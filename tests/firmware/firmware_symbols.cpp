@@ -61,6 +61,8 @@ int main() {
       y[k] = static_cast<float>(starcal_golden_stars_f64[k].y_px);
     }
     if (fl::correct_batch(*t, x, y, kN, out) != kN) ++bad;
+    static fl::StarFrame<float, kN> frame;
+    if (fl::correct_frame(*t, x, y, kN, frame) != kN) ++bad;
     if (store_f32.verify() != starcal::common::TableStatus::kOk) ++bad;
   }
 #endif
@@ -76,6 +78,8 @@ int main() {
       y[k] = fl::FixedPx::from_raw(static_cast<std::int32_t>(k * 10u * 65536u + 54321u));
     }
     if (fl::correct_batch(*t, x, y, kN, out) != kN) ++bad;
+    static fl::StarFrame<fl::FixedPx, kN> frame;
+    if (fl::correct_frame(*t, x, y, kN, frame) != kN) ++bad;
     if (store_fixed.verify() != starcal::common::TableStatus::kOk) ++bad;
   }
 #endif

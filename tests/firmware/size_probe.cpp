@@ -24,6 +24,10 @@ using starcal::common::TableStatus;
   extern "C" std::size_t starcal_probe_batch_##S(const Store_##S::Table* t, const T* x, const T* y,          \
                                                  std::size_t n, Out_##S* out) {                              \
     return fl::correct_batch(*t, x, y, n, out);                                                               \
+  }                                                                                                           \
+  extern "C" std::size_t starcal_probe_frame_##S(const Store_##S::Table* t, const T* x, const T* y,          \
+                                                 std::size_t n, fl::StarFrame<T, 64>* out) {                 \
+    return fl::correct_frame(*t, x, y, n, *out);                                                              \
   }
 
 #if STARCAL_PROBE_F64
