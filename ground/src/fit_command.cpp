@@ -70,26 +70,24 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
       throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder (report " + o.report.string() + ")");
     }
   }
-  // Write: table, plots, then the report; undo on failure.
+  // Stage every output completely beside its target, then rename them all:
+  // a failure before the renames (full disk, a folder in the way) leaves
+  // every earlier file exactly as it was.
   bool created_dir = false;
   try {
-    write_file_atomically(o.table, std::span<const std::uint8_t>(table));
-    r.written.push_back(o.table);
+    StagedOutputs out;
+    out.stage(o.table, std::span<const std::uint8_t>(table));
     std::error_code ec;
     if (!std::filesystem::exists(plots_dir)) {
       created_dir = std::filesystem::create_directories(plots_dir, ec);
       if (ec) throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder: " + ec.message());
     }
-    for (const auto& [name, svg] : plots) {
-      write_file_atomically(plots_dir / name, svg);
-      r.written.push_back(plots_dir / name);
-    }
-    write_file_atomically(o.report, report_text);
-    r.written.push_back(o.report);
+    for (const auto& [name, svg] : plots) out.stage(plots_dir / name, svg);
+    out.stage(o.report, report_text);
+    r.written = out.commit();
   } catch (...) {
     std::error_code ec;
-    for (const auto& p : r.written) std::filesystem::remove(p, ec);
-    if (created_dir) std::filesystem::remove(plots_dir, ec);
+    if (created_dir) std::filesystem::remove_all(plots_dir, ec);
     throw;
   }
   return r;

@@ -373,6 +373,25 @@ TEST_F(FitBadInput, ReportFailureKeepsAnEarlierTableAsItWas) {
   EXPECT_EQ(read_text(out_dir() / "t.bin"), "table of an earlier run") << "the earlier table was replaced";
 }
 
+TEST_F(FitBadInput, ReportPathThatIsAFolderKeepsAnEarlierTable) {
+  // The report's folder exists, so the up-front checks pass; the report path
+  // itself is a folder, so only writing it fails: after the table's bytes are
+  // ready but before any rename, so the earlier table must be untouched and
+  // no temporary left behind.
+  const auto camp = write_campaign(plain_text());
+  write_text(out_dir() / "t.bin", "table of an earlier run");
+  fs::create_directory(out_dir() / "r.json");
+  const RunResult r = run_cli("fit " + quote(camp) + " --table " + quote(out_dir() / "t.bin") + " --report " +
+                                  quote(out_dir() / "r.json") + " --plots " + quote(out_dir() / "plots"),
+                              in_dir());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.all().find("r.json"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("folder"), std::string::npos) << r.all();
+  EXPECT_EQ(read_text(out_dir() / "t.bin"), "table of an earlier run") << "the earlier table was replaced";
+  const auto names = entries(out_dir());
+  EXPECT_EQ(names.size(), 2u) << joined(names);  // t.bin and the r.json folder: no temporaries, no plots
+}
+
 TEST_F(FitBadInput, UnknownScalarIsRefused) {
   const auto camp = write_campaign(plain_text());
   const RunResult r = fit(camp, "--scalar f16");

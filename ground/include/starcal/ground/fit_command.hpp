@@ -1,7 +1,8 @@
 // `starcal fit` as a library call (also used by `demo`): read, fit, pack,
 // then write table, plots and report — everything computed before anything
-// is written, every file written atomically, and outputs already written
-// removed again if a later one fails.
+// is written, and every output staged completely beside its target before
+// the first is renamed into place (StagedOutputs), so that a failure leaves
+// earlier files as they were.
 #pragma once
 
 #include <filesystem>
