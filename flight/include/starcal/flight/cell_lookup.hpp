@@ -243,7 +243,7 @@ STARCAL_HOT_INLINE std::uint32_t split_cell(const Table& t, std::uint32_t e, typ
   const Acc side = edge_line_side<Acc>(line, x, y);
   // Selects by masks rather than ?: so that a vectorising compiler keeps the
   // whole function in registers (no branch, no masked load).
-  const std::uint32_t horizontal = 0u - static_cast<std::uint32_t>(k >= static_cast<std::uint32_t>(Table::kMaxVEdges));
+  const std::uint32_t horizontal = 0u - static_cast<std::uint32_t>(k >= static_cast<std::uint32_t>(Table::kHEdge0));
   const std::uint32_t step = (1u & ~horizontal) | (static_cast<std::uint32_t>(1 - t.info.nx) & horizontal);  // -(nx-1)
   const std::uint32_t negative = 0u - static_cast<std::uint32_t>(side < Acc(0));
   const std::uint32_t tie = 0u - static_cast<std::uint32_t>(side == Acc(0));
@@ -304,7 +304,11 @@ inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::P
     cj0 += (t.row_mean_y[r] <= y0) ? 1 : 0;
     cj1 += (t.row_mean_y[r] <= y1) ? 1 : 0;
   }
-  if (ci0 != ci1 || cj0 != cj1) return Table::kGridSlow;
+  // One rim-rule interval, or exactly one threshold inside the bin (a split
+  // across that threshold line); more than one goes to the exact lookup.
+  const bool col_split = ci1 == ci0 + 1 && cj0 == cj1;
+  const bool row_split = cj1 == cj0 + 1 && ci0 == ci1;
+  if ((ci0 != ci1 || cj0 != cj1) && !col_split && !row_split) return Table::kGridSlow;
   const typename Table::Px cxs[4] = {x0, x1, x0, x1};
   const typename Table::Px cys[4] = {y0, y0, y1, y1};
   for (std::int32_t j = 0; j <= jmax; ++j) {
@@ -343,8 +347,31 @@ inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::P
     }
   }
   const std::int32_t rim = cj0 * (nx - 1) + ci0;
-  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated |
-                                                (t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u));
+  const std::uint32_t flagged = t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u;
+  if (!col_split && !row_split) {
+    return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated | flagged);
+  }
+  // The threshold inside the bin (thresholds need not be sorted: the one
+  // that lies between the bin's edges); both rim cells must carry the same
+  // flags, since a split entry has one set.
+  std::int32_t line = -1;
+  std::int32_t base = rim;
+  if (col_split) {
+    for (std::int32_t c = 1; c + 1 < static_cast<std::int32_t>(Table::kMaxNx) && c <= imax; ++c) {
+      if (t.col_mean_x[c] > x0 && t.col_mean_x[c] <= x1) line = static_cast<std::int32_t>(Table::kMaxVEdges) + c;
+    }
+    // base: left of the line (side > 0), step +1
+  } else {
+    for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= jmax; ++r) {
+      if (t.row_mean_y[r] > y0 && t.row_mean_y[r] <= y1) line = static_cast<std::int32_t>(Table::kRowThreshold0) + r;
+    }
+    base = cj1 * (nx - 1) + ci0;  // above the line (side > 0), step -(nx-1)
+  }
+  const std::int32_t other = col_split ? rim + 1 : rim;
+  if (line < 0 || (t.cell_flags[base] != 0u) != (t.cell_flags[other] != 0u)) return Table::kGridSlow;
+  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(base) | Table::kGridExtrapolated |
+                                                flagged | Table::kGridSplit |
+                                                (static_cast<std::uint32_t>(line) << Table::kGridEdgeShift));
 }
 
 }  // namespace detail
@@ -476,7 +503,7 @@ inline void build_lookup_grid(Table& t) {
             const std::int32_t bi = e == 0 ? ni : hit.i;
             const std::int32_t bj = e == 3 ? nj : hit.j;
             const std::int32_t edge = e < 2 ? bj * nx + bi + 1
-                                            : static_cast<std::int32_t>(Table::kMaxVEdges) + bj * (nx - 1) + bi;
+                                            : static_cast<std::int32_t>(Table::kHEdge0) + bj * (nx - 1) + bi;
             entry = static_cast<typename Table::GridEntry>(
                 static_cast<std::uint32_t>(bj * (nx - 1) + bi) | flag_bit(hit.i, hit.j) | Table::kGridSplit |
                 (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));

@@ -168,18 +168,26 @@ struct CoefficientTable {
   Px row_lo_y[MaxNy]{};
   Px row_hi_y[MaxNy]{};
   // Derived at load: the mesh edges as lines, for the cell walk and the split
-  // bins of the lookup grid, vertical edges first (index j*nx + i), then
-  // horizontal ones (kMaxVEdges + j*(nx-1) + i), so that a grid entry names
-  // any edge with one index (kGridEdgeShift). Structure of arrays: a
-  // vectorised batch gathers each coefficient with one instruction.
-  static constexpr std::size_t kMaxEdges = kMaxVEdges + kMaxHEdges;
+  // bins of the lookup grid, in one index space so that a grid entry names
+  // any of them with one index (kGridEdgeShift):
+  //   [0, kMaxVEdges)                 vertical edges, j*nx + i
+  //   [kMaxVEdges, kHEdge0)           column thresholds of the rim rule: the
+  //                                   line x = col_mean_x[c] at kMaxVEdges + c
+  //   [kHEdge0, kRowThreshold0)       horizontal edges, kHEdge0 + j*(nx-1) + i
+  //   [kRowThreshold0, kMaxEdges)     row thresholds: y = row_mean_y[r]
+  // Splits across the first two kinds step +1 cell, across the last two
+  // -(nx-1) (split_cell). Structure of arrays: a vectorised batch gathers each
+  // coefficient with one instruction.
+  static constexpr std::size_t kHEdge0 = kMaxVEdges + MaxNx;
+  static constexpr std::size_t kRowThreshold0 = kHEdge0 + kMaxHEdges;
+  static constexpr std::size_t kMaxEdges = kRowThreshold0 + MaxNy;
   // a and b side by side (edge_ab[2k], edge_ab[2k + 1]): one 64-bit gather
   // in the float batch.
   typename Repr::EdgeA edge_ab[2u * kMaxEdges]{};
   typename Repr::EdgeC edge_c[kMaxEdges]{};
   Edge edge(std::int32_t k) const { return Edge{edge_ab[2 * k], edge_ab[2 * k + 1], edge_c[k]}; }
   Edge vedge(std::int32_t k) const { return edge(k); }
-  Edge hedge(std::int32_t k) const { return edge(static_cast<std::int32_t>(kMaxVEdges) + k); }
+  Edge hedge(std::int32_t k) const { return edge(static_cast<std::int32_t>(kHEdge0) + k); }
   void set_edge(std::int32_t k, const Edge& e) {
     edge_ab[2 * k] = e.a;
     edge_ab[2 * k + 1] = e.b;
@@ -228,7 +236,7 @@ struct CoefficientTable {
   static constexpr std::uint32_t kGridSplit = 1u << 16;
   static constexpr std::uint32_t kGridEdgeShift = 17u;
   static_assert(kMaxCells < kGridSlow, "cell index must fit a grid entry");
-  static_assert(kMaxVEdges + kMaxHEdges <= (1u << (32u - kGridEdgeShift)), "edge index must fit a grid entry");
+  static_assert(kMaxEdges <= (1u << (32u - kGridEdgeShift)), "edge index must fit a grid entry");
   static_assert(common::kStarExtrapolated == 1u && common::kStarFlaggedCell == 2u,
                 "grid entry status bits are the star status flags");
   std::int32_t grid_kx = 0, grid_ky = 0;  ///< bin width / height = 2^k px
@@ -292,10 +300,16 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   using TableT = CoefficientTable<Scalar, MaxNx, MaxNy>;
   const std::size_t vedges = dims_ok ? nx * (ny - 1u) : 0u;
   const std::size_t hedges = dims_ok ? (nx - 1u) * ny : 0u;
-  s = crc_feed(s, t.edge_ab, 2u * vedges);
-  s = crc_feed(s, t.edge_c, vedges);
-  s = crc_feed(s, t.edge_ab + 2u * TableT::kMaxVEdges, 2u * hedges);
-  s = crc_feed(s, t.edge_c + TableT::kMaxVEdges, hedges);
+  // Vertical edges with the column thresholds, horizontal edges with the row
+  // thresholds (each pair of ranges is contiguous).
+  const std::size_t v_and_cols = dims_ok ? TableT::kMaxVEdges + nx : 0u;
+  const std::size_t h_and_rows = dims_ok ? TableT::kMaxHEdges + ny : 0u;
+  (void)vedges;
+  (void)hedges;
+  s = crc_feed(s, t.edge_ab, 2u * v_and_cols);
+  s = crc_feed(s, t.edge_c, v_and_cols);
+  s = crc_feed(s, t.edge_ab + 2u * TableT::kHEdge0, 2u * h_and_rows);
+  s = crc_feed(s, t.edge_c + TableT::kHEdge0, h_and_rows);
   s = crc_feed(s, t.cell_words, cells * static_cast<std::size_t>(CellWord::kCount));
   s = crc_feed(s, t.cell_flags, cells);
   const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};

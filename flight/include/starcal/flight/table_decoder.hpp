@@ -272,7 +272,7 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     }
   }
   for (std::int32_t j = 0; j < ny; ++j) {
-    for (std::int32_t i = 0; i + 1 < nx; ++i) t.set_edge(static_cast<std::int32_t>(Table::kMaxVEdges) + j * (nx - 1) + i, make_edge(j * nx + i, j * nx + i + 1));
+    for (std::int32_t i = 0; i + 1 < nx; ++i) t.set_edge(static_cast<std::int32_t>(Table::kHEdge0) + j * (nx - 1) + i, make_edge(j * nx + i, j * nx + i + 1));
   }
 
   // Column and row means for the rim rule (same summation order as the ground).
@@ -370,6 +370,23 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       const std::int32_t dj = gj > j ? gj - j : j - gj;
       if (di > kMaxLookupSteps - 1 || dj > kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
     }
+  }
+  // The rim rule's thresholds as lines, for the grid's threshold splits:
+  // side = X - x (column c: positive left of x = X) and y - Y (row r:
+  // positive above y = Y); exact in every representation (one subtraction).
+  for (std::int32_t c = 0; c < nx; ++c) {
+    typename Table::Edge e{};
+    e.a = -1;
+    e.b = 0;
+    e.c = t.col_mean_x[c];
+    t.set_edge(static_cast<std::int32_t>(Table::kMaxVEdges) + c, e);
+  }
+  for (std::int32_t r = 0; r < ny; ++r) {
+    typename Table::Edge e{};
+    e.a = 0;
+    e.b = 1;
+    e.c = -static_cast<typename Repr::EdgeC>(t.row_mean_y[r]);
+    t.set_edge(static_cast<std::int32_t>(Table::kRowThreshold0) + r, e);
   }
   if constexpr (!Repr::kFixed) {
     t.centre_xs = t.centre_x * t.inv_scale;
