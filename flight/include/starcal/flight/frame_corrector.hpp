@@ -116,7 +116,8 @@ inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, c
 }  // namespace detail
 
 /// Corrects min(count, Capacity) centroids x[k], y[k] into out (out.count is
-/// set); returns how many were processed (the caller loops for more).
+/// set); returns how many were processed (the caller loops for more). x and y
+/// must not point into out (pass 2 reads the inputs after pass 1 wrote out).
 template <typename Scalar, std::size_t NX, std::size_t NY, std::size_t Capacity>
 inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, const Scalar* x, const Scalar* y, std::size_t count,
                                  StarFrame<Scalar, Capacity>& out) {
