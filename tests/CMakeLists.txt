@@ -37,11 +37,15 @@ add_executable(starcal_frame_tests ${CMAKE_CURRENT_SOURCE_DIR}/frame/test_frame_
 target_link_libraries(starcal_frame_tests PRIVATE starcal::flight GTest::gtest_main)
 target_compile_options(starcal_frame_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS} -ffp-contract=off
                        -O3 -fno-math-errno -fno-trapping-math)
-if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# valgrind 3.19 cannot run AVX-512 code: its preset asks for x86-64-v3 (AVX2
+# gathers, which it runs). Empty: the toolchain's default.
+set(STARCAL_FRAME_TEST_MARCH "native" CACHE STRING "-march for starcal_frame_tests on x86-64 hosts")
+if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND STARCAL_FRAME_TEST_MARCH)
   include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native STARCAL_HAVE_MARCH_NATIVE)
-  if(STARCAL_HAVE_MARCH_NATIVE)
-    target_compile_options(starcal_frame_tests PRIVATE -march=native)
+  string(MAKE_C_IDENTIFIER "STARCAL_HAVE_MARCH_${STARCAL_FRAME_TEST_MARCH}" have_march)
+  check_cxx_compiler_flag(-march=${STARCAL_FRAME_TEST_MARCH} ${have_march})
+  if(${have_march})
+    target_compile_options(starcal_frame_tests PRIVATE -march=${STARCAL_FRAME_TEST_MARCH})
   endif()
 endif()
 if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
