@@ -298,14 +298,10 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   s = crc_feed(s, t.col_mean_x, dims_ok ? nx : 0u);
   s = crc_feed(s, t.row_mean_y, dims_ok ? ny : 0u);
   using TableT = CoefficientTable<Scalar, MaxNx, MaxNy>;
-  const std::size_t vedges = dims_ok ? nx * (ny - 1u) : 0u;
-  const std::size_t hedges = dims_ok ? (nx - 1u) * ny : 0u;
   // Vertical edges with the column thresholds, horizontal edges with the row
   // thresholds (each pair of ranges is contiguous).
   const std::size_t v_and_cols = dims_ok ? TableT::kMaxVEdges + nx : 0u;
   const std::size_t h_and_rows = dims_ok ? TableT::kMaxHEdges + ny : 0u;
-  (void)vedges;
-  (void)hedges;
   s = crc_feed(s, t.edge_ab, 2u * v_and_cols);
   s = crc_feed(s, t.edge_c, v_and_cols);
   s = crc_feed(s, t.edge_ab + 2u * TableT::kHEdge0, 2u * h_and_rows);
