@@ -5,7 +5,10 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
+
+#include "starcal/common/scurve_model.hpp"
 
 namespace starcal::ground {
 
@@ -76,6 +79,10 @@ struct CalibrationModel {
   Alignment alignment;
   PolynomialModel polynomial;
   ZoneMesh mesh;
+  /// Pixel-phase (S-curve) correction, applied to every centroid before the
+  /// polynomial and the zone term; absent when no sub-pixel scan was fitted
+  /// (the table is then format version 1, as before).
+  std::optional<starcal::common::ScurveModel> scurve;
 };
 
 }  // namespace starcal::ground
