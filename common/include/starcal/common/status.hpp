@@ -26,6 +26,8 @@ enum class TableStatus : std::uint8_t {
   kNoActiveTable = 14,      ///< activate/verify/correct with no (valid) table
   kSlotBusy = 15,           ///< a reader still uses the slot a new load would overwrite; retry later
   kNothingToActivate = 16,  ///< activate() without a validated pending load
+  kBadBlock = 17,           ///< an optional block overruns, repeats, is missing, or its payload has the wrong size
+  kUnknownBlock = 18,       ///< a block this runtime does not know is marked "must understand"
 };
 
 /// Human-readable name of a TableStatus (static storage, never null).
@@ -48,6 +50,8 @@ constexpr const char* table_status_name(TableStatus s) {
     case TableStatus::kNoActiveTable: return "no_active_table";
     case TableStatus::kSlotBusy: return "slot_busy";
     case TableStatus::kNothingToActivate: return "nothing_to_activate";
+    case TableStatus::kBadBlock: return "bad_block";
+    case TableStatus::kUnknownBlock: return "unknown_block";
   }
   return "unknown";
 }

@@ -9,7 +9,11 @@
 //   4. scalar kind known and width byte consistent        -> kBadScalarKind
 //   5. declared total size <= buffer length               -> kTooShort
 //   6. nx, ny in [kMinMeshDim, kMaxMeshDim]               -> kDimensionOutOfRange
-//   7. declared total size == size implied by kind, nx, ny -> kSizeMismatch
+//   7. version 1: declared total size == size implied by kind, nx, ny;
+//      version 2: the body, then 8..kMaxBlockRegion bytes of blocks, a
+//      multiple of 4                                      -> kSizeMismatch
+// For version 2 the geometry's crc_offset is total size - 4 (the blocks lie
+// in [body_end, crc_offset); table_blocks.hpp walks them).
 // The size field is bounded by the buffer (5) before anything uses it, and
 // the CRC (table_crc_ok) only runs over the bounded range. Every other field
 // is covered by the CRC and checked after it.
@@ -83,7 +87,7 @@ inline TableStatus parse_table_header(const std::uint8_t* bytes, std::size_t len
   h.reserved8 = get_u8(bytes + hdr::kReserved8);
   h.reserved32 = get_u32(bytes + hdr::kReserved32);
   if (h.magic != kTableMagic) return TableStatus::kBadMagic;
-  if (h.version != kFormatVersion) return TableStatus::kBadVersion;
+  if (h.version != kFormatVersionPlain && h.version != kFormatVersionBlocks) return TableStatus::kBadVersion;
   const std::size_t width = scalar_width(h.kind);
   if (width == 0u || h.width != width) return TableStatus::kBadScalarKind;
   if (h.total_size > len) return TableStatus::kTooShort;
@@ -91,7 +95,17 @@ inline TableStatus parse_table_header(const std::uint8_t* bytes, std::size_t len
     return TableStatus::kDimensionOutOfRange;
   }
   h.geometry = table_geometry(width, h.nx, h.ny);
-  if (h.total_size != h.geometry.total_size) return TableStatus::kSizeMismatch;
+  if (h.version == kFormatVersionPlain) {
+    if (h.total_size != h.geometry.total_size) return TableStatus::kSizeMismatch;
+  } else {
+    const std::size_t body = h.geometry.body_end;
+    if (h.total_size < h.geometry.total_size + kBlockHeaderSize || h.total_size - h.geometry.total_size > kMaxBlockRegion ||
+        (h.total_size - body) % 4u != 0u) {
+      return TableStatus::kSizeMismatch;
+    }
+    h.geometry.crc_offset = h.total_size - kCrcSize;
+    h.geometry.total_size = h.total_size;
+  }
   h.stored_crc = get_u32(bytes + h.geometry.crc_offset);
   return TableStatus::kOk;
 }

@@ -1,7 +1,8 @@
 // The packed coefficient table: the one definition of its byte layout, shared
 // by the ground packer (ground/src/table_writer.cpp) and the flight decoder
 // (flight/.../coefficient_table.hpp). docs/table-format.md documents it byte
-// by byte; keep the two in step, and bump kFormatVersion on any change.
+// by byte; keep the two in step, and bump the format version on any change
+// that is not a new optional block.
 //
 // Layout (little-endian throughout, no implicit padding):
 //   [0, 32)            header (fields below)
@@ -9,6 +10,7 @@
 //                      fixed: 4 = int32 two's complement with the field's Q)
 //   then C bytes       per-cell flags (CellFlag bits of calibration_model.hpp)
 //   then 0..3 bytes    zero padding to a multiple of 4
+//   then (version 2)   optional tagged blocks (table_blocks.hpp)
 //   then 4 bytes       CRC-32 (crc32.hpp) of every byte before it
 // with N = nx*ny nodes, C = (nx-1)*(ny-1) cells and
 //   S = kHeadScalarCount + 2*N + 8*C.
@@ -24,7 +26,12 @@ namespace starcal::common {
 enum class ScalarKind : std::uint8_t { kF64 = 1, kF32 = 2, kFixed = 3 };
 
 inline constexpr std::uint32_t kTableMagic = 0x4C414353u;  ///< bytes 'S','C','A','L'
-inline constexpr std::uint16_t kFormatVersion = 1u;
+/// Version 1: the body alone. Version 2: the body, then optional tagged
+/// blocks (table_blocks.hpp). A writer emits version 1 when it has no block,
+/// so that such tables stay byte-identical to version 1.
+inline constexpr std::uint16_t kFormatVersionPlain = 1u;
+inline constexpr std::uint16_t kFormatVersionBlocks = 2u;
+inline constexpr std::uint16_t kFormatVersion = kFormatVersionBlocks;  ///< the newest version this code reads
 inline constexpr std::size_t kHeaderSize = 32u;
 inline constexpr std::size_t kCrcSize = 4u;
 
@@ -127,6 +134,7 @@ struct TableGeometry {
   std::size_t node_y_index = 0;
   std::size_t cell_index = 0;   ///< index of cell 0's gx[0]
   std::size_t flags_offset = 0;
+  std::size_t body_end = 0;     ///< end of the flags' zero padding (where optional blocks start)
   std::size_t crc_offset = 0;
   std::size_t total_size = 0;
 };
@@ -141,7 +149,8 @@ constexpr TableGeometry table_geometry(std::size_t width, std::size_t nx, std::s
   g.scalar_count = g.cell_index + sc::kPerCellScalars * g.cells;
   g.flags_offset = kHeaderSize + width * g.scalar_count;
   const std::size_t unpadded = g.flags_offset + g.cells;
-  g.crc_offset = (unpadded + 3u) & ~static_cast<std::size_t>(3u);
+  g.body_end = (unpadded + 3u) & ~static_cast<std::size_t>(3u);
+  g.crc_offset = g.body_end;
   g.total_size = g.crc_offset + kCrcSize;
   return g;
 }
@@ -151,10 +160,15 @@ constexpr std::size_t scalar_offset(const TableGeometry& g, std::size_t index) {
   return g.scalars_offset + g.width * index;
 }
 
+/// Bytes of all optional blocks of a version-2 table together, at most
+/// (table_blocks.hpp).
+inline constexpr std::size_t kMaxBlockRegion = 16384u;
+inline constexpr std::size_t kBlockHeaderSize = 8u;  ///< u16 tag, u16 flags, u32 payload length
+
 /// Largest table (any kind) with at most max_nx x max_ny nodes: the bound a
 /// loader applies to a declared total size before using it.
 constexpr std::size_t max_table_size(std::size_t max_nx, std::size_t max_ny) {
-  return table_geometry(8u, max_nx, max_ny).total_size;
+  return table_geometry(8u, max_nx, max_ny).total_size + kMaxBlockRegion;
 }
 
 }  // namespace starcal::common
