@@ -21,6 +21,9 @@
 // A point left of column 1 uses cell column 0, right of column nx-2 uses
 // nx-2; the thresholds are single comparisons, so float/fixed/double can
 // only disagree for points within rounding of a column/row mean.
+//
+// This header is the per-star query; the lookup grid it reads is built at
+// load time by lookup_grid_builder.hpp.
 #pragma once
 
 #include <cstddef>
@@ -30,16 +33,7 @@
 
 #include "starcal/common/status.hpp"
 #include "starcal/flight/coefficient_table.hpp"
-
-// Hot-path helpers must inline into the per-star function (a call costs ~25
-// instructions of the ~150 budget); the rare slow path must not.
-#if defined(__GNUC__) || defined(__clang__)
-#define STARCAL_HOT_INLINE inline __attribute__((always_inline))
-#define STARCAL_COLD __attribute__((noinline, cold))
-#else
-#define STARCAL_HOT_INLINE inline
-#define STARCAL_COLD
-#endif
+#include "starcal/flight/config.hpp"
 
 namespace starcal::flight {
 
@@ -214,11 +208,11 @@ STARCAL_HOT_INLINE std::uint32_t grid_entry(const Table& t, typename Table::Px x
   std::uint32_t bx = 0;
   std::uint32_t by = 0;
   if constexpr (Table::Repr::kFixed) {
-    bx = static_cast<std::uint32_t>((static_cast<std::int64_t>(x) - t.det_lo_x) >> (t.grid_kx + 16));
-    by = static_cast<std::uint32_t>((static_cast<std::int64_t>(y) - t.det_lo_y) >> (t.grid_ky + 16));
+    bx = static_cast<std::uint32_t>((static_cast<std::int64_t>(x) - t.grid_lo_x) >> (t.grid_kx + 16));
+    by = static_cast<std::uint32_t>((static_cast<std::int64_t>(y) - t.grid_lo_y) >> (t.grid_ky + 16));
   } else {
-    bx = static_cast<std::uint32_t>(static_cast<std::int32_t>((x - t.det_lo_x) * t.grid_inv_wx));
-    by = static_cast<std::uint32_t>(static_cast<std::int32_t>((y - t.det_lo_y) * t.grid_inv_wy));
+    bx = static_cast<std::uint32_t>(static_cast<std::int32_t>((x - t.grid_lo_x) * t.grid_inv_wx));
+    by = static_cast<std::uint32_t>(static_cast<std::int32_t>((y - t.grid_lo_y) * t.grid_inv_wy));
   }
   std::uint32_t k = by * static_cast<std::uint32_t>(t.grid_nx) + bx;
   constexpr std::uint32_t kLast = static_cast<std::uint32_t>(Table::kGridCapX * Table::kGridCapY - 1u);
@@ -277,243 +271,6 @@ STARCAL_HOT_INLINE std::uint32_t cell_of(const Table& t, std::uint32_t e, typena
   if (hit.extrapolated) st = static_cast<common::StarStatus>(st | common::kStarExtrapolated);
   if (t.cell_flags[exact] != 0u) st = static_cast<common::StarStatus>(st | common::kStarFlaggedCell);
   return exact;
-}
-
-namespace detail {
-
-/// Grid entry of a bin [x0, x1] x [y0, y1] whose centre lies outside the
-/// mesh: the rim cell, extrapolated, when no cell can contain any point of
-/// the bin (for every cell whose node bounding box meets the bin, one of its
-/// edges has the whole bin strictly outside; no disabled cell nearby) and
-/// every point of the bin gets the same rim-rule index (no column / row mean
-/// within the bin). Then locate_cell answers that: a point in no cell's four
-/// half-planes never settles, so it is flagged and given the rim-rule cell.
-/// Otherwise kGridSlow.
-template <typename Table, typename Clear>
-inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::Px x0, typename Table::Px x1,
-                                               typename Table::Px y0, typename Table::Px y1, const Clear& clear) {
-  const std::int32_t nx = t.info.nx;
-  const std::int32_t imax = nx - 2;
-  const std::int32_t jmax = t.info.ny - 2;
-  std::int32_t ci0 = 0, ci1 = 0, cj0 = 0, cj1 = 0;
-  for (std::int32_t c = 1; c + 1 < static_cast<std::int32_t>(Table::kMaxNx) && c <= imax; ++c) {
-    ci0 += (t.col_mean_x[c] <= x0) ? 1 : 0;
-    ci1 += (t.col_mean_x[c] <= x1) ? 1 : 0;
-  }
-  for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= jmax; ++r) {
-    cj0 += (t.row_mean_y[r] <= y0) ? 1 : 0;
-    cj1 += (t.row_mean_y[r] <= y1) ? 1 : 0;
-  }
-  // One rim-rule interval, or exactly one threshold inside the bin (a split
-  // across that threshold line); more than one goes to the exact lookup.
-  const bool col_split = ci1 == ci0 + 1 && cj0 == cj1;
-  const bool row_split = cj1 == cj0 + 1 && ci0 == ci1;
-  if ((ci0 != ci1 || cj0 != cj1) && !col_split && !row_split) return Table::kGridSlow;
-  const typename Table::Px cxs[4] = {x0, x1, x0, x1};
-  const typename Table::Px cys[4] = {y0, y0, y1, y1};
-  for (std::int32_t j = 0; j <= jmax; ++j) {
-    // Row band of cells j (node rows j and j+1): a superset of every cell box.
-    if ((t.row_hi_y[j] < y0 && t.row_hi_y[j + 1] < y0) || (t.row_lo_y[j] > y1 && t.row_lo_y[j + 1] > y1)) continue;
-    for (std::int32_t i = 0; i <= imax; ++i) {
-      if ((t.col_hi_x[i] < x0 && t.col_hi_x[i + 1] < x0) || (t.col_lo_x[i] > x1 && t.col_lo_x[i + 1] > x1)) continue;
-      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
-      auto lo = [](auto p, auto q, auto r, auto s) {
-        auto m = p < q ? p : q;
-        m = m < r ? m : r;
-        return m < s ? m : s;
-      };
-      auto hi = [](auto p, auto q, auto r, auto s) {
-        auto m = p > q ? p : q;
-        m = m > r ? m : r;
-        return m > s ? m : s;
-      };
-      const auto& X = t.node_x;
-      const auto& Y = t.node_y;
-      if (lo(X[a], X[b], X[c], X[d]) > x1 || hi(X[a], X[b], X[c], X[d]) < x0 || lo(Y[a], Y[b], Y[c], Y[d]) > y1 ||
-          hi(Y[a], Y[b], Y[c], Y[d]) < y0) {
-        continue;  // bounding boxes apart
-      }
-      if ((t.cell_flags[j * (nx - 1) + i] & 0x02u) != 0u) return Table::kGridSlow;
-      const std::int32_t v = a;
-      const std::int32_t h = v - j;
-      bool out_l = true, out_r = true, out_b = true, out_t = true;
-      for (int k = 0; k < 4; ++k) {
-        out_l = out_l && clear(t.vedge(v), cxs[k], cys[k], 1);
-        out_r = out_r && clear(t.vedge(v + 1), cxs[k], cys[k], -1);
-        out_b = out_b && clear(t.hedge(h), cxs[k], cys[k], -1);
-        out_t = out_t && clear(t.hedge(h + nx - 1), cxs[k], cys[k], 1);
-      }
-      if (!(out_l || out_r || out_b || out_t)) return Table::kGridSlow;
-    }
-  }
-  const std::int32_t rim = cj0 * (nx - 1) + ci0;
-  const std::uint32_t flagged = t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u;
-  if (!col_split && !row_split) {
-    return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated | flagged);
-  }
-  // The threshold inside the bin (thresholds need not be sorted: the one
-  // that lies between the bin's edges); both rim cells must carry the same
-  // flags, since a split entry has one set.
-  std::int32_t line = -1;
-  std::int32_t base = rim;
-  if (col_split) {
-    for (std::int32_t c = 1; c + 1 < static_cast<std::int32_t>(Table::kMaxNx) && c <= imax; ++c) {
-      if (t.col_mean_x[c] > x0 && t.col_mean_x[c] <= x1) line = static_cast<std::int32_t>(Table::kMaxVEdges) + c;
-    }
-    // base: left of the line (side > 0), step +1
-  } else {
-    for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= jmax; ++r) {
-      if (t.row_mean_y[r] > y0 && t.row_mean_y[r] <= y1) line = static_cast<std::int32_t>(Table::kRowThreshold0) + r;
-    }
-    base = cj1 * (nx - 1) + ci0;  // above the line (side > 0), step -(nx-1)
-  }
-  const std::int32_t other = col_split ? rim + 1 : rim;
-  if (line < 0 || (t.cell_flags[base] != 0u) != (t.cell_flags[other] != 0u)) return Table::kGridSlow;
-  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(base) | Table::kGridExtrapolated |
-                                                flagged | Table::kGridSplit |
-                                                (static_cast<std::uint32_t>(line) << Table::kGridEdgeShift));
-}
-
-}  // namespace detail
-
-/// Builds the lookup grid (load time; bounded by the grid capacity). A bin
-/// records cell c only when its rectangle, enlarged by 1/64 bin, lies inside
-/// c's four edge half-planes with a margin above the rounding of the edge
-/// test (exact in fixed point), and c and its neighbours are enabled: then
-/// every point the bin can receive satisfies c's edge tests and no other
-/// cell's (neighbours share the very same edge expressions), i.e. the exact
-/// point-in-quadrilateral search answers c, and so does locate_cell.
-template <typename Table>
-inline void build_lookup_grid(Table& t) {
-  using Px = typename Table::Px;
-  using Acc = LookupAcc<Table>;
-  const std::int32_t nx = t.info.nx;
-  const std::int32_t ny = t.info.ny;
-  const std::int32_t W = t.info.detector_width;
-  const std::int32_t H = t.info.detector_height;
-  // Smallest bin 2^k px (k >= 0) with floor(W / 2^k) + 1 bins within the capacity.
-  auto pick = [](std::int32_t dim, std::int32_t cap, std::int32_t& k, std::int32_t& n) {
-    k = 0;
-    for (std::int32_t s = 0; s < 24; ++s) {  // bounded
-      k = s;
-      if ((dim >> s) + 1 <= cap) break;
-    }
-    n = (dim >> k) + 1;
-  };
-  for (std::int32_t i = 0; i < nx; ++i) {  // column / row extents (rim_bin_entry)
-    t.col_lo_x[i] = t.col_hi_x[i] = t.node_x[i];
-    for (std::int32_t j = 1; j < ny; ++j) {
-      const Px v = t.node_x[j * nx + i];
-      t.col_lo_x[i] = v < t.col_lo_x[i] ? v : t.col_lo_x[i];
-      t.col_hi_x[i] = v > t.col_hi_x[i] ? v : t.col_hi_x[i];
-    }
-  }
-  for (std::int32_t j = 0; j < ny; ++j) {
-    t.row_lo_y[j] = t.row_hi_y[j] = t.node_y[j * nx];
-    for (std::int32_t i = 1; i < nx; ++i) {
-      const Px v = t.node_y[j * nx + i];
-      t.row_lo_y[j] = v < t.row_lo_y[j] ? v : t.row_lo_y[j];
-      t.row_hi_y[j] = v > t.row_hi_y[j] ? v : t.row_hi_y[j];
-    }
-  }
-  pick(W, static_cast<std::int32_t>(Table::kGridCapX), t.grid_kx, t.grid_nx);
-  pick(H, static_cast<std::int32_t>(Table::kGridCapY), t.grid_ky, t.grid_ny);
-  // Always within the capacity: W, H <= 65535 and a capacity of >= 16 bins.
-  static_assert(Table::kGridCapX >= 16u && Table::kGridCapY >= 16u, "grid capacity");
-  const std::int32_t imax = nx - 2;
-  const std::int32_t jmax = ny - 2;
-  // Bin corners and the enlargement, in the table's Px.
-  auto coord = [&](Px lo, std::int32_t k, std::int32_t b, std::int32_t sixty4ths) -> Px {
-    // lo + (b + sixty4ths/64) * 2^k px
-    if constexpr (Table::Repr::kFixed) {
-      return static_cast<Px>(static_cast<std::int64_t>(lo) + (static_cast<std::int64_t>(b) * 64 + sixty4ths) *
-                                                                  (static_cast<std::int64_t>(1) << (k + 10)));
-    } else {
-      return static_cast<Px>(lo + static_cast<Px>(static_cast<std::int64_t>(b) * 64 + sixty4ths) *
-                                      static_cast<Px>(static_cast<std::int64_t>(1) << k) / static_cast<Px>(64));
-    }
-  };
-  if constexpr (!Table::Repr::kFixed) {
-    t.grid_inv_wx = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_kx);
-    t.grid_inv_wy = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_ky);
-  }
-  auto enabled = [&](std::int32_t i, std::int32_t j) {
-    if (i < 0 || j < 0 || i > imax || j > jmax) return true;
-    return (t.cell_flags[j * (nx - 1) + i] & 0x02u) == 0u;
-  };
-  auto neighbourhood_enabled = [&](std::int32_t i, std::int32_t j) {
-    bool ok = true;
-    for (std::int32_t dj = -1; dj <= 1; ++dj) {
-      for (std::int32_t di = -1; di <= 1; ++di) ok = ok && enabled(i + di, j + dj);
-    }
-    return ok;
-  };
-  auto flag_bit = [&](std::int32_t i, std::int32_t j) {
-    return t.cell_flags[j * (nx - 1) + i] != 0u ? Table::kGridFlagged : 0u;
-  };
-  auto absv = [](Acc v) { return v < Acc(0) ? -v : v; };
-  // side > margin (sign = +1) or side < -margin (sign = -1) for one edge at one point.
-  auto clear = [&](const typename Table::Edge& e, Px px, Px py, int sign) {
-    const Acc v = edge_line_side<Acc>(e, px, py);
-    Acc tol = Acc(0);
-    if constexpr (!Table::Repr::kFixed) {
-      tol = static_cast<Acc>(1e-5) * (absv(e.a * px) + absv(e.b * py) + absv(e.c));
-    }
-    return sign > 0 ? (v > tol) : (v < -tol);
-  };
-  // Every corner of the bin strictly inside cell (i, j)'s edges, but for its
-  // edge `skip` (0 left, 1 right, 2 bottom, 3 top; -1: all four).
-  auto bin_inside = [&](std::int32_t i, std::int32_t j, const Px* cxs, const Px* cys, std::int32_t skip) {
-    const std::int32_t v = j * nx + i;
-    const std::int32_t h = v - j;
-    bool ok = true;
-    for (int c = 0; c < 4 && ok; ++c) {
-      ok = (skip == 0 || clear(t.vedge(v), cxs[c], cys[c], -1)) &&
-           (skip == 1 || clear(t.vedge(v + 1), cxs[c], cys[c], 1)) &&
-           (skip == 2 || clear(t.hedge(h), cxs[c], cys[c], 1)) &&
-           (skip == 3 || clear(t.hedge(h + nx - 1), cxs[c], cys[c], -1));
-    }
-    return ok;
-  };
-  for (std::int32_t by = 0; by < t.grid_ny; ++by) {
-    for (std::int32_t bx = 0; bx < t.grid_nx; ++bx) {
-      typename Table::GridEntry entry = Table::kGridSlow;
-      const Px x0 = coord(t.det_lo_x, t.grid_kx, bx, -1), x1 = coord(t.det_lo_x, t.grid_kx, bx + 1, 1);
-      const Px y0 = coord(t.det_lo_y, t.grid_ky, by, -1), y1 = coord(t.det_lo_y, t.grid_ky, by + 1, 1);
-      const Px xm = coord(t.det_lo_x, t.grid_kx, bx, 32), ym = coord(t.det_lo_y, t.grid_ky, by, 32);
-      const CellHit hit = locate_cell(t, xm, ym);
-      const Px cxs[4] = {x0, x1, x0, x1};
-      const Px cys[4] = {y0, y0, y1, y1};
-      if (!hit.extrapolated && neighbourhood_enabled(hit.i, hit.j)) {
-        if (bin_inside(hit.i, hit.j, cxs, cys, -1)) {
-          entry = static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(hit.cell_index) |
-                                                         flag_bit(hit.i, hit.j));
-        } else {
-          // A split across one edge of the centre's cell: the neighbour n
-          // across edge side `e` (0 left, 1 right, 2 bottom, 3 top), whose
-          // edge back to this cell is side `back`.
-          const std::int32_t di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1}, back[4] = {1, 0, 3, 2};
-          for (std::int32_t e = 0; e < 4 && entry == Table::kGridSlow; ++e) {
-            const std::int32_t ni = hit.i + di[e], nj = hit.j + dj[e];
-            if (ni < 0 || nj < 0 || ni > imax || nj > jmax) continue;
-            if (!neighbourhood_enabled(ni, nj) || flag_bit(ni, nj) != flag_bit(hit.i, hit.j)) continue;
-            if (!bin_inside(hit.i, hit.j, cxs, cys, e) || !bin_inside(ni, nj, cxs, cys, back[e])) continue;
-            // Base cell: left of a vertical edge (step +1), above a
-            // horizontal one (step -(nx-1)); see split_cell().
-            const std::int32_t bi = e == 0 ? ni : hit.i;
-            const std::int32_t bj = e == 3 ? nj : hit.j;
-            const std::int32_t edge = e < 2 ? bj * nx + bi + 1
-                                            : static_cast<std::int32_t>(Table::kHEdge0) + bj * (nx - 1) + bi;
-            entry = static_cast<typename Table::GridEntry>(
-                static_cast<std::uint32_t>(bj * (nx - 1) + bi) | flag_bit(hit.i, hit.j) | Table::kGridSplit |
-                (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
-          }
-        }
-      }
-      if (hit.extrapolated) entry = detail::rim_bin_entry(t, x0, x1, y0, y1, clear);
-      t.grid[by * t.grid_nx + bx] = entry;
-    }
-  }
 }
 
 }  // namespace starcal::flight

@@ -16,6 +16,7 @@
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/fixed.hpp"
+#include "starcal/flight/scurve_table.hpp"
 #include "starcal/flight/stored_number.hpp"
 
 namespace starcal::flight {
@@ -115,6 +116,7 @@ struct CoefficientTable {
   static_assert(MaxNx >= common::kMinMeshDim && MaxNy >= common::kMinMeshDim, "capacity below 2x2 nodes");
   static_assert(MaxNx <= common::kMaxMeshDim && MaxNy <= common::kMaxMeshDim, "capacity above the format limit");
   using Repr = TableRepr<Scalar>;
+  using RuntimeScalar = Scalar;
   using Px = typename Repr::Px;
   using Coef = typename Repr::Coef;
   using Mul = typename Repr::Mul;
@@ -203,7 +205,12 @@ struct CoefficientTable {
   const Coef* cell(std::size_t ci) const { return cell_words + ci * static_cast<std::size_t>(CellWord::kCount); }
   std::uint8_t cell_flags[kMaxCells]{};
 
-  // Derived at load (build_lookup_grid, cell_lookup.hpp): a lookup grid over
+  // The pixel-phase (S-curve) correction of a version-2 table's S-curve
+  // block (scurve_table.hpp), applied to the measured centroid before
+  // everything else; bins == 0 without one.
+  typename ScurveRepr<Scalar>::Type scurve{};
+
+  // Derived at load (build_lookup_grid, lookup_grid_builder.hpp): a lookup grid over
   // the detector [det_lo, det_hi) in square-ish bins of 2^grid_kx x 2^grid_ky
   // px, so that most stars find their cell with one load. A bin records
   //   - one cell, when its (slightly enlarged) rectangle lies strictly inside
@@ -241,6 +248,7 @@ struct CoefficientTable {
                 "grid entry status bits are the star status flags");
   std::int32_t grid_kx = 0, grid_ky = 0;  ///< bin width / height = 2^k px
   std::int32_t grid_nx = 0, grid_ny = 0;  ///< bins used per row / column (0: no grid)
+  Px grid_lo_x{}, grid_lo_y{};            ///< the grid's origin: det_lo, less a margin (build_lookup_grid)
   Px grid_inv_wx{}, grid_inv_wy{};        ///< float only: 2^-k exactly
   GridEntry grid[kGridCapX * kGridCapY]{};
 };
@@ -308,10 +316,13 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   s = crc_feed(s, t.edge_c + TableT::kHEdge0, h_and_rows);
   s = crc_feed(s, t.cell_words, cells * static_cast<std::size_t>(CellWord::kCount));
   s = crc_feed(s, t.cell_flags, cells);
+  s = scurve_crc_update(s, t.scurve);
   const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};
   s = crc_feed(s, gdims, 4);
   s = crc_feed(s, &t.grid_inv_wx, 1);
   s = crc_feed(s, &t.grid_inv_wy, 1);
+  s = crc_feed(s, &t.grid_lo_x, 1);
+  s = crc_feed(s, &t.grid_lo_y, 1);
   const bool grid_ok = t.grid_nx >= 0 && t.grid_ny >= 0 &&
                        static_cast<std::size_t>(t.grid_nx) <= CoefficientTable<Scalar, MaxNx, MaxNy>::kGridCapX &&
                        static_cast<std::size_t>(t.grid_ny) <= CoefficientTable<Scalar, MaxNx, MaxNy>::kGridCapY;

@@ -2,12 +2,18 @@
 // polynomial (seed eq. 7), the cell's bilinear term (eq. 8, local form), and
 // the star vector (eq. 10). One star per call, or a bounded batch.
 //
+//   x  <- x + c_x(x, y)   the pixel-phase (S-curve) step, only when the table
+//                         has an S-curve block (scurve_corrector.hpp)
 //   x' = x + Δx_poly(xn, yn) + Δx_cell(s, t)       (likewise y')
 //   xn = (x - cx)·inv_scale,  s = (x - node_x(i,j))·inv_cell
 //   L  = normalize(-(x' - x0), -(y' - y0), f)
 //
-// The cell is the one containing the MEASURED centroid (the nodes are
-// measured centroids). Work per star is constant: no loop depends on data
+// The cell is the one containing the measured centroid after its S-curve
+// step (the nodes are S-curve-corrected measured centroids). The S-curve
+// step applies to centroids on the detector only; it moves them by at most
+// kScurveMaxCorrectionPx, inside the lookup grid (which then extends beyond
+// the detector) and inside the clamp box, so the analysis below holds for
+// the corrected centroid. Work per star is constant: no loop depends on data
 // beyond the bounded cell walk (cell_lookup.hpp).
 //
 // Per-star status flags (common/status.hpp): extrapolated (outside the mesh:
@@ -52,6 +58,8 @@
 #include "starcal/common/status.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/config.hpp"
+#include "starcal/flight/scurve_corrector.hpp"
 #include "starcal/flight/star_vector.hpp"
 
 namespace starcal::flight {
@@ -130,6 +138,9 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
   std::uint32_t e = Table::kGridSlow;
   // One range test covers NaN too (every comparison with NaN is false).
   if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
+    // The S-curve first, on the measured centroid; the lookup grid extends
+    // beyond the detector by more than the correction can move it.
+    if (t.scurve.bins != 0) scurve_correct(t.scurve, x, y);
     e = grid_entry(t, x, y);
   } else {
     if (!(std::isfinite(x) && std::isfinite(y))) {
@@ -163,7 +174,8 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   using Table = CoefficientTable<FixedPx, NX, NY>;
   std::uint32_t e = Table::kGridSlow;
   if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
-    e = grid_entry(t, xin.raw(), yin.raw());
+    if (t.scurve.bins != 0) scurve_correct(t.scurve, x, y);  // first, on the measured centroid
+    e = grid_entry(t, static_cast<std::int32_t>(x), static_cast<std::int32_t>(y));
   } else {
     st |= common::kStarOffDetector;
     x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);

@@ -24,24 +24,10 @@
 
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/config.hpp"
 #include "starcal/flight/corrector.hpp"
+#include "starcal/flight/scurve_corrector.hpp"
 #include "starcal/flight/star_frame.hpp"
-
-#if defined(__GNUC__) || defined(__clang__)
-#define STARCAL_RESTRICT __restrict__
-#else
-#define STARCAL_RESTRICT
-#endif
-// The pass-1 loop carries no dependence between stars (outputs are written
-// once, at index k, and are never read in the loop); g++ cannot prove it
-// through the table's gathers, so it is told.
-#if defined(__clang__)
-#define STARCAL_INDEPENDENT_LOOP _Pragma("clang loop vectorize(assume_safety)")
-#elif defined(__GNUC__)
-#define STARCAL_INDEPENDENT_LOOP _Pragma("GCC ivdep")
-#else
-#define STARCAL_INDEPENDENT_LOOP
-#endif
 
 namespace starcal::flight {
 
@@ -64,7 +50,7 @@ inline void store_star(Frame& out, std::size_t k, const Star& r) {
 /// Pass 1 of correct_frame() (floating point). Its own function so that the
 /// restrict-qualified parameters tell the compiler that the outputs alias
 /// neither the inputs nor the table (else it cannot vectorise the loop).
-template <typename T, std::size_t NX, std::size_t NY>
+template <bool kScurve, typename T, std::size_t NX, std::size_t NY>
 inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, const T* STARCAL_RESTRICT x,
                        const T* STARCAL_RESTRICT y, std::size_t n, T* STARCAL_RESTRICT ox, T* STARCAL_RESTRICT oy,
                        T* STARCAL_RESTRICT ovx, T* STARCAL_RESTRICT ovy, T* STARCAL_RESTRICT ovz,
@@ -72,18 +58,27 @@ inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, c
   using Table = CoefficientTable<T, NX, NY>;
   const Table& t = *tp;
   const T lo_x = t.det_lo_x, hi_x = t.det_hi_x, lo_y = t.det_lo_y, hi_y = t.det_hi_y;
+  const T glo_x = t.grid_lo_x, glo_y = t.grid_lo_y;
   const T bin_max_x = static_cast<T>(t.grid_nx - 1), bin_max_y = static_cast<T>(t.grid_ny - 1);
   const std::int32_t grid_nx = t.grid_nx;
   STARCAL_INDEPENDENT_LOOP
   for (std::size_t k = 0; k < n; ++k) {
-    const T xk = x[k];
-    const T yk = y[k];
     // false for NaN; & rather than && keeps it one vector mask
-    const bool on = (xk >= lo_x) & (xk < hi_x) & (yk >= lo_y) & (yk < hi_y);
+    const bool on = (x[k] >= lo_x) & (x[k] < hi_x) & (y[k] >= lo_y) & (y[k] < hi_y);
+    T xk = x[k];
+    T yk = y[k];
+    if constexpr (kScurve) {
+      // As correct_star: the S-curve first, for on-detector stars (the
+      // others are redone in pass 2; they are evaluated at (0, 0) here so
+      // that no lane indexes the tables with a NaN).
+      xk = on ? xk : T(0);
+      yk = on ? yk : T(0);
+      scurve_correct(t.scurve, xk, yk);
+    }
     // Bin of the star, clamped into the grid (NaN -> 0): every lane reads a
     // valid entry; off-detector lanes are redone in pass 2.
-    T bx = (xk - lo_x) * t.grid_inv_wx;
-    T by = (yk - lo_y) * t.grid_inv_wy;
+    T bx = (xk - glo_x) * t.grid_inv_wx;
+    T by = (yk - glo_y) * t.grid_inv_wy;
     bx = bx > T(0) ? bx : T(0);
     by = by > T(0) ? by : T(0);
     bx = bx < bin_max_x ? bx : bin_max_x;
@@ -127,7 +122,11 @@ inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, cons
   if constexpr (TableRepr<Scalar>::kFixed) {
     for (std::size_t k = 0; k < n; ++k) detail::store_star(out, k, correct_star(t, x[k], y[k]));
   } else {
-    detail::frame_pass(&t, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
+    if (t.scurve.bins != 0) {
+      detail::frame_pass<true>(&t, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
+    } else {
+      detail::frame_pass<false>(&t, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
+    }
     for (std::size_t k = 0; k < n; ++k) {
       if (out.status[k] == detail::kFrameRedo) detail::store_star(out, k, correct_star(t, x[k], y[k]));
     }

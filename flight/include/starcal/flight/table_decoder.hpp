@@ -19,6 +19,12 @@
 //   cell flags known; fixed point only: W, H <= 8192                   -> kOutOfRange
 //   every enabled cell strictly convex, counter-clockwise A->B->D->C    -> kBadMesh
 //   index guess within kMaxLookupSteps-1 cells at every cell centre    -> kLookupUnbounded
+//   version 2: the blocks (common/table_blocks.hpp), then the S-curve
+//   block's own checks (scurve_decoder.hpp)
+//
+// The steps, in that order: decode_fields (structure, CRC, header fields,
+// stored scalars), derive_geometry (bounds, edges, means, premises, mesh,
+// bounded lookup), decode_blocks, then build_lookup_grid.
 #pragma once
 
 #include <cmath>
@@ -27,10 +33,13 @@
 #include <limits>
 
 #include "starcal/common/status.hpp"
+#include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/lookup_grid_builder.hpp"
+#include "starcal/flight/scurve_decoder.hpp"
 #include "starcal/flight/stored_number.hpp"
 
 namespace starcal::flight {
@@ -106,28 +115,31 @@ struct FieldCodec<FixedPx> {
   static TableStatus inv_cell(const StoredNumber& n, ScaledMul& out) { return scaled(n, R::kMulBitsInvCell, 5, out); }
 };
 
-}  // namespace detail
 
-/// Decodes and validates `len` bytes into `t`. On any status but kOk the
-/// content of `t` is unspecified (TableStore only ever decodes into its
-/// inactive slot). Bounded: every loop runs over at most the capacity.
-template <typename Scalar, std::size_t NX, std::size_t NY>
-common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, CoefficientTable<Scalar, NX, NY>& t) {
-  using common::TableStatus;
-  using Table = CoefficientTable<Scalar, NX, NY>;
-  using Repr = typename Table::Repr;
-  using Px = typename Table::Px;
-  using Codec = detail::FieldCodec<Scalar>;
-  using Acc = LookupAcc<Table>;
+/// Keeps the first failing status of a sequence of conversions (so that the
+/// status reported is the one of the first bad field, in table order).
+struct FirstFailure {
+  TableStatus status = TableStatus::kOk;
+  void operator()(TableStatus s) {
+    if (status == TableStatus::kOk) status = s;
+  }
+};
 
-  common::TableHeader h;
-  TableStatus st = common::parse_table_header(bytes, len, h);
-  if (st != TableStatus::kOk) return st;
-  if (h.nx > NX || h.ny > NY) return TableStatus::kExceedsCapacity;
-  if (!common::table_crc_ok(bytes, h)) return TableStatus::kBadCrc;
+/// The stored scalars of a table whose header parsed kOk, by block index.
+struct StoredScalars {
+  const std::uint8_t* bytes;
+  const common::TableHeader& h;
+  StoredNumber operator()(std::size_t index) const {
+    const std::int32_t q = header_q(h, common::q_class_of(index, h.geometry.nodes));
+    return read_stored(bytes + common::scalar_offset(h.geometry, index), static_cast<common::ScalarKind>(h.kind), q);
+  }
+};
 
-  const auto kind = static_cast<common::ScalarKind>(h.kind);
-  const bool is_fixed = kind == common::ScalarKind::kFixed;
+/// Header fields covered by the CRC: reserved bytes, Q bytes, lookup steps,
+/// detector dimensions (and the fixed-point runtime's detector limit).
+template <typename Repr>
+TableStatus check_header_fields(const common::TableHeader& h) {
+  const bool is_fixed = static_cast<common::ScalarKind>(h.kind) == common::ScalarKind::kFixed;
   const std::uint8_t qs[6] = {h.q_px, h.q_coef, h.q_inv_scale, h.q_inv_cell, h.q_guess_lin, h.q_guess_off};
   if (h.reserved8 != 0u || h.reserved32 != 0u) return TableStatus::kReservedNonZero;
   for (int k = 0; k < 6; ++k) {
@@ -138,193 +150,234 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       h.detector_height < common::kMinDetectorDim || h.detector_height > common::kMaxDetectorDim) {
     return TableStatus::kDimensionOutOfRange;
   }
-  const std::int32_t W = h.detector_width;
-  const std::int32_t H = h.detector_height;
   if constexpr (Repr::kFixed) {
-    if (W > Repr::kMaxDetector || H > Repr::kMaxDetector) return TableStatus::kOutOfRange;
+    if (h.detector_width > Repr::kMaxDetector || h.detector_height > Repr::kMaxDetector) return TableStatus::kOutOfRange;
   }
+  return TableStatus::kOk;
+}
 
-  const common::TableGeometry& g = h.geometry;
-  const std::int32_t nx = h.nx;
-  const std::int32_t ny = h.ny;
-  const std::size_t nodes = g.nodes;
-  const std::size_t cells = g.cells;
-  auto num = [&](std::size_t index) {
-    const std::int32_t q = header_q(h, common::q_class_of(index, nodes));
-    return read_stored(bytes + common::scalar_offset(g, index), kind, q);
-  };
-
-  // Finite first (so a NaN anywhere reports kNonFinite), then convert.
-  for (std::size_t k = 0; k < g.scalar_count; ++k) {  // bounded by the capacity's scalar count
-    if (!num(k).finite) return TableStatus::kNonFinite;
-  }
-
+template <typename Table>
+void decode_info(const common::TableHeader& h, Table& t) {
   t.info.format_version = h.version;
-  t.info.stored_kind = kind;
+  t.info.stored_kind = static_cast<common::ScalarKind>(h.kind);
   t.info.detector_width = h.detector_width;
   t.info.detector_height = h.detector_height;
-  t.info.nx = nx;
-  t.info.ny = ny;
+  t.info.nx = h.nx;
+  t.info.ny = h.ny;
   t.info.lookup_steps = h.lookup_steps;
   t.info.total_size = h.total_size;
   t.info.stored_crc = h.stored_crc;
+}
 
-#define STARCAL_DECODE(expr)                   \
-  do {                                         \
-    st = (expr);                               \
-    if (st != TableStatus::kOk) return st;     \
-  } while (0)
+/// The 31 head scalars: polynomial, pinhole, index guess, inv_cell.
+template <typename Table>
+TableStatus decode_head_scalars(const StoredScalars& num, Table& t) {
+  using Codec = FieldCodec<typename Table::RuntimeScalar>;
   namespace sc = common::sc;
-  STARCAL_DECODE(Codec::px(num(sc::kCentreX), t.centre_x));
-  STARCAL_DECODE(Codec::px(num(sc::kCentreY), t.centre_y));
-  STARCAL_DECODE(Codec::inv_scale(num(sc::kInvScale), t.inv_scale));
+  FirstFailure ff;
+  ff(Codec::px(num(sc::kCentreX), t.centre_x));
+  ff(Codec::px(num(sc::kCentreY), t.centre_y));
+  ff(Codec::inv_scale(num(sc::kInvScale), t.inv_scale));
   for (std::size_t k = 0; k < 9u; ++k) {
-    STARCAL_DECODE(Codec::poly_coef(num(sc::kRx + k), t.rx[k]));
-    STARCAL_DECODE(Codec::poly_coef(num(sc::kRy + k), t.ry[k]));
+    ff(Codec::poly_coef(num(sc::kRx + k), t.rx[k]));
+    ff(Codec::poly_coef(num(sc::kRy + k), t.ry[k]));
   }
-  STARCAL_DECODE(Codec::px(num(sc::kF), t.f));
-  STARCAL_DECODE(Codec::px(num(sc::kX0), t.x0));
-  STARCAL_DECODE(Codec::px(num(sc::kY0), t.y0));
-  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessUx), t.ux));
-  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessUy), t.uy));
-  STARCAL_DECODE(Codec::guess_off(num(sc::kGuessU0), t.u0));
-  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessVx), t.vx));
-  STARCAL_DECODE(Codec::guess_lin(num(sc::kGuessVy), t.vy));
-  STARCAL_DECODE(Codec::guess_off(num(sc::kGuessV0), t.v0));
-  STARCAL_DECODE(Codec::inv_cell(num(sc::kInvCell), t.inv_cell));
-  for (std::size_t k = 0; k < nodes; ++k) {
-    STARCAL_DECODE(Codec::px(num(g.node_x_index + k), t.node_x[k]));
-    STARCAL_DECODE(Codec::px(num(g.node_y_index + k), t.node_y[k]));
+  ff(Codec::px(num(sc::kF), t.f));
+  ff(Codec::px(num(sc::kX0), t.x0));
+  ff(Codec::px(num(sc::kY0), t.y0));
+  ff(Codec::guess_lin(num(sc::kGuessUx), t.ux));
+  ff(Codec::guess_lin(num(sc::kGuessUy), t.uy));
+  ff(Codec::guess_off(num(sc::kGuessU0), t.u0));
+  ff(Codec::guess_lin(num(sc::kGuessVx), t.vx));
+  ff(Codec::guess_lin(num(sc::kGuessVy), t.vy));
+  ff(Codec::guess_off(num(sc::kGuessV0), t.v0));
+  ff(Codec::inv_cell(num(sc::kInvCell), t.inv_cell));
+  return ff.status;
+}
+
+/// Nodes, cell coefficients and cell flags (a disabled cell's coefficients
+/// are zeroed: the polynomial alone applies), then the zero padding.
+template <typename Table>
+TableStatus decode_mesh_scalars(const StoredScalars& num, const std::uint8_t* bytes, Table& t) {
+  using Codec = FieldCodec<typename Table::RuntimeScalar>;
+  const common::TableGeometry& g = num.h.geometry;
+  FirstFailure ff;
+  for (std::size_t k = 0; k < g.nodes; ++k) {
+    ff(Codec::px(num(g.node_x_index + k), t.node_x[k]));
+    ff(Codec::px(num(g.node_y_index + k), t.node_y[k]));
   }
-  for (std::size_t c = 0; c < cells; ++c) {
-    for (std::size_t m = 0; m < 4u; ++m) {
-      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + m), t.cell(c)[CellWord::gx(static_cast<std::int32_t>(m))]));
-      STARCAL_DECODE(Codec::cell_coef(num(g.cell_index + 8u * c + 4u + m), t.cell(c)[CellWord::gy(static_cast<std::int32_t>(m))]));
+  for (std::size_t c = 0; c < g.cells && ff.status == TableStatus::kOk; ++c) {
+    for (std::int32_t m = 0; m < 4; ++m) {
+      const std::size_t k = g.cell_index + 8u * c + static_cast<std::size_t>(m);
+      ff(Codec::cell_coef(num(k), t.cell(c)[CellWord::gx(m)]));
+      ff(Codec::cell_coef(num(k + 4u), t.cell(c)[CellWord::gy(m)]));
     }
     const std::uint8_t flags = bytes[g.flags_offset + c];
-    if ((flags & ~0x03u) != 0u) return TableStatus::kOutOfRange;
+    if ((flags & ~0x03u) != 0u) ff(TableStatus::kOutOfRange);
     t.cell_flags[c] = flags;
     if ((flags & 0x02u) != 0u) {  // kCellDisabled: the polynomial alone applies
-      for (std::size_t m = 0; m < 4u; ++m) {
-        t.cell(c)[CellWord::gx(static_cast<std::int32_t>(m))] = typename Table::Coef{};
-        t.cell(c)[CellWord::gy(static_cast<std::int32_t>(m))] = typename Table::Coef{};
+      for (std::int32_t m = 0; m < 4; ++m) {
+        t.cell(c)[CellWord::gx(m)] = typename Table::Coef{};
+        t.cell(c)[CellWord::gy(m)] = typename Table::Coef{};
       }
     }
   }
-  for (std::size_t k = g.flags_offset + cells; k < g.crc_offset; ++k) {
+  if (ff.status != TableStatus::kOk) return ff.status;
+  for (std::size_t k = g.flags_offset + g.cells; k < g.body_end; ++k) {
     if (bytes[k] != 0u) return TableStatus::kReservedNonZero;  // padding
   }
-#undef STARCAL_DECODE
+  return TableStatus::kOk;
+}
 
-  // Pixel-valued constants in the runtime representation: v = W·num/den px.
-  auto px_frac = [](std::int32_t dim, std::int32_t numer, std::int32_t denom) -> Px {
-    if constexpr (Repr::kFixed) {
-      return static_cast<Px>(static_cast<std::int64_t>(dim) * 65536 * numer / denom);
-    } else {
-      return static_cast<Px>(static_cast<Px>(dim) * static_cast<Px>(numer) / static_cast<Px>(denom));
-    }
-  };
-  t.det_lo_x = px_frac(1, -1, 2);
+/// Pixel-valued constants in the runtime representation: v = dim·numer/denom px.
+template <typename Repr>
+typename Repr::Px px_frac(std::int32_t dim, std::int32_t numer, std::int32_t denom) {
+  using Px = typename Repr::Px;
+  if constexpr (Repr::kFixed) {
+    return static_cast<Px>(static_cast<std::int64_t>(dim) * 65536 * numer / denom);
+  } else {
+    return static_cast<Px>(static_cast<Px>(dim) * static_cast<Px>(numer) / static_cast<Px>(denom));
+  }
+}
+
+/// The detector [lo, hi) and the clamp box [-W/4, 1.25W] x [-H/4, 1.25H];
+/// then f > 0 and every node in [-W/2, 1.5W] x [-H/2, 1.5H].
+template <typename Table>
+TableStatus derive_bounds(Table& t) {
+  using Repr = typename Table::Repr;
+  using Px = typename Table::Px;
+  const std::int32_t W = t.info.detector_width;
+  const std::int32_t H = t.info.detector_height;
+  t.det_lo_x = px_frac<Repr>(1, -1, 2);
   t.det_lo_y = t.det_lo_x;
-  t.det_hi_x = static_cast<Px>(px_frac(W, 1, 1) - px_frac(1, 1, 2));
-  t.det_hi_y = static_cast<Px>(px_frac(H, 1, 1) - px_frac(1, 1, 2));
-  t.box_lo_x = px_frac(W, -1, 4);
-  t.box_hi_x = px_frac(W, 5, 4);
-  t.box_lo_y = px_frac(H, -1, 4);
-  t.box_hi_y = px_frac(H, 5, 4);
-
-  const Px node_lo_x = px_frac(W, -1, 2), node_hi_x = px_frac(W, 3, 2);
-  const Px node_lo_y = px_frac(H, -1, 2), node_hi_y = px_frac(H, 3, 2);
+  t.det_hi_x = static_cast<Px>(px_frac<Repr>(W, 1, 1) - px_frac<Repr>(1, 1, 2));
+  t.det_hi_y = static_cast<Px>(px_frac<Repr>(H, 1, 1) - px_frac<Repr>(1, 1, 2));
+  t.box_lo_x = px_frac<Repr>(W, -1, 4);
+  t.box_hi_x = px_frac<Repr>(W, 5, 4);
+  t.box_lo_y = px_frac<Repr>(H, -1, 4);
+  t.box_hi_y = px_frac<Repr>(H, 5, 4);
+  const Px node_lo_x = px_frac<Repr>(W, -1, 2), node_hi_x = px_frac<Repr>(W, 3, 2);
+  const Px node_lo_y = px_frac<Repr>(H, -1, 2), node_hi_y = px_frac<Repr>(H, 3, 2);
   if (!(t.f > Px{})) return TableStatus::kOutOfRange;
+  const std::size_t nodes = static_cast<std::size_t>(t.info.nx * t.info.ny);
   for (std::size_t k = 0; k < nodes; ++k) {
     if (!(t.node_x[k] >= node_lo_x && t.node_x[k] <= node_hi_x && t.node_y[k] >= node_lo_y &&
           t.node_y[k] <= node_hi_y)) {
       return TableStatus::kOutOfRange;
     }
   }
+  return TableStatus::kOk;
+}
 
-  // Edge lines for the walk: side = a·x + b·y + c with a = -(By-Ay),
-  // b = Bx-Ax, c = (By-Ay)·Ax - (Bx-Ax)·Ay (exact integers in fixed point;
-  // computed in double, then rounded, for float).
-  auto make_edge = [&](std::int32_t ia, std::int32_t ib) {
-    typename Table::Edge e{};
-    if constexpr (Repr::kFixed) {
-      const std::int64_t dx = static_cast<std::int64_t>(t.node_x[ib]) - t.node_x[ia];
-      const std::int64_t dy = static_cast<std::int64_t>(t.node_y[ib]) - t.node_y[ia];
-      e.a = static_cast<std::int32_t>(-dy);
-      e.b = static_cast<std::int32_t>(dx);
-      e.c = dy * t.node_x[ia] - dx * t.node_y[ia];
-    } else {
-      const double ax = static_cast<double>(t.node_x[ia]), ay = static_cast<double>(t.node_y[ia]);
-      const double dx = static_cast<double>(t.node_x[ib]) - ax;
-      const double dy = static_cast<double>(t.node_y[ib]) - ay;
-      e.a = static_cast<Px>(-dy);
-      e.b = static_cast<Px>(dx);
-      e.c = static_cast<Px>(dy * ax - dx * ay);
-    }
-    return e;
-  };
+/// Edge line A -> B: side = a·x + b·y + c with a = -(By-Ay), b = Bx-Ax,
+/// c = (By-Ay)·Ax - (Bx-Ax)·Ay (exact integers in fixed point; computed in
+/// double, then rounded, for float).
+template <typename Table>
+typename Table::Edge make_edge(const Table& t, std::int32_t ia, std::int32_t ib) {
+  using Px = typename Table::Px;
+  typename Table::Edge e{};
+  if constexpr (Table::Repr::kFixed) {
+    const std::int64_t dx = static_cast<std::int64_t>(t.node_x[ib]) - t.node_x[ia];
+    const std::int64_t dy = static_cast<std::int64_t>(t.node_y[ib]) - t.node_y[ia];
+    e.a = static_cast<std::int32_t>(-dy);
+    e.b = static_cast<std::int32_t>(dx);
+    e.c = dy * t.node_x[ia] - dx * t.node_y[ia];
+  } else {
+    const double ax = static_cast<double>(t.node_x[ia]), ay = static_cast<double>(t.node_y[ia]);
+    const double dx = static_cast<double>(t.node_x[ib]) - ax;
+    const double dy = static_cast<double>(t.node_y[ib]) - ay;
+    e.a = static_cast<Px>(-dy);
+    e.b = static_cast<Px>(dx);
+    e.c = static_cast<Px>(dy * ax - dx * ay);
+  }
+  return e;
+}
+
+/// The mesh edges for the walk, and each cell's origin node in its record.
+template <typename Table>
+void derive_edges(Table& t) {
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t ny = t.info.ny;
   for (std::int32_t j = 0; j + 1 < ny; ++j) {
-    for (std::int32_t i = 0; i < nx; ++i) t.set_edge(j * nx + i, make_edge(j * nx + i, (j + 1) * nx + i));
+    for (std::int32_t i = 0; i < nx; ++i) t.set_edge(j * nx + i, make_edge(t, j * nx + i, (j + 1) * nx + i));
     for (std::int32_t i = 0; i + 1 < nx; ++i) {
       t.cell(static_cast<std::size_t>(j * (nx - 1) + i))[CellWord::kAx] = t.node_x[j * nx + i];
       t.cell(static_cast<std::size_t>(j * (nx - 1) + i))[CellWord::kAy] = t.node_y[j * nx + i];
     }
   }
   for (std::int32_t j = 0; j < ny; ++j) {
-    for (std::int32_t i = 0; i + 1 < nx; ++i) t.set_edge(static_cast<std::int32_t>(Table::kHEdge0) + j * (nx - 1) + i, make_edge(j * nx + i, j * nx + i + 1));
-  }
-
-  // Column and row means for the rim rule (same summation order as the ground).
-  for (std::int32_t c = 0; c < nx; ++c) {
-    if constexpr (Repr::kFixed) {
-      std::int64_t sum = 0;
-      for (std::int32_t j = 0; j < ny; ++j) sum += t.node_x[j * nx + c];
-      t.col_mean_x[c] = static_cast<Px>(sum >= 0 ? (sum + ny / 2) / ny : -((-sum + ny / 2) / ny));
-    } else {
-      Px sum = Px(0);
-      for (std::int32_t j = 0; j < ny; ++j) sum += t.node_x[j * nx + c];
-      t.col_mean_x[c] = sum / static_cast<Px>(ny);
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      t.set_edge(static_cast<std::int32_t>(Table::kHEdge0) + j * (nx - 1) + i, make_edge(t, j * nx + i, j * nx + i + 1));
     }
   }
-  for (std::int32_t r = 0; r < ny; ++r) {
-    if constexpr (Repr::kFixed) {
-      std::int64_t sum = 0;
-      for (std::int32_t i = 0; i < nx; ++i) sum += t.node_y[r * nx + i];
-      t.row_mean_y[r] = static_cast<Px>(sum >= 0 ? (sum + nx / 2) / nx : -((-sum + nx / 2) / nx));
-    } else {
-      Px sum = Px(0);
-      for (std::int32_t i = 0; i < nx; ++i) sum += t.node_y[r * nx + i];
-      t.row_mean_y[r] = sum / static_cast<Px>(nx);
-    }
-  }
+}
 
-  // Premises of the fixed-point range analysis (corrector.hpp), checked for
-  // every runtime so that all accept and refuse the same tables.
+/// Mean of `count` values v[first + k·stride] (same summation order as the
+/// ground; fixed point rounds to nearest).
+template <typename Repr>
+typename Repr::Px node_mean(const typename Repr::Px* v, std::int32_t first, std::int32_t stride, std::int32_t count) {
+  using Px = typename Repr::Px;
+  if constexpr (Repr::kFixed) {
+    std::int64_t sum = 0;
+    for (std::int32_t k = 0; k < count; ++k) sum += v[first + k * stride];
+    return static_cast<Px>(sum >= 0 ? (sum + count / 2) / count : -((-sum + count / 2) / count));
+  } else {
+    Px sum = Px(0);
+    for (std::int32_t k = 0; k < count; ++k) sum += v[first + k * stride];
+    return sum / static_cast<Px>(count);
+  }
+}
+
+/// Column and row means for the rim rule.
+template <typename Table>
+void derive_means(Table& t) {
+  using Repr = typename Table::Repr;
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t ny = t.info.ny;
+  for (std::int32_t c = 0; c < nx; ++c) t.col_mean_x[c] = node_mean<Repr>(t.node_x, c, nx, ny);
+  for (std::int32_t r = 0; r < ny; ++r) t.row_mean_y[r] = node_mean<Repr>(t.node_y, r * nx, 1, nx);
+}
+
+/// Fixed point: 1/f, and the detector inside the ±1.5 clamp of the
+/// normalised coordinates.
+template <typename Table>
+TableStatus check_fixed_premises(Table& t) {
+  using Repr = typename Table::Repr;
+  // 1/f = 2^16/F (F = f in Q16), as m·2^-shift with a 30-bit m.
+  const std::int64_t F = t.f;
+  if (!scaled_from_parts((fx::pow2(62) + F / 2) / F, 16 - 62, Repr::kMulBitsInvF, t.inv_f)) {
+    return TableStatus::kOutOfRange;
+  }
+  if (t.inv_f.shift < 13 || t.inv_f.shift > 74) return TableStatus::kOutOfRange;
+  const std::int32_t sh_n = t.inv_scale.shift - 13;
+  const std::int64_t corner_dx[2] = {t.det_lo_x - static_cast<std::int64_t>(t.centre_x),
+                                     t.det_hi_x - static_cast<std::int64_t>(t.centre_x)};
+  const std::int64_t corner_dy[2] = {t.det_lo_y - static_cast<std::int64_t>(t.centre_y),
+                                     t.det_hi_y - static_cast<std::int64_t>(t.centre_y)};
+  for (int k = 0; k < 2; ++k) {
+    const std::int64_t xn = fx::round_shift(corner_dx[k] * t.inv_scale.m, sh_n);
+    const std::int64_t yn = fx::round_shift(corner_dy[k] * t.inv_scale.m, sh_n);
+    if (xn > 805306368 || xn < -805306368 || yn > 805306368 || yn < -805306368) return TableStatus::kOutOfRange;
+  }
+  return TableStatus::kOk;
+}
+
+/// Premises of the fixed-point range analysis (corrector.hpp), checked for
+/// every runtime so that all accept and refuse the same tables.
+template <typename Table>
+TableStatus check_premises(Table& t) {
+  using Repr = typename Table::Repr;
+  using Px = typename Table::Px;
   auto in_box = [&](Px xv, Px yv) {
     return xv >= t.box_lo_x && xv <= t.box_hi_x && yv >= t.box_lo_y && yv <= t.box_hi_y;
   };
   if (!in_box(t.centre_x, t.centre_y) || !in_box(t.x0, t.y0)) return TableStatus::kOutOfRange;
+  const std::int32_t W = t.info.detector_width;
+  const std::int32_t H = t.info.detector_height;
   const std::int32_t maxdim = W > H ? W : H;
-  if (!(t.f >= px_frac(maxdim, 3, 2))) return TableStatus::kOutOfRange;  // field of view <= 37 degrees
+  if (!(t.f >= px_frac<Repr>(maxdim, 3, 2))) return TableStatus::kOutOfRange;  // field of view <= 37 degrees
   if constexpr (Repr::kFixed) {
-    // 1/f = 2^16/F (F = f in Q16), as m·2^-shift with a 30-bit m.
-    const std::int64_t F = t.f;
-    if (!scaled_from_parts((fx::pow2(62) + F / 2) / F, 16 - 62, Repr::kMulBitsInvF, t.inv_f)) {
-      return TableStatus::kOutOfRange;
-    }
-    if (t.inv_f.shift < 13 || t.inv_f.shift > 74) return TableStatus::kOutOfRange;
-    // The detector must map inside the ±1.5 clamp of the normalised coordinates.
-    const std::int32_t sh_n = t.inv_scale.shift - 13;
-    const std::int64_t corner_dx[2] = {t.det_lo_x - static_cast<std::int64_t>(t.centre_x),
-                                       t.det_hi_x - static_cast<std::int64_t>(t.centre_x)};
-    const std::int64_t corner_dy[2] = {t.det_lo_y - static_cast<std::int64_t>(t.centre_y),
-                                       t.det_hi_y - static_cast<std::int64_t>(t.centre_y)};
-    for (int k = 0; k < 2; ++k) {
-      const std::int64_t xn = fx::round_shift(corner_dx[k] * t.inv_scale.m, sh_n);
-      const std::int64_t yn = fx::round_shift(corner_dy[k] * t.inv_scale.m, sh_n);
-      if (xn > 805306368 || xn < -805306368 || yn > 805306368 || yn < -805306368) return TableStatus::kOutOfRange;
-    }
+    return check_fixed_premises(t);
   } else {
     t.inv_f = static_cast<Px>(1) / t.f;
     const Px lim = static_cast<Px>(1.5);
@@ -333,14 +386,21 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     for (int k = 0; k < 2; ++k) {
       if (!(cxs[k] <= lim && cxs[k] >= -lim && cys[k] <= lim && cys[k] >= -lim)) return TableStatus::kOutOfRange;
     }
+    return TableStatus::kOk;
   }
+}
 
-  // Mesh: every cell strictly convex and counter-clockwise A -> B -> D -> C.
+/// Every enabled cell strictly convex and counter-clockwise A -> B -> D -> C.
+template <typename Table>
+TableStatus check_mesh_convex(const Table& t) {
+  using Acc = LookupAcc<Table>;
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t ny = t.info.ny;
+  const auto& X = t.node_x;
+  const auto& Y = t.node_y;
   for (std::int32_t j = 0; j + 1 < ny; ++j) {
     for (std::int32_t i = 0; i + 1 < nx; ++i) {
       const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
-      const auto& X = t.node_x;
-      const auto& Y = t.node_y;
       // A disabled cell (the fitter found it degenerate) adds no term and is
       // exempt; the packer's dense lookup check covers the walk around it.
       if ((t.cell_flags[static_cast<std::size_t>(j * (nx - 1) + i)] & 0x02u) != 0u) continue;
@@ -352,12 +412,20 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       }
     }
   }
-  // Bounded lookup: the guess at each cell centre is within K-1 cells.
+  return TableStatus::kOk;
+}
+
+/// Bounded lookup: the guess at each cell centre is within K-1 cells.
+template <typename Table>
+TableStatus check_lookup_bounded(const Table& t) {
+  using Px = typename Table::Px;
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t ny = t.info.ny;
   for (std::int32_t j = 0; j + 1 < ny; ++j) {
     for (std::int32_t i = 0; i + 1 < nx; ++i) {
       const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
       Px cx{}, cy{};
-      if constexpr (Repr::kFixed) {
+      if constexpr (Table::Repr::kFixed) {
         cx = static_cast<Px>((static_cast<std::int64_t>(t.node_x[a]) + t.node_x[b] + t.node_x[c] + t.node_x[d]) / 4);
         cy = static_cast<Px>((static_cast<std::int64_t>(t.node_y[a]) + t.node_y[b] + t.node_y[c] + t.node_y[d]) / 4);
       } else {
@@ -371,9 +439,17 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       if (di > kMaxLookupSteps - 1 || dj > kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
     }
   }
-  // The rim rule's thresholds as lines, for the grid's threshold splits:
-  // side = X - x (column c: positive left of x = X) and y - Y (row r:
-  // positive above y = Y); exact in every representation (one subtraction).
+  return TableStatus::kOk;
+}
+
+/// The rim rule's thresholds as lines, for the grid's threshold splits:
+/// side = X - x (column c: positive left of x = X) and y - Y (row r:
+/// positive above y = Y); exact in every representation (one subtraction).
+/// Then the float/double products that save the corrector a multiply.
+template <typename Table>
+void derive_lines_and_products(Table& t) {
+  const std::int32_t nx = t.info.nx;
+  const std::int32_t ny = t.info.ny;
   for (std::int32_t c = 0; c < nx; ++c) {
     typename Table::Edge e{};
     e.a = -1;
@@ -385,10 +461,10 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     typename Table::Edge e{};
     e.a = 0;
     e.b = 1;
-    e.c = -static_cast<typename Repr::EdgeC>(t.row_mean_y[r]);
+    e.c = -static_cast<typename Table::Repr::EdgeC>(t.row_mean_y[r]);
     t.set_edge(static_cast<std::int32_t>(Table::kRowThreshold0) + r, e);
   }
-  if constexpr (!Repr::kFixed) {
+  if constexpr (!Table::Repr::kFixed) {
     t.centre_xs = t.centre_x * t.inv_scale;
     t.centre_ys = t.centre_y * t.inv_scale;
     t.f_sq = t.f * t.f;
@@ -397,7 +473,84 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       t.cell(c)[CellWord::kAt] = t.cell(c)[CellWord::kAy] * t.inv_cell;
     }
   }
-  build_lookup_grid(t);
+}
+
+/// Structure, capacity, CRC, header fields, finiteness and the stored
+/// scalars (everything read from the bytes of the version-1 body).
+template <typename Table>
+TableStatus decode_fields(const std::uint8_t* bytes, std::size_t len, Table& t, common::TableHeader& h) {
+  TableStatus st = common::parse_table_header(bytes, len, h);
+  if (st != TableStatus::kOk) return st;
+  if (h.nx > Table::kMaxNx || h.ny > Table::kMaxNy) return TableStatus::kExceedsCapacity;
+  if (!common::table_crc_ok(bytes, h)) return TableStatus::kBadCrc;
+  st = check_header_fields<typename Table::Repr>(h);
+  if (st != TableStatus::kOk) return st;
+  const StoredScalars num{bytes, h};
+  // Finite first (so a NaN anywhere reports kNonFinite), then convert.
+  for (std::size_t k = 0; k < h.geometry.scalar_count; ++k) {  // bounded by the capacity's scalar count
+    if (!num(k).finite) return TableStatus::kNonFinite;
+  }
+  decode_info(h, t);
+  st = decode_head_scalars(num, t);
+  if (st != TableStatus::kOk) return st;
+  return decode_mesh_scalars(num, bytes, t);
+}
+
+/// Geometry derived from the fields, and the premises it must satisfy.
+template <typename Table>
+TableStatus derive_geometry(Table& t) {
+  TableStatus st = derive_bounds(t);
+  if (st != TableStatus::kOk) return st;
+  derive_edges(t);
+  derive_means(t);
+  st = check_premises(t);
+  if (st != TableStatus::kOk) return st;
+  st = check_mesh_convex(t);
+  if (st != TableStatus::kOk) return st;
+  st = check_lookup_bounded(t);
+  if (st != TableStatus::kOk) return st;
+  derive_lines_and_products(t);
+  return TableStatus::kOk;
+}
+
+/// The optional blocks of a version-2 table (common/table_blocks.hpp): the
+/// container's rules, then each known block's own checks. A version-1 table
+/// has none; either way t.scurve is reset first (the slot may hold an older
+/// table's).
+template <typename Table>
+TableStatus decode_blocks(const std::uint8_t* bytes, const common::TableHeader& h, Table& t) {
+  t.scurve.bins = 0;
+  if (h.version == common::kFormatVersionPlain) return TableStatus::kOk;
+  common::BlockList list;
+  const TableStatus st = common::parse_table_blocks(bytes, h.geometry.body_end, h.geometry.crc_offset, list);
+  if (st != TableStatus::kOk) return st;
+  const common::BlockRef* scurve = list.find(common::BlockTag::kScurve);
+  if (scurve != nullptr) return decode_scurve_block(bytes, *scurve, h, t);
+  return TableStatus::kOk;
+}
+
+}  // namespace detail
+
+/// Margin of the lookup grid beyond the detector when the table corrects the
+/// centroid before the lookup: the S-curve moves an on-detector centroid by
+/// at most kScurveMaxCorrectionPx (plus rounding), never off the grid.
+inline constexpr std::int32_t kScurveGridMarginPx = 2;
+static_assert(common::kScurveMaxCorrectionPx < kScurveGridMarginPx, "grid margin covers the S-curve");
+
+/// Decodes and validates `len` bytes into `t`. On any status but kOk the
+/// content of `t` is unspecified (TableStore only ever decodes into its
+/// inactive slot). Bounded: every loop runs over at most the capacity.
+template <typename Scalar, std::size_t NX, std::size_t NY>
+common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, CoefficientTable<Scalar, NX, NY>& t) {
+  using common::TableStatus;
+  common::TableHeader h;
+  TableStatus st = detail::decode_fields(bytes, len, t, h);
+  if (st != TableStatus::kOk) return st;
+  st = detail::derive_geometry(t);
+  if (st != TableStatus::kOk) return st;
+  st = detail::decode_blocks(bytes, h, t);
+  if (st != TableStatus::kOk) return st;
+  build_lookup_grid(t, t.scurve.bins != 0 ? kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }
 
