@@ -1,10 +1,13 @@
 // starcal_bench: every timed row of issue 5 in one binary (so that ratios are
 // taken within one run). Besides Google Benchmark's own flags:
 //   --starcal_out_dir=DIR   write DIR/table_{f64,f32,fixed}.bin (the tables the
-//                           callgrind drivers load) and DIR/accuracy.json
-//                           (validation 3σ of every model) before timing.
+//                           callgrind drivers load), the same tables with an
+//                           S-curve block as DIR/table_scurve_{f64,f32,fixed}.bin,
+//                           and DIR/accuracy.json (validation 3σ of every
+//                           model) before timing.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -12,6 +15,38 @@
 #include <vector>
 
 #include "fixture.hpp"
+#include "starcal/common/scurve_model.hpp"
+#include "starcal/common/table_encoder.hpp"
+
+namespace {
+
+/// A known pixel-phase correction (12 bins, about 0.05 px, sawtooth-like),
+/// added to a table as an S-curve block: what the S-curve step costs does
+/// not depend on its values.
+std::vector<std::uint8_t> with_scurve(std::vector<std::uint8_t> bytes, double w, double h) {
+  starcal::common::ScurveModel m;
+  m.bins = 12;
+  m.centre_x_px = (w - 1.0) / 2.0;
+  m.centre_y_px = (h - 1.0) / 2.0;
+  m.inv_radius2 = 4.0 / (w * w + h * h);
+  for (std::size_t k = 0; k < m.bins; ++k) {
+    const double p = static_cast<double>(k) / m.bins;
+    const double shape = -(std::sin(2.0 * M_PI * p) + 0.3 * std::sin(4.0 * M_PI * p));
+    m.x_base[k] = 0.05 * shape;
+    m.x_slope[k] = 0.025 * shape;
+    m.y_base[k] = 0.04 * shape;
+    m.y_slope[k] = 0.02 * shape;
+  }
+  std::size_t size = bytes.size();
+  bytes.resize(size + 4096u);
+  if (starcal::common::append_scurve_block(bytes.data(), size, bytes.size(), m) != starcal::common::EncodeError::kNone) {
+    return {};
+  }
+  bytes.resize(size);
+  return bytes;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string out_dir;
@@ -38,6 +73,17 @@ int main(int argc, char** argv) {
               static_cast<std::streamsize>(d.tables[static_cast<std::size_t>(k)].size()));
       if (!f) {
         std::cerr << "starcal_bench: cannot write tables into " << out_dir << "\n";
+        return 1;
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      const auto& t = d.tables[static_cast<std::size_t>(k)];
+      const auto sb = with_scurve(t, starcal::common::get_u16(t.data() + starcal::common::hdr::kDetWidth),
+                                  starcal::common::get_u16(t.data() + starcal::common::hdr::kDetHeight));
+      std::ofstream f(out_dir + "/table_scurve_" + kNames[k] + ".bin", std::ios::binary);
+      f.write(reinterpret_cast<const char*>(sb.data()), static_cast<std::streamsize>(sb.size()));
+      if (sb.empty() || !f) {
+        std::cerr << "starcal_bench: cannot write the S-curve tables into " << out_dir << "\n";
         return 1;
       }
     }

@@ -123,6 +123,9 @@ def main():
     S["instructions_per_star_batch"] = {k: drv.get("v3", {}).get("frame", {}).get(k) for k in kinds}
     S["instructions_per_star_batch"]["note"] = "correct_frame, 1024 per call, x86-64-v3 (AVX2 gathers)"
     S["instructions_per_star_batch_aos"] = {k: drv.get("v3", {}).get("batch", {}).get(k) for k in kinds}
+    S["instructions_scurve_step"] = {k: drv.get("v3", {}).get("scurve_step", {}).get(k) for k in kinds}
+    S["instructions_scurve_step"]["note"] = ("what an S-curve block adds per star: call mode on the same table with "
+                                             "and without the block, x86-64-v3 (FMA)")
 
     # Peak and floor.
     peak = {}

@@ -10,6 +10,9 @@ correct_frame calls), runs
 
 with N and 2N stars and reports (Ir(2N) - Ir(N)) / N: the fixed costs
 (process start, table load, reading the inputs) cancel exactly. Writes JSON.
+When the tables folder also holds table_scurve_KIND.bin (the same table
+with an S-curve block), the call mode runs on it too ("call_scurve") and
+"scurve_step" is the difference: what the S-curve step adds per star.
 
 usage: run_callgrind.py --out counts.json --tables DIR --driver v3=PATH --driver base=PATH [--n 8192]
 """
@@ -69,6 +72,17 @@ def main():
                     b = count(path, mode, kind, table, 2 * args.n, work)
                     per[mode][kind] = round((b - a) / args.n, 2)
                     print(f"{name:5s} {mode:5s} {kind:5s}: {per[mode][kind]:8.2f} instructions/star", flush=True)
+            per["call_scurve"], per["scurve_step"] = {}, {}
+            for kind in ("f64", "f32", "fixed"):
+                table = os.path.join(args.tables, f"table_scurve_{kind}.bin")
+                if not os.path.exists(table):
+                    continue
+                a = count(path, "call", kind, table, args.n, work)
+                b = count(path, "call", kind, table, 2 * args.n, work)
+                per["call_scurve"][kind] = round((b - a) / args.n, 2)
+                per["scurve_step"][kind] = round(per["call_scurve"][kind] - per["call"][kind], 2)
+                print(f"{name:5s} call+S-curve {kind:5s}: {per['call_scurve'][kind]:8.2f} instructions/star"
+                      f" (S-curve step {per['scurve_step'][kind]:+.2f})", flush=True)
             result["drivers"][name] = per
     with open(args.out, "w") as f:
         json.dump(result, f, indent=2)

@@ -10,7 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
+#include "starcal/common/table_scurve_block.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_decoder.hpp"
@@ -31,6 +33,61 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+/// The S-curve block: bins, centre, radius, and per axis the amplitude (the
+/// largest |correction| over the phase) on axis (rho2 = 0) and at rho2 = 1.
+void describe_scurve(std::ostringstream& o, const std::uint8_t* b, const common::BlockRef& ref,
+                     const common::TableHeader& h) {
+  namespace scb = common::scb;
+  const std::uint8_t* p = b + ref.payload_offset;
+  const std::size_t bins = ref.length >= scb::kScalars ? common::get_u16(p + scb::kBins) : 0u;
+  const std::size_t w = h.geometry.width;
+  if (bins < common::kScurveMinBins || bins > common::kScurveMaxBins || ref.length != common::scurve_payload_size(w, bins)) {
+    o << "  S-curve            malformed (" << bins << " bins, " << ref.length << " payload bytes)\n";
+    return;
+  }
+  const auto kind = static_cast<common::ScalarKind>(h.kind);
+  auto value = [&](std::size_t k) {
+    const int q = common::get_u8(p + common::scurve_q_offset(common::scurve_q_class(k, bins)));
+    return flight::number_to_double(flight::read_stored(p + scb::kScalars + w * k, kind, q));
+  };
+  const double ir2 = value(scb::kInvRadius2);
+  o << "  S-curve            " << bins << " bins, centre (" << fmt("%.3f", value(scb::kCentreX)) << ", "
+    << fmt("%.3f", value(scb::kCentreY)) << ") px, radius (rho2 = 1) "
+    << fmt("%.1f", ir2 > 0.0 ? 1.0 / std::sqrt(ir2) : 0.0) << " px\n";
+  for (std::size_t axis = 0; axis < 2u; ++axis) {
+    double a0 = 0.0, a1 = 0.0;
+    for (std::size_t k = 0; k < bins; ++k) {
+      const double base = value(scb::kTables + 2u * bins * axis + k);
+      const double slope = value(scb::kTables + 2u * bins * axis + bins + k);
+      a0 = std::max(a0, std::fabs(base));
+      a1 = std::max(a1, std::fabs(base + slope));
+    }
+    o << "  S-curve amplitude  " << (axis == 0 ? "x" : "y") << " " << fmt("%.4f", a0) << " px on axis, "
+      << fmt("%.4f", a1) << " px at rho2 = 1\n";
+  }
+}
+
+/// Version 2: the blocks after the body.
+void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common::TableHeader& h) {
+  if (h.version != common::kFormatVersionBlocks) {
+    o << "blocks               none (format version 1)\n";
+    return;
+  }
+  common::BlockList list;
+  const common::TableStatus st = common::parse_table_blocks(b, h.geometry.body_end, h.geometry.crc_offset, list);
+  o << "blocks               " << list.count << " (" << h.geometry.crc_offset - h.geometry.body_end << " bytes)";
+  if (st != common::TableStatus::kOk) o << ", " << common::table_status_name(st);
+  o << "\n";
+  for (std::size_t k = 0; k < list.count; ++k) {
+    const common::BlockRef& r = list.blocks[k];
+    const bool scurve = r.tag == static_cast<std::uint16_t>(common::BlockTag::kScurve);
+    o << "  block " << k << "            tag " << r.tag << (scurve ? " (S-curve)" : " (unknown)") << ", "
+      << r.length << " bytes" << ((r.flags & common::kBlockMustUnderstand) != 0u ? ", must understand" : ", optional")
+      << "\n";
+    if (scurve) describe_scurve(o, b, r, h);
+  }
 }
 
 }  // namespace
@@ -166,6 +223,7 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
       << fmt("%.4g", gmax[5]) << " " << fmt("%.4g", gmax[6]) << " " << fmt("%.4g", gmax[7]) << " px\n";
     o << "cell flags           " << flagged << " flagged (" << synthesized << " synthesised corner, " << disabled
       << " disabled)\n";
+    describe_blocks(o, b, h);
   }
   o << "loads as f64 / f32 / fixed runtime: " << common::table_status_name(check.as_f64) << " / "
     << common::table_status_name(check.as_f32) << " / " << common::table_status_name(check.as_fixed) << "\n";

@@ -3,6 +3,7 @@
 // checked for a bounded cell lookup over a dense sample of the detector.
 #include "starcal/ground/table_writer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -138,8 +139,11 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   src.gy = gy.data();
   src.cell_flags = m.cell_flags.data();
   src.lookup_steps = static_cast<std::uint8_t>(flight::kMaxLookupSteps);
+  // The pixel-phase correction, when the fit has one: an S-curve block
+  // (format version 2). Without it the table is version 1, byte for byte.
+  if (model.scurve) src.scurve = &*model.scurve;
 
-  std::vector<std::uint8_t> bytes(common::encoded_table_size(kind, src.nx, src.ny));
+  std::vector<std::uint8_t> bytes(std::max<std::size_t>(common::encoded_table_size(src, kind), 1u));
   std::size_t written = 0;
   const common::EncodeError e = common::encode_table(src, kind, bytes.data(), bytes.size(), written);
   if (e != common::EncodeError::kNone) fail(common::encode_error_name(e));
