@@ -3,10 +3,13 @@
 // test (tests/flight/test_golden_bits.cpp).
 //
 // The golden data (tests/firmware/golden/, regenerated and compared by the
-// host ctest firmware.golden_up_to_date) are three packed tables written on
-// x86-64 by `starcal fit --scalar f64|f32|fixed`, embedded with `starcal
-// export-c`, and for each the results of the flight runtime on x86-64
-// (`starcal apply --scalar KIND`) for the same query centroids.
+// host ctest firmware.golden_up_to_date) are two sets of three packed tables
+// written on x86-64, embedded with `starcal export-c`, and for each the
+// results of the flight runtime on x86-64 (`starcal apply --scalar KIND`)
+// for the same query centroids: the plain set (`starcal fit --scalar
+// f64|f32|fixed`, format version 1) and the S-curve set (the same tables
+// with a known pixel-phase correction added as an S-curve block, format
+// version 2; golden_scurve.cpp).
 //
 // Per kind K (table of kind K in the runtime of scalar K):
 //   status                     == golden status (exact)
@@ -35,16 +38,22 @@
 
 #include "golden/golden_types.h"
 #include "golden/stars_f64.h"
+#include "golden/stars_scurve_f64.h"
 #if STARCAL_GOLDEN_F64
 #include "golden/table_f64.h"
+#include "golden/table_scurve_f64.h"
 #endif
 #if STARCAL_GOLDEN_F32
 #include "golden/stars_f32.h"
+#include "golden/stars_scurve_f32.h"
 #include "golden/table_f32.h"
+#include "golden/table_scurve_f32.h"
 #endif
 #if STARCAL_GOLDEN_FIXED
 #include "golden/stars_fixed.h"
+#include "golden/stars_scurve_fixed.h"
 #include "golden/table_fixed.h"
+#include "golden/table_scurve_fixed.h"
 #endif
 
 namespace starcal::golden {
@@ -75,6 +84,16 @@ inline void print_max(const char* what, double max_rad, double tol_rad) {
   std::printf("  %-28s max %.3e arcsec (bound %.3e)\n", what, max_rad / kArcsec, tol_rad / kArcsec);
 }
 
+/// One golden table of a kind with its stars, and the f64 stars of the
+/// same set (the same query centroids).
+struct GoldenSet {
+  const unsigned char* table;
+  std::size_t size;
+  const starcal_golden_star* stars;
+  const starcal_golden_star* f64_stars;
+  const char* name;
+};
+
 // Tables in static storage: a TableStore is two decoded slots (no heap, and
 // too large for a small firmware stack).
 template <typename Scalar>
@@ -87,9 +106,10 @@ fl::TableStore<Scalar, kCapNx, kCapNy>& store() {
 /// `limit`: check the first `limit` stars only (0 = all).
 #if STARCAL_GOLDEN_F64
 template <typename Report>
-void check_f64(Report& r, std::size_t limit = 0) {
+void check_f64_set(Report& r, const GoldenSet& set, std::size_t limit) {
+  std::printf("  f64, %s set:\n", set.name);
   auto& st = store<double>();
-  r.check(st.load_and_activate(starcal_golden_table_f64, sizeof starcal_golden_table_f64) == common::TableStatus::kOk,
+  r.check(st.load_and_activate(set.table, set.size) == common::TableStatus::kOk,
           "f64: table loads");
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "f64: active table")) return;
@@ -98,7 +118,7 @@ void check_f64(Report& r, std::size_t limit = 0) {
   double worst = 0.0;
   int exact = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const starcal_golden_star& g = starcal_golden_stars_f64[k];
+    const starcal_golden_star& g = set.stars[k];
     const auto c = fl::correct_star(t, g.x_px, g.y_px);
     const int i = static_cast<int>(k);
     r.check(c.status == g.status, "f64: status", i);
@@ -110,13 +130,25 @@ void check_f64(Report& r, std::size_t limit = 0) {
   std::printf("  f64: %d of %d vectors bit-identical to the host's\n", exact, static_cast<int>(n));
   print_max("f64 vs host double", worst, kTolF64);
 }
+
+/// Both golden sets (the plain one and the S-curve one) in the f64 runtime.
+template <typename Report>
+void check_f64(Report& r, std::size_t limit = 0) {
+  const GoldenSet plain{starcal_golden_table_f64, sizeof starcal_golden_table_f64, starcal_golden_stars_f64,
+                        starcal_golden_stars_f64, "plain"};
+  const GoldenSet scurve{starcal_golden_table_scurve_f64, sizeof starcal_golden_table_scurve_f64,
+                         starcal_golden_stars_scurve_f64, starcal_golden_stars_scurve_f64, "S-curve"};
+  check_f64_set(r, plain, limit);
+  check_f64_set(r, scurve, limit);
+}
 #endif
 
 #if STARCAL_GOLDEN_F32
 template <typename Report>
-void check_f32(Report& r, std::size_t limit = 0) {
+void check_f32_set(Report& r, const GoldenSet& set, std::size_t limit) {
+  std::printf("  f32, %s set:\n", set.name);
   auto& st = store<float>();
-  r.check(st.load_and_activate(starcal_golden_table_f32, sizeof starcal_golden_table_f32) == common::TableStatus::kOk,
+  r.check(st.load_and_activate(set.table, set.size) == common::TableStatus::kOk,
           "f32: table loads");
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "f32: active table")) return;
@@ -126,8 +158,8 @@ void check_f32(Report& r, std::size_t limit = 0) {
   fl::CorrectedStar<float, float> batch[kStars];
   double worst = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const starcal_golden_star& g = starcal_golden_stars_f32[k];
-    const starcal_golden_star& d = starcal_golden_stars_f64[k];
+    const starcal_golden_star& g = set.stars[k];
+    const starcal_golden_star& d = set.f64_stars[k];
     const int i = static_cast<int>(k);
     r.check(g.x_px == d.x_px && g.y_px == d.y_px, "f32: same query as f64", i);
     xs[k] = static_cast<float>(g.x_px);
@@ -152,14 +184,26 @@ void check_f32(Report& r, std::size_t limit = 0) {
   r.check((nan.status & common::kStarNonFinite) != 0 && nan.v.x == 0.0f && nan.v.z == 0.0f, "f32: NaN input flagged");
   print_max("f32 vs double", worst, kTolF32);
 }
+
+/// Both golden sets (the plain one and the S-curve one) in the f32 runtime.
+template <typename Report>
+void check_f32(Report& r, std::size_t limit = 0) {
+  const GoldenSet plain{starcal_golden_table_f32, sizeof starcal_golden_table_f32, starcal_golden_stars_f32,
+                        starcal_golden_stars_f64, "plain"};
+  const GoldenSet scurve{starcal_golden_table_scurve_f32, sizeof starcal_golden_table_scurve_f32,
+                         starcal_golden_stars_scurve_f32, starcal_golden_stars_scurve_f64, "S-curve"};
+  check_f32_set(r, plain, limit);
+  check_f32_set(r, scurve, limit);
+}
 #endif
 
 #if STARCAL_GOLDEN_FIXED
 template <typename Report>
-void check_fixed(Report& r, std::size_t limit = 0) {
+void check_fixed_set(Report& r, const GoldenSet& set, std::size_t limit) {
+  std::printf("  fixed, %s set:\n", set.name);
   using fl::FixedPx;
   auto& st = store<FixedPx>();
-  r.check(st.load_and_activate(starcal_golden_table_fixed, sizeof starcal_golden_table_fixed) == common::TableStatus::kOk,
+  r.check(st.load_and_activate(set.table, set.size) == common::TableStatus::kOk,
           "fixed: table loads");
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "fixed: active table")) return;
@@ -169,8 +213,8 @@ void check_fixed(Report& r, std::size_t limit = 0) {
   fl::CorrectedStar<FixedPx, fl::FixedUnit> batch[kStars];
   double worst = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const starcal_golden_star& g = starcal_golden_stars_fixed[k];
-    const starcal_golden_star& d = starcal_golden_stars_f64[k];
+    const starcal_golden_star& g = set.stars[k];
+    const starcal_golden_star& d = set.f64_stars[k];
     const int i = static_cast<int>(k);
     r.check(g.x_px == d.x_px && g.y_px == d.y_px, "fixed: same query as f64", i);
     xs[k] = fl::fixed_from_double<16>(g.x_px);
@@ -192,6 +236,17 @@ void check_fixed(Report& r, std::size_t limit = 0) {
             "fixed: batch == single", static_cast<int>(k));
   }
   print_max("fixed vs double", worst, kTolFixed);
+}
+
+/// Both golden sets (the plain one and the S-curve one) in the fixed runtime.
+template <typename Report>
+void check_fixed(Report& r, std::size_t limit = 0) {
+  const GoldenSet plain{starcal_golden_table_fixed, sizeof starcal_golden_table_fixed, starcal_golden_stars_fixed,
+                        starcal_golden_stars_f64, "plain"};
+  const GoldenSet scurve{starcal_golden_table_scurve_fixed, sizeof starcal_golden_table_scurve_fixed,
+                         starcal_golden_stars_scurve_fixed, starcal_golden_stars_scurve_f64, "S-curve"};
+  check_fixed_set(r, plain, limit);
+  check_fixed_set(r, scurve, limit);
 }
 #endif
 

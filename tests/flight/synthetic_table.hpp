@@ -32,6 +32,8 @@ struct SyntheticModel {
   std::vector<double> node_x, node_y, gx, gy;
   std::vector<std::uint8_t> flags;
   double guess[6] = {};
+  bool has_scurve = false;  ///< scurve is written as an S-curve block (format version 2)
+  common::ScurveModel scurve{};
 
   std::size_t cells() const { return static_cast<std::size_t>(nx - 1) * static_cast<std::size_t>(ny - 1); }
 };
@@ -108,13 +110,46 @@ inline common::TableSource source_of(const SyntheticModel& m) {
   s.gy = m.gy.data();
   s.cell_flags = m.flags.data();
   s.lookup_steps = 3;
+  s.scurve = m.has_scurve ? &m.scurve : nullptr;
   return s;
 }
 
+/// A known analytic pixel-phase bias, sawtooth-like (two odd harmonics, the
+/// shape a centre of gravity over a few pixels gives): per axis
+///   c(p) = -A·(sin 2πp + 0.3·sin 4πp)·(1 + 0.5·rho2),  A = amp_x or amp_y (px),
+/// sampled in `bins` bins, centred on (cx, cy), rho2 = 1 at radius `radius`.
+inline common::ScurveModel sawtooth_scurve(std::uint16_t bins, double amp_x, double amp_y, double cx, double cy,
+                                           double radius) {
+  common::ScurveModel s;
+  s.bins = bins;
+  s.centre_x_px = cx;
+  s.centre_y_px = cy;
+  s.inv_radius2 = 1.0 / (radius * radius);
+  const double kTwoPi = 6.283185307179586;
+  for (std::uint16_t k = 0; k < bins; ++k) {
+    const double p = static_cast<double>(k) / bins;
+    const double shape = -(std::sin(kTwoPi * p) + 0.3 * std::sin(2.0 * kTwoPi * p));
+    s.x_base[k] = amp_x * shape;
+    s.x_slope[k] = 0.5 * amp_x * shape;
+    s.y_base[k] = amp_y * shape;
+    s.y_slope[k] = 0.5 * amp_y * shape;
+  }
+  return s;
+}
+
+/// The default model with the default S-curve (12 bins, about 0.05 px).
+inline SyntheticModel default_scurve_model(std::uint32_t seed = 1u) {
+  SyntheticModel m = make_model(10, 10, MeshShape{}, seed);
+  m.has_scurve = true;
+  m.scurve = sawtooth_scurve(12, 0.042, 0.036, m.centre_x, m.centre_y, 724.0);
+  return m;
+}
+
 inline std::vector<std::uint8_t> pack(const SyntheticModel& m, common::ScalarKind kind) {
-  std::vector<std::uint8_t> out(common::encoded_table_size(kind, m.nx, m.ny));
+  const common::TableSource src = source_of(m);
+  std::vector<std::uint8_t> out(common::encoded_table_size(src, kind));
   std::size_t written = 0;
-  const common::EncodeError e = common::encode_table(source_of(m), kind, out.data(), out.size(), written);
+  const common::EncodeError e = common::encode_table(src, kind, out.data(), out.size(), written);
   if (e != common::EncodeError::kNone) out.clear();
   return out;
 }

@@ -91,13 +91,13 @@ namespace st = starcal::testing;
 namespace {
 
 template <typename Scalar>
-long count_allocations(sc::ScalarKind kind) {
+long count_allocations(sc::ScalarKind kind, bool scurve = false) {
   static sf::TableStore<Scalar, 16, 16> store;
   using Out = sf::CorrectedStar<Scalar, typename sf::TableRepr<Scalar>::Vec>;
   static Scalar xs[256], ys[256];
   static Out out[256];
   static sf::StarFrame<Scalar, 256> frame;
-  const auto bytes = st::pack(st::default_model(), kind);  // allocates: outside the window
+  const auto bytes = st::pack(scurve ? st::default_scurve_model() : st::default_model(), kind);  // allocates: outside the window
   for (int k = 0; k < 256; ++k) {
     const double x = 3.7 * k, y = 1023.0 - 3.9 * k;
     if constexpr (std::is_same<Scalar, sf::FixedPx>::value) {
@@ -150,4 +150,10 @@ TEST(Allocation, NoneInLoadActivateVerifyCorrectBatchFrame) {
   EXPECT_EQ(count_allocations<float>(sc::ScalarKind::kF32), 0);
   EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kFixed), 0);
   EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kF64), 0);
+}
+
+TEST(Allocation, NoneWithAnScurveBlock) {
+  EXPECT_EQ(count_allocations<double>(sc::ScalarKind::kF64, true), 0);
+  EXPECT_EQ(count_allocations<float>(sc::ScalarKind::kF32, true), 0);
+  EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kFixed, true), 0);
 }

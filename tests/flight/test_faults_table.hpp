@@ -67,7 +67,7 @@ inline std::vector<std::uint8_t> make_table(const TableSpec& s) {
   std::uint8_t* b = t.data();
   const bool fixed = s.kind == common::ScalarKind::kFixed;
   common::put_u32(b + hdr::kMagic, common::kTableMagic);
-  common::put_u16(b + hdr::kVersion, common::kFormatVersion);
+  common::put_u16(b + hdr::kVersion, common::kFormatVersionPlain);
   common::put_u8(b + hdr::kKind, static_cast<std::uint8_t>(s.kind));
   common::put_u8(b + hdr::kWidth, static_cast<std::uint8_t>(width));
   common::put_u32(b + hdr::kTotalSize, static_cast<std::uint32_t>(g.total_size));

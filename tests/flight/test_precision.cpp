@@ -74,3 +74,17 @@ TEST(Precision, FloatAndFixedAgainstDoubleFromF64Table) {
   EXPECT_LE(mx.float_arcsec, 0.02);
   EXPECT_LE(mx.fixed_arcsec, 0.005);
 }
+
+// With an S-curve block (format version 2): the S-curve step runs first in
+// every runtime, and the bounds still hold.
+TEST(Precision, FloatAndFixedAgainstDoubleWithScurve) {
+  const auto mx = run(st::default_scurve_model(5), sc::ScalarKind::kF32, sc::ScalarKind::kFixed);
+  EXPECT_LE(mx.float_arcsec, 0.02);
+  EXPECT_LE(mx.fixed_arcsec, 0.005);
+}
+
+TEST(Precision, FloatAndFixedAgainstDoubleWithScurveFromF64Table) {
+  const auto mx = run(st::default_scurve_model(9), sc::ScalarKind::kF64, sc::ScalarKind::kF64);
+  EXPECT_LE(mx.float_arcsec, 0.02);
+  EXPECT_LE(mx.fixed_arcsec, 0.005);
+}

@@ -78,6 +78,11 @@ std::vector<double> probe_points(const st::SyntheticModel& m, std::uint32_t seed
     add(400.75, b);
     add(b, b);
   }
+  for (int k = 0; k < 40; ++k) {  // integers and just below them (the pixel phase wraps there)
+    const double x = std::floor(on_x(rng)), y = std::floor(on_y(rng));
+    add(x, y);
+    add(std::nextafter(x, -1e9), std::nextafter(y, -1e9));
+  }
   return xs;
 }
 
@@ -131,6 +136,18 @@ TYPED_TEST(FrameCorrector, EqualsCorrectStarBitForBitOverRandomMeshes) {
     const auto m = st::make_model(nx, static_cast<std::uint16_t>(nx + 1), shape, 100u + trial);
     expect_frame_equals_single<S, 24>(m, 200u + trial);
   }
+}
+
+// With an S-curve block: the S-curve step first in both, stars near
+// integer coordinates (the phase's wrap) and near the detector border (the
+// correction can move them off it) included in the probe.
+TYPED_TEST(FrameCorrector, EqualsCorrectStarBitForBitWithScurve) {
+  using S = TypeParam;
+  expect_frame_equals_single<S, 10>(st::default_scurve_model(), 4u);
+  auto m = st::make_model(12, 11, st::MeshShape{}, 77u);
+  m.has_scurve = true;
+  m.scurve = st::sawtooth_scurve(7, 0.3, 0.25, 400.0, 600.0, 500.0);  // large, off-centre, odd bin count
+  expect_frame_equals_single<S, 24>(m, 5u);
 }
 
 TYPED_TEST(FrameCorrector, EqualsCorrectStarWithFlaggedAndDisabledCells) {

@@ -236,3 +236,43 @@ TEST(TableCommands, InspectExportApply) {
   EXPECT_FALSE(fs::exists(d / "x.csv"));
   fs::remove_all(d);
 }
+
+// A model with a pixel-phase correction packs as format version 2 with an
+// S-curve block (the runtime applies it first), whose version-1 body is the
+// table the model packs to without it; inspect shows the block.
+TEST(TableWriter, ScurveModelPacksAsVersionTwoAndInspectShowsIt) {
+  auto m = model();
+  ASSERT_FALSE(m.scurve.has_value());
+  sc::ScurveModel s;
+  s.bins = 10;
+  s.centre_x_px = m.intrinsics.x0_px;
+  s.centre_y_px = m.intrinsics.y0_px;
+  s.inv_radius2 = 4.0 / (m.detector_width_px * m.detector_width_px + m.detector_height_px * m.detector_height_px);
+  for (int k = 0; k < s.bins; ++k) {
+    const double shape = -std::sin(2.0 * M_PI * k / s.bins);
+    s.x_base[static_cast<std::size_t>(k)] = 0.05 * shape;
+    s.x_slope[static_cast<std::size_t>(k)] = 0.02 * shape;
+    s.y_base[static_cast<std::size_t>(k)] = 0.03 * shape;
+  }
+  m.scurve = s;
+  const fs::path d = temp_dir("scurve");
+  for (auto kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+    const auto plain = sg::pack_table(model(), kind);
+    const auto bytes = sg::pack_table(m, kind);
+    EXPECT_EQ(sc::get_u16(plain.data() + sc::hdr::kVersion), sc::kFormatVersionPlain);
+    EXPECT_EQ(sc::get_u16(bytes.data() + sc::hdr::kVersion), sc::kFormatVersionBlocks);
+    ASSERT_GT(bytes.size(), plain.size());
+    EXPECT_TRUE(std::equal(plain.begin() + 12, plain.end() - 4, bytes.begin() + 12));
+    auto t = decode<double>(bytes);
+    EXPECT_EQ(t->scurve.bins, 10);
+    const fs::path table = d / "t.bin";
+    sg::write_file_atomically(table, std::span<const std::uint8_t>(bytes));
+    std::string out;
+    ASSERT_EQ(run("inspect " + table.string(), &out), 0) << out;
+    EXPECT_NE(out.find("(S-curve)"), std::string::npos) << out;
+    EXPECT_NE(out.find("S-curve amplitude  x 0.0476 px on axis"), std::string::npos) << out;
+    EXPECT_NE(out.find("verdict              ok"), std::string::npos) << out;
+  }
+  m.scurve->bins = 2;
+  EXPECT_THROW(sg::pack_table(m, sc::ScalarKind::kF64), std::invalid_argument);
+}
