@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "starcal/ground/calibration_fit.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

@@ -21,9 +21,9 @@
 #include "fixture.hpp"
 #include "flight_access.hpp"
 #include "naive.hpp"
-#include "starcal/ground/geometry.hpp"
+#include "starcal/ground/core/geometry.hpp"
 #include "starcal/common/table_encoder.hpp"
-#include "starcal/ground/table_writer.hpp"
+#include "starcal/ground/table/table_writer.hpp"
 
 namespace starcal::bench {
 namespace {
@@ -173,7 +173,7 @@ void starcal_load(benchmark::State& state, int what) {
 // set; also checks that the runtime, the ground reference and the naive
 // baseline agree (a benchmark of a wrong answer measures nothing).
 namespace {
-// Until ground/src/table_writer.cpp lands: the same packing through common/'s
+// Until ground/table/table_writer.cpp lands: the same packing through common/'s
 // encoder directly (STARCAL_HAVE_PACK_TABLE is set by perf.cmake when it exists).
 [[maybe_unused]] std::vector<std::uint8_t> pack_direct(const ground::CalibrationModel& m, common::ScalarKind kind) {
   common::TableSource s;

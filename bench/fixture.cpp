@@ -5,11 +5,11 @@
 #include <stdexcept>
 
 #include "naive.hpp"
-#include "starcal/ground/geometry.hpp"
-#include "starcal/ground/interior_orientation.hpp"
-#include "starcal/ground/polynomial_model.hpp"
-#include "starcal/ground/residual_field.hpp"
-#include "starcal/ground/zone_model.hpp"
+#include "starcal/ground/core/geometry.hpp"
+#include "starcal/ground/core/interior_orientation.hpp"
+#include "starcal/ground/models/polynomial_model.hpp"
+#include "starcal/ground/core/residual_field.hpp"
+#include "starcal/ground/models/zone_model.hpp"
 
 namespace starcal::bench {
 namespace {

@@ -16,10 +16,10 @@
 
 #include "flight_access.hpp"  // kBatch
 #include "opencv_peer.hpp"
-#include "starcal/ground/calibration_model.hpp"
-#include "starcal/ground/campaign.hpp"
-#include "starcal/ground/neural_net.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/core/calibration_model.hpp"
+#include "starcal/ground/core/campaign.hpp"
+#include "starcal/ground/models/neural_net.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace starcal::bench {
 

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <limits>
 
-#include "starcal/ground/calibration_model.hpp"
+#include "starcal/ground/core/calibration_model.hpp"
 
 namespace starcal::bench {
 

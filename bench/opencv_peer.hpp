@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "starcal/ground/calibration_model.hpp"
+#include "starcal/ground/core/calibration_model.hpp"
 
 namespace starcal::bench {
 

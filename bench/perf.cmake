@@ -19,7 +19,10 @@ set(STARCAL_PERF_FLAGS -fno-math-errno -fno-trapping-math)
 # measures it too).
 # PUBLIC: every consumer (starcal, the benchmarks) must see the same Eigen
 # alignment (EIGEN_MAX_ALIGN_BYTES follows -march), or struct layouts differ.
-target_compile_options(starcal_ground PUBLIC -march=${STARCAL_BENCH_MARCH})
+get_target_property(starcal_ground_libraries starcal_ground INTERFACE_LINK_LIBRARIES)
+foreach(lib ${starcal_ground_libraries})
+  target_compile_options(${lib} PUBLIC -march=${STARCAL_BENCH_MARCH})
+endforeach()
 
 add_executable(starcal_bench
   ${STARCAL_PERF_DIR}/bench_main.cpp
@@ -32,7 +35,7 @@ add_executable(starcal_bench
 target_include_directories(starcal_bench PRIVATE ${STARCAL_PERF_DIR} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(starcal_bench PRIVATE starcal::ground starcal::flight benchmark::benchmark ${OpenCV_LIBS})
 target_compile_features(starcal_bench PRIVATE cxx_std_20)
-if(EXISTS ${PROJECT_SOURCE_DIR}/ground/src/table_writer.cpp)
+if(EXISTS ${PROJECT_SOURCE_DIR}/ground/table/table_writer.cpp)
   target_compile_definitions(starcal_bench PRIVATE STARCAL_HAVE_PACK_TABLE)
 endif()
 target_compile_options(starcal_bench PRIVATE -march=${STARCAL_BENCH_MARCH} ${STARCAL_PERF_FLAGS}

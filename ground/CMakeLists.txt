@@ -1,19 +1,43 @@
-# Ground side: the fitter library (Eigen) and the `starcal` command line.
+# Ground side: the fitter (Eigen) and the `starcal` command line, one static
+# library per concern, each in its own folder. A library uses only the ones
+# below it (docs/design.md draws the picture):
+#
+#   app -> sky -> fit -> table -> models -> core -> io
+#          sky -> sim -> core, io
+#
+# tests/layering/check_ground_layers.cmake checks the includes and the link graph.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-file(GLOB STARCAL_GROUND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(starcal_ground STATIC ${STARCAL_GROUND_SOURCES})
-add_library(starcal::ground ALIAS starcal_ground)
-target_include_directories(starcal_ground PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(starcal_ground PUBLIC starcal::flight Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_features(starcal_ground PUBLIC cxx_std_20)
-target_compile_options(starcal_ground PRIVATE -Wall -Wextra)
+# starcal_ground_library(<concern> SOURCES <files> DEPS <targets>): the static
+# library starcal_ground_<concern> from ground/<concern>/, whose public headers
+# are ground/<concern>/include/starcal/ground/<concern>/*.hpp.
+function(starcal_ground_library concern)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
+  set(target starcal_ground_${concern})
+  add_library(${target} STATIC ${L_SOURCES})
+  add_library(starcal::ground_${concern} ALIAS ${target})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${target} PUBLIC ${L_DEPS})
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endfunction()
 
-# Each ground/app/cmd_*.cpp registers one subcommand (see command.hpp).
-file(GLOB STARCAL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-add_executable(starcal ${STARCAL_APP_SOURCES})
-target_link_libraries(starcal PRIVATE starcal::ground CLI11::CLI11)
-target_compile_options(starcal PRIVATE -Wall -Wextra)
-install(TARGETS starcal RUNTIME DESTINATION bin)
+# Lowest first: each folder may use only the folders added before it.
+add_subdirectory(io)
+add_subdirectory(core)
+add_subdirectory(models)
+add_subdirectory(sim)
+add_subdirectory(table)
+add_subdirectory(fit)
+add_subdirectory(sky)
+
+# Every ground library, for the tests and the benchmarks.
+add_library(starcal_ground INTERFACE)
+add_library(starcal::ground ALIAS starcal_ground)
+target_link_libraries(starcal_ground INTERFACE
+  starcal_ground_io starcal_ground_core starcal_ground_models starcal_ground_sim
+  starcal_ground_table starcal_ground_fit starcal_ground_sky)
+
+add_subdirectory(app)

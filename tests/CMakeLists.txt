@@ -79,3 +79,25 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(header_check)
 endif()
 # ---- end of flight runtime section ----
+
+# ground/'s one-way dependency order: includes and library links.
+if(STARCAL_BUILD_GROUND)
+  set(links_file ${CMAKE_CURRENT_BINARY_DIR}/ground_links.cmake)
+  set(links_text "")
+  foreach(layer io core models sim table fit sky app)
+    if(layer STREQUAL "app")
+      set(target starcal)
+    else()
+      set(target starcal_ground_${layer})
+    endif()
+    get_target_property(libs ${target} LINK_LIBRARIES)
+    if(NOT libs)
+      set(libs "")
+    endif()
+    string(APPEND links_text "set(starcal_links_${layer} \"${libs}\")\n")
+  endforeach()
+  file(WRITE ${links_file} "${links_text}")
+  add_test(NAME ground.layering
+    COMMAND ${CMAKE_COMMAND} -DGROUND_DIR=${PROJECT_SOURCE_DIR}/ground -DLINKS_FILE=${links_file}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_ground_layers.cmake)
+endif()

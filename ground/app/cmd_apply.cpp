@@ -16,9 +16,9 @@
 #include "starcal/common/table_header.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "starcal/ground/atomic_file.hpp"
-#include "starcal/ground/csv.hpp"
-#include "starcal/ground/table_report.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/io/csv.hpp"
+#include "starcal/ground/table/table_report.hpp"
 
 namespace {
 

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "command.hpp"
-#include "starcal/ground/atomic_file.hpp"
-#include "starcal/ground/fit_command.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/fit/fit_command.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

@@ -11,8 +11,8 @@
 
 #include "command.hpp"
 #include "starcal/common/table_header.hpp"
-#include "starcal/ground/atomic_file.hpp"
-#include "starcal/ground/table_report.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/table/table_report.hpp"
 
 namespace {
 

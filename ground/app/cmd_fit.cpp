@@ -6,7 +6,7 @@
 #include <string>
 
 #include "command.hpp"
-#include "starcal/ground/fit_command.hpp"
+#include "starcal/ground/fit/fit_command.hpp"
 
 namespace {
 

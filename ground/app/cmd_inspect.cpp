@@ -7,7 +7,7 @@
 #include <string>
 
 #include "command.hpp"
-#include "starcal/ground/table_report.hpp"
+#include "starcal/ground/table/table_report.hpp"
 
 namespace {
 

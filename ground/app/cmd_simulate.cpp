@@ -1,12 +1,12 @@
 // starcal simulate: a simulated turntable campaign, a validation set and the
-// truth for one of the sensor presets (ground/include/starcal/ground/simulator.hpp).
+// truth for one of the sensor presets (ground/sim/include/starcal/ground/sim/simulator.hpp).
 #include <filesystem>
 #include <iostream>
 #include <string>
 
 #include "command.hpp"
-#include "starcal/ground/atomic_file.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

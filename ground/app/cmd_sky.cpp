@@ -1,7 +1,7 @@
 // starcal sky: the sky test of seed §2.2 on the simulated sensor — simulate a
 // turntable campaign of the sensor, fit it, then fly a staring tracker under
 // a drifting synthetic sky and compare each model's low-frequency attitude
-// error with the estimate from calibration (ground/include/starcal/ground/sky_pipeline.hpp).
+// error with the estimate from calibration (ground/sky/include/starcal/ground/sky/sky_pipeline.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "command.hpp"
-#include "starcal/ground/atomic_file.hpp"
-#include "starcal/ground/sky_pipeline.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/sky/sky_pipeline.hpp"
 
 namespace {
 

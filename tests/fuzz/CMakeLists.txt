@@ -52,25 +52,26 @@ function(starcal_add_fuzzer)
   set_tests_properties(fuzz.${F_NAME}.replay PROPERTIES LABELS fuzz TIMEOUT 300)
 endfunction()
 
-# Campaign / apply CSV reader (ground/src/csv.cpp), strict numeric parse.
-set(csv_src ${PROJECT_SOURCE_DIR}/ground/src/csv.cpp)
+# Campaign / apply CSV reader (ground/io/csv.cpp), strict numeric parse.
+set(csv_src ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp)
 if(STARCAL_BUILD_GROUND AND EXISTS ${csv_src})
   starcal_add_fuzzer(NAME fuzz_csv CORPUS csv
     SOURCES fuzz_csv.cpp ${csv_src}
     LIBS starcal::flight)
-  target_include_directories(fuzz_csv PRIVATE ${PROJECT_SOURCE_DIR}/ground/include)
+  target_include_directories(fuzz_csv PRIVATE ${PROJECT_SOURCE_DIR}/ground/io/include)
   target_compile_features(fuzz_csv PRIVATE cxx_std_20)
 endif()
 
 # The whole campaign parse from text (CSV + lattice + robust node averages).
-set(campaign_src ${PROJECT_SOURCE_DIR}/ground/src/campaign.cpp)
+set(campaign_src ${PROJECT_SOURCE_DIR}/ground/core/campaign.cpp)
 if(STARCAL_BUILD_GROUND AND EXISTS ${csv_src} AND EXISTS ${campaign_src})
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
   find_package(nlohmann_json 3 REQUIRED)
   starcal_add_fuzzer(NAME fuzz_campaign CORPUS campaign
     SOURCES fuzz_campaign.cpp ${csv_src} ${campaign_src}
     LIBS starcal::flight Eigen3::Eigen nlohmann_json::nlohmann_json)
-  target_include_directories(fuzz_campaign PRIVATE ${PROJECT_SOURCE_DIR}/ground/include)
+  target_include_directories(fuzz_campaign PRIVATE ${PROJECT_SOURCE_DIR}/ground/io/include
+                             ${PROJECT_SOURCE_DIR}/ground/core/include)
   target_compile_features(fuzz_campaign PRIVATE cxx_std_20)
 endif()
 

@@ -6,7 +6,7 @@
 // (lattice sorted, nodes = n_az*n_el, >= 9 present, each present node has
 // >= 1 kept frame of >= 2, frame counts add up, its mean lies within its
 // frames' range, noise finite or the data absurd).
-#include "starcal/ground/campaign.hpp"
+#include "starcal/ground/core/campaign.hpp"
 
 #include <cmath>
 #include <cstddef>

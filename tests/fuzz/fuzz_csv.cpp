@@ -8,7 +8,7 @@
 //  - CRLF line ends and a UTF-8 BOM change nothing: the same values, or the
 //    same message.
 // Input: byte 0 picks the column set (campaign or apply), the rest is the file.
-#include "starcal/ground/csv.hpp"
+#include "starcal/ground/io/csv.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "starcal/ground/calibration_fit.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace starcal::test {
 

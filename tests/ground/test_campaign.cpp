@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "starcal/ground/campaign.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/core/campaign.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

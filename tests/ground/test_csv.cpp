@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "starcal/ground/csv.hpp"
+#include "starcal/ground/io/csv.hpp"
 
 namespace {
 

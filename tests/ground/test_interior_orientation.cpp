@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "starcal/ground/calibration_fit.hpp"
-#include "starcal/ground/geometry.hpp"
-#include "starcal/ground/interior_orientation.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/core/geometry.hpp"
+#include "starcal/ground/core/interior_orientation.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // The BP neural-network baseline on its own: Jacobian, fitting a known smooth
 // field, early stopping, determinism, raw evaluation.
-#include "starcal/ground/neural_net.hpp"
+#include "starcal/ground/models/neural_net.hpp"
 
 #include <gtest/gtest.h>
 
@@ -151,8 +151,8 @@ TEST(NeuralNet, RejectsBadShapesAndData) {
 // In the fitted pipeline: the paper preset's validation set ranks the models
 // as seed Table 1 does: radial > polynomial > neural net ≳ zone division.
 // ---------------------------------------------------------------------------
-#include "starcal/ground/calibration_fit.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 TEST(NeuralNetPipeline, RanksAsTable1OnThePaperPresetValidationSet) {
   const sg::SimulatedCampaign sim = sg::simulate(sg::preset_sensor("paper"), sg::preset_config("paper"));

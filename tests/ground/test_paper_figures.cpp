@@ -6,7 +6,7 @@
 #include "paper_fixture.hpp"
 #include <Eigen/Geometry>
 
-#include "starcal/ground/geometry.hpp"
+#include "starcal/ground/core/geometry.hpp"
 
 namespace {
 

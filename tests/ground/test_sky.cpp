@@ -1,11 +1,11 @@
 // Sky-test building blocks: catalogue, attitude solvers, trend, and the sky
 // simulation on a distortion-free sensor.
-#include "starcal/ground/geometry.hpp"
-#include "starcal/ground/simulator.hpp"
-#include "starcal/ground/sky_attitude.hpp"
-#include "starcal/ground/sky_catalog.hpp"
-#include "starcal/ground/sky_test.hpp"
-#include "starcal/ground/sky_trend.hpp"
+#include "starcal/ground/core/geometry.hpp"
+#include "starcal/ground/sim/simulator.hpp"
+#include "starcal/ground/sky/sky_attitude.hpp"
+#include "starcal/ground/sky/sky_catalog.hpp"
+#include "starcal/ground/sky/sky_test.hpp"
+#include "starcal/ground/sky/sky_trend.hpp"
 
 #include <gtest/gtest.h>
 

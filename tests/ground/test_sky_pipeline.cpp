@@ -2,7 +2,7 @@
 // calibration campaign is simulated and fitted in-process, the table models
 // fly through the flight runtime, and the low-frequency attitude errors are
 // compared with the calibration estimate.
-#include "starcal/ground/sky_pipeline.hpp"
+#include "starcal/ground/sky/sky_pipeline.hpp"
 
 #include <gtest/gtest.h>
 

@@ -22,10 +22,10 @@
 #include "starcal/common/table_header.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "starcal/ground/atomic_file.hpp"
-#include "starcal/ground/table_report.hpp"
-#include "starcal/ground/table_writer.hpp"
-#include "starcal/ground/zone_model.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/table/table_report.hpp"
+#include "starcal/ground/table/table_writer.hpp"
+#include "starcal/ground/models/zone_model.hpp"
 
 namespace fs = std::filesystem;
 namespace sf = starcal::flight;

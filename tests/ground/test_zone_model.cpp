@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "paper_fixture.hpp"
-#include "starcal/ground/polynomial_model.hpp"
-#include "starcal/ground/zone_model.hpp"
+#include "starcal/ground/models/polynomial_model.hpp"
+#include "starcal/ground/models/zone_model.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Writing a packed table (layout in table_layout.hpp) from plain arrays of
-// doubles. Used by the ground packer (ground/src/table_writer.cpp) and by
+// doubles. Used by the ground packer (ground/table/table_writer.cpp) and by
 // the flight tests' in-test packer, so that there is one encoder. No heap;
 // it works in double, so it belongs to the ground/test side of a build even
 // though it follows the flight rules.

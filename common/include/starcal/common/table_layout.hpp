@@ -1,5 +1,5 @@
 // The packed coefficient table: the one definition of its byte layout, shared
-// by the ground packer (ground/src/table_writer.cpp) and the flight decoder
+// by the ground packer (ground/table/table_writer.cpp) and the flight decoder
 // (flight/.../coefficient_table.hpp). docs/table-format.md documents it byte
 // by byte; keep the two in step, and bump kFormatVersion on any change.
 //

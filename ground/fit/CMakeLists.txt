@@ -1,0 +1,10 @@
+# A whole calibration: interior orientation, every model, held-out accuracy,
+# boundary jump, the report (JSON, text, plots) and the `fit` outputs.
+starcal_ground_library(fit
+  SOURCES
+    calibration_fit.cpp
+    evaluation.cpp
+    fit_command.cpp
+    fit_report.cpp
+  DEPS starcal_ground_table starcal_ground_models starcal_ground_core starcal_ground_io
+       Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,239 @@
+#include "starcal/ground/fit/fit_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "starcal/ground/core/geometry.hpp"
+#include "starcal/ground/io/svg_plot.hpp"
+
+namespace starcal::ground {
+
+namespace {
+
+nlohmann::json figures(const AxisFigures& f) {
+  return {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
+          {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
+}
+
+nlohmann::json node_ref(const ResidualField& f, int lattice_index) {
+  const auto& n = f.nodes[static_cast<std::size_t>(lattice_index)];
+  return {{"azimuth_deg", n.azimuth_deg}, {"elevation_deg", n.elevation_deg}, {"azimuth_index", n.ia},
+          {"elevation_index", n.ie}};
+}
+
+}  // namespace
+
+nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx) {
+  const auto& io = fit.interior;
+  const auto& c = fit.campaign;
+  nlohmann::json j;
+  j["generator"] = "starcal fit 0.1.0";
+  j["input"] = {{"campaign", ctx.campaign_path}, {"validation", ctx.validation_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.validation_path)}};
+  j["detector"] = {{"width_px", fit.model.detector_width_px}, {"height_px", fit.model.detector_height_px}};
+  j["intrinsics"] = {{"f_px", io.intrinsics.f_px}, {"x0_px", io.intrinsics.x0_px}, {"y0_px", io.intrinsics.y0_px}};
+  j["alignment_rad"] = {{"phi1", io.alignment.phi1}, {"phi2", io.alignment.phi2}, {"phi3", io.alignment.phi3}};
+  const auto& se = io.standard_error;
+  j["standard_errors"] = {{"phi1_rad", se[0]}, {"phi2_rad", se[1]}, {"phi3_rad", se[2]},
+                          {"f_px", se[3]}, {"x0_px", se[4]}, {"y0_px", se[5]},
+                          {"definition", "sqrt(diag(sigma^2 (J^T J)^-1)), sigma^2 = SSR/(2n-6) of the core residuals"}};
+  nlohmann::json corr = nlohmann::json::array();
+  for (int a = 0; a < 6; ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < 6; ++b) row.push_back(io.correlation(a, b));
+    corr.push_back(row);
+  }
+  j["correlation"] = {{"order", {"phi1", "phi2", "phi3", "f", "x0", "y0"}}, {"matrix", corr}};
+  j["principal_point"] = {
+      {"note",
+       "Over a small core field the principal point trades almost exactly against a rotation: x0 against phi2 and "
+       "y0 against phi1 (see correlation). x0 and y0 alone are poorly determined; the combinations below, and the "
+       "star vectors, are well determined. The polynomial's low-order terms absorb the difference; the radial "
+       "baseline (no linear term) is hurt by it."},
+      {"corr_x0_phi2", io.correlation(4, 1)},
+      {"corr_y0_phi1", io.correlation(5, 0)},
+      {"x0_plus_f_phi2_px", {{"value", io.x0_plus_f_phi2}, {"standard_error", io.x0_plus_f_phi2_se}}},
+      {"y0_minus_f_phi1_px", {{"value", io.y0_minus_f_phi1}, {"standard_error", io.y0_minus_f_phi1_se}}}};
+  j["core"] = {{"requested_half_deg", fit.core.requested_half_deg},
+               {"used_half_deg", fit.core.used_half_deg},
+               {"widened", fit.core.widened},
+               {"nodes", fit.core.node_indices.size()},
+               {"distinct_azimuths", fit.core.distinct_az},
+               {"distinct_elevations", fit.core.distinct_el},
+               {"solver", "Eigen LevenbergMarquardt, analytic Jacobian (seed eq. 6)"},
+               {"lm_status", io.lm_status_text},
+               {"iterations", io.iterations},
+               {"rms_px", io.rms_px}};
+  if (fit.core.widened) {
+    j["core"]["note"] = "the requested core held fewer than 3 azimuths x 3 elevations (or 9 nodes); widened to the smallest block that does";
+  }
+  nlohmann::json missing = nlohmann::json::array();
+  for (const auto& n : c.nodes) {
+    if (!n.present) missing.push_back({{"azimuth_deg", n.azimuth_deg}, {"elevation_deg", n.elevation_deg}, {"frames_in_file", n.frames}});
+  }
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const auto& r : c.rejected) {
+    rejected.push_back({{"line", r.line}, {"azimuth_deg", c.azimuths_deg[static_cast<std::size_t>(r.ia)]},
+                        {"elevation_deg", c.elevations_deg[static_cast<std::size_t>(r.ie)]}, {"dx_px", r.dx_px}, {"dy_px", r.dy_px}});
+  }
+  j["campaign"] = {{"frames", c.total_frames},
+                   {"lattice", {{"azimuths", c.n_az()}, {"elevations", c.n_el()}, {"azimuths_deg", c.azimuths_deg}, {"elevations_deg", c.elevations_deg}}},
+                   {"nodes_present", c.present_count()},
+                   {"missing_nodes", missing},
+                   {"rejected_frames", c.rejected.size()},
+                   {"rejected", rejected},
+                   {"clip", {{"rule", "median +- 5 sigma per axis, sigma = 1.4826 * MAD pooled over all nodes"},
+                             {"sigma_x_px", c.clip_sigma_x_px}, {"sigma_y_px", c.clip_sigma_y_px}}},
+                   {"noise_per_frame_px", {{"x", c.noise_x_px}, {"y", c.noise_y_px}}}};
+  const auto& mb = fit.mesh_build;
+  nlohmann::json synth = nlohmann::json::array();
+  for (int li : mb.synthesized_nodes) synth.push_back(node_ref(fit.field, li));
+  nlohmann::json flagged = nlohmann::json::array();
+  const auto& m = fit.model.mesh;
+  for (int jj = 0; jj + 1 < m.ny; ++jj) {
+    for (int ii = 0; ii + 1 < m.nx; ++ii) {
+      const auto f = m.cell_flags[static_cast<std::size_t>(jj * (m.nx - 1) + ii)];
+      if (f != 0) flagged.push_back({{"i", ii}, {"j", jj}, {"synthesized_corner", (f & kCellSynthesizedCorner) != 0}, {"disabled", (f & kCellDisabled) != 0}});
+    }
+  }
+  j["mesh"] = {{"nx", m.nx}, {"ny", m.ny}, {"cells", (m.nx - 1) * (m.ny - 1)},
+               {"orientation", {{"transpose", mb.orientation.transpose}, {"flip_i", mb.orientation.flip_i}, {"flip_j", mb.orientation.flip_j},
+                                {"note", "from the data: i grows with x_px, j with y_px"}}},
+               {"synthesized_nodes", synth},
+               {"synthesized_node_rule", "a missing node is placed where the polynomial-corrected residual is zero (x + poly(x) = ideal point)"},
+               {"flagged_cells", flagged}};
+  nlohmann::json methods = nlohmann::json::object();
+  for (const auto& mr : fit.methods) {
+    nlohmann::json v = figures(mr.validation);
+    v["kind"] = fit.validation_kind;
+    methods[mr.name] = {{"description", mr.description}, {"train", figures(mr.train)}, {"validation", v}};
+  }
+  j["methods"] = methods;
+  j["validation"] = {{"kind", fit.validation_kind},
+                     {"points", fit.validation_points.size()},
+                     {"extrapolated_points", fit.validation_extrapolated}};
+  if (fit.validation_kind == "cross_validation") {
+    j["validation"]["note"] =
+        "leave-one-node-out: each model refitted without the node (alignment kept), evaluated on it; the zone model "
+        "then synthesises that node from its polynomial, so its figure is close to the polynomial's (pessimistic)";
+  } else {
+    j["validation"]["source"] = ctx.validation_path;
+  }
+  j["boundary_jump_3sigma_arcsec"] = fit.jump.three_sigma_arcsec;
+  j["boundary_jump"] = {{"definition", "3 * RMS (sigma about zero) of the angle between the star vectors computed with "
+                                       "either neighbouring cell, at points strictly inside every interior edge"},
+                        {"edges", fit.jump.edges}, {"samples", fit.jump.samples.size()},
+                        {"rms_arcsec", fit.jump.rms_arcsec}, {"max_arcsec", fit.jump.max_arcsec},
+                        {"paper_3sigma_arcsec", 0.144}};
+  j["attitude_estimate"] = {{"stars", fit.stars}, {"x_3sigma_arcsec", fit.attitude_x_3sigma_arcsec},
+                            {"y_3sigma_arcsec", fit.attitude_y_3sigma_arcsec},
+                            {"method", "zone"}, {"from", fit.validation_kind},
+                            {"definition", "single-star 3 sigma / sqrt(stars) (seed section 1.3)"}};
+  j["table"] = {{"path", ctx.table_path}, {"scalar", ctx.scalar}, {"bytes", ctx.table_bytes}};
+  j["plots_dir"] = ctx.plots_dir;
+  return j;
+}
+
+std::string fit_summary_text(const CalibrationFit& fit) {
+  const auto& io = fit.interior;
+  const auto& c = fit.campaign;
+  char b[512];
+  std::string o;
+  std::snprintf(b, sizeof b, "campaign %s: %zu frames, %d x %d lattice, %zu nodes, %zu rejected frames, noise %.4f/%.4f px\n",
+                c.source.c_str(), c.total_frames, c.n_az(), c.n_el(), c.present_count(), c.rejected.size(), c.noise_x_px, c.noise_y_px);
+  o += b;
+  std::snprintf(b, sizeof b, "core |az|,|el| <= %.3g deg%s: %zu nodes, LM %s in %d iterations, rms %.4f px\n",
+                fit.core.used_half_deg, fit.core.widened ? " (widened)" : "", fit.core.node_indices.size(),
+                io.lm_status_text.c_str(), io.iterations, io.rms_px);
+  o += b;
+  std::snprintf(b, sizeof b, "f = %.3f px, x0 = %.3f +- %.2f px, y0 = %.3f +- %.2f px; phi = (%.6f, %.6f, %.6f) rad\n",
+                io.intrinsics.f_px, io.intrinsics.x0_px, io.standard_error[4], io.intrinsics.y0_px, io.standard_error[5],
+                io.alignment.phi1, io.alignment.phi2, io.alignment.phi3);
+  o += b;
+  std::snprintf(b, sizeof b, "  (x0 trades against phi2, y0 against phi1: corr %.3f, %.3f; x0+f*phi2 = %.3f +- %.3f, y0-f*phi1 = %.3f +- %.3f px)\n",
+                io.correlation(4, 1), io.correlation(5, 0), io.x0_plus_f_phi2, io.x0_plus_f_phi2_se, io.y0_minus_f_phi1, io.y0_minus_f_phi1_se);
+  o += b;
+  if (!fit.mesh_build.synthesized_nodes.empty()) {
+    o += "missing nodes synthesised from the model:";
+    for (int li : fit.mesh_build.synthesized_nodes) {
+      const auto& n = fit.field.nodes[static_cast<std::size_t>(li)];
+      std::snprintf(b, sizeof b, " (%g, %g)", n.azimuth_deg, n.elevation_deg);
+      o += b;
+    }
+    o += "\n";
+  }
+  std::snprintf(b, sizeof b, "%-12s %18s %18s   (3 sigma, arcsec, x/y; validation = %s)\n", "method", "train", "validation",
+                fit.validation_kind.c_str());
+  o += b;
+  for (const auto& m : fit.methods) {
+    std::snprintf(b, sizeof b, "%-12s %8.2f / %-8.2f %8.2f / %-8.2f\n", m.name.c_str(), m.train.x_3sigma_arcsec,
+                  m.train.y_3sigma_arcsec, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec);
+    o += b;
+  }
+  std::snprintf(b, sizeof b, "boundary jump 3 sigma %.4f arcsec (max %.4f); attitude estimate (N = %d) %.2f / %.2f arcsec\n",
+                fit.jump.three_sigma_arcsec, fit.jump.max_arcsec, fit.stars, fit.attitude_x_3sigma_arcsec, fit.attitude_y_3sigma_arcsec);
+  o += b;
+  return o;
+}
+
+std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
+  std::map<std::string, std::string> out;
+  const auto& in = fit.interior.intrinsics;
+  const double w = fit.model.detector_width_px, h = fit.model.detector_height_px;
+  for (const auto& mr : fit.methods) {
+    const DistortionModel* model = fit.fitted(mr.name);
+    if (model == nullptr) continue;
+    SvgPlot p(760, 800, "residual error after the " + mr.name + " correction (" + fit.validation_kind + ")");
+    const double scale = 1000.0;
+    char b[200];
+    std::snprintf(b, sizeof b, "3 sigma x/y: train %.2f/%.2f\", validation %.2f/%.2f\"; arrows = error in px x %.0f",
+                  mr.train.x_3sigma_arcsec, mr.train.y_3sigma_arcsec, mr.validation.x_3sigma_arcsec,
+                  mr.validation.y_3sigma_arcsec, scale);
+    p.note(b);
+    p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
+    // Mesh lines for orientation.
+    const auto& m = fit.model.mesh;
+    for (int j = 0; j < m.ny; ++j) {
+      for (int i = 0; i < m.nx; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j * m.nx + i);
+        if (i + 1 < m.nx) p.line(m.node_x[k], m.node_y[k], m.node_x[k + 1], m.node_y[k + 1], "#ddd");
+        if (j + 1 < m.ny) p.line(m.node_x[k], m.node_y[k], m.node_x[k + static_cast<std::size_t>(m.nx)], m.node_y[k + static_cast<std::size_t>(m.nx)], "#ddd");
+        p.dot(m.node_x[k], m.node_y[k], m.node_synthesized[k] ? 3.5 : 1.5, m.node_synthesized[k] ? "#d00" : "#888");
+      }
+    }
+    // The error in pixels: the angle errors times f (ΔLy moves along x, ΔLx along y).
+    const auto& pts = fit.validation_points;
+    for (std::size_t k = 0; k < pts.size() && k < mr.validation_errors.size(); ++k) {
+      const Eigen::Vector2d e = mr.validation_errors[k] * in.f_px;
+      p.arrow(pts[k].x_px, pts[k].y_px, -e.y() * scale, -e.x() * scale, "#1f5fbf");
+    }
+    p.line(20, h - 30, 20 + 0.05 * scale, h - 30, "#000", 2.0);
+    p.text(20, h - 40, "0.05 px", 10);
+    p.legend("validation point error (x1000)", "#1f5fbf");
+    p.legend("node mesh", "#ddd");
+    p.legend("synthesised node", "#d00");
+    out[mr.name + "-residuals.svg"] = p.str();
+  }
+  {
+    const auto& s = fit.jump.samples;
+    double ymax = 0.0;
+    for (const auto& q : s) ymax = std::max(ymax, q.jump_arcsec);
+    SvgPlot p(900, 420, "boundary jump along interior cell edges (seed Fig. 4)");
+    char b[200];
+    std::snprintf(b, sizeof b, "3 x RMS = %.4f arcsec (paper: 0.144), max %.4f arcsec, %zu edges", fit.jump.three_sigma_arcsec,
+                  fit.jump.max_arcsec, fit.jump.edges);
+    p.note(b);
+    p.set_axes(0, static_cast<double>(std::max<std::size_t>(s.size(), 1)), 0, ymax > 0 ? ymax * 1.1 : 1.0,
+               "edge sample (edges in order: vertical, then horizontal)", "jump (arcsec)");
+    std::vector<std::pair<double, double>> line;
+    for (std::size_t k = 0; k < s.size(); ++k) line.emplace_back(static_cast<double>(k), s[k].jump_arcsec);
+    p.polyline(line, "#bf1f1f", 0.8);
+    p.line(0, fit.jump.three_sigma_arcsec, static_cast<double>(s.size()), fit.jump.three_sigma_arcsec, "#1f5fbf", 1.0);
+    p.legend("jump at sample", "#bf1f1f");
+    p.legend("3 x RMS", "#1f5fbf");
+    out["boundary-jump.svg"] = p.str();
+  }
+  return out;
+}
+
+}  // namespace starcal::ground

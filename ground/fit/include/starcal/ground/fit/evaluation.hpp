@@ -1,0 +1,67 @@
+// Accuracy evaluation of seed §1.3: reference vectors Lr from the fitted
+// alignment (eq. 9), computed vectors Lc from corrected centroids (eq. 10),
+// angle errors (eqs. 11-12, SPEC §2), figures 3·std in arcseconds. Also the
+// boundary jump (seed §2.1) and the best rotation between two vector sets.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "starcal/ground/core/calibration_model.hpp"
+#include "starcal/ground/core/distortion_model.hpp"
+
+namespace starcal::ground {
+
+/// A measured star at a known turntable pose.
+struct EvalPoint {
+  double azimuth_deg = 0.0;
+  double elevation_deg = 0.0;
+  double x_px = 0.0;
+  double y_px = 0.0;
+};
+
+/// 3σ figures of a set of angle errors.
+struct AxisFigures {
+  std::size_t points = 0;
+  double x_3sigma_arcsec = 0.0;
+  double y_3sigma_arcsec = 0.0;
+  double x_mean_arcsec = 0.0;
+  double y_mean_arcsec = 0.0;
+};
+
+/// 3·std (sample standard deviation) of each component, radians in, arcsec out.
+AxisFigures three_sigma(std::span<const Eigen::Vector2d> errors_rad);
+
+/// Lr of eq. 9 for a turntable pose: the fitted alignment applied to v (unit).
+Eigen::Vector3d reference_vector(const Alignment& a, double azimuth_deg, double elevation_deg);
+
+/// The angle errors (radians, (ΔLx, ΔLy)) of `model` on the points.
+std::vector<Eigen::Vector2d> angle_errors(const DistortionModel& model, const Intrinsics& in, const Alignment& a,
+                                          std::span<const EvalPoint> points);
+
+/// Rotation R minimising Σ|R·from_k − to_k|² (Kabsch, via SVD; proper rotation).
+Eigen::Matrix3d best_rotation(std::span<const Eigen::Vector3d> from, std::span<const Eigen::Vector3d> to);
+
+/// One sample of the boundary jump: a point on an interior edge and the angle
+/// between the star vectors computed with either neighbouring cell.
+struct JumpSample {
+  double x_px = 0.0, y_px = 0.0;
+  double jump_arcsec = 0.0;
+  int edge = 0;  ///< running edge number, for plots
+};
+
+struct BoundaryJump {
+  std::size_t edges = 0;
+  std::vector<JumpSample> samples;
+  double rms_arcsec = 0.0;
+  double three_sigma_arcsec = 0.0;  ///< 3·RMS (σ about zero: the jump is 0 for identical cells)
+  double max_arcsec = 0.0;
+};
+
+/// Samples `per_edge` points strictly inside every edge shared by two enabled cells.
+BoundaryJump boundary_jump(const CalibrationModel& model, int per_edge = 10);
+
+}  // namespace starcal::ground

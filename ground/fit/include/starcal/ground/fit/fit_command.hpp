@@ -1,0 +1,41 @@
+// `starcal fit` as a library call (also used by `demo`): read, fit, pack,
+// then write table, plots and report — everything computed before anything
+// is written, and every output staged completely beside its target before
+// the first is renamed into place (StagedOutputs), so that a failure leaves
+// earlier files as they were.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "starcal/ground/fit/calibration_fit.hpp"
+
+namespace starcal::ground {
+
+struct FitCommandOptions {
+  std::filesystem::path campaign;
+  std::filesystem::path validation;  ///< empty: leave-one-node-out cross-validation
+  std::filesystem::path table;
+  std::filesystem::path report;
+  std::filesystem::path plots;  ///< empty: "<report without .json>-plots"
+  std::string scalar = "f64";   ///< f64 | f32 | fixed
+  FitOptions fit;
+  CampaignOptions campaign_options;
+};
+
+struct FitCommandResult {
+  CalibrationFit fit;
+  nlohmann::json report;
+  std::string summary;
+  std::vector<std::filesystem::path> written;
+};
+
+/// The default plot folder for a report path.
+std::filesystem::path default_plots_dir(const std::filesystem::path& report);
+
+FitCommandResult run_fit_command(const FitCommandOptions& options);
+
+}  // namespace starcal::ground

@@ -1,0 +1,141 @@
+#include "starcal/ground/io/csv.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace starcal::ground {
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      out.push_back(trim(line.substr(start)));
+      return out;
+    }
+    out.push_back(trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+[[noreturn]] void fail(std::string_view name, std::size_t line, const std::string& reason) {
+  throw std::runtime_error(std::string(name) + ":" + std::to_string(line) + ": " + reason);
+}
+
+std::string quoted_excerpt(std::string_view s) {
+  constexpr std::size_t kMax = 40;
+  std::string out(s.substr(0, kMax));
+  if (s.size() > kMax) out += "...";
+  return "'" + out + "'";
+}
+
+}  // namespace
+
+bool parse_finite_double(std::string_view field, double& out) {
+  if (field.empty()) return false;
+  const char* first = field.data();
+  const char* last = field.data() + field.size();
+  if (*first == '+') ++first;  // from_chars rejects a leading '+', CSV writers emit it
+  if (first == last) return false;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(first, last, v, std::chars_format::general);
+  if (ec != std::errc{} || ptr != last || !std::isfinite(v)) return false;
+  out = v;
+  return true;
+}
+
+CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
+                                 std::span<const std::string_view> required) {
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
+    text.remove_prefix(3);
+  }
+  CsvColumns out;
+  out.columns.assign(required.size(), {});
+  std::vector<std::size_t> index_of(required.size(), 0);
+  std::size_t header_fields = 0;
+  bool have_header = false;
+  std::size_t line_no = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    std::string_view line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line_no;
+    if (line.find('\0') != std::string_view::npos) fail(name, line_no, "NUL byte in text");
+    const std::string_view t = trim(line);
+    if (t.empty() || t.front() == '#') continue;
+    auto fields = split_fields(t);
+    if (!have_header) {
+      for (std::size_t k = 0; k < required.size(); ++k) {
+        std::size_t found = 0;
+        for (std::size_t c = 0; c < fields.size(); ++c) {
+          if (fields[c] == required[k]) {
+            if (found++ == 0) index_of[k] = c;
+          }
+        }
+        if (found == 0) {
+          fail(name, line_no, "header lacks required column '" + std::string(required[k]) + "'");
+        }
+        if (found > 1) {
+          fail(name, line_no, "header has column '" + std::string(required[k]) + "' more than once");
+        }
+      }
+      header_fields = fields.size();
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != header_fields) {
+      fail(name, line_no,
+           "expected " + std::to_string(header_fields) + " fields as in the header, found " +
+               std::to_string(fields.size()));
+    }
+    for (std::size_t k = 0; k < required.size(); ++k) {
+      const std::string_view f = fields[index_of[k]];
+      const std::string col = "column '" + std::string(required[k]) + "': ";
+      if (f.empty()) fail(name, line_no, col + "empty field");
+      double v = 0.0;
+      if (!parse_finite_double(f, v)) {
+        double probe = 0.0;
+        const char* b = f.data() + (f.front() == '+' ? 1 : 0);
+        const auto r = std::from_chars(b, f.data() + f.size(), probe);
+        if (r.ec == std::errc{} && r.ptr == f.data() + f.size()) {
+          fail(name, line_no, col + quoted_excerpt(f) + " is not finite");
+        }
+        fail(name, line_no, col + quoted_excerpt(f) + " is not a number");
+      }
+      out.columns[k].push_back(v);
+    }
+    out.line_numbers.push_back(line_no);
+  }
+  if (!have_header) fail(name, line_no == 0 ? 1 : line_no, "empty file: no header row");
+  if (out.line_numbers.empty()) fail(name, line_no, "no data rows after the header");
+  return out;
+}
+
+CsvColumns read_numeric_csv(const std::filesystem::path& path,
+                            std::span<const std::string_view> required) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ":0: cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path.string() + ":0: read error");
+  const std::string text = ss.str();
+  return read_numeric_csv_text(text, path.string(), required);
+}
+
+}  // namespace starcal::ground

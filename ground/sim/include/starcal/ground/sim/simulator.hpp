@@ -1,0 +1,107 @@
+// A simulated star tracker on a two-axis turntable: the sensor's pinhole and
+// alignment (SPEC §2), a distortion field that is NOT axisymmetric, the
+// centroider's pixel-phase bias (S-curve, named in the seed's conclusion) and
+// per-frame noise. Used by `starcal simulate`, `demo`, the tests and (later)
+// the sky-test simulator, which reuses project().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "starcal/ground/core/calibration_model.hpp"
+#include "starcal/ground/io/turntable_rows.hpp"
+
+namespace starcal::ground {
+
+/// A smooth local distortion component, a few degrees wide (beyond cubic:
+/// what a global polynomial cannot follow and the zone cells can).
+struct GaussianBump {
+  double u = 0.0, v = 0.0;  ///< centre, normalised image coords (tan of field angle)
+  double width = 0.05;      ///< 1-sigma width, same units (0.05 ~ 2.9 deg)
+  double ax_px = 0.0, ay_px = 0.0;  ///< peak displacement, pixels
+};
+
+/// The lens/detector distortion, applied to the ideal image point. With
+/// u = (x_ideal - x0)/f, v = (y_ideal - y0)/f, r² = u² + v²:
+///   radial:      f·(u,v)·(k1 r² + k2 r⁴)
+///   decentering: f·(2 p1 u v + p2 (r² + 2u²),  p1 (r² + 2v²) + 2 p2 u v)
+///   sensor tilt: f·(s1 r², s2 r²)        (thin-prism form of a tilted detector)
+///   bumps:       Σ a·exp(-|(u,v)-c|²/(2 w²))
+/// then the centroider's S-curve x += sx·sin(2π x), y += sy·sin(2π y) (zero at
+/// pixel centres and edges), then per-frame Gaussian noise.
+struct DistortionParams {
+  double k1 = 0.0, k2 = 0.0;
+  double p1 = 0.0, p2 = 0.0;
+  double s1 = 0.0, s2 = 0.0;
+  std::vector<GaussianBump> bumps;
+  double scurve_x_px = 0.0, scurve_y_px = 0.0;
+  double noise_px = 0.0;  ///< per-frame centroid noise, 1 sigma, each axis
+};
+
+/// The sensor: detector, pinhole (pixels; pixel centres at integers, origin at
+/// the top-left pixel's centre, detector centre at (w-1)/2), alignment, distortion.
+struct SensorModel {
+  int width_px = 1024;
+  int height_px = 1024;
+  double pitch_mm = 0.015;
+  Intrinsics intrinsics;
+  Alignment alignment;
+  DistortionParams distortion;
+};
+
+/// Distortion displacement (pixels) at an ideal image point; no S-curve, no noise.
+Eigen::Vector2d lens_distortion(const SensorModel& s, const Eigen::Vector2d& ideal_px);
+
+/// Centroid (without noise) of a star whose direction in the SENSOR frame is w:
+/// pinhole, lens distortion, and (when asked) the centroider's S-curve.
+Eigen::Vector2d project(const SensorModel& s, const Eigen::Vector3d& direction_in_sensor_frame,
+                        bool with_pixel_phase_bias = true);
+
+/// The same for a turntable pose (degrees): w = A·v(az, el).
+Eigen::Vector2d project_turntable(const SensorModel& s, double azimuth_deg, double elevation_deg,
+                                  bool with_pixel_phase_bias = true);
+
+/// What to simulate. Defaults are the paper's campaign.
+struct SimulationConfig {
+  std::string preset = "paper";
+  std::uint64_t seed = 1;
+  int lattice = 10;               ///< nodes per axis
+  double half_field_deg = 9.0;    ///< lattice spans ±half_field in az and el
+  int frames = 20;                ///< frames per node, and per validation point
+  int validation_points = 200;
+  /// Faults: (node index az*lattice+el, frame index) of 5-px outlier frames,
+  /// and node indices left out of the campaign.
+  std::vector<std::pair<int, int>> outlier_frames;
+  double outlier_px = 5.0;
+  std::vector<int> missing_nodes;
+};
+
+/// Everything a simulation produced.
+struct SimulatedCampaign {
+  SensorModel sensor;
+  SimulationConfig config;
+  std::vector<TurntableRow> campaign;    ///< one row per frame
+  std::vector<TurntableRow> validation;  ///< one row per point (mean of `frames` frames)
+  std::vector<Eigen::Vector3d> validation_true_direction;  ///< sensor frame, unit
+};
+
+/// The named presets: "paper" (default), "wide30", "faults", "misaligned",
+/// and "ideal" / "noise_only" (paper geometry without distortion and S-curve;
+/// without or with noise) for tests. Throws std::invalid_argument on an unknown name.
+SensorModel preset_sensor(std::string_view preset);
+SimulationConfig preset_config(std::string_view preset);
+std::vector<std::string> preset_names();
+
+/// Runs the simulation, deterministic given config.seed. Throws if a centroid
+/// falls off the detector.
+SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& config);
+
+/// The truth beside the data (intrinsics, alignment, distortion, per-validation-row direction).
+nlohmann::json truth_json(const SimulatedCampaign& sim);
+
+}  // namespace starcal::ground

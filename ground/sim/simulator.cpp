@@ -1,0 +1,278 @@
+#include "starcal/ground/sim/simulator.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "starcal/ground/core/geometry.hpp"
+
+namespace starcal::ground {
+
+namespace {
+
+/// Portable, deterministic random numbers (the standard distributions are
+/// implementation-defined; a seed must give the same campaign everywhere).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
+  std::uint64_t next() {  // splitmix64
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  double normal() {  // Box-Muller, one value per call
+    double u1 = uniform();
+    while (u1 <= 0.0) u1 = uniform();
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+SensorModel paper_geometry() {
+  SensorModel s;
+  s.width_px = 1024;
+  s.height_px = 1024;
+  s.pitch_mm = 0.015;
+  const double centre = (s.width_px - 1) / 2.0;
+  s.intrinsics.f_px = 43.4421 / s.pitch_mm;
+  s.intrinsics.x0_px = centre + 0.0748 / s.pitch_mm;
+  s.intrinsics.y0_px = (s.height_px - 1) / 2.0 + 0.4091 / s.pitch_mm;
+  s.alignment = {0.0090, -0.0013, 0.0176};
+  return s;
+}
+
+DistortionParams paper_distortion() {
+  // Tuned (tests/ground/test_paper_figures.cpp) so that the validation figures
+  // land near the seed's Table 1: the zone division's 7.3/8.6" come mostly from
+  // the S-curve and the noise (no model can follow a 1-px-period bias); the
+  // bumps are what the cubic polynomial misses and the cells follow.
+  DistortionParams d;
+  d.k1 = 0.075;
+  d.k2 = 0.3;
+  d.p1 = 0.0016;
+  d.p2 = -0.0011;
+  d.s1 = 0.0035;
+  d.s2 = -0.0028;
+  d.bumps = {
+      {0.085, -0.060, 0.040, 0.230, -0.1015},
+      {-0.075, 0.070, 0.045, -0.184, -0.1595},
+      {-0.020, -0.095, 0.040, 0.138, 0.174},
+      {0.040, 0.100, 0.035, -0.207, 0.087},
+      {-0.110, -0.030, 0.035, 0.161, 0.116},
+  };
+  d.scurve_x_px = 0.042;
+  d.scurve_y_px = 0.036;
+  d.noise_px = 0.05;
+  return d;
+}
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only"};
+}
+
+SensorModel preset_sensor(std::string_view preset) {
+  SensorModel s = paper_geometry();
+  s.distortion = paper_distortion();
+  if (preset == "paper" || preset == "faults") return s;
+  if (preset == "ideal" || preset == "noise_only") {
+    s.distortion = DistortionParams{};
+    if (preset == "noise_only") s.distortion.noise_px = 0.05;
+    return s;
+  }
+  if (preset == "wide30") {
+    // 30° field on the same detector: shorter focal length, stronger distortion.
+    s.intrinsics.f_px = 26.0 / s.pitch_mm;
+    DistortionParams& d = s.distortion;
+    d.k1 = 0.35;
+    d.k2 = 0.9;
+    d.p1 *= 2.0;
+    d.p2 *= 2.0;
+    d.s1 *= 2.0;
+    d.s2 *= 2.0;
+    for (auto& b : d.bumps) {
+      b.u *= 1.6;
+      b.v *= 1.6;
+      b.width *= 1.6;
+      b.ax_px *= 1.5;
+      b.ay_px *= 1.5;
+    }
+    return s;
+  }
+  if (preset == "misaligned") {
+    // Large mounting error and a principal point far off the detector centre.
+    s.alignment = {-0.020, -0.010, 0.080};
+    s.intrinsics.x0_px = 511.5 + 30.0;
+    s.intrinsics.y0_px = 511.5 - 25.0;
+    return s;
+  }
+  throw std::invalid_argument("unknown preset '" + std::string(preset) +
+                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only)");
+}
+
+SimulationConfig preset_config(std::string_view preset) {
+  (void)preset_sensor(preset);  // validates the name
+  SimulationConfig c;
+  c.preset = std::string(preset);
+  if (preset == "wide30") {
+    c.lattice = 12;
+    c.half_field_deg = 14.5;
+  }
+  if (preset == "misaligned") c.half_field_deg = 8.0;
+  if (preset == "faults") {
+    // One outlier on a core node (spoils the pinhole fit if not clipped),
+    // two elsewhere; two missing nodes, one of them on the rim.
+    c.outlier_frames = {{4 * 10 + 5, 3}, {1 * 10 + 7, 11}, {8 * 10 + 2, 0}};
+    c.missing_nodes = {7 * 10 + 2, 2 * 10 + 9};
+  }
+  return c;
+}
+
+Eigen::Vector2d lens_distortion(const SensorModel& s, const Eigen::Vector2d& ideal) {
+  const auto& in = s.intrinsics;
+  const auto& d = s.distortion;
+  const double f = in.f_px;
+  const double u = (ideal.x() - in.x0_px) / f;
+  const double v = (ideal.y() - in.y0_px) / f;
+  const double r2 = u * u + v * v;
+  const double radial = d.k1 * r2 + d.k2 * r2 * r2;
+  double dx = f * (u * radial + 2.0 * d.p1 * u * v + d.p2 * (r2 + 2.0 * u * u) + d.s1 * r2);
+  double dy = f * (v * radial + d.p1 * (r2 + 2.0 * v * v) + 2.0 * d.p2 * u * v + d.s2 * r2);
+  for (const auto& b : d.bumps) {
+    const double q = ((u - b.u) * (u - b.u) + (v - b.v) * (v - b.v)) / (2.0 * b.width * b.width);
+    const double g = std::exp(-q);
+    dx += b.ax_px * g;
+    dy += b.ay_px * g;
+  }
+  return {dx, dy};
+}
+
+Eigen::Vector2d project(const SensorModel& s, const Eigen::Vector3d& w, bool with_pixel_phase_bias) {
+  const Eigen::Vector2d ideal = pinhole_project(s.intrinsics, w);
+  Eigen::Vector2d p = ideal + lens_distortion(s, ideal);
+  if (with_pixel_phase_bias) {
+    p.x() += s.distortion.scurve_x_px * std::sin(2.0 * kPi * p.x());
+    p.y() += s.distortion.scurve_y_px * std::sin(2.0 * kPi * p.y());
+  }
+  return p;
+}
+
+Eigen::Vector2d project_turntable(const SensorModel& s, double az_deg, double el_deg,
+                                  bool with_pixel_phase_bias) {
+  const Eigen::Vector3d w =
+      alignment_matrix(s.alignment) * turntable_direction(az_deg * kDegToRad, el_deg * kDegToRad);
+  return project(s, w, with_pixel_phase_bias);
+}
+
+SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& config) {
+  if (config.lattice < 2) throw std::invalid_argument("simulate: lattice must be at least 2");
+  if (config.frames < 1) throw std::invalid_argument("simulate: frames must be at least 1");
+  if (config.validation_points < 0) throw std::invalid_argument("simulate: negative validation points");
+  SimulatedCampaign out;
+  out.sensor = sensor;
+  out.config = config;
+  Rng rng(config.seed);
+  const double noise = sensor.distortion.noise_px;
+  auto check_on_detector = [&](const Eigen::Vector2d& p, double az, double el) {
+    if (!(p.x() >= -0.5 && p.x() < sensor.width_px - 0.5 && p.y() >= -0.5 &&
+          p.y() < sensor.height_px - 0.5)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "simulate: star at az %.4f el %.4f deg falls off the detector (%.1f, %.1f)",
+                    az, el, p.x(), p.y());
+      throw std::runtime_error(buf);
+    }
+  };
+  const int n = config.lattice;
+  const double h = config.half_field_deg;
+  for (int ia = 0; ia < n; ++ia) {
+    const double az = -h + 2.0 * h * ia / (n - 1);
+    for (int ie = 0; ie < n; ++ie) {
+      const double el = -h + 2.0 * h * ie / (n - 1);
+      const int node = ia * n + ie;
+      const Eigen::Vector2d p = project_turntable(sensor, az, el);
+      check_on_detector(p, az, el);
+      bool missing = false;
+      for (int m : config.missing_nodes) missing = missing || (m == node);
+      for (int k = 0; k < config.frames; ++k) {
+        // Draw the noise even for missing nodes, so a fault leaves the rest unchanged.
+        Eigen::Vector2d q = p + Eigen::Vector2d(noise * rng.normal(), noise * rng.normal());
+        for (const auto& [on, of] : config.outlier_frames) {
+          if (on == node && of == k) q += Eigen::Vector2d(config.outlier_px, -0.6 * config.outlier_px);
+        }
+        if (!missing) out.campaign.push_back({az, el, q.x(), q.y()});
+      }
+    }
+  }
+  // The validation set uses its own stream so that it does not depend on faults.
+  Rng vrng(config.seed ^ 0x5A5A5A5A12345678ull);
+  const Eigen::Matrix3d A = alignment_matrix(sensor.alignment);
+  for (int k = 0; k < config.validation_points; ++k) {
+    const double az = vrng.uniform(-h, h);
+    const double el = vrng.uniform(-h, h);
+    const Eigen::Vector3d w = A * turntable_direction(az * kDegToRad, el * kDegToRad);
+    const Eigen::Vector2d p = project(sensor, w);
+    check_on_detector(p, az, el);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int f = 0; f < config.frames; ++f) {
+      mean += p + Eigen::Vector2d(noise * vrng.normal(), noise * vrng.normal());
+    }
+    mean /= config.frames;
+    out.validation.push_back({az, el, mean.x(), mean.y()});
+    out.validation_true_direction.push_back(w.normalized());
+  }
+  return out;
+}
+
+nlohmann::json truth_json(const SimulatedCampaign& sim) {
+  const SensorModel& s = sim.sensor;
+  const DistortionParams& d = s.distortion;
+  nlohmann::json j;
+  j["preset"] = sim.config.preset;
+  j["seed"] = sim.config.seed;
+  j["detector"] = {{"width_px", s.width_px}, {"height_px", s.height_px}, {"pitch_mm", s.pitch_mm}};
+  j["intrinsics"] = {{"f_px", s.intrinsics.f_px},
+                     {"x0_px", s.intrinsics.x0_px},
+                     {"y0_px", s.intrinsics.y0_px},
+                     {"f_mm", s.intrinsics.f_px * s.pitch_mm},
+                     {"x0_mm_from_centre", (s.intrinsics.x0_px - (s.width_px - 1) / 2.0) * s.pitch_mm},
+                     {"y0_mm_from_centre", (s.intrinsics.y0_px - (s.height_px - 1) / 2.0) * s.pitch_mm}};
+  j["alignment_rad"] = {{"phi1", s.alignment.phi1}, {"phi2", s.alignment.phi2}, {"phi3", s.alignment.phi3}};
+  nlohmann::json bumps = nlohmann::json::array();
+  for (const auto& b : d.bumps) {
+    bumps.push_back({{"u", b.u}, {"v", b.v}, {"width", b.width}, {"ax_px", b.ax_px}, {"ay_px", b.ay_px}});
+  }
+  j["distortion"] = {{"model", "see ground/sim/include/starcal/ground/sim/simulator.hpp DistortionParams"},
+                     {"k1", d.k1}, {"k2", d.k2}, {"p1", d.p1}, {"p2", d.p2}, {"s1", d.s1}, {"s2", d.s2},
+                     {"bumps", bumps}, {"scurve_x_px", d.scurve_x_px}, {"scurve_y_px", d.scurve_y_px},
+                     {"noise_px", d.noise_px}};
+  const auto& c = sim.config;
+  nlohmann::json faults = {{"outlier_px", c.outlier_px}};
+  faults["outlier_frames"] = nlohmann::json::array();
+  for (const auto& [node, frame] : c.outlier_frames) {
+    faults["outlier_frames"].push_back({{"azimuth_index", node / c.lattice}, {"elevation_index", node % c.lattice}, {"frame", frame}});
+  }
+  faults["missing_nodes"] = nlohmann::json::array();
+  for (int node : c.missing_nodes) {
+    faults["missing_nodes"].push_back({{"azimuth_index", node / c.lattice}, {"elevation_index", node % c.lattice}});
+  }
+  j["campaign"] = {{"lattice", c.lattice}, {"half_field_deg", c.half_field_deg}, {"frames", c.frames},
+                   {"validation_points", c.validation_points}, {"faults", faults}};
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < sim.validation.size(); ++k) {
+    const auto& w = sim.validation_true_direction[k];
+    rows.push_back({{"row", k}, {"azimuth_deg", sim.validation[k].azimuth_deg},
+                    {"elevation_deg", sim.validation[k].elevation_deg},
+                    {"direction", {w.x(), w.y(), w.z()}}});
+  }
+  j["validation_true_direction"] = rows;
+  return j;
+}
+
+}  // namespace starcal::ground

@@ -1,0 +1,176 @@
+#include "starcal/ground/table/table_report.hpp"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "starcal/common/table_header.hpp"
+#include "starcal/flight/fixed.hpp"
+#include "starcal/flight/stored_number.hpp"
+#include "starcal/flight/table_decoder.hpp"
+
+namespace starcal::ground {
+
+namespace {
+
+constexpr std::size_t kCap = common::kMaxMeshDim;
+
+template <typename Scalar>
+common::TableStatus decode_as(std::span<const std::uint8_t> bytes) {
+  auto t = std::make_unique<flight::CoefficientTable<Scalar, kCap, kCap>>();
+  return flight::decode_table(bytes.data(), bytes.size(), *t);
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string scalar_kind_name(std::uint8_t kind) {
+  switch (kind) {
+    case static_cast<std::uint8_t>(common::ScalarKind::kF64): return "f64";
+    case static_cast<std::uint8_t>(common::ScalarKind::kF32): return "f32";
+    case static_cast<std::uint8_t>(common::ScalarKind::kFixed): return "fixed";
+    default: return "unknown(" + std::to_string(kind) + ")";
+  }
+}
+
+std::optional<common::ScalarKind> parse_scalar_kind(std::string_view name) {
+  if (name == "f64") return common::ScalarKind::kF64;
+  if (name == "f32") return common::ScalarKind::kF32;
+  if (name == "fixed") return common::ScalarKind::kFixed;
+  return std::nullopt;
+}
+
+std::vector<std::uint8_t> read_table_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ":0: cannot open the table file");
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path.string() + ":0: read error");
+  return bytes;
+}
+
+TableCheck check_table(std::span<const std::uint8_t> bytes) {
+  TableCheck c;
+  c.as_f64 = decode_as<double>(bytes);
+  c.as_f32 = decode_as<float>(bytes);
+  c.as_fixed = decode_as<flight::FixedPx>(bytes);
+  common::TableHeader h;
+  const common::TableStatus hs = common::parse_table_header(bytes.data(), bytes.size(), h);
+  if (hs != common::TableStatus::kOk) {
+    c.status = hs;
+  } else if (h.kind == static_cast<std::uint8_t>(common::ScalarKind::kF32)) {
+    c.status = c.as_f32;
+  } else if (h.kind == static_cast<std::uint8_t>(common::ScalarKind::kFixed)) {
+    c.status = c.as_fixed;
+  } else {
+    c.status = c.as_f64;
+  }
+  return c;
+}
+
+std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check) {
+  std::ostringstream o;
+  const std::uint8_t* b = bytes.data();
+  o << "file size            " << bytes.size() << " bytes\n";
+  if (bytes.size() < common::kHeaderSize) {
+    o << "verdict              " << common::table_status_name(check.status) << " (shorter than the "
+      << common::kHeaderSize << "-byte header)\n";
+    return o.str();
+  }
+  namespace hd = common::hdr;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "magic                0x%08" PRIX32 " (%s)\n", common::get_u32(b + hd::kMagic),
+                common::get_u32(b + hd::kMagic) == common::kTableMagic ? "SCAL" : "not a starcal table");
+  o << buf;
+  o << "format version       " << common::get_u16(b + hd::kVersion) << "\n";
+  o << "scalar kind          " << scalar_kind_name(b[hd::kKind]) << " (" << int(b[hd::kKind]) << "), width "
+    << int(b[hd::kWidth]) << " bytes\n";
+  o << "total size           " << common::get_u32(b + hd::kTotalSize) << " bytes\n";
+  o << "detector             " << common::get_u16(b + hd::kDetWidth) << " x " << common::get_u16(b + hd::kDetHeight)
+    << " px\n";
+  const unsigned nx = common::get_u16(b + hd::kNx), ny = common::get_u16(b + hd::kNy);
+  o << "mesh                 " << nx << " x " << ny << " nodes";
+  if (nx >= 2 && ny >= 2) o << ", " << (nx - 1) * (ny - 1) << " cells";
+  o << "\n";
+  o << "Q formats (fixed)    px " << int(b[hd::kQPx]) << ", coef " << int(b[hd::kQCoef]) << ", inv_scale "
+    << int(b[hd::kQInvScale]) << ", inv_cell " << int(b[hd::kQInvCell]) << ", guess slope " << int(b[hd::kQGuessLin])
+    << ", guess offset " << int(b[hd::kQGuessOff]) << "\n";
+  o << "lookup steps         " << int(b[hd::kLookupSteps]) << "\n";
+  o << "reserved             " << int(b[hd::kReserved8]) << ", " << common::get_u32(b + hd::kReserved32) << "\n";
+
+  common::TableHeader h;
+  const common::TableStatus hs = common::parse_table_header(b, bytes.size(), h);
+  if (hs == common::TableStatus::kOk) {
+    std::snprintf(buf, sizeof buf, "CRC-32               0x%08" PRIX32 " stored, 0x%08" PRIX32 " computed\n",
+                  h.stored_crc, common::crc32(b, h.geometry.crc_offset));
+    o << buf;
+    const auto kind = static_cast<common::ScalarKind>(h.kind);
+    const auto& g = h.geometry;
+    auto value = [&](std::size_t index) {
+      const int q = common::header_q(h, common::q_class_of(index, g.nodes));
+      return flight::number_to_double(flight::read_stored(b + common::scalar_offset(g, index), kind, q));
+    };
+    namespace sc = common::sc;
+    o << "polynomial centre    (" << fmt("%.6f", value(sc::kCentreX)) << ", " << fmt("%.6f", value(sc::kCentreY))
+      << ") px, inv_scale " << fmt("%.9g", value(sc::kInvScale)) << " 1/px\n";
+    o << "polynomial rx        ";
+    for (std::size_t k = 0; k < 9; ++k) o << fmt("% .6g", value(sc::kRx + k)) << (k < 8 ? " " : " px\n");
+    o << "polynomial ry        ";
+    for (std::size_t k = 0; k < 9; ++k) o << fmt("% .6g", value(sc::kRy + k)) << (k < 8 ? " " : " px\n");
+    o << "f, x0, y0            " << fmt("%.6f", value(sc::kF)) << ", " << fmt("%.6f", value(sc::kX0)) << ", "
+      << fmt("%.6f", value(sc::kY0)) << " px\n";
+    o << "index guess          u = " << fmt("%.6g", value(sc::kGuessUx)) << " x + " << fmt("%.6g", value(sc::kGuessUy))
+      << " y + " << fmt("%.6g", value(sc::kGuessU0)) << ",  v = " << fmt("%.6g", value(sc::kGuessVx)) << " x + "
+      << fmt("%.6g", value(sc::kGuessVy)) << " y + " << fmt("%.6g", value(sc::kGuessV0)) << "\n";
+    o << "inv_cell_size        " << fmt("%.9g", value(sc::kInvCell)) << " 1/px\n";
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    for (std::size_t k = 0; k < g.nodes; ++k) {
+      const double x = value(g.node_x_index + k), y = value(g.node_y_index + k);
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
+    o << "nodes                x " << fmt("%.3f", xmin) << " .. " << fmt("%.3f", xmax) << ", y " << fmt("%.3f", ymin)
+      << " .. " << fmt("%.3f", ymax) << " px\n";
+    o << "node rows (j, then x,y per i):\n";
+    for (unsigned j = 0; j < ny; ++j) {
+      o << "  j=" << j << ":";
+      for (unsigned i = 0; i < nx; ++i) {
+        const std::size_t k = j * nx + i;
+        o << " (" << fmt("%.2f", value(g.node_x_index + k)) << "," << fmt("%.2f", value(g.node_y_index + k)) << ")";
+      }
+      o << "\n";
+    }
+    double gmax[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    std::size_t flagged = 0, synthesized = 0, disabled = 0;
+    for (std::size_t c = 0; c < g.cells; ++c) {
+      for (std::size_t m = 0; m < 8; ++m) gmax[m] = std::max(gmax[m], std::fabs(value(g.cell_index + 8 * c + m)));
+      const std::uint8_t f = b[g.flags_offset + c];
+      flagged += f != 0;
+      synthesized += (f & 1u) != 0;
+      disabled += (f & 2u) != 0;
+    }
+    o << "cell terms max |g|   gx " << fmt("%.4g", gmax[0]) << " " << fmt("%.4g", gmax[1]) << " "
+      << fmt("%.4g", gmax[2]) << " " << fmt("%.4g", gmax[3]) << ", gy " << fmt("%.4g", gmax[4]) << " "
+      << fmt("%.4g", gmax[5]) << " " << fmt("%.4g", gmax[6]) << " " << fmt("%.4g", gmax[7]) << " px\n";
+    o << "cell flags           " << flagged << " flagged (" << synthesized << " synthesised corner, " << disabled
+      << " disabled)\n";
+  }
+  o << "loads as f64 / f32 / fixed runtime: " << common::table_status_name(check.as_f64) << " / "
+    << common::table_status_name(check.as_f32) << " / " << common::table_status_name(check.as_fixed) << "\n";
+  o << "verdict              " << common::table_status_name(check.status) << "\n";
+  return o.str();
+}
+
+}  // namespace starcal::ground
