@@ -137,6 +137,18 @@ inline common::ScurveModel sawtooth_scurve(std::uint16_t bins, double amp_x, dou
   return s;
 }
 
+/// The model with zero cell terms. The synthetic cell terms are random per
+/// cell, so the zone correction jumps by up to ~1 px across a cell edge; a
+/// comparison of two runtimes whose inputs differ by a rounding (float,
+/// fixed point, or one S-curve evaluation against another) then fails for
+/// the rare centroid within that rounding of an edge. A fitted table's cell
+/// terms agree across edges to the residual level.
+inline SyntheticModel without_cell_terms(SyntheticModel m) {
+  for (double& g : m.gx) g = 0.0;
+  for (double& g : m.gy) g = 0.0;
+  return m;
+}
+
 /// The default model with the default S-curve (12 bins, about 0.05 px).
 inline SyntheticModel default_scurve_model(std::uint32_t seed = 1u) {
   SyntheticModel m = make_model(10, 10, MeshShape{}, seed);

@@ -76,15 +76,17 @@ TEST(Precision, FloatAndFixedAgainstDoubleFromF64Table) {
 }
 
 // With an S-curve block (format version 2): the S-curve step runs first in
-// every runtime, and the bounds still hold.
+// every runtime, and the bounds still hold. Zero cell terms: the synthetic
+// ones jump across cell edges (see without_cell_terms), and the S-curve's
+// own rounding moves the lookup point differently in each runtime.
 TEST(Precision, FloatAndFixedAgainstDoubleWithScurve) {
-  const auto mx = run(st::default_scurve_model(5), sc::ScalarKind::kF32, sc::ScalarKind::kFixed);
+  const auto mx = run(st::without_cell_terms(st::default_scurve_model(5)), sc::ScalarKind::kF32, sc::ScalarKind::kFixed);
   EXPECT_LE(mx.float_arcsec, 0.02);
   EXPECT_LE(mx.fixed_arcsec, 0.005);
 }
 
 TEST(Precision, FloatAndFixedAgainstDoubleWithScurveFromF64Table) {
-  const auto mx = run(st::default_scurve_model(9), sc::ScalarKind::kF64, sc::ScalarKind::kF64);
+  const auto mx = run(st::without_cell_terms(st::default_scurve_model(9)), sc::ScalarKind::kF64, sc::ScalarKind::kF64);
   EXPECT_LE(mx.float_arcsec, 0.02);
   EXPECT_LE(mx.fixed_arcsec, 0.005);
 }

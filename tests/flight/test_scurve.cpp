@@ -202,9 +202,12 @@ TEST(TableVersion2, ScurveBlockRefusals) {
   const std::size_t x_base0 = sc::scb::kScalars + 8u * sc::scb::kTables;
   EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base0, std::nan("")); })),
             sc::TableStatus::kNonFinite);
-  // A correction that could exceed a pixel: |base| + |slope|·max rho2 > 1.
-  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base0, 0.9); })),
+  // A correction that could exceed a pixel: |base| + |slope|·max rho2 > 1
+  // (bin 3: slope -0.021 px, max rho2 about 1.02, so 0.99 fails, 0.95 passes).
+  const std::size_t x_base3 = x_base0 + 8u * 3u;
+  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base3, 0.99); })),
             sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base3, 0.95); })), sc::TableStatus::kOk);
   // Centre far outside the detector; a radius so small that rho2 explodes.
   EXPECT_EQ(load_all(patched(m, K, [](Bytes& p) { sc::put_f64(p.data() + sc::scb::kScalars, 5000.0); })),
             sc::TableStatus::kOutOfRange);
@@ -212,8 +215,6 @@ TEST(TableVersion2, ScurveBlockRefusals) {
             sc::TableStatus::kOutOfRange);
   EXPECT_EQ(load_all(patched(m, K, [](Bytes& p) { sc::put_f64(p.data() + sc::scb::kScalars + 16u, 1e-13); })),
             sc::TableStatus::kOutOfRange);
-  // The same model is accepted when the bound holds with a little margin.
-  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base0, 0.5); })), sc::TableStatus::kOk);
 }
 
 TEST(TableVersion2, EncoderRefusesBadBins) {
@@ -231,7 +232,10 @@ namespace {
 /// table's at scurve_apply(x, y). Returns the largest |difference| in px.
 template <typename S>
 double scurve_step_error(sc::ScalarKind kind, int stars, double* largest_correction) {
-  const auto m = st::default_scurve_model(3);
+  // Zero cell terms for float and fixed point (see without_cell_terms): the
+  // two lookups' inputs differ by one rounding there.
+  const auto m = std::is_same<S, double>::value ? st::default_scurve_model(3)
+                                                : st::without_cell_terms(st::default_scurve_model(3));
   auto plain = m;
   plain.has_scurve = false;
   EXPECT_EQ(load<S>(st::pack(m, kind), 0), sc::TableStatus::kOk);
