@@ -5,7 +5,9 @@
 // per-star branches (grid bin, split edge, exact lookup, off-detector clamp)
 // keep a compiler from vectorising it. Here the common case is one
 // branch-free loop over the frame:
-//   pass 1, every star: grid bin -> entry -> cell (split edges resolved by
+//   pass 1, every star: the S-curve step when the table has one (a second
+//          instantiation of the loop, so that a table without one runs the
+//          loop as before), grid bin -> entry -> cell (split edges resolved by
 //          their side test, split_cell()), then eq. 7, 8, 10 through the same
 //          detail::correct_in_cell() as correct_star(); stars whose cell the
 //          grid cannot give (slow bins, ties on a split edge, off-detector or
