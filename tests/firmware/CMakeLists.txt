@@ -4,6 +4,9 @@
 #     firmware.golden           golden-vector test image under qemu-system-arm
 #     firmware.symbols.*        no heap / no unwinding symbols in the linked images
 #     firmware.correction_image the printf-free correction image runs and exits 0
+#     firmware.cost_probe       instructions per star / per table load on the
+#                               emulated target -> <build>/target-cost.json
+#     firmware.cost_json        that file has every key, with plausible figures
 #   every cross build:          size probe object + size.table (README table)
 #   host build:                 firmware.golden_up_to_date (regenerates golden/ and
 #                               compares), firmware.golden_host (golden test natively)
@@ -64,6 +67,30 @@ if(STARCAL_HAVE_GOLDEN AND STARCAL_BARE_METAL)
   endforeach()
   # the negative control must fail: the check really sees malloc/free
   set_tests_properties(firmware.symbols.starcal_fw_symbols_negative PROPERTIES WILL_FAIL TRUE)
+endif()
+
+if(STARCAL_HAVE_GOLDEN AND STARCAL_BARE_METAL)
+  # Instructions per star and per table load on the emulated target
+  # (cost_probe.cpp under qemu-system-arm -icount shift=0), written to
+  # <build>/target-cost.json; toolchains/cost-table.sh puts both targets'
+  # figures into the README. Every scalar kind on both targets (f64 and f32
+  # are soft float on the Cortex-M3).
+  set(STARCAL_COST_KINDS f64 f32 fixed)
+  add_executable(starcal_fw_cost_probe cost_probe.cpp)
+  target_link_libraries(starcal_fw_cost_probe PRIVATE starcal::flight)
+  target_include_directories(starcal_fw_cost_probe PRIVATE ${STARCAL_FW_DIR})
+  target_compile_definitions(starcal_fw_cost_probe PRIVATE STARCAL_COST_F64=1 STARCAL_COST_F32=1 STARCAL_COST_FIXED=1)
+  target_compile_options(starcal_fw_cost_probe PRIVATE ${STARCAL_FLIGHT_WARNINGS} -ffp-contract=off)
+  add_test(NAME firmware.cost_probe
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=${PROJECT_SOURCE_DIR}/toolchains/qemu-icount.sh
+            -DMACHINE=${STARCAL_QEMU_MACHINE} -DIMAGE=$<TARGET_FILE:starcal_fw_cost_probe>
+            -DTARGET=${STARCAL_FIRMWARE_TARGET} "-DKINDS=${STARCAL_COST_KINDS}"
+            -DOUT=${CMAKE_BINARY_DIR}/target-cost.json -P ${STARCAL_FW_DIR}/target-cost.cmake)
+  set_tests_properties(firmware.cost_probe PROPERTIES TIMEOUT 180 FIXTURES_SETUP target_cost)
+  add_test(NAME firmware.cost_json
+    COMMAND ${CMAKE_COMMAND} -DFILE=${CMAKE_BINARY_DIR}/target-cost.json "-DKINDS=${STARCAL_COST_KINDS}"
+            -P ${STARCAL_FW_DIR}/check-target-cost.cmake)
+  set_tests_properties(firmware.cost_json PROPERTIES FIXTURES_REQUIRED target_cost)
 endif()
 
 if(STARCAL_HAVE_GOLDEN AND CMAKE_CROSSCOMPILING)

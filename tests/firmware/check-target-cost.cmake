@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+# Checks target-cost.json (written by target-cost.cmake): the file exists,
+# has every key of instructions_per_star.{f64,f32,fixed} and
+# load_instructions.{f64,f32,fixed}, and each built kind's figure is a
+# number above zero (plausibility: a star costs at least ten instructions,
+# a table load at least a thousand).
+#   cmake -DFILE=<target-cost.json> -DKINDS="f64;f32;fixed" -P check-target-cost.cmake
+if(NOT EXISTS "${FILE}")
+  message(FATAL_ERROR "check-target-cost: ${FILE} does not exist")
+endif()
+file(READ "${FILE}" json)
+set(bad "")
+foreach(group instructions_per_star load_instructions)
+  if(group STREQUAL "instructions_per_star")
+    set(floor 10)
+  else()
+    set(floor 1000)
+  endif()
+  foreach(kind f64 f32 fixed)
+    string(JSON v ERROR_VARIABLE e GET "${json}" ${group} ${kind})
+    if(e)
+      string(APPEND bad "  ${group}.${kind}: missing (${e})\n")
+    elseif(kind IN_LIST KINDS)
+      if(NOT v MATCHES "^[0-9]+(\\.[0-9]+)?$" OR v LESS ${floor})
+        string(APPEND bad "  ${group}.${kind} = ${v}: not a number >= ${floor}\n")
+      endif()
+    elseif(NOT v STREQUAL "null" AND NOT v STREQUAL "")
+      string(APPEND bad "  ${group}.${kind} = ${v}: the kind is not built, null expected\n")
+    endif()
+  endforeach()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "check-target-cost: ${FILE}:\n${bad}")
+endif()
+message("check-target-cost: ${FILE}: all keys present and plausible")
