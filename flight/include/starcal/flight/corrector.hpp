@@ -170,61 +170,81 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
     y = fx::clamp_i64(y, t.box_lo_y, t.box_hi_y);
   }
 
+  // Every product below takes two 32-bit operands (fx::mul_i32: one SMULL
+  // on a 32-bit core; the range analysis above bounds each operand), and
+  // every rounding but the table-scaled ones shifts by a constant.
+  using fx::mul_i32;
+  using fx::mul_round;
+  using fx::round_shift_c;
+  const std::int32_t xi = static_cast<std::int32_t>(x);  // the box is within +-2^30 raw
+  const std::int32_t yi = static_cast<std::int32_t>(y);
+
   // Eq. 7 in Q29 normalised coordinates, Q49 accumulation, one rounding.
   constexpr std::int64_t kNormClamp = 805306368;  // 1.5 in Q29
   const std::int32_t sh_n = t.inv_scale.shift - 13;  // Q16·(m 2^-shift) -> Q29
-  const std::int64_t xn = fx::clamp_i64(round_shift((x - t.centre_x) * t.inv_scale.m, sh_n), -kNormClamp, kNormClamp);
-  const std::int64_t yn = fx::clamp_i64(round_shift((y - t.centre_y) * t.inv_scale.m, sh_n), -kNormClamp, kNormClamp);
-  const std::int64_t x2 = round_shift(xn * xn, 29);
-  const std::int64_t xy = round_shift(xn * yn, 29);
-  const std::int64_t y2 = round_shift(yn * yn, 29);
-  const std::int64_t m[9] = {xn, yn, x2, xy, y2, round_shift(x2 * xn, 29), round_shift(x2 * yn, 29),
-                             round_shift(xn * y2, 29), round_shift(y2 * yn, 29)};
-  std::int64_t accx = 0;
+  // |x - centre| <= 1.5 W (both in the box) < 2^30 raw
+  const std::int32_t xn = static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(xi - t.centre_x, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp));
+  const std::int32_t yn = static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(yi - t.centre_y, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp));
+  // Monomials (Q29) of |xn|, |yn| <= 1.5: below 3.375·2^29 < 2^31.
+  const std::int32_t x2 = static_cast<std::int32_t>(mul_round<29>(xn, xn));
+  const std::int32_t xy = static_cast<std::int32_t>(mul_round<29>(xn, yn));
+  const std::int32_t y2 = static_cast<std::int32_t>(mul_round<29>(yn, yn));
+  const std::int32_t m[9] = {xn, yn, x2, xy, y2,
+                             static_cast<std::int32_t>(mul_round<29>(x2, xn)),
+                             static_cast<std::int32_t>(mul_round<29>(x2, yn)),
+                             static_cast<std::int32_t>(mul_round<29>(xn, y2)),
+                             static_cast<std::int32_t>(mul_round<29>(y2, yn))};
+  std::int64_t accx = 0;  // one multiply-accumulate (SMLAL) per term
   std::int64_t accy = 0;
   for (int k = 0; k < 9; ++k) {
-    accx += static_cast<std::int64_t>(t.rx[k]) * m[k];
-    accy += static_cast<std::int64_t>(t.ry[k]) * m[k];
+    accx += mul_i32(t.rx[k], m[k]);
+    accy += mul_i32(t.ry[k], m[k]);
   }
-  const std::int64_t dpx = round_shift(accx, 29);  // Q20
-  const std::int64_t dpy = round_shift(accy, 29);
+  const std::int64_t dpx = round_shift_c<29>(accx);  // Q20
+  const std::int64_t dpy = round_shift_c<29>(accy);
 
   // Eq. 8, local form, Q20.
-  const std::int32_t xi = static_cast<std::int32_t>(x);
-  const std::int32_t yi = static_cast<std::int32_t>(y);
   const std::uint32_t ci = cell_of(t, e, xi, yi, st);
   const std::int32_t* g = t.cell(ci);
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
-  const std::int64_t s = fx::clamp_i64(round_shift((x - g[CellWord::kAx]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
-  const std::int64_t u = fx::clamp_i64(round_shift((y - g[CellWord::kAy]) * t.inv_cell.m, sh_c), -kLocalClamp, kLocalClamp);
-  const std::int64_t su = round_shift(s * u, 20);
-  const std::int64_t dcx =
-      g[CellWord::gx(0)] + round_shift(g[CellWord::gx(1)] * s + g[CellWord::gx(2)] * u + g[CellWord::gx(3)] * su, 20);
-  const std::int64_t dcy =
-      g[CellWord::gy(0)] + round_shift(g[CellWord::gy(1)] * s + g[CellWord::gy(2)] * u + g[CellWord::gy(3)] * su, 20);
+  // |x - node| <= 1.75 W < 2^30 raw (nodes in [-W/2, 1.5 W]); s, u within +-2^25.
+  const std::int32_t s = static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(xi - g[CellWord::kAx], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp));
+  const std::int32_t u = static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(yi - g[CellWord::kAy], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp));
+  const std::int32_t su = static_cast<std::int32_t>(mul_round<20>(s, u));  // <= 2^30
+  const std::int64_t dcx = g[CellWord::gx(0)] + round_shift_c<20>(mul_i32(g[CellWord::gx(1)], s) +
+                                                                  mul_i32(g[CellWord::gx(2)], u) +
+                                                                  mul_i32(g[CellWord::gx(3)], su));
+  const std::int64_t dcy = g[CellWord::gy(0)] + round_shift_c<20>(mul_i32(g[CellWord::gy(1)], s) +
+                                                                  mul_i32(g[CellWord::gy(2)], u) +
+                                                                  mul_i32(g[CellWord::gy(3)], su));
 
   constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
   const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20
   const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
   // No saturation needed (range analysis): |x| < 1.25·8192 px = 2^29.4 raw,
   // |Δ| <= 2048 px = 2^27 raw, so the sum is below 2^30.
-  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + round_shift(dx, 4)));
-  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + round_shift(dy, 4)));
+  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + round_shift_c<4>(dx)));
+  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + round_shift_c<4>(dy)));
 
   // Eq. 10 via a = -(x'-x0)/f, b = -(y'-y0)/f: L = (a, b, 1)/sqrt(1 + a² + b²).
-  const std::int64_t ex = (static_cast<std::int64_t>(t.x0) - x) * 4 - round_shift(dx, 2);  // Q18
-  const std::int64_t ey = (static_cast<std::int64_t>(t.y0) - y) * 4 - round_shift(dy, 2);
+  // ex (Q18) needs 33 bits; a, b are clamped to +-1 (Q30), 32-bit from there on.
+  const std::int64_t ex = (static_cast<std::int64_t>(t.x0) - x) * 4 - round_shift_c<2>(dx);  // Q18
+  const std::int64_t ey = (static_cast<std::int64_t>(t.y0) - y) * 4 - round_shift_c<2>(dy);
   const std::int32_t sh_f = t.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
   constexpr std::int64_t kOne = 1073741824;  // 1.0 in Q30
-  const std::int64_t av = fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne);
-  const std::int64_t bv = fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne);
-  const std::int64_t n = kOne + round_shift(av * av + bv * bv, 30);
-  const std::int64_t rn = fx::rsqrt_q30(n);
+  const std::int32_t av = static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne));
+  const std::int32_t bv = static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne));
+  const std::int64_t n = kOne + round_shift_c<30>(mul_i32(av, av) + mul_i32(bv, bv));
+  const std::int32_t rn = fx::rsqrt_q30(n);
   // |a|, |b| <= 2^30 and rn <= 2^30 (rsqrt_q30 of n >= 1): |a·rn| >> 30 <= 2^30.
-  r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(round_shift(av * rn, 30)));
-  r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(round_shift(bv * rn, 30)));
-  r.v.z = FixedUnit::from_raw(static_cast<std::int32_t>(rn));
+  r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(av, rn)));
+  r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(bv, rn)));
+  r.v.z = FixedUnit::from_raw(rn);
   r.status = st;
   return r;
 }

@@ -71,32 +71,60 @@ constexpr std::uint32_t isqrt_u64(std::uint64_t v) {
   return static_cast<std::uint32_t>(root);
 }
 
+/// a·b exactly, from two 32-bit operands: one SMULL/UMULL on a 32-bit core
+/// (a product of two int64 operands costs it three multiplies and the adds).
+constexpr std::int64_t mul_i32(std::int32_t a, std::int32_t b) { return static_cast<std::int64_t>(a) * b; }
+constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) { return static_cast<std::uint64_t>(a) * b; }
+
+/// round_shift by a compile-time shift: on a 32-bit core a constant 64-bit
+/// shift is three instructions, a variable one about eight.
+template <int S>
+constexpr std::int64_t round_shift_c(std::int64_t v) {
+  static_assert(S >= 1 && S <= 62, "round_shift_c: 1 <= S <= 62");
+  return (v + pow2(S - 1)) >> S;
+}
+/// round(a·b / 2^S) for 32-bit operands (one multiply, one rounding).
+template <int S>
+constexpr std::int64_t mul_round(std::int32_t a, std::int32_t b) {
+  return round_shift_c<S>(mul_i32(a, b));
+}
+/// The same for non-negative operands, unsigned (the result must fit in 63 bits).
+template <int S>
+constexpr std::uint64_t mul_round_u(std::uint32_t a, std::uint32_t b) {
+  return (mul_u32(a, b) + (static_cast<std::uint64_t>(1) << (S - 1))) >> S;
+}
+
+/// n^-1/2 at n = 1 + k/8, k = 0..16, in Q30 (the chord knots of rsqrt_q30).
+/// At namespace scope, not in the function: a local array would be copied
+/// onto the stack at every call (a few hundred instructions on a Cortex-M3).
+inline constexpr std::int32_t kRsqrtKnot[17] = {1073741824, 1012333500, 960383883, 915690104, 876706528,
+                                                842312387,  811672525,  784150157, 759250125, 736580814,
+                                                715827883,  696735698,  679093957, 662727842, 647490682,
+                                                633258380,  619925131};
+
 /// 1/sqrt(n) for n in [1, 3] given in Q30 (raw in [2^30, 3*2^30]); result in
 /// Q30, in [0.577, 1]. A 16-segment chord start (relative error <= 1.5e-3)
 /// and two Newton steps y <- y(3 - n y^2)/2 (error 1.5e-3 -> 3.3e-6 ->
 /// 1.6e-11) leave only the Q30 rounding (~1e-9). Multiplies only: no
 /// division, constant time. Out-of-domain inputs are clamped into [1, 3].
-constexpr std::int32_t rsqrt_q30(std::int64_t n) {
-  constexpr std::int64_t kOne = pow2(30);
-  // n^-1/2 at n = 1 + k/8, k = 0..16, in Q30.
-  constexpr std::int64_t kKnot[17] = {1073741824LL, 1012333500LL, 960383883LL, 915690104LL, 876706528LL,
-                                      842312387LL,  811672525LL,  784150157LL, 759250125LL, 736580814LL,
-                                      715827883LL,  696735698LL,  679093957LL, 662727842LL, 647490682LL,
-                                      633258380LL,  619925131LL};
-  n = clamp_i64(n, kOne, 3 * kOne);
-  const std::int64_t off = n - kOne;                    // [0, 2^31]
-  std::int64_t seg = off >> 27;                         // segment width 1/8 = 2^27
-  if (seg > 15) seg = 15;
-  const std::int64_t frac = off - seg * pow2(27);       // [0, 2^27]
-  const std::int64_t y0 = kKnot[seg];
-  const std::int64_t y1 = kKnot[seg + 1];
-  std::int64_t y = y0 + round_shift((y1 - y0) * frac, 27);
+/// Every operand is a 32-bit word (n, y and 3 - n·y² are positive and below
+/// 2^32), so each product is one 32 x 32 -> 64 multiply.
+constexpr std::int32_t rsqrt_q30(std::int64_t n_in) {
+  constexpr std::uint32_t kOne = 1073741824u;  // 1.0 in Q30
+  const std::uint32_t n = static_cast<std::uint32_t>(clamp_i64(n_in, kOne, 3 * static_cast<std::int64_t>(kOne)));
+  const std::uint32_t off = n - kOne;            // [0, 2^31]
+  std::uint32_t seg = off >> 27;                 // segment width 1/8 = 2^27
+  if (seg > 15u) seg = 15u;
+  const std::int32_t frac = static_cast<std::int32_t>(off - (seg << 27));  // [0, 2^27]
+  const std::int32_t y0 = kRsqrtKnot[seg];
+  const std::int32_t y1 = kRsqrtKnot[seg + 1u];
+  std::uint32_t y = static_cast<std::uint32_t>(y0 + static_cast<std::int32_t>(mul_round<27>(y1 - y0, frac)));
   for (int k = 0; k < 2; ++k) {
-    const std::int64_t y2 = round_shift(y * y, 30);        // <= 2^30
-    const std::int64_t ny2 = round_shift(n * y2, 30);      // ~ 2^30
-    y = round_shift(y * (3 * kOne - ny2), 31);
+    const std::uint32_t y2 = static_cast<std::uint32_t>(mul_round_u<30>(y, y));   // <= 2^30
+    const std::uint32_t ny2 = static_cast<std::uint32_t>(mul_round_u<30>(n, y2)); // ~ 2^30, < 3*2^30
+    y = static_cast<std::uint32_t>(mul_round_u<31>(y, 3u * kOne - ny2));
   }
-  return saturate_i32(y);
+  return saturate_i32(static_cast<std::int64_t>(y));
 }
 
 }  // namespace fx
