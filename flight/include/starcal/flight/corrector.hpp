@@ -183,19 +183,19 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   constexpr std::int64_t kNormClamp = 805306368;  // 1.5 in Q29
   const std::int32_t sh_n = t.inv_scale.shift - 13;  // Q16·(m 2^-shift) -> Q29
   // |x - centre| <= 1.5 W (both in the box) < 2^30 raw
-  const std::int32_t xn = static_cast<std::int32_t>(fx::clamp_i64(
-      round_shift(mul_i32(xi - t.centre_x, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp));
-  const std::int32_t yn = static_cast<std::int32_t>(fx::clamp_i64(
-      round_shift(mul_i32(yi - t.centre_y, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp));
+  const std::int32_t xn = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(xi - t.centre_x, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp)));
+  const std::int32_t yn = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(yi - t.centre_y, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp)));
   // Monomials (Q29) of |xn|, |yn| <= 1.5: below 3.375·2^29 < 2^31.
-  const std::int32_t x2 = static_cast<std::int32_t>(mul_round<29>(xn, xn));
-  const std::int32_t xy = static_cast<std::int32_t>(mul_round<29>(xn, yn));
-  const std::int32_t y2 = static_cast<std::int32_t>(mul_round<29>(yn, yn));
+  const std::int32_t x2 = fx::word(static_cast<std::int32_t>(mul_round<29>(xn, xn)));
+  const std::int32_t xy = fx::word(static_cast<std::int32_t>(mul_round<29>(xn, yn)));
+  const std::int32_t y2 = fx::word(static_cast<std::int32_t>(mul_round<29>(yn, yn)));
   const std::int32_t m[9] = {xn, yn, x2, xy, y2,
-                             static_cast<std::int32_t>(mul_round<29>(x2, xn)),
-                             static_cast<std::int32_t>(mul_round<29>(x2, yn)),
-                             static_cast<std::int32_t>(mul_round<29>(xn, y2)),
-                             static_cast<std::int32_t>(mul_round<29>(y2, yn))};
+                             fx::word(static_cast<std::int32_t>(mul_round<29>(x2, xn))),
+                             fx::word(static_cast<std::int32_t>(mul_round<29>(x2, yn))),
+                             fx::word(static_cast<std::int32_t>(mul_round<29>(xn, y2))),
+                             fx::word(static_cast<std::int32_t>(mul_round<29>(y2, yn)))};
   std::int64_t accx = 0;  // one multiply-accumulate (SMLAL) per term
   std::int64_t accy = 0;
   for (int k = 0; k < 9; ++k) {
@@ -211,11 +211,11 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
   // |x - node| <= 1.75 W < 2^30 raw (nodes in [-W/2, 1.5 W]); s, u within +-2^25.
-  const std::int32_t s = static_cast<std::int32_t>(fx::clamp_i64(
-      round_shift(mul_i32(xi - g[CellWord::kAx], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp));
-  const std::int32_t u = static_cast<std::int32_t>(fx::clamp_i64(
-      round_shift(mul_i32(yi - g[CellWord::kAy], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp));
-  const std::int32_t su = static_cast<std::int32_t>(mul_round<20>(s, u));  // <= 2^30
+  const std::int32_t s = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(xi - g[CellWord::kAx], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp)));
+  const std::int32_t u = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
+      round_shift(mul_i32(yi - g[CellWord::kAy], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp)));
+  const std::int32_t su = fx::word(static_cast<std::int32_t>(mul_round<20>(s, u)));  // <= 2^30
   const std::int64_t dcx = g[CellWord::gx(0)] + round_shift_c<20>(mul_i32(g[CellWord::gx(1)], s) +
                                                                   mul_i32(g[CellWord::gx(2)], u) +
                                                                   mul_i32(g[CellWord::gx(3)], su));
@@ -237,10 +237,10 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   const std::int64_t ey = (static_cast<std::int64_t>(t.y0) - y) * 4 - round_shift_c<2>(dy);
   const std::int32_t sh_f = t.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
   constexpr std::int64_t kOne = 1073741824;  // 1.0 in Q30
-  const std::int32_t av = static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne));
-  const std::int32_t bv = static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne));
+  const std::int32_t av = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne)));
+  const std::int32_t bv = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne)));
   const std::int64_t n = kOne + round_shift_c<30>(mul_i32(av, av) + mul_i32(bv, bv));
-  const std::int32_t rn = fx::rsqrt_q30(n);
+  const std::int32_t rn = fx::word(fx::rsqrt_q30(n));
   // |a|, |b| <= 2^30 and rn <= 2^30 (rsqrt_q30 of n >= 1): |a·rn| >> 30 <= 2^30.
   r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(av, rn)));
   r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(bv, rn)));

@@ -94,6 +94,18 @@ constexpr std::uint64_t mul_round_u(std::uint32_t a, std::uint32_t b) {
   return (mul_u32(a, b) + (static_cast<std::uint64_t>(1) << (S - 1))) >> S;
 }
 
+/// v, as a 32-bit register the optimiser knows nothing more about. Where a
+/// value was clamped into the int32 range in 64-bit arithmetic, GCC 12 drops
+/// the narrowing (the value is unchanged) and then multiplies it as a 64-bit
+/// operand: three multiplies instead of one SMULL on a 32-bit core. Passing
+/// it through here keeps the product a 32 x 32 -> 64 one. No code of its own.
+inline std::int32_t word(std::int32_t v) {
+#if defined(__GNUC__)
+  __asm__("" : "+r"(v));
+#endif
+  return v;
+}
+
 /// n^-1/2 at n = 1 + k/8, k = 0..16, in Q30 (the chord knots of rsqrt_q30).
 /// At namespace scope, not in the function: a local array would be copied
 /// onto the stack at every call (a few hundred instructions on a Cortex-M3).
