@@ -6,7 +6,8 @@
 #     firmware.correction_image the printf-free correction image runs and exits 0
 #     firmware.cost_probe       instructions per star / per table load on the
 #                               emulated target -> <build>/target-cost.json
-#     firmware.cost_json        that file has every key, with plausible figures
+#     firmware.cost_json        that file has every key, with plausible figures,
+#                               within the target's budget
 #   every cross build:          size probe object + size.table (README table)
 #   host build:                 firmware.golden_up_to_date (regenerates golden/ and
 #                               compares), firmware.golden_host (golden test natively)
@@ -87,9 +88,16 @@ if(STARCAL_HAVE_GOLDEN AND STARCAL_BARE_METAL)
             -DTARGET=${STARCAL_FIRMWARE_TARGET} "-DKINDS=${STARCAL_COST_KINDS}"
             -DOUT=${CMAKE_BINARY_DIR}/target-cost.json -P ${STARCAL_FW_DIR}/target-cost.cmake)
   set_tests_properties(firmware.cost_probe PROPERTIES TIMEOUT 180 FIXTURES_SETUP target_cost)
+  # Budgets: without an FPU, fixed point must cost at most a quarter of
+  # (soft) float per star; with one, float at most 250 instructions.
+  if(STARCAL_FIRMWARE_TARGET STREQUAL "cortex-m3")
+    set(budget -DMAX_FIXED_PER_F32=25)
+  else()
+    set(budget -DMAX_F32_PER_STAR=250)
+  endif()
   add_test(NAME firmware.cost_json
     COMMAND ${CMAKE_COMMAND} -DFILE=${CMAKE_BINARY_DIR}/target-cost.json "-DKINDS=${STARCAL_COST_KINDS}"
-            -P ${STARCAL_FW_DIR}/check-target-cost.cmake)
+            ${budget} -P ${STARCAL_FW_DIR}/check-target-cost.cmake)
   set_tests_properties(firmware.cost_json PROPERTIES FIXTURES_REQUIRED target_cost)
 endif()
 
