@@ -98,9 +98,11 @@ constexpr std::uint64_t mul_round_u(std::uint32_t a, std::uint32_t b) {
 /// value was clamped into the int32 range in 64-bit arithmetic, GCC 12 drops
 /// the narrowing (the value is unchanged) and then multiplies it as a 64-bit
 /// operand: three multiplies instead of one SMULL on a 32-bit core. Passing
-/// it through here keeps the product a 32 x 32 -> 64 one. No code of its own.
+/// it through here keeps the product a 32 x 32 -> 64 one. No code of its own;
+/// on a 64-bit processor (one multiply either way) it does nothing at all,
+/// so as not to stand in the optimiser's way there.
 inline std::int32_t word(std::int32_t v) {
-#if defined(__GNUC__)
+#if defined(__GNUC__) && defined(__SIZEOF_POINTER__) && __SIZEOF_POINTER__ == 4
   __asm__("" : "+r"(v));
 #endif
   return v;
