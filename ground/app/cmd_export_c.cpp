@@ -1,9 +1,14 @@
-// starcal export-c T.bin --out table.h --symbol NAME: the (validated) table as
-// a C/C++ header for firmware builds: `const uint8_t NAME[]`, 8-byte aligned,
-// plus NAME_LEN / NAME_len, with a comment giving the format version, kind,
-// mesh and CRC.
+// starcal export-c T.bin --out table.h --symbol NAME [--source table.c]
+//                [--section SECTION] [--align N]: the (validated) table as C
+// for firmware builds, linkable from any number of C and C++ translation
+// units with exactly one copy of the bytes. The header always only DECLARES
+//   extern const uint8_t NAME[NAME_LEN];  extern const size_t NAME_size;
+// (with extern "C" guards); the one definition is either the separate source
+// file (--source) or, without it, a block of the header compiled only where
+// NAME_IMPLEMENTATION is defined (in exactly one translation unit).
 #include <cinttypes>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -16,79 +21,238 @@
 
 namespace {
 
-bool is_c_identifier(std::string_view s) {
-  static const char* const kReserved[] = {
-      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
-      "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
-      "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "bool",
-      "true", "false", "class", "namespace", "template", "typename", "this", "new", "delete", "operator", "private",
-      "protected", "public", "virtual", "friend", "using", "alignas", "alignof", "constexpr", "decltype", "noexcept",
-      "nullptr", "static_assert", "thread_local", "try", "catch", "throw", "export", "mutable", "explicit"};
-  if (s.empty() || s.size() > 63) return false;
-  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
-  if (!alpha(s[0])) return false;
-  for (char c : s) {
-    if (!alpha(c) && !(c >= '0' && c <= '9')) return false;
+constexpr std::size_t kMaxSymbolLength = 47;  // + "_IMPLEMENTATION" stays within C's 63 significant characters
+constexpr unsigned long kMaxAlign = 65536;
+
+bool one_of(std::string_view s, std::initializer_list<std::string_view> words) {
+  for (std::string_view w : words) {
+    if (s == w) return true;
   }
-  for (const char* r : kReserved) {
-    if (s == r) return false;
-  }
-  // Reserved for the implementation: a leading underscore + capital, or two underscores.
-  if (s.size() >= 2 && s[0] == '_' && ((s[1] >= 'A' && s[1] <= 'Z') || s[1] == '_')) return false;
-  return true;
+  return false;
 }
 
-static starcal::app::Registration reg{[](CLI::App& app) {
-  auto* sub = app.add_subcommand("export-c", "Write a packed table as a C header (const uint8_t array)");
+/// Empty when `s` can name the array in C and C++ alike; else why not.
+std::string symbol_problem(std::string_view s) {
+  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  if (s.empty()) return "it is empty";
+  if (s.size() > kMaxSymbolLength) return "it is longer than " + std::to_string(kMaxSymbolLength) + " characters";
+  if (!alpha(s[0])) return "a C identifier starts with a letter or '_'";
+  for (char c : s) {
+    if (!alpha(c) && !(c >= '0' && c <= '9')) return std::string("'") + c + "' is not allowed in a C identifier";
+  }
+  if (one_of(s, {"auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
+                 "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
+                 "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
+                 "volatile", "while", "bool", "true", "false", "nullptr", "constexpr", "static_assert", "thread_local",
+                 "alignas", "alignof", "typeof", "typeof_unqual"})) {
+    return "it is a C keyword";
+  }
+  if (one_of(s, {"and", "and_eq", "asm", "bitand", "bitor", "catch", "char8_t", "char16_t", "char32_t", "class",
+                 "compl", "concept", "consteval", "constinit", "const_cast", "co_await", "co_return", "co_yield",
+                 "decltype", "delete", "dynamic_cast", "explicit", "export", "friend", "mutable", "namespace", "new",
+                 "noexcept", "not", "not_eq", "operator", "or", "or_eq", "private", "protected", "public",
+                 "reinterpret_cast", "requires", "static_cast", "template", "this", "throw", "try", "typeid",
+                 "typename", "using", "virtual", "wchar_t", "xor", "xor_eq"})) {
+    return "it is a C++ keyword";
+  }
+  if (one_of(s, {"NULL", "EOF", "BUFSIZ", "FILE", "offsetof", "errno", "assert", "setjmp", "va_arg", "va_start",
+                 "va_end", "va_copy", "va_list", "CHAR_BIT", "SIZE_MAX", "INT_MAX", "INT_MIN", "UINT_MAX", "LONG_MAX",
+                 "LONG_MIN", "ULONG_MAX", "EXIT_SUCCESS", "EXIT_FAILURE", "RAND_MAX", "main", "std"})) {
+    return "it is a standard C macro or name";
+  }
+  if (s.size() >= 2 && s.substr(s.size() - 2) == "_t") {
+    return "names ending in _t are the standard's types (uint8_t, size_t, ...)";
+  }
+  if (s[0] == '_') return "names starting with '_' are reserved for the compiler and C library";
+  if (s.find("__") != std::string_view::npos) return "names containing '__' are reserved in C++";
+  return "";
+}
+
+/// Empty when `s` is a plain ELF section name; else why not.
+std::string section_problem(std::string_view s) {
+  if (s.empty()) return "it is empty";
+  if (s.size() > 64) return "it is longer than 64 characters";
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '.' || c == '$' || c == '-';
+    if (!ok) return std::string("'") + c + "' is not allowed (letters, digits, '_', '.', '$', '-')";
+  }
+  return "";
+}
+
+/// The alignment, or 0 when `s` is not a power of two in [1, kMaxAlign].
+unsigned long parse_align(const std::string& s) {
+  if (s.empty() || s.size() > 6) return 0;
+  unsigned long v = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return 0;
+    v = v * 10u + static_cast<unsigned long>(c - '0');
+  }
+  if (v == 0 || v > kMaxAlign || (v & (v - 1u)) != 0) return 0;
+  return v;
+}
+
+struct Placement {
+  unsigned long align = 8;
+  bool align_given = false;
+  std::string section;
+};
+
+/// The one definition of the array and its size, for C and C++ (extern "C"
+/// linkage from the header's declarations).
+std::string definition(const std::string& n, const starcal::common::TableHeader& h,
+                       const std::uint8_t* bytes, const Placement& p) {
+  const std::string a = std::to_string(p.align);
+  std::string gnu = "__attribute__((aligned(" + a + ")";
+  if (!p.section.empty()) gnu += ", section(\"" + p.section + "\")";
+  gnu += "))";
+  std::string s;
+  s += "#if defined(__GNUC__) || defined(__clang__)\n#define " + n + "_PLACEMENT " + gnu + "\n";
+  if (p.section.empty()) {
+    s += "#elif defined(__cplusplus) && __cplusplus >= 201103L\n#define " + n + "_PLACEMENT alignas(" + a + ")\n";
+    s += "#elif defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L\n#define " + n + "_PLACEMENT _Alignas(" + a +
+         ")\n";
+  }
+  if (p.align_given || !p.section.empty()) {
+    s += "#else\n#error \"" + n + ": --section and --align need GCC or Clang (or C11/C++11 for --align alone)\"\n";
+  } else {
+    s += "#else\n#define " + n + "_PLACEMENT /* the runtime reads the table byte by byte */\n";
+  }
+  s += "#endif\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
+  s += n + "_PLACEMENT const uint8_t " + n + "[" + n + "_LEN] = {\n";
+  char cell[8];
+  for (std::size_t k = 0; k < h.total_size; ++k) {
+    if (k % 16 == 0) s += "  ";
+    std::snprintf(cell, sizeof cell, "0x%02x,", bytes[k]);
+    s += cell;
+    s += (k % 16 == 15 || k + 1 == h.total_size) ? "\n" : "";
+  }
+  s += "};\nconst size_t " + n + "_size = " + n + "_LEN;\n";
+  s += "#ifdef __cplusplus\n}  /* extern \"C\" */\n#endif\n#undef " + n + "_PLACEMENT\n";
+  return s;
+}
+
+std::string header(const std::string& n, const starcal::common::TableHeader& h, const std::string& source_name) {
+  std::string guard = "STARCAL_TABLE_" + n + "_H";
+  for (char& c : guard) c = (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c;
+  char line[512];
+  std::string s = "// Generated by `starcal export-c` (do not edit).\n";
+  std::snprintf(line, sizeof line,
+                "// starcal coefficient table: format version %u, scalar kind %s, mesh %u x %u nodes (%u cells),\n"
+                "// detector %u x %u px, %" PRIu32 " bytes, CRC-32 0x%08" PRIX32 ".\n",
+                unsigned{h.version}, starcal::ground::scalar_kind_name(h.kind).c_str(), unsigned{h.nx}, unsigned{h.ny},
+                unsigned((h.nx - 1u) * (h.ny - 1u)), unsigned{h.detector_width}, unsigned{h.detector_height},
+                h.total_size, h.stored_crc);
+  s += line;
+  if (source_name.empty()) {
+    s += "// Declares " + n + "; define " + n + "_IMPLEMENTATION before including this header in exactly\n";
+    s += "// one translation unit of the program (C or C++) to define it there, once.\n";
+  } else {
+    s += "// Declares " + n + "; its one definition is " + source_name + " (compile and link it once).\n";
+  }
+  s += "// C++: starcal::flight::TableStore<...>::load_and_activate(" + n + ", " + n + "_size);\n";
+  s += "// C:   starcal_<scalar>_load(&store, " + n + ", " + n + "_size) (starcal/flight/starcal.h).\n";
+  s += "#ifndef " + guard + "\n#define " + guard + "\n\n#include <stddef.h>\n#include <stdint.h>\n\n";
+  std::snprintf(line, sizeof line, "#define %s_LEN %" PRIu32 "u\n#define %s_CRC32 0x%08" PRIX32 "u\n\n", n.c_str(),
+                h.total_size, n.c_str(), h.stored_crc);
+  s += line;
+  s += "#ifdef __cplusplus\nextern \"C\" {\n#endif\n";
+  s += "extern const uint8_t " + n + "[" + n + "_LEN];\nextern const size_t " + n + "_size;\n";
+  s += "#ifdef __cplusplus\n}  /* extern \"C\" */\n#endif\n\n#endif  /* " + guard + " */\n";
+  return s;
+}
+
+void export_c(const std::string& path, const std::string& out, const std::string& symbol, const std::string& source,
+              const Placement& p) {
+  if (const std::string why = symbol_problem(symbol); !why.empty()) {
+    throw starcal::app::CommandError("--symbol '" + symbol + "' is not usable: " + why);
+  }
+  if (!p.section.empty()) {
+    if (const std::string why = section_problem(p.section); !why.empty()) {
+      throw starcal::app::CommandError("--section '" + p.section + "' is not usable: " + why);
+    }
+  }
+  if (!source.empty() && std::filesystem::absolute(source).lexically_normal() ==
+                             std::filesystem::absolute(out).lexically_normal()) {
+    throw starcal::app::CommandError("--source and --out name the same file '" + out + "'");
+  }
+  const auto bytes = starcal::ground::read_table_file(path);
+  const auto check = starcal::ground::check_table(bytes);
+  if (check.status != starcal::common::TableStatus::kOk) {
+    throw std::runtime_error(path + ":0: bad table: " + starcal::common::table_status_name(check.status));
+  }
+  starcal::common::TableHeader h;
+  (void)starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
+  const std::string header_name = std::filesystem::path(out).filename().string();
+  const std::string def = definition(symbol, h, bytes.data(), p);
+  starcal::ground::StagedOutputs staged;  // header and source appear together or not at all
+  if (source.empty()) {
+    std::string s = header(symbol, h, "");
+    s += "\n#if defined(" + symbol + "_IMPLEMENTATION) && !defined(" + symbol + "_DEFINED)\n";
+    s += "#define " + symbol + "_DEFINED\n" + def + "#endif  /* " + symbol + "_IMPLEMENTATION */\n";
+    staged.stage(out, std::string_view(s));
+  } else {
+    staged.stage(out, std::string_view(header(symbol, h, std::filesystem::path(source).filename().string())));
+    std::string s = "// Generated by `starcal export-c` (do not edit): the one definition of " + symbol + ".\n";
+    s += "#include \"" + header_name + "\"\n\n" + def;
+    staged.stage(source, std::string_view(s));
+  }
+  staged.commit();
+}
+
+constexpr const char* kFooter = R"(Output
+  The header declares, with extern "C" guards, for C and C++ alike:
+    extern const uint8_t NAME[NAME_LEN];   extern const size_t NAME_size;
+  plus the macros NAME_LEN (bytes) and NAME_CRC32. Any number of C and C++
+  translation units may include it; the program holds one copy of the bytes:
+    --source table.c   the definition goes to table.c (it includes the header by
+                       its file name): compile and link table.c once.
+    without --source   single-header form: the definition is in the header,
+                       compiled only where NAME_IMPLEMENTATION is defined, i.e.
+                         #define NAME_IMPLEMENTATION
+                         #include "table.h"
+                       in exactly one translation unit.
+Placement
+  --section SECTION  puts the array in that linker section (GCC/Clang
+                     __attribute__((section)); letters, digits, _ . $ -).
+  --align N          aligns it to N bytes: a power of two, 1 to 65536 (default
+                     8). The runtime reads the table byte by byte, so any value
+                     works for it; larger ones serve DMA, word-wise CRC units,
+                     MPU regions or flash pages.
+NAME must be a C identifier of at most 47 characters that is no C or C++
+keyword, no standard macro or type (NULL, int, uint8_t, size_t, ...) and no
+reserved name (leading '_', '__').)";
+
+starcal::app::Registration reg{[](CLI::App& app) {
+  auto* sub = app.add_subcommand("export-c", "Write a packed table as C: a header (and optionally a source file)");
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto symbol = std::make_shared<std::string>();
+  auto source = std::make_shared<std::string>();
+  auto section = std::make_shared<std::string>();
+  auto align = std::make_shared<std::string>();
   sub->add_option("table", *path, "packed coefficient table")->required();
-  sub->add_option("--out", *out, "header to write")->required();
+  sub->add_option("--out", *out, "header to write (declarations)")->required();
   sub->add_option("--symbol", *symbol, "C identifier of the array")->required();
+  sub->add_option("--source", *source, "C source to write with the one definition (else: single-header form)");
+  auto* section_opt = sub->add_option("--section", *section, "linker section of the array");
+  auto* align_opt = sub->add_option("--align", *align, "alignment of the array in bytes (power of two, default 8)");
+  sub->footer(kFooter);
   sub->callback([=] {
-    if (!is_c_identifier(*symbol)) {
-      throw starcal::app::CommandError("--symbol '" + *symbol + "' is not a usable C identifier");
+    Placement p;
+    if (align_opt->count() > 0) {
+      p.align = parse_align(*align);
+      p.align_given = true;
+      if (p.align == 0) {
+        throw starcal::app::CommandError("--align '" + *align + "' is not usable: give a power of two from 1 to " +
+                                         std::to_string(kMaxAlign));
+      }
     }
-    const auto bytes = starcal::ground::read_table_file(*path);
-    const auto check = starcal::ground::check_table(bytes);
-    if (check.status != starcal::common::TableStatus::kOk) {
-      throw std::runtime_error(*path + ":0: bad table: " + starcal::common::table_status_name(check.status));
+    p.section = *section;
+    if (section_opt->count() > 0 && section->empty()) {
+      throw starcal::app::CommandError("--section '' is not usable: it is empty");
     }
-    starcal::common::TableHeader h;
-    (void)starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
-    const std::string& n = *symbol;
-    std::string guard = "STARCAL_TABLE_" + n + "_H";
-    for (char& c : guard) c = (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c;
-    char line[256];
-    std::string s;
-    s += "// Generated by `starcal export-c` (do not edit).\n";
-    std::snprintf(line, sizeof line,
-                  "// starcal coefficient table: format version %u, scalar kind %s, mesh %u x %u nodes (%u cells),\n"
-                  "// detector %u x %u px, %" PRIu32 " bytes, CRC-32 0x%08" PRIX32 ".\n",
-                  unsigned{h.version}, starcal::ground::scalar_kind_name(h.kind).c_str(), unsigned{h.nx},
-                  unsigned{h.ny}, unsigned((h.nx - 1u) * (h.ny - 1u)), unsigned{h.detector_width},
-                  unsigned{h.detector_height}, h.total_size, h.stored_crc);
-    s += line;
-    s += "// Load it with starcal::flight::TableStore<...>::load_and_activate(" + n + ", " + n + "_LEN).\n";
-    s += "#ifndef " + guard + "\n#define " + guard + "\n\n#include <stddef.h>\n#include <stdint.h>\n\n";
-    s += "#if defined(__cplusplus) && __cplusplus >= 201103L\n#define " + guard + "_ALIGN alignas(8)\n";
-    s += "#elif defined(__GNUC__) || defined(__clang__)\n#define " + guard + "_ALIGN __attribute__((aligned(8)))\n";
-    s += "#else\n#define " + guard + "_ALIGN\n#endif\n\n";
-    std::snprintf(line, sizeof line, "#define %s_LEN %" PRIu32 "u\n", n.c_str(), h.total_size);
-    s += line;
-    std::snprintf(line, sizeof line, "#define %s_CRC32 0x%08" PRIX32 "u\n\n", n.c_str(), h.stored_crc);
-    s += line;
-    s += guard + "_ALIGN const uint8_t " + n + "[" + n + "_LEN] = {\n";
-    for (std::size_t k = 0; k < h.total_size; ++k) {
-      if (k % 16 == 0) s += "  ";
-      std::snprintf(line, sizeof line, "0x%02x,", bytes[k]);
-      s += line;
-      s += (k % 16 == 15 || k + 1 == h.total_size) ? "\n" : "";
-    }
-    s += "};\n";
-    s += "static const size_t " + n + "_len = " + n + "_LEN;\n\n#endif  // " + guard + "\n";
-    starcal::ground::write_file_atomically(*out, std::string_view(s));
+    export_c(*path, *out, *symbol, *source, p);
   });
 }};
 

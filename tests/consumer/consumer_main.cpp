@@ -10,6 +10,7 @@
 
 #include "../firmware/golden/golden_types.h"
 #include "../firmware/golden/stars_f32.h"
+#define starcal_golden_table_f32_IMPLEMENTATION  // this file holds the table's one definition
 #include "../firmware/golden/table_f32.h"
 
 namespace {

@@ -115,3 +115,6 @@ if(TARGET starcal AND NOT CMAKE_CROSSCOMPILING)
                --check ${STARCAL_FW_DIR}/golden)
   set_tests_properties(firmware.golden_up_to_date PROPERTIES TIMEOUT 300)
 endif()
+
+# The C interface: its checks, a pure-C firmware image and a placed table.
+include(${CMAKE_CURRENT_SOURCE_DIR}/c_api.cmake)

@@ -13,12 +13,15 @@
 #include "golden/golden_types.h"
 #include "golden/stars_f64.h"
 #if STARCAL_GOLDEN_F64
+#define starcal_golden_table_f64_IMPLEMENTATION
 #include "golden/table_f64.h"
 #endif
 #if STARCAL_GOLDEN_F32
+#define starcal_golden_table_f32_IMPLEMENTATION
 #include "golden/table_f32.h"
 #endif
 #if STARCAL_GOLDEN_FIXED
+#define starcal_golden_table_fixed_IMPLEMENTATION
 #include "golden/table_fixed.h"
 #endif
 

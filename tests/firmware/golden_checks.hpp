@@ -33,17 +33,22 @@
 #include "starcal/common/byte_order.hpp"
 #include "starcal/flight/runtime.hpp"
 
+// The golden tables are defined here (export-c's single-header form): include
+// this header from one translation unit per program.
 #include "golden/golden_types.h"
 #include "golden/stars_f64.h"
 #if STARCAL_GOLDEN_F64
+#define starcal_golden_table_f64_IMPLEMENTATION
 #include "golden/table_f64.h"
 #endif
 #if STARCAL_GOLDEN_F32
 #include "golden/stars_f32.h"
+#define starcal_golden_table_f32_IMPLEMENTATION
 #include "golden/table_f32.h"
 #endif
 #if STARCAL_GOLDEN_FIXED
 #include "golden/stars_fixed.h"
+#define starcal_golden_table_fixed_IMPLEMENTATION
 #include "golden/table_fixed.h"
 #endif
 

@@ -2,6 +2,7 @@
 # Regenerates the firmware golden data (tests/firmware/golden/*.h) with the
 # host tools: `starcal simulate` (paper sensor, fixed seed) -> `starcal fit`
 # (one table per scalar kind) -> `starcal export-c` (the table as a C array)
+# (the f32 table also as header + source in a named section, placed_f32.*)
 # -> `starcal apply` (the flight runtime on the host, per kind) on a fixed set
 # of centroids -> C headers of golden centroids, vectors and statuses.
 #
@@ -48,6 +49,11 @@ for kind in f64 f32 fixed; do
   "$starcal" fit "$campaign" --validation "$validation" --table "$w/table_$kind.bin" \
     --report "$w/report_$kind.json" --scalar "$kind" >"$w/fit_$kind.log"
   "$starcal" export-c "$w/table_$kind.bin" --out "$out/table_$kind.h" --symbol "starcal_golden_table_$kind"
+  if [ "$kind" = f32 ]; then
+    # the header + source form, placed in a named section (c_api.table_section)
+    "$starcal" export-c "$w/table_$kind.bin" --out "$out/placed_f32.h" --source "$out/placed_f32.c" \
+      --symbol starcal_placed_table_f32 --section .starcal_tables --align 64
+  fi
   "$starcal" apply --table "$w/table_$kind.bin" "$w/points.csv" --out "$w/stars_$kind.csv" --scalar "$kind"
   # the double runtime on the same table: the reference of the float/fixed bounds
   "$starcal" apply --table "$w/table_$kind.bin" "$w/points.csv" --out "$w/ref_$kind.csv" --scalar f64
@@ -80,7 +86,7 @@ done
 
 if [ -n "$check" ]; then
   bad=0
-  for f in table_f64.h table_f32.h table_fixed.h stars_f64.h stars_f32.h stars_fixed.h; do
+  for f in table_f64.h table_f32.h table_fixed.h placed_f32.h placed_f32.c stars_f64.h stars_f32.h stars_fixed.h; do
     if ! cmp -s "$out/$f" "$check/$f"; then
       echo "golden data is stale: $check/$f differs from the regenerated $out/$f"
       bad=1

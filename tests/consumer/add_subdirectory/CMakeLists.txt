@@ -1,13 +1,11 @@
 # Example firmware project that vendors starcal as a source tree
-# (e.g. a git submodule) and takes only the flight runtime from it.
+# (e.g. a git submodule) and takes only the flight runtime from it. No
+# option is set: vendored, starcal configures only the runtime by itself
+# (its ground fitter, tests and their dependencies are off).
 cmake_minimum_required(VERSION 3.25)
 project(starcal_consumer_subdir LANGUAGES CXX)
 
 set(STARCAL_SOURCE_DIR "${CMAKE_CURRENT_LIST_DIR}/../../.." CACHE PATH "starcal source tree")
-# Only the header-only runtime: no ground fitter (no Eigen), no test suites.
-set(STARCAL_BUILD_GROUND OFF)
-set(STARCAL_BUILD_TESTS OFF)
-set(STARCAL_BUILD_FIRMWARE_TESTS OFF)
 add_subdirectory(${STARCAL_SOURCE_DIR} starcal EXCLUDE_FROM_ALL)
 
 add_executable(consumer ../consumer_main.cpp)

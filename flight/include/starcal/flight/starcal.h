@@ -1,0 +1,201 @@
+/* starcal flight runtime: the C interface (C99; C++ may include it too).
+ *
+ * For flight software written in C: the same double-buffered table store and
+ * the same correction as the C++ runtime (starcal/flight/runtime.hpp), behind
+ * plain functions. The implementation is ONE C++17 source file,
+ * flight/src/starcal_c.cpp, that the firmware build compiles with its C++
+ * compiler (CMake: link starcal::flight_c). It uses no heap, no exceptions,
+ * no RTTI and has no static constructors; the caller owns every byte of
+ * state.
+ *
+ * Storage. A store (two decoded table slots plus the switch) lives in memory
+ * the caller provides, one type per runtime scalar:
+ *     static starcal_store_f32 store;              -- in .bss
+ *     starcal_f32_init(&store, sizeof store);       -- once, before any other call
+ * Its size is the compile-time constant STARCAL_STORE_BYTES_<SCALAR> of the
+ * capacity STARCAL_C_CAPACITY (nodes per axis; 10, 16 or 32, default 16),
+ * which must be the same for the C code and for starcal_c.cpp (the CMake
+ * target passes it to both; init refuses a store of another size).
+ *
+ * Table management (cFE Table Services style, one writer task):
+ *     load      decodes and validates into the INACTIVE slot (the active table
+ *               stays in use and untouched, whatever the bytes are)
+ *     activate  makes the loaded table the active one (one atomic store)
+ *     verify    the scrub: re-checks the CRC-32 of the active decoded table
+ * Correction (any task or interrupt): correct (one star) and correct_many
+ * (a batch, up to STARCAL_MAX_BATCH_STARS per call) pin the active table for
+ * the duration of the call, so a load in another task never overwrites it.
+ *
+ * Scalars: _f64 (double), _f32 (float), _fixed (32-bit fixed point: pixel
+ * positions in Q16, star vector components in Q30; no floating point at all).
+ *
+ * Every status value equals the C++ runtime's (common/status.hpp) bit for bit;
+ * starcal_c.cpp checks it at compile time.
+ */
+#ifndef STARCAL_FLIGHT_STARCAL_H
+#define STARCAL_FLIGHT_STARCAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- capacity ------------------------------------------------------------ */
+
+#ifndef STARCAL_C_CAPACITY
+#define STARCAL_C_CAPACITY 16
+#endif
+
+/* Bytes of one store (sizeof the C++ TableStore<Scalar, N, N>), per capacity;
+ * the same on every supported target (x86-64, AArch64, PowerPC, Cortex-M). */
+#define STARCAL_STORE_BYTES_F64_10x10 82840u
+#define STARCAL_STORE_BYTES_F32_10x10 67792u
+#define STARCAL_STORE_BYTES_FIXED_10x10 69432u
+#define STARCAL_STORE_BYTES_F64_16x16 211960u
+#define STARCAL_STORE_BYTES_F32_16x16 172816u
+#define STARCAL_STORE_BYTES_FIXED_16x16 176952u
+#define STARCAL_STORE_BYTES_F64_32x32 454584u
+#define STARCAL_STORE_BYTES_F32_32x32 294864u
+#define STARCAL_STORE_BYTES_FIXED_32x32 311288u
+
+#if STARCAL_C_CAPACITY == 10
+#define STARCAL_STORE_BYTES_F64 STARCAL_STORE_BYTES_F64_10x10
+#define STARCAL_STORE_BYTES_F32 STARCAL_STORE_BYTES_F32_10x10
+#define STARCAL_STORE_BYTES_FIXED STARCAL_STORE_BYTES_FIXED_10x10
+#elif STARCAL_C_CAPACITY == 16
+#define STARCAL_STORE_BYTES_F64 STARCAL_STORE_BYTES_F64_16x16
+#define STARCAL_STORE_BYTES_F32 STARCAL_STORE_BYTES_F32_16x16
+#define STARCAL_STORE_BYTES_FIXED STARCAL_STORE_BYTES_FIXED_16x16
+#elif STARCAL_C_CAPACITY == 32
+#define STARCAL_STORE_BYTES_F64 STARCAL_STORE_BYTES_F64_32x32
+#define STARCAL_STORE_BYTES_F32 STARCAL_STORE_BYTES_F32_32x32
+#define STARCAL_STORE_BYTES_FIXED STARCAL_STORE_BYTES_FIXED_32x32
+#else
+#error "STARCAL_C_CAPACITY must be 10, 16 or 32 (mesh nodes per axis)"
+#endif
+
+/* Largest batch one correct_many call processes (the C++ kMaxBatchStars). */
+#define STARCAL_MAX_BATCH_STARS 4096u
+
+/* Fixed point: value = raw * 2^-Q. */
+#define STARCAL_Q16_ONE 65536
+#define STARCAL_Q30_ONE 1073741824
+
+/* The storage of a store: raw bytes, aligned for its widest member (8). */
+typedef union starcal_store_f64 {
+  unsigned char bytes[STARCAL_STORE_BYTES_F64];
+  double align_double;
+  uint64_t align_u64;
+} starcal_store_f64;
+typedef union starcal_store_f32 {
+  unsigned char bytes[STARCAL_STORE_BYTES_F32];
+  double align_double;
+  uint64_t align_u64;
+} starcal_store_f32;
+typedef union starcal_store_fixed {
+  unsigned char bytes[STARCAL_STORE_BYTES_FIXED];
+  double align_double;
+  uint64_t align_u64;
+} starcal_store_fixed;
+
+/* ---- status codes (values are part of the interface: telemetry) ---------- */
+
+/* Result of init / load / activate / verify. */
+typedef enum starcal_table_status {
+  STARCAL_TABLE_OK = 0,
+  STARCAL_TABLE_TOO_SHORT = 1,              /* shorter than the header, or than the size it declares */
+  STARCAL_TABLE_BAD_MAGIC = 2,              /* not a starcal table */
+  STARCAL_TABLE_BAD_VERSION = 3,            /* format version this runtime does not read */
+  STARCAL_TABLE_BAD_SCALAR_KIND = 4,        /* unknown scalar kind, or width byte disagrees */
+  STARCAL_TABLE_SIZE_MISMATCH = 5,          /* declared size differs from the dimensions' (init: store size) */
+  STARCAL_TABLE_BAD_CRC = 6,                /* CRC-32 mismatch (in transit, or in RAM for verify) */
+  STARCAL_TABLE_DIMENSION_OUT_OF_RANGE = 7, /* mesh or detector dimensions outside the format */
+  STARCAL_TABLE_EXCEEDS_CAPACITY = 8,       /* mesh larger than STARCAL_C_CAPACITY */
+  STARCAL_TABLE_NON_FINITE = 9,             /* a stored floating value is NaN or infinite */
+  STARCAL_TABLE_OUT_OF_RANGE = 10,          /* a value outside its range (or unrepresentable in fixed point) */
+  STARCAL_TABLE_BAD_MESH = 11,              /* folded / non-convex / wrongly ordered cell */
+  STARCAL_TABLE_LOOKUP_UNBOUNDED = 12,      /* the index guess is too poor for the bounded cell walk */
+  STARCAL_TABLE_RESERVED_NONZERO = 13,      /* a reserved field or Q byte is not what the kind requires */
+  STARCAL_TABLE_NO_ACTIVE_TABLE = 14,       /* verify with no table (or a null store) */
+  STARCAL_TABLE_SLOT_BUSY = 15,             /* a reader still uses the slot a load would overwrite: retry */
+  STARCAL_TABLE_NOTHING_TO_ACTIVATE = 16    /* activate without a validated load */
+} starcal_table_status;
+
+/* Per-star status: bit flags, several may hold at once; 0 = ok. */
+typedef enum starcal_star_flag {
+  STARCAL_STAR_OK = 0,
+  STARCAL_STAR_EXTRAPOLATED = 1,  /* outside the node mesh: border cell by clamped index */
+  STARCAL_STAR_FLAGGED_CELL = 2,  /* the cell has a synthesised corner or is disabled */
+  STARCAL_STAR_OFF_DETECTOR = 4,  /* centroid outside the detector: corrected at the nearest box point */
+  STARCAL_STAR_NON_FINITE = 8,    /* NaN/inf input: the zero vector */
+  STARCAL_STAR_NO_TABLE = 16      /* no active table: the zero vector */
+} starcal_star_flag;
+
+/* Name of a table status ("ok", "bad_crc", ...): static storage, never NULL. */
+const char* starcal_table_status_name(starcal_table_status status);
+
+/* ---- one corrected star -------------------------------------------------- */
+
+/* x_px, y_px: the corrected centroid; vx, vy, vz: the unit star vector in the
+ * sensor frame; status: starcal_star_flag bits. */
+typedef struct starcal_star_f64 {
+  double x_px, y_px;
+  double vx, vy, vz;
+  uint8_t status;
+} starcal_star_f64;
+typedef struct starcal_star_f32 {
+  float x_px, y_px;
+  float vx, vy, vz;
+  uint8_t status;
+} starcal_star_f32;
+typedef struct starcal_star_fixed {
+  int32_t x_q16, y_q16;         /* pixels, Q16 */
+  int32_t vx_q30, vy_q30, vz_q30; /* unit vector, Q30 */
+  uint8_t status;
+} starcal_star_fixed;
+
+/* ---- functions, per scalar ------------------------------------------------
+ * init          constructs an empty store in `store`; store_bytes must be
+ *               sizeof *store (else STARCAL_TABLE_SIZE_MISMATCH, nothing done).
+ * load          decodes `len` bytes of a packed table into the inactive slot.
+ * activate      switches to the loaded table.
+ * verify        STARCAL_TABLE_OK while the active table is intact.
+ * correct       one centroid; returns out's status flags. With no active
+ *               table: the zero vector and STARCAL_STAR_NO_TABLE.
+ * correct_many  min(count, STARCAL_MAX_BATCH_STARS) centroids x[k], y[k] into
+ *               out[k] against one table; returns how many were processed
+ *               (0 when a pointer is NULL).
+ * A NULL store is refused: STARCAL_TABLE_NO_ACTIVE_TABLE / STARCAL_STAR_NO_TABLE.
+ */
+starcal_table_status starcal_f64_init(starcal_store_f64* store, size_t store_bytes);
+starcal_table_status starcal_f64_load(starcal_store_f64* store, const uint8_t* bytes, size_t len);
+starcal_table_status starcal_f64_activate(starcal_store_f64* store);
+starcal_table_status starcal_f64_verify(const starcal_store_f64* store);
+uint8_t starcal_f64_correct(const starcal_store_f64* store, double x_px, double y_px, starcal_star_f64* out);
+size_t starcal_f64_correct_many(const starcal_store_f64* store, const double* x_px, const double* y_px,
+                                size_t count, starcal_star_f64* out);
+
+starcal_table_status starcal_f32_init(starcal_store_f32* store, size_t store_bytes);
+starcal_table_status starcal_f32_load(starcal_store_f32* store, const uint8_t* bytes, size_t len);
+starcal_table_status starcal_f32_activate(starcal_store_f32* store);
+starcal_table_status starcal_f32_verify(const starcal_store_f32* store);
+uint8_t starcal_f32_correct(const starcal_store_f32* store, float x_px, float y_px, starcal_star_f32* out);
+size_t starcal_f32_correct_many(const starcal_store_f32* store, const float* x_px, const float* y_px,
+                                size_t count, starcal_star_f32* out);
+
+starcal_table_status starcal_fixed_init(starcal_store_fixed* store, size_t store_bytes);
+starcal_table_status starcal_fixed_load(starcal_store_fixed* store, const uint8_t* bytes, size_t len);
+starcal_table_status starcal_fixed_activate(starcal_store_fixed* store);
+starcal_table_status starcal_fixed_verify(const starcal_store_fixed* store);
+uint8_t starcal_fixed_correct(const starcal_store_fixed* store, int32_t x_q16, int32_t y_q16,
+                              starcal_star_fixed* out);
+size_t starcal_fixed_correct_many(const starcal_store_fixed* store, const int32_t* x_q16, const int32_t* y_q16,
+                                  size_t count, starcal_star_fixed* out);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* STARCAL_FLIGHT_STARCAL_H */

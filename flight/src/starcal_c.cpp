@@ -1,0 +1,240 @@
+// The C interface (starcal/flight/starcal.h) over the C++ runtime: the one
+// source file a C firmware build compiles with its C++ compiler (C++17,
+// -fno-exceptions -fno-rtti). Everything here is a function: no object with
+// a constructor at namespace scope (so no static constructors, no
+// .init_array entry), no heap (the stores live in the caller's storage,
+// constructed there by placement new), no exceptions, no RTTI.
+#include "starcal/flight/starcal.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <new>
+
+#include "starcal/common/status.hpp"
+#include "starcal/flight/runtime.hpp"
+
+namespace {
+
+namespace fl = starcal::flight;
+namespace sc = starcal::common;
+
+constexpr std::size_t kCap = STARCAL_C_CAPACITY;
+template <typename Scalar>
+using Store = fl::TableStore<Scalar, kCap, kCap>;
+
+// The caller's storage must hold the C++ store exactly: a mismatch means the
+// macros of starcal.h no longer describe the runtime (after a change of
+// CoefficientTable); reprint the sizes with sizeof(TableStore<S, N, N>).
+static_assert(sizeof(Store<double>) == STARCAL_STORE_BYTES_F64, "STARCAL_STORE_BYTES_F64 != sizeof(TableStore<double>)");
+static_assert(sizeof(Store<float>) == STARCAL_STORE_BYTES_F32, "STARCAL_STORE_BYTES_F32 != sizeof(TableStore<float>)");
+static_assert(sizeof(Store<fl::FixedPx>) == STARCAL_STORE_BYTES_FIXED,
+              "STARCAL_STORE_BYTES_FIXED != sizeof(TableStore<FixedPx>)");
+static_assert(sizeof(starcal_store_f64) == sizeof(Store<double>) && sizeof(starcal_store_f32) == sizeof(Store<float>) &&
+                  sizeof(starcal_store_fixed) == sizeof(Store<fl::FixedPx>),
+              "the C storage unions add no padding");
+static_assert(alignof(starcal_store_f64) >= alignof(Store<double>) &&
+                  alignof(starcal_store_f32) >= alignof(Store<float>) &&
+                  alignof(starcal_store_fixed) >= alignof(Store<fl::FixedPx>),
+              "the C storage is aligned for the store");
+static_assert(STARCAL_MAX_BATCH_STARS == fl::kMaxBatchStars, "batch limit");
+static_assert(STARCAL_Q16_ONE == (1 << fl::FixedPx::kFracBits) && STARCAL_Q30_ONE == (1 << fl::FixedUnit::kFracBits),
+              "fixed-point formats");
+
+// The C enumerators are the C++ values, bit for bit.
+constexpr bool same(starcal_table_status c, sc::TableStatus s) {
+  return static_cast<int>(c) == static_cast<int>(s);
+}
+static_assert(same(STARCAL_TABLE_OK, sc::TableStatus::kOk) && same(STARCAL_TABLE_TOO_SHORT, sc::TableStatus::kTooShort) &&
+                  same(STARCAL_TABLE_BAD_MAGIC, sc::TableStatus::kBadMagic) &&
+                  same(STARCAL_TABLE_BAD_VERSION, sc::TableStatus::kBadVersion) &&
+                  same(STARCAL_TABLE_BAD_SCALAR_KIND, sc::TableStatus::kBadScalarKind) &&
+                  same(STARCAL_TABLE_SIZE_MISMATCH, sc::TableStatus::kSizeMismatch) &&
+                  same(STARCAL_TABLE_BAD_CRC, sc::TableStatus::kBadCrc) &&
+                  same(STARCAL_TABLE_DIMENSION_OUT_OF_RANGE, sc::TableStatus::kDimensionOutOfRange) &&
+                  same(STARCAL_TABLE_EXCEEDS_CAPACITY, sc::TableStatus::kExceedsCapacity) &&
+                  same(STARCAL_TABLE_NON_FINITE, sc::TableStatus::kNonFinite) &&
+                  same(STARCAL_TABLE_OUT_OF_RANGE, sc::TableStatus::kOutOfRange) &&
+                  same(STARCAL_TABLE_BAD_MESH, sc::TableStatus::kBadMesh) &&
+                  same(STARCAL_TABLE_LOOKUP_UNBOUNDED, sc::TableStatus::kLookupUnbounded) &&
+                  same(STARCAL_TABLE_RESERVED_NONZERO, sc::TableStatus::kReservedNonZero) &&
+                  same(STARCAL_TABLE_NO_ACTIVE_TABLE, sc::TableStatus::kNoActiveTable) &&
+                  same(STARCAL_TABLE_SLOT_BUSY, sc::TableStatus::kSlotBusy) &&
+                  same(STARCAL_TABLE_NOTHING_TO_ACTIVATE, sc::TableStatus::kNothingToActivate),
+              "starcal_table_status matches starcal::common::TableStatus");
+constexpr int kLastTableStatus = STARCAL_TABLE_NOTHING_TO_ACTIVATE;
+static_assert(STARCAL_STAR_OK == sc::kStarOk && STARCAL_STAR_EXTRAPOLATED == sc::kStarExtrapolated &&
+                  STARCAL_STAR_FLAGGED_CELL == sc::kStarFlaggedCell && STARCAL_STAR_OFF_DETECTOR == sc::kStarOffDetector &&
+                  STARCAL_STAR_NON_FINITE == sc::kStarNonFinite && STARCAL_STAR_NO_TABLE == sc::kStarNoTable,
+              "starcal_star_flag matches the StarStatus bits");
+
+/// Per runtime scalar: the C storage and result types, and the conversions
+/// between the C values and the runtime's.
+template <typename Scalar>
+struct CKind;
+template <typename T, typename CStoreT, typename CStarT>
+struct FloatKind {
+  using CStore = CStoreT;
+  using CStar = CStarT;
+  using In = T;
+  static T in(In v) { return v; }
+  static void echo(In x, In y, CStar& o) {
+    o.x_px = x;
+    o.y_px = y;
+  }
+  static void out(const fl::CorrectedStar<T, T>& c, CStar& o) {
+    o.x_px = c.x_px;
+    o.y_px = c.y_px;
+    o.vx = c.v.x;
+    o.vy = c.v.y;
+    o.vz = c.v.z;
+    o.status = c.status;
+  }
+};
+template <>
+struct CKind<double> : FloatKind<double, starcal_store_f64, starcal_star_f64> {};
+template <>
+struct CKind<float> : FloatKind<float, starcal_store_f32, starcal_star_f32> {};
+template <>
+struct CKind<fl::FixedPx> {
+  using CStore = starcal_store_fixed;
+  using CStar = starcal_star_fixed;
+  using In = std::int32_t;
+  static fl::FixedPx in(In v) { return fl::FixedPx::from_raw(v); }
+  static void echo(In x, In y, CStar& o) {
+    o.x_q16 = x;
+    o.y_q16 = y;
+  }
+  static void out(const fl::CorrectedStar<fl::FixedPx, fl::FixedUnit>& c, CStar& o) {
+    o.x_q16 = c.x_px.raw();
+    o.y_q16 = c.y_px.raw();
+    o.vx_q30 = c.v.x.raw();
+    o.vy_q30 = c.v.y.raw();
+    o.vz_q30 = c.v.z.raw();
+    o.status = c.status;
+  }
+};
+
+// The store constructed in the caller's bytes by init().
+template <typename S>
+Store<S>* store_in(typename CKind<S>::CStore* s) {
+  return s == nullptr ? nullptr : std::launder(reinterpret_cast<Store<S>*>(s->bytes));
+}
+template <typename S>
+const Store<S>* store_in(const typename CKind<S>::CStore* s) {
+  return s == nullptr ? nullptr : std::launder(reinterpret_cast<const Store<S>*>(s->bytes));
+}
+
+starcal_table_status to_c(sc::TableStatus s) { return static_cast<starcal_table_status>(s); }
+
+template <typename S>
+starcal_table_status init(typename CKind<S>::CStore* s, std::size_t bytes) {
+  if (s == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
+  if (bytes != sizeof(Store<S>)) return STARCAL_TABLE_SIZE_MISMATCH;
+  ::new (static_cast<void*>(s->bytes)) Store<S>();
+  return STARCAL_TABLE_OK;
+}
+
+template <typename S>
+starcal_table_status load(typename CKind<S>::CStore* s, const std::uint8_t* bytes, std::size_t len) {
+  Store<S>* st = store_in<S>(s);
+  return st == nullptr ? STARCAL_TABLE_NO_ACTIVE_TABLE : to_c(st->load(bytes, len));
+}
+
+template <typename S>
+starcal_table_status activate(typename CKind<S>::CStore* s) {
+  Store<S>* st = store_in<S>(s);
+  return st == nullptr ? STARCAL_TABLE_NO_ACTIVE_TABLE : to_c(st->activate());
+}
+
+template <typename S>
+starcal_table_status verify(const typename CKind<S>::CStore* s) {
+  const Store<S>* st = store_in<S>(s);
+  return st == nullptr ? STARCAL_TABLE_NO_ACTIVE_TABLE : to_c(st->verify());
+}
+
+/// One star against a pinned table (nullptr: no table).
+template <typename S>
+typename CKind<S>::CStar correct_one(const fl::CoefficientTable<S, kCap, kCap>* t, typename CKind<S>::In x,
+                                     typename CKind<S>::In y) {
+  typename CKind<S>::CStar r{};
+  if (t == nullptr) {
+    CKind<S>::echo(x, y, r);
+    r.status = STARCAL_STAR_NO_TABLE;
+  } else {
+    CKind<S>::out(fl::correct_star(*t, CKind<S>::in(x), CKind<S>::in(y)), r);
+  }
+  return r;
+}
+
+template <typename S>
+std::uint8_t correct(const typename CKind<S>::CStore* s, typename CKind<S>::In x, typename CKind<S>::In y,
+                     typename CKind<S>::CStar* out) {
+  const Store<S>* st = store_in<S>(s);
+  const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();
+  const typename CKind<S>::CStar r = correct_one<S>(reader.table(), x, y);
+  if (out != nullptr) *out = r;
+  return r.status;
+}
+
+template <typename S>
+std::size_t correct_many(const typename CKind<S>::CStore* s, const typename CKind<S>::In* x,
+                         const typename CKind<S>::In* y, std::size_t count, typename CKind<S>::CStar* out) {
+  if (x == nullptr || y == nullptr || out == nullptr) return 0u;
+  const std::size_t n = count < fl::kMaxBatchStars ? count : fl::kMaxBatchStars;
+  const Store<S>* st = store_in<S>(s);
+  const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();  // one pin for the batch
+  for (std::size_t k = 0; k < n; ++k) out[k] = correct_one<S>(reader.table(), x[k], y[k]);
+  return n;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* starcal_table_status_name(starcal_table_status status) {
+  const int v = static_cast<int>(status);
+  if (v < 0 || v > kLastTableStatus) return "unknown";
+  return sc::table_status_name(static_cast<sc::TableStatus>(v));
+}
+
+// The three scalar families, spelled out (a macro would hide them from
+// debuggers and grep).
+starcal_table_status starcal_f64_init(starcal_store_f64* s, size_t n) { return init<double>(s, n); }
+starcal_table_status starcal_f64_load(starcal_store_f64* s, const uint8_t* b, size_t n) { return load<double>(s, b, n); }
+starcal_table_status starcal_f64_activate(starcal_store_f64* s) { return activate<double>(s); }
+starcal_table_status starcal_f64_verify(const starcal_store_f64* s) { return verify<double>(s); }
+uint8_t starcal_f64_correct(const starcal_store_f64* s, double x, double y, starcal_star_f64* out) {
+  return correct<double>(s, x, y, out);
+}
+size_t starcal_f64_correct_many(const starcal_store_f64* s, const double* x, const double* y, size_t n,
+                                starcal_star_f64* out) {
+  return correct_many<double>(s, x, y, n, out);
+}
+
+starcal_table_status starcal_f32_init(starcal_store_f32* s, size_t n) { return init<float>(s, n); }
+starcal_table_status starcal_f32_load(starcal_store_f32* s, const uint8_t* b, size_t n) { return load<float>(s, b, n); }
+starcal_table_status starcal_f32_activate(starcal_store_f32* s) { return activate<float>(s); }
+starcal_table_status starcal_f32_verify(const starcal_store_f32* s) { return verify<float>(s); }
+uint8_t starcal_f32_correct(const starcal_store_f32* s, float x, float y, starcal_star_f32* out) {
+  return correct<float>(s, x, y, out);
+}
+size_t starcal_f32_correct_many(const starcal_store_f32* s, const float* x, const float* y, size_t n,
+                                starcal_star_f32* out) {
+  return correct_many<float>(s, x, y, n, out);
+}
+
+starcal_table_status starcal_fixed_init(starcal_store_fixed* s, size_t n) { return init<fl::FixedPx>(s, n); }
+starcal_table_status starcal_fixed_load(starcal_store_fixed* s, const uint8_t* b, size_t n) {
+  return load<fl::FixedPx>(s, b, n);
+}
+starcal_table_status starcal_fixed_activate(starcal_store_fixed* s) { return activate<fl::FixedPx>(s); }
+starcal_table_status starcal_fixed_verify(const starcal_store_fixed* s) { return verify<fl::FixedPx>(s); }
+uint8_t starcal_fixed_correct(const starcal_store_fixed* s, int32_t x, int32_t y, starcal_star_fixed* out) {
+  return correct<fl::FixedPx>(s, x, y, out);
+}
+size_t starcal_fixed_correct_many(const starcal_store_fixed* s, const int32_t* x, const int32_t* y, size_t n,
+                                  starcal_star_fixed* out) {
+  return correct_many<fl::FixedPx>(s, x, y, n, out);
+}
+
+}  // extern "C"
