@@ -154,7 +154,8 @@ static void check_fixed(void) {
 int main(void) {
   printf("starcal C interface golden test: %d query centroids, capacity %d\n", (int)N_STARS, STARCAL_C_CAPACITY);
   check(strcmp(starcal_table_status_name(STARCAL_TABLE_BAD_CRC), "bad_crc") == 0, "status name", -1);
-  check(strcmp(starcal_table_status_name((starcal_table_status)256), "unknown") == 0, "status name of 256", -1);
+  /* 200 and -1: no enumerator (an enum may be one byte wide, as with arm-none-eabi) */
+  check(strcmp(starcal_table_status_name((starcal_table_status)200), "unknown") == 0, "status name of 200", -1);
   check(strcmp(starcal_table_status_name((starcal_table_status)-1), "unknown") == 0, "status name of -1", -1);
 #if STARCAL_GOLDEN_F64
   check_f64();
