@@ -2,6 +2,7 @@
 # Regenerates the firmware golden data (tests/firmware/golden/*.h) with the
 # host tools: `starcal simulate` (paper sensor, fixed seed) -> `starcal fit`
 # (one table per scalar kind) -> `starcal export-c` (the table as a C array)
+# (the f32 table also as header + source in a named section, placed_f32.*)
 # -> `starcal apply` (the flight runtime on the host, per kind) on a fixed set
 # of centroids -> C headers of golden centroids, vectors and statuses.
 # The S-curve set: the same tables with a known pixel-phase correction added
@@ -53,6 +54,11 @@ for kind in f64 f32 fixed; do
   "$starcal" fit "$campaign" --validation "$validation" --table "$w/table_$kind.bin" \
     --report "$w/report_$kind.json" --scalar "$kind" >"$w/fit_$kind.log"
   "$w/golden_scurve" "$w/table_$kind.bin" "$w/table_scurve_$kind.bin"
+  if [ "$kind" = f32 ]; then
+    # the header + source form, placed in a named section (c_api.table_section)
+    "$starcal" export-c "$w/table_$kind.bin" --out "$out/placed_f32.h" --source "$out/placed_f32.c" \
+      --symbol starcal_placed_table_f32 --section .starcal_tables --align 64
+  fi
 done
 for set in "" scurve_; do
 for kind in f64 f32 fixed; do
@@ -92,6 +98,7 @@ done
 if [ -n "$check" ]; then
   bad=0
   for f in table_f64.h table_f32.h table_fixed.h stars_f64.h stars_f32.h stars_fixed.h \
+           placed_f32.h placed_f32.c \
            table_scurve_f64.h table_scurve_f32.h table_scurve_fixed.h \
            stars_scurve_f64.h stars_scurve_f32.h stars_scurve_fixed.h; do
     if ! cmp -s "$out/$f" "$check/$f"; then
