@@ -29,7 +29,7 @@ if(STARCAL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# ---- issue 4 (firmware targets): begin -------------------------------------
+# ---- firmware targets: begin ------------------------------------------------
 # Bare-metal test images, golden-data check, size probes (tests/firmware) and
 # the consumer examples (tests/consumer). Bare-metal presets turn
 # STARCAL_BUILD_TESTS off (no GoogleTest there) and this on.
@@ -41,4 +41,4 @@ if(STARCAL_BUILD_FIRMWARE_TESTS)
     add_subdirectory(tests/consumer)
   endif()
 endif()
-# ---- issue 4 (firmware targets): end ---------------------------------------
+# ---- firmware targets: end --------------------------------------------------

@@ -6,5 +6,5 @@ add_executable(starcal_bench_fitter bench_fitter.cpp)
 target_link_libraries(starcal_bench_fitter PRIVATE starcal::ground benchmark::benchmark_main)
 target_compile_options(starcal_bench_fitter PRIVATE -Wall -Wextra)
 
-# Issue 5: per-star correction benchmarks, peers, callgrind counts, summary.json.
+# Per-star correction benchmarks, peers, callgrind counts, summary.json.
 include(${CMAKE_CURRENT_SOURCE_DIR}/perf.cmake)

@@ -1,7 +1,7 @@
 // The fitter end to end on a 30 x 30-node campaign with 50 frames per node
 // (45 000 rows): CSV text → campaign (robust averaging) → core LM → residual
 // field → radial, polynomial, zone → evaluation on a 200-point validation set,
-// boundary jump. Issue 2 requires < 2 s. A second case uses leave-one-node-out
+// boundary jump. It must take < 2 s. A second case uses leave-one-node-out
 // cross-validation instead of a validation set (900 refits of every model).
 #include <benchmark/benchmark.h>
 

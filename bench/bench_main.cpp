@@ -1,4 +1,4 @@
-// starcal_bench: every timed row of issue 5 in one binary (so that ratios are
+// starcal_bench: every timed row in one binary (so that ratios are
 // taken within one run). Besides Google Benchmark's own flags:
 //   --starcal_out_dir=DIR   write DIR/table_{f64,f32,fixed}.bin (the tables the
 //                           callgrind drivers load) and DIR/accuracy.json

@@ -1,4 +1,4 @@
-// The peers of issue 5, in the same binary as starcal's own rows:
+// The peers, in the same binary as starcal's own rows:
 //   (a) cv::undistortPoints with the 5- and 14-coefficient models fitted by our
 //       ground code to the same sensor (fixture.cpp), 1024 points per call and
 //       one point per call;

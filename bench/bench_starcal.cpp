@@ -1,4 +1,4 @@
-// starcal's own rows (issue 5): the flight runtime (flight/, header-only)
+// starcal's own rows: the flight runtime (flight/, header-only)
 // loaded from the tables pack_table() writes for the fitted sensor, in double,
 // float and fixed point:
 //   starcal/call/S     one star per call, independent stars (1024 per iteration)

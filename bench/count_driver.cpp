@@ -1,4 +1,4 @@
-// Instruction-counting driver (issue 5), flight runtime only: loads a packed
+// Instruction-counting driver, flight runtime only: loads a packed
 // table through TableStore and corrects N stars, one per call ("call") or in
 // flight::correct_batch calls of 1024 ("batch"), or flight::correct_frame
 // calls of 1024 ("frame", the vectorised SoA batch). Run under callgrind with N

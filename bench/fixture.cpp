@@ -98,7 +98,7 @@ BenchData build() {
   d.cv5 = fit_opencv_model(dirs, cents, io.intrinsics, 5);
   d.cv14 = fit_opencv_model(dirs, cents, io.intrinsics, 14);
 
-  // Neural-network baseline (seed Table 1), default shape and training.
+  // Neural-network baseline (the paper's Table 1), default shape and training.
   d.nn = ground::NeuralNet::train(nn_in, nn_out);
 
   // Stars: uniform over the detector, rim included.
@@ -138,7 +138,7 @@ BenchData build() {
   }));
   acc["neural_net"]["shape"] = d.nn.describe();
   acc["validation_set"] = "simulator 'paper' preset validation points (off-grid turntable positions), "
-                          "reference vectors from the fitted alignment (seed eq. 9), 3·std in arcsec";
+                          "reference vectors from the fitted alignment (the paper's eq. 9), 3·std in arcsec";
   fill_flight_parts(d);
   return d;
 }

@@ -2,7 +2,7 @@
 // its campaign fitted by the ground code (pinhole + polynomial + zone mesh),
 // the OpenCV peer models and the neural-network baseline fitted to the same
 // campaign, the packed tables, the stars to correct, and every model's
-// accuracy on the simulator's validation set (SPEC §2 metric).
+// accuracy on the simulator's validation set (the paper's eqs. 11-12).
 #pragma once
 
 #include <array>
@@ -24,7 +24,7 @@
 namespace starcal::bench {
 
 
-/// Validation 3σ (arcsec) per axis, SPEC §2.
+/// Validation 3σ (arcsec) per axis (the paper's eqs. 11-12).
 struct Accuracy {
   double x_3sigma_arcsec = 0.0;
   double y_3sigma_arcsec = 0.0;
@@ -52,7 +52,7 @@ struct BenchData {
 const BenchData& bench_data();
 BenchData& bench_data_raw();
 
-/// 3σ of the SPEC §2 angle errors of `vector_of(x, y)` on the validation set.
+/// 3σ of the angle errors (the paper's eqs. 11-12) of `vector_of(x, y)` on the validation set.
 Accuracy validation_accuracy(const BenchData& d,
                              const std::function<Eigen::Vector3d(double, double)>& vector_of);
 

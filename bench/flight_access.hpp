@@ -13,7 +13,7 @@
 namespace starcal::bench {
 
 inline constexpr std::size_t kCapNx = 16, kCapNy = 16;
-inline constexpr int kBatch = 1024;  ///< stars per frame (issue 5)
+inline constexpr int kBatch = 1024;  ///< stars per frame
 
 template <typename S>
 using Store = flight::TableStore<S, kCapNx, kCapNy>;

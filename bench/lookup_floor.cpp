@@ -1,4 +1,4 @@
-// The lookup floor of the frame batch (issue 5), MEASURED: the cost of the
+// The lookup floor of the frame batch, MEASURED: the cost of the
 // table loads one star of flight::correct_frame needs, with no arithmetic
 // beyond summing them. Pass 1 of the frame reads, per star and through a
 // data-dependent index, one 32-bit grid entry, one split edge (a/b pair and

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Assembles build/bench/bench/summary.json (issue 5) from one run's outputs:
+"""Assembles build/bench/bench/summary.json from one run's outputs:
 
   gbench.json         starcal_bench (Google Benchmark, medians of repetitions)
-  gbench_fitter.json  starcal_bench_fitter (issue 2's 30x30 campaign), if present
+  gbench_fitter.json  starcal_bench_fitter (the 30x30 campaign), if present
   callgrind.json      run_callgrind.py (instructions per star, exact)
   accuracy.json       starcal_bench --starcal_out_dir (validation 3 sigma)
 
@@ -143,7 +143,7 @@ def main():
                                   "note": "bench/lookup_floor.cpp: 1 grid entry + 1 split edge + 5 coefficient pairs per star, gathered, no arithmetic"}
 
     S["fitter"] = {name: {"median_ms": round(r["real_ns"] / 1e6, 3)} for name, r in fit.items()}
-    S["fitter"]["note"] = "bench/bench_fitter.cpp (issue 2): fit of a 30x30-node campaign"
+    S["fitter"]["note"] = "bench/bench_fitter.cpp: fit of a 30x30-node campaign"
     S["accuracy"] = acc
 
     sb = S["starcal_batch_ns"]

@@ -1,4 +1,4 @@
-// The naive baseline of issue 5 (b): seed eqs. 7–10 written the way they read,
+// The naive baseline: the paper's eqs. 7–10 written the way they read,
 // straight from the ground's CalibrationModel, in double:
 //   - the 9 monomials of eq. 7 with std::pow,
 //   - the cell by linear search over every cell with an exact

@@ -1,11 +1,11 @@
 // The peer a user would otherwise pick: OpenCV's camera model and
 // cv::undistortPoints, with its 5- and 14-coefficient distortion models FITTED
-// BY OUR GROUND CODE to the same simulated turntable campaign (issue 5 (a)).
+// BY OUR GROUND CODE to the same simulated turntable campaign.
 //
 // OpenCV's model maps an undistorted normalised point (xu, yu) = (X/Z, Y/Z) to
 // a distorted one and then to pixels u = fx·xd + cx, v = fy·yd + cy.
 // For a turntable node we know the direction w in the sensor frame from OUR
-// fitted alignment (seed eq. 1); in SPEC §2's pinhole (x = -(w1/w3)·f + x0)
+// fitted alignment (the paper's eq. 1); in starcal's pinhole (x = -(w1/w3)·f + x0)
 // the matching normalised point is (xu, yu) = (-w1/w3, -w2/w3). The fit is a
 // Levenberg–Marquardt (Eigen's unsupported module, forward-difference
 // Jacobian) of fx, fy, cx, cy and the distortion coefficients on the averaged
@@ -37,7 +37,7 @@ OpenCvModel fit_opencv_model(const std::vector<Eigen::Vector3d>& directions_sens
                              const ground::Intrinsics& initial, int coefficients);
 
 /// Unit star vector in the sensor frame of one centroid through
-/// cv::undistortPoints (default criteria), SPEC §2 sign convention.
+/// cv::undistortPoints (default criteria), starcal's sign convention.
 Eigen::Vector3d opencv_star_vector(const OpenCvModel& m, double x_px, double y_px);
 
 }  // namespace starcal::bench

@@ -1,4 +1,4 @@
-// Peak floating-point rate of this CPU, MEASURED (issue 5: the FLOP floor is
+// Peak floating-point rate of this CPU, MEASURED (the FLOP floor is
 // flops_per_star / this rate, not a datasheet figure).
 //
 // The kernel keeps 12 independent chains of vector FMAs (acc = acc*m + a) in

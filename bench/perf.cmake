@@ -1,6 +1,6 @@
-# Issue 5: per-star correction benchmarks, the peers, and the deterministic
+# Per-star correction benchmarks, the peers, and the deterministic
 # counts. Included from bench/CMakeLists.txt (which also holds the fitter
-# benchmark of issue 2, starcal_bench_fitter). Run everything with
+# benchmark, starcal_bench_fitter). Run everything with
 #   cmake --workflow --preset bench        (cmake/presets/bench.json)
 # which leaves build/bench/bench/summary.json.
 find_package(benchmark REQUIRED)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Deterministic instruction counts per star (issue 5), under callgrind.
+"""Deterministic instruction counts per star, under callgrind.
 
 For each counting driver (one per -march: x86-64-v3 = AVX2+FMA, x86-64 =
 baseline SSE2, no FMA), each scalar (f64, f32, fixed) and each mode (call =

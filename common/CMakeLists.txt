@@ -7,7 +7,7 @@ target_include_directories(starcal_common INTERFACE
   $<INSTALL_INTERFACE:include>)
 target_compile_features(starcal_common INTERFACE cxx_std_17)
 
-# ---- install / export (issue 4): exported as starcal::common ----
+# ---- install / export: exported as starcal::common ----
 include(GNUInstallDirs)
 set_target_properties(starcal_common PROPERTIES EXPORT_NAME common)
 install(TARGETS starcal_common EXPORT starcalTargets COMPONENT flight)

@@ -7,7 +7,7 @@ target_include_directories(starcal_flight INTERFACE
 target_link_libraries(starcal_flight INTERFACE starcal_common)
 target_compile_features(starcal_flight INTERFACE cxx_std_17)
 
-# ---- install / export (issue 4) ----
+# ---- install / export ----
 # `cmake --install` puts the flight and common headers under include/ and
 # starcalConfig.cmake, starcalConfigVersion.cmake and starcalTargets.cmake
 # under lib/cmake/starcal, so that a firmware project can say

@@ -1,5 +1,5 @@
-# Shared part of the bare-metal Cortex-M toolchains (picolibc, semihosting;
-# recipe A of shared/notes/cross-targets.md). Included by cortex-m7.cmake and
+# Shared part of the bare-metal Cortex-M toolchains (picolibc, semihosting,
+# run under qemu-system-arm). Included by cortex-m7.cmake and
 # cortex-m3.cmake after they set STARCAL_CPU_FLAGS, STARCAL_RAM_BASE and
 # STARCAL_QEMU_MACHINE.
 set(CMAKE_SYSTEM_NAME Generic)
@@ -17,7 +17,7 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 # are needed at compile time too (they add picolibc's -isystem).
 set(_starcal_pico "--specs=picolibcpp.specs --oslib=semihost --crt0=semihost")
 # -ffp-contract=off: no fused multiply-add contraction, so that float results
-# are bit-identical to the host's (issue 4); flight code must not depend on it.
+# are bit-identical to the host's; flight code must not depend on it.
 set(_starcal_common "-ffunction-sections -fdata-sections -ffp-contract=off")
 set(CMAKE_C_FLAGS_INIT   "${STARCAL_CPU_FLAGS} ${_starcal_pico} ${_starcal_common}")
 set(CMAKE_CXX_FLAGS_INIT "${STARCAL_CPU_FLAGS} ${_starcal_pico} ${_starcal_common} -fno-exceptions -fno-rtti")

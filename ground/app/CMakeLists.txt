@@ -1,4 +1,5 @@
-# The `starcal` command line: one cmd_<name>.cpp per subcommand.
+# The `starcal` command line: one cmd_<name>.cpp per subcommand, all listed in
+# commands.cpp.
 add_executable(starcal
   cmd_apply.cpp
   cmd_demo.cpp
@@ -7,6 +8,7 @@ add_executable(starcal
   cmd_inspect.cpp
   cmd_simulate.cpp
   cmd_sky.cpp
+  commands.cpp
   main.cpp)
 target_link_libraries(starcal PRIVATE
   starcal_ground_sky starcal_ground_fit starcal_ground_sim starcal_ground_table

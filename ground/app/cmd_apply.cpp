@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "scalar_option.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
@@ -92,7 +93,9 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   return out;
 }
 
-static starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_apply_command(CLI::App& app) {
   auto* sub = app.add_subcommand("apply", "Correct centroids with a packed table through the flight runtime");
   auto table = std::make_shared<std::string>();
   auto input = std::make_shared<std::string>();
@@ -101,7 +104,7 @@ static starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--table", *table, "packed coefficient table (from fit)")->required();
   sub->add_option("input", *input, "CSV with x_px,y_px columns")->required();
   sub->add_option("--out", *out, "output CSV: x_px,y_px,vx,vy,vz,status")->required();
-  sub->add_option("--scalar", *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
+  starcal::app::add_scalar_option(sub, *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
   sub->callback([=] {
     const auto bytes = starcal::ground::read_table_file(*table);
     starcal::common::TableHeader h;
@@ -110,11 +113,7 @@ static starcal::app::Registration reg{[](CLI::App& app) {
       throw std::runtime_error(*table + ":0: not a valid table: " + starcal::common::table_status_name(hs));
     }
     starcal::common::ScalarKind kind = static_cast<starcal::common::ScalarKind>(h.kind);
-    if (!scalar->empty()) {
-      const auto k = starcal::ground::parse_scalar_kind(*scalar);
-      if (!k) throw starcal::app::CommandError("--scalar must be f64, f32 or fixed, not '" + *scalar + "'");
-      kind = *k;
-    }
+    if (!scalar->empty()) kind = starcal::app::scalar_kind(*scalar);
     const std::string_view cols[] = {"x_px", "y_px"};
     const auto csv = starcal::ground::read_numeric_csv(*input, cols);
     std::string text;
@@ -125,6 +124,4 @@ static starcal::app::Registration reg{[](CLI::App& app) {
     }
     starcal::ground::write_file_atomically(*out, std::string_view(text));
   });
-}};
-
-}  // namespace
+}

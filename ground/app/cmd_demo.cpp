@@ -1,5 +1,5 @@
 // starcal demo [--out DIR]: the whole chain on the built-in paper-like sensor:
-// simulate, fit (through the files, as a user would), and print the seed's
+// simulate, fit (through the files, as a user would), and print the paper's
 // Table 1 with our figures beside the paper's.
 #include <cstdio>
 #include <filesystem>
@@ -44,7 +44,7 @@ void run(const std::string& out_dir) {
   o.plots = dir / "plots";
   const FitCommandResult r = run_fit_command(o);
   std::cout << r.summary << "\n";
-  std::printf("Table 1 (seed): calibration residual, 3 sigma, arcsec, on the %s (%zu points)\n",
+  std::printf("Table 1 (the paper): calibration residual, 3 sigma, arcsec, on the %s (%zu points)\n",
               r.fit.validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation",
               r.fit.validation_points.size());
   std::printf("%-34s %16s %16s\n", "Calibration method", "paper x / y", "starcal x / y");
@@ -54,7 +54,7 @@ void run(const std::string& out_dir) {
     if (m != nullptr) {
       std::snprintf(ours, sizeof ours, "%6.2f / %-6.2f", m->validation.x_3sigma_arcsec, m->validation.y_3sigma_arcsec);
     } else {
-      std::snprintf(ours, sizeof ours, "n/a (issue 6)");
+      std::snprintf(ours, sizeof ours, "n/a");
     }
     std::printf("%-34s %6.1f / %-6.1f   %s\n", row.label, row.x, row.y, ours);
   }
@@ -64,11 +64,11 @@ void run(const std::string& out_dir) {
   std::printf("Outputs in %s: campaign.csv, validation.csv, truth.json, table.bin, report.json, plots/\n", dir.string().c_str());
 }
 
-starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_demo_command(CLI::App& app) {
   auto out = std::make_shared<std::string>("demo-out");
   auto* sub = app.add_subcommand("demo", "Simulate the paper's sensor, fit it, write table/report/plots, print Table 1");
   sub->add_option("--out", *out, "output folder")->capture_default_str();
   sub->callback([out] { run(*out); });
-}};
-
-}  // namespace
+}

@@ -38,7 +38,9 @@ bool is_c_identifier(std::string_view s) {
   return true;
 }
 
-static starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_export_c_command(CLI::App& app) {
   auto* sub = app.add_subcommand("export-c", "Write a packed table as a C header (const uint8_t array)");
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
@@ -90,6 +92,4 @@ static starcal::app::Registration reg{[](CLI::App& app) {
     s += "static const size_t " + n + "_len = " + n + "_LEN;\n\n#endif  // " + guard + "\n";
     starcal::ground::write_file_atomically(*out, std::string_view(s));
   });
-}};
-
-}  // namespace
+}

@@ -1,11 +1,12 @@
 // starcal fit CAMPAIGN.csv [--validation V.csv] --table OUT.bin --report OUT.json
 //   [--scalar f64|f32|fixed] [--core-deg D] [--stars N] [--plots DIR]
-// The paper's calibration end to end (SPEC §3): see starcal/ground/fit_command.hpp.
+// The paper's calibration end to end: see starcal/ground/fit/fit_command.hpp.
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "command.hpp"
+#include "scalar_option.hpp"
 #include "starcal/ground/fit/fit_command.hpp"
 
 namespace {
@@ -17,14 +18,16 @@ struct FitArgs {
   int width = 1024, height = 1024;
 };
 
-starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_fit_command(CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
   auto* sub = app.add_subcommand("fit", "Fit a turntable campaign: alignment, pinhole, polynomial, zone mesh; write table, report, plots");
   sub->add_option("campaign", a->campaign, "campaign CSV (azimuth_deg,elevation_deg,x_px,y_px; one row per frame)")->required();
   sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: leave-one-node-out cross-validation");
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--report", a->report, "output report JSON")->required();
-  sub->add_option("--scalar", a->scalar, "table scalar: f64, f32 or fixed")->check(CLI::IsMember({"f64", "f32", "fixed"}))->capture_default_str();
+  starcal::app::add_scalar_option(sub, a->scalar, "table scalar: f64, f32 or fixed")->capture_default_str();
   sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")->capture_default_str();
   sub->add_option("--stars", a->stars, "stars per attitude for the attitude estimate")->capture_default_str();
   sub->add_option("--plots", a->plots, "plot folder (default: <report without .json>-plots)");
@@ -48,6 +51,4 @@ starcal::app::Registration reg{[](CLI::App& app) {
     std::cout << r.summary;
     std::cout << "wrote " << a->table << ", " << a->report << " and " << (r.written.size() - 2) << " plots\n";
   });
-}};
-
-}  // namespace
+}

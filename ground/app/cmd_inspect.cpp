@@ -9,9 +9,7 @@
 #include "command.hpp"
 #include "starcal/ground/table/table_report.hpp"
 
-namespace {
-
-static starcal::app::Registration reg{[](CLI::App& app) {
+void starcal::app::add_inspect_command(CLI::App& app) {
   auto* sub = app.add_subcommand("inspect", "Print and verify a packed coefficient table");
   auto path = std::make_shared<std::string>();
   sub->add_option("table", *path, "packed coefficient table")->required();
@@ -24,6 +22,4 @@ static starcal::app::Registration reg{[](CLI::App& app) {
       throw std::runtime_error(*path + ":0: bad table: " + starcal::common::table_status_name(check.status));
     }
   });
-}};
-
-}  // namespace
+}

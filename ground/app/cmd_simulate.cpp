@@ -54,7 +54,9 @@ void run(const SimulateArgs& a) {
             << (dir / "truth.json").string() << "\n";
 }
 
-starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "Simulate a turntable calibration campaign, a validation set and the truth");
   sub->add_option("--out", args->out, "output folder (campaign.csv, validation.csv, truth.json)")->required();
@@ -65,6 +67,4 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--frames", args->frames, "frames per node and per validation point (default 20)");
   sub->add_option("--validation-points", args->validation_points, "validation points (default 200)");
   sub->callback([args] { run(*args); });
-}};
-
-}  // namespace
+}

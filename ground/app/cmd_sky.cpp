@@ -1,4 +1,4 @@
-// starcal sky: the sky test of seed §2.2 on the simulated sensor — simulate a
+// starcal sky: the sky test of the paper's §2.2 on the simulated sensor — simulate a
 // turntable campaign of the sensor, fit it, then fly a staring tracker under
 // a drifting synthetic sky and compare each model's low-frequency attitude
 // error with the estimate from calibration (ground/sky/include/starcal/ground/sky/sky_pipeline.hpp).
@@ -9,6 +9,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "scalar_option.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/sky/sky_pipeline.hpp"
 
@@ -36,10 +37,7 @@ void run(const SkyArgs& a) {
   SkyPipelineOptions o;
   o.preset = a.preset;
   o.campaign_seed = a.campaign_seed;
-  if (a.scalar == "f64") o.scalar = starcal::common::ScalarKind::kF64;
-  else if (a.scalar == "f32") o.scalar = starcal::common::ScalarKind::kF32;
-  else if (a.scalar == "fixed") o.scalar = starcal::common::ScalarKind::kFixed;
-  else throw starcal::app::CommandError("sky: --scalar must be f64, f32 or fixed, not '" + a.scalar + "'");
+  o.scalar = starcal::app::scalar_kind(a.scalar);
   if (a.frames < 2) throw starcal::app::CommandError("sky: --frames must be at least 2");
   if (!(a.period_s > 0.0)) throw starcal::app::CommandError("sky: --period-s must be positive");
   if (!(a.stars >= 3.0 && a.stars <= 1000.0)) throw starcal::app::CommandError("sky: --stars must be in [3, 1000]");
@@ -99,10 +97,12 @@ void run(const SkyArgs& a) {
   }
 }
 
-starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_sky_command(CLI::App& app) {
   auto args = std::make_shared<SkyArgs>();
   auto* sub = app.add_subcommand(
-      "sky", "Sky test (seed 2.2): calibrate the simulated sensor, then measure each model's low-frequency attitude "
+      "sky", "Sky test (the paper's §2.2): calibrate the simulated sensor, then measure each model's low-frequency attitude "
              "error under a drifting sky and compare it with the calibration estimate");
   sub->add_option("--report", args->report, "write the sky report JSON here");
   sub->add_option("--plots", args->plots, "write the SVG pictures (star trails, attitude error) into this folder");
@@ -118,9 +118,7 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--drift-axis-deg", args->drift_axis_deg,
                   "direction of the rotation axis in the sensor x-y plane, degrees from x (default 30)");
   sub->add_option("--trend-window-s", args->trend_window_s, "moving-average window of the trend, seconds (default 15)");
-  sub->add_option("--scalar", args->scalar, "flight runtime scalar for the table models: f64|f32|fixed (default f64)");
+  starcal::app::add_scalar_option(sub, args->scalar, "flight runtime scalar for the table models: f64|f32|fixed (default f64)");
   sub->add_flag("--flat-noise", args->flat_noise, "same centroid noise for every star (default: grows with magnitude)");
   sub->callback([args] { run(*args); });
-}};
-
-}  // namespace
+}

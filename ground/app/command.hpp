@@ -1,26 +1,24 @@
-// A subcommand of `starcal`. Each cmd_*.cpp defines one and registers it with
-// a static Registration, so adding a command never edits main.cpp.
+// The subcommands of `starcal`. Each cmd_<name>.cpp defines one
+// add_<name>_command(); commands.cpp lists them all, in one place.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
-#include <functional>
 #include <stdexcept>
-#include <vector>
 
 namespace starcal::app {
 
 /// Adds its subcommand (options and callback) to the application.
-using CommandSetup = std::function<void(CLI::App&)>;
+void add_apply_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+void add_export_c_command(CLI::App& app);
+void add_fit_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_sky_command(CLI::App& app);
 
-inline std::vector<CommandSetup>& command_registry() {
-  static std::vector<CommandSetup> registry;
-  return registry;
-}
-
-struct Registration {
-  explicit Registration(CommandSetup setup) { command_registry().push_back(std::move(setup)); }
-};
+/// Adds every subcommand, in the order `starcal --help` lists them.
+void add_commands(CLI::App& app);
 
 /// Thrown by a command's callback to end with a message and a nonzero exit
 /// status; main() prints "starcal: <what>" to stderr.

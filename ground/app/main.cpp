@@ -1,5 +1,5 @@
 // starcal: star-tracker calibration on the ground, and the flight runtime's
-// table tools. Subcommands register themselves (command.hpp).
+// table tools. The subcommands are listed in commands.cpp.
 #include "command.hpp"
 
 #include <exception>
@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
   CLI::App app{"starcal: net zone-division star tracker calibration (Jin He et al. 2017)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "starcal 0.1.0");
-  for (const auto& setup : starcal::app::command_registry()) setup(app);
+  starcal::app::add_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

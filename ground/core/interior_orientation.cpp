@@ -14,7 +14,7 @@ namespace starcal::ground {
 
 namespace {
 
-// Derivatives of the elementary rotations of SPEC §2.
+// Derivatives of the elementary rotations of geometry.hpp.
 Eigen::Matrix3d d_rot_x(double b) {
   const double c = std::cos(b), s = std::sin(b);
   Eigen::Matrix3d m;
@@ -138,7 +138,7 @@ InteriorOrientationFit fit_interior_orientation(const std::vector<PinholeObserva
   const double f0 = 0.5 * (cx[1] + cy[1]);
   if (!(f0 > 0.0) || !std::isfinite(f0) || cx[1] <= 0.0 || cy[1] <= 0.0) {
     throw std::runtime_error(
-        "pinhole fit: the centroids do not move with the turntable as SPEC §2 expects (x with azimuth, "
+        "pinhole fit: the centroids do not move with the turntable as the pinhole model expects (x with azimuth, "
         "y against elevation); check the columns and the sign conventions");
   }
   Eigen::VectorXd x(6);

@@ -5,7 +5,8 @@
 #include <stdexcept>
 
 #include "starcal/ground/core/geometry.hpp"
-#include "starcal/ground/models/standard_models.hpp"
+#include "starcal/ground/models/model_list.hpp"
+#include "starcal/ground/models/zone_model.hpp"
 
 namespace starcal::ground {
 

@@ -6,6 +6,7 @@
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/fit/fit_report.hpp"
 #include "starcal/ground/table/table_writer.hpp"
+#include "starcal/ground/table/table_report.hpp"
 
 namespace starcal::ground {
 
@@ -19,10 +20,9 @@ std::filesystem::path default_plots_dir(const std::filesystem::path& report) {
 namespace {
 
 common::ScalarKind scalar_kind(const std::string& s) {
-  if (s == "f64") return common::ScalarKind::kF64;
-  if (s == "f32") return common::ScalarKind::kF32;
-  if (s == "fixed") return common::ScalarKind::kFixed;
-  throw std::invalid_argument("--scalar must be f64, f32 or fixed, not '" + s + "'");
+  const auto kind = parse_scalar_kind(s);
+  if (!kind) throw std::invalid_argument("--scalar must be f64, f32 or fixed, not '" + s + "'");
+  return *kind;
 }
 
 }  // namespace

@@ -60,7 +60,7 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                {"nodes", fit.core.node_indices.size()},
                {"distinct_azimuths", fit.core.distinct_az},
                {"distinct_elevations", fit.core.distinct_el},
-               {"solver", "Eigen LevenbergMarquardt, analytic Jacobian (seed eq. 6)"},
+               {"solver", "Eigen LevenbergMarquardt, analytic Jacobian (the paper's eq. 6)"},
                {"lm_status", io.lm_status_text},
                {"iterations", io.iterations},
                {"rms_px", io.rms_px}};
@@ -128,7 +128,7 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   j["attitude_estimate"] = {{"stars", fit.stars}, {"x_3sigma_arcsec", fit.attitude_x_3sigma_arcsec},
                             {"y_3sigma_arcsec", fit.attitude_y_3sigma_arcsec},
                             {"method", "zone"}, {"from", fit.validation_kind},
-                            {"definition", "single-star 3 sigma / sqrt(stars) (seed section 1.3)"}};
+                            {"definition", "single-star 3 sigma / sqrt(stars) (the paper's section 1.3)"}};
   j["table"] = {{"path", ctx.table_path}, {"scalar", ctx.scalar}, {"bytes", ctx.table_bytes}};
   j["plots_dir"] = ctx.plots_dir;
   return j;
@@ -218,7 +218,7 @@ std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
     const auto& s = fit.jump.samples;
     double ymax = 0.0;
     for (const auto& q : s) ymax = std::max(ymax, q.jump_arcsec);
-    SvgPlot p(900, 420, "boundary jump along interior cell edges (seed Fig. 4)");
+    SvgPlot p(900, 420, "boundary jump along interior cell edges (the paper's Fig. 4)");
     char b[200];
     std::snprintf(b, sizeof b, "3 x RMS = %.4f arcsec (paper: 0.144), max %.4f arcsec, %zu edges", fit.jump.three_sigma_arcsec,
                   fit.jump.max_arcsec, fit.jump.edges);

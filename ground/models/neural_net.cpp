@@ -446,14 +446,4 @@ std::unique_ptr<DistortionModel> NeuralNetFitter::fit(const ResidualField& field
   return std::make_unique<NeuralNetDistortion>(fit_neural_net(field, options_));
 }
 
-namespace {
-// One registration: fit_calibration() then fits, evaluates and reports the net.
-const bool kNeuralNetRegistered = [] {
-  register_model_fitter(std::make_shared<NeuralNetFitter>());
-  return true;
-}();
-}  // namespace
-
-bool neural_net_model_registered() { return kNeuralNetRegistered; }
-
 }  // namespace starcal::ground

@@ -54,4 +54,11 @@ PolynomialModel fit_polynomial(const ResidualField& field) {
   return p;
 }
 
+Eigen::Vector2d PolynomialDistortion::correction(double x, double y) const { return polynomial_correction(model_, x, y); }
+
+std::string_view PolynomialFitter::description() const { return "global 3rd-order polynomial (eq. 7)"; }
+std::unique_ptr<DistortionModel> PolynomialFitter::fit(const ResidualField& f) const {
+  return std::make_unique<PolynomialDistortion>(fit_polynomial(f));
+}
+
 }  // namespace starcal::ground

@@ -114,4 +114,11 @@ RadialModel fit_radial(const ResidualField& field) {
   return m;
 }
 
+Eigen::Vector2d RadialDistortion::correction(double x, double y) const { return radial_correction(model_, x, y); }
+
+std::string_view RadialFitter::description() const { return "radial distortion formula (k1..k3, odd radial terms)"; }
+std::unique_ptr<DistortionModel> RadialFitter::fit(const ResidualField& f) const {
+  return std::make_unique<RadialDistortion>(fit_radial(f));
+}
+
 }  // namespace starcal::ground

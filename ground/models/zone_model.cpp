@@ -57,7 +57,7 @@ ZoneCorrection zone_correction(const CalibrationModel& model, double x, double y
     }
   }
   if (!found) {
-    // Clamp the lattice index (SPEC §3): count interior columns/rows whose mean lies at or before the point.
+    // Clamp the lattice index (never "the nearest cell"): count interior columns/rows whose mean lies at or before the point.
     int ci = 0, cj = 0;
     for (int c = 1; c <= m.nx - 2; ++c) {
       double s = 0.0;
@@ -223,6 +223,27 @@ ZoneMesh build_zone_mesh(const ResidualField& f, const PolynomialModel& poly, Me
   }
   if (info != nullptr) *info = build;
   return m;
+}
+
+CalibrationModel fit_zone_model(const ResidualField& field, MeshBuild* info) {
+  CalibrationModel m;
+  m.intrinsics = field.intrinsics;
+  m.alignment = field.alignment;
+  m.polynomial = fit_polynomial(field);
+  m.mesh = build_zone_mesh(field, m.polynomial, info);
+  return m;
+}
+
+Eigen::Vector2d ZoneDistortion::correction(double x, double y) const {
+  const ZoneCorrection z = zone_correction(model_, x, y);
+  return {z.dx, z.dy};
+}
+
+std::string_view ZoneFitter::description() const {
+  return "net zone division: polynomial + per-cell bilinear (eqs. 7-8)";
+}
+std::unique_ptr<DistortionModel> ZoneFitter::fit(const ResidualField& f) const {
+  return std::make_unique<ZoneDistortion>(fit_zone_model(f));
 }
 
 }  // namespace starcal::ground

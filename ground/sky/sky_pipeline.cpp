@@ -89,7 +89,6 @@ const SkyMethodSummary* SkyPipelineResult::method(std::string_view name) const {
 }
 
 SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
-  if (!neural_net_model_registered()) throw std::logic_error("sky: the neural-net model is not registered");
   SkyPipelineResult r;
   r.options = opt;
   const auto t0 = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 // Little-endian byte order, decoded byte by byte with shifts, so that the same
-// packed table reads identically on little- and big-endian processors (SPEC §5:
-// "fixed byte order, readable on big-endian processors"). Never memcpy a
+// packed table reads identically on little- and big-endian processors (the
+// table has one fixed byte order, readable on big-endian processors). Never memcpy a
 // struct; the only memcpy here moves one scalar's bits between an integer and
 // the floating type of the same width (the C++17 way to bit-cast).
 #pragma once

@@ -1,5 +1,5 @@
-// Status codes shared by the flight runtime and the ground tools (SPEC §5:
-// loading "returns a status"; `apply` writes the per-star status column).
+// Status codes shared by the flight runtime and the ground tools (loading
+// returns a status, never asserts; `apply` writes the per-star status column).
 #pragma once
 
 #include <cstdint>

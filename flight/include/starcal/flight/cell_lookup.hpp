@@ -1,4 +1,4 @@
-// Bounded-time cell lookup on the zone mesh (seed §1.2; docs/design.md "Cell
+// Bounded-time cell lookup on the zone mesh (the paper's §1.2; docs/design.md "Cell
 // lookup"): an affine guess of the lattice index, then at most
 // kMaxLookupSteps one-cell moves decided by the signs of the four edge tests,
 // and a final check. Constant work per star, no search over the mesh.
@@ -11,7 +11,7 @@
 // neighbouring cells agree on which side of it a point lies (in fixed point
 // exactly; in float/double up to the compiler's evaluation of one formula).
 //
-// Rim rule (SPEC §3; the same rule as the ground's zone_correction, so that
+// Rim rule (never "the nearest cell"; the same rule as the ground's zone_correction, so that
 // the runtime reproduces the fitter everywhere): a point in no cell (the walk
 // is blocked at the border, or, unreachable for validated tables, still
 // moving after kMaxLookupSteps steps) is flagged extrapolated and gets the

@@ -1,5 +1,5 @@
 // Correction of star centroids and their unit vectors: the global
-// polynomial (seed eq. 7), the cell's bilinear term (eq. 8, local form), and
+// polynomial (the paper's eq. 7), the cell's bilinear term (eq. 8, local form), and
 // the star vector (eq. 10). One star per call, or a bounded batch.
 //
 //   x' = x + Δx_poly(xn, yn) + Δx_cell(s, t)       (likewise y')

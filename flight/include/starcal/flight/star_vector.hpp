@@ -1,4 +1,4 @@
-// The corrected star direction in the sensor frame (seed eq. 10) and the
+// The corrected star direction in the sensor frame (the paper's eq. 10) and the
 // per-star result of a correction.
 #pragma once
 
@@ -6,7 +6,7 @@
 
 namespace starcal::flight {
 
-/// Unit vector L = normalize(-(x' - x0), -(y' - y0), f) (seed eq. 10, SPEC §2).
+/// Unit vector L = normalize(-(x' - x0), -(y' - y0), f) (the paper's eq. 10).
 template <typename V>
 struct StarVector {
   V x{};

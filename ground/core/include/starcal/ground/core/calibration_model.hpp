@@ -1,6 +1,6 @@
 // The fitted calibration of one star tracker, as the ground fitter produces it
 // and as the table writer packs it. Everything is in pixels of the centroider's
-// frame unless a name says otherwise (SPEC §2).
+// frame unless a name says otherwise.
 #pragma once
 
 #include <array>
@@ -12,21 +12,21 @@
 
 namespace starcal::ground {
 
-/// Pinhole interior orientation (seed eq. 4), pixels.
+/// Pinhole interior orientation (the paper's eq. 4), pixels.
 struct Intrinsics {
   double f_px = 0.0;
   double x0_px = 0.0;
   double y0_px = 0.0;
 };
 
-/// Turntable-to-sensor alignment A = Rz(phi3) Ry(phi2) Rx(phi1) (seed eq. 1), radians.
+/// Turntable-to-sensor alignment A = Rz(phi3) Ry(phi2) Rx(phi1) (the paper's eq. 1), radians.
 struct Alignment {
   double phi1 = 0.0;
   double phi2 = 0.0;
   double phi3 = 0.0;
 };
 
-/// Global 3rd-order polynomial of seed eq. 7, evaluated in normalised
+/// Global 3rd-order polynomial of the paper's eq. 7, evaluated in normalised
 /// coordinates xn = (x - centre_x) * inv_scale, yn = (y - centre_y) * inv_scale
 /// (centre = principal point, scale so that the mesh spans about [-1, 1]).
 /// Monomial order k = 0..8: xn, yn, xn², xn·yn, yn², xn³, xn²·yn, xn·yn², yn³.
@@ -45,7 +45,7 @@ enum CellFlag : std::uint8_t {
   kCellDisabled = 1u << 1,           ///< no bilinear term: the polynomial alone applies
 };
 
-/// The net zone-division mesh (seed §1.2, eq. 8).
+/// The net zone-division mesh (the paper's §1.2, eq. 8).
 ///
 /// Nodes are the averaged calibration centroids (actual, measured coordinates),
 /// ordered so that column index i grows with x_px and row index j grows with

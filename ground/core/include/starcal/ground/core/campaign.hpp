@@ -1,4 +1,4 @@
-// A turntable calibration campaign (seed §1, SPEC §3 step 1): frames grouped
+// A turntable calibration campaign (the paper's §1): frames grouped
 // into nodes of the (azimuth × elevation) lattice and averaged robustly.
 #pragma once
 

@@ -1,8 +1,8 @@
-// The common face of every distortion model the fitter compares (seed Table 1):
-// a correction ADDED to a measured centroid (SPEC §2). A new model (e.g. the
-// neural network of issue 6) implements DistortionModel and a ModelFitter, and
-// registers the fitter once; evaluation, cross-validation and the report then
-// include it under methods.<name()>.
+// The common face of every distortion model the fitter compares (the paper's Table 1):
+// a correction ADDED to a measured centroid. A model implements
+// DistortionModel and a ModelFitter (in ground/models/) and is listed once in
+// ground/models/model_list.cpp; evaluation, cross-validation and the report
+// then include it under methods.<name()>.
 #pragma once
 
 #include <memory>
@@ -33,11 +33,5 @@ class ModelFitter {
   /// present == false (cross-validation leaves nodes out that way).
   virtual std::unique_ptr<DistortionModel> fit(const ResidualField& field) const = 0;
 };
-
-/// The fitters the fitter runs, in report order: radial, polynomial, zone,
-/// then every fitter added with register_model_fitter().
-std::vector<std::shared_ptr<const ModelFitter>> model_fitters();
-/// Adds a fitter (e.g. from a static initializer of the file that defines it).
-void register_model_fitter(std::shared_ptr<const ModelFitter> fitter);
 
 }  // namespace starcal::ground

@@ -1,4 +1,4 @@
-// Alignment and interior orientation (seed §1.1, eqs. 1-6): φ1, φ2, φ3, f, x0,
+// Alignment and interior orientation (the paper's §1.1, eqs. 1-6): φ1, φ2, φ3, f, x0,
 // y0 by Levenberg-Marquardt on the core nodes, with the analytic Jacobian.
 #pragma once
 
@@ -21,14 +21,14 @@ struct PinholeObservation {
   double y_px = 0.0;
 };
 
-/// Parameter vector order of seed eq. 6: (φ1, φ2, φ3, f, x0, y0).
+/// Parameter vector order of the paper's eq. 6: (φ1, φ2, φ3, f, x0, y0).
 using PinholeParams = Eigen::Matrix<double, 6, 1>;
 PinholeParams pack_params(const Alignment& a, const Intrinsics& in);
 void unpack_params(const PinholeParams& p, Alignment& a, Intrinsics& in);
 
-/// P of seed eq. 5: (ideal − actual) for each observation, interleaved x, y.
+/// P of the paper's eq. 5: (ideal − actual) for each observation, interleaved x, y.
 Eigen::VectorXd pinhole_residuals(const PinholeParams& p, const std::vector<PinholeObservation>& obs);
-/// J of seed eq. 6, analytic: 2·n × 6.
+/// J of the paper's eq. 6, analytic: 2·n × 6.
 Eigen::MatrixXd pinhole_jacobian(const PinholeParams& p, const std::vector<PinholeObservation>& obs);
 
 struct InteriorOrientationFit {
@@ -53,7 +53,7 @@ struct InteriorOrientationFit {
 
 /// LM with the analytic Jacobian, started from a linear fit of the
 /// observations. Throws std::runtime_error when there are fewer than 5
-/// observations or the start is inconsistent with SPEC §2's conventions.
+/// observations or the start is inconsistent with the conventions of geometry.hpp.
 InteriorOrientationFit fit_interior_orientation(const std::vector<PinholeObservation>& obs);
 
 /// Which nodes form the core.

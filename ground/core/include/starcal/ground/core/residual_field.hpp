@@ -1,4 +1,4 @@
-// The residual field at every node (seed eq. 5, SPEC §3 step 3): what every
+// The residual field at every node (the paper's eq. 5): what every
 // distortion model is fitted to.
 #pragma once
 

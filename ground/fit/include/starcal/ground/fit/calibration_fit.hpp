@@ -1,5 +1,5 @@
-// The whole ground calibration of SPEC §3: campaign → core pinhole fit →
-// residual field → every registered distortion model → evaluation.
+// The whole ground calibration: campaign → core pinhole fit → residual
+// field → every distortion model of model_list.hpp → evaluation.
 #pragma once
 
 #include <memory>
@@ -19,11 +19,11 @@ namespace starcal::ground {
 
 struct FitOptions {
   double core_half_deg = 3.0;  ///< |az|, |el| ≤ this for the pinhole fit (widened when too few nodes)
-  int stars = 18;              ///< N of the attitude estimate (seed §1.3)
+  int stars = 18;              ///< N of the attitude estimate (the paper's §1.3)
   int boundary_samples_per_edge = 10;
   int detector_width_px = 1024;
   int detector_height_px = 1024;
-  /// Models to run, by name; empty: every registered model (model_fitters()).
+  /// Models to run, by name; empty: every model of model_fitters().
   std::vector<std::string> methods;
 };
 

@@ -1,7 +1,7 @@
-// Accuracy evaluation of seed §1.3: reference vectors Lr from the fitted
+// Accuracy evaluation of the paper's §1.3: reference vectors Lr from the fitted
 // alignment (eq. 9), computed vectors Lc from corrected centroids (eq. 10),
-// angle errors (eqs. 11-12, SPEC §2), figures 3·std in arcseconds. Also the
-// boundary jump (seed §2.1) and the best rotation between two vector sets.
+// angle errors (eqs. 11-12), figures 3·std in arcseconds. Also the
+// boundary jump (the paper's §2.1) and the best rotation between two vector sets.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// What `fit` writes besides the table: the report JSON (SPEC §5 keys plus the
+// What `fit` writes besides the table: the report JSON (the documented keys plus the
 // fit's diagnostics), the human summary, and the SVG plots.
 #pragma once
 

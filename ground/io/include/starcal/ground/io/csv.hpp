@@ -1,5 +1,5 @@
 // Strict numeric CSV reading for the campaign, validation and apply files
-// (SPEC §5). Every error names the file (or the name given), the 1-based line
+// (docs/ground-fitter.md). Every error names the file (or the name given), the 1-based line
 // and the reason, e.g. "campaign.csv:17: column 'x_px': 'abc' is not a number".
 #pragma once
 

@@ -1,6 +1,6 @@
-// The BP neural-network baseline of the seed's Table 1 (its reference [7]):
+// The BP neural-network baseline of the paper's Table 1 (its reference [7]):
 // a small multilayer perceptron that maps a centroid (x, y) to its correction
-// Δ = ideal − actual (SPEC eq. 5), fitted on the ground to the residual field of
+// Δ = ideal − actual (the paper's eq. 5), fitted on the ground to the residual field of
 // the calibration nodes.
 //
 // Architecture (MATLAB `fitnet` style): 2 inputs → one or two tanh hidden
@@ -116,10 +116,10 @@ class NeuralNet {
 
 // ---------------------------------------------------------------------------
 // The net as one of the fitter's models (distortion_model.hpp): fitted to the
-// residual field Δ of SPEC eq. 5 at the present nodes; inputs are the
+// residual field Δ of the paper's eq. 5 at the present nodes; inputs are the
 // measured centroids, targets Δ, both scaled to [-1, 1] by the net.
-// Registered with register_model_fitter() by neural_net.cpp, so every
-// fit_calibration() reports it under methods.neural_net.
+// Listed in model_list.cpp, so every fit_calibration() reports it under
+// methods.neural_net.
 // ---------------------------------------------------------------------------
 
 namespace starcal::ground {
@@ -154,12 +154,6 @@ class NeuralNetFitter final : public ModelFitter {
  private:
   NeuralNetOptions options_;
 };
-
-/// True once the NeuralNetFitter is registered (it registers itself during
-/// static initialisation of neural_net.cpp). Calling this from code that is
-/// always linked (the sky pipeline does) also makes sure the linker keeps
-/// that object file out of the static library, so `fit` lists the net.
-bool neural_net_model_registered();
 
 /// Fits the net to the present nodes of a residual field.
 NeuralNetDistortion fit_neural_net(const ResidualField& field, const NeuralNetOptions& options);

@@ -1,12 +1,15 @@
-// The global 3rd-order polynomial of seed eq. 7 in normalised coordinates
-// (SPEC §3 step 4; the struct is PolynomialModel in calibration_model.hpp).
+// The global 3rd-order polynomial of the paper's eq. 7 in normalised coordinates
+// (the struct is PolynomialModel in core/calibration_model.hpp, because the table stores it).
 #pragma once
 
 #include <array>
+#include <memory>
+#include <string_view>
 
 #include <Eigen/Core>
 
 #include "starcal/ground/core/calibration_model.hpp"
+#include "starcal/ground/core/distortion_model.hpp"
 #include "starcal/ground/core/residual_field.hpp"
 
 namespace starcal::ground {
@@ -20,5 +23,24 @@ Eigen::Vector2d polynomial_correction(const PolynomialModel& p, double x_px, dou
 /// Linear least squares of eq. 7 on the present nodes; centre = principal
 /// point, inv_scale = 1 / (largest distance of a present node from it).
 PolynomialModel fit_polynomial(const ResidualField& field);
+
+/// The global polynomial alone as one of the fitter's models (report key "polynomial").
+class PolynomialDistortion final : public DistortionModel {
+ public:
+  explicit PolynomialDistortion(PolynomialModel m) : model_(m) {}
+  std::string_view name() const override { return "polynomial"; }
+  Eigen::Vector2d correction(double x, double y) const override;
+  const PolynomialModel& model() const { return model_; }
+
+ private:
+  PolynomialModel model_;
+};
+
+class PolynomialFitter final : public ModelFitter {
+ public:
+  std::string_view name() const override { return "polynomial"; }
+  std::string_view description() const override;
+  std::unique_ptr<DistortionModel> fit(const ResidualField& field) const override;
+};
 
 }  // namespace starcal::ground

@@ -1,4 +1,4 @@
-// The net zone-division model (seed §1.2, eq. 8): building the mesh from the
+// The net zone-division model (the paper's §1.2, eq. 8): building the mesh from the
 // residual field, and the ground's own evaluation of a CalibrationModel: the
 // reference the flight runtime is tested against (1e-9 px in double), so the
 // arithmetic is kept plain.
@@ -17,11 +17,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "starcal/ground/core/calibration_model.hpp"
+#include "starcal/ground/core/distortion_model.hpp"
 #include "starcal/ground/core/residual_field.hpp"
 
 namespace starcal::ground {
@@ -71,5 +74,29 @@ Eigen::Vector2d synthesize_node(const PolynomialModel& poly, double ideal_x, dou
 /// kCellSynthesizedCorner. Each cell's term passes exactly through the
 /// post-polynomial residual at its 4 corners.
 ZoneMesh build_zone_mesh(const ResidualField& field, const PolynomialModel& poly, MeshBuild* info = nullptr);
+
+/// The zone model's CalibrationModel for a field (polynomial + mesh; detector
+/// size left at its default, set by the caller).
+CalibrationModel fit_zone_model(const ResidualField& field, MeshBuild* info = nullptr);
+
+/// Polynomial + per-cell bilinear term as one of the fitter's models (report
+/// key "zone"), evaluated with zone_correction().
+class ZoneDistortion final : public DistortionModel {
+ public:
+  explicit ZoneDistortion(CalibrationModel m) : model_(std::move(m)) {}
+  std::string_view name() const override { return "zone"; }
+  Eigen::Vector2d correction(double x, double y) const override;
+  const CalibrationModel& model() const { return model_; }
+
+ private:
+  CalibrationModel model_;
+};
+
+class ZoneFitter final : public ModelFitter {
+ public:
+  std::string_view name() const override { return "zone"; }
+  std::string_view description() const override;
+  std::unique_ptr<DistortionModel> fit(const ResidualField& field) const override;
+};
 
 }  // namespace starcal::ground

@@ -1,6 +1,6 @@
 // A simulated star tracker on a two-axis turntable: the sensor's pinhole and
-// alignment (SPEC §2), a distortion field that is NOT axisymmetric, the
-// centroider's pixel-phase bias (S-curve, named in the seed's conclusion) and
+// alignment (the paper's eqs. 1-4), a distortion field that is NOT axisymmetric, the
+// centroider's pixel-phase bias (S-curve, named in the paper's conclusion) and
 // per-frame noise. Used by `starcal simulate`, `demo`, the tests and (later)
 // the sky-test simulator, which reuses project().
 #pragma once

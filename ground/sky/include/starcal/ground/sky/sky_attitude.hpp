@@ -3,8 +3,8 @@
 // Convention: the attitude matrix C maps inertial (catalogue) vectors to the
 // sensor frame, b ≈ C r. The attitude error of an estimate is the small
 // rotation δ = C_est·C_trueᵀ ≈ I + [θ]× expressed about the SENSOR axes;
-// θx (about x, moves stars along y) corresponds to the seed's ΔLx and θy to
-// ΔLy (SPEC §2).
+// θx (about x, moves stars along y) corresponds to the paper's ΔLx and θy to
+// ΔLy (the angle errors of the paper's eqs. 11-12).
 #pragma once
 
 #include <Eigen/Core>

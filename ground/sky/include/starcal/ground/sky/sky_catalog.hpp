@@ -1,10 +1,10 @@
-// A synthetic star catalogue for the sky test (seed §2.2): stars uniform on
+// A synthetic star catalogue for the sky test (the paper's §2.2): stars uniform on
 // the celestial sphere with a realistic magnitude distribution, down to the
 // limiting magnitude that puts a chosen mean number of stars in the field.
 //
 // Magnitude distribution: the all-sky count of stars brighter than m is taken
 // as N(<m) = 6.57·e^(1.08·m) (Liebe, "Accuracy performance of star trackers —
-// a tutorial", IEEE TAES 38(2), 2002 — the seed's reference [8]); i.e. the
+// a tutorial", IEEE TAES 38(2), 2002 — the paper's reference [8]); i.e. the
 // number per magnitude grows as 10^(0.47·m). The limiting magnitude m_lim is
 // the one for which the expected count in the field's solid angle is the
 // requested mean; magnitudes are drawn from that law truncated at m_lim.

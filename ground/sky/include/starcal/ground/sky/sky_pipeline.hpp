@@ -1,4 +1,4 @@
-// The whole sky test of seed §2.2 in one call, as `starcal sky` runs it:
+// The whole sky test of the paper's §2.2 in one call, as `starcal sky` runs it:
 // simulate a turntable campaign and a validation set of the sensor, fit it
 // (fit_calibration: every registered model), then fly the sky test with each
 // model — the table models (polynomial, zone) THROUGH THE FLIGHT RUNTIME

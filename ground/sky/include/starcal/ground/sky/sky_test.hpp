@@ -1,4 +1,4 @@
-// The sky test of seed §2.2 on the simulated sensor: a staring tracker, a sky
+// The sky test of the paper's §2.2 on the simulated sensor: a staring tracker, a sky
 // that drifts across its field, centroids from the sensor's TRUE distortion,
 // S-curve and per-frame noise, each model's star vectors, the attitude solved
 // per frame, and the low-frequency part of the attitude error.

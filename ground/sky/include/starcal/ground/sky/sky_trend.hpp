@@ -1,4 +1,4 @@
-// The low-frequency part of an attitude-error series (seed §2.2 and its
+// The low-frequency part of an attitude-error series (the paper's §2.2 and its
 // reference [10], Schmidt et al., ASTRO 15/APS flight experience): the trend
 // of the total error, extracted with a sliding window.
 //
