@@ -8,32 +8,43 @@ if(NOT GTest_FOUND OR CMAKE_CROSSCOMPILING)
 endif()
 include(GoogleTest)
 
-# Flight tests: the runtime alone, no Eigen, runnable under qemu-user.
-file(GLOB STARCAL_FLIGHT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/flight/*.cpp)
-if(STARCAL_FLIGHT_TEST_SOURCES)
-  add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})
-  target_link_libraries(starcal_flight_tests PRIVATE starcal::flight GTest::gtest_main)
-  target_compile_options(starcal_flight_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS})
-  # Bit-identical float results across x86-64, PowerPC and AArch64
-  # (test_golden_bits.cpp): no fused multiply-add contraction, which GCC does
-  # by default in C++ where the ISA has FMA. Target-wide: the runtime is
-  # header-only, and inline functions instantiated in several test files must
-  # be compiled the same way (the linker keeps one copy).
-  target_compile_options(starcal_flight_tests PRIVATE -ffp-contract=off)
-  if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
-    # QEMU 7.2 qemu-ppc traps glibc's ISA 3.0 mffs forms (sin, cos, atan2, ...
-    # in the fixtures): emulate them; see the file's header (issue 4).
-    target_sources(starcal_flight_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
-  endif()
-  gtest_discover_tests(starcal_flight_tests DISCOVERY_TIMEOUT 120)
-endif()
+# Shared test helpers live in tests/support/ and are included as
+# "support/<name>.hpp" (tests/ is every test target's include root).
 
-# The frame batch (issue 5): its own executable, built with what lets the
+# Flight tests: the runtime alone, no Eigen, runnable under qemu-user.
+set(STARCAL_FLIGHT_TEST_SOURCES
+  flight/test_allocation.cpp
+  flight/test_corrector.cpp
+  flight/test_faults.cpp
+  flight/test_faults_threads.cpp
+  flight/test_golden_bits.cpp
+  flight/test_precision.cpp
+  flight/test_table_decoder.cpp
+  flight/test_table_store.cpp)
+add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})
+target_include_directories(starcal_flight_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(starcal_flight_tests PRIVATE starcal::flight GTest::gtest_main)
+target_compile_options(starcal_flight_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS})
+# Bit-identical float results across x86-64, PowerPC and AArch64
+# (test_golden_bits.cpp): no fused multiply-add contraction, which GCC does
+# by default in C++ where the ISA has FMA. Target-wide: the runtime is
+# header-only, and inline functions instantiated in several test files must
+# be compiled the same way (the linker keeps one copy).
+target_compile_options(starcal_flight_tests PRIVATE -ffp-contract=off)
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
+  # QEMU 7.2 qemu-ppc traps glibc's ISA 3.0 mffs forms (sin, cos, atan2, ...
+  # in the fixtures): emulate them; see the file's header.
+  target_sources(starcal_flight_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
+endif()
+gtest_discover_tests(starcal_flight_tests DISCOVERY_TIMEOUT 120)
+
+# The frame batch: its own executable, built with what lets the
 # compiler vectorise pass 1 (-O3, no errno from sqrt, and the host's vector
 # gathers when not cross-compiling), so that the vector code is what the
 # bit-for-bit comparison with correct_star() checks. -ffp-contract=off as
 # above: the frame and correct_star() must round alike.
 add_executable(starcal_frame_tests ${CMAKE_CURRENT_SOURCE_DIR}/frame/test_frame_corrector.cpp)
+target_include_directories(starcal_frame_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(starcal_frame_tests PRIVATE starcal::flight GTest::gtest_main)
 target_compile_options(starcal_frame_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS} -ffp-contract=off
                        -O3 -fno-math-errno -fno-trapping-math)
@@ -55,25 +66,38 @@ gtest_discover_tests(starcal_frame_tests DISCOVERY_TIMEOUT 120)
 
 # Ground tests: fitter, simulator, CLI contracts.
 if(STARCAL_BUILD_GROUND)
-  file(GLOB STARCAL_GROUND_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ground/*.cpp)
-  if(STARCAL_GROUND_TEST_SOURCES)
-    add_executable(starcal_ground_tests ${STARCAL_GROUND_TEST_SOURCES})
-    target_link_libraries(starcal_ground_tests PRIVATE starcal::ground GTest::gtest_main)
-    target_compile_definitions(starcal_ground_tests PRIVATE
-      STARCAL_CLI="$<TARGET_FILE:starcal>"
-      STARCAL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-    add_dependencies(starcal_ground_tests starcal)
-    gtest_discover_tests(starcal_ground_tests DISCOVERY_TIMEOUT 120)
-  endif()
+  set(STARCAL_GROUND_TEST_SOURCES
+    ground/test_bad_input_apply.cpp
+    ground/test_bad_input_fit.cpp
+    ground/test_campaign.cpp
+    ground/test_csv.cpp
+    ground/test_evaluation.cpp
+    ground/test_fit_cli.cpp
+    ground/test_interior_orientation.cpp
+    ground/test_neural_net.cpp
+    ground/test_paper_figures.cpp
+    ground/test_radial_model.cpp
+    ground/test_residual_field.cpp
+    ground/test_sky.cpp
+    ground/test_sky_pipeline.cpp
+    ground/test_svg_plot.cpp
+    ground/test_table_writer.cpp
+    ground/test_zone_model.cpp)
+  add_executable(starcal_ground_tests ${STARCAL_GROUND_TEST_SOURCES})
+  target_include_directories(starcal_ground_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(starcal_ground_tests PRIVATE starcal::ground GTest::gtest_main)
+  target_compile_definitions(starcal_ground_tests PRIVATE STARCAL_CLI="$<TARGET_FILE:starcal>")
+  add_dependencies(starcal_ground_tests starcal)
+  gtest_discover_tests(starcal_ground_tests DISCOVERY_TIMEOUT 120)
 endif()
 
-# ---- Reliability (issue 7): libFuzzer targets, see tests/fuzz/ and docs/reliability.md ----
+# ---- Reliability: libFuzzer targets, see tests/fuzz/ and docs/reliability.md ----
 if(STARCAL_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 # ---- end of reliability section ----
 
-# ---- Flight runtime (issue 3): every common/ and flight/ header compiles alone and together
+# ---- Flight runtime: every common/ and flight/ header compiles alone and together
 # with g++ and clang++ under the flight flags; see tests/header_check/ ----
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(header_check)

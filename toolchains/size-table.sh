@@ -1,8 +1,14 @@
 #!/bin/sh
 # Code size and worst-case stack of the flight runtime's correction path, per
-# cross target, as a Markdown table for the README (issue 4).
+# cross target, as a Markdown table for the README.
 #
 # Usage: toolchains/size-table.sh [BUILD_ROOT]   (default: <repo>/build)
+#        toolchains/size-table.sh --check PRESET [BUILD_ROOT]
+#
+# The first form is the generator: it measures every built preset and
+# rewrites the README's table. The second (the CTest test size.table of each
+# cross build) measures PRESET only, writes nothing into the source tree, and
+# fails when the README's rows for that target differ from the measurement.
 #
 # Reads BUILD_ROOT/<preset>/tests/firmware/size-probe.manifest for the presets
 # cortex-m7, cortex-m3, ppc-be and aarch64 (written at configure time by
@@ -22,6 +28,13 @@
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(dirname "$here")
+check=""
+presets="cortex-m7 cortex-m3 ppc-be aarch64"
+if [ "${1:-}" = "--check" ]; then
+  check=${2:?usage: size-table.sh --check PRESET [BUILD_ROOT]}
+  presets=$check
+  shift 2
+fi
 root=${1:-$repo/build}
 readme=$repo/README.md
 out=$root/size-table.md
@@ -33,7 +46,7 @@ trap 'rm -rf "$tmp"' EXIT
   echo "|---|---|---|---:|---:|---|"
 } > "$tmp/table"
 rows=0
-for preset in cortex-m7 cortex-m3 ppc-be aarch64; do
+for preset in $presets; do
   m=$root/$preset/tests/firmware/size-probe.manifest
   if [ ! -f "$m" ]; then
     echo "| $preset | - | (not built: run \`cmake --workflow --preset $preset\`) | | | |" >> "$tmp/table"
@@ -70,6 +83,25 @@ done
 } >> "$tmp/table"
 
 mkdir -p "$root"
+if [ -n "$check" ]; then
+  # The measured rows of this preset's target against the README's rows for it.
+  label=$(sed -n 's/^target=//p' "$root/$check/tests/firmware/size-probe.manifest" 2>/dev/null || true)
+  if [ -z "$label" ] || [ "$rows" -eq 0 ]; then
+    echo "size-table: nothing measured for $check under $root" >&2
+    exit 1
+  fi
+  grep -F "| $label | " "$tmp/table" > "$tmp/measured" || true
+  awk '/<!-- size-table:begin -->/ { on = 1; next } /<!-- size-table:end -->/ { on = 0 } on' "$readme" |
+    grep -F "| $label | " > "$tmp/committed" || true
+  if cmp -s "$tmp/measured" "$tmp/committed"; then
+    echo "size-table: README.md's $label rows are current ($rows rows)"
+    exit 0
+  fi
+  echo "size-table: README.md's $label rows differ from the measurement (- README, + measured):" >&2
+  diff "$tmp/committed" "$tmp/measured" >&2 || true
+  echo "size-table: regenerate them with: sh toolchains/size-table.sh (after building the cross presets)" >&2
+  exit 1
+fi
 cp "$tmp/table" "$out"
 if [ -f "$readme" ] && grep -q '<!-- size-table:begin -->' "$readme" && grep -q '<!-- size-table:end -->' "$readme"; then
   awk -v tf="$tmp/table" '

@@ -1,4 +1,4 @@
-# Consumer examples (issue 4): a firmware project takes the flight runtime by
+# Consumer examples: a firmware project takes the flight runtime by
 # add_subdirectory or by find_package(starcal) after `cmake --install`.
 # Each way is proven by a ctest that configures, builds and runs the example.
 foreach(mode subdir package)

@@ -1,10 +1,10 @@
-# Firmware targets (issue 4). Added from the top-level CMakeLists.txt when
+# Firmware targets. Added from the top-level CMakeLists.txt when
 # STARCAL_BUILD_FIRMWARE_TESTS is on.
 #   bare metal (toolchains/cortex-m7.cmake, cortex-m3.cmake):
 #     firmware.golden           golden-vector test image under qemu-system-arm
 #     firmware.symbols.*        no heap / no unwinding symbols in the linked images
 #     firmware.correction_image the printf-free correction image runs and exits 0
-#   every cross build:          size probe object + size.table (README table)
+#   every cross build:          size probe object + size.table (the README table is current)
 #   host build:                 firmware.golden_up_to_date (regenerates golden/ and
 #                               compares), firmware.golden_host (golden test natively)
 
@@ -33,18 +33,6 @@ function(starcal_fw_executable name)
   target_compile_definitions(${name} PRIVATE ${STARCAL_FW_KINDS})
   target_compile_options(${name} PRIVATE ${STARCAL_FLIGHT_WARNINGS} -ffp-contract=off)
 endfunction()
-
-if(NOT STARCAL_HAVE_GOLDEN)
-  # Scaffold until the runtime and the golden data exist: proves the
-  # toolchain, the semihosting harness and the exit status end to end.
-  if(CMAKE_CROSSCOMPILING)
-    add_executable(starcal_fw_placeholder placeholder_test.cpp)
-    target_compile_options(starcal_fw_placeholder PRIVATE ${STARCAL_FLIGHT_WARNINGS})
-    add_test(NAME firmware.placeholder COMMAND starcal_fw_placeholder)
-    set_tests_properties(firmware.placeholder PROPERTIES
-      PASS_REGULAR_EXPRESSION "[1-9][0-9]* passed, 0 failed" TIMEOUT 60)
-  endif()
-endif()
 
 if(STARCAL_HAVE_GOLDEN AND STARCAL_BARE_METAL)
   starcal_fw_executable(starcal_fw_golden golden_test.cpp)
@@ -91,7 +79,11 @@ object=$<TARGET_OBJECTS:starcal_size_probe>
 entries=${entries}
 ")
   add_custom_target(starcal_size_probe_all ALL DEPENDS starcal_size_probe)
-  add_test(NAME size.table COMMAND sh ${PROJECT_SOURCE_DIR}/toolchains/size-table.sh ${CMAKE_BINARY_DIR}/..)
+  # Checks that the README's rows for this target are current; it never
+  # writes the README (the generator is the command `sh toolchains/size-table.sh`).
+  get_filename_component(preset_name ${CMAKE_BINARY_DIR} NAME)
+  add_test(NAME size.table
+    COMMAND sh ${PROJECT_SOURCE_DIR}/toolchains/size-table.sh --check ${preset_name} ${CMAKE_BINARY_DIR}/..)
   set_tests_properties(size.table PROPERTIES TIMEOUT 60)
 endif()
 

@@ -13,9 +13,9 @@
 //   f64   : |v - golden_f64|    <= 1e-12 per component (host double)
 //   f32   : v bit-identical to golden_f32, and angle error vs v_double <= 0.02 arcsec
 //   fixed : raw Q30 bit-identical to golden_fixed, angle error vs v_double <= 0.005 arcsec
-// (angle error: max(|ΔLx|, |ΔLy|) of SPEC §2)
+// (angle error: max(|ΔLx|, |ΔLy|) of the paper's eqs. 11-12)
 // where v_double is the host's double runtime on the SAME table (rvx..rvz)
-// (0.02″ / 0.005″: the runtime's documented bounds against double, issue 3;
+// (0.02″ / 0.005″: the runtime's documented bounds against double;
 // the f32/fixed tables' own quantisation is not part of that bound).
 // Bit identity of float needs IEEE-754 single arithmetic without fused
 // multiply-add contraction: every build of this code uses -ffp-contract=off
@@ -61,7 +61,7 @@ inline constexpr double kTolFixed = 0.005 * kArcsec;
 inline constexpr std::size_t kStars = sizeof(starcal_golden_stars_f64) / sizeof(starcal_golden_stars_f64[0]);
 
 /// Angle error of a against the double vector of g (double runtime, same
-/// table), as SPEC §2 defines it: max(|ΔLx|, |ΔLy|) with
+/// table), as the paper's eqs. 11-12 define it: max(|ΔLx|, |ΔLy|) with
 /// ΔLx = (Lc2 - Lr2)/Lr3, ΔLy = (Lc1 - Lr1)/Lr3.
 inline double dist3(double ax, double ay, double az, const starcal_golden_star& g) {
   (void)az;

@@ -1,5 +1,5 @@
 // Zero allocations in load, activate, verify, correct and batch correct
-// (issue 3): global operator new/delete are replaced and counted, and on
+//: global operator new/delete are replaced and counted, and on
 // glibc malloc/calloc/realloc/free too (glibc has no malloc hooks any more,
 // so the executable interposes them and forwards to __libc_*). Counting is
 // only armed inside the measured window.
@@ -11,7 +11,7 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "synthetic_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace {
 std::atomic<bool> g_armed{false};

@@ -10,7 +10,7 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "synthetic_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace sf = starcal::flight;
 namespace sc = starcal::common;

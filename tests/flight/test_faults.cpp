@@ -1,4 +1,4 @@
-// Flight faults (issue 7): what the runtime does with centroids it cannot
+// Flight faults: what the runtime does with centroids it cannot
 // trust, with RAM upsets of its active table, and with bad tables offered
 // while a good one is active. Tables come from test_faults_table.hpp (common/
 // primitives only: these tests also run under qemu-user on PowerPC/AArch64).
@@ -15,7 +15,7 @@
 #include "starcal/common/status.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "test_faults_table.hpp"
+#include "support/fault_table.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Concurrency faults (issue 7): a writer task offers bad tables (and, in the
+// Concurrency faults: a writer task offers bad tables (and, in the
 // second test, switches between two good ones) while a reader task keeps
 // correcting stars through TableStore::acquire(). The reader's answers are
 // compared, bit for bit, with references computed before the threads start.
@@ -15,8 +15,8 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "runtime_scalars.hpp"
-#include "test_faults_table.hpp"
+#include "support/runtime_scalars.hpp"
+#include "support/fault_table.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Bit identity across processors (issue 4): the golden tables written on
+// Bit identity across processors: the golden tables written on
 // x86-64 (tests/firmware/golden/, from `starcal fit` + `export-c`) load here
 // and give the same float and fixed-point results, bit for bit, as the
 // flight runtime gave on x86-64 (`starcal apply`); double agrees to 1e-12.
@@ -12,7 +12,7 @@
 #define STARCAL_GOLDEN_F64 1
 #define STARCAL_GOLDEN_F32 1
 #define STARCAL_GOLDEN_FIXED 1
-#include "../firmware/golden_checks.hpp"
+#include "firmware/golden_checks.hpp"
 
 namespace {
 

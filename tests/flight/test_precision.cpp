@@ -1,6 +1,6 @@
 // float within 0.02″ and fixed point within 0.005″ of double: the maximum
 // angle between star vectors over 10^6 random centroids on the detector
-// (issue 3). Each runtime is fed the centroid in its own scalar.
+//. Each runtime is fed the centroid in its own scalar.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,7 +8,7 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "synthetic_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace sf = starcal::flight;
 namespace sc = starcal::common;

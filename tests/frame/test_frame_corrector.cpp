@@ -16,8 +16,8 @@
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "../flight/runtime_scalars.hpp"
-#include "../flight/synthetic_table.hpp"
+#include "support/runtime_scalars.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace sf = starcal::flight;
 namespace sc = starcal::common;

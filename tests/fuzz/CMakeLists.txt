@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 7). Added from tests/CMakeLists.txt when
+# libFuzzer targets. Added from tests/CMakeLists.txt when
 # STARCAL_BUILD_FUZZ is ON; run by `cmake --workflow --preset fuzz`.
 #
 # Each target compiles the code under test into itself with

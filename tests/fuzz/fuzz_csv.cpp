@@ -1,4 +1,4 @@
-// libFuzzer target: the strict numeric CSV reader (SPEC §5) that `fit` and
+// libFuzzer target: the strict numeric CSV reader that `fit` and
 // `apply` use. Beyond "no crash, no sanitizer report", it checks what the
 // contract promises:
 //  - an accepted file yields finite values, one per required column per row,

@@ -1,12 +1,12 @@
 // Writes the seed corpus of fuzz_table (tests/corpus/table/) from the flight
 // tests' table builder: valid tables of each stored kind and a few shapes,
 // each prefixed by the fuzz input's mode byte (1 = re-seal the CRC).
-//   c++ -std=c++17 -Icommon/include -Iflight/include tests/fuzz/make_table_seeds.cpp -o /tmp/seeds
+//   c++ -std=c++17 -Icommon/include -Iflight/include -Itests tests/fuzz/make_table_seeds.cpp -o /tmp/seeds
 //   /tmp/seeds tests/corpus/table
 #include <cstdio>
 #include <string>
 
-#include "../flight/test_faults_table.hpp"
+#include "support/fault_table.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

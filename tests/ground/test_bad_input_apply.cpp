@@ -1,12 +1,12 @@
 // Bad-input matrix of `starcal apply`, `starcal inspect` and `starcal
-// export-c` (issue 7), one test per case, through the real CLI. The table is
+// export-c`, one test per case, through the real CLI. The table is
 // the fit of a small simulated campaign (test_bad_input_util.hpp), or one
 // crafted with the common/ primitives (tests/flight/test_faults_table.hpp)
 // when a case needs a table the fitter would never write.
 #include <cmath>
 
-#include "../flight/test_faults_table.hpp"
-#include "test_bad_input_util.hpp"
+#include "support/fault_table.hpp"
+#include "support/cli_contract.hpp"
 
 namespace {
 

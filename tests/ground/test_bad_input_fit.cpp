@@ -1,10 +1,10 @@
-// Bad-input matrix of `starcal fit` (issue 7), one test per case, through the
+// Bad-input matrix of `starcal fit`, one test per case, through the
 // real CLI. Inputs are made in a private temp folder from a small simulated
 // campaign. Each case ends in a correct result (the accepted variants give
 // the very same table as the plain file) or in exit != 0 with a message
 // naming the file, the line where there is one and the reason, and nothing
 // written (no table, report, plot folder or temporary).
-#include "test_bad_input_util.hpp"
+#include "support/cli_contract.hpp"
 
 namespace {
 

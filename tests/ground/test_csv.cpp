@@ -1,4 +1,4 @@
-// CSV reader (SPEC §5): accepted forms and every rejection names file:line: reason.
+// CSV reader: accepted forms and every rejection names file:line: reason.
 #include <gtest/gtest.h>
 
 #include <array>

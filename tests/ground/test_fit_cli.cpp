@@ -1,4 +1,4 @@
-// The `starcal` CLI contracts of issue 2 (SPEC §5-§6): simulate, fit, demo;
+// The `starcal` CLI contracts: simulate, fit, demo;
 // bad input → exit != 0, "file:line: reason", and no output file at all.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Alignment and interior orientation (seed §1.1).
+// Alignment and interior orientation (the paper's §1.1).
 #include <gtest/gtest.h>
 
 #include <cmath>

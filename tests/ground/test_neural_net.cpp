@@ -149,7 +149,7 @@ TEST(NeuralNet, RejectsBadShapesAndData) {
 
 // ---------------------------------------------------------------------------
 // In the fitted pipeline: the paper preset's validation set ranks the models
-// as seed Table 1 does: radial > polynomial > neural net ≳ zone division.
+// as the paper's Table 1 does: radial > polynomial > neural net ≳ zone division.
 // ---------------------------------------------------------------------------
 #include "starcal/ground/fit/calibration_fit.hpp"
 #include "starcal/ground/sim/simulator.hpp"

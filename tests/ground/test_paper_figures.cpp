@@ -1,9 +1,9 @@
-// What issue 2 must show on the default simulated sensor (validation set, not training).
+// The paper's figures that the fitter must reproduce on the default simulated sensor (validation set, not training).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "paper_fixture.hpp"
+#include "support/paper_fixture.hpp"
 #include <Eigen/Geometry>
 
 #include "starcal/ground/core/geometry.hpp"

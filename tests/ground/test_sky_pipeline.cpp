@@ -1,4 +1,4 @@
-// The sky test end to end on the paper's sensor (seed §2.2, Table 2): the
+// The sky test end to end on the paper's sensor (the paper's §2.2, Table 2): the
 // calibration campaign is simulated and fitted in-process, the table models
 // fly through the flight runtime, and the low-frequency attitude errors are
 // compared with the calibration estimate.

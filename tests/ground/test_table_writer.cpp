@@ -18,7 +18,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "paper_fixture.hpp"
+#include "support/paper_fixture.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"

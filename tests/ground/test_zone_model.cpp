@@ -1,9 +1,9 @@
-// The zone mesh (seed eq. 8) and the ground's reference evaluation.
+// The zone mesh (the paper's eq. 8) and the ground's reference evaluation.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "paper_fixture.hpp"
+#include "support/paper_fixture.hpp"
 #include "starcal/ground/models/polynomial_model.hpp"
 #include "starcal/ground/models/zone_model.hpp"
 

@@ -1,4 +1,4 @@
-# Header self-containment (issue 3): every common/ and flight/ header compiled
+# Header self-containment: every common/ and flight/ header compiled
 # ALONE, and all of them together, with g++ and with clang++, under the
 # flight flags (-std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra
 # -Wconversion -Wshadow -Werror). Each compiler is a ctest

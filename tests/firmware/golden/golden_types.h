@@ -8,7 +8,7 @@
 typedef struct {
   double x_px, y_px;   /* query centroid, as written in the query CSV */
   double cx_px, cy_px; /* x_px, y_px columns of `apply --scalar K` */
-  double vx, vy, vz;   /* unit star vector of `apply --scalar K` (seed eq. 10) */
+  double vx, vy, vz;   /* unit star vector of `apply --scalar K` (the paper's eq. 10) */
   unsigned status;     /* StarStatus bits (common/status.hpp) of `apply --scalar K` */
   double rvx, rvy, rvz; /* unit star vector of `apply --scalar f64`, same table */
 } starcal_golden_star;

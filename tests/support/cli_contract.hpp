@@ -1,5 +1,5 @@
-// Helpers of the bad-input matrix (issue 7): run the real `starcal` CLI on
-// inputs made in a private temp folder, and check the contract of SPEC §6:
+// Helpers of the bad-input matrix: run the real `starcal` CLI on
+// inputs made in a private temp folder, and check the bad-input contract:
 // exit 0 with a correct result, or exit != 0 with "file:line: reason" and no
 // output file at all (no partial file, no temporary left beside it).
 #pragma once

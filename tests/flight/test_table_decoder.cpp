@@ -1,8 +1,10 @@
+// decode_table() of every stored kind into every runtime scalar, and the
+// three runtimes agreeing on one star.
 #include <gtest/gtest.h>
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "synthetic_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace sf = starcal::flight;
 namespace sc = starcal::common;

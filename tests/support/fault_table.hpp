@@ -31,7 +31,7 @@ struct TableSpec {
   std::uint8_t flag_cell = 0xFF;  ///< index of one cell to flag (synthesised corner), 0xFF: none
 };
 
-// Q formats of a fixed-point table (any Q <= 31 is legal; these are generous).
+// Q formats of a fixed-point table (any Q up to common::kMaxQ is legal; these are generous).
 inline constexpr std::uint8_t kSpecQPx = 16, kSpecQCoef = 20, kSpecQInvScale = 30, kSpecQInvCell = 30,
                               kSpecQGuessLin = 30, kSpecQGuessOff = 16;
 
