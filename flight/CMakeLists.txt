@@ -36,7 +36,7 @@ target_compile_definitions(starcal_flight_c PUBLIC STARCAL_C_CAPACITY=${STARCAL_
 target_compile_options(starcal_flight_c PRIVATE -fno-exceptions -fno-rtti ${STARCAL_LIBRARY_WARNINGS})
 set_target_properties(starcal_flight_c PROPERTIES EXPORT_NAME flight_c)
 
-# ---- install / export (issue 4) ----
+# ---- install / export ----
 # `cmake --install` puts the flight and common headers under include/ and
 # starcalConfig.cmake, starcalConfigVersion.cmake and starcalTargets.cmake
 # under lib/cmake/starcal, so that a firmware project can say

@@ -223,7 +223,9 @@ NAME must be a C identifier of at most 47 characters that is no C or C++
 keyword, no standard macro or type (NULL, int, uint8_t, size_t, ...) and no
 reserved name (leading '_', '__').)";
 
-starcal::app::Registration reg{[](CLI::App& app) {
+}  // namespace
+
+void starcal::app::add_export_c_command(CLI::App& app) {
   auto* sub = app.add_subcommand("export-c", "Write a packed table as C: a header (and optionally a source file)");
   auto path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
@@ -254,6 +256,4 @@ starcal::app::Registration reg{[](CLI::App& app) {
     }
     export_c(*path, *out, *symbol, *source, p);
   });
-}};
-
-}  // namespace
+}

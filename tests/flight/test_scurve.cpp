@@ -17,8 +17,8 @@
 #include "starcal/common/table_scurve_block.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "runtime_scalars.hpp"
-#include "synthetic_table.hpp"
+#include "support/runtime_scalars.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace sf = starcal::flight;
 namespace sc = starcal::common;

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "test_bad_input_util.hpp"
+#include "support/cli_contract.hpp"
 
 #define starcal_golden_table_f32_IMPLEMENTATION  // this file holds the golden table's one definition here
-#include "../firmware/golden/table_f32.h"
+#include "firmware/golden/table_f32.h"
 
 namespace {
 
