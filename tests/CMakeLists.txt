@@ -79,3 +79,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(header_check)
 endif()
 # ---- end of flight runtime section ----
+
+# The README's two commands and their package lists (.ci/).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME ci.package_lists COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ci/check_ci.cmake)
+endif()
