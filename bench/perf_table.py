@@ -58,7 +58,7 @@ def table(s):
         row(f"`cv::undistortPoints` {n}-coef., 1024 per call, float", s["opencv_batch_ns"][coef].get("f32"))
         row(f"`cv::undistortPoints` {n}-coef., one per call", s["opencv_call_ns"][coef].get("f64"))
     row("naive eqs. 7–10 (`std::pow`, linear cell search), double", s["naive_ns"].get("f64"), None, acc_of("naive"))
-    row("BP neural network (seed Table 1), double", s["neural_net_ns"].get("f64"), None, acc_of("neural_net"))
+    row("BP neural network (the paper's Table 1), double", s["neural_net_ns"].get("f64"), None, acc_of("neural_net"))
     fl = s.get("flops_per_star", {})
     fb = s.get("floor_batch_ns", {})
     pk = s.get("peak_gflop_per_s", {})
@@ -79,7 +79,7 @@ def table(s):
 
 
 def targets(s):
-    out = ["| target (issue 5) | measured | required | met |", "|---|---:|---:|---|"]
+    out = ["| target | measured | required | met |", "|---|---:|---:|---|"]
     for t in s.get("targets", []):
         v = t["value"]
         shown = ("yes" if v else "no") if isinstance(v, bool) else fmt(v)

@@ -10,6 +10,11 @@ target_include_directories(starcal_ground PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(starcal_ground PUBLIC starcal::flight Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_features(starcal_ground PUBLIC cxx_std_20)
 target_compile_options(starcal_ground PRIVATE -Wall -Wextra)
+# The version a report records and `starcal --version` prints, given to the
+# one file that defines it (the others need not recompile when it changes).
+set(STARCAL_VERSION_SOURCES ${STARCAL_GROUND_SOURCES})
+list(FILTER STARCAL_VERSION_SOURCES INCLUDE REGEX "/report_trace\\.cpp$")
+set_source_files_properties(${STARCAL_VERSION_SOURCES} PROPERTIES COMPILE_DEFINITIONS "STARCAL_VERSION=\"${PROJECT_VERSION}\"")
 
 # Each ground/app/cmd_*.cpp registers one subcommand (see command.hpp).
 file(GLOB STARCAL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)

@@ -1,10 +1,11 @@
 // starcal apply --table T.bin IN.csv --out OUT.csv [--scalar f64|f32|fixed]
 // Corrects every centroid of IN.csv THROUGH THE FLIGHT RUNTIME (TableStore +
 // correct_star in the chosen scalar; default: the table's stored kind) and
-// writes x_px,y_px,vx,vy,vz,status, one row per input row, same order.
-// x_px, y_px echo the input centroid; status is the StarStatus bit set of
-// common/status.hpp (0 ok, 1 extrapolated, 2 flagged cell, 4 off detector,
-// 8 non-finite input, 16 no table).
+// writes one row per input row, same order: every input column as it was
+// (x_px, y_px stay the measured centroid), then
+// xc_px,yc_px,vx,vy,vz,status,status_names. xc/yc is the corrected centroid
+// x + Δ; status is the StarStatus bit set of common/status.hpp and
+// status_names its bit names joined by '|' ("ok" for 0).
 #include <charconv>
 #include <memory>
 #include <stdexcept>
@@ -18,6 +19,8 @@
 #include "starcal/flight/runtime.hpp"
 #include "starcal/ground/atomic_file.hpp"
 #include "starcal/ground/csv.hpp"
+#include "starcal/ground/csv_records.hpp"
+#include "starcal/ground/status_names.hpp"
 #include "starcal/ground/table_report.hpp"
 
 namespace {
@@ -32,10 +35,59 @@ void append_number(std::string& out, T v) {
   out.append(buf, r.ptr);
 }
 
+// The columns apply adds after the input's own, in this order. A column of
+// this list that the input already has is written in place (not repeated).
+constexpr std::string_view kAdded[] = {"xc_px", "yc_px", "vx", "vy", "vz", "status", "status_names"};
+constexpr std::size_t kAddedCount = sizeof kAdded / sizeof kAdded[0];
+
+struct StarText {
+  std::string fields[kAddedCount];
+};
+
+template <typename V, typename T>
+std::string number_text(T v) {
+  std::string s;
+  append_number(s, static_cast<V>(v));
+  return s;
+}
+
+template <typename Scalar>
+StarText correct(const auto& t, double x, double y) {
+  namespace sf = starcal::flight;
+  StarText o;
+  double c[5];
+  unsigned status = 0;
+  if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
+    const auto r = sf::correct_star(t, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
+    c[0] = sf::to_double(r.x_px);
+    c[1] = sf::to_double(r.y_px);
+    c[2] = sf::to_double(r.v.x);
+    c[3] = sf::to_double(r.v.y);
+    c[4] = sf::to_double(r.v.z);
+    status = r.status;
+  } else {
+    const auto r = sf::correct_star(t, static_cast<Scalar>(x), static_cast<Scalar>(y));
+    c[0] = static_cast<double>(r.x_px);
+    c[1] = static_cast<double>(r.y_px);
+    c[2] = static_cast<double>(r.v.x);
+    c[3] = static_cast<double>(r.v.y);
+    c[4] = static_cast<double>(r.v.z);
+    status = r.status;
+  }
+  for (int k = 0; k < 5; ++k) {
+    // float: the shortest float text, the value the runtime produced without spurious digits.
+    o.fields[k] = std::is_same_v<Scalar, float> ? number_text<float>(c[k]) : number_text<double>(c[k]);
+  }
+  o.fields[5] = std::to_string(status);
+  o.fields[6] = starcal::ground::star_status_names(static_cast<starcal::common::StarStatus>(status));
+  return o;
+}
+
 template <typename Scalar>
 std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table_path,
-                const starcal::ground::CsvColumns& csv) {
+                const starcal::ground::CsvRecords& rec, const starcal::ground::CsvColumns& csv) {
   namespace sf = starcal::flight;
+  using starcal::ground::csv_field;
   auto store = std::make_unique<sf::TableStore<Scalar, kCap, kCap>>();
   const TableStatus st = store->load_and_activate(bytes.data(), bytes.size());
   if (st != TableStatus::kOk) {
@@ -44,49 +96,32 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   }
   auto reader = store->acquire();
   const auto& t = *reader.table();
-  std::string out = "x_px,y_px,vx,vy,vz,status\n";
-  out.reserve(64 * csv.rows() + 32);
+  // Where each added column goes: an input column of the same name, or a new one at the end.
+  std::size_t in_place[kAddedCount];
+  std::string out;
+  for (std::size_t c = 0; c < rec.header.size(); ++c) out += (c ? "," : "") + csv_field(rec.header[c]);
+  for (std::size_t k = 0; k < kAddedCount; ++k) {
+    in_place[k] = rec.header.size();
+    for (std::size_t c = 0; c < rec.header.size(); ++c) {
+      if (rec.header[c] == kAdded[k]) in_place[k] = c;
+    }
+    if (in_place[k] == rec.header.size()) out += (out.empty() ? "" : ",") + std::string(kAdded[k]);
+  }
+  out += '\n';
+  out.reserve(out.size() + (96 + 16 * rec.header.size()) * csv.rows());
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    const double x = csv.columns[0][r];
-    const double y = csv.columns[1][r];
-    double v[3];
-    unsigned status = 0;
-    if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
-      const auto c = sf::correct_star(t, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
-      v[0] = sf::to_double(c.v.x);
-      v[1] = sf::to_double(c.v.y);
-      v[2] = sf::to_double(c.v.z);
-      status = c.status;
-    } else {
-      const auto c = sf::correct_star(t, static_cast<Scalar>(x), static_cast<Scalar>(y));
-      v[0] = static_cast<double>(c.v.x);
-      v[1] = static_cast<double>(c.v.y);
-      v[2] = static_cast<double>(c.v.z);
-      status = c.status;
-      if constexpr (std::is_same_v<Scalar, float>) {
-        // Shortest float text: the value the runtime produced, no spurious digits.
-        append_number(out, x);
-        out += ',';
-        append_number(out, y);
-        for (int k = 0; k < 3; ++k) {
-          out += ',';
-          append_number(out, static_cast<float>(v[k]));
-        }
-        out += ',';
-        append_number(out, status);
-        out += '\n';
-        continue;
+    StarText s = correct<Scalar>(t, csv.columns[0][r], csv.columns[1][r]);
+    std::vector<std::string> row = rec.rows[r];
+    std::string tail;
+    for (std::size_t k = 0; k < kAddedCount; ++k) {
+      if (in_place[k] < row.size()) {
+        row[in_place[k]] = std::move(s.fields[k]);
+      } else {
+        tail += ',' + s.fields[k];
       }
     }
-    append_number(out, x);
-    out += ',';
-    append_number(out, y);
-    for (int k = 0; k < 3; ++k) {
-      out += ',';
-      append_number(out, v[k]);
-    }
-    out += ',';
-    append_number(out, status);
+    for (std::size_t c = 0; c < row.size(); ++c) out += (c ? "," : "") + csv_field(row[c]);
+    out += row.empty() && !tail.empty() ? tail.substr(1) : tail;
     out += '\n';
   }
   return out;
@@ -99,8 +134,8 @@ static starcal::app::Registration reg{[](CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto scalar = std::make_shared<std::string>();
   sub->add_option("--table", *table, "packed coefficient table (from fit)")->required();
-  sub->add_option("input", *input, "CSV with x_px,y_px columns")->required();
-  sub->add_option("--out", *out, "output CSV: x_px,y_px,vx,vy,vz,status")->required();
+  sub->add_option("input", *input, "CSV with x_px,y_px columns (other columns are copied to the output)")->required();
+  sub->add_option("--out", *out, "output CSV: the input columns, then xc_px,yc_px,vx,vy,vz,status,status_names")->required();
   sub->add_option("--scalar", *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
   sub->callback([=] {
     const auto bytes = starcal::ground::read_table_file(*table);
@@ -116,12 +151,13 @@ static starcal::app::Registration reg{[](CLI::App& app) {
       kind = *k;
     }
     const std::string_view cols[] = {"x_px", "y_px"};
-    const auto csv = starcal::ground::read_numeric_csv(*input, cols);
+    const auto rec = starcal::ground::read_csv_records(*input);
+    const auto csv = starcal::ground::numeric_columns(rec, cols);
     std::string text;
     switch (kind) {
-      case starcal::common::ScalarKind::kF64: text = run<double>(bytes, *table, csv); break;
-      case starcal::common::ScalarKind::kF32: text = run<float>(bytes, *table, csv); break;
-      case starcal::common::ScalarKind::kFixed: text = run<starcal::flight::FixedPx>(bytes, *table, csv); break;
+      case starcal::common::ScalarKind::kF64: text = run<double>(bytes, *table, rec, csv); break;
+      case starcal::common::ScalarKind::kF32: text = run<float>(bytes, *table, rec, csv); break;
+      case starcal::common::ScalarKind::kFixed: text = run<starcal::flight::FixedPx>(bytes, *table, rec, csv); break;
     }
     starcal::ground::write_file_atomically(*out, std::string_view(text));
   });

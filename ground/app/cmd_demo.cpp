@@ -42,9 +42,10 @@ void run(const std::string& out_dir) {
   o.table = dir / "table.bin";
   o.report = dir / "report.json";
   o.plots = dir / "plots";
+  o.command_line = starcal::app::invocation();
   const FitCommandResult r = run_fit_command(o);
   std::cout << r.summary << "\n";
-  std::printf("Table 1 (seed): calibration residual, 3 sigma, arcsec, on the %s (%zu points)\n",
+  std::printf("Table 1 of the paper: calibration residual, 3 sigma, arcsec, on the %s (%zu points)\n",
               r.fit.validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation",
               r.fit.validation_points.size());
   std::printf("%-34s %16s %16s\n", "Calibration method", "paper x / y", "starcal x / y");

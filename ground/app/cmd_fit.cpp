@@ -4,8 +4,10 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "starcal/ground/fit_command.hpp"
 
 namespace {
@@ -15,13 +17,31 @@ struct FitArgs {
   double core_deg = 3.0;
   int stars = 18;
   int width = 1024, height = 1024;
+  std::string methods, export_opencv;
+  bool quiet = false;
 };
+
+std::vector<std::string> split_methods(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    std::size_t comma = list.find(',', start);
+    if (comma == std::string::npos) comma = list.size();
+    std::string name = list.substr(start, comma - start);
+    while (!name.empty() && name.front() == ' ') name.erase(name.begin());
+    while (!name.empty() && name.back() == ' ') name.pop_back();
+    if (name.empty()) throw starcal::app::CommandError("fit: --methods: empty name in '" + list + "'");
+    out.push_back(std::move(name));
+    start = comma + 1;
+  }
+  return out;
+}
 
 starcal::app::Registration reg{[](CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
   auto* sub = app.add_subcommand("fit", "Fit a turntable campaign: alignment, pinhole, polynomial, zone mesh; write table, report, plots");
   sub->add_option("campaign", a->campaign, "campaign CSV (azimuth_deg,elevation_deg,x_px,y_px; one row per frame)")->required();
-  sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: leave-one-node-out cross-validation");
+  sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: cross-validation (leave one node out; 10 folds for the neural net), pessimistic for zone division");
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--report", a->report, "output report JSON")->required();
   sub->add_option("--scalar", a->scalar, "table scalar: f64, f32 or fixed")->check(CLI::IsMember({"f64", "f32", "fixed"}))->capture_default_str();
@@ -30,6 +50,13 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--plots", a->plots, "plot folder (default: <report without .json>-plots)");
   sub->add_option("--detector-width", a->width, "detector width, px")->capture_default_str();
   sub->add_option("--detector-height", a->height, "detector height, px")->capture_default_str();
+  sub->add_option("--methods", a->methods,
+                  "models to compare, comma-separated: zone and polynomial always run; radial and neural_net on request "
+                  "(default: all)");
+  sub->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  sub->add_option("--export-opencv", a->export_opencv,
+                  "also write OpenCV's 14-coefficient camera model (FileStorage YAML), fitted to the same nodes; "
+                  "its figures are methods.opencv14 of the report");
   sub->callback([a] {
     starcal::ground::FitCommandOptions o;
     o.campaign = a->campaign;
@@ -38,15 +65,22 @@ starcal::app::Registration reg{[](CLI::App& app) {
     o.report = a->report;
     o.plots = a->plots;
     o.scalar = a->scalar;
+    o.command_line = starcal::app::invocation();
+    o.export_opencv = a->export_opencv;
     o.fit.core_half_deg = a->core_deg;
     o.fit.stars = a->stars;
     o.fit.detector_width_px = a->width;
     o.fit.detector_height_px = a->height;
+    if (!a->methods.empty()) o.fit.methods = split_methods(a->methods);
+    auto progress = std::make_shared<starcal::app::ProgressLine>("starcal fit");
+    if (!a->quiet) o.fit.progress = [progress](std::string_view s, std::size_t d, std::size_t t) { (*progress)(s, d, t); };
     if (!(a->core_deg > 0.0)) throw starcal::app::CommandError("fit: --core-deg must be positive");
     if (a->stars < 1) throw starcal::app::CommandError("fit: --stars must be at least 1");
     const auto r = starcal::ground::run_fit_command(o);
     std::cout << r.summary;
-    std::cout << "wrote " << a->table << ", " << a->report << " and " << (r.written.size() - 2) << " plots\n";
+    const std::size_t extra = a->export_opencv.empty() ? 2 : 3;
+    std::cout << "wrote " << a->table << ", " << a->report << (extra == 3 ? ", " + a->export_opencv : std::string())
+              << " and " << (r.written.size() - extra) << " plot files\n";
   });
 }};
 

@@ -102,7 +102,7 @@ void run(const SkyArgs& a) {
 starcal::app::Registration reg{[](CLI::App& app) {
   auto args = std::make_shared<SkyArgs>();
   auto* sub = app.add_subcommand(
-      "sky", "Sky test (seed 2.2): calibrate the simulated sensor, then measure each model's low-frequency attitude "
+      "sky", "Sky test (the paper's §2.2): calibrate the simulated sensor, then measure each model's low-frequency attitude "
              "error under a drifting sky and compare it with the calibration estimate");
   sub->add_option("--report", args->report, "write the sky report JSON here");
   sub->add_option("--plots", args->plots, "write the SVG pictures (star trails, attitude error) into this folder");

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace starcal::app {
@@ -16,6 +17,12 @@ using CommandSetup = std::function<void(CLI::App&)>;
 inline std::vector<CommandSetup>& command_registry() {
   static std::vector<CommandSetup> registry;
   return registry;
+}
+
+/// The command line as given to main() (recorded in reports).
+inline std::vector<std::string>& invocation() {
+  static std::vector<std::string> args;
+  return args;
 }
 
 struct Registration {

@@ -4,11 +4,15 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
+
+#include "starcal/ground/report_trace.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"starcal: net zone-division star tracker calibration (Jin He et al. 2017)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "starcal 0.1.0");
+  app.set_version_flag("--version", "starcal " + std::string(starcal::ground::starcal_version()));
+  starcal::app::invocation().assign(argv, argv + argc);
   for (const auto& setup : starcal::app::command_registry()) setup(app);
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "starcal/ground/geometry.hpp"
+#include "starcal/ground/opencv_camera.hpp"
 #include "starcal/ground/standard_models.hpp"
 
 namespace starcal::ground {
@@ -22,6 +23,65 @@ const DistortionModel* CalibrationFit::fitted(std::string_view name) const {
   }
   return nullptr;
 }
+
+namespace {
+
+std::vector<std::shared_ptr<const ModelFitter>> selected_fitters(const std::vector<std::string>& names) {
+  std::vector<std::shared_ptr<const ModelFitter>> all = model_fitters();
+  for (const auto& name : names) {
+    bool known = false;
+    for (const auto& f : all) known = known || f->name() == name;
+    if (!known) {
+      std::string list;
+      for (const auto& f : all) list += (list.empty() ? "" : ", ") + std::string(f->name());
+      throw std::invalid_argument("fit: --methods: unknown method '" + name + "' (known: " + list + ")");
+    }
+  }
+  std::vector<std::shared_ptr<const ModelFitter>> out;
+  for (auto& f : all) {
+    bool wanted = names.empty() || f->name() == "zone" || f->name() == "polynomial";
+    for (const auto& name : names) wanted = wanted || f->name() == name;
+    if (wanted) out.push_back(std::move(f));
+  }
+  return out;
+}
+
+// Validation errors at the present nodes of `field` (in their order), each
+// from a model fitted without it: one refit per node (folds = 0), or one per
+// fold of interleaved nodes (node p in fold p mod folds).
+std::vector<Eigen::Vector2d> cross_validate(const ModelFitter& fitter, const ResidualField& field, const Intrinsics& in,
+                                            const Alignment& al, int& folds,
+                                            const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<std::size_t> present;
+  for (std::size_t i = 0; i < field.nodes.size(); ++i) {
+    if (field.nodes[i].present) present.push_back(i);
+  }
+  const std::size_t n = present.size();
+  const int asked = fitter.cross_validation_folds();
+  const std::size_t k = asked <= 0 ? n : std::min<std::size_t>(static_cast<std::size_t>(asked), n);
+  folds = asked <= 0 || k == n ? 0 : static_cast<int>(k);
+  std::vector<Eigen::Vector2d> errors(n, Eigen::Vector2d::Zero());
+  ResidualField loo = field;
+  for (std::size_t fold = 0; fold < k; ++fold) {
+    progress(fold, k);
+    std::vector<EvalPoint> held;
+    for (std::size_t p = fold; p < n; p += k) {
+      auto& node = loo.nodes[present[p]];
+      node.present = false;
+      held.push_back({node.azimuth_deg, node.elevation_deg, node.x_px, node.y_px});
+    }
+    const auto model = fitter.fit(loo);
+    const auto e = angle_errors(*model, in, al, held);
+    for (std::size_t p = fold, q = 0; p < n; p += k, ++q) {
+      errors[p] = e[q];
+      loo.nodes[present[p]].present = true;
+    }
+  }
+  progress(k, k);
+  return errors;
+}
+
+}  // namespace
 
 CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<TurntablePoint>* validation,
                                const FitOptions& opt) {
@@ -56,13 +116,15 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
     if (n.present) fit.train_points.push_back({n.azimuth_deg, n.elevation_deg, n.x_px, n.y_px});
   }
   // Every model on all nodes.
-  std::vector<std::shared_ptr<const ModelFitter>> fitters;
-  for (auto& f : model_fitters()) {
-    bool wanted = opt.methods.empty();
-    for (const auto& name : opt.methods) wanted = wanted || f->name() == name;
-    if (wanted) fitters.push_back(std::move(f));
+  std::vector<std::shared_ptr<const ModelFitter>> fitters = selected_fitters(opt.methods);
+  if (opt.opencv14) fitters.push_back(std::make_shared<OpenCvFitter>(opt.detector_width_px, opt.detector_height_px));
+  const auto progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
+    if (opt.progress) opt.progress(stage, done, total);
+  };
+  for (std::size_t k = 0; k < fitters.size(); ++k) {
+    progress("fit " + std::string(fitters[k]->name()), k, fitters.size());
+    fit.models.push_back(fitters[k]->fit(fit.field));
   }
-  for (const auto& f : fitters) fit.models.push_back(f->fit(fit.field));
   fit.model = fit_zone_model(fit.field, &fit.mesh_build);
   fit.model.detector_width_px = opt.detector_width_px;
   fit.model.detector_height_px = opt.detector_height_px;
@@ -86,17 +148,11 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
   } else {
     fit.validation_kind = "cross_validation";
     fit.validation_points = fit.train_points;
-    for (auto& m : fit.methods) m.validation_errors.reserve(fit.validation_points.size());
-    ResidualField loo = fit.field;
-    for (auto& node : loo.nodes) {
-      if (!node.present) continue;
-      node.present = false;
-      const EvalPoint p{node.azimuth_deg, node.elevation_deg, node.x_px, node.y_px};
-      for (std::size_t k = 0; k < fitters.size(); ++k) {
-        const auto model = fitters[k]->fit(loo);
-        fit.methods[k].validation_errors.push_back(angle_errors(*model, in, al, std::span<const EvalPoint>(&p, 1)).front());
-      }
-      node.present = true;
+    for (std::size_t k = 0; k < fitters.size(); ++k) {
+      fit.methods[k].validation_errors = cross_validate(*fitters[k], fit.field, in, al, fit.methods[k].cross_validation_folds,
+                                                        [&](std::size_t done, std::size_t total) {
+                                                          progress("cross-validate " + fit.methods[k].name, done, total);
+                                                        });
     }
   }
   for (auto& m : fit.methods) m.validation = three_sigma(m.validation_errors);

@@ -5,6 +5,7 @@
 
 #include "starcal/ground/atomic_file.hpp"
 #include "starcal/ground/fit_report.hpp"
+#include "starcal/ground/opencv_camera.hpp"
 #include "starcal/ground/table_writer.hpp"
 
 namespace starcal::ground {
@@ -34,7 +35,15 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   const Campaign campaign = read_campaign_csv(o.campaign, o.campaign_options);
   std::vector<TurntablePoint> validation;
   if (!o.validation.empty()) validation = read_validation_csv(o.validation, o.campaign_options.angle_tolerance_deg);
-  r.fit = fit_calibration(campaign, o.validation.empty() ? nullptr : &validation, o.fit);
+  FitOptions fo = o.fit;
+  fo.opencv14 = fo.opencv14 || !o.export_opencv.empty();
+  r.fit = fit_calibration(campaign, o.validation.empty() ? nullptr : &validation, fo);
+  std::string opencv_yaml;
+  if (!o.export_opencv.empty()) {
+    const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"));
+    if (cv == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
+    opencv_yaml = opencv_camera_yaml(cv->camera());
+  }
   std::vector<std::uint8_t> table;
   try {
     table = pack_table(r.fit.model, kind);
@@ -49,13 +58,20 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   ctx.scalar = o.scalar;
   ctx.table_bytes = table.size();
   ctx.plots_dir = plots_dir.string();
+  ctx.opencv_path = o.export_opencv.string();
+  ctx.command_line = o.command_line;
+  ctx.table_data = table;
+  ctx.inputs.push_back(input_file_facts(o.campaign));
+  if (!o.validation.empty()) ctx.inputs.push_back(input_file_facts(o.validation));
   r.report = fit_report_json(r.fit, ctx);
   const std::string report_text = r.report.dump(2) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
-  for (const auto& out : {o.table, o.report}) {
+  std::vector<std::filesystem::path> outputs{o.table, o.report};
+  if (!o.export_opencv.empty()) outputs.push_back(o.export_opencv);
+  for (const auto& out : outputs) {
     const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
     std::error_code ec;
     if (!std::filesystem::is_directory(parent, ec)) {
@@ -83,6 +99,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
       if (ec) throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder: " + ec.message());
     }
     for (const auto& [name, svg] : plots) out.stage(plots_dir / name, svg);
+    if (!o.export_opencv.empty()) out.stage(o.export_opencv, opencv_yaml);
     out.stage(o.report, report_text);
     r.written = out.commit();
   } catch (...) {

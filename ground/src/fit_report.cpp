@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "starcal/ground/geometry.hpp"
+#include "starcal/ground/opencv_camera.hpp"
 #include "starcal/ground/svg_plot.hpp"
 
 namespace starcal::ground {
@@ -28,7 +29,14 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   const auto& io = fit.interior;
   const auto& c = fit.campaign;
   nlohmann::json j;
-  j["generator"] = "starcal fit 0.1.0";
+  j["schema_version"] = kReportSchemaVersion;
+  j["starcal_version"] = std::string(starcal_version());
+  j["generator"] = "starcal fit " + std::string(starcal_version());
+  j["command_line"] = ctx.command_line;
+  j["created_utc"] = ctx.created_utc.empty() ? utc_now_iso8601() : ctx.created_utc;
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& f : ctx.inputs) inputs.push_back(to_json(f));
+  j["inputs"] = inputs;
   j["input"] = {{"campaign", ctx.campaign_path}, {"validation", ctx.validation_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.validation_path)}};
   j["detector"] = {{"width_px", fit.model.detector_width_px}, {"height_px", fit.model.detector_height_px}};
   j["intrinsics"] = {{"f_px", io.intrinsics.f_px}, {"x0_px", io.intrinsics.x0_px}, {"y0_px", io.intrinsics.y0_px}};
@@ -106,6 +114,9 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   for (const auto& mr : fit.methods) {
     nlohmann::json v = figures(mr.validation);
     v["kind"] = fit.validation_kind;
+    if (fit.validation_kind == "cross_validation") {
+      v["scheme"] = mr.cross_validation_folds > 0 ? std::to_string(mr.cross_validation_folds) + "_fold" : "leave_one_node_out";
+    }
     methods[mr.name] = {{"description", mr.description}, {"train", figures(mr.train)}, {"validation", v}};
   }
   j["methods"] = methods;
@@ -114,8 +125,10 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                      {"extrapolated_points", fit.validation_extrapolated}};
   if (fit.validation_kind == "cross_validation") {
     j["validation"]["note"] =
-        "leave-one-node-out: each model refitted without the node (alignment kept), evaluated on it; the zone model "
-        "then synthesises that node from its polynomial, so its figure is close to the polynomial's (pessimistic)";
+        "no validation set: each model refitted without the nodes it is evaluated on (alignment kept): one node at a "
+        "time (leave_one_node_out), or k folds of interleaved nodes for the neural net (methods.*.validation.scheme); "
+        "the zone model then synthesises the left-out node from its polynomial, so its figure is close to the "
+        "polynomial's and pessimistic: pass a validation set for the zone model's accuracy";
   } else {
     j["validation"]["source"] = ctx.validation_path;
   }
@@ -129,8 +142,21 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                             {"y_3sigma_arcsec", fit.attitude_y_3sigma_arcsec},
                             {"method", "zone"}, {"from", fit.validation_kind},
                             {"definition", "single-star 3 sigma / sqrt(stars) (seed section 1.3)"}};
-  j["table"] = {{"path", ctx.table_path}, {"scalar", ctx.scalar}, {"bytes", ctx.table_bytes}};
+  if (!ctx.table_data.empty()) {
+    j["table"] = table_facts_json(ctx.table_path, ctx.table_data);
+  } else {
+    j["table"] = {{"path", ctx.table_path}, {"scalar", ctx.scalar}, {"bytes", ctx.table_bytes}};
+  }
   j["plots_dir"] = ctx.plots_dir;
+  if (const auto* cv = dynamic_cast<const OpenCvDistortion*>(fit.fitted("opencv14"))) {
+    const OpenCvCamera& c = cv->camera();
+    j["opencv_camera"] = {{"path", ctx.opencv_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.opencv_path)},
+                          {"coefficients", c.coefficients},
+                          {"fx_px", c.fx}, {"fy_px", c.fy}, {"cx_px", c.cx}, {"cy_px", c.cy},
+                          {"distortion", c.dist},
+                          {"train_rms_px", c.train_rms_px},
+                          {"lm_iterations", c.lm_iterations}};
+  }
   return j;
 }
 
@@ -165,10 +191,17 @@ std::string fit_summary_text(const CalibrationFit& fit) {
   std::snprintf(b, sizeof b, "%-12s %18s %18s   (3 sigma, arcsec, x/y; validation = %s)\n", "method", "train", "validation",
                 fit.validation_kind.c_str());
   o += b;
+  const bool cv = fit.validation_kind == "cross_validation";
   for (const auto& m : fit.methods) {
-    std::snprintf(b, sizeof b, "%-12s %8.2f / %-8.2f %8.2f / %-8.2f\n", m.name.c_str(), m.train.x_3sigma_arcsec,
-                  m.train.y_3sigma_arcsec, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec);
+    const std::string scheme = !cv ? "" : m.cross_validation_folds > 0 ? "  " + std::to_string(m.cross_validation_folds) + "-fold" : "  leave-one-out";
+    std::snprintf(b, sizeof b, "%-12s %8.2f / %-8.2f %8.2f / %-8.2f%s\n", m.name.c_str(), m.train.x_3sigma_arcsec,
+                  m.train.y_3sigma_arcsec, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec, scheme.c_str());
     o += b;
+  }
+  if (cv) {
+    o += "  no validation set: the validation column is cross-validation (leave-one-out unless marked k-fold);\n"
+         "  it is pessimistic for zone division (a left-out node is rebuilt from the polynomial), so it ranks zone\n"
+         "  below what a validation set shows: pass --validation for the zone model's accuracy\n";
   }
   std::snprintf(b, sizeof b, "boundary jump 3 sigma %.4f arcsec (max %.4f); attitude estimate (N = %d) %.2f / %.2f arcsec\n",
                 fit.jump.three_sigma_arcsec, fit.jump.max_arcsec, fit.stars, fit.attitude_x_3sigma_arcsec, fit.attitude_y_3sigma_arcsec);
@@ -176,10 +209,61 @@ std::string fit_summary_text(const CalibrationFit& fit) {
   return o;
 }
 
+namespace {
+
+std::string csv_num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+void mesh_lines(SvgPlot& p, const ZoneMesh& m) {
+  for (int j = 0; j < m.ny; ++j) {
+    for (int i = 0; i < m.nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j * m.nx + i);
+      if (i + 1 < m.nx) p.line(m.node_x[k], m.node_y[k], m.node_x[k + 1], m.node_y[k + 1], "#ddd");
+      if (j + 1 < m.ny) p.line(m.node_x[k], m.node_y[k], m.node_x[k + static_cast<std::size_t>(m.nx)], m.node_y[k + static_cast<std::size_t>(m.nx)], "#ddd");
+    }
+  }
+}
+
+// The residual field Δ = ideal − actual at the nodes, before any correction:
+// what every model is fitted to.
+void distortion_plot(const CalibrationFit& fit, std::map<std::string, std::string>& out) {
+  const double w = fit.model.detector_width_px, h = fit.model.detector_height_px;
+  double dmax = 0.0;
+  for (const auto& n : fit.field.nodes) {
+    if (n.present) dmax = std::max(dmax, std::hypot(n.dx_px, n.dy_px));
+  }
+  // Longest arrow about one cell across.
+  const double cell = w / std::max(2, fit.campaign.n_az());
+  const double scale = dmax > 0.0 ? std::pow(10.0, std::floor(std::log10(cell / dmax))) : 1.0;
+  SvgPlot p(760, 800, "distortion before correction: residual of the pinhole fit at the nodes");
+  char b[200];
+  std::snprintf(b, sizeof b, "arrows = ideal - measured centroid (the correction to add), px x %.0f; largest %.3f px", scale, dmax);
+  p.note(b);
+  p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
+  mesh_lines(p, fit.model.mesh);
+  std::string csv = "azimuth_deg,elevation_deg,x_px,y_px,dx_px,dy_px\n";
+  for (const auto& n : fit.field.nodes) {
+    if (!n.present) continue;
+    p.arrow(n.x_px, n.y_px, n.dx_px * scale, n.dy_px * scale, "#bf5f1f");
+    csv += csv_num(n.azimuth_deg) + "," + csv_num(n.elevation_deg) + "," + csv_num(n.x_px) + "," + csv_num(n.y_px) + "," +
+           csv_num(n.dx_px) + "," + csv_num(n.dy_px) + "\n";
+  }
+  p.legend("node residual (x" + csv_num(scale) + ")", "#bf5f1f");
+  p.legend("node mesh", "#ddd");
+  out["distortion.svg"] = p.str();
+  out["distortion.csv"] = csv;
+}
+
+}  // namespace
+
 std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
   std::map<std::string, std::string> out;
   const auto& in = fit.interior.intrinsics;
   const double w = fit.model.detector_width_px, h = fit.model.detector_height_px;
+  distortion_plot(fit, out);
   for (const auto& mr : fit.methods) {
     const DistortionModel* model = fit.fitted(mr.name);
     if (model == nullptr) continue;
@@ -193,32 +277,34 @@ std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
     p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
     // Mesh lines for orientation.
     const auto& m = fit.model.mesh;
-    for (int j = 0; j < m.ny; ++j) {
-      for (int i = 0; i < m.nx; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j * m.nx + i);
-        if (i + 1 < m.nx) p.line(m.node_x[k], m.node_y[k], m.node_x[k + 1], m.node_y[k + 1], "#ddd");
-        if (j + 1 < m.ny) p.line(m.node_x[k], m.node_y[k], m.node_x[k + static_cast<std::size_t>(m.nx)], m.node_y[k + static_cast<std::size_t>(m.nx)], "#ddd");
-        p.dot(m.node_x[k], m.node_y[k], m.node_synthesized[k] ? 3.5 : 1.5, m.node_synthesized[k] ? "#d00" : "#888");
-      }
+    mesh_lines(p, m);
+    for (std::size_t k = 0; k < m.node_x.size(); ++k) {
+      p.dot(m.node_x[k], m.node_y[k], m.node_synthesized[k] ? 3.5 : 1.5, m.node_synthesized[k] ? "#d00" : "#888");
     }
     // The error in pixels: the angle errors times f (ΔLy moves along x, ΔLx along y).
     const auto& pts = fit.validation_points;
+    std::string csv = "azimuth_deg,elevation_deg,x_px,y_px,error_x_arcsec,error_y_arcsec,error_x_px,error_y_px\n";
     for (std::size_t k = 0; k < pts.size() && k < mr.validation_errors.size(); ++k) {
       const Eigen::Vector2d e = mr.validation_errors[k] * in.f_px;
       p.arrow(pts[k].x_px, pts[k].y_px, -e.y() * scale, -e.x() * scale, "#1f5fbf");
+      csv += csv_num(pts[k].azimuth_deg) + "," + csv_num(pts[k].elevation_deg) + "," + csv_num(pts[k].x_px) + "," +
+             csv_num(pts[k].y_px) + "," + csv_num(mr.validation_errors[k].x() * kArcsecPerRad) + "," +
+             csv_num(mr.validation_errors[k].y() * kArcsecPerRad) + "," + csv_num(-e.y()) + "," + csv_num(-e.x()) + "\n";
     }
     p.line(20, h - 30, 20 + 0.05 * scale, h - 30, "#000", 2.0);
     p.text(20, h - 40, "0.05 px", 10);
-    p.legend("validation point error (x1000)", "#1f5fbf");
+    p.legend(fit.validation_kind == "validation_set" ? "validation point error (x1000)" : "cross-validated node error (x1000)", "#1f5fbf");
     p.legend("node mesh", "#ddd");
+    p.legend("node", "#888");
     p.legend("synthesised node", "#d00");
     out[mr.name + "-residuals.svg"] = p.str();
+    out[mr.name + "-residuals.csv"] = csv;
   }
   {
     const auto& s = fit.jump.samples;
     double ymax = 0.0;
     for (const auto& q : s) ymax = std::max(ymax, q.jump_arcsec);
-    SvgPlot p(900, 420, "boundary jump along interior cell edges (seed Fig. 4)");
+    SvgPlot p(900, 420, "boundary jump along interior cell edges (cf. the paper's Fig. 4)");
     char b[200];
     std::snprintf(b, sizeof b, "3 x RMS = %.4f arcsec (paper: 0.144), max %.4f arcsec, %zu edges", fit.jump.three_sigma_arcsec,
                   fit.jump.max_arcsec, fit.jump.edges);
@@ -232,6 +318,12 @@ std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
     p.legend("jump at sample", "#bf1f1f");
     p.legend("3 x RMS", "#1f5fbf");
     out["boundary-jump.svg"] = p.str();
+    std::string csv = "sample,edge,x_px,y_px,jump_arcsec\n";
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      csv += std::to_string(k) + "," + std::to_string(s[k].edge) + "," + csv_num(s[k].x_px) + "," + csv_num(s[k].y_px) + "," +
+             csv_num(s[k].jump_arcsec) + "\n";
+    }
+    out["boundary-jump.csv"] = csv;
   }
   return out;
 }

@@ -23,7 +23,7 @@ std::string fmt(const char* f, double a, double b = 0.0) {
 
 std::string trails_svg(const SkyPipelineResult& r) {
   const int w = r.sim.sensor.width_px, h = r.sim.sensor.height_px;
-  SvgPlot p(760, 800, "Sky test: star trails over the detector (cf. seed Fig. 5a)");
+  SvgPlot p(760, 800, "Sky test: star trails over the detector (cf. the paper's Fig. 5a)");
   p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px)", true);
   p.note(fmt("%.0f frames at %.2f s; ", r.options.sky.frames, r.options.sky.period_s) +
          fmt("sky drift %.4f deg/s (%.0f deg over the run); ", r.options.sky.drift_rate_deg_per_s,
@@ -76,7 +76,7 @@ std::string attitude_svg(const SkyPipelineResult& r, std::size_t model, bool x_a
   lim = std::ceil(lim * 1.05 + 0.1);
   const char axis = x_axis ? 'x' : 'y';
   SvgPlot p(900, 420, std::string("Sky test: attitude error about the sensor ") + axis + " axis, " + m.name +
-                          " model (cf. seed Fig. 6)");
+                          " model (cf. the paper's Fig. 6)");
   const double t_end = r.sky.time_s.empty() ? 1.0 : r.sky.time_s.back();
   p.set_axes(0.0, t_end, -lim, lim, "time (s)", std::string("attitude error ") + axis + " (arcsec)");
   p.note(fmt("total 3 sigma %.2f arcsec; low-frequency (trend) 3 sigma %.2f arcsec; ",

@@ -1,6 +1,7 @@
 #include "starcal/ground/svg_plot.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 
 namespace starcal::ground {
@@ -69,23 +70,55 @@ double SvgPlot::py(double y) const {
   return y_down_ ? kTop + f * (h_ - kTop - kBottom) : h_ - kBottom - f * (h_ - kTop - kBottom);
 }
 
+void SvgPlot::used(std::string_view c) {
+  for (const auto& d : drawn_colours_) {
+    if (d == c) return;
+  }
+  drawn_colours_.emplace_back(c);
+}
+
 void SvgPlot::line(double x1, double y1, double x2, double y2, std::string_view c, double wd) {
+  used(c);
   body_ += "<line x1=\"" + num(px(x1)) + "\" y1=\"" + num(py(y1)) + "\" x2=\"" + num(px(x2)) + "\" y2=\"" + num(py(y2)) +
            "\" stroke=\"" + std::string(c) + "\" stroke-width=\"" + num(wd) + "\"/>\n";
 }
 
 void SvgPlot::polyline(const std::vector<std::pair<double, double>>& pts, std::string_view c, double wd) {
+  if (!pts.empty()) used(c);
   body_ += "<polyline fill=\"none\" stroke=\"" + std::string(c) + "\" stroke-width=\"" + num(wd) + "\" points=\"";
   for (const auto& [x, y] : pts) body_ += num(px(x)) + "," + num(py(y)) + " ";
   body_ += "\"/>\n";
 }
 
 void SvgPlot::arrow(double x, double y, double dx, double dy, std::string_view c, double wd) {
-  const double ax = px(x), ay = py(y), bx = px(x + dx), by = py(y + dy);
+  double ax = px(x), ay = py(y), bx = px(x + dx), by = py(y + dy);
+  // Liang-Barsky against the frame, in drawing coordinates.
+  const double l = kLeft, r = w_ - kRight, t = kTop, b = h_ - kBottom;
+  const double ex = bx - ax, ey = by - ay;
+  double u0 = 0.0, u1 = 1.0;
+  const double pk[4] = {-ex, ex, -ey, ey};
+  const double qk[4] = {ax - l, r - ax, ay - t, b - ay};
+  for (int k = 0; k < 4; ++k) {
+    if (pk[k] == 0.0) {
+      if (qk[k] < 0.0) return;  // parallel to this edge and outside it
+      continue;
+    }
+    const double u = qk[k] / pk[k];
+    if (pk[k] < 0.0) u0 = std::max(u0, u);
+    else u1 = std::min(u1, u);
+  }
+  if (u0 > u1) return;
+  const bool tip_inside = u1 >= 1.0;
+  const double cx0 = ax + u0 * ex, cy0 = ay + u0 * ey;
+  bx = ax + u1 * ex;
+  by = ay + u1 * ey;
+  ax = cx0;
+  ay = cy0;
+  used(c);
   body_ += "<line x1=\"" + num(ax) + "\" y1=\"" + num(ay) + "\" x2=\"" + num(bx) + "\" y2=\"" + num(by) + "\" stroke=\"" +
            std::string(c) + "\" stroke-width=\"" + num(wd) + "\"/>\n";
   const double len = std::hypot(bx - ax, by - ay);
-  if (len < 1e-6) return;
+  if (len < 1e-6 || !tip_inside) return;
   const double ux = (bx - ax) / len, uy = (by - ay) / len;
   const double head = std::min(5.0, 0.4 * len);
   const double lx = bx - head * (ux - 0.5 * uy), ly = by - head * (uy + 0.5 * ux);
@@ -95,6 +128,7 @@ void SvgPlot::arrow(double x, double y, double dx, double dy, std::string_view c
 }
 
 void SvgPlot::dot(double x, double y, double r, std::string_view c) {
+  used(c);
   body_ += "<circle cx=\"" + num(px(x)) + "\" cy=\"" + num(py(y)) + "\" r=\"" + num(r) + "\" fill=\"" + std::string(c) + "\"/>\n";
 }
 
@@ -129,9 +163,16 @@ std::string SvgPlot::str() const {
   }
   o += "<text x=\"" + num((l + r) / 2) + "\" y=\"" + num(h_ - 12.0) + "\" font-size=\"12\" text-anchor=\"middle\">" + esc(xl_) + "</text>\n";
   o += "<text transform=\"translate(16," + num((t + b) / 2) + ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">" + esc(yl_) + "</text>\n";
-  o += "<g clip-path=\"none\">\n" + body_ + "</g>\n";
+  // Everything drawn in data coordinates stays inside the frame.
+  o += "<defs><clipPath id=\"plot-area\"><rect x=\"" + num(l) + "\" y=\"" + num(t) + "\" width=\"" + num(r - l) +
+       "\" height=\"" + num(b - t) + "\"/></clipPath></defs>\n";
+  o += "<g clip-path=\"url(#plot-area)\">\n" + body_ + "</g>\n";
+  std::size_t shown = 0;
   for (std::size_t k = 0; k < legend_.size(); ++k) {
-    const double y = t + 14 + 14.0 * static_cast<double>(k);
+    bool drawn = false;
+    for (const auto& d : drawn_colours_) drawn = drawn || d == legend_[k].second;
+    if (!drawn) continue;
+    const double y = t + 14 + 14.0 * static_cast<double>(shown++);
     o += "<line x1=\"" + num(r - 190) + "\" y1=\"" + num(y - 4) + "\" x2=\"" + num(r - 170) + "\" y2=\"" + num(y - 4) +
          "\" stroke=\"" + legend_[k].second + "\" stroke-width=\"3\"/>";
     o += "<text x=\"" + num(r - 165) + "\" y=\"" + num(y) + "\" font-size=\"10\">" + esc(legend_[k].first) + "</text>\n";

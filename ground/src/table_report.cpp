@@ -111,7 +111,7 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
   common::TableHeader h;
   const common::TableStatus hs = common::parse_table_header(b, bytes.size(), h);
   if (hs == common::TableStatus::kOk) {
-    std::snprintf(buf, sizeof buf, "CRC-32               0x%08" PRIX32 " stored, 0x%08" PRIX32 " computed\n",
+    std::snprintf(buf, sizeof buf, "CRC-32               %08" PRIx32 " stored, %08" PRIx32 " computed\n",
                   h.stored_crc, common::crc32(b, h.geometry.crc_offset));
     o << buf;
     const auto kind = static_cast<common::ScalarKind>(h.kind);

@@ -24,26 +24,53 @@ std::string centroids_csv(const std::string& eol = "\n") {
 struct OutRow {
   double x = 0, y = 0, vx = 0, vy = 0, vz = 0;
   int status = -1;
+  std::string xc, yc, status_names;  ///< as written
 };
 
+// The output's columns by name (the input's columns come first, in their order).
 std::vector<OutRow> parse_output(const std::string& text, std::string* header = nullptr) {
   std::vector<OutRow> rows;
-  bool first = true;
+  std::vector<std::string> names;
+  auto at = [&](const std::vector<std::string>& f, const char* name) -> std::string {
+    for (std::size_t c = 0; c < names.size() && c < f.size(); ++c) {
+      if (names[c] == name) return f[c];
+    }
+    return "";
+  };
   for (const auto& l : lines_of(text)) {
     if (l.empty() || l[0] == '#') continue;
-    if (first) {
+    if (names.empty()) {
       if (header) *header = l;
-      first = false;
+      names = split(l);
       continue;
     }
     const auto f = split(l);
-    if (f.size() < 6) {
+    if (f.size() != names.size()) {
       rows.push_back({});
       continue;
     }
-    rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), std::stoi(f[5])});
+    rows.push_back({std::stod(at(f, "x_px")), std::stod(at(f, "y_px")), std::stod(at(f, "vx")), std::stod(at(f, "vy")),
+                    std::stod(at(f, "vz")), std::stoi(at(f, "status")), at(f, "xc_px"), at(f, "yc_px"),
+                    at(f, "status_names")});
   }
   return rows;
+}
+
+// The stars of two outputs agree (every added column, written alike).
+void expect_same_stars(const std::string& a, const std::string& b) {
+  const auto ra = parse_output(a), rb = parse_output(b);
+  ASSERT_EQ(ra.size(), rb.size());
+  for (std::size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(ra[k].x, rb[k].x) << k;
+    EXPECT_EQ(ra[k].y, rb[k].y) << k;
+    EXPECT_EQ(ra[k].xc, rb[k].xc) << k;
+    EXPECT_EQ(ra[k].yc, rb[k].yc) << k;
+    EXPECT_EQ(ra[k].vx, rb[k].vx) << k;
+    EXPECT_EQ(ra[k].vy, rb[k].vy) << k;
+    EXPECT_EQ(ra[k].vz, rb[k].vz) << k;
+    EXPECT_EQ(ra[k].status, rb[k].status) << k;
+    EXPECT_EQ(ra[k].status_names, rb[k].status_names) << k;
+  }
 }
 
 class ApplyBadInput : public ::testing::Test {
@@ -90,6 +117,16 @@ class ApplyBadInput : public ::testing::Test {
     EXPECT_EQ(read_text(out_dir() / "o.csv"), plain_output());
     EXPECT_EQ(entries(out_dir()).size(), 1u) << joined(entries(out_dir()));
   }
+  // Other columns or another order: the input's columns are kept as they
+  // are, the stars are the same.
+  void expect_same_stars_as_plain(const RunResult& r, const std::string& header) {
+    ASSERT_EQ(r.status, 0) << r.all();
+    std::string h;
+    parse_output(read_text(out_dir() / "o.csv"), &h);
+    EXPECT_EQ(h, header + ",xc_px,yc_px,vx,vy,vz,status,status_names");
+    expect_same_stars(read_text(out_dir() / "o.csv"), plain_output());
+    EXPECT_EQ(entries(out_dir()).size(), 1u) << joined(entries(out_dir()));
+  }
   TempDir tmp_{"badinput-apply"};
   fs::path table_, plain_;
 };
@@ -101,7 +138,7 @@ TEST_F(ApplyBadInput, PlainFileGivesOneRowPerStarInOrder) {
   ASSERT_EQ(r.status, 0) << r.all();
   std::string header;
   const auto rows = parse_output(read_text(out_dir() / "o.csv"), &header);
-  EXPECT_EQ(header, "x_px,y_px,vx,vy,vz,status");
+  EXPECT_EQ(header, "x_px,y_px,xc_px,yc_px,vx,vy,vz,status,status_names");
   ASSERT_EQ(rows.size(), 30u);
   for (const auto& o : rows) {
     EXPECT_NEAR(std::sqrt(o.vx * o.vx + o.vy * o.vy + o.vz * o.vz), 1.0, 1e-6);
@@ -120,7 +157,7 @@ TEST_F(ApplyBadInput, HeaderOnlyIsRefusedOrGivesAnEmptyTable) {
   if (r.status == 0) {
     std::string header;
     EXPECT_TRUE(parse_output(read_text(out_dir() / "o.csv"), &header).empty());
-    EXPECT_EQ(header, "x_px,y_px,vx,vy,vz,status");
+    EXPECT_EQ(header, "x_px,y_px,xc_px,yc_px,vx,vy,vz,status,status_names");
   } else {
     expect_refused(r, p, 1, {{"no data", "no rows"}}, out_dir());
   }
@@ -148,7 +185,7 @@ TEST_F(ApplyBadInput, ReorderedColumnsGiveTheSameOutput) {
     const auto f = split(l);
     s += f[1] + "," + f[0] + "\n";
   }
-  expect_same_output(apply(write("reordered.csv", s)));
+  expect_same_stars_as_plain(apply(write("reordered.csv", s)), "y_px,x_px");
 }
 
 TEST_F(ApplyBadInput, ExtraColumnsGiveTheSameOutput) {
@@ -159,7 +196,7 @@ TEST_F(ApplyBadInput, ExtraColumnsGiveTheSameOutput) {
     const auto f = split(l);
     s += std::to_string(k++) + "," + f[0] + ",1234.5," + f[1] + "\n";
   }
-  expect_same_output(apply(write("extra.csv", s)));
+  expect_same_stars_as_plain(apply(write("extra.csv", s)), "id,x_px,flux,y_px");
 }
 
 TEST_F(ApplyBadInput, CrlfLineEndsGiveTheSameOutput) {

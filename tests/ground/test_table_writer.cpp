@@ -209,12 +209,16 @@ TEST(TableCommands, InspectExportApply) {
     std::ifstream oin(o);
     std::string line;
     std::getline(oin, line);
-    EXPECT_EQ(line, "x_px,y_px,vx,vy,vz,status");
+    EXPECT_EQ(line, "x_px,y_px,xc_px,yc_px,vx,vy,vz,status,status_names");
     int rows = 0;
     std::vector<unsigned> statuses;
     while (std::getline(oin, line)) {
       ++rows;
-      statuses.push_back(static_cast<unsigned>(std::stoul(line.substr(line.rfind(',') + 1))));
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string s; std::getline(ls, s, ',');) f.push_back(s);
+      ASSERT_EQ(f.size(), 9u) << line;
+      statuses.push_back(static_cast<unsigned>(std::stoul(f[7])));
     }
     EXPECT_EQ(rows, 4);
     ASSERT_EQ(statuses.size(), 4u);

@@ -62,4 +62,15 @@ inline constexpr StarStatus kStarOffDetector = 4u;   ///< centroid outside [-0.5
 inline constexpr StarStatus kStarNonFinite = 8u;     ///< NaN/inf input: output is the zero vector
 inline constexpr StarStatus kStarNoTable = 16u;      ///< no active table: output is the zero vector
 
+/// The name of each StarStatus bit, in bit order: the one list that `apply`'s
+/// status_names column and docs/conventions.md are checked against.
+struct StarStatusBit {
+  StarStatus bit;
+  const char* name;
+};
+inline constexpr StarStatusBit kStarStatusBits[] = {
+    {kStarExtrapolated, "extrapolated"}, {kStarFlaggedCell, "flagged_cell"}, {kStarOffDetector, "off_detector"},
+    {kStarNonFinite, "non_finite"},      {kStarNoTable, "no_table"},
+};
+
 }  // namespace starcal::common

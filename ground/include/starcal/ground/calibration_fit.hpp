@@ -2,6 +2,7 @@
 // residual field → every registered distortion model → evaluation.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -24,7 +25,14 @@ struct FitOptions {
   int detector_width_px = 1024;
   int detector_height_px = 1024;
   /// Models to run, by name; empty: every registered model (model_fitters()).
+  /// zone and polynomial always run (the table is built from them); an
+  /// unknown name is refused (std::invalid_argument naming the known ones).
   std::vector<std::string> methods;
+  /// Also fit and evaluate OpenCV's 14-coefficient camera model ("opencv14").
+  bool opencv14 = false;
+  /// Called at each step of the fit (stage name, steps done, steps in the
+  /// stage); may be empty. `fit` prints it on stderr once a fit runs long.
+  std::function<void(std::string_view stage, std::size_t done, std::size_t total)> progress;
 };
 
 struct MethodResult {
@@ -34,6 +42,8 @@ struct MethodResult {
   AxisFigures validation;                 ///< validation set, or leave-one-node-out
   std::vector<Eigen::Vector2d> train_errors;       ///< radians, per train point
   std::vector<Eigen::Vector2d> validation_errors;  ///< radians, per validation point
+  /// Without a validation set: 0 = leave-one-node-out, k = k-fold cross-validation.
+  int cross_validation_folds = 0;
 };
 
 struct CalibrationFit {

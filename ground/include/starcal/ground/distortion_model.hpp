@@ -32,6 +32,11 @@ class ModelFitter {
   /// Fits on the present nodes of the field. Must not depend on nodes with
   /// present == false (cross-validation leaves nodes out that way).
   virtual std::unique_ptr<DistortionModel> fit(const ResidualField& field) const = 0;
+  /// Cross-validation without a validation set: 0 = leave one node out (one
+  /// refit per node; right for models that are cheap to refit), k > 0 = k
+  /// folds of interleaved nodes (k refits; for models whose training is
+  /// expensive, so that the cost grows linearly with the nodes).
+  virtual int cross_validation_folds() const { return 0; }
 };
 
 /// The fitters the fitter runs, in report order: radial, polynomial, zone,

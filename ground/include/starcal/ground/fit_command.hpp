@@ -22,6 +22,8 @@ struct FitCommandOptions {
   std::filesystem::path report;
   std::filesystem::path plots;  ///< empty: "<report without .json>-plots"
   std::string scalar = "f64";   ///< f64 | f32 | fixed
+  std::filesystem::path export_opencv;  ///< non-empty: also write the OpenCV camera file (fit.opencv14 is implied)
+  std::vector<std::string> command_line;  ///< recorded in the report
   FitOptions fit;
   CampaignOptions campaign_options;
 };

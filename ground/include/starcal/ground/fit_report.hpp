@@ -2,12 +2,16 @@
 // fit's diagnostics), the human summary, and the SVG plots.
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "starcal/ground/calibration_fit.hpp"
+#include "starcal/ground/report_trace.hpp"
 
 namespace starcal::ground {
 
@@ -19,6 +23,11 @@ struct ReportContext {
   std::string scalar = "f64";
   std::size_t table_bytes = 0;
   std::string plots_dir;
+  std::vector<std::string> command_line;    ///< argv as given (recorded as is)
+  std::vector<InputFileFacts> inputs;       ///< one per input file, in the order read
+  std::span<const std::uint8_t> table_data;  ///< the packed table (for its CRC); empty: facts from the fields above
+  std::string created_utc;                  ///< empty: now
+  std::string opencv_path;                  ///< the OpenCV camera file written, if any
 };
 
 nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx);
@@ -26,7 +35,9 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
 /// A short human summary (stdout of `fit`).
 std::string fit_summary_text(const CalibrationFit& fit);
 
-/// file name → SVG text: "<method>-residuals.svg" per model, "boundary-jump.svg".
+/// file name → file text: "<method>-residuals.svg" per model,
+/// "boundary-jump.svg", "distortion.svg" (the residual field before any
+/// correction), and beside each SVG a CSV of the same name with its data.
 std::map<std::string, std::string> fit_plots(const CalibrationFit& fit);
 
 }  // namespace starcal::ground

@@ -149,6 +149,9 @@ class NeuralNetFitter final : public ModelFitter {
   std::string_view name() const override { return "neural_net"; }
   std::string_view description() const override;
   std::unique_ptr<DistortionModel> fit(const ResidualField& field) const override;
+  /// Ten retrainings instead of one per node: training dominates the cost.
+  int cross_validation_folds() const override { return kNeuralNetFolds; }
+  static constexpr int kNeuralNetFolds = 10;
   const NeuralNetOptions& options() const { return options_; }
 
  private:

@@ -21,12 +21,16 @@ class SvgPlot {
 
   void line(double x1, double y1, double x2, double y2, std::string_view colour, double width_px = 1.0);
   void polyline(const std::vector<std::pair<double, double>>& points, std::string_view colour, double width_px = 1.0);
-  /// An arrow from (x, y) by (dx, dy), all in data units (scale vectors beforehand).
+  /// An arrow from (x, y) by (dx, dy), all in data units (scale vectors
+  /// beforehand). Clipped to the plot area: the part outside is not drawn,
+  /// and the head only when the tip is inside.
   void arrow(double x, double y, double dx, double dy, std::string_view colour, double width_px = 1.0);
   void dot(double x, double y, double radius_px, std::string_view colour);
   /// Text at a data position.
   void text(double x, double y, std::string_view s, int size_px = 11, std::string_view colour = "#000");
-  /// A legend line (drawn in the top-right corner, in order of calls).
+  /// A legend line (drawn in the top-right corner, in order of calls); shown
+  /// only when something of that colour was drawn, so that the legend never
+  /// names what the plot does not show.
   void legend(std::string label, std::string colour);
   /// A note line under the title.
   void note(std::string s);
@@ -44,6 +48,8 @@ class SvgPlot {
   std::string body_;
   std::vector<std::pair<std::string, std::string>> legend_;
   std::vector<std::string> notes_;
+  std::vector<std::string> drawn_colours_;
+  void used(std::string_view colour);
 };
 
 /// "Nice" tick positions covering [lo, hi].
