@@ -84,3 +84,17 @@ endif()
 if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME ci.package_lists COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ci/check_ci.cmake)
 endif()
+
+# The OpenCV camera export checked against OpenCV itself, where OpenCV is
+# installed (the fitter never links it).
+if(STARCAL_BUILD_GROUND AND NOT CMAKE_CROSSCOMPILING)
+  find_package(OpenCV QUIET COMPONENTS core calib3d)
+  if(OpenCV_FOUND)
+    add_executable(starcal_opencv_tests ${CMAKE_CURRENT_SOURCE_DIR}/opencv/test_opencv_camera.cpp)
+    target_link_libraries(starcal_opencv_tests PRIVATE starcal::ground GTest::gtest_main ${OpenCV_LIBS})
+    target_include_directories(starcal_opencv_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    gtest_discover_tests(starcal_opencv_tests DISCOVERY_TIMEOUT 120)
+  else()
+    message(STATUS "OpenCV not found: the OpenCV camera-file test is skipped")
+  endif()
+endif()

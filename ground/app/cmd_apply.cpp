@@ -99,13 +99,19 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   // Where each added column goes: an input column of the same name, or a new one at the end.
   std::size_t in_place[kAddedCount];
   std::string out;
-  for (std::size_t c = 0; c < rec.header.size(); ++c) out += (c ? "," : "") + csv_field(rec.header[c]);
+  for (std::size_t c = 0; c < rec.header.size(); ++c) {
+    if (c) out += ',';
+    out += csv_field(rec.header[c]);
+  }
   for (std::size_t k = 0; k < kAddedCount; ++k) {
     in_place[k] = rec.header.size();
     for (std::size_t c = 0; c < rec.header.size(); ++c) {
       if (rec.header[c] == kAdded[k]) in_place[k] = c;
     }
-    if (in_place[k] == rec.header.size()) out += (out.empty() ? "" : ",") + std::string(kAdded[k]);
+    if (in_place[k] == rec.header.size()) {
+      if (!out.empty()) out += ',';
+      out += kAdded[k];
+    }
   }
   out += '\n';
   out.reserve(out.size() + (96 + 16 * rec.header.size()) * csv.rows());
@@ -117,10 +123,14 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
       if (in_place[k] < row.size()) {
         row[in_place[k]] = std::move(s.fields[k]);
       } else {
-        tail += ',' + s.fields[k];
+        tail += ',';
+        tail += s.fields[k];
       }
     }
-    for (std::size_t c = 0; c < row.size(); ++c) out += (c ? "," : "") + csv_field(row[c]);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) out += ',';
+      out += csv_field(row[c]);
+    }
     out += row.empty() && !tail.empty() ? tail.substr(1) : tail;
     out += '\n';
   }

@@ -1,4 +1,5 @@
-// The sky test's pictures (seed Figs. 5 and 6), drawn with svg_plot.hpp.
+// The sky test's pictures (the paper's Figs. 5 and 6), drawn with
+// svg_plot.hpp, each with its data as CSV beside it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -117,18 +118,72 @@ std::string trends_svg(const SkyPipelineResult& r, bool x_axis) {
   return p.str();
 }
 
+// The data of each plot, as CSV beside it (full resolution, not decimated).
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string trails_csv(const SkyPipelineResult& r) {
+  std::string o = "star,frame,x_px,y_px\n";
+  for (const auto& t : r.sky.trails) {
+    o += std::to_string(t.star) + "," + std::to_string(t.frame) + "," + num(t.x_px) + "," + num(t.y_px) + "\n";
+  }
+  return o;
+}
+
+std::string attitude_csv(const SkyPipelineResult& r, std::size_t model, bool x_axis) {
+  const auto& m = r.sky.models[model];
+  const auto& total = x_axis ? m.err_x_arcsec : m.err_y_arcsec;
+  const auto& trend = x_axis ? m.trend_x_arcsec : m.trend_y_arcsec;
+  const double mean = x_axis ? m.mean_x_arcsec : m.mean_y_arcsec;
+  std::string o = "time_s,error_arcsec,trend_arcsec\n";
+  for (std::size_t i = 0; i < r.sky.time_s.size() && i < total.size(); ++i) {
+    o += num(r.sky.time_s[i]) + "," + num(total[i] - mean) + ",";
+    if (i < trend.size()) o += num(trend[i] - mean);
+    o += '\n';
+  }
+  return o;
+}
+
+std::string trends_csv(const SkyPipelineResult& r, bool x_axis) {
+  std::string o = "time_s";
+  for (const auto& m : r.sky.models) {
+    o += ',';
+    o += m.name;
+    o += "_trend_arcsec";
+  }
+  o += "\n";
+  for (std::size_t i = 0; i < r.sky.time_s.size(); ++i) {
+    o += num(r.sky.time_s[i]);
+    for (const auto& m : r.sky.models) {
+      const auto& tr = x_axis ? m.trend_x_arcsec : m.trend_y_arcsec;
+      o += ',';
+      if (i < tr.size()) o += num(tr[i] - (x_axis ? m.mean_x_arcsec : m.mean_y_arcsec));
+    }
+    o += "\n";
+  }
+  return o;
+}
+
 }  // namespace
 
 std::map<std::string, std::string> sky_plots(const SkyPipelineResult& r) {
   std::map<std::string, std::string> out;
   out["sky-trails.svg"] = trails_svg(r);
+  out["sky-trails.csv"] = trails_csv(r);
   std::size_t zone = 0;
   for (std::size_t k = 0; k < r.sky.models.size(); ++k)
     if (r.sky.models[k].name == "zone") zone = k;
   out["sky-attitude-x.svg"] = attitude_svg(r, zone, true);
+  out["sky-attitude-x.csv"] = attitude_csv(r, zone, true);
   out["sky-attitude-y.svg"] = attitude_svg(r, zone, false);
+  out["sky-attitude-y.csv"] = attitude_csv(r, zone, false);
   out["sky-trends-x.svg"] = trends_svg(r, true);
+  out["sky-trends-x.csv"] = trends_csv(r, true);
   out["sky-trends-y.svg"] = trends_svg(r, false);
+  out["sky-trends-y.csv"] = trends_csv(r, false);
   return out;
 }
 

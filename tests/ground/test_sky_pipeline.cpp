@@ -2,6 +2,7 @@
 // calibration campaign is simulated and fitted in-process, the table models
 // fly through the flight runtime, and the low-frequency attitude errors are
 // compared with the calibration estimate.
+#include <algorithm>
 #include "starcal/ground/sky_pipeline.hpp"
 
 #include <gtest/gtest.h>
@@ -69,6 +70,10 @@ TEST(SkyPipeline, ReportAndPlots) {
     ASSERT_TRUE(plots.count(f)) << f;
     EXPECT_NE(plots.at(f).find("<svg"), std::string::npos);
     EXPECT_NE(plots.at(f).find("</svg>"), std::string::npos);
+    std::string csv = f;
+    csv.replace(csv.size() - 4, 4, ".csv");  // each plot's data beside it
+    ASSERT_TRUE(plots.count(csv)) << csv;
+    EXPECT_GT(std::count(plots.at(csv).begin(), plots.at(csv).end(), '\n'), 10) << csv;
   }
   EXPECT_NE(plots.at("sky-attitude-x.svg").find("arcsec"), std::string::npos);
   EXPECT_NE(plots.at("sky-trails.svg").find("x (px)"), std::string::npos);

@@ -3,6 +3,7 @@
 // models with progress and honest labels, plots with their data, an OpenCV
 // camera file, and an apply output that keeps the input's columns. Through
 // the real CLI on the small simulated campaign of test_bad_input_util.hpp.
+#include <algorithm>
 #include <cstdlib>
 #include <regex>
 
@@ -44,7 +45,6 @@ TEST(Sha256, AgreesWithSha256sumWhenPresent) {
   std::string text;
   for (int k = 0; k < 5000; ++k) text += std::to_string(k * 7919 % 1000) + (k % 13 ? "," : "\n");
   write_text(d / "f.csv", text);
-  const RunResult r{};
   const std::string cmd = "command -v sha256sum >/dev/null && sha256sum " + quote(d / "f.csv") + " > " + quote(d / "sum");
   if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "no sha256sum";
   EXPECT_EQ(read_text(d / "sum").substr(0, 64), g::sha256_hex(std::string_view(text)));
@@ -119,7 +119,7 @@ TEST(SvgPlot, ArrowsAreClippedToThePlotArea) {
   const std::regex line("<line x1=\"([-0-9.]+)\" y1=\"[-0-9.]+\" x2=\"([-0-9.]+)\" y2=\"[-0-9.]+\" stroke=\"#123456\"");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(s, m, line)) << s;
-  EXPECT_LE(std::stod(m[2]), 400.0 - 20.0 + 1e-9);  // the frame's right edge
+  EXPECT_LE(std::stod(m[2].str()), 400.0 - 20.0 + 1e-9);  // the frame's right edge
   EXPECT_EQ(s.find("fill=\"#123456\""), std::string::npos) << "head drawn outside the frame";
   EXPECT_EQ(s.find("#654321"), std::string::npos);
   EXPECT_NE(s.find("clip-path=\"url(#plot-area)\""), std::string::npos);
@@ -335,6 +335,71 @@ TEST(Apply, AColumnAlreadyInTheInputIsNotRepeated) {
               d.path());
   ASSERT_EQ(r.status, 0) << r.all();
   EXPECT_EQ(read_text(d / "b.csv"), read_text(d / "a.csv"));
+}
+
+// ---- the docs ----------------------------------------------------------------
+
+fs::path source_root() { return fs::path(STARCAL_TEST_DATA).parent_path().parent_path(); }
+
+// Leaf key paths of a report: objects by key, arrays of objects as "[]",
+// the model names under methods as METHOD.
+void key_paths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string key = prefix == "methods" ? "METHOD" : it.key();
+      key_paths(it.value(), prefix.empty() ? key : prefix + "." + key, out);
+    }
+  } else if (j.is_array() && !j.empty() && j.front().is_object()) {
+    for (const auto& e : j) key_paths(e, prefix + "[]", out);
+  } else {
+    out.push_back(prefix);
+  }
+}
+
+TEST(Docs, EveryReportKeyIsDocumented) {
+  const auto& f = validated_fit();
+  ASSERT_EQ(f.run.status, 0) << f.run.all();
+  const std::string doc = read_text(source_root() / "docs" / "conventions.md");
+  ASSERT_FALSE(doc.empty());
+  std::vector<std::string> paths;
+  key_paths(f.report, "", paths);
+  key_paths(fit_baseline().report, "", paths);  // the cross-validated form
+  std::sort(paths.begin(), paths.end());
+  paths.erase(std::unique(paths.begin(), paths.end()), paths.end());
+  EXPECT_GT(paths.size(), 60u);
+  for (const auto& p : paths) EXPECT_NE(doc.find("`" + p + "`"), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
+}
+
+TEST(Docs, EveryStatusBitIsDocumentedWithItsValue) {
+  const std::string doc = read_text(source_root() / "docs" / "conventions.md");
+  for (const auto& b : starcal::common::kStarStatusBits) {
+    EXPECT_NE(doc.find("| " + std::to_string(b.bit) + " | `" + b.name + "` |"), std::string::npos) << b.name;
+  }
+  for (int s = 0; s <= 16; ++s) {
+    const char* name = starcal::common::table_status_name(static_cast<starcal::common::TableStatus>(s));
+    EXPECT_NE(doc.find("| " + std::to_string(s) + " | `" + name + "` |"), std::string::npos) << name;
+  }
+}
+
+// The repository stands alone: its docs point at nothing outside it.
+TEST(Docs, NoPointerOutsideTheRepository) {
+  std::vector<fs::path> files{source_root() / "README.md"};
+  for (const auto& e : fs::directory_iterator(source_root() / "docs")) {
+    if (e.path().extension() == ".md") files.push_back(e.path());
+  }
+  const std::regex outside(R"(\.\./shared|/work/|\bSPEC\b|\bseed (§|eq|Table|Fig|section|ref)|\bseed's|\(seed\)|issue [0-9]|issues? show|engineer [A-Z]\b)");
+  for (const auto& f : files) {
+    std::string text = read_text(f);
+    // Generated tables are checked through their generators.
+    const std::regex generated(R"(<!-- ([a-z-]+):begin -->[\s\S]*?<!-- \1:end -->)");
+    text = std::regex_replace(text, generated, "");
+    std::size_t line = 1;
+    for (const auto& l : lines_of(text)) {
+      std::smatch m;
+      EXPECT_FALSE(std::regex_search(l, m, outside)) << f.filename().string() << ": '" << m.str() << "' in: " << l;
+      ++line;
+    }
+  }
 }
 
 }  // namespace

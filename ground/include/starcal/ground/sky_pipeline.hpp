@@ -69,7 +69,8 @@ SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& options);
 /// The sky report (methods.<name>.{estimated,simulated}_lsfe_{x,y}_arcsec, …).
 nlohmann::json sky_report_json(const SkyPipelineResult& r);
 
-/// The sky pictures, file name → SVG text: sky-trails.svg (Fig. 5: every
+/// The sky pictures, file name → text (each SVG with a CSV of its data
+/// beside it, same name): sky-trails.svg (Fig. 5: every
 /// star trail over the detector, with the calibration nodes),
 /// sky-attitude-x.svg / -y.svg (Fig. 6: the zone model's attitude error per
 /// axis with its trend), sky-trends-x.svg / -y.svg (every model's trend).
