@@ -41,7 +41,7 @@ starcal::app::Registration reg{[](CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
   auto* sub = app.add_subcommand("fit", "Fit a turntable campaign: alignment, pinhole, polynomial, zone mesh; write table, report, plots");
   sub->add_option("campaign", a->campaign, "campaign CSV (azimuth_deg,elevation_deg,x_px,y_px; one row per frame)")->required();
-  sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: cross-validation (leave one node out; 10 folds for the neural net), pessimistic for zone division");
+  sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: cross-validation (leave one node out; 10 folds for radial and the neural net), pessimistic for zone division");
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--report", a->report, "output report JSON")->required();
   sub->add_option("--scalar", a->scalar, "table scalar: f64, f32 or fixed")->check(CLI::IsMember({"f64", "f32", "fixed"}))->capture_default_str();

@@ -126,7 +126,7 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   if (fit.validation_kind == "cross_validation") {
     j["validation"]["note"] =
         "no validation set: each model refitted without the nodes it is evaluated on (alignment kept): one node at a "
-        "time (leave_one_node_out), or k folds of interleaved nodes for the neural net (methods.*.validation.scheme); "
+        "time (leave_one_node_out), or k folds of interleaved nodes for the iterative fits (methods.*.validation.scheme); "
         "the zone model then synthesises the left-out node from its polynomial, so its figure is close to the "
         "polynomial's and pessimistic: pass a validation set for the zone model's accuracy";
   } else {
@@ -237,7 +237,12 @@ void distortion_plot(const CalibrationFit& fit, std::map<std::string, std::strin
   }
   // Longest arrow about one cell across.
   const double cell = w / std::max(2, fit.campaign.n_az());
-  const double scale = dmax > 0.0 ? std::pow(10.0, std::floor(std::log10(cell / dmax))) : 1.0;
+  // The largest 1-2-5 step that keeps the longest arrow within a cell.
+  double scale = 1.0;
+  if (dmax > 0.0) {
+    const double want = cell / dmax, decade = std::pow(10.0, std::floor(std::log10(want)));
+    scale = want >= 5 * decade ? 5 * decade : want >= 2 * decade ? 2 * decade : decade;
+  }
   SvgPlot p(760, 800, "distortion before correction: residual of the pinhole fit at the nodes");
   char b[200];
   std::snprintf(b, sizeof b, "arrows = ideal - measured centroid (the correction to add), px x %.0f; largest %.3f px", scale, dmax);
@@ -247,12 +252,14 @@ void distortion_plot(const CalibrationFit& fit, std::map<std::string, std::strin
   std::string csv = "azimuth_deg,elevation_deg,x_px,y_px,dx_px,dy_px\n";
   for (const auto& n : fit.field.nodes) {
     if (!n.present) continue;
+    p.dot(n.x_px, n.y_px, 1.5, "#888");
     p.arrow(n.x_px, n.y_px, n.dx_px * scale, n.dy_px * scale, "#bf5f1f");
     csv += csv_num(n.azimuth_deg) + "," + csv_num(n.elevation_deg) + "," + csv_num(n.x_px) + "," + csv_num(n.y_px) + "," +
            csv_num(n.dx_px) + "," + csv_num(n.dy_px) + "\n";
   }
   p.legend("node residual (x" + csv_num(scale) + ")", "#bf5f1f");
   p.legend("node mesh", "#ddd");
+  p.legend("node (measured centroid)", "#888");
   out["distortion.svg"] = p.str();
   out["distortion.csv"] = csv;
 }

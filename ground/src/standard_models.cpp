@@ -32,6 +32,8 @@ class RadialFitter final : public ModelFitter {
   std::unique_ptr<DistortionModel> fit(const ResidualField& f) const override {
     return std::make_unique<RadialDistortion>(fit_radial(f));
   }
+  // Its centre is a Levenberg-Marquardt fit: 10 folds keep the cost linear in the nodes.
+  int cross_validation_folds() const override { return 10; }
 };
 
 class PolynomialFitter final : public ModelFitter {

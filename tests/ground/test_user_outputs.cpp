@@ -264,6 +264,8 @@ TEST(FitMethods, CrossValidationIsLabelledAndTheNetUsesFolds) {
   const auto& m = b.report.at("methods");
   EXPECT_EQ(m.at("zone").at("validation").at("scheme"), "leave_one_node_out");
   EXPECT_EQ(m.at("neural_net").at("validation").at("scheme"), "10_fold");
+  EXPECT_EQ(m.at("radial").at("validation").at("scheme"), "10_fold");
+  EXPECT_EQ(m.at("polynomial").at("validation").at("scheme"), "leave_one_node_out");
   TempDir d("cvlabel");
   const RunResult r = run_cli("fit " + quote(b.dir / "sim" / "campaign.csv") + " --table " + quote(d / "t.bin") +
                                   " --report " + quote(d / "r.json") + " --methods zone --quiet",
@@ -297,6 +299,7 @@ TEST(Apply, KeepsEveryInputColumnAndAddsTheCorrectedCentroid) {
                                         "status", "status_names"}));
   const auto src = g::read_csv_records(d / "in.csv");
   ASSERT_EQ(out.rows.size(), 4u);
+  // The table stores f, x0, y0 in float (--scalar f32): the vector follows those.
   const auto& intr = f.report.at("intrinsics");
   const double f_px = intr.at("f_px"), x0 = intr.at("x0_px"), y0 = intr.at("y0_px");
   for (std::size_t k = 0; k < 4; ++k) {
@@ -305,9 +308,9 @@ TEST(Apply, KeepsEveryInputColumnAndAddsTheCorrectedCentroid) {
     const double vx = std::stod(out.rows[k][7]), vy = std::stod(out.rows[k][8]), vz = std::stod(out.rows[k][9]);
     // The star vector is the one of the corrected centroid (L = normalize(-(x'-x0), -(y'-y0), f)).
     const double n = std::sqrt((xc - x0) * (xc - x0) + (yc - y0) * (yc - y0) + f_px * f_px);
-    EXPECT_NEAR(vx, -(xc - x0) / n, 1e-9) << k;
-    EXPECT_NEAR(vy, -(yc - y0) / n, 1e-9) << k;
-    EXPECT_NEAR(vz, f_px / n, 1e-9) << k;
+    EXPECT_NEAR(vx, -(xc - x0) / n, 1e-6) << k;
+    EXPECT_NEAR(vy, -(yc - y0) / n, 1e-6) << k;
+    EXPECT_NEAR(vz, f_px / n, 1e-6) << k;
     EXPECT_LT(std::hypot(xc - xs[k], yc - ys[k]), 20.0) << "a correction of more than 20 px";
     const int status = std::stoi(out.rows[k][10]);
     EXPECT_EQ(out.rows[k][11], g::star_status_names(static_cast<starcal::common::StarStatus>(status)));
@@ -351,6 +354,8 @@ void key_paths(const nlohmann::json& j, const std::string& prefix, std::vector<s
     }
   } else if (j.is_array() && !j.empty() && j.front().is_object()) {
     for (const auto& e : j) key_paths(e, prefix + "[]", out);
+  } else if (j.is_array() && j.empty()) {
+    out.push_back(prefix + "[]");  // a list of records that happens to be empty here
   } else {
     out.push_back(prefix);
   }
@@ -367,7 +372,10 @@ TEST(Docs, EveryReportKeyIsDocumented) {
   std::sort(paths.begin(), paths.end());
   paths.erase(std::unique(paths.begin(), paths.end()), paths.end());
   EXPECT_GT(paths.size(), 60u);
-  for (const auto& p : paths) EXPECT_NE(doc.find("`" + p + "`"), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
+  for (const auto& p : paths) {
+    const bool empty_list = p.size() > 2 && p.compare(p.size() - 2, 2, "[]") == 0;
+    EXPECT_NE(doc.find("`" + p + (empty_list ? "" : "`")), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
+  }
 }
 
 TEST(Docs, EveryStatusBitIsDocumentedWithItsValue) {

@@ -69,7 +69,8 @@ struct CalibrationFit {
 };
 
 /// Runs the pipeline. `validation` may be null: then every model is
-/// evaluated by leave-one-node-out cross-validation (the alignment and
+/// evaluated by cross-validation, leave one node out or k folds as its
+/// fitter asks (ModelFitter::cross_validation_folds; the alignment and
 /// interior orientation are kept; each model is refitted without the node,
 /// the zone model synthesising the left-out node from its polynomial, so its
 /// cross-validation figure is close to the polynomial's and pessimistic).
