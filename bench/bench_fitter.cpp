@@ -12,9 +12,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "starcal/ground/calibration_fit.hpp"
-#include "starcal/ground/neural_net.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/models/neural_net.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "starcal/ground/opencv_camera.hpp"
+#include "starcal/ground/models/opencv_camera.hpp"
 
 namespace starcal::bench {
 

@@ -8,7 +8,7 @@
 
 #include "command.hpp"
 #include "progress.hpp"
-#include "starcal/ground/fit_command.hpp"
+#include "starcal/ground/fit/fit_command.hpp"
 
 namespace {
 

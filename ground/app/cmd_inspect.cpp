@@ -9,8 +9,8 @@
 #include <string>
 
 #include "command.hpp"
-#include "starcal/ground/report_trace.hpp"
-#include "starcal/ground/table_report.hpp"
+#include "starcal/ground/table/report_trace.hpp"
+#include "starcal/ground/table/table_report.hpp"
 
 namespace {
 

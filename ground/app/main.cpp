@@ -6,7 +6,7 @@
 #include <iostream>
 #include <string>
 
-#include "starcal/ground/report_trace.hpp"
+#include "starcal/ground/table/report_trace.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"starcal: net zone-division star tracker calibration (Jin He et al. 2017)"};

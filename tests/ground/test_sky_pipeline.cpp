@@ -3,7 +3,7 @@
 // fly through the flight runtime, and the low-frequency attitude errors are
 // compared with the calibration estimate.
 #include <algorithm>
-#include "starcal/ground/sky_pipeline.hpp"
+#include "starcal/ground/sky/sky_pipeline.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,11 +9,11 @@
 
 #include "starcal/common/crc32.hpp"
 #include "starcal/common/table_header.hpp"
-#include "starcal/ground/csv_records.hpp"
-#include "starcal/ground/report_trace.hpp"
-#include "starcal/ground/sha256.hpp"
-#include "starcal/ground/status_names.hpp"
-#include "starcal/ground/svg_plot.hpp"
+#include "starcal/ground/io/csv_records.hpp"
+#include "starcal/ground/table/report_trace.hpp"
+#include "starcal/ground/io/sha256.hpp"
+#include "starcal/ground/io/status_names.hpp"
+#include "starcal/ground/io/svg_plot.hpp"
 #include "test_bad_input_util.hpp"
 
 namespace {

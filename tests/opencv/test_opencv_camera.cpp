@@ -14,9 +14,9 @@
 
 #include <unistd.h>
 
-#include "starcal/ground/calibration_fit.hpp"
-#include "starcal/ground/opencv_camera.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/models/opencv_camera.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 

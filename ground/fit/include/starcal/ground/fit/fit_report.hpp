@@ -1,0 +1,43 @@
+// What `fit` writes besides the table: the report JSON (SPEC §5 keys plus the
+// fit's diagnostics), the human summary, and the SVG plots.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/table/report_trace.hpp"
+
+namespace starcal::ground {
+
+/// Names of the inputs/outputs, recorded in the report.
+struct ReportContext {
+  std::string campaign_path;
+  std::string validation_path;  ///< empty: cross-validation
+  std::string table_path;
+  std::string scalar = "f64";
+  std::size_t table_bytes = 0;
+  std::string plots_dir;
+  std::vector<std::string> command_line;    ///< argv as given (recorded as is)
+  std::vector<InputFileFacts> inputs;       ///< one per input file, in the order read
+  std::span<const std::uint8_t> table_data;  ///< the packed table (for its CRC); empty: facts from the fields above
+  std::string created_utc;                  ///< empty: now
+  std::string opencv_path;                  ///< the OpenCV camera file written, if any
+};
+
+nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx);
+
+/// A short human summary (stdout of `fit`).
+std::string fit_summary_text(const CalibrationFit& fit);
+
+/// file name → file text: "<method>-residuals.svg" per model,
+/// "boundary-jump.svg", "distortion.svg" (the residual field before any
+/// correction), and beside each SVG a CSV of the same name with its data.
+std::map<std::string, std::string> fit_plots(const CalibrationFit& fit);
+
+}  // namespace starcal::ground
