@@ -16,6 +16,15 @@ namespace {
 
 constexpr std::array<std::string_view, 4> kColumns{"azimuth_deg", "elevation_deg", "x_px", "y_px"};
 
+// Turntable angles are read modulo 360 degrees into (-180, 180]: a
+// controller that writes 350 means the same pose as one that writes -10.
+double wrap_degrees(double a) {
+  double w = std::fmod(a, 360.0);
+  if (w <= -180.0) w += 360.0;
+  if (w > 180.0) w -= 360.0;
+  return w;
+}
+
 [[noreturn]] void fail(std::string_view source, std::size_t line, const std::string& reason) {
   throw std::runtime_error(std::string(source) + ":" + std::to_string(line) + ": " + reason);
 }
@@ -235,7 +244,7 @@ void read_turntable_rows(const std::filesystem::path& path, std::vector<Turntabl
   const CsvColumns csv = read_numeric_csv(path, kColumns);
   rows.resize(csv.rows());
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
+    rows[r] = {wrap_degrees(csv.columns[0][r]), wrap_degrees(csv.columns[1][r]), csv.columns[2][r], csv.columns[3][r]};
   }
   lines = csv.line_numbers;
 }
@@ -251,7 +260,7 @@ Campaign parse_campaign_csv_text(std::string_view text, std::string_view name, c
   const CsvColumns csv = read_numeric_csv_text(text, name, kColumns);
   std::vector<TurntableRow> rows(csv.rows());
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
+    rows[r] = {wrap_degrees(csv.columns[0][r]), wrap_degrees(csv.columns[1][r]), csv.columns[2][r], csv.columns[3][r]};
   }
   return build_campaign(rows, csv.line_numbers, name, options);
 }

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "starcal/common/crc32.hpp"
+#include "starcal/ground/core/campaign.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/ground/io/csv_records.hpp"
 #include "starcal/ground/table/report_trace.hpp"
@@ -59,6 +60,28 @@ TEST(InputFacts, CountsDataRowsNotCommentsBlankLinesOrHeader) {
   EXPECT_EQ(g::crc32_hex(0x0000ABCDu), "0000abcd");
   EXPECT_EQ(g::crc32_hex(0xDEADBEEFu), "deadbeef");
   EXPECT_THROW(g::input_file_facts(d / "missing.csv"), std::runtime_error);
+}
+
+// ---- turntable angles ----------------------------------------------------------
+
+TEST(TurntableAngles, AreReadModulo360IntoMinus180To180) {
+  std::string plain = "azimuth_deg,elevation_deg,x_px,y_px\n", wrapped = plain;
+  const double az[] = {-1, 0, 1, 180}, az_written[] = {359, 0, 361, -180};
+  for (int i = 0; i < 4; ++i) {
+    for (int e = -1; e <= 1; ++e) {
+      for (int k = 0; k < 2; ++k) {
+        const std::string xy = "," + std::to_string(500 + 50 * i + 0.01 * k) + "," + std::to_string(500 + 50 * e) + "\n";
+        plain += std::to_string(az[i]) + "," + std::to_string(e) + xy;
+        wrapped += std::to_string(az_written[i]) + "," + std::to_string(e + (e == 1 ? 720 : 0)) + xy;
+      }
+    }
+  }
+  const auto a = starcal::ground::parse_campaign_csv_text(plain, "plain.csv");
+  const auto b = starcal::ground::parse_campaign_csv_text(wrapped, "wrapped.csv");
+  EXPECT_EQ(b.azimuths_deg, a.azimuths_deg);
+  EXPECT_EQ(b.elevations_deg, a.elevations_deg);
+  EXPECT_EQ(b.azimuths_deg.back(), 180.0);  // -180 is read as 180
+  EXPECT_EQ(b.present_count(), a.present_count());
 }
 
 // ---- status names --------------------------------------------------------------
