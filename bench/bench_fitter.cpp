@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -96,13 +96,15 @@ const LatticeData& lattice_data(int n) {
   return cache.emplace(n, std::move(d)).first->second;
 }
 
+// Process CPU time (the fit is single-threaded): on a shared machine the
+// wall time says more about the other processes than about the fit.
 double seconds_of_fit(const LatticeData& d, bool with_validation) {
   if (!neural_net_model_registered()) throw std::logic_error("the neural net is not registered");
-  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t t0 = std::clock();
   const Campaign c = parse_campaign_csv_text(d.campaign_csv, "bench.csv");
   const CalibrationFit fit = fit_calibration(c, with_validation ? &d.validation : nullptr);
   benchmark::DoNotOptimize(fit.methods.back().validation.x_3sigma_arcsec);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
 }
 
 void BM_FitWithValidationSet(benchmark::State& state) {
@@ -112,8 +114,8 @@ void BM_FitWithValidationSet(benchmark::State& state) {
 }
 BENCHMARK(BM_FitWithValidationSet)->Arg(20)->Arg(30)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// x_validated_fit: this fit's time over the fastest of three fits of the same
-// campaign with the validation set, measured beside it in the same process.
+// x_validated_fit: this fit's CPU time over the fastest of three fits of the
+// same campaign with the validation set, measured beside it in the same process.
 void BM_FitWithoutValidationSet(benchmark::State& state) {
   const LatticeData& d = lattice_data(static_cast<int>(state.range(0)));
   double validated = 1e300;
@@ -125,7 +127,7 @@ void BM_FitWithoutValidationSet(benchmark::State& state) {
     ++runs;
   }
   state.counters["nodes"] = static_cast<double>(state.range(0) * state.range(0));
-  state.counters["validated_fit_ms"] = validated * 1e3;
+  state.counters["validated_fit_cpu_ms"] = validated * 1e3;
   state.counters["x_validated_fit"] = total / runs / validated;
 }
 BENCHMARK(BM_FitWithoutValidationSet)->Arg(20)->Arg(30)->Unit(benchmark::kMillisecond)->Iterations(1);
