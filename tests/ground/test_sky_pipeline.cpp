@@ -2,11 +2,11 @@
 // calibration campaign is simulated and fitted in-process, the table models
 // fly through the flight runtime, and the low-frequency attitude errors are
 // compared with the calibration estimate.
-#include <algorithm>
 #include "starcal/ground/sky/sky_pipeline.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
