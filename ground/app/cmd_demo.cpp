@@ -42,6 +42,7 @@ void run(const std::string& out_dir) {
   o.table = dir / "table.bin";
   o.report = dir / "report.json";
   o.plots = dir / "plots";
+  o.command_line = starcal::app::invocation();
   const FitCommandResult r = run_fit_command(o);
   std::cout << r.summary << "\n";
   std::printf("Table 1 (the paper): calibration residual, 3 sigma, arcsec, on the %s (%zu points)\n",

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace starcal::app {
 
@@ -19,6 +21,12 @@ void add_sky_command(CLI::App& app);
 
 /// Adds every subcommand, in the order `starcal --help` lists them.
 void add_commands(CLI::App& app);
+
+/// The command line as given to main() (recorded in reports).
+inline std::vector<std::string>& invocation() {
+  static std::vector<std::string> args;
+  return args;
+}
 
 /// Thrown by a command's callback to end with a message and a nonzero exit
 /// status; main() prints "starcal: <what>" to stderr.

@@ -1,8 +1,13 @@
-# Files in and out: strict numeric CSV reading, turntable rows as CSV text,
-# atomic file replacement, SVG plots. Depends on nothing else in ground/.
+# Files in and out: strict numeric CSV reading, whole CSV records (apply),
+# turntable rows as CSV text, atomic file replacement, SVG plots, SHA-256,
+# the names of the per-star status bits. Depends on nothing else in ground/.
 starcal_ground_library(io
   SOURCES
     atomic_file.cpp
     csv.cpp
+    csv_records.cpp
+    sha256.cpp
+    status_names.cpp
     svg_plot.cpp
-    turntable_rows.cpp)
+    turntable_rows.cpp
+  DEPS starcal::common)

@@ -4,6 +4,7 @@ starcal_ground_library(models
   SOURCES
     model_list.cpp
     neural_net.cpp
+    opencv_camera.cpp
     polynomial_model.cpp
     radial_model.cpp
     zone_model.cpp

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -69,6 +70,10 @@ TEST(SkyPipeline, ReportAndPlots) {
     ASSERT_TRUE(plots.count(f)) << f;
     EXPECT_NE(plots.at(f).find("<svg"), std::string::npos);
     EXPECT_NE(plots.at(f).find("</svg>"), std::string::npos);
+    std::string csv = f;
+    csv.replace(csv.size() - 4, 4, ".csv");  // each plot's data beside it
+    ASSERT_TRUE(plots.count(csv)) << csv;
+    EXPECT_GT(std::count(plots.at(csv).begin(), plots.at(csv).end(), '\n'), 10) << csv;
   }
   EXPECT_NE(plots.at("sky-attitude-x.svg").find("arcsec"), std::string::npos);
   EXPECT_NE(plots.at("sky-trails.svg").find("x (px)"), std::string::npos);

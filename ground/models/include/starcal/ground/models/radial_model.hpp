@@ -40,6 +40,8 @@ class RadialFitter final : public ModelFitter {
   std::string_view name() const override { return "radial"; }
   std::string_view description() const override;
   std::unique_ptr<DistortionModel> fit(const ResidualField& field) const override;
+  // Its centre is a Levenberg-Marquardt fit: 10 folds keep the cost linear in the nodes.
+  int cross_validation_folds() const override { return 10; }
 };
 
 }  // namespace starcal::ground
