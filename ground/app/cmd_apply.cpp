@@ -39,7 +39,7 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   auto store = std::make_unique<sf::TableStore<Scalar, kCap, kCap>>();
   const TableStatus st = store->load_and_activate(bytes.data(), bytes.size());
   if (st != TableStatus::kOk) {
-    throw std::runtime_error(table_path + ":0: the flight runtime refuses the table: " +
+    throw std::runtime_error(table_path + ": the flight runtime refuses the table: " +
                              starcal::common::table_status_name(st));
   }
   auto reader = store->acquire();
@@ -103,11 +103,14 @@ static starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--out", *out, "output CSV: x_px,y_px,vx,vy,vz,status")->required();
   sub->add_option("--scalar", *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
   sub->callback([=] {
+    const starcal::ground::FileRole inputs[] = {{*table, "table"}, {*input, "input CSV"}};
+    const starcal::ground::FileRole outputs[] = {{*out, "output CSV"}};
+    starcal::ground::check_output_paths(inputs, outputs);  // before reading: --out must not be an input
     const auto bytes = starcal::ground::read_table_file(*table);
     starcal::common::TableHeader h;
     const TableStatus hs = starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
     if (hs != TableStatus::kOk) {
-      throw std::runtime_error(*table + ":0: not a valid table: " + starcal::common::table_status_name(hs));
+      throw std::runtime_error(*table + ": not a valid table: " + starcal::common::table_status_name(hs));
     }
     starcal::common::ScalarKind kind = static_cast<starcal::common::ScalarKind>(h.kind);
     if (!scalar->empty()) {
@@ -123,7 +126,7 @@ static starcal::app::Registration reg{[](CLI::App& app) {
       case starcal::common::ScalarKind::kF32: text = run<float>(bytes, *table, csv); break;
       case starcal::common::ScalarKind::kFixed: text = run<starcal::flight::FixedPx>(bytes, *table, csv); break;
     }
-    starcal::ground::write_file_atomically(*out, std::string_view(text));
+    starcal::ground::write_file_atomically(*out, std::string_view(text), inputs);
   });
 }};
 

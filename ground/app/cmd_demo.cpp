@@ -33,9 +33,15 @@ void run(const std::string& out_dir) {
   const SensorModel sensor = preset_sensor("paper");
   const SimulationConfig cfg = preset_config("paper");
   const SimulatedCampaign sim = simulate(sensor, cfg);
-  write_file_atomically(dir / "campaign.csv", rows_to_csv(sim.campaign, "starcal demo: paper preset, one row per frame"));
-  write_file_atomically(dir / "validation.csv", rows_to_csv(sim.validation, "starcal demo: validation points"));
-  write_file_atomically(dir / "truth.json", truth_json(sim).dump(2) + "\n");
+  {
+    const FileRole outputs[] = {{dir / "campaign.csv", "campaign"}, {dir / "validation.csv", "validation set"},
+                                {dir / "truth.json", "truth"}};
+    StagedOutputs set({}, outputs);
+    set.stage(outputs[0].path, rows_to_csv(sim.campaign, "starcal demo: paper preset, one row per frame"));
+    set.stage(outputs[1].path, rows_to_csv(sim.validation, "starcal demo: validation points"));
+    set.stage(outputs[2].path, truth_json(sim).dump(2) + "\n");
+    set.commit();
+  }
   FitCommandOptions o;
   o.campaign = dir / "campaign.csv";
   o.validation = dir / "validation.csv";

@@ -50,10 +50,13 @@ static starcal::app::Registration reg{[](CLI::App& app) {
     if (!is_c_identifier(*symbol)) {
       throw starcal::app::CommandError("--symbol '" + *symbol + "' is not a usable C identifier");
     }
+    const starcal::ground::FileRole inputs[] = {{*path, "table"}};
+    const starcal::ground::FileRole outputs[] = {{*out, "C header"}};
+    starcal::ground::check_output_paths(inputs, outputs);  // before reading: --out must not be the table
     const auto bytes = starcal::ground::read_table_file(*path);
     const auto check = starcal::ground::check_table(bytes);
     if (check.status != starcal::common::TableStatus::kOk) {
-      throw std::runtime_error(*path + ":0: bad table: " + starcal::common::table_status_name(check.status));
+      throw std::runtime_error(*path + ": bad table: " + starcal::common::table_status_name(check.status));
     }
     starcal::common::TableHeader h;
     (void)starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
@@ -88,7 +91,7 @@ static starcal::app::Registration reg{[](CLI::App& app) {
     }
     s += "};\n";
     s += "static const size_t " + n + "_len = " + n + "_LEN;\n\n#endif  // " + guard + "\n";
-    starcal::ground::write_file_atomically(*out, std::string_view(s));
+    starcal::ground::write_file_atomically(*out, std::string_view(s), inputs);
   });
 }};
 

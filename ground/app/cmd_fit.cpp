@@ -25,11 +25,19 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--report", a->report, "output report JSON")->required();
   sub->add_option("--scalar", a->scalar, "table scalar: f64, f32 or fixed")->check(CLI::IsMember({"f64", "f32", "fixed"}))->capture_default_str();
-  sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")->capture_default_str();
-  sub->add_option("--stars", a->stars, "stars per attitude for the attitude estimate")->capture_default_str();
+  sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")
+      ->check(starcal::app::finite_in(0.0, 90.0, true))
+      ->capture_default_str();
+  sub->add_option("--stars", a->stars, "stars per attitude for the attitude estimate")
+      ->check(starcal::app::integer_in(1, 100000))
+      ->capture_default_str();
   sub->add_option("--plots", a->plots, "plot folder (default: <report without .json>-plots)");
-  sub->add_option("--detector-width", a->width, "detector width, px")->capture_default_str();
-  sub->add_option("--detector-height", a->height, "detector height, px")->capture_default_str();
+  sub->add_option("--detector-width", a->width, "detector width, px")
+      ->check(starcal::app::integer_in(8, 32768))
+      ->capture_default_str();
+  sub->add_option("--detector-height", a->height, "detector height, px")
+      ->check(starcal::app::integer_in(8, 32768))
+      ->capture_default_str();
   sub->callback([a] {
     starcal::ground::FitCommandOptions o;
     o.campaign = a->campaign;

@@ -21,7 +21,7 @@ static starcal::app::Registration reg{[](CLI::App& app) {
     std::cout << "table                " << *path << "\n" << starcal::ground::describe_table(bytes, check);
     std::cout.flush();
     if (check.status != starcal::common::TableStatus::kOk) {
-      throw std::runtime_error(*path + ":0: bad table: " + starcal::common::table_status_name(check.status));
+      throw std::runtime_error(*path + ": bad table: " + starcal::common::table_status_name(check.status));
     }
   });
 }};

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <string_view>
 
 #include "command.hpp"
 #include "starcal/ground/atomic_file.hpp"
@@ -46,9 +47,14 @@ void run(const SimulateArgs& a) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
-  write_file_atomically(dir / "campaign.csv", campaign);
-  write_file_atomically(dir / "validation.csv", validation);
-  write_file_atomically(dir / "truth.json", truth);
+  // The three files as one set: all of them or none.
+  const FileRole outputs[] = {{dir / "campaign.csv", "campaign"}, {dir / "validation.csv", "validation set"},
+                              {dir / "truth.json", "truth"}};
+  StagedOutputs set({}, outputs);
+  set.stage(outputs[0].path, std::string_view(campaign));
+  set.stage(outputs[1].path, std::string_view(validation));
+  set.stage(outputs[2].path, std::string_view(truth));
+  set.commit();
   std::cout << "wrote " << (dir / "campaign.csv").string() << " (" << sim.campaign.size() << " frames), "
             << (dir / "validation.csv").string() << " (" << sim.validation.size() << " points), "
             << (dir / "truth.json").string() << "\n";
@@ -60,10 +66,15 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--out", args->out, "output folder (campaign.csv, validation.csv, truth.json)")->required();
   sub->add_option("--preset", args->preset, "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only")
       ->capture_default_str();
-  sub->add_option("--seed", args->seed, "random seed (the output is deterministic given it)")->capture_default_str();
-  sub->add_option("--lattice", args->lattice, "nodes per axis (default: the preset's, 10 for paper)");
-  sub->add_option("--frames", args->frames, "frames per node and per validation point (default 20)");
-  sub->add_option("--validation-points", args->validation_points, "validation points (default 200)");
+  sub->add_option("--seed", args->seed, "random seed (the output is deterministic given it)")
+      ->check(starcal::app::unsigned_integer())
+      ->capture_default_str();
+  sub->add_option("--lattice", args->lattice, "nodes per axis (default: the preset's, 10 for paper)")
+      ->check(starcal::app::integer_in(3, 128));
+  sub->add_option("--frames", args->frames, "frames per node and per validation point (default 20)")
+      ->check(starcal::app::integer_in(1, 10000));
+  sub->add_option("--validation-points", args->validation_points, "validation points (default 200)")
+      ->check(starcal::app::integer_in(0, 1000000));
   sub->callback([args] { run(*args); });
 }};
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "starcal/ground/atomic_file.hpp"
@@ -61,6 +62,10 @@ void run(const SkyArgs& a) {
     o.table_dir = a.table_dir;
   }
 
+  if (!a.report.empty()) {
+    const FileRole report_out[] = {{a.report, "report"}};
+    check_output_paths({}, report_out);  // a folder, FIFO or device at --report: refused before the long run
+  }
   // Everything is computed before anything is written.
   const SkyPipelineResult r = run_sky_pipeline(o);
   const auto plots = a.plots.empty() ? std::map<std::string, std::string>{} : sky_plots(r);
@@ -86,17 +91,24 @@ void run(const SkyArgs& a) {
               r.sky.mean_stars_per_frame);
   std::printf("time: simulate + fit %.2f s, sky %.2f s\n", r.seconds_simulate_fit, r.seconds_sky);
 
-  if (!a.plots.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(a.plots, ec);
-    if (ec) throw starcal::app::CommandError("sky: cannot create " + a.plots + ": " + ec.message());
-    for (const auto& [name, svg] : plots) write_file_atomically(std::filesystem::path(a.plots) / name, svg);
-    std::printf("plots: %s (%zu files)\n", a.plots.c_str(), plots.size());
+  // Plots and report as one set, checked (no two the same file, none a
+  // folder, FIFO or device) before the first is written.
+  std::vector<FileRole> outputs;
+  for (const auto& [name, svg] : plots) outputs.push_back({std::filesystem::path(a.plots) / name, "plot"});
+  if (!a.report.empty()) outputs.push_back({a.report, "report"});
+  if (!outputs.empty()) {
+    StagedOutputs set({}, outputs);
+    if (!a.plots.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(a.plots, ec);
+      if (ec) throw starcal::app::CommandError("sky: cannot create " + a.plots + ": " + ec.message());
+    }
+    for (const auto& [name, svg] : plots) set.stage(std::filesystem::path(a.plots) / name, svg);
+    if (!a.report.empty()) set.stage(a.report, report);
+    set.commit();
   }
-  if (!a.report.empty()) {
-    write_file_atomically(a.report, report);
-    std::printf("report: %s\n", a.report.c_str());
-  }
+  if (!a.plots.empty()) std::printf("plots: %s (%zu files)\n", a.plots.c_str(), plots.size());
+  if (!a.report.empty()) std::printf("report: %s\n", a.report.c_str());
 }
 
 starcal::app::Registration reg{[](CLI::App& app) {
@@ -108,16 +120,23 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("--plots", args->plots, "write the SVG pictures (star trails, attitude error) into this folder");
   sub->add_option("--table-dir", args->table_dir, "write the packed tables the sky test loaded into this folder");
   sub->add_option("--preset", args->preset, "simulator preset of the sensor (default paper)");
-  sub->add_option("--campaign-seed", args->campaign_seed, "seed of the simulated calibration campaign (default 1)");
-  sub->add_option("--seed", args->seed, "seed of the sky: catalogue, pointing, noise (default 7)");
-  sub->add_option("--frames", args->frames, "frames (default 12000)");
-  sub->add_option("--period-s", args->period_s, "frame period in seconds (default 0.33)");
-  sub->add_option("--stars", args->stars, "mean stars per frame; sets the limiting magnitude (default 18)");
+  sub->add_option("--campaign-seed", args->campaign_seed, "seed of the simulated calibration campaign (default 1)")
+      ->check(starcal::app::unsigned_integer());
+  sub->add_option("--seed", args->seed, "seed of the sky: catalogue, pointing, noise (default 7)")
+      ->check(starcal::app::unsigned_integer());
+  sub->add_option("--frames", args->frames, "frames (default 12000)")->check(starcal::app::integer_in(2, 10000000));
+  sub->add_option("--period-s", args->period_s, "frame period in seconds (default 0.33)")
+      ->check(starcal::app::finite_in(0.0, 3600.0, true));
+  sub->add_option("--stars", args->stars, "mean stars per frame; sets the limiting magnitude (default 18)")
+      ->check(starcal::app::finite_in(3.0, 1000.0));
   sub->add_option("--drift-deg-per-s", args->drift_rate,
-                  "sky rotation rate, deg/s (default 0.0606: a 99-minute LEO orbit; 0.00418 = Earth rotation)");
+                  "sky rotation rate, deg/s (default 0.0606: a 99-minute LEO orbit; 0.00418 = Earth rotation)")
+      ->check(starcal::app::finite_in(0.0, 10.0));
   sub->add_option("--drift-axis-deg", args->drift_axis_deg,
-                  "direction of the rotation axis in the sensor x-y plane, degrees from x (default 30)");
-  sub->add_option("--trend-window-s", args->trend_window_s, "moving-average window of the trend, seconds (default 15)");
+                  "direction of the rotation axis in the sensor x-y plane, degrees from x (default 30)")
+      ->check(starcal::app::finite_in(-360.0, 360.0));
+  sub->add_option("--trend-window-s", args->trend_window_s, "moving-average window of the trend, seconds (default 15)")
+      ->check(starcal::app::finite_in(0.0, 1e6));
   sub->add_option("--scalar", args->scalar, "flight runtime scalar for the table models: f64|f32|fixed (default f64)");
   sub->add_flag("--flat-noise", args->flat_noise, "same centroid noise for every star (default: grows with magnitude)");
   sub->callback([args] { run(*args); });

@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
 
 int main(int argc, char** argv) {
   CLI::App app{"starcal: net zone-division star tracker calibration (Jin He et al. 2017)"};
@@ -14,6 +15,11 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const std::bad_alloc&) {
+    // Inputs are read with bounds, so this is a machine short of memory for a
+    // large but legitimate input; say so in words, not as the library's text.
+    std::cerr << "starcal: out of memory while running the command; nothing written\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "starcal: " << e.what() << "\n";
     return 1;

@@ -1,94 +1,391 @@
 #include "starcal/ground/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <cerrno>
-#include <cstdio>
+#include <chrono>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <tuple>
 
 namespace starcal::ground {
 
 namespace {
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-  std::random_device rd;
-  const auto tag = std::to_string(rd() & 0xFFFFFFu);
-  auto tmp = path;
-  tmp += ".tmp-" + tag;
-  return tmp;
+namespace fs = std::filesystem;
+
+// --- temporaries removed on SIGINT / SIGTERM / SIGHUP ------------------------
+//
+// The handler may run at any instruction of the main program, so it only
+// reads a fixed array of atomic pointers to NUL-terminated names (lock-free
+// atomics are async-signal-safe) and calls unlink(), sigaction() and raise().
+// A name is stored before its file is created and cleared after the file is
+// renamed or removed; the string itself is freed only after its slot is
+// cleared, so the handler never reads freed memory.
+
+constexpr std::size_t kCleanupSlots = 256;
+std::array<std::atomic<const char*>, kCleanupSlots> g_cleanup{};
+static_assert(std::atomic<const char*>::is_always_lock_free);
+constexpr std::array<int, 3> kCleanupSignals{SIGINT, SIGTERM, SIGHUP};
+
+extern "C" void remove_temporaries_and_reraise(int sig) {
+  const int saved_errno = errno;
+  for (auto& slot : g_cleanup) {
+    const char* name = slot.load();
+    if (name != nullptr) ::unlink(name);
+  }
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  ::sigaction(sig, &dfl, nullptr);
+  errno = saved_errno;
+  ::raise(sig);  // delivered on return from the handler: the usual exit status of the signal
+}
+
+void install_cleanup_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (int sig : kCleanupSignals) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) != 0) continue;
+      if (old.sa_handler == SIG_IGN) continue;  // e.g. nohup: keep ignoring it
+      if (old.sa_handler != SIG_DFL) continue;  // the embedding program has its own handler
+      struct sigaction act {};
+      act.sa_handler = remove_temporaries_and_reraise;
+      sigemptyset(&act.sa_mask);
+      for (int s : kCleanupSignals) sigaddset(&act.sa_mask, s);
+      act.sa_flags = 0;
+      ::sigaction(sig, &act, nullptr);
+    }
+  });
+}
+
+/// Holds SIGINT/SIGTERM/SIGHUP back for its lifetime (a pending one is
+/// delivered, and runs the cleanup, when it ends).
+class SignalsHeld {
+ public:
+  SignalsHeld() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : kCleanupSignals) sigaddset(&set, s);
+    ::pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~SignalsHeld() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+ private:
+  sigset_t old_;
+};
+
+int register_temporary(const fs::path& tmp) {
+  install_cleanup_handler();
+  char* copy = ::strdup(tmp.c_str());
+  if (copy == nullptr) throw std::runtime_error(tmp.parent_path().string() + ": out of memory");
+  for (std::size_t k = 0; k < kCleanupSlots; ++k) {
+    const char* expected = nullptr;
+    if (g_cleanup[k].compare_exchange_strong(expected, copy)) return static_cast<int>(k);
+  }
+  std::free(copy);
+  throw std::logic_error("more than 256 outputs staged at once");
+}
+
+void unregister_temporary(int slot) {
+  if (slot < 0) return;
+  const char* name = g_cleanup[static_cast<std::size_t>(slot)].exchange(nullptr);
+  std::free(const_cast<char*>(name));
+}
+
+// --- folder locks ----------------------------------------------------------
+//
+// An exclusive flock() on each output folder while a set is written. Locks
+// are counted per folder within the process, so that nested writers (a
+// command writing into a folder another of its steps also writes into) do
+// not wait on themselves.
+
+using FolderKey = std::pair<dev_t, ino_t>;
+struct FolderLock {
+  int fd = -1;
+  int count = 0;
+};
+std::mutex g_lock_mutex;
+std::map<FolderKey, FolderLock> g_locks;
+std::map<int, FolderKey> g_lock_of_handle;
+int g_next_handle = 0;
+
+constexpr auto kLockWait = std::chrono::seconds(3);
+
+/// The folder an output goes into, or its nearest existing ancestor (a plot
+/// folder that is still to be created).
+fs::path existing_folder_of(const fs::path& output) {
+  fs::path p = fs::absolute(output).parent_path();
+  struct stat st {};
+  while (!p.empty() && ::stat(p.c_str(), &st) != 0) {
+    if (p == p.parent_path()) break;
+    p = p.parent_path();
+  }
+  return p;
+}
+
+/// Locks `folder` (throws when another process holds it for longer than
+/// kLockWait); returns a handle for unlock_folder, or -1 when the folder
+/// cannot be locked at all (no read permission, a file system without
+/// locks): the outputs are then written unlocked, as before.
+int lock_folder(const fs::path& folder) {
+  struct stat st {};
+  if (::stat(folder.c_str(), &st) != 0) return -1;
+  const FolderKey key{st.st_dev, st.st_ino};
+  std::lock_guard<std::mutex> g(g_lock_mutex);
+  auto it = g_locks.find(key);
+  if (it == g_locks.end()) {
+    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return -1;
+    const auto deadline = std::chrono::steady_clock::now() + kLockWait;
+    for (;;) {
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) break;
+      if (errno != EWOULDBLOCK && errno != EINTR) {
+        ::close(fd);
+        return -1;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) {
+        ::close(fd);
+        throw std::runtime_error(folder.string() +
+                                 ": another starcal run is writing its outputs in this folder (waited 3 s); "
+                                 "nothing written");
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    it = g_locks.emplace(key, FolderLock{fd, 0}).first;
+  }
+  ++it->second.count;
+  const int handle = g_next_handle++;
+  g_lock_of_handle.emplace(handle, key);
+  return handle;
+}
+
+void unlock_folder(int handle) {
+  if (handle < 0) return;
+  std::lock_guard<std::mutex> g(g_lock_mutex);
+  const auto h = g_lock_of_handle.find(handle);
+  if (h == g_lock_of_handle.end()) return;
+  const auto it = g_locks.find(h->second);
+  g_lock_of_handle.erase(h);
+  if (it == g_locks.end()) return;
+  if (--it->second.count == 0) {
+    ::close(it->second.fd);  // closing the last descriptor releases the flock
+    g_locks.erase(it);
+  }
+}
+
+// --- path identity -----------------------------------------------------------
+
+const char* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// What a path designates: the file it reaches (device, inode), or, for a
+/// file still to be created, its folder and its name.
+struct FileIdentity {
+  dev_t dev = 0;
+  ino_t ino = 0;
+  std::string name;  ///< empty for an existing file
+  bool operator==(const FileIdentity& o) const { return dev == o.dev && ino == o.ino && name == o.name; }
+};
+
+/// Identity of an output; throws when it exists and is not a regular file.
+FileIdentity output_identity(const FileRole& out) {
+  struct stat st {};
+  if (::stat(out.path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      throw std::runtime_error(out.path.string() + ": cannot write the " + out.role + ": it exists and is " +
+                               kind_of(st.st_mode) + ", not a regular file; nothing written");
+    }
+    return {st.st_dev, st.st_ino, {}};
+  }
+  const fs::path abs = fs::absolute(out.path);
+  struct stat pst {};
+  if (::stat(abs.parent_path().c_str(), &pst) == 0) return {pst.st_dev, pst.st_ino, abs.filename().string()};
+  return {0, 0, abs.lexically_normal().string()};  // folder still to be created: its spelling
 }
 
 std::span<const std::uint8_t> bytes_of(std::string_view text) {
   return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
-/// Writes bytes to tmp completely (flushed and closed) or throws naming path.
-void write_temporary(const std::filesystem::path& tmp, const std::filesystem::path& path,
-                     std::span<const std::uint8_t> bytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::runtime_error(path.string() + ": cannot write: it is a folder");
-  }
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
-  }
-  const std::size_t written = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const bool flushed = std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (written != bytes.size() || !flushed || !closed) {
+/// A fresh temporary beside `target`, created exclusively (mode 0666 less the
+/// umask, as a plain fopen would give), registered for the signal cleanup.
+int create_temporary(const fs::path& target, fs::path& tmp, int& slot) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+  static std::mt19937_64 rng(std::random_device{}() ^
+                             static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string name(kTemporaryPrefix);
+    for (int k = 0; k < 6; ++k) name += kAlphabet[rng() % (sizeof kAlphabet - 1)];
+    tmp = folder / name;
+    const SignalsHeld held;  // no signal between creating the file and registering it
+    slot = register_temporary(tmp);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return fd;
     const int err = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path.string() + ": short write: " + std::strerror(err));
+    unregister_temporary(slot);
+    slot = -1;
+    if (err != EEXIST) {
+      throw std::runtime_error(target.string() + ": cannot write: " + std::strerror(err) + "; nothing written");
+    }
+  }
+  throw std::runtime_error(target.string() + ": cannot write: no free temporary name in " + folder.string());
+}
+
+/// Writes bytes to a new temporary beside `target`, completely and flushed to
+/// the disk, or throws naming target (the temporary removed).
+void write_temporary(const fs::path& target, std::span<const std::uint8_t> bytes, fs::path& tmp, int& slot) {
+  const int fd = create_temporary(target, tmp, slot);
+  std::size_t done = 0;
+  int err = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (err == 0 && ::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());
+    unregister_temporary(slot);
+    slot = -1;
+    throw std::runtime_error(target.string() + ": short write: " + std::strerror(err) + "; nothing written");
   }
 }
 
 }  // namespace
 
-void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-  const auto tmp = temporary_beside(path);
-  write_temporary(tmp, path, bytes);
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path.string() + ": cannot rename into place: " + ec.message());
+void check_output_paths(std::span<const FileRole> inputs, std::span<const FileRole> outputs) {
+  std::vector<std::pair<FileIdentity, const FileRole*>> seen;
+  for (const auto& in : inputs) {
+    if (in.path.empty()) continue;
+    struct stat st {};
+    if (::stat(in.path.c_str(), &st) != 0) continue;
+    seen.push_back({FileIdentity{st.st_dev, st.st_ino, {}}, &in});
+  }
+  const std::size_t n_inputs = seen.size();
+  for (const auto& out : outputs) {
+    const FileIdentity id = output_identity(out);
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      if (!(seen[k].first == id)) continue;
+      const FileRole& other = *seen[k].second;
+      if (k < n_inputs) {
+        throw std::runtime_error(out.path.string() + ": refusing to write the " + out.role +
+                                 ": it is the same file as the " + other.role + " " + other.path.string() +
+                                 " (read by this command); nothing written");
+      }
+      throw std::runtime_error(out.path.string() + ": refusing to write: the " + other.role + " " +
+                               other.path.string() + " and the " + out.role +
+                               " are the same file; nothing written");
+    }
+    seen.push_back({id, &out});
   }
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view text) {
-  write_file_atomically(path, bytes_of(text));
+StagedOutputs::StagedOutputs(std::span<const FileRole> inputs, std::span<const FileRole> outputs)
+    : outputs_(outputs.begin(), outputs.end()) {
+  check_output_paths(inputs, outputs);
+  // Lock each distinct folder once, in a fixed order (device, inode).
+  std::vector<std::tuple<dev_t, ino_t, fs::path>> folders;
+  for (const auto& o : outputs_) {
+    const fs::path f = existing_folder_of(o.path);
+    struct stat st {};
+    if (::stat(f.c_str(), &st) == 0) folders.emplace_back(st.st_dev, st.st_ino, f);
+  }
+  std::sort(folders.begin(), folders.end());
+  folders.erase(std::unique(folders.begin(), folders.end(),
+                            [](const auto& a, const auto& b) {
+                              return std::get<0>(a) == std::get<0>(b) && std::get<1>(a) == std::get<1>(b);
+                            }),
+                folders.end());
+  try {
+    for (const auto& f : folders) locks_.push_back(lock_folder(std::get<2>(f)));
+    // Under the lock: the same checks again (another run may have changed
+    // the folder since the command's first check).
+    check_output_paths(inputs, outputs);
+  } catch (...) {
+    for (int h : locks_) unlock_folder(h);
+    throw;
+  }
 }
 
 StagedOutputs::~StagedOutputs() {
-  for (const auto& [tmp, target] : staged_) std::remove(tmp.c_str());
+  for (auto& s : staged_) {
+    ::unlink(s.temporary.c_str());
+    unregister_temporary(s.slot);
+  }
+  for (int h : locks_) unlock_folder(h);
 }
 
-void StagedOutputs::stage(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-  const auto tmp = temporary_beside(path);
-  write_temporary(tmp, path, bytes);
-  staged_.emplace_back(tmp, path);
+void StagedOutputs::stage(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  const auto it = std::find_if(outputs_.begin(), outputs_.end(), [&](const FileRole& o) { return o.path == path; });
+  if (it == outputs_.end()) throw std::logic_error(path.string() + ": staged but not declared as an output");
+  (void)output_identity(*it);  // still not a folder, FIFO, device or socket
+  Staged s;
+  s.target = path;
+  write_temporary(path, bytes, s.temporary, s.slot);
+  staged_.push_back(std::move(s));
 }
 
-void StagedOutputs::stage(const std::filesystem::path& path, std::string_view text) { stage(path, bytes_of(text)); }
+void StagedOutputs::stage(const fs::path& path, std::string_view text) { stage(path, bytes_of(text)); }
 
-std::vector<std::filesystem::path> StagedOutputs::commit() {
-  std::vector<std::filesystem::path> done;
+std::vector<fs::path> StagedOutputs::commit() {
+  std::vector<fs::path> done;
+  const SignalsHeld held;  // SIGINT/SIGTERM: the old set or the new one, never half of each
   while (!staged_.empty()) {
-    const auto [tmp, target] = staged_.front();
+    const Staged s = staged_.front();
     std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
+    fs::rename(s.temporary, s.target, ec);
     if (ec) {
       std::string placed;
       for (const auto& p : done) placed += (placed.empty() ? "" : ", ") + p.string();
-      throw std::runtime_error(target.string() + ": cannot rename into place: " + ec.message() +
-                               (placed.empty() ? std::string() : " (already in place: " + placed + ")"));
+      throw std::runtime_error(s.target.string() + ": cannot rename into place: " + ec.message() +
+                               (placed.empty() ? std::string("; nothing written")
+                                               : " (already in place: " + placed + ")"));
     }
+    unregister_temporary(s.slot);
     staged_.erase(staged_.begin());
-    done.push_back(target);
+    done.push_back(s.target);
   }
   return done;
+}
+
+void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> bytes,
+                           std::span<const FileRole> inputs) {
+  const FileRole out[] = {{path, "output"}};
+  StagedOutputs set(inputs, out);
+  set.stage(path, bytes);
+  set.commit();
+}
+
+void write_file_atomically(const fs::path& path, std::string_view text, std::span<const FileRole> inputs) {
+  write_file_atomically(path, bytes_of(text), inputs);
 }
 
 }  // namespace starcal::ground

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "starcal/ground/geometry.hpp"
@@ -32,8 +33,10 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
   for (const auto& n : campaign.nodes) {
     if (n.present && !(n.x_px >= -0.5 && n.x_px < opt.detector_width_px - 0.5 && n.y_px >= -0.5 &&
                        n.y_px < opt.detector_height_px - 0.5)) {
-      throw std::runtime_error(campaign.source + ":" + std::to_string(n.first_line) + ": node centroid (" +
-                               std::to_string(n.x_px) + ", " + std::to_string(n.y_px) + ") lies off the " +
+      char xy[64];  // %.6g: a 1e300 centroid is one short number, not 300 digits
+      std::snprintf(xy, sizeof xy, "(%.6g, %.6g)", n.x_px, n.y_px);
+      throw std::runtime_error(campaign.source + ":" + std::to_string(n.first_line) + ": node centroid " + xy +
+                               " lies off the " +
                                std::to_string(opt.detector_width_px) + "x" + std::to_string(opt.detector_height_px) +
                                " detector (set the detector size)");
     }
@@ -47,7 +50,7 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
   }
   fit.interior = fit_interior_orientation(obs);
   if (!fit.interior.converged) {
-    throw std::runtime_error(campaign.source + ":0: the pinhole/alignment fit did not converge (" +
+    throw std::runtime_error(campaign.source + ": the pinhole/alignment fit did not converge (" +
                              fit.interior.lm_status_text + "); nothing written");
   }
   // Step 3: the residual field at every node.

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
+#include <system_error>
+#include <utility>
 
 #include "starcal/ground/csv.hpp"
 
@@ -16,8 +20,9 @@ namespace {
 
 constexpr std::array<std::string_view, 4> kColumns{"azimuth_deg", "elevation_deg", "x_px", "y_px"};
 
+/// "SOURCE:LINE: reason", or "SOURCE: reason" when no line applies.
 [[noreturn]] void fail(std::string_view source, std::size_t line, const std::string& reason) {
-  throw std::runtime_error(std::string(source) + ":" + std::to_string(line) + ": " + reason);
+  throw std::runtime_error(std::string(source) + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + reason);
 }
 
 std::string fmt(double v) {
@@ -58,10 +63,58 @@ double median(std::vector<double> v) {
   double hi = v[m];
   if (v.size() % 2 == 1) return hi;
   const double lo = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m));
-  return 0.5 * (lo + hi);
+  // Halves first: 0.5·(lo + hi) overflows for values near 1e308 (a node of
+  // such frames would then lose every frame to the clip and pass as missing
+  // instead of being refused); for every other value the two are the same
+  // number, halving being exact.
+  return 0.5 * lo + 0.5 * hi;
+}
+
+/// Checks the turntable angles of every row and wraps them into (−180, 180].
+void wrap_angles(std::vector<TurntableRow>& rows, std::span<const std::size_t> lines, std::string_view source) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::pair<double*, const char*> angles[] = {{&rows[k].azimuth_deg, "azimuth_deg"},
+                                                      {&rows[k].elevation_deg, "elevation_deg"}};
+    for (const auto& [value, column] : angles) {
+      if (!(*value >= kMinAngleDeg && *value <= kMaxAngleDeg)) {
+        fail(source, lines[k],
+             std::string("column '") + column + "': " + fmt(*value) + " deg is out of range: turntable angles are read in [" +
+                 fmt(kMinAngleDeg) + ", " + fmt(kMaxAngleDeg) + "] deg");
+      }
+      *value = wrap_angle_deg(*value);
+    }
+  }
 }
 
 }  // namespace
+
+double wrap_angle_deg(double a) {
+  if (a > -180.0 && a <= 180.0) return a;  // already in range: untouched, bit for bit
+  double w = std::fmod(a, 360.0);         // exact
+  if (w > 180.0) {
+    w -= 360.0;  // exact (the operands are within a factor 2)
+  } else if (w <= -180.0) {
+    w += 360.0;
+  }
+  // w is exact, but it carries the rounding of the larger number a (361.8 is
+  // stored 1.1e-14 above 1.8 + 360). Recover the shortest decimal within that
+  // rounding, i.e. what was written less the turns, so that 1.8, 361.8 and
+  // -358.2 all give the double of 1.8 and the campaigns fit to the same bytes.
+  const double mag = std::abs(a);
+  const double tolerance = 0.5 * (std::nextafter(mag, HUGE_VAL) - mag) * (63.0 / 64.0);
+  for (int digits = 1; digits <= 17; ++digits) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, w);
+    double c = 0.0;
+    const auto r = std::from_chars(buf, buf + std::strlen(buf), c);
+    if (r.ec == std::errc{} && std::abs(c - w) <= tolerance) {
+      w = c;
+      break;
+    }
+  }
+  if (w <= -180.0) w = 180.0;  // the decimal reached the open end of the interval
+  return w == 0.0 ? 0.0 : w;   // no negative zero
+}
 
 std::size_t Campaign::present_count() const {
   return static_cast<std::size_t>(std::count_if(nodes.begin(), nodes.end(), [](const CampaignNode& n) { return n.present; }));
@@ -213,6 +266,23 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
       if (!node.present) continue;
       node.x_px = sx / static_cast<double>(kept.size());
       node.y_px = sy / static_cast<double>(kept.size());
+      if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
+        // The sum overflowed (frames near 1e308): the mean as the median plus
+        // the mean deviation, so the node keeps its (absurd) place and the
+        // fit refuses it at its line instead of the node passing as missing.
+        double dx = 0.0, dy = 0.0;
+        for (std::size_t k : kept) {
+          dx += (rows[k].x_px - med_x[n]) / static_cast<double>(kept.size());
+          dy += (rows[k].y_px - med_y[n]) / static_cast<double>(kept.size());
+        }
+        node.x_px = med_x[n] + dx;
+        node.y_px = med_y[n] + dy;
+        if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
+          fail(source, node.first_line,
+               "node (azimuth " + fmt(node.azimuth_deg) + ", elevation " + fmt(node.elevation_deg) +
+                   " deg): the mean centroid overflows");
+        }
+      }
       for (std::size_t k : kept) {
         ss_x += (rows[k].x_px - node.x_px) * (rows[k].x_px - node.x_px);
         ss_y += (rows[k].y_px - node.y_px) * (rows[k].y_px - node.y_px);
@@ -244,6 +314,7 @@ Campaign read_campaign_csv(const std::filesystem::path& path, const CampaignOpti
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
   read_turntable_rows(path, rows, lines);
+  wrap_angles(rows, lines, path.string());
   return build_campaign(rows, lines, path.string(), options);
 }
 
@@ -253,6 +324,7 @@ Campaign parse_campaign_csv_text(std::string_view text, std::string_view name, c
   for (std::size_t r = 0; r < csv.rows(); ++r) {
     rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
   }
+  wrap_angles(rows, csv.line_numbers, name);
   return build_campaign(rows, csv.line_numbers, name, options);
 }
 
@@ -296,6 +368,7 @@ std::vector<TurntablePoint> read_validation_csv(const std::filesystem::path& pat
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
   read_turntable_rows(path, rows, lines);
+  wrap_angles(rows, lines, path.string());
   return group_points(rows, lines, tol);
 }
 

@@ -1,9 +1,9 @@
 #include "starcal/ground/csv.hpp"
 
+#include "starcal/ground/input_file.hpp"
+
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
@@ -49,7 +49,8 @@ bool parse_finite_double(std::string_view field, double& out) {
   const char* first = field.data();
   const char* last = field.data() + field.size();
   if (*first == '+') ++first;  // from_chars rejects a leading '+', CSV writers emit it
-  if (first == last) return false;
+  // One sign at most: "+-9" is malformed, not -9 (from_chars would take the '-').
+  if (first == last || (first != field.data() && (*first == '-' || *first == '+'))) return false;
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(first, last, v, std::chars_format::general);
   if (ec != std::errc{} || ptr != last || !std::isfinite(v)) return false;
@@ -76,6 +77,7 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
     std::string_view line = text.substr(pos, nl - pos);
     pos = nl + 1;
     ++line_no;
+    if (line.size() > kMaxCsvLineBytes) fail(name, line_no, "line longer than 1 MiB");
     if (line.find('\0') != std::string_view::npos) fail(name, line_no, "NUL byte in text");
     const std::string_view t = trim(line);
     if (t.empty() || t.front() == '#') continue;
@@ -112,8 +114,9 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
       if (!parse_finite_double(f, v)) {
         double probe = 0.0;
         const char* b = f.data() + (f.front() == '+' ? 1 : 0);
+        const bool one_sign = !(b != f.data() && b < f.data() + f.size() && (*b == '-' || *b == '+'));
         const auto r = std::from_chars(b, f.data() + f.size(), probe);
-        if (r.ec == std::errc{} && r.ptr == f.data() + f.size()) {
+        if (one_sign && r.ec == std::errc{} && r.ptr == f.data() + f.size()) {
           fail(name, line_no, col + quoted_excerpt(f) + " is not finite");
         }
         fail(name, line_no, col + quoted_excerpt(f) + " is not a number");
@@ -129,12 +132,8 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
 
 CsvColumns read_numeric_csv(const std::filesystem::path& path,
                             std::span<const std::string_view> required) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ":0: cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path.string() + ":0: read error");
-  const std::string text = ss.str();
+  const std::string text = read_input_file(
+      path, {kMaxCsvBytes, kMaxCsvLineBytes, "CSV file", "the largest CSV file read (about 25 million rows)"});
   return read_numeric_csv_text(text, path.string(), required);
 }
 

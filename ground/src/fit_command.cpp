@@ -30,6 +30,13 @@ common::ScalarKind scalar_kind(const std::string& s) {
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (o.table.empty() || o.report.empty()) throw std::invalid_argument("fit: --table and --report are required");
   const common::ScalarKind kind = scalar_kind(o.scalar);
+  // Before reading anything: no output may be an input or another output,
+  // or exist as anything but a regular file (the plot files are checked
+  // again with the rest once their names are known, still before writing).
+  std::vector<FileRole> inputs{{o.campaign, "campaign"}};
+  if (!o.validation.empty()) inputs.push_back({o.validation, "validation set"});
+  std::vector<FileRole> outputs{{o.table, "table"}, {o.report, "report"}};
+  check_output_paths(inputs, outputs);
   FitCommandResult r;
   const Campaign campaign = read_campaign_csv(o.campaign, o.campaign_options);
   std::vector<TurntablePoint> validation;
@@ -39,7 +46,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   try {
     table = pack_table(r.fit.model, kind);
   } catch (const std::exception& e) {
-    throw std::runtime_error(o.campaign.string() + ":0: the fitted model cannot be packed as " + o.scalar + ": " + e.what());
+    throw std::runtime_error(o.campaign.string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
   const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
   ReportContext ctx;
@@ -50,7 +57,8 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   ctx.table_bytes = table.size();
   ctx.plots_dir = plots_dir.string();
   r.report = fit_report_json(r.fit, ctx);
-  const std::string report_text = r.report.dump(2) + "\n";
+  // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
+  const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
   // Before writing anything: every output must have a folder to go into, so
@@ -73,9 +81,10 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   // Stage every output completely beside its target, then rename them all:
   // a failure before the renames (full disk, a folder in the way) leaves
   // every earlier file exactly as it was.
+  for (const auto& [name, svg] : plots) outputs.push_back({plots_dir / name, "plot"});
   bool created_dir = false;
   try {
-    StagedOutputs out;
+    StagedOutputs out(inputs, outputs);
     out.stage(o.table, std::span<const std::uint8_t>(table));
     std::error_code ec;
     if (!std::filesystem::exists(plots_dir)) {

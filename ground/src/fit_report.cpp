@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "starcal/ground/geometry.hpp"
 #include "starcal/ground/svg_plot.hpp"
@@ -11,9 +12,26 @@ namespace starcal::ground {
 
 namespace {
 
+constexpr const char* kTooFewPoints = "fewer than 10 points: no 3 sigma figure";
+
 nlohmann::json figures(const AxisFigures& f) {
-  return {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
-          {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
+  nlohmann::json j = {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
+                      {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
+  if (!f.has_3sigma()) {
+    j["x_3sigma_arcsec"] = nullptr;
+    j["y_3sigma_arcsec"] = nullptr;
+    j["note"] = kTooFewPoints;
+  }
+  return j;
+}
+
+/// "x / y" with the given printf format for each, or "n/a" when the set is too small.
+std::string pair_text(const AxisFigures& f, double x, double y, const char* each_format) {
+  if (!f.has_3sigma()) return "n/a";
+  char fmt[32], b[96];
+  std::snprintf(fmt, sizeof fmt, "%s / %s", each_format, each_format);
+  std::snprintf(b, sizeof b, fmt, x, y);
+  return b;
 }
 
 nlohmann::json node_ref(const ResidualField& f, int lattice_index) {
@@ -129,6 +147,11 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                             {"y_3sigma_arcsec", fit.attitude_y_3sigma_arcsec},
                             {"method", "zone"}, {"from", fit.validation_kind},
                             {"definition", "single-star 3 sigma / sqrt(stars) (seed section 1.3)"}};
+  if (const MethodResult* z = fit.method("zone"); z != nullptr && !z->validation.has_3sigma()) {
+    j["attitude_estimate"]["x_3sigma_arcsec"] = nullptr;
+    j["attitude_estimate"]["y_3sigma_arcsec"] = nullptr;
+    j["attitude_estimate"]["note"] = kTooFewPoints;
+  }
   j["table"] = {{"path", ctx.table_path}, {"scalar", ctx.scalar}, {"bytes", ctx.table_bytes}};
   j["plots_dir"] = ctx.plots_dir;
   return j;
@@ -166,13 +189,26 @@ std::string fit_summary_text(const CalibrationFit& fit) {
                 fit.validation_kind.c_str());
   o += b;
   for (const auto& m : fit.methods) {
-    std::snprintf(b, sizeof b, "%-12s %8.2f / %-8.2f %8.2f / %-8.2f\n", m.name.c_str(), m.train.x_3sigma_arcsec,
-                  m.train.y_3sigma_arcsec, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec);
+    if (m.train.has_3sigma() && m.validation.has_3sigma()) {
+      std::snprintf(b, sizeof b, "%-12s %8.2f / %-8.2f %8.2f / %-8.2f\n", m.name.c_str(), m.train.x_3sigma_arcsec,
+                    m.train.y_3sigma_arcsec, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec);
+    } else {
+      std::snprintf(b, sizeof b, "%-12s %18s %18s\n", m.name.c_str(),
+                    pair_text(m.train, m.train.x_3sigma_arcsec, m.train.y_3sigma_arcsec, "%.2f").c_str(),
+                    pair_text(m.validation, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec, "%.2f").c_str());
+    }
     o += b;
   }
-  std::snprintf(b, sizeof b, "boundary jump 3 sigma %.4f arcsec (max %.4f); attitude estimate (N = %d) %.2f / %.2f arcsec\n",
-                fit.jump.three_sigma_arcsec, fit.jump.max_arcsec, fit.stars, fit.attitude_x_3sigma_arcsec, fit.attitude_y_3sigma_arcsec);
+  const MethodResult* zone = fit.method("zone");
+  const AxisFigures zone_validation = zone != nullptr ? zone->validation : AxisFigures{kMinPointsFor3Sigma};
+  std::snprintf(b, sizeof b, "boundary jump 3 sigma %.4f arcsec (max %.4f); attitude estimate (N = %d) %s arcsec%s\n",
+                fit.jump.three_sigma_arcsec, fit.jump.max_arcsec, fit.stars,
+                pair_text(zone_validation, fit.attitude_x_3sigma_arcsec, fit.attitude_y_3sigma_arcsec, "%.2f").c_str(),
+                zone_validation.has_3sigma() ? "" : " (fewer than 10 validation points)");
   o += b;
+  if (!fit.methods.empty() && !fit.methods.front().validation.has_3sigma()) {
+    o += "validation: fewer than 10 points, so no 3 sigma figure\n";
+  }
   return o;
 }
 
@@ -186,9 +222,10 @@ std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
     SvgPlot p(760, 800, "residual error after the " + mr.name + " correction (" + fit.validation_kind + ")");
     const double scale = 1000.0;
     char b[200];
-    std::snprintf(b, sizeof b, "3 sigma x/y: train %.2f/%.2f\", validation %.2f/%.2f\"; arrows = error in px x %.0f",
-                  mr.train.x_3sigma_arcsec, mr.train.y_3sigma_arcsec, mr.validation.x_3sigma_arcsec,
-                  mr.validation.y_3sigma_arcsec, scale);
+    std::snprintf(b, sizeof b, "3 sigma x/y: train %s\", validation %s\"; arrows = error in px x %.0f",
+                  pair_text(mr.train, mr.train.x_3sigma_arcsec, mr.train.y_3sigma_arcsec, "%.2f").c_str(),
+                  pair_text(mr.validation, mr.validation.x_3sigma_arcsec, mr.validation.y_3sigma_arcsec, "%.2f").c_str(),
+                  scale);
     p.note(b);
     p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
     // Mesh lines for orientation.

@@ -217,7 +217,7 @@ CoreSelection select_core(const Campaign& c, double half) {
       return sel;
     }
   }
-  throw std::runtime_error(c.source + ":0: no block of the lattice around (0, 0) holds 3 azimuths x 3 elevations "
+  throw std::runtime_error(c.source + ": no block of the lattice around (0, 0) holds 3 azimuths x 3 elevations "
                            "for the pinhole fit");
 }
 

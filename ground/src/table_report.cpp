@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "starcal/common/table_header.hpp"
+#include "starcal/ground/input_file.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_decoder.hpp"
@@ -52,10 +53,22 @@ std::optional<common::ScalarKind> parse_scalar_kind(std::string_view name) {
 }
 
 std::vector<std::uint8_t> read_table_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ":0: cannot open the table file");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error(path.string() + ":0: read error");
+  // No table is longer than the format's largest (128 x 128 nodes, f64):
+  // reading stops there, so /dev/zero or an endless pipe ends in a message.
+  constexpr std::size_t kMax = common::max_table_size(common::kMaxMeshDim, common::kMaxMeshDim);
+  static const std::string reason = "the largest table the format allows (" + std::to_string(common::kMaxMeshDim) +
+                                    " x " + std::to_string(common::kMaxMeshDim) + " nodes, f64)";
+  const std::string text = read_input_file(path, {kMax, 0, "table", reason});
+  std::vector<std::uint8_t> bytes(text.begin(), text.end());
+  // The header says how long the table is: bytes after it are not part of
+  // any table (a concatenation, a wrong file), so they are refused.
+  common::TableHeader h;
+  if (common::parse_table_header(bytes.data(), bytes.size(), h) == common::TableStatus::kOk &&
+      bytes.size() > h.total_size) {
+    throw std::runtime_error(path.string() + ": " + std::to_string(bytes.size() - h.total_size) +
+                             " bytes after the end of the table (its header gives " + std::to_string(h.total_size) +
+                             " bytes, the file holds " + std::to_string(bytes.size()) + ")");
+  }
   return bytes;
 }
 

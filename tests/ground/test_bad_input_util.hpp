@@ -88,12 +88,13 @@ struct RunResult {
   std::string all() const { return errors + output; }
 };
 
-/// Runs `starcal ARGS` (ARGS already quoted), capturing stdout and stderr.
-inline RunResult run_cli(const std::string& args, const fs::path& scratch) {
+/// Runs `starcal ARGS` (ARGS already quoted), capturing stdout and stderr;
+/// `shell_prefix` (e.g. "ulimit -v N; ") runs in the same shell first.
+inline RunResult run_cli(const std::string& args, const fs::path& scratch, const std::string& shell_prefix = "") {
   const fs::path out = scratch / ".run.stdout";
   const fs::path err = scratch / ".run.stderr";
-  const std::string cmd =
-      quote(STARCAL_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+  const std::string cmd = shell_prefix + quote(STARCAL_CLI) + " " + args + " >" + quote(out) + " 2>" + quote(err) +
+                          " </dev/null";
   const int raw = std::system(cmd.c_str());
   RunResult r;
   if (raw == -1) return r;

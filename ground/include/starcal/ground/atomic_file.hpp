@@ -1,36 +1,65 @@
-// Writing an output so that it is either complete or absent: write to a
-// temporary name beside the target, flush, then rename over it.
+// Writing outputs so that each is either complete or absent, and so that no
+// output ever lands on an input or on another output: every command that
+// writes goes through StagedOutputs (or write_file_atomically, a set of one).
+//
+// The rules, all applied before the first byte is written:
+//  - an output that is the same file as an input (same device and inode,
+//    whether reached through a symbolic link, a hard link or another
+//    spelling of the path) or as another output is refused;
+//  - an output that exists and is not a regular file (folder, FIFO,
+//    character or block device, socket) is refused, saying which; this is
+//    decided with stat(), never by opening the path (opening a FIFO blocks);
+//  - the output folders are locked (flock) while the set is written, so two
+//    runs writing the same outputs cannot interleave their files;
+//  - each output is written completely under a short temporary name
+//    (".sc-XXXXXX") in its own folder, then all are renamed into place; the
+//    temporaries are removed on failure, on SIGINT, SIGTERM and SIGHUP.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 namespace starcal::ground {
 
-/// Writes `bytes` to `path` atomically. Throws std::runtime_error naming the
-/// path and the reason (cannot create, short write, cannot rename); on any
-/// failure the temporary is removed and `path` is left as it was.
-void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
-void write_file_atomically(const std::filesystem::path& path, std::string_view text);
+/// A file a command reads or writes, with what it is for messages
+/// ("campaign", "table", "report", "plot", ...).
+struct FileRole {
+  std::filesystem::path path;
+  std::string role;
+};
+
+/// Throws std::runtime_error ("PATH: reason; nothing written") when an output
+/// is the same file as an input or as another output, or exists and is not a
+/// regular file. Inputs that do not exist are skipped (their reader reports
+/// them). Never opens a path.
+void check_output_paths(std::span<const FileRole> inputs, std::span<const FileRole> outputs);
+
+/// The prefix of every temporary name, so that a temporary left by a kill -9
+/// is recognisable: ".sc-" followed by 6 letters or digits.
+inline constexpr std::string_view kTemporaryPrefix = ".sc-";
 
 /// Several outputs that must appear together or not at all (a fit's table,
-/// plots and report): stage() writes each one completely under a temporary
-/// name beside its target (throwing, with the path and the reason, on any
-/// failure); commit() then renames them all into place. Every byte is on
-/// disk before the first rename, so a full disk or a bad path can no longer
-/// cost an earlier run's file. Temporaries not committed are removed by the
+/// plots and report): the constructor checks the paths (check_output_paths)
+/// and locks the output folders; stage() writes one output completely under
+/// a temporary name beside its target (throwing, with the path and the
+/// reason, on any failure); commit() renames them all into place with
+/// SIGINT/SIGTERM/SIGHUP held back, so that such a signal leaves either the
+/// old set or the new one. Temporaries not committed are removed by the
+/// destructor (and by the signal handler). The lock is released by the
 /// destructor.
 class StagedOutputs {
  public:
-  StagedOutputs() = default;
+  StagedOutputs(std::span<const FileRole> inputs, std::span<const FileRole> outputs);
   StagedOutputs(const StagedOutputs&) = delete;
   StagedOutputs& operator=(const StagedOutputs&) = delete;
   ~StagedOutputs();
 
+  /// `path` must be one of the outputs given to the constructor.
   void stage(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
   void stage(const std::filesystem::path& path, std::string_view text);
   /// Renames every staged file into place, in staging order; returns the
@@ -39,7 +68,21 @@ class StagedOutputs {
   std::vector<std::filesystem::path> commit();
 
  private:
-  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, target
+  struct Staged {
+    std::filesystem::path temporary, target;
+    int slot = -1;  ///< cleanup slot of the signal handler
+  };
+  std::vector<FileRole> outputs_;
+  std::vector<Staged> staged_;
+  std::vector<int> locks_;  ///< folder lock handles (see atomic_file.cpp)
 };
+
+/// Writes one output atomically (a StagedOutputs of one), after checking it
+/// against `inputs`. Throws std::runtime_error naming the path and the reason;
+/// on any failure `path` is left as it was.
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes,
+                           std::span<const FileRole> inputs = {});
+void write_file_atomically(const std::filesystem::path& path, std::string_view text,
+                           std::span<const FileRole> inputs = {});
 
 }  // namespace starcal::ground

@@ -60,6 +60,20 @@ struct Campaign {
   std::size_t present_count() const;
 };
 
+/// Turntable angles as read from a file: azimuth 0 and elevation 0 point
+/// along the optical axis, and angles written in [kMinAngleDeg, kMaxAngleDeg]
+/// (so −180..180, 0..360 and either shifted by a turn either way) are wrapped into
+/// (−180°, 180°] before the lattice and the core field are found; angles
+/// outside that span are refused at their line.
+inline constexpr double kMinAngleDeg = -720.0;
+inline constexpr double kMaxAngleDeg = 720.0;
+
+/// `a` wrapped into (−180, 180]. A value already there is returned as is; a
+/// wrapped one is the double of the shortest decimal within the rounding of
+/// `a` (361.8 gives exactly the double of 1.8), so that a campaign and the
+/// same campaign written a turn away give the same table, byte for byte.
+double wrap_angle_deg(double a);
+
 /// Builds the campaign from frames. Errors ("SOURCE:LINE: reason"): fewer than
 /// 3 distinct azimuths or elevations (no lattice), a point off the lattice (an
 /// azimuth or elevation used by fewer than half of the other axis' values),
@@ -68,6 +82,8 @@ struct Campaign {
 Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std::size_t> lines,
                         std::string_view source, const CampaignOptions& options = {});
 
+/// Reads the frames (read_turntable_rows), wraps the angles
+/// (wrap_angle_deg) and builds the campaign.
 Campaign read_campaign_csv(const std::filesystem::path& path, const CampaignOptions& options = {});
 Campaign parse_campaign_csv_text(std::string_view text, std::string_view name,
                                  const CampaignOptions& options = {});

@@ -23,9 +23,15 @@ struct EvalPoint {
   double y_px = 0.0;
 };
 
+/// Fewer points than this give no 3σ figure: the sample standard deviation
+/// of a handful of points says little (and of one point, nothing), so
+/// reports print none rather than a number that reads as a result.
+inline constexpr std::size_t kMinPointsFor3Sigma = 10;
+
 /// 3σ figures of a set of angle errors.
 struct AxisFigures {
   std::size_t points = 0;
+  bool has_3sigma() const { return points >= kMinPointsFor3Sigma; }
   double x_3sigma_arcsec = 0.0;
   double y_3sigma_arcsec = 0.0;
   double x_mean_arcsec = 0.0;

@@ -22,7 +22,9 @@ std::string scalar_kind_name(std::uint8_t kind);
 /// Parses "f64" | "f32" | "fixed".
 std::optional<common::ScalarKind> parse_scalar_kind(std::string_view name);
 
-/// The whole file; throws std::runtime_error("PATH:0: reason") when it cannot be read.
+/// The whole file; throws std::runtime_error("PATH: reason") when it cannot be
+/// read, is longer than the format's largest table, or holds bytes after the
+/// table its header describes.
 std::vector<std::uint8_t> read_table_file(const std::filesystem::path& path);
 
 /// Validation of the bytes by the flight decoder, per runtime scalar.
