@@ -12,7 +12,7 @@
 
 #include <cstring>
 
-#include "starcal/ground/atomic_file.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
 #include "test_bad_input_util.hpp"
 
 namespace {

@@ -1,0 +1,9 @@
+# Files in and out: bounded reading of input files, strict numeric CSV reading, turntable rows as CSV text,
+# atomic file replacement, SVG plots. Depends on nothing else in ground/.
+starcal_ground_library(io
+  SOURCES
+    atomic_file.cpp
+    csv.cpp
+    input_file.cpp
+    svg_plot.cpp
+    turntable_rows.cpp)
