@@ -4,4 +4,4 @@ starcal_ground_library(table
   SOURCES
     table_report.cpp
     table_writer.cpp
-  DEPS starcal_ground_models starcal_ground_core starcal::flight)
+  DEPS starcal_ground_models starcal_ground_core starcal_ground_io starcal::flight)
