@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "command.hpp"
 #include "starcal/common/table_header.hpp"
@@ -172,20 +173,20 @@ void export_c(const std::string& path, const std::string& out, const std::string
       throw starcal::app::CommandError("--section '" + p.section + "' is not usable: " + why);
     }
   }
-  if (!source.empty() && std::filesystem::absolute(source).lexically_normal() ==
-                             std::filesystem::absolute(out).lexically_normal()) {
-    throw starcal::app::CommandError("--source and --out name the same file '" + out + "'");
-  }
+  const starcal::ground::FileRole inputs[] = {{path, "table"}};
+  std::vector<starcal::ground::FileRole> outputs{{out, "C header"}};
+  if (!source.empty()) outputs.push_back({source, "C source"});
+  // Before reading: neither output may be the table, the other output or a special file.
+  starcal::ground::StagedOutputs staged(inputs, outputs);  // header and source appear together or not at all
   const auto bytes = starcal::ground::read_table_file(path);
   const auto check = starcal::ground::check_table(bytes);
   if (check.status != starcal::common::TableStatus::kOk) {
-    throw std::runtime_error(path + ":0: bad table: " + starcal::common::table_status_name(check.status));
+    throw std::runtime_error(path + ": bad table: " + starcal::common::table_status_name(check.status));
   }
   starcal::common::TableHeader h;
   (void)starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
   const std::string header_name = std::filesystem::path(out).filename().string();
   const std::string def = definition(symbol, h, bytes.data(), p);
-  starcal::ground::StagedOutputs staged;  // header and source appear together or not at all
   if (source.empty()) {
     std::string s = header(symbol, h, "");
     s += "\n#if defined(" + symbol + "_IMPLEMENTATION) && !defined(" + symbol + "_DEFINED)\n";

@@ -48,11 +48,19 @@ void starcal::app::add_fit_command(CLI::App& app) {
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--report", a->report, "output report JSON")->required();
   starcal::app::add_scalar_option(sub, a->scalar, "table scalar: f64, f32 or fixed")->capture_default_str();
-  sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")->capture_default_str();
-  sub->add_option("--stars", a->stars, "stars per attitude for the attitude estimate")->capture_default_str();
+  sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")
+      ->check(starcal::app::finite_in(0.0, 90.0, true))
+      ->capture_default_str();
+  sub->add_option("--stars", a->stars, "stars per attitude for the attitude estimate")
+      ->check(starcal::app::integer_in(1, 100000))
+      ->capture_default_str();
   sub->add_option("--plots", a->plots, "plot folder (default: <report without .json>-plots)");
-  sub->add_option("--detector-width", a->width, "detector width, px")->capture_default_str();
-  sub->add_option("--detector-height", a->height, "detector height, px")->capture_default_str();
+  sub->add_option("--detector-width", a->width, "detector width, px")
+      ->check(starcal::app::integer_in(8, 32768))
+      ->capture_default_str();
+  sub->add_option("--detector-height", a->height, "detector height, px")
+      ->check(starcal::app::integer_in(8, 32768))
+      ->capture_default_str();
   sub->add_option("--methods", a->methods,
                   "models to compare, comma-separated: zone and polynomial always run; radial and neural_net on request "
                   "(default: all)");

@@ -40,7 +40,7 @@ void starcal::app::add_inspect_command(CLI::App& app) {
     }
     std::cout.flush();
     if (check.status != starcal::common::TableStatus::kOk) {
-      throw std::runtime_error(*path + ":0: bad table: " + starcal::common::table_status_name(check.status));
+      throw std::runtime_error(*path + ": bad table: " + starcal::common::table_status_name(check.status));
     }
   });
 }
