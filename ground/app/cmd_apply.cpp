@@ -4,7 +4,7 @@
 // writes x_px,y_px,vx,vy,vz,status, one row per input row, same order.
 // x_px, y_px echo the input centroid; status is the StarStatus bit set of
 // common/status.hpp (0 ok, 1 extrapolated, 2 flagged cell, 4 off detector,
-// 8 non-finite input, 16 no table).
+// 8 non-finite input, 16 no table, 32 numerical fault).
 #include <charconv>
 #include <memory>
 #include <stdexcept>
@@ -52,13 +52,14 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
     double v[3];
     unsigned status = 0;
     if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
-      const auto c = sf::correct_star(t, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
+      const auto c = sf::correct_star(t, sf::centroid_from_double<Scalar>(x), sf::centroid_from_double<Scalar>(y));
       v[0] = sf::to_double(c.v.x);
       v[1] = sf::to_double(c.v.y);
       v[2] = sf::to_double(c.v.z);
       status = c.status;
     } else {
-      const auto c = sf::correct_star(t, static_cast<Scalar>(x), static_cast<Scalar>(y));
+      // Saturating: a finite centroid beyond float's range is off the detector.
+      const auto c = sf::correct_star(t, sf::centroid_from_double<Scalar>(x), sf::centroid_from_double<Scalar>(y));
       v[0] = static_cast<double>(c.v.x);
       v[1] = static_cast<double>(c.v.y);
       v[2] = static_cast<double>(c.v.z);

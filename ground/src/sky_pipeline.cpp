@@ -48,7 +48,7 @@ StarVectorFn flight_star_vector(const std::vector<std::uint8_t>& bytes, const st
   return [store](double x, double y, Eigen::Vector3d& L) {
     const auto* t = store->active_unguarded();
     if constexpr (std::is_floating_point_v<Scalar>) {
-      const auto r = flight::correct_star(*t, static_cast<Scalar>(x), static_cast<Scalar>(y));
+      const auto r = flight::correct_star(*t, flight::centroid_from_double<Scalar>(x), flight::centroid_from_double<Scalar>(y));
       L = Eigen::Vector3d(static_cast<double>(r.v.x), static_cast<double>(r.v.y), static_cast<double>(r.v.z));
       return usable(r.status);
     } else {

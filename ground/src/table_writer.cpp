@@ -1,17 +1,22 @@
 // pack_table(): CalibrationModel -> the packed flight table (common/
 // table_encoder.hpp), then proved loadable by the flight decoder itself and
-// checked for a bounded cell lookup over a dense sample of the detector.
+// checked for a bounded cell lookup over a dense sample of the detector, in
+// double and in the table's own scalar, against the mesh it decoded.
 #include "starcal/ground/table_writer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <type_traits>
 #include <stdexcept>
 #include <string>
 
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_encoder.hpp"
 #include "starcal/flight/cell_lookup.hpp"
+#include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/table_decoder.hpp"
 #include "starcal/ground/zone_model.hpp"
 
@@ -27,25 +32,75 @@ void require_finite(double v, const char* what) {
   if (!std::isfinite(v)) fail(std::string(what) + " is not finite");
 }
 
-/// Every point of a dense grid over the detector must be placed by the
-/// bounded walk in a cell that contains it whenever any cell does.
-void check_lookup(const CalibrationModel& model, const flight::CoefficientTable<double, kCap, kCap>& t) {
-  const ZoneMesh& m = model.mesh;
+/// Node k of a decoded table, in pixels.
+template <typename Table>
+double node_px(const typename Table::Px* nodes, std::size_t k) {
+  if constexpr (Table::Repr::kFixed) {
+    return std::ldexp(static_cast<double>(nodes[k]), -16);
+  } else {
+    return static_cast<double>(nodes[k]);
+  }
+}
+
+/// Whether cell (i, j) of the decoded table's own mesh contains (x, y), each
+/// edge test allowed `tol` px (tol < 0: strictly inside by -tol px).
+template <typename Table>
+bool decoded_cell_contains(const Table& t, int i, int j, double x, double y, double tol) {
+  const int nx = t.info.nx;
+  const std::size_t a = static_cast<std::size_t>(j * nx + i), b = a + 1, c = a + static_cast<std::size_t>(nx),
+                    d = c + 1;
+  auto X = [&](std::size_t k) { return node_px<Table>(t.node_x, k); };
+  auto Y = [&](std::size_t k) { return node_px<Table>(t.node_y, k); };
+  // side(p)/|B - A|: signed distance of p left of A -> B, px.
+  auto dist = [&](std::size_t p, std::size_t q) {
+    const double ex = X(q) - X(p), ey = Y(q) - Y(p);
+    return (ex * (y - Y(p)) - ey * (x - X(p))) / std::hypot(ex, ey);
+  };
+  return dist(a, c) <= tol && dist(b, d) >= -tol && dist(a, b) >= -tol && dist(c, d) <= tol;
+}
+
+/// Every point of a dense grid over the detector, as runtime `t` (decoded
+/// from the packed bytes) receives it, must be placed by the bounded walk in
+/// a cell of the table's OWN decoded mesh that contains it, and no cell may
+/// contain a point the walk calls extrapolated. Judged with the runtime's
+/// rounding as tolerance: a point within rounding of an edge belongs to
+/// either cell, and the stored mesh of an f32 or fixed table is the rounded
+/// one, not the fitter's.
+template <typename Scalar>
+void check_lookup(const CalibrationModel& model, const flight::CoefficientTable<Scalar, kCap, kCap>& t) {
+  using Table = flight::CoefficientTable<Scalar, kCap, kCap>;
+  const int nx = t.info.nx, ny = t.info.ny;
+  const double maxdim = std::max(model.detector_width_px, model.detector_height_px);
+  double tol = 1e-9 * maxdim;  // double: the edge test's own rounding
+  if constexpr (std::is_same_v<Scalar, float>) tol = 16.0 * std::numeric_limits<float>::epsilon() * maxdim;
   constexpr int kSteps = 160;
   for (int a = 0; a <= kSteps; ++a) {
     for (int b = 0; b <= kSteps; ++b) {
-      const double x = -0.5 + model.detector_width_px * (a + 0.37) / (kSteps + 1);
-      const double y = -0.5 + model.detector_height_px * (b + 0.61) / (kSteps + 1);
-      const flight::CellHit hit = flight::locate_cell(t, x, y);
+      const Scalar xs = flight::centroid_from_double<Scalar>(-0.5 + model.detector_width_px * (a + 0.37) / (kSteps + 1));
+      const Scalar ys = flight::centroid_from_double<Scalar>(-0.5 + model.detector_height_px * (b + 0.61) / (kSteps + 1));
+      typename Table::Px px{}, py{};
+      double x = 0.0, y = 0.0;
+      if constexpr (Table::Repr::kFixed) {
+        px = xs.raw();
+        py = ys.raw();
+        x = flight::to_double(xs);
+        y = flight::to_double(ys);
+      } else {
+        px = xs;
+        py = ys;
+        x = static_cast<double>(xs);
+        y = static_cast<double>(ys);
+      }
+      const flight::CellHit hit = flight::locate_cell(t, px, py);
       if (!hit.extrapolated) {
-        if (!cell_contains(m, hit.i, hit.j, x, y)) {
+        if (!decoded_cell_contains(t, hit.i, hit.j, x, y, tol)) {
           fail("bounded cell lookup lands outside its cell at (" + std::to_string(x) + ", " + std::to_string(y) + ")");
         }
         continue;
       }
-      for (int j = 0; j + 1 < m.ny; ++j) {
-        for (int i = 0; i + 1 < m.nx; ++i) {
-          if (cell_contains(m, i, j, x, y)) {
+      for (int j = 0; j + 1 < ny; ++j) {
+        for (int i = 0; i + 1 < nx; ++i) {
+          if (decoded_cell_contains(t, i, j, x, y, -tol)) {
             fail("bounded cell lookup (" + std::to_string(flight::kMaxLookupSteps) +
                  " steps) misses cell (" + std::to_string(i) + ", " + std::to_string(j) + ") at (" +
                  std::to_string(x) + ", " + std::to_string(y) + "): mesh too distorted for the affine index guess");
@@ -56,14 +111,17 @@ void check_lookup(const CalibrationModel& model, const flight::CoefficientTable<
   }
 }
 
+/// The flight decoder of runtime Scalar loads the packed bytes, and its
+/// bounded lookup finds the cells of the mesh it decoded.
 template <typename Scalar>
-void require_loads(const std::vector<std::uint8_t>& bytes, const char* runtime) {
+void require_loads(const CalibrationModel& model, const std::vector<std::uint8_t>& bytes, const char* runtime) {
   auto t = std::make_unique<flight::CoefficientTable<Scalar, kCap, kCap>>();
   const common::TableStatus st = flight::decode_table(bytes.data(), bytes.size(), *t);
   if (st != common::TableStatus::kOk) {
     fail(std::string("the flight runtime (") + runtime + ") refuses the table: " + common::table_status_name(st) +
          " (see docs/table-format.md, validation rules)");
   }
+  check_lookup(model, *t);
 }
 
 }  // namespace
@@ -146,12 +204,9 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   bytes.resize(written);
 
   // The flight decoder is the judge of what is representable.
-  require_loads<double>(bytes, "double");
-  if (kind == common::ScalarKind::kF32) require_loads<float>(bytes, "float");
-  if (kind == common::ScalarKind::kFixed) require_loads<flight::FixedPx>(bytes, "fixed point");
-  auto t = std::make_unique<flight::CoefficientTable<double, kCap, kCap>>();
-  (void)flight::decode_table(bytes.data(), bytes.size(), *t);
-  check_lookup(model, *t);
+  require_loads<double>(model, bytes, "double");
+  if (kind == common::ScalarKind::kF32) require_loads<float>(model, bytes, "float");
+  if (kind == common::ScalarKind::kFixed) require_loads<flight::FixedPx>(model, bytes, "fixed point");
   return bytes;
 }
 

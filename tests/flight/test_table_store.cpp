@@ -195,10 +195,17 @@ TEST(TableStore, ContentChecks) {
     reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
   }
-  {  // fixed premises: a detector wider than the fixed path supports
-    auto mm = m;
-    mm.width = 9000;
+  {  // fixed premises: a detector wider than the fixed path supports (the
+     // mesh spans it, as a calibration's would)
+    st::MeshShape shape;
+    shape.spacing = 800.0;
+    shape.cx = shape.cy = 4500.0;
+    shape.distortion = 2e-9;
+    auto mm = st::make_model(10, 10, shape, 1u);
+    mm.width = mm.height = 9000;
     mm.f = 14000;
+    mm.x0 = mm.centre_x = 4500.0;
+    mm.y0 = mm.centre_y = 4500.0;
     mm.inv_scale = 1.0 / 6000;
     auto b = st::pack(mm, sc::ScalarKind::kF64);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOk);

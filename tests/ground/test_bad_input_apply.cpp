@@ -214,6 +214,24 @@ TEST_F(ApplyBadInput, AbsurdMagnitudesAreFlaggedOffDetectorWithFiniteVectors) {
   }
 }
 
+// The same beyond float's range in every runtime scalar: f32 takes the
+// centroid saturated (the plain double-to-float conversion is undefined and
+// reported such stars as non-finite), so every scalar says off the detector.
+TEST_F(ApplyBadInput, AbsurdMagnitudesAreOffDetectorInEveryScalar) {
+  const auto p = write("absurd.csv", "x_px,y_px\n-1e300,500\n500,1e300\n1e39,-1e39\n-1.7e308,1.7e308\n");
+  for (const char* scalar : {"f64", "f32", "fixed"}) {
+    const RunResult r = apply(p, table_, std::string("--scalar ") + scalar);
+    ASSERT_EQ(r.status, 0) << scalar << ": " << r.all();
+    const auto rows = parse_output(read_text(out_dir() / "o.csv"));
+    ASSERT_EQ(rows.size(), 4u) << scalar;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const auto& o = rows[k];
+      EXPECT_EQ(o.status & 12, 4) << scalar << " star " << k << ": off the detector, and finite";
+      EXPECT_NEAR(std::sqrt(o.vx * o.vx + o.vy * o.vy + o.vz * o.vz), 1.0, 1e-6) << scalar << " star " << k;
+    }
+  }
+}
+
 TEST_F(ApplyBadInput, OverflowingNumberIsRefused) {
   const auto p = write("overflow.csv", "x_px,y_px\n1,2\n1e400,2\n");
   expect_refused(apply(p), p, 3, {{"x_px"}}, out_dir());

@@ -136,6 +136,111 @@ TEST(TableWriter, FixedAndFloatTablesStayCloseToDouble) {
   EXPECT_LE(wq, 0.005);
 }
 
+// Valid campaigns pack in every scalar. The lookup check used to compare the
+// f32 / fixed table (rounded nodes) with the fitter's unrounded mesh, so a
+// sample point within rounding of an edge refused the campaign ("bounded
+// cell lookup lands outside its cell"). Seeds, lattice sizes, lattice
+// offsets on the detector (pointing and principal point) and roll
+// misalignments; few frames per node, so that the fits are cheap.
+TEST(TableWriter, SimulatedCampaignsPackInEveryScalar) {
+  constexpr int kCampaigns = 16;
+  int packed = 0;
+  for (int n = 0; n < kCampaigns; ++n) {
+    sg::SensorModel sensor = sg::preset_sensor("paper");
+    sg::SimulationConfig cfg = sg::preset_config("paper");
+    cfg.seed = 1000u + static_cast<std::uint64_t>(n);
+    cfg.frames = 2;
+    cfg.validation_points = 10;  // a validation set: no leave-one-node-out refits
+    cfg.lattice = 8 + n % 5;
+    cfg.half_field_deg = 8.0 + 0.1 * (n % 7);
+    sensor.alignment = {0.004 * (n % 3 - 1), 0.003 * ((n / 3) % 3 - 1), 0.02 * (n % 4)};
+    sensor.intrinsics.x0_px += 1.7 * (n % 5);
+    sensor.intrinsics.y0_px -= 2.3 * (n % 4);
+    const auto sim = sg::simulate(sensor, cfg);
+    std::vector<sg::TurntablePoint> val;
+    for (const auto& r : sim.validation) val.push_back({r.azimuth_deg, r.elevation_deg, r.x_px, r.y_px, 1, 0});
+    sg::FitOptions options;
+    options.methods = {"zone"};  // the model the table packs, alone
+    const auto fit = sg::fit_calibration(starcal::test::campaign_from(sim), &val, options);
+    for (auto kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+      try {
+        const auto bytes = sg::pack_table(fit.model, kind);
+        (void)decode<double>(bytes);
+        (void)decode<float>(bytes);
+        (void)decode<sf::FixedPx>(bytes);
+        ++packed;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "campaign " << n << " (lattice " << cfg.lattice << ", seed " << cfg.seed << "), kind "
+                      << static_cast<int>(kind) << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(packed, 3 * kCampaigns);
+}
+
+// The same at its root, deterministically: a node column moved so that one of
+// the writer's lookup sample points lies within float / Q16 rounding of a
+// mesh edge, on either side. Whichever cell the rounded table gives it, the
+// table is a valid one and packs.
+TEST(TableWriter, SamplePointsWithinRoundingOfAnEdgePackInEveryScalar) {
+  const sg::CalibrationModel& base = model();
+  const int nx = base.mesh.nx;
+  const int i = nx / 2, j = base.mesh.ny / 2;
+  const std::size_t lo = static_cast<std::size_t>(j * nx + i), hi = lo + static_cast<std::size_t>(nx);
+  // The writer samples x = -0.5 + W (a + 0.37) / 161, y likewise with 0.61.
+  const double y0 = base.mesh.node_y[lo], y1 = base.mesh.node_y[hi];
+  const int b = static_cast<int>(std::ceil(((y0 + y1) / 2 + 0.5) * 161.0 / base.detector_height_px - 0.61));
+  const double ys = -0.5 + base.detector_height_px * (b + 0.61) / 161.0;
+  const double xe = base.mesh.node_x[lo] + (base.mesh.node_x[hi] - base.mesh.node_x[lo]) * (ys - y0) / (y1 - y0);
+  const int a = static_cast<int>(std::lround((xe + 0.5) * 161.0 / base.detector_width_px - 0.37));
+  const double xs = -0.5 + base.detector_width_px * (a + 0.37) / 161.0;
+  int packed = 0, tried = 0;
+  for (double eps : {-2e-5, -1e-5, -5e-6, -2e-6, -1e-6, 0.0, 1e-6, 2e-6, 5e-6, 1e-5, 2e-5}) {
+    sg::CalibrationModel m = base;
+    const double shift = xs + eps - xe;  // the edge passes eps px right of the sample point
+    m.mesh.node_x[lo] += shift;
+    m.mesh.node_x[hi] += shift;
+    for (auto kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+      ++tried;
+      try {
+        (void)sg::pack_table(m, kind);
+        ++packed;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "edge " << eps << " px from (" << xs << ", " << ys << "), kind " << static_cast<int>(kind)
+                      << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(packed, tried);
+}
+
+// The decoder's correction cap (flight/table_plausibility.hpp) leaves a wide
+// margin for what the fitter writes: the bound on every preset's table is
+// below half the cap (the 30° lens uses the most).
+TEST(TableWriter, PresetTablesUseLittleOfTheCorrectionCap) {
+  for (const std::string& preset : sg::preset_names()) {
+    sg::SimulationConfig cfg = sg::preset_config(preset);
+    cfg.frames = 2;
+    cfg.validation_points = 10;
+    const auto sim = sg::simulate(sg::preset_sensor(preset), cfg);
+    std::vector<sg::TurntablePoint> val;
+    for (const auto& r : sim.validation) val.push_back({r.azimuth_deg, r.elevation_deg, r.x_px, r.y_px, 1, 0});
+    sg::FitOptions options;
+    options.methods = {"zone"};
+    const auto fit = sg::fit_calibration(starcal::test::campaign_from(sim), &val, options);
+    const auto bytes = sg::pack_table(fit.model, sc::ScalarKind::kF64);
+    sc::TableHeader h;
+    ASSERT_EQ(sc::parse_table_header(bytes.data(), bytes.size(), h), sc::TableStatus::kOk);
+    const sf::plausibility::StoredTable v{bytes.data(), &h};
+    std::int64_t bx = 0, by = 0;
+    ASSERT_EQ(sf::plausibility::correction_bound(v, bx, by), sc::TableStatus::kOk) << preset;
+    const double bound = std::ldexp(static_cast<double>(std::max(bx, by)), -20);
+    const double cap = std::max(h.detector_width, h.detector_height) / static_cast<double>(sf::kCorrectionCapDivisor);
+    std::printf("  preset %-10s correction bound %6.2f px of the %.0f-px cap\n", preset.c_str(), bound, cap);
+    EXPECT_LT(bound, cap / 2) << preset;
+  }
+}
+
 TEST(TableWriter, RefusesUnrepresentableModels) {
   auto expect_refused = [](sg::CalibrationModel m, sc::ScalarKind kind, const char* what) {
     try {

@@ -61,5 +61,9 @@ inline constexpr StarStatus kStarFlaggedCell = 2u;   ///< the cell has a synthes
 inline constexpr StarStatus kStarOffDetector = 4u;   ///< centroid outside [-0.5, W-0.5) x [-0.5, H-0.5)
 inline constexpr StarStatus kStarNonFinite = 8u;     ///< NaN/inf input: output is the zero vector
 inline constexpr StarStatus kStarNoTable = 16u;      ///< no active table: output is the zero vector
+/// The arithmetic produced no finite unit vector (the floating runtimes'
+/// last check; a validated table cannot cause it on the detector, see
+/// flight/table_plausibility.hpp): the output is not to be used.
+inline constexpr StarStatus kStarNumericalFault = 32u;
 
 }  // namespace starcal::common

@@ -16,7 +16,10 @@
 // off the detector (corrected at the nearest point of the box [-W/4, 1.25W] x
 // [-H/4, 1.25H], which contains the detector; x_px/y_px are then the
 // corrected box point), non-finite input (output: the input echoed and the
-// zero vector).
+// zero vector), numerical fault (float/double only: the arithmetic gave no
+// finite unit vector; the fixed-point path always gives one by the range
+// analysis below, and the decoder's plausibility checks keep the floating
+// paths from it on the detector, so all three decide alike).
 //
 // ---------------------------------------------------------------------------
 // Fixed-point range analysis (runtime scalar FixedPx = Q16 pixels; the
@@ -47,6 +50,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "starcal/common/status.hpp"
@@ -108,14 +112,19 @@ STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T,
   // Eq. 10.
   const T ex = t.x0 - xc;
   const T ey = t.y0 - yc;
-  const T inv_norm = T(1) / std::sqrt(ex * ex + ey * ey + t.f_sq);
+  const T n2 = ex * ex + ey * ey + t.f_sq;
+  const T inv_norm = T(1) / std::sqrt(n2);
   CorrectedStar<T, T> r;
   r.x_px = xc;
   r.y_px = yc;
   r.v.x = ex * inv_norm;
   r.v.y = ey * inv_norm;
   r.v.z = t.f * inv_norm;
-  r.status = st;
+  // The last check: n2 >= f² > 0, so the vector is a finite unit vector
+  // exactly when n2 is finite (an overflow gives the zero vector, a NaN
+  // anywhere a NaN vector). A select, not a branch: the batch vectorises.
+  const bool finite = n2 <= std::numeric_limits<T>::max();
+  r.status = static_cast<common::StarStatus>(st | (finite ? 0u : common::kStarNumericalFault));
   return r;
 }
 

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 
 #include "starcal/flight/fixed.hpp"
 
@@ -23,6 +25,26 @@ inline Fixed<Q> fixed_from_double(double v) {
   if (scaled >= 2147483647.0) return Fixed<Q>::max();
   if (scaled <= -2147483648.0) return Fixed<Q>::lowest();
   return Fixed<Q>::from_raw(static_cast<std::int32_t>(scaled));
+}
+
+/// A centroid given in double, as the runtime scalar S takes it: for float,
+/// a finite value beyond float's range saturates to the largest finite float
+/// (the plain conversion is undefined behaviour), so that it is off the
+/// detector in every runtime, as in double; NaN and ±inf stay what they are.
+/// FixedPx: rounded to Q16 and saturated (fixed_from_double). double: as is.
+template <typename S>
+inline S centroid_from_double(double v) {
+  if constexpr (std::is_same<S, FixedPx>::value) {
+    return fixed_from_double<16>(v);
+  } else if constexpr (std::is_same<S, float>::value) {
+    constexpr double kMax = static_cast<double>(std::numeric_limits<float>::max());
+    if (v > kMax && v <= std::numeric_limits<double>::max()) return std::numeric_limits<float>::max();
+    if (v < -kMax && v >= -std::numeric_limits<double>::max()) return -std::numeric_limits<float>::max();
+    return static_cast<float>(v);
+  } else {
+    static_assert(std::is_same<S, double>::value, "runtime scalars: double, float, FixedPx");
+    return v;
+  }
 }
 
 }  // namespace starcal::flight

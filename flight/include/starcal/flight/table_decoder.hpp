@@ -32,6 +32,7 @@
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/stored_number.hpp"
+#include "starcal/flight/table_plausibility.hpp"
 
 namespace starcal::flight {
 
@@ -397,6 +398,10 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
       t.cell(c)[CellWord::kAt] = t.cell(c)[CellWord::kAy] * t.inv_cell;
     }
   }
+  // What a lens can do (table_plausibility.hpp): read from the stored
+  // numbers, so every runtime decides alike.
+  st = check_table_plausible(bytes, h);
+  if (st != TableStatus::kOk) return st;
   build_lookup_grid(t);
   return TableStatus::kOk;
 }

@@ -1,0 +1,385 @@
+// Load-time checks that a packed table describes something a lens can do,
+// beyond the per-value ranges of table_decoder.hpp: values can each be in
+// range and together still describe a correction of thousands of pixels, a
+// cell size unrelated to the mesh, or nodes closer than a runtime can tell
+// apart. Such a table would make the runtimes disagree (the fixed-point one
+// clamps, the floating ones overflow or go off axis) with every star "ok".
+//
+// Every check here reads the STORED numbers (exactly, or rounded to the
+// canonical fixed-point forms below with integer arithmetic), never the
+// runtime's converted fields, so that double, float and FixedPx decide the
+// same for every table. No floating point: the fixed-point runtime runs them
+// too, on processors without an FPU.
+//
+// Checks, in order (the first failure is reported):
+//   f >= 1.5·max(W, H) and f <= 32767 px, compared exactly (with the box
+//   premise on (x0, y0) the half field of view on the diagonal is then at
+//   most atan(1.25·√2 / 1.5) ≈ 50°)                                  -> kOutOfRange
+//   every edge of an enabled cell at least 1/8 of the mean node spacing
+//   (max-norm lengths)                                                 -> kBadMesh
+//   inv_cell·spacing in [1/2, 2]: the cell coordinate s = (x - node)·inv_cell
+//   measures the mesh in cells                                         -> kOutOfRange
+//   |s|, |t| <= kMaxLocal cells wherever a star on the detector can use
+//   the cell (its corners, and the rim rule's intervals beyond the mesh)  -> kOutOfRange
+//   total correction bound B = max|Δ_poly| + max|Δ_cell| over the detector,
+//   each axis: B <= max(W, H)/kCorrectionCapDivisor (1/8)              -> kOutOfRange
+//
+//   (and B <= min(W, H)/4)
+//
+// The bound is an upper bound, not a sample: |Δ_poly| <= Σ|r_k|·max|m_k| with
+// the monomials' maxima over the detector in normalised coordinates, and the
+// bilinear cell term takes its largest magnitude over an (s, t) rectangle at
+// one of the rectangle's corners. With B <= min(W, H)/4 the corrected point
+// of a star on the detector lies inside the box [-W/4, 1.25W] x [-H/4, 1.25H]
+// of the fixed-point range analysis (corrector.hpp), |x' - x0| <= 1.5·max(W,
+// H) <= f, and |Δ| <= 2048 px: none of that analysis's clamps (total Δ,
+// ±32 cells, ±1.5 normalised, ±1 for (x' - x0)/f) acts on the detector, so
+// the three runtimes compute the same function there up to rounding.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "starcal/common/status.hpp"
+#include "starcal/common/table_header.hpp"
+#include "starcal/common/table_layout.hpp"
+#include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/fixed.hpp"
+#include "starcal/flight/stored_number.hpp"
+
+namespace starcal::flight {
+
+/// The total correction may be at most max(W, H) / this, on each axis, over
+/// the detector (128 px for a 1024-px detector): an eighth of the image is
+/// far beyond a star tracker's optics, and the bound of the widest simulated
+/// lens (the 30° preset, about 45 px) stays below half the cap
+/// (tests/ground/test_table_writer.cpp prints the bound of every preset).
+inline constexpr std::int64_t kCorrectionCapDivisor = 8;
+/// Cell edges shorter than the mean node spacing / this are refused.
+inline constexpr std::int64_t kMinEdgeFraction = 8;
+
+namespace plausibility {
+
+/// A CRC-checked table (header parsed kOk), read in canonical forms: pixel
+/// values in Q16, coefficients in Q20, factors as a 30-bit ScaledMul.
+struct StoredTable {
+  const std::uint8_t* bytes = nullptr;
+  const common::TableHeader* h = nullptr;
+
+  StoredNumber number(std::size_t index) const {
+    const auto q = common::header_q(*h, common::q_class_of(index, h->geometry.nodes));
+    return read_stored(bytes + common::scalar_offset(h->geometry, index), static_cast<common::ScalarKind>(h->kind),
+                       q);
+  }
+  bool px(std::size_t index, std::int64_t& out) const { return number_to_fixed_raw(number(index), 16, fx::kI32Max, out); }
+  bool coef(std::size_t index, std::int64_t& out) const {
+    return number_to_fixed_raw(number(index), 20, TableRepr<FixedPx>::kMaxCellCoef * fx::pow2(20), out);
+  }
+  bool mul(std::size_t index, ScaledMul& out) const { return number_to_scaled(number(index), 30, out); }
+  bool node(std::int32_t k, std::int64_t& x, std::int64_t& y) const {
+    const std::size_t u = static_cast<std::size_t>(k);
+    return px(h->geometry.node_x_index + u, x) && px(h->geometry.node_y_index + u, y);
+  }
+  bool enabled(std::int32_t cell) const {
+    return (bytes[h->geometry.flags_offset + static_cast<std::size_t>(cell)] & 0x02u) == 0u;
+  }
+  std::int64_t width_q16() const { return static_cast<std::int64_t>(h->detector_width) * 65536; }
+  std::int64_t height_q16() const { return static_cast<std::int64_t>(h->detector_height) * 65536; }
+};
+
+/// round(v · mul · 2^(16 - q)) for a Q16 value v (|v| < 2^32): the result in
+/// Q(q). False if it would not fit 62 bits.
+inline bool scale_q16(std::int64_t v, const ScaledMul& mul, std::int32_t q, std::int64_t& out) {
+  const std::int64_t p = v * mul.m;  // |v| < 2^32, m < 2^30
+  const std::int32_t s = mul.shift + 16 - q;
+  if (s > 62) {
+    out = 0;
+  } else if (s >= 1) {
+    out = fx::round_shift(p, s);
+  } else {
+    const std::uint64_t mag = static_cast<std::uint64_t>(p < 0 ? -p : p);
+    if (fx::bit_length(mag) - s > 62) return false;
+    out = p * fx::pow2(-s);
+  }
+  return true;
+}
+
+/// Whether the stored value v satisfies 2·v >= twice_lo and v <= hi
+/// (integers, 0 < twice_lo, hi < 2^40), compared exactly: no rounding of the
+/// stored value into a runtime's form can then move it across a limit.
+inline bool stored_within(const StoredNumber& n, std::int64_t twice_lo, std::int64_t hi) {
+  if (!n.finite || n.mant <= 0) return false;
+  const std::int32_t e = n.exp + 1;  // 2·v = mant·2^e
+  if (e >= 0) {
+    if (fx::bit_length(static_cast<std::uint64_t>(n.mant)) + e > 62) return false;  // 2·v >= 2^62
+    const std::int64_t twice = n.mant * fx::pow2(e);
+    return twice >= twice_lo && twice <= 2 * hi;
+  }
+  if (-e > 62) return false;  // 2·v < 1 <= twice_lo
+  // 2·v = mant / 2^d: with q = floor(mant / 2^d) and remainder r,
+  // 2·v >= L  <=>  q >= L  and  2·v <= H  <=>  q < H or (q == H and r == 0).
+  const std::int32_t d = -e;
+  const std::int64_t q = n.mant >> d;
+  const std::int64_t r = n.mant & (fx::pow2(d) - 1);
+  return q >= twice_lo && (q < 2 * hi || (q == 2 * hi && r == 0));
+}
+
+/// f >= 1.5·max(W, H) and f <= 32767 px, exactly on the stored value.
+inline common::TableStatus check_focal_length(const StoredTable& v) {
+  const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
+  if (!stored_within(v.number(common::sc::kF), 3 * maxdim, 32767)) return common::TableStatus::kOutOfRange;
+  return common::TableStatus::kOk;
+}
+
+/// Max-norm length of the edge between nodes a and b (Q16), -1 if unreadable.
+inline std::int64_t edge_length(const StoredTable& v, std::int32_t a, std::int32_t b) {
+  std::int64_t ax = 0, ay = 0, bx = 0, by = 0;
+  if (!v.node(a, ax, ay) || !v.node(b, bx, by)) return -1;
+  const std::int64_t dx = bx > ax ? bx - ax : ax - bx;
+  const std::int64_t dy = by > ay ? by - ay : ay - by;
+  return dx > dy ? dx : dy;
+}
+
+/// Mean max-norm length of all mesh edges (Q16); 0 if none can be read.
+inline std::int64_t mesh_spacing(const StoredTable& v) {
+  const std::int32_t nx = v.h->nx, ny = v.h->ny;
+  std::int64_t sum = 0;
+  std::int64_t count = 0;
+  for (std::int32_t j = 0; j < ny; ++j) {  // bounded by kMaxMeshDim²
+    for (std::int32_t i = 0; i < nx; ++i) {
+      const std::int32_t a = j * nx + i;
+      const std::int64_t lh = i + 1 < nx ? edge_length(v, a, a + 1) : 0;
+      const std::int64_t lv = j + 1 < ny ? edge_length(v, a, a + nx) : 0;
+      if (lh < 0 || lv < 0) return 0;
+      sum += lh + lv;
+      count += (i + 1 < nx ? 1 : 0) + (j + 1 < ny ? 1 : 0);
+    }
+  }
+  return count > 0 ? sum / count : 0;
+}
+
+/// Every edge of an enabled cell at least spacing / kMinEdgeFraction long.
+inline common::TableStatus check_node_separation(const StoredTable& v, std::int64_t spacing) {
+  const std::int32_t nx = v.h->nx, ny = v.h->ny;
+  const std::int64_t min_len = spacing / kMinEdgeFraction;
+  if (!(min_len > 0)) return common::TableStatus::kBadMesh;
+  for (std::int32_t j = 0; j + 1 < ny; ++j) {
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      if (!v.enabled(j * (nx - 1) + i)) continue;
+      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
+      if (edge_length(v, a, b) < min_len || edge_length(v, b, d) < min_len || edge_length(v, c, d) < min_len ||
+          edge_length(v, a, c) < min_len) {
+        return common::TableStatus::kBadMesh;
+      }
+    }
+  }
+  return common::TableStatus::kOk;
+}
+
+/// inv_cell·spacing in [1/2, 2] (max-norm spacing: within √2 of the ground's
+/// mean Euclidean spacing, whose inverse the fitter stores).
+inline common::TableStatus check_cell_scale(const StoredTable& v, std::int64_t spacing) {
+  ScaledMul inv_cell{};
+  std::int64_t cells_q20 = 0;  // spacing measured in cells, Q20
+  if (!v.mul(common::sc::kInvCell, inv_cell) || !scale_q16(spacing, inv_cell, 20, cells_q20)) {
+    return common::TableStatus::kOutOfRange;
+  }
+  if (cells_q20 < fx::pow2(19) || cells_q20 > fx::pow2(21)) return common::TableStatus::kOutOfRange;
+  return common::TableStatus::kOk;
+}
+
+/// Extent [lo, hi] (Q16) of one axis of a rectangle.
+struct Span {
+  std::int64_t lo = 0;
+  std::int64_t hi = 0;
+  void take(std::int64_t p) {
+    lo = p < lo ? p : lo;
+    hi = p > hi ? p : hi;
+  }
+};
+
+/// Mean x of node column c (stride 1: x of column c; rows otherwise), Q16.
+inline bool line_mean(const StoredTable& v, std::int32_t first, std::int32_t stride, std::int32_t count, bool x,
+                      std::int64_t& out) {
+  std::int64_t sum = 0;
+  for (std::int32_t k = 0; k < count; ++k) {  // bounded by kMaxMeshDim
+    std::int64_t nxv = 0, nyv = 0;
+    if (!v.node(first + k * stride, nxv, nyv)) return false;
+    sum += x ? nxv : nyv;
+  }
+  out = sum / count;
+  return true;
+}
+
+/// Where a star on the detector can use cell (i, j): its corners and, for
+/// a cell on the rim of the mesh (the only ones the rim rule gives a star
+/// outside the mesh), the rim rule's interval beyond them: column means i and
+/// i+1 (the detector edge for the first and last column), rows likewise.
+/// Clipped to the detector. False if the cell lies wholly off the detector.
+inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Span& sx, Span& sy) {
+  const std::int32_t nx = v.h->nx, ny = v.h->ny;
+  const std::int64_t det_lo = -32768, det_w = v.width_q16() - 32768, det_h = v.height_q16() - 32768;
+  const std::int32_t a = j * nx + i;
+  std::int64_t px = 0, py = 0;
+  (void)v.node(a, px, py);  // readable: checked by mesh_spacing
+  sx = Span{px, px};
+  sy = Span{py, py};
+  const std::int32_t corners[3] = {a + 1, a + nx, a + nx + 1};
+  for (std::int32_t k = 0; k < 3; ++k) {
+    (void)v.node(corners[k], px, py);
+    sx.take(px);
+    sy.take(py);
+  }
+  if (i == 0 || j == 0 || i + 2 == nx || j + 2 == ny) {
+    auto column = [&](std::int32_t c) {
+      std::int64_t m = 0;
+      (void)line_mean(v, c, nx, ny, true, m);
+      return m;
+    };
+    auto row = [&](std::int32_t r) {
+      std::int64_t m = 0;
+      (void)line_mean(v, r * nx, 1, nx, false, m);
+      return m;
+    };
+    sx.take(i == 0 ? det_lo : column(i));
+    sx.take(i + 2 == nx ? det_w : column(i + 1));
+    sy.take(j == 0 ? det_lo : row(j));
+    sy.take(j + 2 == ny ? det_h : row(j + 1));
+  }
+  sx.lo = sx.lo < det_lo ? det_lo : sx.lo;
+  sx.hi = sx.hi > det_w ? det_w : sx.hi;
+  sy.lo = sy.lo < det_lo ? det_lo : sy.lo;
+  sy.hi = sy.hi > det_h ? det_h : sy.hi;
+  return sx.lo <= sx.hi && sy.lo <= sy.hi;
+}
+
+/// Largest |g0 + g1·s + g2·t + g3·s·t| over the (s, t) rectangle (Q20; |s|,
+/// |t| <= kMaxLocal cells, checked by the caller): at one of its corners.
+inline std::int64_t bilinear_bound(const std::int64_t g[4], const std::int64_t s[2], const std::int64_t t[2]) {
+  std::int64_t worst = 0;
+  for (int a = 0; a < 2; ++a) {
+    for (int b = 0; b < 2; ++b) {
+      const std::int64_t st = fx::round_shift(s[a] * t[b], 20);
+      std::int64_t d = g[0] + fx::round_shift(g[1] * s[a] + g[2] * t[b] + g[3] * st, 20);
+      d = d < 0 ? -d : d;
+      worst = d > worst ? d : worst;
+    }
+  }
+  return worst;
+}
+
+/// Largest |Δx_cell|, |Δy_cell| (Q20) of cell c = (i, j) over cell_region.
+inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i, std::int32_t j, std::int64_t& bx,
+                                           std::int64_t& by) {
+  bx = by = 0;
+  const std::int32_t c = j * (v.h->nx - 1) + i;
+  if (!v.enabled(c)) return common::TableStatus::kOk;  // no bilinear term
+  Span sx, sy;
+  std::int64_t ax = 0, ay = 0;
+  ScaledMul inv_cell{};
+  if (!v.mul(common::sc::kInvCell, inv_cell) || !v.node(j * v.h->nx + i, ax, ay)) return common::TableStatus::kOutOfRange;
+  if (!cell_region(v, i, j, sx, sy)) return common::TableStatus::kOk;  // off the detector
+  std::int64_t s[2], t[2];
+  if (!scale_q16(sx.lo - ax, inv_cell, 20, s[0]) || !scale_q16(sx.hi - ax, inv_cell, 20, s[1]) ||
+      !scale_q16(sy.lo - ay, inv_cell, 20, t[0]) || !scale_q16(sy.hi - ay, inv_cell, 20, t[1])) {
+    return common::TableStatus::kOutOfRange;
+  }
+  constexpr std::int64_t kLocal = TableRepr<FixedPx>::kMaxLocal * 1048576;
+  for (int k = 0; k < 2; ++k) {
+    if (s[k] > kLocal || s[k] < -kLocal || t[k] > kLocal || t[k] < -kLocal) return common::TableStatus::kOutOfRange;
+  }
+  std::int64_t gx[4], gy[4];
+  const std::size_t base = v.h->geometry.cell_index + common::sc::kPerCellScalars * static_cast<std::size_t>(c);
+  for (std::size_t m = 0; m < 4u; ++m) {
+    if (!v.coef(base + m, gx[m]) || !v.coef(base + 4u + m, gy[m])) return common::TableStatus::kOutOfRange;
+  }
+  bx = bilinear_bound(gx, s, t);
+  by = bilinear_bound(gy, s, t);
+  return common::TableStatus::kOk;
+}
+
+/// Σ|r_k|·max|m_k| over the detector (Q20), each axis.
+inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& bx, std::int64_t& by) {
+  ScaledMul inv_scale{};
+  std::int64_t cx = 0, cy = 0;
+  if (!v.mul(common::sc::kInvScale, inv_scale) || !v.px(common::sc::kCentreX, cx) || !v.px(common::sc::kCentreY, cy)) {
+    return common::TableStatus::kOutOfRange;
+  }
+  const std::int64_t ex[2] = {-32768 - cx, v.width_q16() - 32768 - cx};
+  const std::int64_t ey[2] = {-32768 - cy, v.height_q16() - 32768 - cy};
+  std::int64_t n[4] = {0, 0, 0, 0};  // xn at both edges, yn at both edges, Q29
+  for (int k = 0; k < 2; ++k) {
+    if (!scale_q16(ex[k], inv_scale, 29, n[k]) || !scale_q16(ey[k], inv_scale, 29, n[2 + k])) {
+      return common::TableStatus::kOutOfRange;
+    }
+  }
+  auto absv = [](std::int64_t a) { return a < 0 ? -a : a; };
+  const std::int64_t X = absv(n[0]) > absv(n[1]) ? absv(n[0]) : absv(n[1]);
+  const std::int64_t Y = absv(n[2]) > absv(n[3]) ? absv(n[2]) : absv(n[3]);
+  constexpr std::int64_t kLim = 805306368;  // 1.5 in Q29: the decoder's premise on the detector
+  if (X > kLim || Y > kLim) return common::TableStatus::kOutOfRange;
+  const std::int64_t X2 = fx::round_shift(X * X, 29), Y2 = fx::round_shift(Y * Y, 29), XY = fx::round_shift(X * Y, 29);
+  const std::int64_t m[9] = {X, Y, X2, XY, Y2, fx::round_shift(X2 * X, 29), fx::round_shift(X2 * Y, 29),
+                             fx::round_shift(X * Y2, 29), fx::round_shift(Y2 * Y, 29)};
+  std::int64_t accx = 0, accy = 0;
+  for (std::size_t k = 0; k < 9u; ++k) {
+    std::int64_t rx = 0, ry = 0;  // |r| <= 256 px (Q20 < 2^29), m < 2^31: each product < 2^60
+    if (!v.coef(common::sc::kRx + k, rx) || !v.coef(common::sc::kRy + k, ry)) return common::TableStatus::kOutOfRange;
+    accx += fx::round_shift(absv(rx) * m[k], 29);
+    accy += fx::round_shift(absv(ry) * m[k], 29);
+  }
+  bx = accx;
+  by = accy;
+  return common::TableStatus::kOk;
+}
+
+/// The total correction bound on each axis (Q20): polynomial + the largest cell term.
+inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& bx, std::int64_t& by) {
+  common::TableStatus st = polynomial_bound(v, bx, by);
+  if (st != common::TableStatus::kOk) return st;
+  std::int64_t cell_x = 0, cell_y = 0;
+  for (std::int32_t j = 0; j + 1 < v.h->ny; ++j) {  // bounded by the format's mesh limit
+    for (std::int32_t i = 0; i + 1 < v.h->nx; ++i) {
+      std::int64_t cbx = 0, cby = 0;
+      st = cell_term_bound(v, i, j, cbx, cby);
+      if (st != common::TableStatus::kOk) return st;
+      cell_x = cbx > cell_x ? cbx : cell_x;
+      cell_y = cby > cell_y ? cby : cell_y;
+    }
+  }
+  bx += cell_x;
+  by += cell_y;
+  return common::TableStatus::kOk;
+}
+
+/// B <= min(max(W, H) / kCorrectionCapDivisor, min(W, H) / 4) on each axis.
+inline common::TableStatus check_correction_bound(const StoredTable& v) {
+  std::int64_t bx = 0, by = 0;
+  const common::TableStatus st = correction_bound(v, bx, by);
+  if (st != common::TableStatus::kOk) return st;
+  const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
+  const std::int64_t mindim = v.h->detector_width < v.h->detector_height ? v.h->detector_width : v.h->detector_height;
+  const std::int64_t lens_cap = maxdim * 1048576 / kCorrectionCapDivisor;
+  const std::int64_t box_cap = mindim * 1048576 / 4;
+  const std::int64_t cap = lens_cap < box_cap ? lens_cap : box_cap;
+  return (bx <= cap && by <= cap) ? common::TableStatus::kOk : common::TableStatus::kOutOfRange;
+}
+
+}  // namespace plausibility
+
+/// All the checks above, in order; kOk or the first failure. `bytes` is a
+/// table whose header `h` parsed kOk and whose CRC matched.
+inline common::TableStatus check_table_plausible(const std::uint8_t* bytes, const common::TableHeader& h) {
+  using common::TableStatus;
+  const plausibility::StoredTable v{bytes, &h};
+  TableStatus st = plausibility::check_focal_length(v);
+  if (st != TableStatus::kOk) return st;
+  const std::int64_t spacing = plausibility::mesh_spacing(v);
+  st = plausibility::check_node_separation(v, spacing);
+  if (st != TableStatus::kOk) return st;
+  st = plausibility::check_cell_scale(v, spacing);
+  if (st != TableStatus::kOk) return st;
+  return plausibility::check_correction_bound(v);
+}
+
+}  // namespace starcal::flight
