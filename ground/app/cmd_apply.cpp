@@ -67,7 +67,8 @@ StarText correct(const auto& t, double x, double y) {
     c[4] = sf::to_double(r.v.z);
     status = r.status;
   } else {
-    const auto r = sf::correct_star(t, static_cast<Scalar>(x), static_cast<Scalar>(y));
+    // Saturating: a finite centroid beyond float's range is off the detector, as in double.
+    const auto r = sf::correct_star(t, sf::centroid_from_double<Scalar>(x), sf::centroid_from_double<Scalar>(y));
     c[0] = static_cast<double>(r.x_px);
     c[1] = static_cast<double>(r.y_px);
     c[2] = static_cast<double>(r.v.x);

@@ -41,6 +41,7 @@
 #include "starcal/flight/lookup_grid_builder.hpp"
 #include "starcal/flight/scurve_decoder.hpp"
 #include "starcal/flight/stored_number.hpp"
+#include "starcal/flight/table_plausibility.hpp"
 
 namespace starcal::flight {
 
@@ -549,6 +550,10 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   st = detail::derive_geometry(t);
   if (st != TableStatus::kOk) return st;
   st = detail::decode_blocks(bytes, h, t);
+  if (st != TableStatus::kOk) return st;
+  // What a lens can do (table_plausibility.hpp): read from the stored
+  // numbers, so every runtime decides alike.
+  st = check_table_plausible(bytes, h);
   if (st != TableStatus::kOk) return st;
   build_lookup_grid(t, t.scurve.bins != 0 ? kScurveGridMarginPx : 0);
   return TableStatus::kOk;
