@@ -1,6 +1,7 @@
 // starcal demo [--out DIR]: the whole chain on the built-in paper-like sensor:
 // simulate, fit (through the files, as a user would), and print the seed's
 // Table 1 with our figures beside the paper's.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "command.hpp"
 #include "starcal/ground/atomic_file.hpp"
 #include "starcal/ground/fit_command.hpp"
+#include "starcal/ground/scurve_fit.hpp"
 #include "starcal/ground/simulator.hpp"
 
 namespace {
@@ -23,6 +25,53 @@ constexpr PaperRow kPaper[] = {{"radial", "Radial distortion formula", 13.6, 16.
                                {"polynomial", "Polynomial", 11.2, 10.8},
                                {"zone", "Proposed method (zone division)", 7.3, 8.6},
                                {"neural_net", "Neural net", 7.8, 9.0}};
+
+/// Beyond the paper: a sensor whose centroid is the windowed centre of
+/// gravity of a pixel-sampled PSF (preset "physical"), fitted without and
+/// with the pixel-phase (S-curve) correction from a sub-pixel scan.
+void beyond_the_paper(const std::filesystem::path& dir) {
+  using namespace starcal::ground;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
+  const SensorModel sensor = preset_sensor("physical");
+  const SimulationConfig cfg = preset_config("physical");
+  const SimulatedCampaign sim = simulate(sensor, cfg);
+  const SimulatedScan scan = simulate_scan(sensor, cfg, ScanConfig{});
+  nlohmann::json truth = truth_json(sim);
+  truth["scan"] = scan_truth_json(sensor, scan);
+  write_file_atomically(dir / "campaign.csv", rows_to_csv(sim.campaign, "starcal demo: physical preset, one row per frame"));
+  write_file_atomically(dir / "validation.csv", rows_to_csv(sim.validation, "starcal demo: physical preset, validation points"));
+  write_file_atomically(dir / "scan.csv", rows_to_csv(scan.rows, "starcal demo: physical preset, sub-pixel scan"));
+  write_file_atomically(dir / "truth.json", truth.dump(2) + "\n");
+  FitCommandOptions o;
+  o.campaign = dir / "campaign.csv";
+  o.validation = dir / "validation.csv";
+  o.scurve_scan = dir / "scan.csv";
+  o.table = dir / "table.bin";
+  o.report = dir / "report.json";
+  o.plots = dir / "plots";
+  const FitCommandResult r = run_fit_command(o);
+  const AxisFigures zone = true_frame_figures(r.fit, sim.validation, sim.validation_true_direction);
+  const AxisFigures comp =
+      true_frame_figures(r.scurve->corrected, sim.validation, sim.validation_true_direction, &r.scurve->scurve.model);
+  const ScurveFit& s = r.scurve->scurve;
+  std::printf("\nBeyond the paper: pixel-phase (S-curve) compensation, physical preset (3x3-window centre of gravity\n"
+              "of a pixel-sampled Gaussian PSF, sigma %.2f px on axis to %.2f px in the corners), %zu scan sites\n",
+              sensor.psf.sigma_axis_px, sensor.psf.sigma_corner_px, s.sites.size());
+  double lo = 1e300, hi = 0.0;
+  for (const auto& f : s.sites) {
+    lo = std::min({lo, f.amplitude_x_px, f.amplitude_y_px});
+    hi = std::max({hi, f.amplitude_x_px, f.amplitude_y_px});
+  }
+  std::printf("S-curve: %d bins (held-out scan rms %.4f px), amplitude %.3f to %.3f px over the sites and axes\n",
+              s.model.bins, s.held_out_rms_px, lo, hi);
+  std::printf("%-34s %16s\n", "validation 3 sigma, true frame", "x / y arcsec");
+  std::printf("%-34s %6.2f / %-6.2f\n", "zone division (the paper's method)", zone.x_3sigma_arcsec, zone.y_3sigma_arcsec);
+  std::printf("%-34s %6.2f / %-6.2f\n", "zone division + S-curve", comp.x_3sigma_arcsec, comp.y_3sigma_arcsec);
+  std::printf("Outputs in %s: campaign.csv, validation.csv, scan.csv, truth.json, table.bin, report.json, plots/\n",
+              dir.string().c_str());
+}
 
 void run(const std::string& out_dir) {
   using namespace starcal::ground;
@@ -62,6 +111,7 @@ void run(const std::string& out_dir) {
   std::printf("Attitude estimate, N = %d stars (zone): paper 1.7 / 2.0\", starcal %.2f / %.2f\"\n", r.fit.stars,
               r.fit.attitude_x_3sigma_arcsec, r.fit.attitude_y_3sigma_arcsec);
   std::printf("Outputs in %s: campaign.csv, validation.csv, truth.json, table.bin, report.json, plots/\n", dir.string().c_str());
+  beyond_the_paper(dir / "physical");
 }
 
 starcal::app::Registration reg{[](CLI::App& app) {

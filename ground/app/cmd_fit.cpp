@@ -11,7 +11,7 @@
 namespace {
 
 struct FitArgs {
-  std::string campaign, validation, table, report, plots, scalar = "f64";
+  std::string campaign, validation, table, report, plots, scalar = "f64", scurve_scan;
   double core_deg = 3.0;
   int stars = 18;
   int width = 1024, height = 1024;
@@ -23,6 +23,9 @@ starcal::app::Registration reg{[](CLI::App& app) {
   sub->add_option("campaign", a->campaign, "campaign CSV (azimuth_deg,elevation_deg,x_px,y_px; one row per frame)")->required();
   sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: leave-one-node-out cross-validation");
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
+  sub->add_option("--scurve-scan", a->scurve_scan,
+                  "sub-pixel scan CSV (same columns): fit the pixel-phase (S-curve) bias, remove it from every centroid "
+                  "before the polynomial and zone fits; the table is then zone + S-curve");
   sub->add_option("--report", a->report, "output report JSON")->required();
   sub->add_option("--scalar", a->scalar, "table scalar: f64, f32 or fixed")->check(CLI::IsMember({"f64", "f32", "fixed"}))->capture_default_str();
   sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")->capture_default_str();
@@ -37,6 +40,7 @@ starcal::app::Registration reg{[](CLI::App& app) {
     o.table = a->table;
     o.report = a->report;
     o.plots = a->plots;
+    o.scurve_scan = a->scurve_scan;
     o.scalar = a->scalar;
     o.fit.core_half_deg = a->core_deg;
     o.fit.stars = a->stars;

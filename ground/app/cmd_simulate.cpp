@@ -17,6 +17,9 @@ struct SimulateArgs {
   int lattice = 0;
   int frames = 0;
   int validation_points = -1;
+  bool scan = false;
+  int scan_steps = 12;
+  int scan_frames = 10;
 };
 
 void run(const SimulateArgs& a) {
@@ -41,7 +44,21 @@ void run(const SimulateArgs& a) {
   const std::string campaign = rows_to_csv(sim.campaign, comment + ": one row per frame");
   const std::string validation = rows_to_csv(sim.validation, comment + ": validation, one row per point (mean of " +
                                                                  std::to_string(cfg.frames) + " frames)");
-  const std::string truth = truth_json(sim).dump(2) + "\n";
+  nlohmann::json truth_doc = truth_json(sim);
+  std::string scan_csv;
+  std::size_t scan_frames = 0;
+  if (a.scan) {
+    if (a.scan_steps < 2) throw starcal::app::CommandError("simulate: --scan-steps must be at least 2");
+    if (a.scan_frames < 2) throw starcal::app::CommandError("simulate: --scan-frames must be at least 2");
+    ScanConfig sc;
+    sc.steps = a.scan_steps;
+    sc.frames = a.scan_frames;
+    const SimulatedScan scan = simulate_scan(sensor, cfg, sc);
+    scan_csv = rows_to_csv(scan.rows, comment + ": sub-pixel scan, one row per frame");
+    scan_frames = scan.rows.size();
+    truth_doc["scan"] = scan_truth_json(sensor, scan);
+  }
+  const std::string truth = truth_doc.dump(2) + "\n";
   const std::filesystem::path dir(a.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -49,21 +66,29 @@ void run(const SimulateArgs& a) {
   write_file_atomically(dir / "campaign.csv", campaign);
   write_file_atomically(dir / "validation.csv", validation);
   write_file_atomically(dir / "truth.json", truth);
+  if (a.scan) write_file_atomically(dir / "scan.csv", scan_csv);
   std::cout << "wrote " << (dir / "campaign.csv").string() << " (" << sim.campaign.size() << " frames), "
             << (dir / "validation.csv").string() << " (" << sim.validation.size() << " points), "
-            << (dir / "truth.json").string() << "\n";
+            << (dir / "truth.json").string();
+  if (a.scan) std::cout << ", " << (dir / "scan.csv").string() << " (" << scan_frames << " frames)";
+  std::cout << "\n";
 }
 
 starcal::app::Registration reg{[](CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "Simulate a turntable calibration campaign, a validation set and the truth");
   sub->add_option("--out", args->out, "output folder (campaign.csv, validation.csv, truth.json)")->required();
-  sub->add_option("--preset", args->preset, "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only")
+  sub->add_option("--preset", args->preset, "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only, physical")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "random seed (the output is deterministic given it)")->capture_default_str();
   sub->add_option("--lattice", args->lattice, "nodes per axis (default: the preset's, 10 for paper)");
   sub->add_option("--frames", args->frames, "frames per node and per validation point (default 20)");
   sub->add_option("--validation-points", args->validation_points, "validation points (default 200)");
+  sub->add_flag("--scan", args->scan,
+                "also write scan.csv: a sub-pixel turntable scan at the centre and four sites at 2/3 of the half field "
+                "(for fit --scurve-scan); truth.json then holds the S-curve truth at each site");
+  sub->add_option("--scan-steps", args->scan_steps, "scan positions per axis and site (steps of 1/12 px)")->capture_default_str();
+  sub->add_option("--scan-frames", args->scan_frames, "frames per scan position")->capture_default_str();
   sub->callback([args] { run(*args); });
 }};
 

@@ -5,6 +5,7 @@
 
 #include "starcal/ground/atomic_file.hpp"
 #include "starcal/ground/fit_report.hpp"
+#include "starcal/ground/scurve_report.hpp"
 #include "starcal/ground/table_writer.hpp"
 
 namespace starcal::ground {
@@ -35,9 +36,14 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   std::vector<TurntablePoint> validation;
   if (!o.validation.empty()) validation = read_validation_csv(o.validation, o.campaign_options.angle_tolerance_deg);
   r.fit = fit_calibration(campaign, o.validation.empty() ? nullptr : &validation, o.fit);
+  if (!o.scurve_scan.empty()) {
+    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    r.scurve = compensate_scurve(campaign, scan, o.validation.empty() ? nullptr : &validation, o.fit);
+    r.fit.methods.push_back(r.scurve->zone_scurve);
+  }
   std::vector<std::uint8_t> table;
   try {
-    table = pack_table(r.fit.model, kind);
+    table = pack_table(r.scurve ? r.scurve->corrected.model : r.fit.model, kind);
   } catch (const std::exception& e) {
     throw std::runtime_error(o.campaign.string() + ":0: the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
@@ -50,9 +56,11 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   ctx.table_bytes = table.size();
   ctx.plots_dir = plots_dir.string();
   r.report = fit_report_json(r.fit, ctx);
+  if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
   const std::string report_text = r.report.dump(2) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
+  if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
   for (const auto& out : {o.table, o.report}) {

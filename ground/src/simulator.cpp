@@ -75,7 +75,7 @@ DistortionParams paper_distortion() {
 }  // namespace
 
 std::vector<std::string> preset_names() {
-  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only"};
+  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical"};
 }
 
 SensorModel preset_sensor(std::string_view preset) {
@@ -106,6 +106,15 @@ SensorModel preset_sensor(std::string_view preset) {
     }
     return s;
   }
+  if (preset == "physical") {
+    // The paper's optics and noise; the centroid of a pixel-sampled Gaussian
+    // PSF (SampledPsf defaults: sigma 0.55 px on axis to 0.80 px in the
+    // corners, 3 x 3 window) instead of the sine S-curve.
+    s.distortion.scurve_x_px = 0.0;
+    s.distortion.scurve_y_px = 0.0;
+    s.psf.enabled = true;
+    return s;
+  }
   if (preset == "misaligned") {
     // Large mounting error and a principal point far off the detector centre.
     s.alignment = {-0.020, -0.010, 0.080};
@@ -114,7 +123,7 @@ SensorModel preset_sensor(std::string_view preset) {
     return s;
   }
   throw std::invalid_argument("unknown preset '" + std::string(preset) +
-                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only)");
+                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical)");
 }
 
 SimulationConfig preset_config(std::string_view preset) {
@@ -154,13 +163,47 @@ Eigen::Vector2d lens_distortion(const SensorModel& s, const Eigen::Vector2d& ide
   return {dx, dy};
 }
 
+double psf_sigma_px(const SensorModel& s, const Eigen::Vector2d& t) {
+  const double hx = (s.width_px - 1) / 2.0, hy = (s.height_px - 1) / 2.0;
+  const double dx = t.x() - s.intrinsics.x0_px, dy = t.y() - s.intrinsics.y0_px;
+  const double rho2 = (dx * dx + dy * dy) / (hx * hx + hy * hy);
+  return s.psf.sigma_axis_px + (s.psf.sigma_corner_px - s.psf.sigma_axis_px) * rho2;
+}
+
+namespace {
+
+/// Windowed centre of gravity along one axis of a Gaussian integrated over
+/// pixels [i - 1/2, i + 1/2]: the pixel sums of a separable PSF in a square
+/// window factor, so each axis' centroid depends on that axis alone.
+double windowed_centroid(double a, double sigma, int window) {
+  const double centre = std::floor(a + 0.5);
+  const double k = 1.0 / (std::sqrt(2.0) * sigma);
+  const int half = window / 2;
+  double sum = 0.0, moment = 0.0;
+  for (int i = -half; i <= half; ++i) {
+    const double c = centre + i;
+    const double e = 0.5 * (std::erf((c + 0.5 - a) * k) - std::erf((c - 0.5 - a) * k));
+    sum += e;
+    moment += c * e;
+  }
+  return moment / sum;
+}
+
+}  // namespace
+
+Eigen::Vector2d centroid_bias(const SensorModel& s, const Eigen::Vector2d& t) {
+  if (s.psf.enabled) {
+    const double sigma = psf_sigma_px(s, t);
+    return {windowed_centroid(t.x(), sigma, s.psf.window_px) - t.x(),
+            windowed_centroid(t.y(), sigma, s.psf.window_px) - t.y()};
+  }
+  return {s.distortion.scurve_x_px * std::sin(2.0 * kPi * t.x()), s.distortion.scurve_y_px * std::sin(2.0 * kPi * t.y())};
+}
+
 Eigen::Vector2d project(const SensorModel& s, const Eigen::Vector3d& w, bool with_pixel_phase_bias) {
   const Eigen::Vector2d ideal = pinhole_project(s.intrinsics, w);
   Eigen::Vector2d p = ideal + lens_distortion(s, ideal);
-  if (with_pixel_phase_bias) {
-    p.x() += s.distortion.scurve_x_px * std::sin(2.0 * kPi * p.x());
-    p.y() += s.distortion.scurve_y_px * std::sin(2.0 * kPi * p.y());
-  }
+  if (with_pixel_phase_bias) p += centroid_bias(s, p);
   return p;
 }
 
@@ -252,6 +295,13 @@ nlohmann::json truth_json(const SimulatedCampaign& sim) {
                      {"k1", d.k1}, {"k2", d.k2}, {"p1", d.p1}, {"p2", d.p2}, {"s1", d.s1}, {"s2", d.s2},
                      {"bumps", bumps}, {"scurve_x_px", d.scurve_x_px}, {"scurve_y_px", d.scurve_y_px},
                      {"noise_px", d.noise_px}};
+  if (s.psf.enabled) {
+    j["psf"] = {{"model", "windowed centre of gravity of a pixel-integrated Gaussian at the true image point; "
+                          "sigma = sigma_axis + (sigma_corner - sigma_axis) * r^2 / (half detector diagonal)^2, "
+                          "r from the principal point"},
+                {"sigma_axis_px", s.psf.sigma_axis_px}, {"sigma_corner_px", s.psf.sigma_corner_px},
+                {"window_px", s.psf.window_px}};
+  }
   const auto& c = sim.config;
   nlohmann::json faults = {{"outlier_px", c.outlier_px}};
   faults["outlier_frames"] = nlohmann::json::array();
@@ -273,6 +323,69 @@ nlohmann::json truth_json(const SimulatedCampaign& sim) {
   }
   j["validation_true_direction"] = rows;
   return j;
+}
+
+SimulatedScan simulate_scan(const SensorModel& sensor, const SimulationConfig& config, ScanConfig scan) {
+  if (scan.steps < 1 || scan.frames < 1) throw std::invalid_argument("simulate: scan steps and frames must be at least 1");
+  if (scan.sites.empty()) {
+    const double o = config.half_field_deg * 2.0 / 3.0;
+    scan.sites = {{0.0, 0.0}, {-o, -o}, {o, -o}, {-o, o}, {o, o}};
+  }
+  SimulatedScan out;
+  out.config = scan;
+  // One step of step_px on the detector is step_px / f radians of azimuth
+  // (x) or elevation (y) near the axis; off axis it is a little different,
+  // which a scan is allowed to be.
+  const double step_deg = scan.step_px / sensor.intrinsics.f_px / kDegToRad;
+  Rng rng(config.seed ^ 0x3C3C3C3C87654321ull);
+  const double noise = sensor.distortion.noise_px;
+  for (const auto& [az0, el0] : scan.sites) {
+    for (int i = 0; i < scan.steps; ++i) {
+      for (int k = 0; k < scan.steps; ++k) {
+        const double az = az0 + i * step_deg, el = el0 + k * step_deg;
+        const Eigen::Vector2d p = project_turntable(sensor, az, el);
+        if (!(p.x() >= -0.5 && p.x() < sensor.width_px - 0.5 && p.y() >= -0.5 && p.y() < sensor.height_px - 0.5)) {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "simulate: scan star at az %.4f el %.4f deg falls off the detector (%.1f, %.1f)",
+                        az, el, p.x(), p.y());
+          throw std::runtime_error(buf);
+        }
+        for (int f = 0; f < scan.frames; ++f) {
+          out.rows.push_back({az, el, p.x() + noise * rng.normal(), p.y() + noise * rng.normal()});
+        }
+      }
+    }
+  }
+  return out;
+}
+
+nlohmann::json scan_truth_json(const SensorModel& sensor, const SimulatedScan& scan, int samples) {
+  nlohmann::json sites = nlohmann::json::array();
+  for (const auto& [az, el] : scan.config.sites) {
+    const Eigen::Vector3d w = alignment_matrix(sensor.alignment) * turntable_direction(az * kDegToRad, el * kDegToRad);
+    const Eigen::Vector2d ideal = pinhole_project(sensor.intrinsics, w);
+    const Eigen::Vector2d t = ideal + lens_distortion(sensor, ideal);
+    nlohmann::json phase = nlohmann::json::array(), mx = phase, cx = phase, my = phase, cy = phase;
+    for (int k = 0; k < samples; ++k) {
+      const double p = static_cast<double>(k) / samples;
+      // The site's pixel, the phase p on one axis at a time (the bias is separable).
+      const Eigen::Vector2d q(std::floor(t.x()) + p, std::floor(t.y()) + p);
+      const Eigen::Vector2d b = centroid_bias(sensor, q);
+      phase.push_back(p);
+      mx.push_back(p + b.x() - std::floor(p + b.x()));
+      cx.push_back(-b.x());
+      my.push_back(p + b.y() - std::floor(p + b.y()));
+      cy.push_back(-b.y());
+    }
+    nlohmann::json site = {{"azimuth_deg", az}, {"elevation_deg", el}, {"true_x_px", t.x()}, {"true_y_px", t.y()},
+                           {"true_phase", phase}, {"x_measured_phase", mx}, {"x_correction_px", cx},
+                           {"y_measured_phase", my}, {"y_correction_px", cy}};
+    if (sensor.psf.enabled) site["psf_sigma_px"] = psf_sigma_px(sensor, t);
+    sites.push_back(site);
+  }
+  return {{"steps", scan.config.steps}, {"step_px", scan.config.step_px}, {"frames", scan.config.frames},
+          {"correction", "true - measured centroid, px, the value a fitted S-curve should add at the measured phase"},
+          {"sites", sites}};
 }
 
 std::string rows_to_csv(const std::vector<TurntableRow>& rows, std::string_view comment) {

@@ -11,7 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 #include "starcal/ground/calibration_fit.hpp"
+#include "starcal/ground/scurve_fit.hpp"
 
 namespace starcal::ground {
 
@@ -22,12 +25,16 @@ struct FitCommandOptions {
   std::filesystem::path report;
   std::filesystem::path plots;  ///< empty: "<report without .json>-plots"
   std::string scalar = "f64";   ///< f64 | f32 | fixed
+  /// Sub-pixel scan: when given, the S-curve is fitted from it and removed
+  /// from every centroid first; the table is then zone + S-curve.
+  std::filesystem::path scurve_scan;
   FitOptions fit;
   CampaignOptions campaign_options;
 };
 
 struct FitCommandResult {
-  CalibrationFit fit;
+  CalibrationFit fit;  ///< the paper's method (uncorrected centroids)
+  std::optional<ScurveCompensation> scurve;  ///< with --scurve-scan: what the table holds
   nlohmann::json report;
   std::string summary;
   std::vector<std::filesystem::path> written;

@@ -42,6 +42,21 @@ struct DistortionParams {
   double noise_px = 0.0;  ///< per-frame centroid noise, 1 sigma, each axis
 };
 
+/// A physically sampled centroid (preset "physical"): the centroider takes
+/// the centre of gravity of a window_px × window_px window (centred on the
+/// pixel nearest the star) of a Gaussian PSF integrated over square pixels,
+/// at the TRUE (distorted) image position. The PSF's sigma grows linearly
+/// with rho2 = r² / (half detector diagonal)², r measured from the principal
+/// point: sigma_axis_px on axis, sigma_corner_px in the corners (defocus and
+/// field curvature widen it off axis). The bias this gives repeats every
+/// pixel; it replaces the sine S-curve of DistortionParams.
+struct SampledPsf {
+  bool enabled = false;
+  double sigma_axis_px = 0.55;
+  double sigma_corner_px = 0.80;
+  int window_px = 3;  ///< odd
+};
+
 /// The sensor: detector, pinhole (pixels; pixel centres at integers, origin at
 /// the top-left pixel's centre, detector centre at (w-1)/2), alignment, distortion.
 struct SensorModel {
@@ -51,7 +66,16 @@ struct SensorModel {
   Intrinsics intrinsics;
   Alignment alignment;
   DistortionParams distortion;
+  SampledPsf psf;
 };
+
+/// PSF sigma (pixels) of a sampled-PSF sensor at a true image point.
+double psf_sigma_px(const SensorModel& s, const Eigen::Vector2d& true_px);
+
+/// The centroider's pixel-phase bias (measured − true, pixels) at a true
+/// (distorted) image point: the sine S-curve of DistortionParams, or the
+/// sampled PSF's windowed centre of gravity when s.psf.enabled.
+Eigen::Vector2d centroid_bias(const SensorModel& s, const Eigen::Vector2d& true_px);
 
 /// Distortion displacement (pixels) at an ideal image point; no S-curve, no noise.
 Eigen::Vector2d lens_distortion(const SensorModel& s, const Eigen::Vector2d& ideal_px);
@@ -98,8 +122,9 @@ struct SimulatedCampaign {
 };
 
 /// The named presets: "paper" (default), "wide30", "faults", "misaligned",
-/// and "ideal" / "noise_only" (paper geometry without distortion and S-curve;
-/// without or with noise) for tests. Throws std::invalid_argument on an unknown name.
+/// "ideal" / "noise_only" (paper geometry without distortion and S-curve;
+/// without or with noise) for tests, and "physical" (paper optics and noise,
+/// the centroid from a sampled PSF, SampledPsf, instead of the sine S-curve). Throws std::invalid_argument on an unknown name.
 SensorModel preset_sensor(std::string_view preset);
 SimulationConfig preset_config(std::string_view preset);
 std::vector<std::string> preset_names();
@@ -107,6 +132,33 @@ std::vector<std::string> preset_names();
 /// Runs the simulation, deterministic given config.seed. Throws if a centroid
 /// falls off the detector.
 SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& config);
+
+/// A sub-pixel turntable scan (for the S-curve compensation): at each site
+/// the turntable steps the star by about step_px on each axis, steps × steps
+/// positions starting at the site's pose, `frames` frames per position.
+struct ScanConfig {
+  /// Site poses (azimuth, elevation), degrees. Empty: the centre and the four
+  /// diagonal sites at 2/3 of the campaign's half field.
+  std::vector<std::pair<double, double>> sites;
+  int steps = 12;
+  double step_px = 1.0 / 12.0;
+  int frames = 10;
+};
+
+struct SimulatedScan {
+  ScanConfig config;  ///< sites filled in
+  std::vector<TurntableRow> rows;  ///< one row per frame
+};
+
+/// The scan of `sensor` (same centroider and noise as the campaign, its own
+/// random stream: the campaign and validation set do not change). Throws if
+/// a centroid falls off the detector.
+SimulatedScan simulate_scan(const SensorModel& sensor, const SimulationConfig& config, ScanConfig scan);
+
+/// The S-curve truth at each scan site, for comparison with a fit: per axis
+/// the measured sub-pixel phase and the correction (true − measured, px) at
+/// `samples` true phases k/samples, with the PSF sigma at the site.
+nlohmann::json scan_truth_json(const SensorModel& sensor, const SimulatedScan& scan, int samples = 24);
 
 /// The truth beside the data (intrinsics, alignment, distortion, per-validation-row direction).
 nlohmann::json truth_json(const SimulatedCampaign& sim);

@@ -1,0 +1,129 @@
+// Pixel-phase (S-curve) compensation beyond the paper: the correction
+// common::ScurveModel estimated from a sub-pixel turntable scan, then removed
+// from every campaign node before the polynomial and zone fits.
+//
+// The zone-division paper (Zone-division calibration of star trackers, 2017)
+// names in its conclusion the error its method leaves: the centroider's bias
+// against the star's sub-pixel position. It repeats every pixel, so nodes
+// degrees apart cannot follow it. A scan can: over one pixel the optics'
+// distortion is affine, so at each scan site
+//   ideal − measured = (affine trend of the site) + c(measured phase, rho2)
+// with the ideal point from the campaign's alignment and interior orientation
+// (the paper's eq. 6 model). Per axis, a linear least-squares fit of
+//   - the periodic linear-interpolation table of ScurveModel (bins values of
+//     base and of slope on rho2: the PSF widens off axis),
+//   - an affine trend per site (offset and gradient over the site's ideal
+//     positions),
+//   - a penalty on the table's second differences (bins no measured phase
+//     falls in, e.g. inside the jump of the centre-of-gravity bias, take the
+//     smooth continuation),
+//   - the table's mean pinned to zero (a constant trades against the site
+//     offsets; the alignment absorbs it anyway),
+// then rounds of (remove the S-curve from the nodes → refit the alignment
+// and interior orientation on the core → refit the S-curve) until the table
+// changes by less than 1e-4 px. The number of bins is chosen by held-out
+// scan positions (k-fold over each site's positions), never by the
+// validation set.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "starcal/common/scurve_model.hpp"
+#include "starcal/ground/calibration_fit.hpp"
+#include "starcal/ground/scurve_scan.hpp"
+
+namespace starcal::ground {
+
+struct ScurveFitOptions {
+  std::vector<int> bin_candidates{8, 12, 16, 24, 32};
+  double smoothness = 0.1;  ///< weight of each squared second difference (px²), against unit-weight positions
+  int folds = 4;            ///< held-out scan positions: one in `folds` per fold
+  int max_rounds = 5;
+  double convergence_px = 1e-4;
+  /// A site must span this much of a pixel (ideal positions) on each axis:
+  /// the S-curve repeats every pixel, a shorter scan sees part of it only.
+  double min_span_px = 0.75;
+  int min_positions = 36;  ///< averaged positions per site
+  /// The shape's change with rho2 is fitted only when the sites' rho2 spread
+  /// by at least this (else slope = 0: one shape for the whole field).
+  double min_rho2_spread = 0.1;
+  /// A scan whose residuals stay above this after the fit is not an affine
+  /// trend plus an S-curve (another sensor, a moving turntable): refused.
+  double max_residual_rms_px = 0.2;
+};
+
+struct ScurveSiteFigures {
+  double azimuth_deg = 0.0, elevation_deg = 0.0;
+  double x_px = 0.0, y_px = 0.0;  ///< mean measured centroid
+  double rho2 = 0.0;
+  std::size_t positions = 0;
+  std::size_t first_line = 0;
+  double span_x_px = 0.0, span_y_px = 0.0;  ///< extent of the ideal positions
+  /// Half the peak-to-peak of the fitted correction over the site's positions.
+  double amplitude_x_px = 0.0, amplitude_y_px = 0.0;
+  double residual_rms_x_px = 0.0, residual_rms_y_px = 0.0;  ///< after trend + S-curve
+  /// RMS over the table's bins of the correction's standard error at this rho2.
+  double correction_se_x_px = 0.0, correction_se_y_px = 0.0;
+};
+
+struct ScurveCandidate {
+  int bins = 0;
+  double held_out_rms_px = 0.0;  ///< both axes pooled
+};
+
+struct ScurveFit {
+  common::ScurveModel model;
+  bool field_dependence = false;  ///< slope on rho2 fitted
+  double smoothness = 0.0;
+  int folds = 0;
+  std::vector<ScurveCandidate> candidates;
+  double held_out_rms_px = 0.0;  ///< of the chosen bins
+  double residual_rms_x_px = 0.0, residual_rms_y_px = 0.0;
+  /// Standard errors (px, px per rho2) of the table values, bins used.
+  std::vector<double> se_x_base, se_x_slope, se_y_base, se_y_slope;
+  std::vector<ScurveSiteFigures> sites;
+  int rounds = 0;
+  double last_change_px = 0.0;
+  std::size_t positions = 0;
+  /// The core fit of the last round (S-curve removed from the nodes).
+  Intrinsics intrinsics;
+  Alignment alignment;
+};
+
+/// The campaign with the S-curve removed from every node (robust means).
+Campaign scurve_corrected(const Campaign& campaign, const common::ScurveModel& model);
+/// The same for turntable points (validation set).
+std::vector<TurntablePoint> scurve_corrected(const std::vector<TurntablePoint>& points, const common::ScurveModel& model);
+
+/// Fits the S-curve. Errors ("SCAN:LINE: reason", nothing to write): a scan
+/// position off the detector, a site off the detector by the campaign's
+/// calibration, a site spanning less than min_span_px on an axis or with
+/// fewer than min_positions positions, a singular fit, residuals that are
+/// not an S-curve.
+ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOptions& fit_options,
+                     const ScurveFitOptions& options = {});
+
+/// The whole compensation: the S-curve, the paper's pipeline again on the
+/// corrected nodes (and corrected validation points), and the zone figures
+/// on them as the method "zone_scurve".
+struct ScurveCompensation {
+  ScurveFit scurve;
+  CalibrationFit corrected;  ///< polynomial + zone on S-curve-corrected nodes
+  MethodResult zone_scurve;
+};
+
+/// Validation 3 sigma against known TRUE directions (sensor frame), the best
+/// rotation between fitted and true frame removed: the zone model of `fit`
+/// applied to the measured centroids, after the S-curve when given. For
+/// simulations (the paper's metric uses the fitted alignment instead).
+AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const TurntableRow> measured,
+                               std::span<const Eigen::Vector3d> true_direction,
+                               const common::ScurveModel* scurve = nullptr);
+
+ScurveCompensation compensate_scurve(const Campaign& campaign, const Scan& scan,
+                                     const std::vector<TurntablePoint>* validation, const FitOptions& fit_options,
+                                     const ScurveFitOptions& options = {});
+
+}  // namespace starcal::ground

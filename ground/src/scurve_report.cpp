@@ -1,0 +1,100 @@
+#include "starcal/ground/scurve_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace starcal::ground {
+
+namespace {
+
+nlohmann::json figures(const AxisFigures& f) {
+  return {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
+          {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
+}
+
+nlohmann::json table_values(const std::array<double, common::kScurveMaxBins>& v, int bins) {
+  return std::vector<double>(v.begin(), v.begin() + bins);
+}
+
+}  // namespace
+
+void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std::string& scan_path) {
+  const ScurveFit& s = c.scurve;
+  const CalibrationFit& cf = c.corrected;
+  nlohmann::json v = figures(c.zone_scurve.validation);
+  v["kind"] = cf.validation_kind;
+  j["methods"]["zone_scurve"] = {{"description", c.zone_scurve.description},
+                                 {"train", figures(c.zone_scurve.train)},
+                                 {"validation", v}};
+  const common::ScurveModel& m = s.model;
+  nlohmann::json sites = nlohmann::json::array();
+  for (const auto& f : s.sites) {
+    sites.push_back({{"azimuth_deg", f.azimuth_deg}, {"elevation_deg", f.elevation_deg}, {"x_px", f.x_px},
+                     {"y_px", f.y_px}, {"rho2", f.rho2}, {"positions", f.positions}, {"first_line", f.first_line},
+                     {"span_px", {{"x", f.span_x_px}, {"y", f.span_y_px}}},
+                     {"amplitude_px", {{"x", f.amplitude_x_px}, {"y", f.amplitude_y_px}}},
+                     {"residual_rms_px", {{"x", f.residual_rms_x_px}, {"y", f.residual_rms_y_px}}},
+                     {"correction_standard_error_px", {{"x", f.correction_se_x_px}, {"y", f.correction_se_y_px}}}});
+  }
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const auto& k : s.candidates) candidates.push_back({{"bins", k.bins}, {"held_out_rms_px", k.held_out_rms_px}});
+  const MethodResult* poly = cf.method("polynomial");
+  j["scurve"] = {
+      {"scan", scan_path},
+      {"model",
+       "per axis a periodic linear-interpolation table over the measured sub-pixel phase, value = base + slope * rho2, "
+       "rho2 = ((x - centre_x)^2 + (y - centre_y)^2) * inv_radius2; the correction is added to the measured centroid "
+       "before the polynomial and zone terms"},
+      {"fit",
+       "linear least squares per axis of (ideal - measured) at every averaged scan position: the table, an affine trend "
+       "per site, a penalty on the table's second differences, the table's mean pinned to zero; rounds of (remove the "
+       "S-curve from the nodes, refit alignment and interior orientation on the core, refit the S-curve)"},
+      {"bins", m.bins},
+      {"bins_chosen_by",
+       "held-out scan positions (" + std::to_string(s.folds) + "-fold over each site's positions), smallest held-out rms"},
+      {"candidates", candidates},
+      {"held_out_rms_px", s.held_out_rms_px},
+      {"smoothness", s.smoothness},
+      {"field_dependence", s.field_dependence},
+      {"centre_px", {{"x", m.centre_x_px}, {"y", m.centre_y_px}}},
+      {"inv_radius2_per_px2", m.inv_radius2},
+      {"x_base_px", table_values(m.x_base, m.bins)},
+      {"x_slope_px", table_values(m.x_slope, m.bins)},
+      {"y_base_px", table_values(m.y_base, m.bins)},
+      {"y_slope_px", table_values(m.y_slope, m.bins)},
+      {"standard_errors",
+       {{"x_base_px", s.se_x_base}, {"x_slope_px", s.se_x_slope}, {"y_base_px", s.se_y_base}, {"y_slope_px", s.se_y_slope},
+        {"definition", "sqrt(diag) of sigma^2 times the constrained normal-equation inverse, sigma^2 = SSR/(n - p)"}}},
+      {"positions", s.positions},
+      {"residual_rms_px", {{"x", s.residual_rms_x_px}, {"y", s.residual_rms_y_px}}},
+      {"sites", sites},
+      {"rounds", s.rounds},
+      {"last_change_px", s.last_change_px},
+      {"corrected_fit",
+       {{"intrinsics", {{"f_px", cf.interior.intrinsics.f_px}, {"x0_px", cf.interior.intrinsics.x0_px}, {"y0_px", cf.interior.intrinsics.y0_px}}},
+        {"alignment_rad", {{"phi1", cf.interior.alignment.phi1}, {"phi2", cf.interior.alignment.phi2}, {"phi3", cf.interior.alignment.phi3}}},
+        {"core_rms_px", cf.interior.rms_px},
+        {"polynomial_validation", poly != nullptr ? figures(poly->validation) : nlohmann::json(nullptr)},
+        {"boundary_jump_3sigma_arcsec", cf.jump.three_sigma_arcsec},
+        {"note", "the polynomial and zone mesh of the table are fitted on S-curve-corrected nodes"}}}};
+  j["table"]["contents"] = "zone division + S-curve (fitted on S-curve-corrected nodes)";
+}
+
+std::string scurve_summary_text(const ScurveCompensation& c) {
+  const ScurveFit& s = c.scurve;
+  char b[512];
+  std::string o;
+  std::snprintf(b, sizeof b, "S-curve from %zu scan sites (%zu positions): %d bins (held-out rms %.4f px), %s, %d rounds\n",
+                s.sites.size(), s.positions, s.model.bins, s.held_out_rms_px,
+                s.field_dependence ? "shape linear in rho2" : "one shape for the field", s.rounds);
+  o += b;
+  for (const auto& f : s.sites) {
+    std::snprintf(b, sizeof b, "  site az %7.3f el %7.3f deg: amplitude %.4f / %.4f px, residual rms %.4f / %.4f px\n",
+                  f.azimuth_deg, f.elevation_deg, f.amplitude_x_px, f.amplitude_y_px, f.residual_rms_x_px,
+                  f.residual_rms_y_px);
+    o += b;
+  }
+  return o;
+}
+
+}  // namespace starcal::ground

@@ -1,0 +1,370 @@
+// Pixel-phase (S-curve) compensation from a sub-pixel scan: the sampled-PSF
+// centroider of the "physical" preset, the scan reader, the fit, its bars,
+// and the refusals of scans that cannot determine it.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "starcal/ground/fit_command.hpp"
+#include "starcal/ground/geometry.hpp"
+#include "starcal/ground/scurve_fit.hpp"
+#include "starcal/ground/simulator.hpp"
+
+namespace {
+
+using namespace starcal::ground;
+namespace fs = std::filesystem;
+
+std::vector<std::size_t> line_numbers(std::size_t n) {
+  std::vector<std::size_t> lines(n);
+  for (std::size_t k = 0; k < n; ++k) lines[k] = k + 3;  // a comment and a header first
+  return lines;
+}
+
+Campaign campaign_of(const SimulatedCampaign& sim) {
+  return build_campaign(sim.campaign, line_numbers(sim.campaign.size()), "campaign.csv");
+}
+
+Scan scan_of(const SimulatedScan& s) { return build_scan(s.rows, line_numbers(s.rows.size()), "scan.csv"); }
+
+std::vector<TurntablePoint> validation_of(const SimulatedCampaign& sim) {
+  std::vector<TurntablePoint> v;
+  for (const auto& r : sim.validation) v.push_back({r.azimuth_deg, r.elevation_deg, r.x_px, r.y_px, 1, 0});
+  return v;
+}
+
+FitOptions cheap_options() {
+  FitOptions o;
+  o.methods = {"polynomial", "zone"};  // the neural net is not what this measures
+  return o;
+}
+
+AxisFigures true_frame(const CalibrationFit& fit, const SimulatedCampaign& sim, const starcal::common::ScurveModel* sc) {
+  return true_frame_figures(fit, sim.validation, sim.validation_true_direction, sc);
+}
+
+/// RMS over uniformly spaced TRUE phases of (fitted − true) correction at a
+/// site, per axis: where stars appear, not where the table has nodes.
+Eigen::Vector2d truth_rms(const SensorModel& sensor, const starcal::common::ScurveModel& m, double az, double el) {
+  const Eigen::Vector3d w = alignment_matrix(sensor.alignment) * turntable_direction(az * kDegToRad, el * kDegToRad);
+  const Eigen::Vector2d ideal = pinhole_project(sensor.intrinsics, w);
+  const Eigen::Vector2d t = ideal + lens_distortion(sensor, ideal);
+  const int n = 240;
+  double ssx = 0.0, ssy = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double p = (k + 0.5) / n;
+    const Eigen::Vector2d q(std::floor(t.x()) + p, std::floor(t.y()) + p);
+    const Eigen::Vector2d meas = q + centroid_bias(sensor, q);
+    double xc = 0.0, yc = 0.0;
+    starcal::common::scurve_apply(m, meas.x(), meas.y(), xc, yc);
+    ssx += (xc - q.x()) * (xc - q.x());
+    ssy += (yc - q.y()) * (yc - q.y());
+  }
+  return {std::sqrt(ssx / n), std::sqrt(ssy / n)};
+}
+
+TEST(SampledPsf, BiasMatchesTheWindowedCentreOfGravity) {
+  // Independent figures for a 3-pixel window: the bias at phases 1/8, 2/8,
+  // 3/8, 4/8 (just below the half pixel) for sigma 0.55 and 0.80 px.
+  SensorModel s = preset_sensor("physical");
+  const double want[2][4] = {{-0.009, -0.020, -0.034, -0.053}, {-0.039, -0.079, -0.122, -0.168}};
+  const double sigma[2] = {0.55, 0.80};
+  for (int k = 0; k < 2; ++k) {
+    s.psf.sigma_axis_px = s.psf.sigma_corner_px = sigma[k];
+    for (int i = 0; i < 4; ++i) {
+      const double p = (i + 1) / 8.0 - (i == 3 ? 1e-9 : 0.0);
+      const Eigen::Vector2d b = centroid_bias(s, Eigen::Vector2d(300.0 + p, 700.0 - p));
+      EXPECT_NEAR(b.x(), want[k][i], 1.5e-3) << "sigma " << sigma[k] << " phase " << p;
+      EXPECT_NEAR(b.y(), -want[k][i], 1.5e-3) << "sigma " << sigma[k] << " phase " << -p;
+    }
+    // Zero at a pixel centre, and the jump at the half pixel.
+    EXPECT_NEAR(centroid_bias(s, Eigen::Vector2d(300.0, 300.0)).x(), 0.0, 1e-12);
+    EXPECT_GT(centroid_bias(s, Eigen::Vector2d(300.5 + 1e-9, 300.0)).x(), 0.04);
+  }
+  // The preset's sigma grows from the axis to the corners.
+  const SensorModel p = preset_sensor("physical");
+  EXPECT_NEAR(psf_sigma_px(p, {p.intrinsics.x0_px, p.intrinsics.y0_px}), 0.55, 1e-12);
+  EXPECT_NEAR(psf_sigma_px(p, {-0.5, -0.5}), 0.80, 0.02);
+}
+
+TEST(ScanReader, SitesAreFoundAndReadLikeCampaigns) {
+  const SimulationConfig cfg = preset_config("physical");
+  const SimulatedScan s = simulate_scan(preset_sensor("physical"), cfg, ScanConfig{});
+  const Scan scan = scan_of(s);
+  ASSERT_EQ(scan.sites.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(scan.sites[k].points.size(), 144u);
+    EXPECT_NEAR(scan.sites[k].azimuth_deg, s.config.sites[k].first, 0.02);
+    EXPECT_NEAR(scan.sites[k].noise_x_px, 0.05, 0.005);
+  }
+}
+
+/// The demo-scale case: physical preset, its default scan.
+struct PhysicalCase {
+  SimulatedCampaign sim;
+  SimulatedScan scan;
+  CalibrationFit paper;
+  ScurveCompensation comp;
+};
+
+const PhysicalCase& physical_case() {
+  static const PhysicalCase c = [] {
+    PhysicalCase p;
+    const SensorModel sensor = preset_sensor("physical");
+    const SimulationConfig cfg = preset_config("physical");
+    p.sim = simulate(sensor, cfg);
+    p.scan = simulate_scan(sensor, cfg, ScanConfig{});
+    const auto val = validation_of(p.sim);
+    const Campaign c = campaign_of(p.sim);
+    p.paper = fit_calibration(c, &val, cheap_options());
+    p.comp = compensate_scurve(c, scan_of(p.scan), &val, cheap_options());
+    return p;
+  }();
+  return c;
+}
+
+TEST(ScurveCompensation, HalvesTheZoneFigureOnThePhysicalSensor) {
+  const auto& c = physical_case();
+  const AxisFigures zone = true_frame(c.paper, c.sim, nullptr);
+  const AxisFigures comp = true_frame(c.comp.corrected, c.sim, &c.comp.scurve.model);
+  std::printf("physical preset, validation 3 sigma (true frame): zone %.2f / %.2f\", zone + S-curve %.2f / %.2f\"\n",
+              zone.x_3sigma_arcsec, zone.y_3sigma_arcsec, comp.x_3sigma_arcsec, comp.y_3sigma_arcsec);
+  EXPECT_LE(comp.x_3sigma_arcsec, 0.5 * zone.x_3sigma_arcsec);
+  EXPECT_LE(comp.y_3sigma_arcsec, 0.5 * zone.y_3sigma_arcsec);
+  // The report's figure (fitted frame) tells the same story.
+  const MethodResult* z = c.paper.method("zone");
+  ASSERT_NE(z, nullptr);
+  EXPECT_LE(c.comp.zone_scurve.validation.x_3sigma_arcsec, 0.5 * z->validation.x_3sigma_arcsec);
+  EXPECT_LE(c.comp.zone_scurve.validation.y_3sigma_arcsec, 0.5 * z->validation.y_3sigma_arcsec);
+  EXPECT_EQ(c.comp.zone_scurve.validation.points, 200u);
+  ASSERT_TRUE(c.comp.corrected.model.scurve.has_value());
+}
+
+TEST(ScurveCompensation, RecoversTheTrueSCurveAtEverySite) {
+  const auto& c = physical_case();
+  const SensorModel sensor = preset_sensor("physical");
+  const ScurveFit& f = c.comp.scurve;
+  EXPECT_TRUE(f.field_dependence);
+  EXPECT_GE(f.rounds, 2);
+  EXPECT_LT(f.last_change_px, 1e-4);
+  ASSERT_EQ(f.sites.size(), c.scan.config.sites.size());
+  for (const auto& [az, el] : c.scan.config.sites) {
+    const Eigen::Vector2d rms = truth_rms(sensor, f.model, az, el);
+    std::printf("site az %.2f el %.2f: fitted - true S-curve rms %.4f / %.4f px (bins %d)\n", az, el, rms.x(), rms.y(),
+                f.model.bins);
+    EXPECT_LE(rms.x(), 0.005) << az << " " << el;
+    EXPECT_LE(rms.y(), 0.005) << az << " " << el;
+  }
+  // A real S-curve was there to recover (not a vacuous bar): the uncorrected
+  // error is several times the tolerance at every site.
+  starcal::common::ScurveModel none = f.model;
+  none.x_base.fill(0.0);
+  none.x_slope.fill(0.0);
+  none.y_base.fill(0.0);
+  none.y_slope.fill(0.0);
+  for (const auto& [az, el] : c.scan.config.sites) EXPECT_GT(truth_rms(sensor, none, az, el).minCoeff(), 0.02);
+  // Standard errors are reported and small against the amplitude.
+  for (const auto& s : f.sites) {
+    EXPECT_GT(s.amplitude_x_px, 0.04);
+    EXPECT_GT(s.correction_se_x_px, 0.0);
+    EXPECT_LT(s.correction_se_x_px, 0.005);
+    EXPECT_LT(s.residual_rms_x_px, 0.03);
+  }
+}
+
+TEST(ScurveCompensation, NoSCurveLeavesTheFigureAlone) {
+  // A sensor without pixel-phase bias (noise only): the fitted S-curve is
+  // noise, and the validation figure moves by at most 3 %.
+  const SensorModel sensor = preset_sensor("noise_only");
+  SimulationConfig cfg = preset_config("noise_only");
+  const SimulatedCampaign sim = simulate(sensor, cfg);
+  const SimulatedScan scan = simulate_scan(sensor, cfg, ScanConfig{});
+  const auto val = validation_of(sim);
+  const Campaign c = campaign_of(sim);
+  const CalibrationFit paper = fit_calibration(c, &val, cheap_options());
+  const ScurveCompensation comp = compensate_scurve(c, scan_of(scan), &val, cheap_options());
+  const AxisFigures a = true_frame(paper, sim, nullptr);
+  const AxisFigures b = true_frame(comp.corrected, sim, &comp.scurve.model);
+  std::printf("noise_only: zone %.3f / %.3f\", zone + S-curve %.3f / %.3f\"\n", a.x_3sigma_arcsec, a.y_3sigma_arcsec,
+              b.x_3sigma_arcsec, b.y_3sigma_arcsec);
+  EXPECT_NEAR(b.x_3sigma_arcsec, a.x_3sigma_arcsec, 0.03 * a.x_3sigma_arcsec);
+  EXPECT_NEAR(b.y_3sigma_arcsec, a.y_3sigma_arcsec, 0.03 * a.y_3sigma_arcsec);
+}
+
+std::string refusal(const SimulatedScan& s, const Campaign& c) {
+  try {
+    (void)compensate_scurve(c, scan_of(s), nullptr, cheap_options());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScurveCompensation, RefusesScansThatCannotDetermineIt) {
+  const SensorModel sensor = preset_sensor("physical");
+  SimulationConfig cfg = preset_config("physical");
+  cfg.lattice = 6;
+  cfg.frames = 4;
+  cfg.validation_points = 0;
+  const Campaign c = campaign_of(simulate(sensor, cfg));
+  // 3 x 3 steps at one site: a quarter of a pixel.
+  ScanConfig small;
+  small.sites = {{0.0, 0.0}};
+  small.steps = 3;
+  const std::string e1 = refusal(simulate_scan(sensor, cfg, small), c);
+  EXPECT_NE(e1.find("scan.csv:3:"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("cannot determine the S-curve"), std::string::npos) << e1;
+  // Enough steps but too short a span (steps of 1/48 px).
+  ScanConfig fine;
+  fine.sites = {{0.0, 0.0}};
+  fine.step_px = 1.0 / 48.0;
+  const std::string e2 = refusal(simulate_scan(sensor, cfg, fine), c);
+  EXPECT_NE(e2.find("spans"), std::string::npos) << e2;
+  // A single full site is enough (one shape for the field).
+  ScanConfig one;
+  one.sites = {{0.0, 0.0}};
+  one.frames = 4;
+  EXPECT_EQ(refusal(simulate_scan(sensor, cfg, one), c), "");
+  // Sites off the detector: the centroids (and the poses) lie outside.
+  SimulatedScan off = simulate_scan(sensor, cfg, one);
+  for (auto& r : off.rows) {
+    r.azimuth_deg += 15.0;
+    r.x_px += 1100.0;
+  }
+  const std::string e3 = refusal(off, c);
+  EXPECT_NE(e3.find("scan.csv:3:"), std::string::npos) << e3;
+  EXPECT_NE(e3.find("off the"), std::string::npos) << e3;
+  // Poses the campaign's calibration puts off the detector, centroids faked on it.
+  SimulatedScan pose = simulate_scan(sensor, cfg, one);
+  for (auto& r : pose.rows) r.azimuth_deg += 20.0;
+  const std::string e4 = refusal(pose, c);
+  EXPECT_NE(e4.find("off the detector by the campaign"), std::string::npos) << e4;
+}
+
+// ---- through the command line ----
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char ch : s) h = (h ^ ch) * 0x100000001b3ull;
+  return h;
+}
+
+int run(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string("'") + STARCAL_CLI + "' " + args + " >'" + (dir / "stdout").string() + "' 2>'" +
+                          (dir / "stderr").string() + "'";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& tag) {
+    dir = fs::temp_directory_path() / ("starcal-scurve-" + tag + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+TEST(ScurveCli, EarlierPresetsAndTablesAreUnchanged) {
+  Scratch s("unchanged");
+  const fs::path d = s.dir;
+  // FNV-1a of what `simulate` (paper, seed 1) and `fit` of a small paper
+  // campaign wrote before the physical preset and the scan existed.
+  ASSERT_EQ(run("simulate --out '" + (d / "paper").string() + "'", d), 0);
+  EXPECT_EQ(fnv1a(slurp(d / "paper" / "campaign.csv")), 0x6f35c6f921d51737ull);
+  EXPECT_EQ(fnv1a(slurp(d / "paper" / "validation.csv")), 0x9836515463bb6939ull);
+  EXPECT_EQ(fnv1a(slurp(d / "paper" / "truth.json")), 0xbea8bf78c0507cceull);
+  EXPECT_FALSE(fs::exists(d / "paper" / "scan.csv"));
+  ASSERT_EQ(run("simulate --out '" + (d / "small").string() + "' --lattice 6 --frames 4 --validation-points 40", d), 0);
+  ASSERT_EQ(run("fit '" + (d / "small" / "campaign.csv").string() + "' --validation '" +
+                    (d / "small" / "validation.csv").string() + "' --table '" + (d / "t.bin").string() +
+                    "' --report '" + (d / "r.json").string() + "'",
+                d),
+            0);
+  EXPECT_EQ(fnv1a(slurp(d / "t.bin")), 0x3cab3169ac9ede57ull);
+  EXPECT_EQ(slurp(d / "r.json").find("zone_scurve"), std::string::npos);
+}
+
+TEST(ScurveCli, FitWithAScanAndItsRefusals) {
+  Scratch s("cli");
+  const fs::path d = s.dir, sim = d / "sim";
+  ASSERT_EQ(run("simulate --preset physical --out '" + sim.string() +
+                    "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                d),
+            0)
+      << slurp(d / "stderr");
+  ASSERT_TRUE(fs::exists(sim / "scan.csv"));
+  const std::string truth = slurp(sim / "truth.json");
+  EXPECT_NE(truth.find("\"x_correction_px\""), std::string::npos);
+  EXPECT_NE(truth.find("\"psf_sigma_px\""), std::string::npos);
+  const std::string base = "fit '" + (sim / "campaign.csv").string() + "' --validation '" +
+                           (sim / "validation.csv").string() + "' --table '" + (d / "t.bin").string() +
+                           "' --report '" + (d / "r.json").string() + "'";
+  ASSERT_EQ(run(base + " --scurve-scan '" + (sim / "scan.csv").string() + "'", d), 0) << slurp(d / "stderr");
+  const auto r = nlohmann::json::parse(slurp(d / "r.json"));
+  ASSERT_TRUE(r["methods"].contains("zone_scurve"));
+  EXPECT_TRUE(r["methods"]["zone_scurve"]["validation"].contains("x_3sigma_arcsec"));
+  EXPECT_TRUE(r["methods"]["zone_scurve"]["train"].contains("y_3sigma_arcsec"));
+  EXPECT_LT(r["methods"]["zone_scurve"]["validation"]["x_3sigma_arcsec"].get<double>(),
+            r["methods"]["zone"]["validation"]["x_3sigma_arcsec"].get<double>());
+  EXPECT_EQ(r["scurve"]["sites"].size(), 5u);
+  EXPECT_TRUE(r["scurve"].contains("held_out_rms_px"));
+  EXPECT_TRUE(r["scurve"]["standard_errors"].contains("x_base_px"));
+  // Bad scans: refused with the file (and line), nothing written.
+  auto expect_refused = [&](const std::string& name, const std::string& text, const std::string& want) {
+    const fs::path scan = d / (name + ".csv");
+    std::ofstream(scan) << text;
+    const fs::path out = d / ("out-" + name);
+    fs::create_directories(out);
+    const int rc = run("fit '" + (sim / "campaign.csv").string() + "' --table '" + (out / "t.bin").string() +
+                           "' --report '" + (out / "r.json").string() + "' --scurve-scan '" + scan.string() + "'",
+                       d);
+    EXPECT_NE(rc, 0) << name;
+    const std::string err = slurp(d / "stderr");
+    EXPECT_NE(err.find(scan.string() + ":" + want), std::string::npos) << name << ": " << err;
+    EXPECT_TRUE(fs::is_empty(out)) << name;
+  };
+  const std::string head = "azimuth_deg,elevation_deg,x_px,y_px\n";
+  std::string scan_text = slurp(sim / "scan.csv");
+  expect_refused("nan", head + "0,0,512.1,nan\n0,0,512.1,512.2\n", "2: ");
+  expect_refused("junk", head + "0,0,512.1,512.2\n0,0,512.1\n", "3: ");
+  // The first 3 x 3 positions of the centre site (4 frames each, 12 el steps per az step).
+  std::string small = head;
+  {
+    std::istringstream in(scan_text);
+    std::string line;
+    int row = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 'a') continue;
+      const int pos = row / 4, ia = pos / 12, ie = pos % 12;
+      if (ia < 3 && ie < 3) small += line + "\n";
+      ++row;
+      if (ia >= 3) break;
+    }
+  }
+  expect_refused("three", small, "2: the scan cannot determine the S-curve");
+}
+
+}  // namespace
