@@ -10,6 +10,9 @@
 
 #include "starcal/ground/geometry.hpp"
 #include "starcal/ground/interior_orientation.hpp"
+#include "starcal/ground/residual_field.hpp"
+#include "starcal/ground/standard_models.hpp"
+#include "starcal/ground/zone_model.hpp"
 
 namespace starcal::ground {
 
@@ -32,52 +35,65 @@ struct Obs {
   double rho2 = 0.0;          ///< of the measured point
   double tx = 0.0, ty = 0.0;  ///< ideal, relative to the site's mean ideal (trend coordinates)
   double rx = 0.0, ry = 0.0;  ///< ideal − measured
-  int fold = 0;
+  int fold[2] = {0, 0};       ///< held-out fold per axis
 };
 
+/// The shape per axis: a ramp in the centred measured phase (the windowed
+/// centre of gravity's bias is close to a sawtooth whose jump lies where the
+/// window's centre pixel changes, inside the measured-phase gap around 1/2,
+/// where no star is ever measured) plus `harmonics` sine/cosine pairs;
+/// with field dependence, the same again times rho2. Then one offset per
+/// site (its affine trend's constant; the gradient comes from the campaign).
+/// The ramp and harmonics have zero mean over the phase: no constant trades
+/// against the site offsets.
 struct Layout {
-  int bins = 0;
+  int harmonics = 0;
   bool slope = false;
   int sites = 0;
-  int table() const { return slope ? 2 * bins : bins; }
-  int unknowns() const { return table() + 3 * sites; }
+  int shape() const { return 1 + 2 * harmonics; }
+  int table() const { return slope ? 2 * shape() : shape(); }
+  int unknowns() const { return table() + sites; }
 };
 
-/// Design row of one observation on one axis: table weights, then the trend.
-void design_row(const Layout& L, const Obs& o, int axis, Eigen::Ref<Eigen::RowVectorXd> row) {
-  row.setZero();
-  const double a = axis == 0 ? o.x : o.y;
+/// Centred phase m − round(m) in [−1/2, 1/2), 0 exactly on the half pixel
+/// (a table node there takes the middle of the jump).
+double ramp(double a) {
   const double p = a - std::floor(a);
-  const double t = p * L.bins;
-  int k = static_cast<int>(t);
-  if (k >= L.bins) k = L.bins - 1;
-  const double u = t - k;
-  const int k1 = (k + 1) % L.bins;
-  row(k) += 1.0 - u;
-  row(k1) += u;
-  if (L.slope) {
-    row(L.bins + k) += (1.0 - u) * o.rho2;
-    row(L.bins + k1) += u * o.rho2;
-  }
-  const int c = L.table() + 3 * o.site;
-  row(c) = 1.0;
-  row(c + 1) = o.tx;
-  row(c + 2) = o.ty;
+  if (p == 0.5) return 0.0;
+  return p < 0.5 ? p : p - 1.0;
 }
 
+void shape_basis(int harmonics, double a, Eigen::Ref<Eigen::VectorXd> f) {
+  const double p = a - std::floor(a);
+  f(0) = ramp(a);
+  for (int k = 1; k <= harmonics; ++k) {
+    f(2 * k - 1) = std::sin(2.0 * kPi * k * p);
+    f(2 * k) = std::cos(2.0 * kPi * k * p);
+  }
+}
+
+void design_row(const Layout& L, const Obs& o, int axis, Eigen::Ref<Eigen::RowVectorXd> row) {
+  row.setZero();
+  Eigen::VectorXd f(L.shape());
+  shape_basis(L.harmonics, axis == 0 ? o.x : o.y, f);
+  row.head(L.shape()) = f.transpose();
+  if (L.slope) row.segment(L.shape(), L.shape()) = o.rho2 * f.transpose();
+  row(L.table() + o.site) = 1.0;
+}
+
+double target(const Obs& o, int axis) { return axis == 0 ? o.rx : o.ry; }
+
 struct AxisSolution {
-  Eigen::VectorXd x;          ///< all unknowns
-  Eigen::MatrixXd covariance; ///< of the unknowns (formal)
+  Eigen::VectorXd x;           ///< all unknowns
+  Eigen::MatrixXd covariance;  ///< of the unknowns (formal)
   double rss = 0.0;
   std::size_t n = 0;
 };
 
-/// Penalised, constrained least squares on one axis over the observations
-/// with `use(o)`. Returns false when the system is singular.
+/// Least squares on one axis over the observations with use(o). False when singular.
 template <class Use>
-bool solve_axis(const Layout& L, const std::vector<Obs>& obs, int axis, double smoothness, Use use, AxisSolution& out) {
+bool solve_axis(const Layout& L, const std::vector<Obs>& obs, int axis, Use use, AxisSolution& out) {
   const int p = L.unknowns();
-  const int constraints = L.slope ? 2 : 1;
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(p, p);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
   Eigen::RowVectorXd row(p);
@@ -86,71 +102,61 @@ bool solve_axis(const Layout& L, const std::vector<Obs>& obs, int axis, double s
     if (!use(o)) continue;
     design_row(L, o, axis, row);
     N.noalias() += row.transpose() * row;
-    rhs.noalias() += row.transpose() * (axis == 0 ? o.rx : o.ry);
+    rhs.noalias() += row.transpose() * target(o, axis);
     ++n;
   }
-  // Second differences of the periodic table (base, and slope when fitted).
-  for (int part = 0; part < (L.slope ? 2 : 1); ++part) {
-    const int off = part * L.bins;
-    for (int m = 0; m < L.bins; ++m) {
-      row.setZero();
-      row(off + (m + L.bins - 1) % L.bins) += 1.0;
-      row(off + m) -= 2.0;
-      row(off + (m + 1) % L.bins) += 1.0;
-      N.noalias() += smoothness * row.transpose() * row;
-    }
-  }
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(p + constraints, p + constraints);
-  K.topLeftCorner(p, p) = N;
-  for (int c = 0; c < constraints; ++c) {
-    for (int m = 0; m < L.bins; ++m) {
-      K(p + c, c * L.bins + m) = 1.0;
-      K(c * L.bins + m, p + c) = 1.0;
-    }
-  }
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(p + constraints);
-  b.head(p) = rhs;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
-  lu.setThreshold(1e-12);
+  if (n <= static_cast<std::size_t>(p)) return false;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(N);
+  lu.setThreshold(1e-10);
   if (!lu.isInvertible()) return false;
-  const Eigen::MatrixXd Kinv = lu.inverse();
-  out.x = (Kinv * b).head(p);
+  const Eigen::MatrixXd Ninv = lu.inverse();
+  out.x = Ninv * rhs;
   out.n = n;
   out.rss = 0.0;
   for (const auto& o : obs) {
     if (!use(o)) continue;
     design_row(L, o, axis, row);
-    const double e = (axis == 0 ? o.rx : o.ry) - row.dot(out.x);
+    const double e = target(o, axis) - row.dot(out.x);
     out.rss += e * e;
   }
-  const double dof = static_cast<double>(n) - (p - constraints);
-  const double sigma2 = dof > 0 ? out.rss / dof : 0.0;
-  out.covariance = sigma2 * Kinv.topLeftCorner(p, p);
+  out.covariance = (out.rss / static_cast<double>(n - static_cast<std::size_t>(p))) * Ninv;
   return out.x.allFinite();
 }
 
-double correction_at(const Layout& L, const Eigen::VectorXd& x, double a, double rho2) {
-  const double p = a - std::floor(a);
-  const double t = p * L.bins;
-  int k = static_cast<int>(t);
-  if (k >= L.bins) k = L.bins - 1;
-  const double u = t - k;
-  const int k1 = (k + 1) % L.bins;
-  double tk = x(k), tk1 = x(k1);
-  if (L.slope) {
-    tk += x(L.bins + k) * rho2;
-    tk1 += x(L.bins + k1) * rho2;
+/// The ScurveModel table of a fitted shape: its value at the bins' nodes.
+/// Also the linear map from the shape's unknowns to the table (for errors).
+Eigen::MatrixXd tabulation(const Layout& L, int bins) {
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(2 * bins, L.table());
+  Eigen::VectorXd f(L.shape());
+  for (int k = 0; k < bins; ++k) {
+    shape_basis(L.harmonics, static_cast<double>(k) / bins, f);
+    T.block(k, 0, 1, L.shape()) = f.transpose();
+    if (L.slope) T.block(bins + k, L.shape(), 1, L.shape()) = f.transpose();
   }
-  return (1.0 - u) * tk + u * tk1;
+  return T;
 }
 
-/// Deterministic fold of a position: a hash, so that held-out positions are
-/// spread over both phases rather than whole rows of the scan.
-int fold_of(std::size_t site, std::size_t index, int folds) {
-  std::uint64_t z = (site * 0x9E3779B97F4A7C15ull) ^ (index + 0x632BE59BD9B4E019ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return static_cast<int>((z ^ (z >> 31)) % static_cast<std::uint64_t>(folds));
+void fill_axis(const Layout& L, int bins, const Eigen::VectorXd& x, std::array<double, common::kScurveMaxBins>& base,
+               std::array<double, common::kScurveMaxBins>& slope) {
+  const Eigen::VectorXd t = tabulation(L, bins) * x.head(L.table());
+  base.fill(0.0);
+  slope.fill(0.0);
+  for (int k = 0; k < bins; ++k) {
+    base[static_cast<std::size_t>(k)] = t(k);
+    slope[static_cast<std::size_t>(k)] = t(bins + k);
+  }
+}
+
+/// Held-out fold of a measured coordinate: strips of 1/kFoldStrips px of
+/// measured phase, every `folds`-th strip in one fold. Positions of one step
+/// share their phase on that axis, so holding out single positions would
+/// leave their phase in the training data; holding out strips tests what a
+/// star needs, the table between the phases the scan measured.
+constexpr int kFoldStrips = 24;
+int fold_of(double a, int folds) {
+  const double p = a - std::floor(a);
+  const int strip = std::min(static_cast<int>(p * kFoldStrips), kFoldStrips - 1);
+  return strip % folds;
 }
 
 InteriorOrientationFit core_fit(const Campaign& c, const FitOptions& opt) {
@@ -166,23 +172,6 @@ InteriorOrientationFit core_fit(const Campaign& c, const FitOptions& opt) {
                              io.lm_status_text + "); nothing written");
   }
   return io;
-}
-
-common::ScurveModel to_model(const Layout& L, const Eigen::VectorXd& x, const Eigen::VectorXd& y, double cx, double cy,
-                             double inv_radius2) {
-  common::ScurveModel m;
-  m.bins = static_cast<std::uint16_t>(L.bins);
-  m.centre_x_px = cx;
-  m.centre_y_px = cy;
-  m.inv_radius2 = inv_radius2;
-  for (int k = 0; k < L.bins; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    m.x_base[i] = x(k);
-    m.y_base[i] = y(k);
-    m.x_slope[i] = L.slope ? x(L.bins + k) : 0.0;
-    m.y_slope[i] = L.slope ? y(L.bins + k) : 0.0;
-  }
-  return m;
 }
 
 /// Largest difference of two models' corrections over the phase at rho2 = 0 and 1.
@@ -238,14 +227,19 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
   const double hx = (w - 1.0) / 2.0, hy = (h - 1.0) / 2.0;
   const double inv_radius2 = 1.0 / (hx * hx + hy * hy);
   ScurveFit fit;
-  fit.smoothness = so.smoothness;
   fit.folds = so.folds;
   Campaign corrected = campaign;
   InteriorOrientationFit io = core_fit(corrected, opt);
   std::vector<ScurveSiteFigures> figs(scan.sites.size());
   bool have_model = false;
   for (int round = 1; round <= so.max_rounds; ++round) {
-    // Observations from this round's alignment and interior orientation.
+    // Observations from this round's alignment and interior orientation. The
+    // gradient of each site's affine trend is the campaign's: the zone model
+    // of (ideal − measured) over the nodes, differentiated at the site. Left
+    // free, it would trade against the shape's ramp (a sawtooth whose jump
+    // falls in the measured-phase gap is a linear trend over a site that
+    // does not cross the gap); nodes degrees apart give it to ~1e-3 px/px.
+    const CalibrationModel zone = fit_zone_model(compute_residual_field(corrected, io.intrinsics, io.alignment));
     std::vector<Obs> obs;
     const Eigen::Matrix3d A = alignment_matrix(io.alignment);
     double rho2_min = std::numeric_limits<double>::infinity(), rho2_max = -rho2_min;
@@ -286,6 +280,15 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
                    " px; the S-curve repeats every pixel, so each site must span at least " + fmt(so.min_span_px) +
                    " px on both axes (e.g. 12 steps of 1/12 px)");
       }
+      Eigen::Matrix2d G;  // d(ideal − measured)/d(position) at the site, from the campaign
+      {
+        const double d = 2.0;
+        const ZoneCorrection xp = zone_correction(zone, mean_meas.x() + d, mean_meas.y());
+        const ZoneCorrection xm = zone_correction(zone, mean_meas.x() - d, mean_meas.y());
+        const ZoneCorrection yp = zone_correction(zone, mean_meas.x(), mean_meas.y() + d);
+        const ZoneCorrection ym = zone_correction(zone, mean_meas.x(), mean_meas.y() - d);
+        G << (xp.dx - xm.dx) / (2 * d), (yp.dx - ym.dx) / (2 * d), (xp.dy - xm.dy) / (2 * d), (yp.dy - ym.dy) / (2 * d);
+      }
       const double dx0 = mean_meas.x() - io.intrinsics.x0_px, dy0 = mean_meas.y() - io.intrinsics.y0_px;
       f.rho2 = (dx0 * dx0 + dy0 * dy0) * inv_radius2;
       rho2_min = std::min(rho2_min, f.rho2);
@@ -300,33 +303,35 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
         o.rho2 = (dx * dx + dy * dy) * inv_radius2;
         o.tx = ideal[k].x() - mean_ideal.x();
         o.ty = ideal[k].y() - mean_ideal.y();
-        o.rx = ideal[k].x() - p.x_px;
-        o.ry = ideal[k].y() - p.y_px;
-        o.fold = fold_of(s, k, so.folds);
+        const Eigen::Vector2d trend = G * Eigen::Vector2d(o.tx, o.ty);
+        o.rx = ideal[k].x() - p.x_px - trend.x();
+        o.ry = ideal[k].y() - p.y_px - trend.y();
+        o.fold[0] = fold_of(o.x, so.folds);
+        o.fold[1] = fold_of(o.y, so.folds);
         obs.push_back(o);
       }
     }
     const bool slope = rho2_max - rho2_min >= so.min_rho2_spread;
-    // Bins by held-out positions.
+    // The shape's size by held-out phase strips.
     fit.candidates.clear();
-    int best_bins = 0;
+    int best_h = -1;
     double best = std::numeric_limits<double>::infinity();
-    for (int bins : so.bin_candidates) {
-      if (bins < common::kScurveMinBins || bins > common::kScurveMaxBins) continue;
-      const Layout L{bins, slope, static_cast<int>(scan.sites.size())};
+    const int nsites = static_cast<int>(scan.sites.size());
+    for (int harmonics : so.harmonic_candidates) {
+      const Layout L{harmonics, slope, nsites};
       double ss = 0.0;
       std::size_t n = 0;
       bool ok = true;
       for (int fold = 0; fold < so.folds && ok; ++fold) {
         for (int axis = 0; axis < 2 && ok; ++axis) {
           AxisSolution sol;
-          ok = solve_axis(L, obs, axis, so.smoothness, [&](const Obs& o) { return o.fold != fold; }, sol);
+          ok = solve_axis(L, obs, axis, [&](const Obs& o) { return o.fold[axis] != fold; }, sol);
           if (!ok) break;
           Eigen::RowVectorXd row(L.unknowns());
           for (const auto& o : obs) {
-            if (o.fold != fold) continue;
+            if (o.fold[axis] != fold) continue;
             design_row(L, o, axis, row);
-            const double e = (axis == 0 ? o.rx : o.ry) - row.dot(sol.x);
+            const double e = target(o, axis) - row.dot(sol.x);
             ss += e * e;
             ++n;
           }
@@ -334,82 +339,116 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
       }
       if (!ok || n == 0) continue;
       const double rms = std::sqrt(ss / static_cast<double>(n));
-      fit.candidates.push_back({bins, rms});
+      fit.candidates.push_back({harmonics, rms});
       if (rms < best) {
         best = rms;
-        best_bins = bins;
+        best_h = harmonics;
       }
     }
-    if (best_bins == 0) {
+    if (best_h < 0) {
       refuse(scan, scan.sites.front().first_line,
-             "the scan cannot determine the S-curve: the least-squares problem is singular for every table size");
+             "the scan cannot determine the S-curve: the least-squares problem is singular for every shape size");
     }
-    const Layout L{best_bins, slope, static_cast<int>(scan.sites.size())};
+    const Layout L{best_h, slope, nsites};
     AxisSolution sx, sy;
     const auto all = [](const Obs&) { return true; };
-    if (!solve_axis(L, obs, 0, so.smoothness, all, sx) || !solve_axis(L, obs, 1, so.smoothness, all, sy)) {
+    if (!solve_axis(L, obs, 0, all, sx) || !solve_axis(L, obs, 1, all, sy)) {
       refuse(scan, scan.sites.front().first_line, "the scan cannot determine the S-curve: the least-squares problem is singular");
     }
-    const common::ScurveModel model = to_model(L, sx.x, sy.x, io.intrinsics.x0_px, io.intrinsics.y0_px, inv_radius2);
+    // The table: the fewest bins that reproduce the fitted shape at every
+    // scan position to well below the noise (the half-pixel jump must fall
+    // between two nodes inside the measured-phase gap).
+    int best_bins = 0;
+    fit.tabulation_rms_px = 0.0;
+    for (int bins : so.bin_candidates) {
+      if (bins < common::kScurveMinBins || bins > common::kScurveMaxBins) continue;
+      std::array<double, common::kScurveMaxBins> bx{}, sxl{}, by{}, syl{};
+      fill_axis(L, bins, sx.x, bx, sxl);
+      fill_axis(L, bins, sy.x, by, syl);
+      double ss = 0.0;
+      Eigen::RowVectorXd row(L.unknowns());
+      const int tb = L.table();
+      for (const auto& o : obs) {
+        design_row(L, o, 0, row);
+        const double ex = row.head(tb).dot(sx.x.head(tb)) -
+                          common::scurve_axis_correction(bx, sxl, static_cast<std::uint16_t>(bins), o.x, o.rho2);
+        design_row(L, o, 1, row);
+        const double ey = row.head(tb).dot(sy.x.head(tb)) -
+                          common::scurve_axis_correction(by, syl, static_cast<std::uint16_t>(bins), o.y, o.rho2);
+        ss += ex * ex + ey * ey;
+      }
+      best_bins = bins;
+      fit.tabulation_rms_px = std::sqrt(ss / (2.0 * static_cast<double>(obs.size())));
+      if (fit.tabulation_rms_px <= so.max_tabulation_rms_px) break;
+    }
+    if (best_bins == 0) throw std::invalid_argument("fit_scurve: no usable bin count among the candidates");
+    common::ScurveModel model;
+    model.bins = static_cast<std::uint16_t>(best_bins);
+    model.centre_x_px = io.intrinsics.x0_px;
+    model.centre_y_px = io.intrinsics.y0_px;
+    model.inv_radius2 = inv_radius2;
+    fill_axis(L, best_bins, sx.x, model.x_base, model.x_slope);
+    fill_axis(L, best_bins, sy.x, model.y_base, model.y_slope);
     fit.last_change_px = have_model ? model_change(model, fit.model) : std::numeric_limits<double>::infinity();
     fit.model = model;
     have_model = true;
     fit.field_dependence = slope;
+    fit.harmonics = best_h;
     fit.held_out_rms_px = best;
     fit.rounds = round;
     fit.positions = obs.size();
-    fit.residual_rms_x_px = std::sqrt(sx.rss / static_cast<double>(obs.size()));
-    fit.residual_rms_y_px = std::sqrt(sy.rss / static_cast<double>(obs.size()));
+    // Standard errors of the table values, through the tabulation's linear map.
+    const Eigen::MatrixXd T = tabulation(L, best_bins);
     const int tb = L.table();
-    fit.se_x_base.assign(static_cast<std::size_t>(L.bins), 0.0);
+    const Eigen::MatrixXd Vx = T * sx.covariance.topLeftCorner(tb, tb) * T.transpose();
+    const Eigen::MatrixXd Vy = T * sy.covariance.topLeftCorner(tb, tb) * T.transpose();
+    fit.se_x_base.assign(static_cast<std::size_t>(best_bins), 0.0);
     fit.se_y_base = fit.se_x_base;
     fit.se_x_slope = fit.se_x_base;
     fit.se_y_slope = fit.se_x_base;
-    for (int k = 0; k < L.bins; ++k) {
+    for (int k = 0; k < best_bins; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      fit.se_x_base[i] = std::sqrt(std::max(0.0, sx.covariance(k, k)));
-      fit.se_y_base[i] = std::sqrt(std::max(0.0, sy.covariance(k, k)));
-      if (slope) {
-        fit.se_x_slope[i] = std::sqrt(std::max(0.0, sx.covariance(L.bins + k, L.bins + k)));
-        fit.se_y_slope[i] = std::sqrt(std::max(0.0, sy.covariance(L.bins + k, L.bins + k)));
-      }
+      fit.se_x_base[i] = std::sqrt(std::max(0.0, Vx(k, k)));
+      fit.se_y_base[i] = std::sqrt(std::max(0.0, Vy(k, k)));
+      fit.se_x_slope[i] = std::sqrt(std::max(0.0, Vx(best_bins + k, best_bins + k)));
+      fit.se_y_slope[i] = std::sqrt(std::max(0.0, Vy(best_bins + k, best_bins + k)));
     }
-    // Per-site figures.
+    // Residuals and per-site figures, of the tabulated model.
+    double ssx_all = 0.0, ssy_all = 0.0;
     for (std::size_t s = 0; s < figs.size(); ++s) {
       auto& f = figs[s];
-      double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, ssx = 0.0, ssy = 0.0;
+      double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, ssx = 0.0, ssy = 0.0, vx = 0.0, vy = 0.0;
       std::size_t n = 0;
       Eigen::RowVectorXd row(L.unknowns());
       for (const auto& o : obs) {
         if (o.site != static_cast<int>(s)) continue;
-        const double cx = correction_at(L, sx.x, o.x, o.rho2), cy = correction_at(L, sy.x, o.y, o.rho2);
+        const double cx = common::scurve_axis_correction(model.x_base, model.x_slope, model.bins, o.x, o.rho2);
+        const double cy = common::scurve_axis_correction(model.y_base, model.y_slope, model.bins, o.y, o.rho2);
         lo_x = std::min(lo_x, cx);
         hi_x = std::max(hi_x, cx);
         lo_y = std::min(lo_y, cy);
         hi_y = std::max(hi_y, cy);
+        const double ex = o.rx - cx - sx.x(tb + o.site), ey = o.ry - cy - sy.x(tb + o.site);
+        ssx += ex * ex;
+        ssy += ey * ey;
+        // Standard error of the correction where the site's stars fall.
         design_row(L, o, 0, row);
-        ssx += (o.rx - row.dot(sx.x)) * (o.rx - row.dot(sx.x));
+        vx += row.head(tb).dot(sx.covariance.topLeftCorner(tb, tb) * row.head(tb).transpose());
         design_row(L, o, 1, row);
-        ssy += (o.ry - row.dot(sy.x)) * (o.ry - row.dot(sy.x));
+        vy += row.head(tb).dot(sy.covariance.topLeftCorner(tb, tb) * row.head(tb).transpose());
         ++n;
       }
+      ssx_all += ssx;
+      ssy_all += ssy;
       f.amplitude_x_px = 0.5 * (hi_x - lo_x);
       f.amplitude_y_px = 0.5 * (hi_y - lo_y);
       f.residual_rms_x_px = std::sqrt(ssx / static_cast<double>(n));
       f.residual_rms_y_px = std::sqrt(ssy / static_cast<double>(n));
-      // Standard error of the correction at the bins, at this site's rho2.
-      double vx = 0.0, vy = 0.0;
-      Eigen::VectorXd g = Eigen::VectorXd::Zero(tb);
-      for (int k = 0; k < L.bins; ++k) {
-        g.setZero();
-        g(k) = 1.0;
-        if (slope) g(L.bins + k) = f.rho2;
-        vx += g.dot(sx.covariance.topLeftCorner(tb, tb) * g);
-        vy += g.dot(sy.covariance.topLeftCorner(tb, tb) * g);
-      }
-      f.correction_se_x_px = std::sqrt(std::max(0.0, vx / L.bins));
-      f.correction_se_y_px = std::sqrt(std::max(0.0, vy / L.bins));
+      f.correction_se_x_px = std::sqrt(std::max(0.0, vx / static_cast<double>(n)));
+      f.correction_se_y_px = std::sqrt(std::max(0.0, vy / static_cast<double>(n)));
     }
+    fit.residual_rms_x_px = std::sqrt(ssx_all / static_cast<double>(obs.size()));
+    fit.residual_rms_y_px = std::sqrt(ssy_all / static_cast<double>(obs.size()));
     if (fit.residual_rms_x_px > so.max_residual_rms_px || fit.residual_rms_y_px > so.max_residual_rms_px) {
       refuse(scan, scan.sites.front().first_line,
              "the scan residuals (rms " + fmt(fit.residual_rms_x_px, "%.3f") + " / " + fmt(fit.residual_rms_y_px, "%.3f") +

@@ -37,7 +37,7 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
                      {"correction_standard_error_px", {{"x", f.correction_se_x_px}, {"y", f.correction_se_y_px}}}});
   }
   nlohmann::json candidates = nlohmann::json::array();
-  for (const auto& k : s.candidates) candidates.push_back({{"bins", k.bins}, {"held_out_rms_px", k.held_out_rms_px}});
+  for (const auto& k : s.candidates) candidates.push_back({{"harmonics", k.harmonics}, {"held_out_rms_px", k.held_out_rms_px}});
   const MethodResult* poly = cf.method("polynomial");
   j["scurve"] = {
       {"scan", scan_path},
@@ -46,15 +46,20 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
        "rho2 = ((x - centre_x)^2 + (y - centre_y)^2) * inv_radius2; the correction is added to the measured centroid "
        "before the polynomial and zone terms"},
       {"fit",
-       "linear least squares per axis of (ideal - measured) at every averaged scan position: the table, an affine trend "
-       "per site, a penalty on the table's second differences, the table's mean pinned to zero; rounds of (remove the "
+       "linear least squares per axis of (ideal - measured) at every averaged scan position: a shape of the measured "
+       "phase (a ramp in the centred phase, whose jump falls in the measured-phase gap at the half pixel, plus "
+       "harmonics; with field dependence the same times rho2) and an affine trend per site (offset fitted, gradient "
+       "from the campaign's zone model at the site), then the shape tabulated into the bins; rounds of (remove the "
        "S-curve from the nodes, refit alignment and interior orientation on the core, refit the S-curve)"},
       {"bins", m.bins},
-      {"bins_chosen_by",
-       "held-out scan positions (" + std::to_string(s.folds) + "-fold over each site's positions), smallest held-out rms"},
+      {"harmonics_chosen_by",
+       "held-out scan data: " + std::to_string(s.folds) +
+           "-fold over strips of 1/24 px of measured phase (each axis), the smallest held-out rms"},
+      {"bins_chosen_by", "the fewest bins whose table reproduces the fitted shape at every scan position to 0.001 px rms"},
+      {"tabulation_rms_px", s.tabulation_rms_px},
       {"candidates", candidates},
       {"held_out_rms_px", s.held_out_rms_px},
-      {"smoothness", s.smoothness},
+      {"harmonics", s.harmonics},
       {"field_dependence", s.field_dependence},
       {"centre_px", {{"x", m.centre_x_px}, {"y", m.centre_y_px}}},
       {"inv_radius2_per_px2", m.inv_radius2},
@@ -64,7 +69,7 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
       {"y_slope_px", table_values(m.y_slope, m.bins)},
       {"standard_errors",
        {{"x_base_px", s.se_x_base}, {"x_slope_px", s.se_x_slope}, {"y_base_px", s.se_y_base}, {"y_slope_px", s.se_y_slope},
-        {"definition", "sqrt(diag) of sigma^2 times the constrained normal-equation inverse, sigma^2 = SSR/(n - p)"}}},
+        {"definition", "sqrt(diag) of the table values' covariance: the tabulation applied to sigma^2 (A^T A)^-1, sigma^2 = SSR/(n - p)"}}},
       {"positions", s.positions},
       {"residual_rms_px", {{"x", s.residual_rms_x_px}, {"y", s.residual_rms_y_px}}},
       {"sites", sites},

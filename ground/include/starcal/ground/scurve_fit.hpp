@@ -10,20 +10,24 @@
 //   ideal − measured = (affine trend of the site) + c(measured phase, rho2)
 // with the ideal point from the campaign's alignment and interior orientation
 // (the paper's eq. 6 model). Per axis, a linear least-squares fit of
-//   - the periodic linear-interpolation table of ScurveModel (bins values of
-//     base and of slope on rho2: the PSF widens off axis),
-//   - an affine trend per site (offset and gradient over the site's ideal
-//     positions),
-//   - a penalty on the table's second differences (bins no measured phase
-//     falls in, e.g. inside the jump of the centre-of-gravity bias, take the
-//     smooth continuation),
-//   - the table's mean pinned to zero (a constant trades against the site
-//     offsets; the alignment absorbs it anyway),
-// then rounds of (remove the S-curve from the nodes → refit the alignment
-// and interior orientation on the core → refit the S-curve) until the table
-// changes by less than 1e-4 px. The number of bins is chosen by held-out
-// scan positions (k-fold over each site's positions), never by the
-// validation set.
+//   - a shape of the MEASURED phase: a ramp in the centred phase m − round(m)
+//     (the centre-of-gravity bias is close to a sawtooth whose jump lies where
+//     the window's centre pixel changes, inside the measured-phase gap around
+//     1/2 where no star is ever measured) plus a few sine/cosine harmonics;
+//     with field dependence the same again times rho2 (the PSF widens off
+//     axis). Ramp and harmonics have zero mean: no constant trades against
+//     the site offsets;
+//   - an affine trend per site: its offset fitted, its gradient from the
+//     campaign's zone model at the site (a free gradient would trade against
+//     the ramp at a site that does not cross the half pixel);
+// then the shape tabulated into ScurveModel's periodic table (a node on the
+// half pixel takes the middle of the jump; the fewest bins that reproduce the
+// shape at every scan position to 0.001 px rms), and rounds of (remove the S-curve
+// from the nodes → refit the alignment and interior orientation on the core →
+// refit the S-curve) until the table changes by less than 1e-4 px. The
+// number of harmonics is chosen by held-out scan data (k-fold over strips of
+// measured phase: the shape must predict the bias between the phases it was
+// fitted on), never by the validation set.
 #pragma once
 
 #include <span>
@@ -37,9 +41,13 @@
 namespace starcal::ground {
 
 struct ScurveFitOptions {
-  std::vector<int> bin_candidates{8, 12, 16, 24, 32};
-  double smoothness = 0.1;  ///< weight of each squared second difference (px²), against unit-weight positions
-  int folds = 4;            ///< held-out scan positions: one in `folds` per fold
+  /// Harmonics of the shape (beside its ramp), chosen by the held-out figure.
+  std::vector<int> harmonic_candidates{1, 2, 3, 4, 6};
+  /// Table sizes, ascending: the first whose tabulation reproduces the fitted
+  /// shape at the scan positions to max_tabulation_rms_px (else the last).
+  std::vector<int> bin_candidates{8, 12, 16, 24, 32, 48, 64};
+  double max_tabulation_rms_px = 0.001;
+  int folds = 4;  ///< held-out strips of measured phase: one in `folds` per fold
   int max_rounds = 5;
   double convergence_px = 1e-4;
   /// A site must span this much of a pixel (ideal positions) on each axis:
@@ -64,19 +72,20 @@ struct ScurveSiteFigures {
   /// Half the peak-to-peak of the fitted correction over the site's positions.
   double amplitude_x_px = 0.0, amplitude_y_px = 0.0;
   double residual_rms_x_px = 0.0, residual_rms_y_px = 0.0;  ///< after trend + S-curve
-  /// RMS over the table's bins of the correction's standard error at this rho2.
+  /// RMS over the site's positions of the fitted correction's standard error.
   double correction_se_x_px = 0.0, correction_se_y_px = 0.0;
 };
 
 struct ScurveCandidate {
-  int bins = 0;
+  int harmonics = 0;
   double held_out_rms_px = 0.0;  ///< both axes pooled
 };
 
 struct ScurveFit {
   common::ScurveModel model;
   bool field_dependence = false;  ///< slope on rho2 fitted
-  double smoothness = 0.0;
+  int harmonics = 0;  ///< of the fitted shape (chosen)
+  double tabulation_rms_px = 0.0;  ///< table against the fitted shape at the scan positions
   int folds = 0;
   std::vector<ScurveCandidate> candidates;
   double held_out_rms_px = 0.0;  ///< of the chosen bins
