@@ -18,10 +18,10 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "starcal/ground/fit_command.hpp"
-#include "starcal/ground/geometry.hpp"
-#include "starcal/ground/scurve_fit.hpp"
-#include "starcal/ground/simulator.hpp"
+#include "starcal/ground/fit/fit_command.hpp"
+#include "starcal/ground/core/geometry.hpp"
+#include "starcal/ground/fit/scurve_fit.hpp"
+#include "starcal/ground/sim/simulator.hpp"
 
 namespace {
 
