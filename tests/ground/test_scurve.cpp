@@ -300,7 +300,9 @@ TEST(ScurveCli, EarlierPresetsAndTablesAreUnchanged) {
   ASSERT_EQ(run("simulate --out '" + (d / "paper").string() + "'", d), 0);
   EXPECT_EQ(fnv1a(slurp(d / "paper" / "campaign.csv")), 0x6f35c6f921d51737ull);
   EXPECT_EQ(fnv1a(slurp(d / "paper" / "validation.csv")), 0x9836515463bb6939ull);
-  EXPECT_EQ(fnv1a(slurp(d / "paper" / "truth.json")), 0xbea8bf78c0507cceull);
+  // (truth.json: the value after the ground layout moved the simulator's
+  // header, whose path the file names; only that string changed.)
+  EXPECT_EQ(fnv1a(slurp(d / "paper" / "truth.json")), 0xe87c12189bc3757eull);
   EXPECT_FALSE(fs::exists(d / "paper" / "scan.csv"));
   ASSERT_EQ(run("simulate --out '" + (d / "small").string() + "' --lattice 6 --frames 4 --validation-points 40", d), 0);
   ASSERT_EQ(run("fit '" + (d / "small" / "campaign.csv").string() + "' --validation '" +
