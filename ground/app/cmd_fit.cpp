@@ -14,7 +14,7 @@
 namespace {
 
 struct FitArgs {
-  std::string campaign, validation, table, report, plots, scalar = "f64";
+  std::string campaign, validation, table, report, plots, scalar = "f64", scurve_scan;
   double core_deg = 3.0;
   int stars = 18;
   int width = 1024, height = 1024;
@@ -46,6 +46,9 @@ void starcal::app::add_fit_command(CLI::App& app) {
   sub->add_option("campaign", a->campaign, "campaign CSV (azimuth_deg,elevation_deg,x_px,y_px; one row per frame)")->required();
   sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: cross-validation (leave one node out; 10 folds for radial and the neural net), pessimistic for zone division");
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
+  sub->add_option("--scurve-scan", a->scurve_scan,
+                  "sub-pixel scan CSV (same columns): fit the pixel-phase (S-curve) bias, remove it from every centroid "
+                  "before the polynomial and zone fits; the table is then zone + S-curve");
   sub->add_option("--report", a->report, "output report JSON")->required();
   starcal::app::add_scalar_option(sub, a->scalar, "table scalar: f64, f32 or fixed")->capture_default_str();
   sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")
@@ -75,6 +78,7 @@ void starcal::app::add_fit_command(CLI::App& app) {
     o.table = a->table;
     o.report = a->report;
     o.plots = a->plots;
+    o.scurve_scan = a->scurve_scan;
     o.scalar = a->scalar;
     o.command_line = starcal::app::invocation();
     o.export_opencv = a->export_opencv;

@@ -7,4 +7,5 @@ starcal_ground_library(core
     geometry.cpp
     interior_orientation.cpp
     residual_field.cpp
+    scurve_scan.cpp
   DEPS starcal_ground_io starcal::common Eigen3::Eigen)

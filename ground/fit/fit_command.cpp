@@ -6,6 +6,7 @@
 #include "starcal/ground/fit/fit_report.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/models/opencv_camera.hpp"
+#include "starcal/ground/fit/scurve_report.hpp"
 #include "starcal/ground/table/table_writer.hpp"
 #include "starcal/ground/table/table_report.hpp"
 
@@ -36,7 +37,9 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   // again with the rest once their names are known, still before writing).
   std::vector<FileRole> inputs{{o.campaign, "campaign"}};
   if (!o.validation.empty()) inputs.push_back({o.validation, "validation set"});
+  if (!o.scurve_scan.empty()) inputs.push_back({o.scurve_scan, "sub-pixel scan"});
   std::vector<FileRole> outputs{{o.table, "table"}, {o.report, "report"}};
+  if (!o.export_opencv.empty()) outputs.push_back({o.export_opencv, "OpenCV camera file"});
   check_output_paths(inputs, outputs);
   FitCommandResult r;
   const Campaign campaign = read_campaign_csv(o.campaign, o.campaign_options);
@@ -51,9 +54,14 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     if (cv == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
     opencv_yaml = opencv_camera_yaml(cv->camera());
   }
+  if (!o.scurve_scan.empty()) {
+    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    r.scurve = compensate_scurve(campaign, scan, o.validation.empty() ? nullptr : &validation, fo);
+    r.fit.methods.push_back(r.scurve->zone_scurve);
+  }
   std::vector<std::uint8_t> table;
   try {
-    table = pack_table(r.fit.model, kind);
+    table = pack_table(r.scurve ? r.scurve->corrected.model : r.fit.model, kind);
   } catch (const std::exception& e) {
     throw std::runtime_error(o.campaign.string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
@@ -70,16 +78,18 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   ctx.table_data = table;
   ctx.inputs.push_back(input_file_facts(o.campaign));
   if (!o.validation.empty()) ctx.inputs.push_back(input_file_facts(o.validation));
+  if (!o.scurve_scan.empty()) ctx.inputs.push_back(input_file_facts(o.scurve_scan));
   r.report = fit_report_json(r.fit, ctx);
+  if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
+  if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
-  std::vector<std::filesystem::path> outputs{o.table, o.report};
-  if (!o.export_opencv.empty()) outputs.push_back(o.export_opencv);
-  for (const auto& out : outputs) {
+  for (const auto& target : outputs) {
+    const std::filesystem::path& out = target.path;
     const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
     std::error_code ec;
     if (!std::filesystem::is_directory(parent, ec)) {

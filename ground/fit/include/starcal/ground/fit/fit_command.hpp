@@ -11,7 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 #include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/fit/scurve_fit.hpp"
 
 namespace starcal::ground {
 
@@ -24,12 +27,16 @@ struct FitCommandOptions {
   std::string scalar = "f64";   ///< f64 | f32 | fixed
   std::filesystem::path export_opencv;  ///< non-empty: also write the OpenCV camera file (fit.opencv14 is implied)
   std::vector<std::string> command_line;  ///< recorded in the report
+  /// Sub-pixel scan: when given, the S-curve is fitted from it and removed
+  /// from every centroid first; the table is then zone + S-curve.
+  std::filesystem::path scurve_scan;
   FitOptions fit;
   CampaignOptions campaign_options;
 };
 
 struct FitCommandResult {
-  CalibrationFit fit;
+  CalibrationFit fit;  ///< the paper's method (uncorrected centroids)
+  std::optional<ScurveCompensation> scurve;  ///< with --scurve-scan: what the table holds
   nlohmann::json report;
   std::string summary;
   std::vector<std::filesystem::path> written;
