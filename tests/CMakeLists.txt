@@ -21,6 +21,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_precision.cpp
   flight/test_scurve.cpp
   flight/test_table_decoder.cpp
+  flight/test_table_plausibility.cpp
   flight/test_table_store.cpp)
 add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})
 target_include_directories(starcal_flight_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -81,6 +82,8 @@ if(STARCAL_BUILD_GROUND)
   set(STARCAL_GROUND_TEST_SOURCES
     ground/test_bad_input_apply.cpp
     ground/test_bad_input_fit.cpp
+    ground/test_bad_input_outputs.cpp
+    ground/test_bad_input_reading.cpp
     ground/test_campaign.cpp
     ground/test_csv.cpp
     ground/test_evaluation.cpp
@@ -91,15 +94,18 @@ if(STARCAL_BUILD_GROUND)
     ground/test_paper_figures.cpp
     ground/test_radial_model.cpp
     ground/test_residual_field.cpp
+    ground/test_scurve.cpp
     ground/test_sky.cpp
     ground/test_sky_pipeline.cpp
     ground/test_svg_plot.cpp
     ground/test_table_writer.cpp
+    ground/test_user_outputs.cpp
     ground/test_zone_model.cpp)
   add_executable(starcal_ground_tests ${STARCAL_GROUND_TEST_SOURCES})
   target_include_directories(starcal_ground_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(starcal_ground_tests PRIVATE starcal::ground GTest::gtest_main)
-  target_compile_definitions(starcal_ground_tests PRIVATE STARCAL_CLI="$<TARGET_FILE:starcal>")
+  target_compile_definitions(starcal_ground_tests PRIVATE STARCAL_CLI="$<TARGET_FILE:starcal>"
+                             STARCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(starcal_ground_tests starcal)
   gtest_discover_tests(starcal_ground_tests DISCOVERY_TIMEOUT 120)
 endif()

@@ -15,3 +15,6 @@ target_link_libraries(starcal PRIVATE
   starcal_ground_models starcal_ground_core starcal_ground_io starcal::flight CLI11::CLI11)
 target_compile_options(starcal PRIVATE -Wall -Wextra)
 install(TARGETS starcal RUNTIME DESTINATION bin)
+# The built tool stays at <build>/ground/starcal, where scripts and the
+# README's commands find it, whichever folder its sources live in.
+set_target_properties(starcal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/ground)

@@ -11,7 +11,7 @@
 #include "starcal/ground/core/geometry.hpp"
 #include "starcal/ground/core/interior_orientation.hpp"
 #include "starcal/ground/core/residual_field.hpp"
-#include "starcal/ground/models/standard_models.hpp"
+#include "starcal/ground/models/zone_model.hpp"
 #include "starcal/ground/models/zone_model.hpp"
 
 namespace starcal::ground {
@@ -497,7 +497,7 @@ ScurveCompensation compensate_scurve(const Campaign& campaign, const Scan& scan,
   out.corrected = fit_calibration(corrected, validation != nullptr ? &corrected_validation : nullptr, o);
   out.corrected.model.scurve = out.scurve.model;
   const MethodResult* zone = out.corrected.method("zone");
-  if (zone == nullptr) throw std::logic_error("compensate_scurve: the zone model is not registered");
+  if (zone == nullptr) throw std::logic_error("compensate_scurve: the zone model is not in the model list");
   out.zone_scurve = *zone;
   out.zone_scurve.name = "zone_scurve";
   out.zone_scurve.description =

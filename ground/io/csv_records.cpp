@@ -1,4 +1,5 @@
 #include "starcal/ground/io/csv_records.hpp"
+#include "starcal/ground/io/input_file.hpp"
 
 #include <charconv>
 #include <fstream>
@@ -108,12 +109,10 @@ CsvRecords read_csv_records_text(std::string_view text, std::string_view name) {
 }
 
 CsvRecords read_csv_records(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ":0: cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path.string() + ":0: read error");
-  return read_csv_records_text(ss.str(), path.string());
+  // The same bounded read as every CSV input: /dev/zero or an endless line ends in a message.
+  const std::string text = read_input_file(
+      path, {kMaxCsvBytes, kMaxCsvLineBytes, "CSV file", "the largest CSV file read (about 25 million rows)"});
+  return read_csv_records_text(text, path.string());
 }
 
 CsvColumns numeric_columns(const CsvRecords& rec, std::span<const std::string_view> required) {

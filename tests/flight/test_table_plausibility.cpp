@@ -16,9 +16,9 @@
 #include <random>
 #include <vector>
 
-#include "runtime_scalars.hpp"
+#include "support/runtime_scalars.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "synthetic_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace {
 

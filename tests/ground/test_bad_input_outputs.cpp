@@ -13,7 +13,7 @@
 #include <cstring>
 
 #include "starcal/ground/io/atomic_file.hpp"
-#include "test_bad_input_util.hpp"
+#include "support/cli_contract.hpp"
 
 namespace {
 
@@ -261,7 +261,7 @@ TEST_F(OutputSafety, ApplyOutputWithANameOf255BytesIsWritten) {
   const std::string name = std::string(251, 'o') + ".csv";
   const RunResult r = run_cli("apply --table " + quote(table_) + " " + quote(centroids_) + " --out " + quote(out_dir() / name), dir());
   ASSERT_EQ(r.status, 0) << r.all();
-  EXPECT_NE(read_text(out_dir() / name).find("x_px,y_px,vx,vy,vz,status"), std::string::npos);
+  EXPECT_NE(read_text(out_dir() / name).find("xc_px,yc_px,vx,vy,vz,status"), std::string::npos);
 }
 
 }  // namespace

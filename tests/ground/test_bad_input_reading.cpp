@@ -7,7 +7,7 @@
 #include <charconv>
 #include <cstdio>
 
-#include "test_bad_input_util.hpp"
+#include "support/cli_contract.hpp"
 
 namespace {
 

@@ -48,6 +48,7 @@ TEST(SvgPlot, DocumentIsOneSvgElementWithEscapedText) {
   p.set_axes(0.0, 1024.0, 0.0, 1024.0, "x \"px\"", "y (px)", true);
   p.arrow(100.0, 200.0, 5.0, -3.0, "#c00");
   p.dot(512.0, 512.0, 2.0, "#00c");
+  p.dot(600.0, 600.0, 2.0, "#0a0");  // a legend entry appears only for a colour that was drawn
   p.legend("zone & polynomial", "#0a0");
   p.note("a < b");
   const std::string s = p.str();

@@ -15,7 +15,7 @@
 #include "starcal/ground/io/sha256.hpp"
 #include "starcal/ground/io/status_names.hpp"
 #include "starcal/ground/io/svg_plot.hpp"
-#include "test_bad_input_util.hpp"
+#include "support/cli_contract.hpp"
 
 namespace {
 
@@ -72,7 +72,7 @@ TEST(TurntableAngles, AreReadModulo360IntoMinus180To180) {
       for (int k = 0; k < 2; ++k) {
         const std::string xy = "," + std::to_string(500 + 50 * i + 0.01 * k) + "," + std::to_string(500 + 50 * e) + "\n";
         plain += std::to_string(az[i]) + "," + std::to_string(e) + xy;
-        wrapped += std::to_string(az_written[i]) + "," + std::to_string(e + (e == 1 ? 720 : 0)) + xy;
+        wrapped += std::to_string(az_written[i]) + "," + std::to_string(e + (e == 1 ? 360 : 0)) + xy;
       }
     }
   }
@@ -365,7 +365,7 @@ TEST(Apply, AColumnAlreadyInTheInputIsNotRepeated) {
 
 // ---- the docs ----------------------------------------------------------------
 
-fs::path source_root() { return fs::path(STARCAL_TEST_DATA).parent_path().parent_path(); }
+fs::path source_root() { return fs::path(STARCAL_SOURCE_DIR); }
 
 // Leaf key paths of a report: objects by key, arrays of objects as "[]",
 // the model names under methods as METHOD.
