@@ -3,7 +3,7 @@
 
 Prints the table; and, unless --no-readme, writes it into README.md and
 docs/performance.md between <!-- perf-table:begin --> and
-<!-- perf-table:end -->, and the issue's targets (summary["targets"]) into
+<!-- perf-table:end -->, and the performance targets (summary["targets"]) into
 docs/performance.md between <!-- perf-targets:begin --> and
 <!-- perf-targets:end -->, where the markers exist.
 
