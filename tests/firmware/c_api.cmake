@@ -12,9 +12,13 @@ if(NOT CMAKE_OBJDUMP)
   find_program(CMAKE_OBJDUMP objdump)
 endif()
 
-add_test(NAME c_api.no_constructors
-  COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DOBJECT=$<TARGET_FILE:starcal_flight_c>
-          -P ${STARCAL_FW_DIR}/check-no-constructors.cmake)
+# A sanitizer build adds its own module constructors to every object by
+# design, so the check means something only in ordinary builds.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME c_api.no_constructors
+    COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DOBJECT=$<TARGET_FILE:starcal_flight_c>
+            -P ${STARCAL_FW_DIR}/check-no-constructors.cmake)
+endif()
 add_library(starcal_static_ctor_negative OBJECT static_ctor_negative.cpp)
 add_test(NAME c_api.no_constructors_negative_control
   COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DOBJECT=$<TARGET_OBJECTS:starcal_static_ctor_negative>

@@ -72,7 +72,7 @@ Bytes block(std::uint16_t tag, std::uint16_t flags, const Bytes& payload, std::u
   sc::put_u16(out.data(), tag);
   sc::put_u16(out.data() + 2, flags);
   sc::put_u32(out.data() + 4, static_cast<std::uint32_t>(payload.size()));
-  std::memcpy(out.data() + 8, payload.data(), payload.size());
+  if (!payload.empty()) std::memcpy(out.data() + 8, payload.data(), payload.size());  // memcpy from null is undefined
   return out;
 }
 
