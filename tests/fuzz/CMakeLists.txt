@@ -53,8 +53,9 @@ function(starcal_add_fuzzer)
 endfunction()
 
 # Campaign / apply CSV reader (ground/io/csv.cpp), strict numeric parse.
-set(csv_src ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp)
-if(STARCAL_BUILD_GROUND AND EXISTS ${csv_src})
+set(csv_src ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp ${PROJECT_SOURCE_DIR}/ground/io/input_file.cpp)
+set(csv_main ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp)
+if(STARCAL_BUILD_GROUND AND EXISTS ${csv_main})
   starcal_add_fuzzer(NAME fuzz_csv CORPUS csv
     SOURCES fuzz_csv.cpp ${csv_src}
     LIBS starcal::flight)
@@ -64,7 +65,7 @@ endif()
 
 # The whole campaign parse from text (CSV + lattice + robust node averages).
 set(campaign_src ${PROJECT_SOURCE_DIR}/ground/core/campaign.cpp)
-if(STARCAL_BUILD_GROUND AND EXISTS ${csv_src} AND EXISTS ${campaign_src})
+if(STARCAL_BUILD_GROUND AND EXISTS ${csv_main} AND EXISTS ${campaign_src})
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
   find_package(nlohmann_json 3 REQUIRED)
   starcal_add_fuzzer(NAME fuzz_campaign CORPUS campaign
