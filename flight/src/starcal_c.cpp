@@ -8,7 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <new>
+#include <new>  // placement new only: the store is built in storage the caller owns, never on a heap
 
 #include "starcal/common/status.hpp"
 #include "starcal/flight/runtime.hpp"
@@ -130,6 +130,7 @@ template <typename S>
 starcal_table_status init(typename CKind<S>::CStore* s, std::size_t bytes) {
   if (s == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
   if (bytes != sizeof(Store<S>)) return STARCAL_TABLE_SIZE_MISMATCH;
+  // Placement new into the caller's storage (no allocation; c_api.symbols checks the library has no heap symbols).
   ::new (static_cast<void*>(s->bytes)) Store<S>();
   return STARCAL_TABLE_OK;
 }
