@@ -91,6 +91,7 @@ TEST(StatusNames, FromTheSharedTable) {
   EXPECT_EQ(g::star_status_names(starcal::common::kStarExtrapolated | starcal::common::kStarFlaggedCell),
             "extrapolated|flagged_cell");
   EXPECT_EQ(g::star_status_names(starcal::common::kStarOffDetector), "off_detector");
+  EXPECT_EQ(g::star_status_names(starcal::common::kStarNumericalFault), "numerical_fault");
   EXPECT_EQ(g::star_status_names(128), "bits_128");
   starcal::common::StarStatus all = 0;
   for (const auto& b : starcal::common::kStarStatusBits) {
@@ -406,7 +407,7 @@ TEST(Docs, EveryStatusBitIsDocumentedWithItsValue) {
   for (const auto& b : starcal::common::kStarStatusBits) {
     EXPECT_NE(doc.find("| " + std::to_string(b.bit) + " | `" + b.name + "` |"), std::string::npos) << b.name;
   }
-  for (int s = 0; s <= 16; ++s) {
+  for (int s = 0; s <= static_cast<int>(starcal::common::TableStatus::kUnknownBlock); ++s) {
     const char* name = starcal::common::table_status_name(static_cast<starcal::common::TableStatus>(s));
     EXPECT_NE(doc.find("| " + std::to_string(s) + " | `" + name + "` |"), std::string::npos) << name;
   }

@@ -69,6 +69,10 @@ inline constexpr StarStatus kStarNoTable = 16u;      ///< no active table: outpu
 /// last check; a validated table cannot cause it on the detector, see
 /// flight/table_plausibility.hpp): the output is not to be used.
 inline constexpr StarStatus kStarNumericalFault = 32u;
+/// The frame's temperature lies outside the table's calibrated range by
+/// more than the allowed extrapolation margin: the optics were evaluated at
+/// the nearest temperature the table allows (thermal block only).
+inline constexpr StarStatus kStarTemperatureOutsideCalibration = 64u;
 
 /// The name of each StarStatus bit, in bit order: the one list that `apply`'s
 /// status_names column and docs/conventions.md are checked against.
@@ -79,6 +83,8 @@ struct StarStatusBit {
 inline constexpr StarStatusBit kStarStatusBits[] = {
     {kStarExtrapolated, "extrapolated"}, {kStarFlaggedCell, "flagged_cell"}, {kStarOffDetector, "off_detector"},
     {kStarNonFinite, "non_finite"},      {kStarNoTable, "no_table"},
+    {kStarNumericalFault, "numerical_fault"},
+    {kStarTemperatureOutsideCalibration, "temperature_outside_calibration"},
 };
 
 }  // namespace starcal::common

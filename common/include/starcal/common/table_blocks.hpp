@@ -28,7 +28,8 @@ namespace starcal::common {
 
 /// Block kinds. Numbers are part of the format; never reuse one.
 enum class BlockTag : std::uint16_t {
-  kScurve = 1,  ///< pixel-phase (S-curve) correction, table_scurve_block.hpp
+  kScurve = 1,   ///< pixel-phase (S-curve) correction, table_scurve_block.hpp
+  kThermal = 2,  ///< temperature model of the optics, thermal_model.hpp (reserved: not yet read)
 };
 
 /// Block header byte offsets (relative to the block's start).

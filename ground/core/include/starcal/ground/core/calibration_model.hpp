@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "starcal/common/scurve_model.hpp"
+#include "starcal/common/thermal_model.hpp"
 
 namespace starcal::ground {
 
@@ -83,6 +84,10 @@ struct CalibrationModel {
   /// polynomial and the zone term; absent when no sub-pixel scan was fitted
   /// (the table is then format version 1, as before).
   std::optional<starcal::common::ScurveModel> scurve;
+  /// Temperature model of the optics (intrinsics and polynomial are then
+  /// those at its reference temperature); absent when the campaign has one
+  /// plateau or no temperature column.
+  std::optional<starcal::common::ThermalModel> thermal;
 };
 
 }  // namespace starcal::ground
