@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_scurve_block.hpp"
@@ -228,8 +229,8 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
       for (std::size_t m = 0; m < 8; ++m) gmax[m] = std::max(gmax[m], std::fabs(value(g.cell_index + 8 * c + m)));
       const std::uint8_t f = b[g.flags_offset + c];
       flagged += f != 0;
-      synthesized += (f & 1u) != 0;
-      disabled += (f & 2u) != 0;
+      synthesized += (f & common::kCellSynthesizedCorner) != 0;
+      disabled += (f & common::kCellDisabled) != 0;
     }
     o << "cell terms max |g|   gx " << fmt("%.4g", gmax[0]) << " " << fmt("%.4g", gmax[1]) << " "
       << fmt("%.4g", gmax[2]) << " " << fmt("%.4g", gmax[3]) << ", gy " << fmt("%.4g", gmax[4]) << " "

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_encoder.hpp"
 #include "starcal/flight/cell_lookup.hpp"
@@ -169,7 +170,7 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
       require_finite(gx[4 * c + k], "a cell coefficient gx");
       require_finite(gy[4 * c + k], "a cell coefficient gy");
     }
-    if ((m.cell_flags[c] & ~0x03u) != 0u) fail("cell " + std::to_string(c) + " has unknown flag bits");
+    if ((m.cell_flags[c] & ~common::kCellFlagsKnown) != 0) fail("cell " + std::to_string(c) + " has unknown flag bits");
   }
 
   common::TableSource src;

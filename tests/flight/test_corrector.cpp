@@ -138,8 +138,8 @@ TEST(Corrector, RimClampsByIndexAndFlags) {
 
 TEST(Corrector, FlagsNonFiniteOffDetectorAndFlaggedCells) {
   auto m = st::default_model();
-  m.flags[0] = 1u;                      // synthesised corner
-  m.flags[m.cells() - 1] = 2u;          // disabled: polynomial only
+  m.flags[0] = starcal::common::kCellSynthesizedCorner;
+  m.flags[m.cells() - 1] = starcal::common::kCellDisabled;  // polynomial only
   auto& t = table_d();
   load(m, sc::ScalarKind::kF64, t);
   const double nan = std::numeric_limits<double>::quiet_NaN();

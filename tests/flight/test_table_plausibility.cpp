@@ -27,6 +27,7 @@ namespace sc = starcal::common;
 namespace st = starcal::testing;
 
 constexpr std::size_t kCap = 12;
+using Limits = sf::TableRepr<sf::FixedPx>;  // the range every runtime accepts
 
 struct Decisions {
   sc::TableStatus d, f, q;
@@ -73,10 +74,10 @@ bool unit_vector(double x, double y, double z) {
 // the zero vector with status 0 at (8183.8, 8183.8) and the double one a
 // vector 90° off axis.
 TEST(TablePlausibility, HugeCellTermsWithATinyCellAreRefusedByEveryRuntime) {
-  st::SyntheticModel m = plain_model(8192, 3, 5u);
-  m.inv_cell = 65536.0;
-  for (double& g : m.gx) g = 512.0;
-  for (double& g : m.gy) g = 512.0;
+  st::SyntheticModel m = plain_model(static_cast<std::uint16_t>(Limits::kMaxDetector), 3, 5u);
+  m.inv_cell = sf::FloatRepr<double>::kMaxMul;
+  for (double& g : m.gx) g = static_cast<double>(Limits::kMaxCellCoef);
+  for (double& g : m.gy) g = static_cast<double>(Limits::kMaxCellCoef);
   Tables t;
   for (auto kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
     const auto bytes = st::pack(m, kind);
@@ -94,8 +95,8 @@ TEST(TablePlausibility, PolynomialAtItsLimitIsRefusedByEveryRuntime) {
   for (double sign : {1.0, -1.0}) {
     st::SyntheticModel m = plain_model(1024, 6, 9u);
     for (int k = 0; k < 9; ++k) {
-      m.rx[k] = sign * 256.0;
-      m.ry[k] = (k % 2 == 0 ? -sign : sign) * 256.0;
+      m.rx[k] = sign * static_cast<double>(Limits::kMaxPolyCoef);
+      m.ry[k] = (k % 2 == 0 ? -sign : sign) * static_cast<double>(Limits::kMaxPolyCoef);
     }
     Tables t;
     for (auto kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
@@ -123,7 +124,7 @@ TEST(TablePlausibility, EdgeCasesGetOneDecisionFromEveryRuntime) {
       {"f one ulp below 1.5 W", [](st::SyntheticModel& m) { m.f = std::nextafter(1.5 * m.width, 0.0); },
        sc::TableStatus::kOutOfRange},
       {"f at 1.5 W", [](st::SyntheticModel& m) { m.f = 1.5 * m.width; }, sc::TableStatus::kOk},
-      {"f one ulp above 32767", [](st::SyntheticModel& m) { m.f = std::nextafter(32767.0, 1e9); },
+      {"f one ulp above 32767", [](st::SyntheticModel& m) { m.f = std::nextafter(static_cast<double>(Limits::kMaxStoredPx), 1e9); },
        sc::TableStatus::kOutOfRange},
       {"two nodes 1e-6 px apart",
        [](st::SyntheticModel& m) {

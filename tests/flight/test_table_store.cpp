@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "starcal/common/byte_order.hpp"
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/crc32.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
@@ -191,7 +192,9 @@ TEST(TableStore, ContentChecks) {
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kReservedNonZero);
     b = st::pack(m, sc::ScalarKind::kF64);
     const auto g = sc::table_geometry(8, m.nx, m.ny);
-    b[g.flags_offset + 3] = 0x10;
+    constexpr std::uint8_t kUnknownFlag = 0x10;
+    static_assert((kUnknownFlag & sc::kCellFlagsKnown) == 0, "a bit no table may set");
+    b[g.flags_offset + 3] = kUnknownFlag;
     reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
   }

@@ -153,9 +153,9 @@ TYPED_TEST(FrameCorrector, EqualsCorrectStarBitForBitWithScurve) {
 TYPED_TEST(FrameCorrector, EqualsCorrectStarWithFlaggedAndDisabledCells) {
   using S = TypeParam;
   auto m = st::default_model(3u);
-  m.flags[5] = 1u;   // synthesised corner
-  m.flags[40] = 2u;  // disabled: polynomial only
-  m.flags[41] = 3u;
+  m.flags[5] = starcal::common::kCellSynthesizedCorner;
+  m.flags[40] = starcal::common::kCellDisabled;  // polynomial only
+  m.flags[41] = static_cast<std::uint8_t>(starcal::common::kCellSynthesizedCorner | starcal::common::kCellDisabled);
   expect_frame_equals_single<S, 10>(m, 7u);
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "starcal/common/byte_order.hpp"
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/crc32.hpp"
 #include "starcal/common/table_layout.hpp"
 
@@ -140,7 +141,7 @@ inline std::vector<std::uint8_t> make_table(const TableSpec& s) {
       put(g.cell_index + 8 * c + m, s.cell_gain * gx[m]);
       put(g.cell_index + 8 * c + 4 + m, s.cell_gain * gy[m]);
     }
-    b[g.flags_offset + c] = (c == s.flag_cell) ? 1u : 0u;
+    b[g.flags_offset + c] = (c == s.flag_cell) ? std::uint8_t{starcal::common::kCellSynthesizedCorner} : std::uint8_t{0};
   }
   common::put_u32(b + g.crc_offset, common::crc32(b, g.crc_offset));
   return t;

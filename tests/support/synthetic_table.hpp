@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/table_encoder.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
@@ -233,7 +234,7 @@ inline void reference_correct(const SyntheticModel& m, int ci, double x, double 
   const double s = (x - m.node_x[a]) * m.inv_cell, t = (y - m.node_y[a]) * m.inv_cell;
   const double* gx = &m.gx[4 * ci];
   const double* gy = &m.gy[4 * ci];
-  const bool disabled = (m.flags[ci] & 2u) != 0u;
+  const bool disabled = (m.flags[ci] & starcal::common::kCellDisabled) != 0;
   if (!disabled) {
     dx += gx[0] + gx[1] * s + gx[2] * t + gx[3] * s * t;
     dy += gy[0] + gy[1] * s + gy[2] * t + gy[3] * s * t;

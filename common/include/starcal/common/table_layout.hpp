@@ -8,7 +8,7 @@
 //   [0, 32)            header (fields below)
 //   [32, 32 + w*S)     S scalars of width w in the stored kind (f64: 8, f32: 4,
 //                      fixed: 4 = int32 two's complement with the field's Q)
-//   then C bytes       per-cell flags (CellFlag bits of calibration_model.hpp)
+//   then C bytes       per-cell flags (CellFlag bits of cell_flags.hpp)
 //   then 0..3 bytes    zero padding to a multiple of 4
 //   then (version 2)   optional tagged blocks (table_blocks.hpp)
 //   then 4 bytes       CRC-32 (crc32.hpp) of every byte before it

@@ -98,8 +98,8 @@ STARCAL_HOT_INLINE void guess_cell(const Table& t, typename Table::Px x, typenam
     // u in Q16 cells: Q30 slope * Q16 px -> Q46, rounded to Q16.
     std::int64_t u = fx::round_shift(static_cast<std::int64_t>(t.ux) * x + static_cast<std::int64_t>(t.uy) * y, 30) + t.u0;
     std::int64_t v = fx::round_shift(static_cast<std::int64_t>(t.vx) * x + static_cast<std::int64_t>(t.vy) * y, 30) + t.v0;
-    u = fx::clamp_i64(u, 0, static_cast<std::int64_t>(imax) * 65536);
-    v = fx::clamp_i64(v, 0, static_cast<std::int64_t>(jmax) * 65536);
+    u = fx::clamp_i64(u, 0, static_cast<std::int64_t>(imax) * Table::Repr::kOnePx);
+    v = fx::clamp_i64(v, 0, static_cast<std::int64_t>(jmax) * Table::Repr::kOnePx);
     i = static_cast<std::int32_t>(u >> 16);
     j = static_cast<std::int32_t>(v >> 16);
   } else {

@@ -40,6 +40,9 @@ struct FloatRepr {
   using GuessOff = T;  // cells
   using Vec = T;       // star vector components
   static constexpr bool kFixed = false;
+  // |inv_scale|, |inv_cell| (1/px) a floating runtime accepts; the fixed
+  // runtime bounds them by its shift range instead (FieldCodec<FixedPx>).
+  static constexpr double kMaxMul = 65536.0;
 };
 template <>
 struct TableRepr<double> : FloatRepr<double> {};
@@ -62,6 +65,9 @@ struct TableRepr<FixedPx> {
   static constexpr std::int32_t kQCoef = 20;
   static constexpr std::int32_t kQGuessLin = 30;
   static constexpr std::int32_t kQGuessOff = 16;
+  static constexpr std::int64_t kOnePx = fx::pow2(kQPx);      // 1 px in Q16 (positions)
+  static constexpr std::int64_t kOneCoef = fx::pow2(kQCoef);  // 1 px in Q20 (corrections, local s and t)
+  static constexpr std::int64_t kOneVec = fx::pow2(FixedUnit::kFracBits);  // 1.0 in Q30 (unit vectors, a, b)
   static constexpr int kMulBitsInvScale = 31;
   static constexpr int kMulBitsInvCell = 31;
   static constexpr int kMulBitsInvF = 30;
@@ -70,7 +76,16 @@ struct TableRepr<FixedPx> {
   static constexpr std::int64_t kMaxCellCoef = 512;    // px, |g|
   static constexpr std::int64_t kMaxCorrection = 2048; // px, clamp of the total Δ
   static constexpr std::int64_t kMaxLocal = 32;        // |s|, |t| clamp (cells)
+  static constexpr std::int64_t kMaxGuessLin = 1;      // cells per px, |ux|, |uy|, |vx|, |vy|
+  static constexpr std::int64_t kMaxStoredPx = 32767;  // px, |stored pixel values| (float runtimes) and f
+  static constexpr std::int64_t kMaxGuessOff = 16384;  // cells, |u0|, |v0| of the lattice-index guess
+  // |xn|, |yn| (eq. 7 normalised coordinates) anywhere in the detector: 1.5 in Q29.
+  static constexpr std::int64_t kMaxNormQ29 = 805306368;
+  // The detector's low edge, -0.5 px in Q16 (pixel centres at integers).
+  static constexpr std::int64_t kDetLoQ16 = -32768;
 };
+static_assert(TableRepr<FixedPx>::kMaxNormQ29 == 3 * fx::pow2(28), "1.5 in Q29");
+static_assert(TableRepr<FixedPx>::kDetLoQ16 == -fx::pow2(TableRepr<FixedPx>::kQPx - 1), "-0.5 px in Q16");
 
 /// Header facts kept with the decoded table (for telemetry and inspect).
 struct TableInfo {

@@ -201,7 +201,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   const std::int32_t yi = static_cast<std::int32_t>(y);
 
   // Eq. 7 in Q29 normalised coordinates, Q49 accumulation, one rounding.
-  constexpr std::int64_t kNormClamp = 805306368;  // 1.5 in Q29
+  constexpr std::int64_t kNormClamp = TableRepr<FixedPx>::kMaxNormQ29;  // 1.5 in Q29
   const std::int32_t sh_n = t.inv_scale.shift - 13;  // Q16·(m 2^-shift) -> Q29
   // |x - centre| <= 1.5 W (both in the box) < 2^30 raw
   const std::int32_t xn = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
@@ -229,7 +229,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   // Eq. 8, local form, Q20.
   const std::uint32_t ci = cell_of(t, e, xi, yi, st);
   const std::int32_t* g = t.cell(ci);
-  constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
+  constexpr std::int64_t kLocalClamp = R::kMaxLocal * R::kOneCoef;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
   // |x - node| <= 1.75 W < 2^30 raw (nodes in [-W/2, 1.5 W]); s, u within +-2^25.
   const std::int32_t s = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
@@ -244,7 +244,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
                                                                   mul_i32(g[CellWord::gy(2)], u) +
                                                                   mul_i32(g[CellWord::gy(3)], su));
 
-  constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
+  constexpr std::int64_t kCorrClamp = R::kMaxCorrection * R::kOneCoef;
   const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20
   const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
   // No saturation needed (range analysis): |x| < 1.25·8192 px = 2^29.4 raw,
@@ -257,7 +257,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   const std::int64_t ex = (static_cast<std::int64_t>(t.x0) - x) * 4 - round_shift_c<2>(dx);  // Q18
   const std::int64_t ey = (static_cast<std::int64_t>(t.y0) - y) * 4 - round_shift_c<2>(dy);
   const std::int32_t sh_f = t.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
-  constexpr std::int64_t kOne = 1073741824;  // 1.0 in Q30
+  constexpr std::int64_t kOne = R::kOneVec;  // 1.0 in Q30
   const std::int32_t av = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne)));
   const std::int32_t bv = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne)));
   const std::int64_t n = kOne + round_shift_c<30>(mul_i32(av, av) + mul_i32(bv, bv));

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 
@@ -77,7 +78,7 @@ template <typename Table>
 inline bool cell_enabled(const Table& t, std::int32_t i, std::int32_t j) {
   const std::int32_t nx = t.info.nx;
   if (i < 0 || j < 0 || i > nx - 2 || j > t.info.ny - 2) return true;
-  return (t.cell_flags[j * (nx - 1) + i] & 0x02u) == 0u;
+  return (t.cell_flags[j * (nx - 1) + i] & common::kCellDisabled) == 0;
 }
 
 /// Cell (i, j) and its eight neighbours enabled.
@@ -178,7 +179,7 @@ inline bool bin_outside_mesh(const Table& t, typename Table::Px x0, typename Tab
           min4(Y[a], Y[b], Y[c], Y[d]) > y1 || max4(Y[a], Y[b], Y[c], Y[d]) < y0) {
         continue;  // bounding boxes apart
       }
-      if ((t.cell_flags[j * (nx - 1) + i] & 0x02u) != 0u) return false;
+      if ((t.cell_flags[j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
       const std::int32_t h = a - j;
       bool out_l = true, out_r = true, out_b = true, out_t = true;
       for (int k = 0; k < 4; ++k) {
@@ -307,8 +308,8 @@ inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
   const std::int32_t W = t.info.detector_width + 2 * margin_px;
   const std::int32_t H = t.info.detector_height + 2 * margin_px;
   if constexpr (Table::Repr::kFixed) {
-    t.grid_lo_x = static_cast<Px>(t.det_lo_x - margin_px * 65536);
-    t.grid_lo_y = static_cast<Px>(t.det_lo_y - margin_px * 65536);
+    t.grid_lo_x = static_cast<Px>(t.det_lo_x - margin_px * Table::Repr::kOnePx);
+    t.grid_lo_y = static_cast<Px>(t.det_lo_y - margin_px * Table::Repr::kOnePx);
   } else {
     t.grid_lo_x = static_cast<Px>(t.det_lo_x - static_cast<Px>(margin_px));
     t.grid_lo_y = static_cast<Px>(t.det_lo_y - static_cast<Px>(margin_px));

@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
@@ -63,19 +64,19 @@ struct FieldCodec {
     out = static_cast<T>(d);
     return TableStatus::kOk;
   }
-  static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, 32767.0); }
+  static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxStoredPx)); }
   static TableStatus poly_coef(const StoredNumber& n, T& out) {
     return real(n, out, static_cast<double>(F::kMaxPolyCoef));
   }
   static TableStatus cell_coef(const StoredNumber& n, T& out) {
     return real(n, out, static_cast<double>(F::kMaxCellCoef));
   }
-  static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, 1.0); }
-  static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, 16384.0); }
+  static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxGuessLin)); }
+  static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxGuessOff)); }
   static TableStatus inv_scale(const StoredNumber& n, T& out) { return positive(n, out); }
   static TableStatus inv_cell(const StoredNumber& n, T& out) { return positive(n, out); }
   static TableStatus positive(const StoredNumber& n, T& out) {
-    const TableStatus s = real(n, out, 65536.0);
+    const TableStatus s = real(n, out, FloatRepr<T>::kMaxMul);
     if (s != TableStatus::kOk) return s;
     return out > T(0) ? TableStatus::kOk : TableStatus::kOutOfRange;
   }
@@ -100,10 +101,10 @@ struct FieldCodec<FixedPx> {
     return fixed(n, R::kQCoef, R::kMaxCellCoef * fx::pow2(R::kQCoef), out);
   }
   static TableStatus guess_lin(const StoredNumber& n, std::int32_t& out) {
-    return fixed(n, R::kQGuessLin, fx::pow2(30), out);
+    return fixed(n, R::kQGuessLin, R::kMaxGuessLin * fx::pow2(R::kQGuessLin), out);
   }
   static TableStatus guess_off(const StoredNumber& n, std::int32_t& out) {
-    return fixed(n, R::kQGuessOff, 16384 * fx::pow2(16), out);
+    return fixed(n, R::kQGuessOff, R::kMaxGuessOff * fx::pow2(R::kQGuessOff), out);
   }
   static TableStatus scaled(const StoredNumber& n, int bits, std::int32_t min_shift, ScaledMul& out) {
     if (!n.finite) return TableStatus::kNonFinite;
@@ -214,9 +215,9 @@ TableStatus decode_mesh_scalars(const StoredScalars& num, const std::uint8_t* by
       ff(Codec::cell_coef(num(k + 4u), t.cell(c)[CellWord::gy(m)]));
     }
     const std::uint8_t flags = bytes[g.flags_offset + c];
-    if ((flags & ~0x03u) != 0u) ff(TableStatus::kOutOfRange);
+    if ((flags & ~common::kCellFlagsKnown) != 0) ff(TableStatus::kOutOfRange);
     t.cell_flags[c] = flags;
-    if ((flags & 0x02u) != 0u) {  // kCellDisabled: the polynomial alone applies
+    if ((flags & common::kCellDisabled) != 0) {  // the polynomial alone applies
       for (std::int32_t m = 0; m < 4; ++m) {
         t.cell(c)[CellWord::gx(m)] = typename Table::Coef{};
         t.cell(c)[CellWord::gy(m)] = typename Table::Coef{};
@@ -235,7 +236,7 @@ template <typename Repr>
 typename Repr::Px px_frac(std::int32_t dim, std::int32_t numer, std::int32_t denom) {
   using Px = typename Repr::Px;
   if constexpr (Repr::kFixed) {
-    return static_cast<Px>(static_cast<std::int64_t>(dim) * 65536 * numer / denom);
+    return static_cast<Px>(static_cast<std::int64_t>(dim) * Repr::kOnePx * numer / denom);
   } else {
     return static_cast<Px>(static_cast<Px>(dim) * static_cast<Px>(numer) / static_cast<Px>(denom));
   }
@@ -358,7 +359,8 @@ TableStatus check_fixed_premises(Table& t) {
   for (int k = 0; k < 2; ++k) {
     const std::int64_t xn = fx::round_shift(corner_dx[k] * t.inv_scale.m, sh_n);
     const std::int64_t yn = fx::round_shift(corner_dy[k] * t.inv_scale.m, sh_n);
-    if (xn > 805306368 || xn < -805306368 || yn > 805306368 || yn < -805306368) return TableStatus::kOutOfRange;
+    constexpr std::int64_t kLim = TableRepr<FixedPx>::kMaxNormQ29;
+    if (xn > kLim || xn < -kLim || yn > kLim || yn < -kLim) return TableStatus::kOutOfRange;
   }
   return TableStatus::kOk;
 }
@@ -404,7 +406,7 @@ TableStatus check_mesh_convex(const Table& t) {
       const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
       // A disabled cell (the fitter found it degenerate) adds no term and is
       // exempt; the packer's dense lookup check covers the walk around it.
-      if ((t.cell_flags[static_cast<std::size_t>(j * (nx - 1) + i)] & 0x02u) != 0u) continue;
+      if ((t.cell_flags[static_cast<std::size_t>(j * (nx - 1) + i)] & common::kCellDisabled) != 0) continue;
       if (!(edge_side<Acc>(X[a], Y[a], X[b], Y[b], X[d], Y[d]) > Acc(0)) ||
           !(edge_side<Acc>(X[b], Y[b], X[d], Y[d], X[c], Y[c]) > Acc(0)) ||
           !(edge_side<Acc>(X[d], Y[d], X[c], Y[c], X[a], Y[a]) > Acc(0)) ||

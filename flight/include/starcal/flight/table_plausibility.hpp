@@ -40,6 +40,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_layout.hpp"
@@ -71,9 +72,9 @@ struct StoredTable {
     return read_stored(bytes + common::scalar_offset(h->geometry, index), static_cast<common::ScalarKind>(h->kind),
                        q);
   }
-  bool px(std::size_t index, std::int64_t& out) const { return number_to_fixed_raw(number(index), 16, fx::kI32Max, out); }
+  bool px(std::size_t index, std::int64_t& out) const { return number_to_fixed_raw(number(index), TableRepr<FixedPx>::kQPx, fx::kI32Max, out); }
   bool coef(std::size_t index, std::int64_t& out) const {
-    return number_to_fixed_raw(number(index), 20, TableRepr<FixedPx>::kMaxCellCoef * fx::pow2(20), out);
+    return number_to_fixed_raw(number(index), TableRepr<FixedPx>::kQCoef, TableRepr<FixedPx>::kMaxCellCoef * TableRepr<FixedPx>::kOneCoef, out);
   }
   bool mul(std::size_t index, ScaledMul& out) const { return number_to_scaled(number(index), 30, out); }
   bool node(std::int32_t k, std::int64_t& x, std::int64_t& y) const {
@@ -81,10 +82,10 @@ struct StoredTable {
     return px(h->geometry.node_x_index + u, x) && px(h->geometry.node_y_index + u, y);
   }
   bool enabled(std::int32_t cell) const {
-    return (bytes[h->geometry.flags_offset + static_cast<std::size_t>(cell)] & 0x02u) == 0u;
+    return (bytes[h->geometry.flags_offset + static_cast<std::size_t>(cell)] & common::kCellDisabled) == 0;
   }
-  std::int64_t width_q16() const { return static_cast<std::int64_t>(h->detector_width) * 65536; }
-  std::int64_t height_q16() const { return static_cast<std::int64_t>(h->detector_height) * 65536; }
+  std::int64_t width_q16() const { return static_cast<std::int64_t>(h->detector_width) * TableRepr<FixedPx>::kOnePx; }
+  std::int64_t height_q16() const { return static_cast<std::int64_t>(h->detector_height) * TableRepr<FixedPx>::kOnePx; }
 };
 
 /// round(v · mul · 2^(16 - q)) for a Q16 value v (|v| < 2^32): the result in
@@ -127,7 +128,7 @@ inline bool stored_within(const StoredNumber& n, std::int64_t twice_lo, std::int
 /// f >= 1.5·max(W, H) and f <= 32767 px, exactly on the stored value.
 inline common::TableStatus check_focal_length(const StoredTable& v) {
   const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
-  if (!stored_within(v.number(common::sc::kF), 3 * maxdim, 32767)) return common::TableStatus::kOutOfRange;
+  if (!stored_within(v.number(common::sc::kF), 3 * maxdim, TableRepr<FixedPx>::kMaxStoredPx)) return common::TableStatus::kOutOfRange;
   return common::TableStatus::kOk;
 }
 
@@ -218,7 +219,8 @@ inline bool line_mean(const StoredTable& v, std::int32_t first, std::int32_t str
 /// Clipped to the detector. False if the cell lies wholly off the detector.
 inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Span& sx, Span& sy) {
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
-  const std::int64_t det_lo = -32768, det_w = v.width_q16() - 32768, det_h = v.height_q16() - 32768;
+  constexpr std::int64_t det_lo = TableRepr<FixedPx>::kDetLoQ16;
+  const std::int64_t det_w = v.width_q16() + det_lo, det_h = v.height_q16() + det_lo;
   const std::int32_t a = j * nx + i;
   std::int64_t px = 0, py = 0;
   (void)v.node(a, px, py);  // readable: checked by mesh_spacing
@@ -284,7 +286,7 @@ inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i,
       !scale_q16(sy.lo - ay, inv_cell, 20, t[0]) || !scale_q16(sy.hi - ay, inv_cell, 20, t[1])) {
     return common::TableStatus::kOutOfRange;
   }
-  constexpr std::int64_t kLocal = TableRepr<FixedPx>::kMaxLocal * 1048576;
+  constexpr std::int64_t kLocal = TableRepr<FixedPx>::kMaxLocal * TableRepr<FixedPx>::kOneCoef;
   for (int k = 0; k < 2; ++k) {
     if (s[k] > kLocal || s[k] < -kLocal || t[k] > kLocal || t[k] < -kLocal) return common::TableStatus::kOutOfRange;
   }
@@ -305,8 +307,9 @@ inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& 
   if (!v.mul(common::sc::kInvScale, inv_scale) || !v.px(common::sc::kCentreX, cx) || !v.px(common::sc::kCentreY, cy)) {
     return common::TableStatus::kOutOfRange;
   }
-  const std::int64_t ex[2] = {-32768 - cx, v.width_q16() - 32768 - cx};
-  const std::int64_t ey[2] = {-32768 - cy, v.height_q16() - 32768 - cy};
+  constexpr std::int64_t lo = TableRepr<FixedPx>::kDetLoQ16;
+  const std::int64_t ex[2] = {lo - cx, v.width_q16() + lo - cx};
+  const std::int64_t ey[2] = {lo - cy, v.height_q16() + lo - cy};
   std::int64_t n[4] = {0, 0, 0, 0};  // xn at both edges, yn at both edges, Q29
   for (int k = 0; k < 2; ++k) {
     if (!scale_q16(ex[k], inv_scale, 29, n[k]) || !scale_q16(ey[k], inv_scale, 29, n[2 + k])) {
@@ -316,7 +319,7 @@ inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& 
   auto absv = [](std::int64_t a) { return a < 0 ? -a : a; };
   const std::int64_t X = absv(n[0]) > absv(n[1]) ? absv(n[0]) : absv(n[1]);
   const std::int64_t Y = absv(n[2]) > absv(n[3]) ? absv(n[2]) : absv(n[3]);
-  constexpr std::int64_t kLim = 805306368;  // 1.5 in Q29: the decoder's premise on the detector
+  constexpr std::int64_t kLim = TableRepr<FixedPx>::kMaxNormQ29;  // the decoder's premise on the detector
   if (X > kLim || Y > kLim) return common::TableStatus::kOutOfRange;
   const std::int64_t X2 = fx::round_shift(X * X, 29), Y2 = fx::round_shift(Y * Y, 29), XY = fx::round_shift(X * Y, 29);
   const std::int64_t m[9] = {X, Y, X2, XY, Y2, fx::round_shift(X2 * X, 29), fx::round_shift(X2 * Y, 29),
@@ -359,8 +362,8 @@ inline common::TableStatus check_correction_bound(const StoredTable& v) {
   if (st != common::TableStatus::kOk) return st;
   const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
   const std::int64_t mindim = v.h->detector_width < v.h->detector_height ? v.h->detector_width : v.h->detector_height;
-  const std::int64_t lens_cap = maxdim * 1048576 / kCorrectionCapDivisor;
-  const std::int64_t box_cap = mindim * 1048576 / 4;
+  const std::int64_t lens_cap = maxdim * TableRepr<FixedPx>::kOneCoef / kCorrectionCapDivisor;
+  const std::int64_t box_cap = mindim * TableRepr<FixedPx>::kOneCoef / 4;
   const std::int64_t cap = lens_cap < box_cap ? lens_cap : box_cap;
   return (bx <= cap && by <= cap) ? common::TableStatus::kOk : common::TableStatus::kOutOfRange;
 }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/scurve_model.hpp"
 #include "starcal/common/thermal_model.hpp"
 
@@ -40,11 +41,10 @@ struct PolynomialModel {
   std::array<double, 9> ry{};
 };
 
-/// Per-cell flags (bit set). Also the values the packed table stores.
-enum CellFlag : std::uint8_t {
-  kCellSynthesizedCorner = 1u << 0,  ///< a corner node was missing and synthesised from the model
-  kCellDisabled = 1u << 1,           ///< no bilinear term: the polynomial alone applies
-};
+/// Per-cell flags (bit set), defined with the packed table's format.
+using common::CellFlag;
+using common::kCellDisabled;
+using common::kCellSynthesizedCorner;
 
 /// The net zone-division mesh (the paper's §1.2, eq. 8).
 ///
