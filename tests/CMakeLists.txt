@@ -21,6 +21,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_precision.cpp
   flight/test_scurve.cpp
   flight/test_table_decoder.cpp
+  flight/test_table_members.cpp
   flight/test_table_plausibility.cpp
   flight/test_table_store.cpp)
 add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})

@@ -268,81 +268,100 @@ struct CoefficientTable {
   GridEntry grid[kGridCapX * kGridCapY]{};
 };
 
-namespace detail {
-template <typename T>
-std::uint32_t crc_feed(std::uint32_t state, const T* p, std::size_t count) {
-  static_assert(std::is_trivially_copyable<T>::value, "object bytes must be defined");
-  return common::crc32_update(state, reinterpret_cast<const std::uint8_t*>(p), sizeof(T) * count);
+/// Every member of a TableInfo, in declaration order.
+template <typename Visitor>
+void for_each_member(const TableInfo& i, Visitor&& v) {
+  v(i.format_version);
+  v(i.stored_kind);
+  v(i.detector_width);
+  v(i.detector_height);
+  v(i.nx);
+  v(i.ny);
+  v(i.lookup_steps);
+  v(i.total_size);
+  v(i.stored_crc);
 }
+
+/// Every member of the decoded table, in declaration order: the one list of
+/// what the table holds. decoded_crc feeds the elements in use to the scrub's
+/// CRC; the member-coverage test checks, with the capacities, that the list
+/// spans the whole object, so that a member added to CoefficientTable but not
+/// here fails that test instead of silently falling outside the scrub.
+///
+/// Visitor protocol: v(member) for one member (a number, an enum, or a struct
+/// with its own for_each_member), v(first, used, capacity) for an array of
+/// numbers of which the first `used` elements are in use (0 <= used <=
+/// capacity; counts come from the table's own dimensions, bounded first, so
+/// that a table that never decoded lists nothing in use).
+template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy, typename Visitor>
+void for_each_member(const CoefficientTable<Scalar, MaxNx, MaxNy>& t, Visitor&& v) {
+  using Table = CoefficientTable<Scalar, MaxNx, MaxNy>;
+  const std::size_t nx = static_cast<std::size_t>(t.info.nx), ny = static_cast<std::size_t>(t.info.ny);
+  const bool dims_ok = nx >= 2u && ny >= 2u && nx <= MaxNx && ny <= MaxNy;
+  const std::size_t nodes = dims_ok ? nx * ny : 0u, cells = dims_ok ? (nx - 1u) * (ny - 1u) : 0u;
+  // Edge indices in use: everything below the last row threshold (the gap
+  // of MaxNx - nx unused column thresholds in between is fed as it stands).
+  const std::size_t edges = dims_ok ? Table::kRowThreshold0 + ny : 0u;
+  const bool grid_ok = t.grid_nx >= 0 && t.grid_ny >= 0 && static_cast<std::size_t>(t.grid_nx) <= Table::kGridCapX &&
+                       static_cast<std::size_t>(t.grid_ny) <= Table::kGridCapY;
+  const std::size_t bins = grid_ok ? static_cast<std::size_t>(t.grid_nx) * static_cast<std::size_t>(t.grid_ny) : 0u;
+  v(t.info);
+  v(t.centre_x); v(t.centre_y); v(t.inv_scale); v(t.rx, 9u, 9u); v(t.ry, 9u, 9u);
+  v(t.f); v(t.x0); v(t.y0); v(t.inv_f); v(t.centre_xs); v(t.centre_ys); v(t.f_sq);
+  v(t.ux); v(t.uy); v(t.vx); v(t.vy); v(t.u0); v(t.v0);
+  v(t.det_lo_x); v(t.det_hi_x); v(t.det_lo_y); v(t.det_hi_y);
+  v(t.box_lo_x); v(t.box_hi_x); v(t.box_lo_y); v(t.box_hi_y);
+  v(t.inv_cell); v(t.node_x, nodes, Table::kMaxNodes); v(t.node_y, nodes, Table::kMaxNodes);
+  v(t.col_mean_x, dims_ok ? nx : 0u, MaxNx); v(t.row_mean_y, dims_ok ? ny : 0u, MaxNy);
+  // Read only while the grid is built at load: an upset after it changes no
+  // answer, so nothing of them is in use for the scrub.
+  v(t.col_lo_x, 0u, MaxNx); v(t.col_hi_x, 0u, MaxNx); v(t.row_lo_y, 0u, MaxNy); v(t.row_hi_y, 0u, MaxNy);
+  v(t.edge_ab, 2u * edges, 2u * Table::kMaxEdges); v(t.edge_c, edges, Table::kMaxEdges);
+  constexpr std::size_t kWords = static_cast<std::size_t>(CellWord::kCount);
+  v(t.cell_words, cells * kWords, Table::kMaxCells * kWords); v(t.cell_flags, cells, Table::kMaxCells);
+  v(t.scurve);
+  v(t.grid_kx); v(t.grid_ky); v(t.grid_nx); v(t.grid_ny);
+  v(t.grid_lo_x); v(t.grid_lo_y); v(t.grid_inv_wx); v(t.grid_inv_wy);
+  v(t.grid, bins, Table::kGridCapX * Table::kGridCapY);
+}
+
+namespace detail {
+
+template <typename T>
+constexpr bool kMemberIsNumber = std::is_arithmetic<T>::value || std::is_enum<T>::value;
+
+/// for_each_member visitor: CRC-32 state over the elements in use, number by
+/// number in their object bytes (never the padding between members, whose
+/// bytes are not defined).
+struct MemberCrc {
+  std::uint32_t state = common::kCrc32Init;
+  template <typename T>
+  void operator()(const T* first, std::size_t used, std::size_t capacity) {
+    static_assert(kMemberIsNumber<T>, "arrays of numbers only: a struct lists its own members");
+    const std::size_t n = used < capacity ? used : capacity;
+    state = common::crc32_update(state, reinterpret_cast<const std::uint8_t*>(first), sizeof(T) * n);
+  }
+  template <typename T>
+  void operator()(const T& member) {
+    if constexpr (kMemberIsNumber<T>) {
+      (*this)(&member, 1u, 1u);
+    } else {
+      for_each_member(member, *this);  // another type's list: no recursion
+    }
+  }
+};
+
 }  // namespace detail
 
-/// CRC-32 over the decoded table's used content, member by member (never the
-/// padding between members). The scrub (TableStore::verify) compares it with
-/// the value recorded at load, so that an upset in the decoded coefficients
-/// in RAM is caught, not only one in the packed bytes.
+/// CRC-32 over the decoded table's content in use (for_each_member). The
+/// scrub (TableStore::verify) compares it with the value recorded at load,
+/// so that an upset in the decoded coefficients in RAM is caught, not only
+/// one in the packed bytes.
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
 std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
-  using detail::crc_feed;
-  std::uint32_t s = common::kCrc32Init;
-  const std::uint32_t hdr[9] = {t.info.format_version, static_cast<std::uint32_t>(t.info.stored_kind),
-                                t.info.detector_width, t.info.detector_height,
-                                static_cast<std::uint32_t>(t.info.nx), static_cast<std::uint32_t>(t.info.ny),
-                                t.info.lookup_steps, t.info.total_size, t.info.stored_crc};
-  s = crc_feed(s, hdr, 9);
-  s = crc_feed(s, &t.centre_x, 1);
-  s = crc_feed(s, &t.centre_y, 1);
-  s = crc_feed(s, &t.inv_scale, 1);
-  s = crc_feed(s, t.rx, 9);
-  s = crc_feed(s, t.ry, 9);
-  s = crc_feed(s, &t.f, 1);
-  s = crc_feed(s, &t.x0, 1);
-  s = crc_feed(s, &t.y0, 1);
-  s = crc_feed(s, &t.inv_f, 1);
-  s = crc_feed(s, &t.centre_xs, 1);
-  s = crc_feed(s, &t.centre_ys, 1);
-  s = crc_feed(s, &t.f_sq, 1);
-  s = crc_feed(s, &t.ux, 1);
-  s = crc_feed(s, &t.uy, 1);
-  s = crc_feed(s, &t.vx, 1);
-  s = crc_feed(s, &t.vy, 1);
-  s = crc_feed(s, &t.u0, 1);
-  s = crc_feed(s, &t.v0, 1);
-  const typename TableRepr<Scalar>::Px bounds[8] = {t.det_lo_x, t.det_hi_x, t.det_lo_y, t.det_hi_y,
-                                                    t.box_lo_x, t.box_hi_x, t.box_lo_y, t.box_hi_y};
-  s = crc_feed(s, bounds, 8);
-  s = crc_feed(s, &t.inv_cell, 1);
-  const std::size_t nx = static_cast<std::size_t>(t.info.nx);
-  const std::size_t ny = static_cast<std::size_t>(t.info.ny);
-  const bool dims_ok = nx >= 2u && ny >= 2u && nx <= MaxNx && ny <= MaxNy;
-  const std::size_t nodes = dims_ok ? nx * ny : 0u;
-  const std::size_t cells = dims_ok ? (nx - 1u) * (ny - 1u) : 0u;
-  s = crc_feed(s, t.node_x, nodes);
-  s = crc_feed(s, t.node_y, nodes);
-  s = crc_feed(s, t.col_mean_x, dims_ok ? nx : 0u);
-  s = crc_feed(s, t.row_mean_y, dims_ok ? ny : 0u);
-  using TableT = CoefficientTable<Scalar, MaxNx, MaxNy>;
-  // Vertical edges with the column thresholds, horizontal edges with the row
-  // thresholds (each pair of ranges is contiguous).
-  const std::size_t v_and_cols = dims_ok ? TableT::kMaxVEdges + nx : 0u;
-  const std::size_t h_and_rows = dims_ok ? TableT::kMaxHEdges + ny : 0u;
-  s = crc_feed(s, t.edge_ab, 2u * v_and_cols);
-  s = crc_feed(s, t.edge_c, v_and_cols);
-  s = crc_feed(s, t.edge_ab + 2u * TableT::kHEdge0, 2u * h_and_rows);
-  s = crc_feed(s, t.edge_c + TableT::kHEdge0, h_and_rows);
-  s = crc_feed(s, t.cell_words, cells * static_cast<std::size_t>(CellWord::kCount));
-  s = crc_feed(s, t.cell_flags, cells);
-  s = scurve_crc_update(s, t.scurve);
-  const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};
-  s = crc_feed(s, gdims, 4);
-  s = crc_feed(s, &t.grid_inv_wx, 1);
-  s = crc_feed(s, &t.grid_inv_wy, 1);
-  s = crc_feed(s, &t.grid_lo_x, 1);
-  s = crc_feed(s, &t.grid_lo_y, 1);
-  const bool grid_ok = t.grid_nx >= 0 && t.grid_ny >= 0 &&
-                       static_cast<std::size_t>(t.grid_nx) <= CoefficientTable<Scalar, MaxNx, MaxNy>::kGridCapX &&
-                       static_cast<std::size_t>(t.grid_ny) <= CoefficientTable<Scalar, MaxNx, MaxNy>::kGridCapY;
-  s = crc_feed(s, t.grid, grid_ok ? static_cast<std::size_t>(t.grid_nx) * static_cast<std::size_t>(t.grid_ny) : 0u);
-  return common::crc32_final(s);
+  detail::MemberCrc crc;
+  for_each_member(t, crc);
+  return common::crc32_final(crc.state);
 }
 
 }  // namespace starcal::flight

@@ -24,9 +24,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 
-#include "starcal/common/crc32.hpp"
 #include "starcal/common/scurve_model.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/stored_number.hpp"
@@ -65,38 +63,41 @@ struct ScurveRepr<FixedPx> {
   using Type = FixedScurveTable;
 };
 
-namespace detail {
-template <typename T>
-std::uint32_t scurve_feed(std::uint32_t state, const T* p, std::size_t count) {
-  static_assert(std::is_trivially_copyable<T>::value, "object bytes must be defined");
-  return common::crc32_update(state, reinterpret_cast<const std::uint8_t*>(p), sizeof(T) * count);
-}
-}  // namespace detail
-
-/// CRC-32 state fed with the used content of an S-curve (for the scrub).
-template <typename T>
-std::uint32_t scurve_crc_update(std::uint32_t s, const ScurveTable<T>& c) {
-  using detail::scurve_feed;
-  const std::size_t n = (c.bins > 0 && static_cast<std::size_t>(c.bins) < kScurveEntries)
-                            ? static_cast<std::size_t>(c.bins) + 1u : 0u;
-  s = scurve_feed(s, &c.bins, 1);
-  s = scurve_feed(s, &c.bins_t, 1);
-  s = scurve_feed(s, &c.centre_x, 1);
-  s = scurve_feed(s, &c.centre_y, 1);
-  const T* arrays[8] = {c.xa0, c.xa1, c.xb0, c.xb1, c.ya0, c.ya1, c.yb0, c.yb1};
-  for (const T* a : arrays) s = scurve_feed(s, a, n);
-  return s;
+/// Entries in use of an S-curve with `bins` bins (bins + 1; none without one).
+inline std::size_t scurve_used_entries(std::int32_t bins) {
+  return (bins > 0 && static_cast<std::size_t>(bins) < kScurveEntries) ? static_cast<std::size_t>(bins) + 1u : 0u;
 }
 
-inline std::uint32_t scurve_crc_update(std::uint32_t s, const FixedScurveTable& c) {
-  using detail::scurve_feed;
-  const std::size_t n = (c.bins > 0 && static_cast<std::size_t>(c.bins) < kScurveEntries)
-                            ? static_cast<std::size_t>(c.bins) + 1u : 0u;
-  const std::int32_t head[5] = {c.bins, c.centre_x, c.centre_y, c.inv_radius2.m, c.inv_radius2.shift};
-  s = scurve_feed(s, head, 5);
-  const std::int32_t* arrays[4] = {c.x_base, c.x_slope, c.y_base, c.y_slope};
-  for (const std::int32_t* a : arrays) s = scurve_feed(s, a, n);
-  return s;
+/// Every member in declaration order, with its used count and capacity (the
+/// visitor protocol of for_each_member in coefficient_table.hpp).
+template <typename T, typename Visitor>
+void for_each_member(const ScurveTable<T>& c, Visitor&& v) {
+  const std::size_t n = scurve_used_entries(c.bins);
+  v(c.bins);
+  v(c.bins_t);
+  v(c.centre_x);
+  v(c.centre_y);
+  v(c.xa0, n, kScurveEntries);
+  v(c.xa1, n, kScurveEntries);
+  v(c.xb0, n, kScurveEntries);
+  v(c.xb1, n, kScurveEntries);
+  v(c.ya0, n, kScurveEntries);
+  v(c.ya1, n, kScurveEntries);
+  v(c.yb0, n, kScurveEntries);
+  v(c.yb1, n, kScurveEntries);
+}
+
+template <typename Visitor>
+void for_each_member(const FixedScurveTable& c, Visitor&& v) {
+  const std::size_t n = scurve_used_entries(c.bins);
+  v(c.bins);
+  v(c.centre_x);
+  v(c.centre_y);
+  v(c.inv_radius2);
+  v(c.x_base, n, kScurveEntries);
+  v(c.x_slope, n, kScurveEntries);
+  v(c.y_base, n, kScurveEntries);
+  v(c.y_slope, n, kScurveEntries);
 }
 
 }  // namespace starcal::flight

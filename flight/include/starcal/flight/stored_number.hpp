@@ -102,6 +102,14 @@ struct ScaledMul {
   std::int32_t shift = 0;
 };
 
+/// Both members in declaration order (the visitor protocol of
+/// for_each_member in coefficient_table.hpp).
+template <typename Visitor>
+void for_each_member(const ScaledMul& s, Visitor&& v) {
+  v(s.m);
+  v(s.shift);
+}
+
 /// Normalises a positive integer ratio value = mant * 2^exp into ScaledMul.
 inline bool scaled_from_parts(std::int64_t mant, std::int32_t exp, int bits, ScaledMul& out) {
   if (mant <= 0 || bits < 2 || bits > 31) return false;
