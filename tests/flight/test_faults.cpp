@@ -1,7 +1,7 @@
 // Flight faults: what the runtime does with centroids it cannot
 // trust, with RAM upsets of its active table, and with bad tables offered
-// while a good one is active. Tables come from test_faults_table.hpp (common/
-// primitives only: these tests also run under qemu-user on PowerPC/AArch64).
+// while a good one is active. Tables come from synthetic_table.hpp (common/
+// encoder only: these tests also run under qemu-user on PowerPC/AArch64).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +15,7 @@
 #include "starcal/common/status.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
-#include "support/fault_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace {
 
@@ -31,12 +31,11 @@ using Store = flight::TableStore<S, kCap, kCap>;
 const ScalarKind kKinds[] = {ScalarKind::kF64, ScalarKind::kF32, ScalarKind::kFixed};
 
 std::vector<std::uint8_t> table(ScalarKind kind, std::uint16_t nx = 6, std::uint16_t ny = 5) {
-  faultgen::TableSpec s;
-  s.kind = kind;
+  starcal::testing::RegularMesh s;
   s.nx = nx;
   s.ny = ny;
-  s.flag_cell = 3;
-  return faultgen::make_table(s);
+  s.flagged_cell = 3;
+  return starcal::testing::pack(starcal::testing::regular_model(s), kind);
 }
 
 // Uniform access to the three runtimes in double.
@@ -266,7 +265,7 @@ std::vector<std::vector<std::uint8_t>> bad_tables(ScalarKind kind) {
     if (kind == ScalarKind::kF64) common::put_f64(t.data() + common::scalar_offset(g, g.node_x_index + 3), NAN);
     if (kind == ScalarKind::kF32) common::put_f32(t.data() + common::scalar_offset(g, g.node_x_index + 3), NAN);
     if (kind == ScalarKind::kFixed) common::put_i32(t.data() + common::scalar_offset(g, g.node_x_index + 3), 0x7FFFFFFF);
-    faultgen::reseal(t);
+    starcal::testing::reseal(t);
     bad.push_back(t);
     auto u = good;  // swap two nodes: folded cells
     std::vector<std::uint8_t> tmp(w);
@@ -274,7 +273,7 @@ std::vector<std::vector<std::uint8_t>> bad_tables(ScalarKind kind) {
     std::memcpy(u.data() + common::scalar_offset(g, g.node_x_index + 8),
                 u.data() + common::scalar_offset(g, g.node_x_index + 9), w);
     std::memcpy(u.data() + common::scalar_offset(g, g.node_x_index + 9), tmp.data(), w);
-    faultgen::reseal(u);
+    starcal::testing::reseal(u);
     bad.push_back(u);
   }
   return bad;
@@ -331,7 +330,7 @@ TYPED_TEST(FlightFaults, AbsurdButFiniteCoefficientsAreRefusedByEveryRuntime) {
   for (const Case& c : cases) {
     auto t = table(ScalarKind::kF64);
     common::put_f64(t.data() + common::scalar_offset(g, c.index), c.value);
-    faultgen::reseal(t);
+    starcal::testing::reseal(t);
     auto store = std::make_unique<Store<S>>();
     const TableStatus st = store->load(t.data(), t.size());
     if (st == TableStatus::kOk) {

@@ -16,7 +16,7 @@
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
 #include "support/runtime_scalars.hpp"
-#include "support/fault_table.hpp"
+#include "support/synthetic_table.hpp"
 
 namespace {
 
@@ -52,13 +52,12 @@ bool same(const typename Frame<S>::Out& a, const typename Frame<S>::Out& b) {
 }
 
 std::vector<std::uint8_t> good_table(ScalarKind kind, double gain) {
-  faultgen::TableSpec s;
-  s.kind = kind;
+  starcal::testing::RegularMesh s;
   s.nx = 7;
   s.ny = 6;
   s.poly_gain = gain;
   s.cell_gain = gain;
-  return faultgen::make_table(s);
+  return starcal::testing::pack(starcal::testing::regular_model(s), kind);
 }
 
 std::vector<std::vector<std::uint8_t>> bad_tables(ScalarKind kind) {
@@ -71,17 +70,16 @@ std::vector<std::vector<std::uint8_t>> bad_tables(ScalarKind kind) {
   }
   for (std::size_t len = 0; len < good.size(); len += 97) bad.emplace_back(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(len));
   {
-    faultgen::TableSpec s;
-    s.kind = kind;
+    starcal::testing::RegularMesh s;
     s.nx = static_cast<std::uint16_t>(kCap + 2);
-    bad.push_back(faultgen::make_table(s));  // over capacity
+    bad.push_back(starcal::testing::pack(starcal::testing::regular_model(s), kind));  // over capacity
   }
   {
     auto t = good;  // folded mesh, resealed: passes the CRC, fails the content checks
     const auto g = common::table_geometry(common::scalar_width(static_cast<std::uint8_t>(kind)), 7, 6);
     const std::size_t a = common::scalar_offset(g, g.node_x_index + 9), b = common::scalar_offset(g, g.node_x_index + 10);
     for (std::size_t k = 0; k < g.width; ++k) std::swap(t[a + k], t[b + k]);
-    faultgen::reseal(t);
+    starcal::testing::reseal(t);
     bad.push_back(t);
   }
   return bad;

@@ -6,22 +6,21 @@
 #include <cstdio>
 #include <string>
 
-#include "support/fault_table.hpp"
+#include "support/synthetic_table.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
   using starcal::common::ScalarKind;
   const char* names[] = {"", "f64", "f32", "fixed"};
-  struct Shape { unsigned nx, ny; unsigned flag; const char* tag; };
-  const Shape shapes[] = {{5, 5, 0xFF, "5x5"}, {2, 2, 0xFF, "2x2"}, {10, 7, 3, "10x7_flagged"}};
+  struct Shape { unsigned nx, ny; int flag; const char* tag; };
+  const Shape shapes[] = {{5, 5, -1, "5x5"}, {2, 2, -1, "2x2"}, {10, 7, 3, "10x7_flagged"}};
   for (ScalarKind kind : {ScalarKind::kF64, ScalarKind::kF32, ScalarKind::kFixed}) {
     for (const Shape& sh : shapes) {
-      starcal::faultgen::TableSpec s;
-      s.kind = kind;
+      starcal::testing::RegularMesh s;
       s.nx = static_cast<std::uint16_t>(sh.nx);
       s.ny = static_cast<std::uint16_t>(sh.ny);
-      s.flag_cell = static_cast<std::uint8_t>(sh.flag);
-      const auto t = starcal::faultgen::make_table(s);
+      s.flagged_cell = sh.flag;
+      const auto t = starcal::testing::pack(starcal::testing::regular_model(s), kind);
       for (unsigned char mode : {0, 1}) {
         const std::string path = std::string(argv[1]) + "/" + names[static_cast<int>(kind)] + "_" + sh.tag +
                                  (mode ? "_reseal" : "") + ".bin";

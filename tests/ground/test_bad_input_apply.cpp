@@ -5,13 +5,14 @@
 // when a case needs a table the fitter would never write.
 #include <cmath>
 
-#include "support/fault_table.hpp"
+#include "support/synthetic_table.hpp"
 #include "support/cli_contract.hpp"
 
 namespace {
 
 using namespace starcal::badinput;
 using starcal::common::ScalarKind;
+namespace st = starcal::testing;
 
 std::string centroids_csv(const std::string& eol = "\n") {
   std::string s = "x_px,y_px" + eol;
@@ -326,38 +327,36 @@ TEST_F(ApplyBadInput, TableWithBadMagicIsRefused) {
 TEST_F(ApplyBadInput, TableForALargerMeshThanTheRuntimeCapacityIsRefused) {
   // apply's runtime is compiled for the format's limit (128 x 128 nodes): a
   // correctly sealed table one node wider must be refused, not read past.
-  starcal::faultgen::TableSpec s;
-  s.kind = ScalarKind::kF32;
+  st::RegularMesh s;
   s.nx = 129;
   s.ny = 4;
-  s.margin_px = 2.0;
-  const auto t = write_table("huge.bin", starcal::faultgen::make_table(s));
+  s.margin = 2.0;
+  const auto t = write_table("huge.bin", st::pack_beyond_limits(st::regular_model(s), ScalarKind::kF32));
   expect_refused(apply(plain_, t), t, 0, {{"capacity", "dimension"}}, out_dir());
 }
 
 TEST_F(ApplyBadInput, TableAtTheRuntimeCapacityIsAccepted) {
-  starcal::faultgen::TableSpec s;
-  s.kind = ScalarKind::kFixed;
+  st::RegularMesh s;
   s.nx = 128;
   s.ny = 128;
-  s.margin_px = 2.0;
-  s.width_px = 4096;
-  s.height_px = 4096;
-  s.f_px = 12000.0;
-  s.x0_px = 2047.5;
-  s.y0_px = 2047.5;
-  const auto t = write_table("largest.bin", starcal::faultgen::make_table(s));
+  s.margin = 2.0;
+  s.width = 4096;
+  s.height = 4096;
+  s.f = 12000.0;
+  s.x0 = 2047.5;
+  s.y0 = 2047.5;
+  const auto t = write_table("largest.bin", st::pack(st::regular_model(s), ScalarKind::kFixed));
   const RunResult r = apply(plain_, t);
   ASSERT_EQ(r.status, 0) << r.all();
   EXPECT_EQ(parse_output(read_text(out_dir() / "o.csv")).size(), 30u);
 }
 
 TEST_F(ApplyBadInput, ResealedTableWithANaNIsRefused) {
-  starcal::faultgen::TableSpec s;
-  auto bytes = starcal::faultgen::make_table(s);
+  st::RegularMesh s;
+  auto bytes = st::pack(st::regular_model(s), ScalarKind::kF64);
   const auto g = starcal::common::table_geometry(8, s.nx, s.ny);
   starcal::common::put_f64(bytes.data() + starcal::common::scalar_offset(g, g.cell_index + 5), std::nan(""));
-  starcal::faultgen::reseal(bytes);
+  st::reseal(bytes);
   const auto t = write_table("nan.bin", bytes);
   expect_refused(apply(plain_, t), t, 0, {{"finite", "non_finite"}}, out_dir());
 }
@@ -391,9 +390,7 @@ TEST_F(InspectBadInput, FittedTableIsVerified) {
 
 TEST_F(InspectBadInput, CraftedTablesOfEveryKindAreVerified) {
   for (ScalarKind k : {ScalarKind::kF64, ScalarKind::kF32, ScalarKind::kFixed}) {
-    starcal::faultgen::TableSpec s;
-    s.kind = k;
-    const auto t = write_table("kind.bin", starcal::faultgen::make_table(s));
+    const auto t = write_table("kind.bin", st::pack(st::regular_model(st::RegularMesh{}), k));
     const RunResult r = inspect(t);
     EXPECT_EQ(r.status, 0) << "kind " << int(k) << ": " << r.all();
   }
@@ -428,8 +425,8 @@ TEST_F(InspectBadInput, AlteredByteIsRefusedWithTheCrcReason) {
 }
 
 TEST_F(InspectBadInput, ResealedTableWithAFoldedCellIsRefused) {
-  starcal::faultgen::TableSpec s;
-  auto bytes = starcal::faultgen::make_table(s);
+  st::RegularMesh s;
+  auto bytes = st::pack(st::regular_model(s), ScalarKind::kF64);
   const auto g = starcal::common::table_geometry(8, s.nx, s.ny);
   std::vector<std::uint8_t> a(bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 6)),
                               bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 7)));
@@ -437,7 +434,7 @@ TEST_F(InspectBadInput, ResealedTableWithAFoldedCellIsRefused) {
             bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 8)),
             bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 6)));
   std::copy(a.begin(), a.end(), bytes.begin() + static_cast<std::ptrdiff_t>(starcal::common::scalar_offset(g, g.node_x_index + 7)));
-  starcal::faultgen::reseal(bytes);
+  st::reseal(bytes);
   const auto t = write_table("folded.bin", bytes);
   expect_refused(inspect(t), t, 0, {{"mesh", "bad_mesh", "convex", "fold"}}, out_dir());
 }

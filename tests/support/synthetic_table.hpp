@@ -1,6 +1,6 @@
-// In-test model and packer for the flight tests: builds a packed table from
-// a synthetic, rotated and distorted mesh with the common/ encoder only (no
-// Eigen, no ground code: these tests also run under qemu-user), and an
+// The tests' one table builder: a synthetic model (a rotated, distorted mesh,
+// or a regular, slightly warped one) packed with the common/ encoder only (no
+// Eigen, no ground code: the flight tests also run under qemu-user), and an
 // independent double reference of the correction with an exhaustive
 // point-in-quadrilateral cell search.
 #pragma once
@@ -12,7 +12,9 @@
 #include <random>
 #include <vector>
 
+#include "starcal/common/byte_order.hpp"
 #include "starcal/common/cell_flags.hpp"
+#include "starcal/common/crc32.hpp"
 #include "starcal/common/table_encoder.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
@@ -33,6 +35,7 @@ struct SyntheticModel {
   std::vector<double> node_x, node_y, gx, gy;
   std::vector<std::uint8_t> flags;
   double guess[6] = {};
+  std::uint8_t lookup_steps = 3;
   bool has_scurve = false;  ///< scurve is written as an S-curve block (format version 2)
   common::ScurveModel scurve{};
 
@@ -110,7 +113,7 @@ inline common::TableSource source_of(const SyntheticModel& m) {
   s.gx = m.gx.data();
   s.gy = m.gy.data();
   s.cell_flags = m.flags.data();
-  s.lookup_steps = 3;
+  s.lookup_steps = m.lookup_steps;
   s.scurve = m.has_scurve ? &m.scurve : nullptr;
   return s;
 }
@@ -158,6 +161,67 @@ inline SyntheticModel default_scurve_model(std::uint32_t seed = 1u) {
   return m;
 }
 
+/// A regular nx x ny mesh over a W x H detector with a slight, smooth warp
+/// (cells convex, not rectangles), a gentle polynomial and small per-cell
+/// terms, the index guess exact for the unwarped lattice: a plain table for
+/// the fault, store, command-line and fuzz tests.
+struct RegularMesh {
+  std::uint16_t width = 1024, height = 1024;
+  std::uint16_t nx = 5, ny = 5;
+  double margin = 12.0;  ///< px: the first node this far inside the detector edge
+  double f = 2896.0, x0 = 509.25, y0 = 514.75;
+  double poly_gain = 1.0;  ///< scales the polynomial coefficients
+  double cell_gain = 1.0;  ///< scales the per-cell coefficients
+  std::uint8_t lookup_steps = 2;
+  int flagged_cell = -1;  ///< one cell flagged as having a synthesised corner (-1: none)
+};
+
+inline SyntheticModel regular_model(const RegularMesh& s) {
+  SyntheticModel m;
+  m.width = s.width;
+  m.height = s.height;
+  m.nx = s.nx;
+  m.ny = s.ny;
+  m.f = s.f;
+  m.x0 = m.centre_x = s.x0;
+  m.y0 = m.centre_y = s.y0;
+  m.inv_scale = 2.0 / s.width;
+  m.lookup_steps = s.lookup_steps;
+  const double x_first = s.margin, y_first = s.margin;
+  const double dx = (s.width - 1.0 - 2.0 * s.margin) / (s.nx - 1);
+  const double dy = (s.height - 1.0 - 2.0 * s.margin) / (s.ny - 1);
+  m.inv_cell = 1.0 / (dx > dy ? dx : dy);
+  const double rx[9] = {0.8, -0.35, 0.6, 0.12, -0.2, 0.9, -0.05, 0.3, 0.07};
+  const double ry[9] = {-0.25, 0.7, 0.1, -0.4, 0.5, 0.02, 0.85, -0.1, 0.4};
+  for (int k = 0; k < 9; ++k) {
+    m.rx[k] = s.poly_gain * rx[k];
+    m.ry[k] = s.poly_gain * ry[k];
+  }
+  const double guess[6] = {1.0 / dx, 0.0, -x_first / dx, 0.0, 1.0 / dy, -y_first / dy};
+  for (int k = 0; k < 6; ++k) m.guess[k] = guess[k];
+  for (std::size_t j = 0; j < s.ny; ++j) {
+    for (std::size_t i = 0; i < s.nx; ++i) {
+      const double wx = 0.8 * std::sin(0.7 * static_cast<double>(j) + 0.3 * static_cast<double>(i));
+      const double wy = 0.8 * std::cos(0.5 * static_cast<double>(i) + 0.2 * static_cast<double>(j));
+      m.node_x.push_back(x_first + dx * static_cast<double>(i) + wx);
+      m.node_y.push_back(y_first + dy * static_cast<double>(j) + wy);
+    }
+  }
+  for (std::size_t c = 0; c < m.cells(); ++c) {
+    const double k = static_cast<double>(c % 7) - 3.0;
+    const double gx[4] = {0.01 * k, 0.004, -0.003, 0.001 * k};
+    const double gy[4] = {-0.008 * k, -0.002, 0.005, 0.0005};
+    for (int t = 0; t < 4; ++t) {
+      m.gx.push_back(s.cell_gain * gx[t]);
+      m.gy.push_back(s.cell_gain * gy[t]);
+    }
+    const bool flagged = s.flagged_cell >= 0 && c == static_cast<std::size_t>(s.flagged_cell);
+    m.flags.push_back(flagged ? std::uint8_t{common::kCellSynthesizedCorner} : std::uint8_t{0});
+  }
+  return m;
+}
+
+/// The packed table of m in kind; empty if the encoder refuses it.
 inline std::vector<std::uint8_t> pack(const SyntheticModel& m, common::ScalarKind kind) {
   const common::TableSource src = source_of(m);
   std::vector<std::uint8_t> out(common::encoded_table_size(src, kind));
@@ -165,6 +229,31 @@ inline std::vector<std::uint8_t> pack(const SyntheticModel& m, common::ScalarKin
   const common::EncodeError e = common::encode_table(src, kind, out.data(), out.size(), written);
   if (e != common::EncodeError::kNone) out.clear();
   return out;
+}
+
+/// The packed table of m in kind even where its mesh exceeds the format's
+/// limits (a table every runtime must refuse): the encoder's body writer,
+/// without the encoder's own dimension checks. Empty if a value cannot be
+/// written.
+inline std::vector<std::uint8_t> pack_beyond_limits(const SyntheticModel& m, common::ScalarKind kind) {
+  const common::TableSource src = source_of(m);
+  const std::size_t w = common::scalar_width(static_cast<std::uint8_t>(kind));
+  std::vector<std::uint8_t> out(common::table_geometry(w, m.nx, m.ny).total_size);
+  if (common::encode_table_body(src, kind, out.data(), out.size()) != common::EncodeError::kNone) out.clear();
+  return out;
+}
+
+/// Re-seals a (possibly edited) table: recomputes the CRC at the offset its
+/// header's dimensions imply. No-op if the buffer is too short for that.
+inline void reseal(std::vector<std::uint8_t>& t) {
+  if (t.size() < common::kHeaderSize + common::kCrcSize) return;
+  const std::size_t width = common::scalar_width(t[common::hdr::kKind]);
+  const std::uint16_t nx = common::get_u16(t.data() + common::hdr::kNx);
+  const std::uint16_t ny = common::get_u16(t.data() + common::hdr::kNy);
+  if (width == 0u || nx < 2u || ny < 2u) return;
+  const auto g = common::table_geometry(width, nx, ny);
+  if (g.crc_offset + common::kCrcSize > t.size()) return;
+  common::put_u32(t.data() + g.crc_offset, common::crc32(t.data(), g.crc_offset));
 }
 
 // ---- independent double reference -----------------------------------------
