@@ -33,3 +33,10 @@ if(STARCAL_HC_COMMANDS)
   add_custom_target(starcal_header_check ${STARCAL_HC_COMMANDS}
     COMMENT "Compiling every flight/common header alone and together (g++, clang++)" VERBATIM)
 endif()
+
+# No function of common/ or flight/ longer than 80 lines (see the script).
+string(JOIN "|" STARCAL_FL_FILES ${STARCAL_CHECKED_HEADERS} ${PROJECT_SOURCE_DIR}/flight/src/starcal_c.cpp)
+add_test(NAME header_check.function_length
+  COMMAND ${CMAKE_COMMAND} "-DFILES=${STARCAL_FL_FILES}" -DMAX_LINES=80
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.cmake)
+set_tests_properties(header_check.function_length PROPERTIES LABELS header_check)
