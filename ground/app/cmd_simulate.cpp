@@ -1,9 +1,11 @@
 // starcal simulate: a simulated turntable campaign, a validation set and the
-// truth for one of the sensor presets (ground/sim/include/starcal/ground/sim/simulator.hpp).
+// truth for one of the sensor presets (ground/sim/include/starcal/ground/sim/simulator.hpp);
+// for the thermal preset one campaign per plateau temperature.
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "command.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
@@ -21,13 +23,98 @@ struct SimulateArgs {
   bool scan = false;
   int scan_steps = 12;
   int scan_frames = 10;
+  std::vector<int> temperatures;
+  std::vector<int> validation_temperatures;
 };
+
+/// The scan of --scan, checked; its rows in `csv`, its truth in `truth_doc`.
+std::size_t simulate_scan_rows(const SimulateArgs& a, const starcal::ground::SensorModel& sensor,
+                               const starcal::ground::SimulationConfig& cfg, const std::string& comment,
+                               nlohmann::json& truth_doc, std::string& csv) {
+  using namespace starcal::ground;
+  if (a.scan_steps < 2) throw starcal::app::CommandError("simulate: --scan-steps must be at least 2");
+  if (a.scan_frames < 2) throw starcal::app::CommandError("simulate: --scan-frames must be at least 2");
+  ScanConfig sc;
+  sc.steps = a.scan_steps;
+  sc.frames = a.scan_frames;
+  SimulatedScan scan = simulate_scan(sensor, cfg, sc);
+  // A thermal sensor is scanned at its reference temperature, and its rows say so.
+  if (sensor.thermal.enabled) {
+    for (auto& r : scan.rows) r.temperature_c = sensor.thermal.reference_c;
+  }
+  csv = rows_to_csv(scan.rows, comment + ": sub-pixel scan, one row per frame");
+  truth_doc["scan"] = scan_truth_json(sensor, scan);
+  return scan.rows.size();
+}
+
+std::string list_c(const std::vector<int>& temperatures) {
+  std::string s;
+  for (int t : temperatures) s += (s.empty() ? "" : ", ") + std::to_string(t);
+  return s + " C";
+}
+
+/// The thermal preset: a campaign per plateau, one validation set over the
+/// validation temperatures, the truth at every temperature; all as one set.
+void run_thermal(const SimulateArgs& a, starcal::ground::SimulationConfig cfg,
+                 const starcal::ground::SensorModel& sensor) {
+  using namespace starcal::ground;
+  if (!a.temperatures.empty()) cfg.plateau_c = a.temperatures;
+  if (!a.validation_temperatures.empty()) cfg.validation_c = a.validation_temperatures;
+  ThermalSimulation sim;
+  try {
+    sim = simulate_thermal(sensor, cfg);
+  } catch (const std::invalid_argument& e) {
+    throw starcal::app::CommandError(e.what());
+  }
+  const std::string comment = "starcal simulate --preset " + a.preset + " --seed " + std::to_string(a.seed);
+  std::vector<FileRole> outputs;
+  std::vector<std::string> texts;
+  for (std::size_t k = 0; k < sim.plateau_c.size(); ++k) {
+    const int t = sim.plateau_c[k];
+    outputs.push_back({std::filesystem::path(a.out) / thermal_campaign_file_name(t),
+                       "campaign at " + std::to_string(t) + " C"});
+    texts.push_back(rows_to_csv(sim.plateaus[k], comment + ": plateau at " + std::to_string(t) +
+                                                     " C, one row per frame"));
+  }
+  outputs.push_back({std::filesystem::path(a.out) / "validation.csv", "validation set"});
+  texts.push_back(rows_to_csv(sim.validation, comment + ": validation at " + list_c(sim.validation_c) +
+                                                  ", one row per point (mean of " + std::to_string(cfg.frames) +
+                                                  " frames)"));
+  nlohmann::json truth_doc = thermal_truth_json(sim);
+  std::string scan_csv;
+  std::size_t scan_frames = 0;
+  if (a.scan) scan_frames = simulate_scan_rows(a, sensor, cfg, comment, truth_doc, scan_csv);
+  outputs.push_back({std::filesystem::path(a.out) / "truth.json", "truth"});
+  texts.push_back(truth_doc.dump(2) + "\n");
+  if (a.scan) {
+    outputs.push_back({std::filesystem::path(a.out) / "scan.csv", "scan"});
+    texts.push_back(scan_csv);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) throw starcal::app::CommandError(a.out + ": cannot create: " + ec.message());
+  StagedOutputs set({}, outputs);
+  for (std::size_t k = 0; k < outputs.size(); ++k) set.stage(outputs[k].path, std::string_view(texts[k]));
+  set.commit();
+  std::cout << "wrote";
+  for (std::size_t k = 0; k < sim.plateau_c.size(); ++k) {
+    std::cout << " " << outputs[k].path.string() << " (" << sim.plateaus[k].size() << " frames),";
+  }
+  std::cout << " " << outputs[sim.plateau_c.size()].path.string() << " (" << sim.validation.size() << " points at "
+            << list_c(sim.validation_c) << "), " << (std::filesystem::path(a.out) / "truth.json").string();
+  if (a.scan) std::cout << ", " << outputs.back().path.string() << " (" << scan_frames << " frames)";
+  std::cout << "\n";
+}
 
 void run(const SimulateArgs& a) {
   using namespace starcal::ground;
   SimulationConfig cfg = preset_config(a.preset);
   const SensorModel sensor = preset_sensor(a.preset);
   cfg.seed = a.seed;
+  if (!sensor.thermal.enabled && (!a.temperatures.empty() || !a.validation_temperatures.empty())) {
+    throw starcal::app::CommandError("simulate: --temperatures and --validation-temperatures are for the thermal "
+                                     "preset, not '" + a.preset + "'");
+  }
   if (a.lattice != 0) {
     if (a.lattice < 3) throw starcal::app::CommandError("simulate: --lattice must be at least 3");
     if (a.lattice != cfg.lattice && (!cfg.outlier_frames.empty() || !cfg.missing_nodes.empty())) {
@@ -40,6 +127,7 @@ void run(const SimulateArgs& a) {
     cfg.frames = a.frames;
   }
   if (a.validation_points >= 0) cfg.validation_points = a.validation_points;
+  if (sensor.thermal.enabled) return run_thermal(a, cfg, sensor);
   const SimulatedCampaign sim = simulate(sensor, cfg);
   const std::string comment = "starcal simulate --preset " + a.preset + " --seed " + std::to_string(a.seed);
   const std::string campaign = rows_to_csv(sim.campaign, comment + ": one row per frame");
@@ -48,17 +136,7 @@ void run(const SimulateArgs& a) {
   nlohmann::json truth_doc = truth_json(sim);
   std::string scan_csv;
   std::size_t scan_frames = 0;
-  if (a.scan) {
-    if (a.scan_steps < 2) throw starcal::app::CommandError("simulate: --scan-steps must be at least 2");
-    if (a.scan_frames < 2) throw starcal::app::CommandError("simulate: --scan-frames must be at least 2");
-    ScanConfig sc;
-    sc.steps = a.scan_steps;
-    sc.frames = a.scan_frames;
-    const SimulatedScan scan = simulate_scan(sensor, cfg, sc);
-    scan_csv = rows_to_csv(scan.rows, comment + ": sub-pixel scan, one row per frame");
-    scan_frames = scan.rows.size();
-    truth_doc["scan"] = scan_truth_json(sensor, scan);
-  }
+  if (a.scan) scan_frames = simulate_scan_rows(a, sensor, cfg, comment, truth_doc, scan_csv);
   const std::string truth = truth_doc.dump(2) + "\n";
   const std::filesystem::path dir(a.out);
   std::error_code ec;
@@ -86,8 +164,12 @@ void run(const SimulateArgs& a) {
 void starcal::app::add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   auto* sub = app.add_subcommand("simulate", "Simulate a turntable calibration campaign, a validation set and the truth");
-  sub->add_option("--out", args->out, "output folder (campaign.csv, validation.csv, truth.json)")->required();
-  sub->add_option("--preset", args->preset, "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only, physical")
+  sub->add_option("--out", args->out,
+                  "output folder (campaign.csv, validation.csv, truth.json; thermal preset: campaign_m20c.csv, "
+                  "campaign_p20c.csv, campaign_p60c.csv, ... instead of campaign.csv)")
+      ->required();
+  sub->add_option("--preset", args->preset,
+                  "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "random seed (the output is deterministic given it)")
       ->check(starcal::app::unsigned_integer())
@@ -107,5 +189,20 @@ void starcal::app::add_simulate_command(CLI::App& app) {
   sub->add_option("--scan-frames", args->scan_frames, "frames per scan position")
       ->check(starcal::app::integer_in(1, 10000))
       ->capture_default_str();
+  const std::string range = "whole degrees C in [" + std::to_string(starcal::ground::kMinThermalTemperatureC) +
+                            ", " + std::to_string(starcal::ground::kMaxThermalTemperatureC) + "], at least " +
+                            std::to_string(starcal::ground::kMinPlateauSeparationC) + " C apart";
+  sub->add_option("--temperatures", args->temperatures,
+                  "thermal preset: plateau temperatures, one campaign_<m|p>NNc.csv each (default -20,20,60; " +
+                      range + ")")
+      ->delimiter(',')
+      ->check(starcal::app::integer_in(starcal::ground::kMinThermalTemperatureC,
+                                       starcal::ground::kMaxThermalTemperatureC));
+  sub->add_option("--validation-temperatures", args->validation_temperatures,
+                  "thermal preset: validation temperatures, --validation-points points each, all in validation.csv "
+                  "(default 0,20,40; " + range + ")")
+      ->delimiter(',')
+      ->check(starcal::app::integer_in(starcal::ground::kMinThermalTemperatureC,
+                                       starcal::ground::kMaxThermalTemperatureC));
   sub->callback([args] { run(*args); });
 }

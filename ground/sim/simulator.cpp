@@ -1,7 +1,9 @@
 #include "starcal/ground/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "starcal/ground/core/geometry.hpp"
@@ -75,13 +77,33 @@ DistortionParams paper_distortion() {
 }  // namespace
 
 std::vector<std::string> preset_names() {
-  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical"};
+  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical", "thermal"};
+}
+
+SensorModel sensor_at_temperature(const SensorModel& s, double temperature_c) {
+  if (!s.thermal.enabled) return s;
+  const ThermalLaw& law = s.thermal;
+  const double dt = temperature_c - law.reference_c;
+  SensorModel out = s;
+  out.intrinsics.f_px = s.intrinsics.f_px * (1.0 + law.f_ppm_per_c * 1e-6 * dt);
+  out.intrinsics.x0_px = s.intrinsics.x0_px + law.x0_px_per_c * dt;
+  out.intrinsics.y0_px = s.intrinsics.y0_px + law.y0_px_per_c * dt;
+  out.distortion.k1 = s.distortion.k1 * (1.0 + law.k1_fraction_per_c * dt);
+  out.thermal.enabled = false;
+  return out;
 }
 
 SensorModel preset_sensor(std::string_view preset) {
   SensorModel s = paper_geometry();
   s.distortion = paper_distortion();
   if (preset == "paper" || preset == "faults") return s;
+  if (preset == "thermal") {
+    // The paper preset's sensor at 20 °C, its optics following ThermalLaw's
+    // default coefficients (those of the simulated tracker published with an
+    // independent implementation of temperature-dependent calibration).
+    s.thermal.enabled = true;
+    return s;
+  }
   if (preset == "ideal" || preset == "noise_only") {
     s.distortion = DistortionParams{};
     if (preset == "noise_only") s.distortion.noise_px = 0.05;
@@ -123,7 +145,7 @@ SensorModel preset_sensor(std::string_view preset) {
     return s;
   }
   throw std::invalid_argument("unknown preset '" + std::string(preset) +
-                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical)");
+                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal)");
 }
 
 SimulationConfig preset_config(std::string_view preset) {
@@ -135,6 +157,12 @@ SimulationConfig preset_config(std::string_view preset) {
     c.half_field_deg = 14.5;
   }
   if (preset == "misaligned") c.half_field_deg = 8.0;
+  if (preset == "thermal") {
+    // A thermal-vacuum test: plateaus at the cold end, the reference and the
+    // hot end; validation between them and at the reference.
+    c.plateau_c = {-20, 20, 60};
+    c.validation_c = {0, 20, 40};
+  }
   if (preset == "faults") {
     // One outlier on a core node (spoils the pinhole fit if not clipped),
     // two elsewhere; two missing nodes, one of them on the rim.
@@ -214,24 +242,39 @@ Eigen::Vector2d project_turntable(const SensorModel& s, double az_deg, double el
   return project(s, w, with_pixel_phase_bias);
 }
 
-SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& config) {
+namespace {
+
+void check_config(const SimulationConfig& config) {
   if (config.lattice < 2) throw std::invalid_argument("simulate: lattice must be at least 2");
   if (config.frames < 1) throw std::invalid_argument("simulate: frames must be at least 1");
   if (config.validation_points < 0) throw std::invalid_argument("simulate: negative validation points");
-  SimulatedCampaign out;
-  out.sensor = sensor;
-  out.config = config;
-  Rng rng(config.seed);
+}
+
+void check_on_detector(const SensorModel& sensor, const Eigen::Vector2d& p, double az, double el) {
+  if (!(p.x() >= -0.5 && p.x() < sensor.width_px - 0.5 && p.y() >= -0.5 && p.y() < sensor.height_px - 0.5)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "simulate: star at az %.4f el %.4f deg falls off the detector (%.1f, %.1f)", az,
+                  el, p.x(), p.y());
+    throw std::runtime_error(buf);
+  }
+}
+
+/// The temperature of the rows of one plateau or validation set: nominal plus
+/// a uniform jitter of half-width jitter_c, drawn per row from the set's stream.
+struct RowTemperature {
+  double nominal_c = 0.0;
+  double jitter_c = 0.0;
+};
+
+/// The campaign over the lattice, one row per frame. Without a temperature
+/// the rows are those simulate() always gave (same draws in the same order);
+/// with one, each frame first draws its temperature and is projected by the
+/// sensor at that temperature.
+std::vector<TurntableRow> lattice_rows(const SensorModel& sensor, const SimulationConfig& config, Rng& rng,
+                                       const RowTemperature* temperature) {
+  std::vector<TurntableRow> rows;
   const double noise = sensor.distortion.noise_px;
-  auto check_on_detector = [&](const Eigen::Vector2d& p, double az, double el) {
-    if (!(p.x() >= -0.5 && p.x() < sensor.width_px - 0.5 && p.y() >= -0.5 &&
-          p.y() < sensor.height_px - 0.5)) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "simulate: star at az %.4f el %.4f deg falls off the detector (%.1f, %.1f)",
-                    az, el, p.x(), p.y());
-      throw std::runtime_error(buf);
-    }
-  };
+  const SensorModel nominal = temperature ? sensor_at_temperature(sensor, temperature->nominal_c) : sensor;
   const int n = config.lattice;
   const double h = config.half_field_deg;
   for (int ia = 0; ia < n; ++ia) {
@@ -239,46 +282,152 @@ SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& co
     for (int ie = 0; ie < n; ++ie) {
       const double el = -h + 2.0 * h * ie / (n - 1);
       const int node = ia * n + ie;
-      const Eigen::Vector2d p = project_turntable(sensor, az, el);
-      check_on_detector(p, az, el);
+      const Eigen::Vector2d p = project_turntable(nominal, az, el);
+      check_on_detector(sensor, p, az, el);
       bool missing = false;
       for (int m : config.missing_nodes) missing = missing || (m == node);
       for (int k = 0; k < config.frames; ++k) {
+        Eigen::Vector2d centre = p;
+        double t = std::numeric_limits<double>::quiet_NaN();
+        if (temperature) {
+          t = temperature->nominal_c + rng.uniform(-temperature->jitter_c, temperature->jitter_c);
+          centre = project_turntable(sensor_at_temperature(sensor, t), az, el);
+          check_on_detector(sensor, centre, az, el);
+        }
         // Draw the noise even for missing nodes, so a fault leaves the rest unchanged.
-        Eigen::Vector2d q = p + Eigen::Vector2d(noise * rng.normal(), noise * rng.normal());
+        Eigen::Vector2d q = centre + Eigen::Vector2d(noise * rng.normal(), noise * rng.normal());
         for (const auto& [on, of] : config.outlier_frames) {
           if (on == node && of == k) q += Eigen::Vector2d(config.outlier_px, -0.6 * config.outlier_px);
         }
-        if (!missing) out.campaign.push_back({az, el, q.x(), q.y()});
+        if (!missing) rows.push_back({az, el, q.x(), q.y(), t});
       }
     }
   }
-  // The validation set uses its own stream so that it does not depend on faults.
-  Rng vrng(config.seed ^ 0x5A5A5A5A12345678ull);
+  return rows;
+}
+
+/// config.validation_points random poses, each the mean of `frames` frames,
+/// appended to rows with the true direction in the sensor frame. With a
+/// temperature, each point first draws its temperature (one for its frames).
+void validation_rows(const SensorModel& sensor, const SimulationConfig& config, Rng& vrng,
+                     const RowTemperature* temperature, std::vector<TurntableRow>& rows,
+                     std::vector<Eigen::Vector3d>& true_direction) {
+  const double noise = sensor.distortion.noise_px;
+  const double h = config.half_field_deg;
   const Eigen::Matrix3d A = alignment_matrix(sensor.alignment);
   for (int k = 0; k < config.validation_points; ++k) {
     const double az = vrng.uniform(-h, h);
     const double el = vrng.uniform(-h, h);
+    double t = std::numeric_limits<double>::quiet_NaN();
+    if (temperature) t = temperature->nominal_c + vrng.uniform(-temperature->jitter_c, temperature->jitter_c);
     const Eigen::Vector3d w = A * turntable_direction(az * kDegToRad, el * kDegToRad);
-    const Eigen::Vector2d p = project(sensor, w);
-    check_on_detector(p, az, el);
+    const Eigen::Vector2d p = temperature ? project(sensor_at_temperature(sensor, t), w) : project(sensor, w);
+    check_on_detector(sensor, p, az, el);
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (int f = 0; f < config.frames; ++f) {
       mean += p + Eigen::Vector2d(noise * vrng.normal(), noise * vrng.normal());
     }
     mean /= config.frames;
-    out.validation.push_back({az, el, mean.x(), mean.y()});
-    out.validation_true_direction.push_back(w.normalized());
+    rows.push_back({az, el, mean.x(), mean.y(), t});
+    true_direction.push_back(w.normalized());
+  }
+}
+
+}  // namespace
+
+SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& config) {
+  check_config(config);
+  SimulatedCampaign out;
+  out.sensor = sensor;
+  out.config = config;
+  Rng rng(config.seed);
+  out.campaign = lattice_rows(sensor, config, rng, nullptr);
+  // The validation set uses its own stream so that it does not depend on faults.
+  Rng vrng(config.seed ^ 0x5A5A5A5A12345678ull);
+  validation_rows(sensor, config, vrng, nullptr, out.validation, out.validation_true_direction);
+  return out;
+}
+
+namespace {
+
+/// The random stream of one plateau (kind 1) or validation temperature
+/// (kind 2): the seed mixed with the kind and the temperature (splitmix64's
+/// finaliser), so that each temperature's rows depend on it alone.
+std::uint64_t thermal_stream_seed(std::uint64_t seed, std::uint64_t kind, int temperature_c) {
+  std::uint64_t z = (kind << 32) ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(temperature_c + 1000));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return seed ^ z ^ (z >> 31);
+}
+
+/// The list sorted, after checking its size, range and spacing.
+std::vector<int> checked_temperatures(std::vector<int> list, const char* what) {
+  const std::string name = std::string("simulate: ") + what;
+  if (list.empty()) throw std::invalid_argument(name + ": no temperature");
+  if (list.size() > kMaxThermalTemperatures) {
+    throw std::invalid_argument(name + ": " + std::to_string(list.size()) + " temperatures, at most " +
+                                std::to_string(kMaxThermalTemperatures));
+  }
+  std::sort(list.begin(), list.end());
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    if (list[k] < kMinThermalTemperatureC || list[k] > kMaxThermalTemperatureC) {
+      throw std::invalid_argument(name + ": " + std::to_string(list[k]) + " °C is outside [" +
+                                  std::to_string(kMinThermalTemperatureC) + ", " +
+                                  std::to_string(kMaxThermalTemperatureC) + "] °C");
+    }
+    if (k > 0 && list[k] - list[k - 1] < kMinPlateauSeparationC) {
+      throw std::invalid_argument(name + ": " + std::to_string(list[k - 1]) + " and " + std::to_string(list[k]) +
+                                  " °C are less than " + std::to_string(kMinPlateauSeparationC) +
+                                  " °C apart (they would be one plateau)");
+    }
+  }
+  return list;
+}
+
+}  // namespace
+
+ThermalSimulation simulate_thermal(const SensorModel& sensor, const SimulationConfig& config) {
+  check_config(config);
+  if (!sensor.thermal.enabled) throw std::invalid_argument("simulate: the sensor has no thermal law");
+  const double jitter = config.temperature_jitter_c;
+  if (!(jitter >= 0.0 && jitter <= kMaxTemperatureJitterC)) {
+    throw std::invalid_argument("simulate: the temperature jitter must be in [0, 1] °C");
+  }
+  ThermalSimulation out;
+  out.sensor = sensor;
+  out.config = config;
+  out.plateau_c = checked_temperatures(config.plateau_c, "plateau temperatures");
+  out.validation_c = checked_temperatures(config.validation_c, "validation temperatures");
+  for (int t : out.plateau_c) {
+    Rng rng(thermal_stream_seed(config.seed, 1, t));
+    const RowTemperature rt{static_cast<double>(t), jitter};
+    out.plateaus.push_back(lattice_rows(sensor, config, rng, &rt));
+  }
+  for (int t : out.validation_c) {
+    Rng vrng(thermal_stream_seed(config.seed, 2, t));
+    const RowTemperature rt{static_cast<double>(t), jitter};
+    validation_rows(sensor, config, vrng, &rt, out.validation, out.validation_true_direction);
+    out.validation_nominal_c.resize(out.validation.size(), t);
   }
   return out;
 }
 
-nlohmann::json truth_json(const SimulatedCampaign& sim) {
-  const SensorModel& s = sim.sensor;
+std::string thermal_campaign_file_name(int temperature_c) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "campaign_%c%02dc.csv", temperature_c < 0 ? 'm' : 'p',
+                temperature_c < 0 ? -temperature_c : temperature_c);
+  return buf;
+}
+
+namespace {
+
+/// The truth of the sensor and the campaign settings (every key of
+/// truth_json but the validation rows).
+nlohmann::json sensor_truth(const SensorModel& s, const SimulationConfig& c) {
   const DistortionParams& d = s.distortion;
   nlohmann::json j;
-  j["preset"] = sim.config.preset;
-  j["seed"] = sim.config.seed;
+  j["preset"] = c.preset;
+  j["seed"] = c.seed;
   j["detector"] = {{"width_px", s.width_px}, {"height_px", s.height_px}, {"pitch_mm", s.pitch_mm}};
   j["intrinsics"] = {{"f_px", s.intrinsics.f_px},
                      {"x0_px", s.intrinsics.x0_px},
@@ -302,7 +451,6 @@ nlohmann::json truth_json(const SimulatedCampaign& sim) {
                 {"sigma_axis_px", s.psf.sigma_axis_px}, {"sigma_corner_px", s.psf.sigma_corner_px},
                 {"window_px", s.psf.window_px}};
   }
-  const auto& c = sim.config;
   nlohmann::json faults = {{"outlier_px", c.outlier_px}};
   faults["outlier_frames"] = nlohmann::json::array();
   for (const auto& [node, frame] : c.outlier_frames) {
@@ -314,11 +462,83 @@ nlohmann::json truth_json(const SimulatedCampaign& sim) {
   }
   j["campaign"] = {{"lattice", c.lattice}, {"half_field_deg", c.half_field_deg}, {"frames", c.frames},
                    {"validation_points", c.validation_points}, {"faults", faults}};
+  return j;
+}
+
+nlohmann::json thermal_law_json(const ThermalLaw& law) {
+  return {{"reference_c", law.reference_c},
+          {"f_ppm_per_c", law.f_ppm_per_c},
+          {"x0_px_per_c", law.x0_px_per_c},
+          {"y0_px_per_c", law.y0_px_per_c},
+          {"k1_fraction_per_c", law.k1_fraction_per_c},
+          {"model", "dT = T - reference_c; f(T) = f (1 + 1e-6 f_ppm_per_c dT); x0(T) = x0 + x0_px_per_c dT; "
+                    "y0(T) = y0 + y0_px_per_c dT; k1(T) = k1 (1 + k1_fraction_per_c dT), with f, x0, y0, k1 the "
+                    "values at reference_c (intrinsics, distortion); every other parameter is the same at every "
+                    "temperature"}};
+}
+
+/// The optics at one temperature, as the truth lists them.
+nlohmann::json optics_at(const SensorModel& sensor, int temperature_c) {
+  const SensorModel at = sensor_at_temperature(sensor, temperature_c);
+  return {{"temperature_c", temperature_c}, {"f_px", at.intrinsics.f_px}, {"x0_px", at.intrinsics.x0_px},
+          {"y0_px", at.intrinsics.y0_px}, {"k1", at.distortion.k1}};
+}
+
+}  // namespace
+
+nlohmann::json truth_json(const SimulatedCampaign& sim) {
+  nlohmann::json j = sensor_truth(sim.sensor, sim.config);
+  if (sim.sensor.thermal.enabled) {
+    j["thermal"] = {{"law", thermal_law_json(sim.sensor.thermal)},
+                    {"note", "every row at the reference temperature"}};
+  }
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < sim.validation.size(); ++k) {
     const auto& w = sim.validation_true_direction[k];
     rows.push_back({{"row", k}, {"azimuth_deg", sim.validation[k].azimuth_deg},
                     {"elevation_deg", sim.validation[k].elevation_deg},
+                    {"direction", {w.x(), w.y(), w.z()}}});
+  }
+  j["validation_true_direction"] = rows;
+  return j;
+}
+
+nlohmann::json thermal_truth_json(const ThermalSimulation& sim) {
+  nlohmann::json j = sensor_truth(sim.sensor, sim.config);
+  nlohmann::json plateaus = nlohmann::json::array();
+  for (std::size_t k = 0; k < sim.plateau_c.size(); ++k) {
+    nlohmann::json p = optics_at(sim.sensor, sim.plateau_c[k]);
+    p["file"] = thermal_campaign_file_name(sim.plateau_c[k]);
+    p["rows"] = sim.plateaus[k].size();
+    plateaus.push_back(p);
+  }
+  nlohmann::json validation = nlohmann::json::array();
+  std::size_t first = 0;
+  for (int t : sim.validation_c) {
+    std::size_t n = 0;
+    while (first + n < sim.validation_nominal_c.size() && sim.validation_nominal_c[first + n] == t) ++n;
+    nlohmann::json v = optics_at(sim.sensor, t);
+    v["file"] = "validation.csv";
+    v["first_row"] = first;
+    v["rows"] = n;
+    validation.push_back(v);
+    first += n;
+  }
+  j["thermal"] = {{"law", thermal_law_json(sim.sensor.thermal)},
+                  {"jitter_c", sim.config.temperature_jitter_c},
+                  {"row_temperature", "each row's temperature_c is its nominal temperature plus a uniform jitter in "
+                                      "[-jitter_c, +jitter_c]; its centroid is that of the sensor at exactly "
+                                      "that temperature (a validation point: one temperature for its frames)"},
+                  {"alignment", "the same at every temperature (one mounting for the whole thermal cycle)"},
+                  {"plateaus", plateaus},
+                  {"validation", validation}};
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < sim.validation.size(); ++k) {
+    const auto& w = sim.validation_true_direction[k];
+    rows.push_back({{"row", k}, {"azimuth_deg", sim.validation[k].azimuth_deg},
+                    {"elevation_deg", sim.validation[k].elevation_deg},
+                    {"temperature_c", sim.validation[k].temperature_c},
+                    {"nominal_temperature_c", sim.validation_nominal_c[k]},
                     {"direction", {w.x(), w.y(), w.z()}}});
   }
   j["validation_true_direction"] = rows;

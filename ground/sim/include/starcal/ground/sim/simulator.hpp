@@ -1,8 +1,9 @@
 // A simulated star tracker on a two-axis turntable: the sensor's pinhole and
 // alignment (the paper's eqs. 1-4), a distortion field that is NOT axisymmetric, the
 // centroider's pixel-phase bias (S-curve, named in the paper's conclusion) and
-// per-frame noise. Used by `starcal simulate`, `demo`, the tests and (later)
-// the sky-test simulator, which reuses project().
+// per-frame noise; and, for thermal-vacuum campaigns, optics that follow the
+// sensor temperature (ThermalLaw). Used by `starcal simulate`, `demo`, the
+// tests and the sky-test simulator, which reuses project().
 #pragma once
 
 #include <cstdint>
@@ -58,8 +59,30 @@ struct SampledPsf {
   int window_px = 3;  ///< odd
 };
 
+/// How the optics follow the sensor temperature T (preset "thermal"): the
+/// lens barrel and mount lengthen the focal length, move the principal point
+/// and change the radial distortion. With dT = T - reference_c:
+///   f(T)  = f  · (1 + f_ppm_per_c · 1e-6 · dT)
+///   x0(T) = x0 + x0_px_per_c · dT,   y0(T) = y0 + y0_px_per_c · dT
+///   k1(T) = k1 · (1 + k1_fraction_per_c · dT)
+/// where f, x0, y0, k1 are the sensor's (its values at reference_c). The
+/// rest (k2, decentering, tilt, bumps, S-curve or PSF, noise, alignment) does
+/// not change: the tracker stays on one mount through the thermal cycle.
+/// The default coefficients are those of the simulated tracker published
+/// with an independent implementation of temperature-dependent calibration.
+struct ThermalLaw {
+  bool enabled = false;
+  double reference_c = 20.0;
+  double f_ppm_per_c = 25.0;
+  double x0_px_per_c = 0.04;
+  double y0_px_per_c = -0.03;
+  double k1_fraction_per_c = 0.004;
+};
+
 /// The sensor: detector, pinhole (pixels; pixel centres at integers, origin at
-/// the top-left pixel's centre, detector centre at (w-1)/2), alignment, distortion.
+/// the top-left pixel's centre, detector centre at (w-1)/2), alignment,
+/// distortion, and (when enabled) how the optics follow the temperature; the
+/// intrinsics and distortion are then those at thermal.reference_c.
 struct SensorModel {
   int width_px = 1024;
   int height_px = 1024;
@@ -68,7 +91,13 @@ struct SensorModel {
   Alignment alignment;
   DistortionParams distortion;
   SampledPsf psf;
+  ThermalLaw thermal;
 };
+
+/// The sensor as it is at `temperature_c` (ThermalLaw applied; the result's
+/// law is disabled, since its optics are those of one temperature). A sensor
+/// without a law is the same at every temperature and is returned as it is.
+SensorModel sensor_at_temperature(const SensorModel& s, double temperature_c);
 
 /// PSF sigma (pixels) of a sampled-PSF sensor at a true image point.
 double psf_sigma_px(const SensorModel& s, const Eigen::Vector2d& true_px);
@@ -103,6 +132,13 @@ struct SimulationConfig {
   std::vector<std::pair<int, int>> outlier_frames;
   double outlier_px = 5.0;
   std::vector<int> missing_nodes;
+  /// Thermal campaigns (simulate_thermal): plateau and validation
+  /// temperatures, whole °C, and the half-width of the uniform jitter of
+  /// each row's temperature about its nominal one (a chamber holds a
+  /// plateau to a few tenths of a degree).
+  std::vector<int> plateau_c;
+  std::vector<int> validation_c;
+  double temperature_jitter_c = 0.3;
 };
 
 /// Everything a simulation produced.
@@ -116,8 +152,12 @@ struct SimulatedCampaign {
 
 /// The named presets: "paper" (default), "wide30", "faults", "misaligned",
 /// "ideal" / "noise_only" (paper geometry without distortion and S-curve;
-/// without or with noise) for tests, and "physical" (paper optics and noise,
-/// the centroid from a sampled PSF, SampledPsf, instead of the sine S-curve). Throws std::invalid_argument on an unknown name.
+/// without or with noise) for tests, "physical" (paper optics and noise,
+/// the centroid from a sampled PSF, SampledPsf, instead of the sine S-curve),
+/// and "thermal" (the paper preset's sensor at 20 °C with the default
+/// ThermalLaw; simulate_thermal() writes its plateau campaigns; simulate()
+/// gives the sensor at its reference temperature). Throws
+/// std::invalid_argument on an unknown name.
 SensorModel preset_sensor(std::string_view preset);
 SimulationConfig preset_config(std::string_view preset);
 std::vector<std::string> preset_names();
@@ -125,6 +165,56 @@ std::vector<std::string> preset_names();
 /// Runs the simulation, deterministic given config.seed. Throws if a centroid
 /// falls off the detector.
 SimulatedCampaign simulate(const SensorModel& sensor, const SimulationConfig& config);
+
+/// Temperatures of a thermal campaign: at most this many in each list, each
+/// in [kMinThermalTemperatureC, kMaxThermalTemperatureC], two of one list at
+/// least kMinPlateauSeparationC apart (the fitter groups rows into plateaus
+/// that far apart), and the row jitter at most kMaxTemperatureJitterC (a
+/// plateau's rows then span at most 2 °C, the spread the fitter accepts).
+inline constexpr std::size_t kMaxThermalTemperatures = 16;
+inline constexpr int kMinThermalTemperatureC = -100;
+inline constexpr int kMaxThermalTemperatureC = 150;
+inline constexpr int kMinPlateauSeparationC = 5;
+inline constexpr double kMaxTemperatureJitterC = 1.0;
+
+/// A thermal-vacuum campaign: one turntable campaign per plateau
+/// temperature (config.plateau_c, the lattice, frames and faults of config)
+/// and config.validation_points validation points at each validation
+/// temperature. Every row carries its temperature (nominal + uniform jitter
+/// in ±config.temperature_jitter_c) and its centroid is that of the sensor
+/// at exactly that temperature. Each plateau and each validation
+/// temperature has its own random stream, chosen by the seed and the
+/// temperature, so adding a temperature leaves the others' rows unchanged.
+struct ThermalSimulation {
+  SensorModel sensor;  ///< at its reference temperature, with its law
+  SimulationConfig config;
+  std::vector<int> plateau_c;                       ///< ascending
+  std::vector<std::vector<TurntableRow>> plateaus;  ///< [plateau] one row per frame
+  std::vector<int> validation_c;                    ///< ascending
+  /// Every validation temperature in turn (ascending), validation_points rows
+  /// each, one per point (mean of `frames` frames at one temperature).
+  std::vector<TurntableRow> validation;
+  std::vector<int> validation_nominal_c;                   ///< per validation row
+  std::vector<Eigen::Vector3d> validation_true_direction;  ///< per validation row, sensor frame, unit
+};
+
+/// Runs the thermal campaign, deterministic given config.seed. Throws
+/// std::invalid_argument when the sensor has no thermal law or the
+/// temperatures or the jitter break the limits above (saying which), and
+/// std::runtime_error if a centroid falls off the detector.
+ThermalSimulation simulate_thermal(const SensorModel& sensor, const SimulationConfig& config);
+
+/// The file of the campaign at one plateau: "campaign_" + 'm' (below zero)
+/// or 'p' + at least two digits of |T| + "c.csv": campaign_m20c.csv,
+/// campaign_p00c.csv, campaign_p60c.csv, campaign_p100c.csv.
+std::string thermal_campaign_file_name(int temperature_c);
+
+/// The truth of a thermal simulation: truth_json's keys for the sensor at
+/// its reference temperature, plus "thermal" (the law, the jitter, and f, x0,
+/// y0, k1 at every plateau and validation temperature, with the files and
+/// row counts), and the validation rows' temperatures beside their true
+/// directions.
+nlohmann::json thermal_truth_json(const ThermalSimulation& sim);
 
 /// A sub-pixel turntable scan (for the S-curve compensation): at each site
 /// the turntable steps the star by about step_px on each axis, steps × steps
