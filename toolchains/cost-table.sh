@@ -78,13 +78,5 @@ done
 
 mkdir -p "$root"
 cp "$tmp/table" "$root/target-cost.md"
-if [ -f "$readme" ] && grep -q '<!-- target-cost:begin -->' "$readme" && grep -q '<!-- target-cost:end -->' "$readme"; then
-  awk -v tf="$tmp/table" '
-    /<!-- target-cost:begin -->/ { print; while ((getline l < tf) > 0) print l; skip = 1; next }
-    /<!-- target-cost:end -->/ { skip = 0 }
-    !skip { print }' "$readme" > "$tmp/readme"
-  if ! cmp -s "$tmp/readme" "$readme"; then cp "$tmp/readme" "$readme"; fi
-  echo "cost-table: README.md updated; copy in $root/target-cost.md"
-else
-  cat "$tmp/table"
-fi
+. "$here/readme-section.sh"
+replace_readme_section target-cost "$tmp/table" "$readme" "cost-table (copy in $root/target-cost.md)"

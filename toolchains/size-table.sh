@@ -103,14 +103,5 @@ if [ -n "$check" ]; then
   exit 1
 fi
 cp "$tmp/table" "$out"
-if [ -f "$readme" ] && grep -q '<!-- size-table:begin -->' "$readme" && grep -q '<!-- size-table:end -->' "$readme"; then
-  awk -v tf="$tmp/table" '
-    /<!-- size-table:begin -->/ { print; while ((getline l < tf) > 0) print l; skip = 1; next }
-    /<!-- size-table:end -->/ { skip = 0 }
-    !skip { print }' "$readme" > "$tmp/readme"
-  if ! cmp -s "$tmp/readme" "$readme"; then cp "$tmp/readme" "$readme"; fi
-  echo "size-table: README.md updated ($rows rows); copy in $out"
-else
-  cat "$tmp/table"
-  echo "size-table: README.md has no size-table markers; table written to $out"
-fi
+. "$here/readme-section.sh"
+replace_readme_section size-table "$tmp/table" "$readme" "size-table ($rows rows, copy in $out)"
