@@ -48,7 +48,11 @@ constexpr std::size_t direct_members() {
   }
 }
 
-/// A for_each_member visitor that records each member's extent at capacity.
+template <typename Object>
+std::string list_mismatch(const Object& o);
+
+/// A for_each_member visitor that records each member's extent at capacity,
+/// and checks the list of each member that is a struct in turn.
 struct Extent {
   std::size_t offset, size, align;
 };
@@ -56,6 +60,7 @@ struct LayoutProbe {
   const unsigned char* base;
   std::vector<Extent> seen;
   bool used_within_capacity = true;
+  std::string nested;  // what is wrong in a struct member's own list
   template <typename T>
   void operator()(const T* first, std::size_t used, std::size_t capacity) {
     used_within_capacity = used_within_capacity && used <= capacity;
@@ -64,6 +69,10 @@ struct LayoutProbe {
   template <typename T>
   void operator()(const T& member) {
     seen.push_back({offset_of(&member), sizeof(T), alignof(T)});
+    if constexpr (!std::is_arithmetic<T>::value && !std::is_enum<T>::value) {
+      const std::string m = list_mismatch(member);
+      if (!m.empty() && nested.empty()) nested = "in member " + std::to_string(seen.size() - 1) + ": " + m;
+    }
   }
   std::size_t offset_of(const void* p) const {
     return static_cast<std::size_t>(static_cast<const unsigned char*>(p) - base);
@@ -73,8 +82,9 @@ struct LayoutProbe {
 /// Empty when `o`'s list covers it exactly; otherwise what is wrong.
 template <typename Object>
 std::string list_mismatch(const Object& o) {
-  LayoutProbe p{reinterpret_cast<const unsigned char*>(&o), {}, true};
+  LayoutProbe p{reinterpret_cast<const unsigned char*>(&o), {}, true, {}};
   for_each_member(o, p);
+  if (!p.nested.empty()) return p.nested;
   const std::size_t declared = direct_members<Object>();
   if (p.seen.size() != declared) {
     return std::to_string(p.seen.size()) + " members listed, " + std::to_string(declared) + " declared";
@@ -101,9 +111,7 @@ std::string list_mismatch(const Object& o) {
 template <typename Table>
 void expect_table_listed(const char* what) {
   static Table t;  // large: static storage
-  EXPECT_EQ(list_mismatch(t), "") << what;
-  EXPECT_EQ(list_mismatch(t.info), "") << what;
-  EXPECT_EQ(list_mismatch(t.scurve), "") << what;
+  EXPECT_EQ(list_mismatch(t), "") << what;  // and the lists of its struct members
 }
 
 }  // namespace
@@ -115,12 +123,12 @@ TEST(TableMembers, EveryMemberOfEveryTableIsListedInDeclarationOrder) {
   expect_table_listed<sf::CoefficientTable<float, 12, 9>>("float 12x9");
   expect_table_listed<sf::CoefficientTable<sf::FixedPx, 2, 2>>("fixed 2x2");
   expect_table_listed<sf::CoefficientTable<sf::FixedPx, 12, 9>>("fixed 12x9");
-  EXPECT_EQ(list_mismatch(sf::ScaledMul{}), "");
 }
 
 // The check itself: a struct with one member left out of its list, once
 // where it leaves a gap and once where it hides in padding (only the member
-// count sees that one), and a list out of order.
+// count sees that one), the latter inside a struct member, and a list out
+// of order.
 namespace probe {
 struct Gap {
   std::int32_t a = 0;
@@ -162,12 +170,22 @@ void for_each_member(const Listed& s, V&& v) {
   v(s.b, 1u, 2u);
   v(s.c);
 }
+struct HoldsInPadding {
+  std::int32_t a = 0;
+  InPadding inner{};
+};
+template <typename V>
+void for_each_member(const HoldsInPadding& s, V&& v) {
+  v(s.a);
+  v(s.inner);
+}
 }  // namespace probe
 
 TEST(TableMembers, TheCheckSeesAMemberLeftOutOfItsList) {
   EXPECT_NE(list_mismatch(probe::Gap{}), "");
   EXPECT_NE(list_mismatch(probe::InPadding{}), "");
   EXPECT_NE(list_mismatch(probe::Swapped{}), "");
+  EXPECT_NE(list_mismatch(probe::HoldsInPadding{}), "");  // found in the member's own list
   EXPECT_EQ(list_mismatch(probe::Listed{}), "");
 }
 
