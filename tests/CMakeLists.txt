@@ -99,6 +99,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_sky_pipeline.cpp
     ground/test_svg_plot.cpp
     ground/test_table_writer.cpp
+    ground/test_thermal_fit.cpp
     ground/test_user_outputs.cpp
     ground/test_zone_model.cpp)
   add_executable(starcal_ground_tests ${STARCAL_GROUND_TEST_SOURCES})

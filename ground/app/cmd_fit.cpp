@@ -1,4 +1,4 @@
-// starcal fit CAMPAIGN.csv [--validation V.csv] --table OUT.bin --report OUT.json
+// starcal fit CAMPAIGN.csv [CAMPAIGN.csv ...] [--validation V.csv] --table OUT.bin --report OUT.json
 //   [--scalar f64|f32|fixed] [--core-deg D] [--stars N] [--plots DIR]
 // The paper's calibration end to end: see starcal/ground/fit/fit_command.hpp.
 #include <iostream>
@@ -14,7 +14,8 @@
 namespace {
 
 struct FitArgs {
-  std::string campaign, validation, table, report, plots, scalar = "f64", scurve_scan;
+  std::vector<std::string> campaigns;
+  std::string validation, table, report, plots, scalar = "f64", scurve_scan;
   double core_deg = 3.0;
   int stars = 18;
   int width = 1024, height = 1024;
@@ -43,8 +44,11 @@ std::vector<std::string> split_methods(const std::string& list) {
 void starcal::app::add_fit_command(CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
   auto* sub = app.add_subcommand("fit", "Fit a turntable campaign: alignment, pinhole, polynomial, zone mesh; write table, report, plots");
-  sub->add_option("campaign", a->campaign, "campaign CSV (azimuth_deg,elevation_deg,x_px,y_px; one row per frame)")->required();
-  sub->add_option("--validation", a->validation, "validation CSV (same columns); without it: cross-validation (leave one node out; 10 folds for radial and the neural net), pessimistic for zone division");
+  sub->add_option("campaign", a->campaigns,
+                  "campaign CSV(s) (azimuth_deg,elevation_deg,x_px,y_px; one row per frame; optional temperature_c, degC: "
+                  "rows of two or more temperature plateaus fit the temperature model)")
+      ->required();
+  sub->add_option("--validation", a->validation, "validation CSV (same columns; with temperature_c for a temperature model); without it: cross-validation (leave one node out; 10 folds for radial and the neural net), pessimistic for zone division");
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--scurve-scan", a->scurve_scan,
                   "sub-pixel scan CSV (same columns): fit the pixel-phase (S-curve) bias, remove it from every centroid "
@@ -73,7 +77,8 @@ void starcal::app::add_fit_command(CLI::App& app) {
                   "its figures are methods.opencv14 of the report");
   sub->callback([a] {
     starcal::ground::FitCommandOptions o;
-    o.campaign = a->campaign;
+    for (const auto& c : a->campaigns) o.campaigns.emplace_back(c);
+    o.campaign = o.campaigns.front();
     o.validation = a->validation;
     o.table = a->table;
     o.report = a->report;

@@ -8,4 +8,5 @@ starcal_ground_library(core
     interior_orientation.cpp
     residual_field.cpp
     scurve_scan.cpp
+    thermal_plateaus.cpp
   DEPS starcal_ground_io starcal::common Eigen3::Eigen)

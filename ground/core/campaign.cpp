@@ -70,22 +70,6 @@ double median(std::vector<double> v) {
   return 0.5 * lo + 0.5 * hi;
 }
 
-/// Checks the turntable angles of every row and wraps them into (−180, 180].
-void wrap_angles(std::vector<TurntableRow>& rows, std::span<const std::size_t> lines, std::string_view source) {
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const std::pair<double*, const char*> angles[] = {{&rows[k].azimuth_deg, "azimuth_deg"},
-                                                      {&rows[k].elevation_deg, "elevation_deg"}};
-    for (const auto& [value, column] : angles) {
-      if (!(*value >= kMinAngleDeg && *value <= kMaxAngleDeg)) {
-        fail(source, lines[k],
-             std::string("column '") + column + "': " + fmt(*value) + " deg is out of range: turntable angles are read in [" +
-                 fmt(kMinAngleDeg) + ", " + fmt(kMaxAngleDeg) + "] deg");
-      }
-      *value = wrap_angle_deg(*value);
-    }
-  }
-}
-
 }  // namespace
 
 double wrap_angle_deg(double a) {
@@ -114,6 +98,21 @@ double wrap_angle_deg(double a) {
   }
   if (w <= -180.0) w = 180.0;  // the decimal reached the open end of the interval
   return w == 0.0 ? 0.0 : w;   // no negative zero
+}
+
+void wrap_turntable_angles(std::vector<TurntableRow>& rows, std::span<const std::size_t> lines, std::string_view source) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::pair<double*, const char*> angles[] = {{&rows[k].azimuth_deg, "azimuth_deg"},
+                                                      {&rows[k].elevation_deg, "elevation_deg"}};
+    for (const auto& [value, column] : angles) {
+      if (!(*value >= kMinAngleDeg && *value <= kMaxAngleDeg)) {
+        fail(source, lines[k],
+             std::string("column '") + column + "': " + fmt(*value) + " deg is out of range: turntable angles are read in [" +
+                 fmt(kMinAngleDeg) + ", " + fmt(kMaxAngleDeg) + "] deg");
+      }
+      *value = wrap_angle_deg(*value);
+    }
+  }
 }
 
 std::size_t Campaign::present_count() const {
@@ -314,7 +313,7 @@ Campaign read_campaign_csv(const std::filesystem::path& path, const CampaignOpti
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
   read_turntable_rows(path, rows, lines);
-  wrap_angles(rows, lines, path.string());
+  wrap_turntable_angles(rows, lines, path.string());
   return build_campaign(rows, lines, path.string(), options);
 }
 
@@ -324,7 +323,7 @@ Campaign parse_campaign_csv_text(std::string_view text, std::string_view name, c
   for (std::size_t r = 0; r < csv.rows(); ++r) {
     rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
   }
-  wrap_angles(rows, csv.line_numbers, name);
+  wrap_turntable_angles(rows, csv.line_numbers, name);
   return build_campaign(rows, csv.line_numbers, name, options);
 }
 
@@ -368,7 +367,7 @@ std::vector<TurntablePoint> read_validation_csv(const std::filesystem::path& pat
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
   read_turntable_rows(path, rows, lines);
-  wrap_angles(rows, lines, path.string());
+  wrap_turntable_angles(rows, lines, path.string());
   return group_points(rows, lines, tol);
 }
 

@@ -8,5 +8,7 @@ starcal_ground_library(fit
     fit_report.cpp
     scurve_fit.cpp
     scurve_report.cpp
+    thermal_fit.cpp
+    thermal_report.cpp
   DEPS starcal_ground_table starcal_ground_models starcal_ground_core starcal_ground_io
        Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #include "starcal/ground/fit/fit_command.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 #include <system_error>
 
@@ -7,6 +8,7 @@
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/models/opencv_camera.hpp"
 #include "starcal/ground/fit/scurve_report.hpp"
+#include "starcal/ground/fit/thermal_report.hpp"
 #include "starcal/ground/table/table_writer.hpp"
 #include "starcal/ground/table/table_report.hpp"
 
@@ -27,6 +29,35 @@ common::ScalarKind scalar_kind(const std::string& s) {
   return *kind;
 }
 
+std::string temperatures_text(const std::vector<Plateau>& plateaus) {
+  std::string s;
+  for (const auto& p : plateaus) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", p.temperature_c);
+    s += (s.empty() ? "" : ", ") + std::string(b);
+  }
+  return s + " degC";
+}
+
+/// What a temperature model needs beyond one plateau's fit.
+void check_thermal_inputs(const FitCommandOptions& o, const std::vector<Plateau>& plateaus,
+                          const TemperatureValidation& validation) {
+  const std::string what = std::to_string(plateaus.size()) + " temperature plateaus (" + temperatures_text(plateaus) + ")";
+  if (o.validation.empty()) {
+    throw std::runtime_error(plateaus.front().source() + ": " + what +
+                             ": a temperature model needs --validation with a temperature_c column (its figures are "
+                             "taken at each validation point's own temperature)");
+  }
+  if (!validation.has_temperature) {
+    throw std::runtime_error(o.validation.string() + ": no temperature_c column, but the campaign has " + what +
+                             ": each validation point is evaluated at its own temperature");
+  }
+  if (!o.scurve_scan.empty()) {
+    throw std::runtime_error(o.scurve_scan.string() + ": --scurve-scan with " + what +
+                             " is not supported: the S-curve is fitted on one plateau's campaign");
+  }
+}
+
 }  // namespace
 
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
@@ -35,19 +66,35 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   // Before reading anything: no output may be an input or another output,
   // or exist as anything but a regular file (the plot files are checked
   // again with the rest once their names are known, still before writing).
-  std::vector<FileRole> inputs{{o.campaign, "campaign"}};
+  const std::vector<std::filesystem::path> campaign_files =
+      o.campaigns.empty() ? std::vector<std::filesystem::path>{o.campaign} : o.campaigns;
+  std::vector<FileRole> inputs;
+  for (const auto& c : campaign_files) inputs.push_back({c, "campaign"});
   if (!o.validation.empty()) inputs.push_back({o.validation, "validation set"});
   if (!o.scurve_scan.empty()) inputs.push_back({o.scurve_scan, "sub-pixel scan"});
   std::vector<FileRole> outputs{{o.table, "table"}, {o.report, "report"}};
   if (!o.export_opencv.empty()) outputs.push_back({o.export_opencv, "OpenCV camera file"});
   check_output_paths(inputs, outputs);
   FitCommandResult r;
-  const Campaign campaign = read_campaign_csv(o.campaign, o.campaign_options);
-  std::vector<TurntablePoint> validation;
-  if (!o.validation.empty()) validation = read_validation_csv(o.validation, o.campaign_options.angle_tolerance_deg);
+  std::vector<TemperatureRows> files;
+  for (const auto& c : campaign_files) files.push_back(read_temperature_rows(c));
+  const std::vector<Plateau> plateaus = group_plateaus(files);
   FitOptions fo = o.fit;
   fo.opencv14 = fo.opencv14 || !o.export_opencv.empty();
-  r.fit = fit_calibration(campaign, o.validation.empty() ? nullptr : &validation, fo);
+  // One plateau (or no temperature at all): the paper's calibration, as before.
+  const Campaign campaign = plateaus.size() == 1 ? build_campaign(plateaus[0].rows, plateaus[0].lines,
+                                                                  plateaus[0].source(), o.campaign_options)
+                                                 : Campaign{};
+  TemperatureValidation validation;
+  if (!o.validation.empty()) validation = read_temperature_validation(o.validation, o.campaign_options.angle_tolerance_deg);
+  if (plateaus.size() == 1) {
+    r.fit = fit_calibration(campaign, o.validation.empty() ? nullptr : &validation.points, fo);
+  } else {
+    check_thermal_inputs(o, plateaus, validation);
+    r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options);
+    r.fit = std::move(r.thermal->reference_fit);
+    r.fit.methods.push_back(r.thermal->zone_thermal);
+  }
   std::string opencv_yaml;
   if (!o.export_opencv.empty()) {
     const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"));
@@ -56,18 +103,18 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   }
   if (!o.scurve_scan.empty()) {
     const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
-    r.scurve = compensate_scurve(campaign, scan, o.validation.empty() ? nullptr : &validation, fo);
+    r.scurve = compensate_scurve(campaign, scan, o.validation.empty() ? nullptr : &validation.points, fo);
     r.fit.methods.push_back(r.scurve->zone_scurve);
   }
   std::vector<std::uint8_t> table;
   try {
-    table = pack_table(r.scurve ? r.scurve->corrected.model : r.fit.model, kind);
+    table = pack_table(r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model, kind);
   } catch (const std::exception& e) {
-    throw std::runtime_error(o.campaign.string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
+    throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
   const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
   ReportContext ctx;
-  ctx.campaign_path = o.campaign.string();
+  for (const auto& c : campaign_files) ctx.campaign_path += (ctx.campaign_path.empty() ? "" : ", ") + c.string();
   ctx.validation_path = o.validation.string();
   ctx.table_path = o.table.string();
   ctx.scalar = o.scalar;
@@ -76,16 +123,18 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   ctx.opencv_path = o.export_opencv.string();
   ctx.command_line = o.command_line;
   ctx.table_data = table;
-  ctx.inputs.push_back(input_file_facts(o.campaign));
+  for (const auto& c : campaign_files) ctx.inputs.push_back(input_file_facts(c));
   if (!o.validation.empty()) ctx.inputs.push_back(input_file_facts(o.validation));
   if (!o.scurve_scan.empty()) ctx.inputs.push_back(input_file_facts(o.scurve_scan));
   r.report = fit_report_json(r.fit, ctx);
   if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
+  if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
+  if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
   for (const auto& target : outputs) {

@@ -42,6 +42,24 @@ std::string quoted_excerpt(std::string_view s) {
   return "'" + out + "'";
 }
 
+/// The header's fields: the first line that is not blank or a comment.
+std::vector<std::string_view> header_fields_of(std::string_view text) {
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
+    text.remove_prefix(3);
+  }
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    const std::string_view t = trim(text.substr(pos, nl - pos));
+    pos = nl + 1;
+    if (t.empty() || t.front() == '#') continue;
+    return split_fields(t);
+  }
+  return {};
+}
+
 }  // namespace
 
 bool parse_finite_double(std::string_view field, double& out) {
@@ -128,6 +146,26 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
   if (!have_header) fail(name, line_no == 0 ? 1 : line_no, "empty file: no header row");
   if (out.line_numbers.empty()) fail(name, line_no, "no data rows after the header");
   return out;
+}
+
+CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
+                                 std::span<const std::string_view> required,
+                                 std::span<const std::string_view> optional, std::vector<bool>& present) {
+  const std::vector<std::string_view> header = header_fields_of(text);
+  std::vector<std::string_view> wanted(required.begin(), required.end());
+  present.assign(optional.size(), false);
+  for (std::size_t k = 0; k < optional.size(); ++k) {
+    for (const auto& field : header) present[k] = present[k] || field == optional[k];
+    if (present[k]) wanted.push_back(optional[k]);
+  }
+  return read_numeric_csv_text(text, name, wanted);
+}
+
+CsvColumns read_numeric_csv(const std::filesystem::path& path, std::span<const std::string_view> required,
+                            std::span<const std::string_view> optional, std::vector<bool>& present) {
+  const std::string text = read_input_file(
+      path, {kMaxCsvBytes, kMaxCsvLineBytes, "CSV file", "the largest CSV file read (about 25 million rows)"});
+  return read_numeric_csv_text(text, path.string(), required, optional, present);
 }
 
 CsvColumns read_numeric_csv(const std::filesystem::path& path,

@@ -74,6 +74,10 @@ inline constexpr double kMaxAngleDeg = 720.0;
 /// same campaign written a turn away give the same table, byte for byte.
 double wrap_angle_deg(double a);
 
+/// Checks the turntable angles of every row (in [kMinAngleDeg, kMaxAngleDeg],
+/// else "SOURCE:LINE: reason") and wraps them (wrap_angle_deg).
+void wrap_turntable_angles(std::vector<TurntableRow>& rows, std::span<const std::size_t> lines, std::string_view source);
+
 /// Builds the campaign from frames. Errors ("SOURCE:LINE: reason"): fewer than
 /// 3 distinct azimuths or elevations (no lattice), a point off the lattice (an
 /// azimuth or elevation used by fewer than half of the other axis' values),

@@ -15,11 +15,16 @@
 
 #include "starcal/ground/fit/calibration_fit.hpp"
 #include "starcal/ground/fit/scurve_fit.hpp"
+#include "starcal/ground/fit/thermal_fit.hpp"
 
 namespace starcal::ground {
 
 struct FitCommandOptions {
-  std::filesystem::path campaign;
+  std::filesystem::path campaign;  ///< one campaign file (used when `campaigns` is empty)
+  /// Campaign files: their rows are grouped into temperature plateaus
+  /// (core/thermal_plateaus.hpp); two or more plateaus fit the temperature
+  /// model (fit/thermal_fit.hpp) and need a validation set with temperatures.
+  std::vector<std::filesystem::path> campaigns;
   std::filesystem::path validation;  ///< empty: leave-one-node-out cross-validation
   std::filesystem::path table;
   std::filesystem::path report;
@@ -37,6 +42,9 @@ struct FitCommandOptions {
 struct FitCommandResult {
   CalibrationFit fit;  ///< the paper's method (uncorrected centroids)
   std::optional<ScurveCompensation> scurve;  ///< with --scurve-scan: what the table holds
+  /// Two or more temperature plateaus: the temperature model (the table);
+  /// `fit` is then the reference plateau's own fit (its reference_fit, moved).
+  std::optional<ThermalFit> thermal;
   nlohmann::json report;
   std::string summary;
   std::vector<std::filesystem::path> written;

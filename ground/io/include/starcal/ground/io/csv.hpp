@@ -35,6 +35,15 @@ CsvColumns read_numeric_csv(const std::filesystem::path& path,
 CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name_for_errors,
                                  std::span<const std::string_view> required_columns);
 
+/// The same with optional columns: each one the header names is read as
+/// strictly as a required one and appended after the required columns (in
+/// the order asked); present[k] says whether optional column k was found.
+CsvColumns read_numeric_csv(const std::filesystem::path& path, std::span<const std::string_view> required_columns,
+                            std::span<const std::string_view> optional_columns, std::vector<bool>& present);
+CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name_for_errors,
+                                 std::span<const std::string_view> required_columns,
+                                 std::span<const std::string_view> optional_columns, std::vector<bool>& present);
+
 /// Strict parse of one number (std::from_chars, whole field, finite).
 /// Returns false on any failure.
 bool parse_finite_double(std::string_view field, double& out);

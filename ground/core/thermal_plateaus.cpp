@@ -1,0 +1,179 @@
+#include "starcal/ground/core/thermal_plateaus.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <stdexcept>
+#include <string_view>
+
+#include "starcal/ground/io/csv.hpp"
+
+namespace starcal::ground {
+
+namespace {
+
+constexpr std::array<std::string_view, 4> kColumns{"azimuth_deg", "elevation_deg", "x_px", "y_px"};
+constexpr std::array<std::string_view, 1> kOptional{kTemperatureColumn};
+
+[[noreturn]] void fail(std::string_view source, std::size_t line, const std::string& reason) {
+  throw std::runtime_error(std::string(source) + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + reason);
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+TemperatureRows rows_of(const CsvColumns& csv, const std::vector<bool>& present, std::string_view name) {
+  TemperatureRows out;
+  out.source = std::string(name);
+  out.rows.resize(csv.rows());
+  for (std::size_t r = 0; r < csv.rows(); ++r) {
+    out.rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
+  }
+  out.lines = csv.line_numbers;
+  out.has_temperature = present[0];
+  if (out.has_temperature) {
+    out.temperature_c = csv.columns[4];
+    for (std::size_t r = 0; r < csv.rows(); ++r) {
+      const double t = out.temperature_c[r];
+      if (!(t >= kMinTemperatureC && t <= kMaxTemperatureC)) {
+        fail(name, out.lines[r],
+             "column 'temperature_c': " + fmt(t) + " degC is out of range: temperatures are read in [" +
+                 fmt(kMinTemperatureC) + ", " + fmt(kMaxTemperatureC) + "] degC");
+      }
+    }
+  }
+  wrap_turntable_angles(out.rows, out.lines, name);
+  return out;
+}
+
+/// A row of one of the files, for sorting by temperature.
+struct RowRef {
+  std::size_t file = 0, row = 0;
+  double t = 0.0;
+};
+
+/// The plateaus of rows (refs sorted by temperature): [begin, end) ranges.
+std::vector<std::pair<std::size_t, std::size_t>> split_plateaus(std::span<const RowRef> refs,
+                                                                std::span<const TemperatureRows> files) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k <= refs.size(); ++k) {
+    if (k < refs.size() && refs[k].t - refs[k - 1].t < kPlateauGapC) {
+      if (refs[k].t - refs[begin].t > kPlateauSpreadC) {
+        const auto& a = files[refs[begin].file];
+        const auto& b = files[refs[k].file];
+        fail(b.source, b.lines[refs[k].row],
+             "temperature_c " + fmt(refs[k].t) + " degC is " + fmt(refs[k].t - refs[begin].t) +
+                 " degC from the coldest row of its plateau (" + a.source + ":" +
+                 std::to_string(a.lines[refs[begin].row]) + ", " + fmt(refs[begin].t) +
+                 " degC) with no gap of " + fmt(kPlateauGapC) + " degC between: a plateau spans at most " +
+                 fmt(kPlateauSpreadC) + " degC and plateaus are at least " + fmt(kPlateauGapC) + " degC apart");
+      }
+      continue;
+    }
+    out.emplace_back(begin, k);
+    begin = k;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string Plateau::source() const {
+  std::string s;
+  for (const auto& f : sources) s += (s.empty() ? "" : " + ") + f;
+  return s;
+}
+
+TemperatureRows read_temperature_rows(const std::filesystem::path& path) {
+  std::vector<bool> present;
+  const CsvColumns csv = read_numeric_csv(path, kColumns, kOptional, present);
+  return rows_of(csv, present, path.string());
+}
+
+TemperatureRows parse_temperature_rows_text(std::string_view text, std::string_view name) {
+  std::vector<bool> present;
+  const CsvColumns csv = read_numeric_csv_text(text, name, kColumns, kOptional, present);
+  return rows_of(csv, present, name);
+}
+
+std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files) {
+  if (files.empty()) throw std::invalid_argument("group_plateaus: no files");
+  const TemperatureRows* with = nullptr;
+  const TemperatureRows* without = nullptr;
+  std::size_t count_without = 0;
+  for (const auto& f : files) {
+    if (f.has_temperature) {
+      if (with == nullptr) with = &f;
+    } else {
+      if (without == nullptr) without = &f;
+      ++count_without;
+    }
+  }
+  if (with != nullptr && without != nullptr) {
+    fail(without->source, without->lines.empty() ? 0 : without->lines.front(),
+         "no temperature_c column, but " + with->source +
+             " has one: give every campaign file its temperature_c column, or none");
+  }
+  if (count_without > 1) {
+    fail(files[1].source, files[1].lines.empty() ? 0 : files[1].lines.front(),
+         "several campaign files without a temperature_c column: the plateaus of a temperature model are told apart "
+         "by that column");
+  }
+  if (without != nullptr) {
+    Plateau p;
+    p.rows = without->rows;
+    p.lines = without->lines;
+    p.sources = {without->source};
+    return {p};
+  }
+  std::vector<RowRef> refs;
+  for (std::size_t f = 0; f < files.size(); ++f) {
+    for (std::size_t r = 0; r < files[f].rows.size(); ++r) refs.push_back({f, r, files[f].temperature_c[r]});
+  }
+  // Stable: within a plateau, rows keep their file and line order.
+  std::stable_sort(refs.begin(), refs.end(), [](const RowRef& a, const RowRef& b) { return a.t < b.t; });
+  std::vector<Plateau> out;
+  for (const auto& [begin, end] : split_plateaus(refs, files)) {
+    std::vector<RowRef> part(refs.begin() + static_cast<std::ptrdiff_t>(begin), refs.begin() + static_cast<std::ptrdiff_t>(end));
+    std::stable_sort(part.begin(), part.end(), [](const RowRef& a, const RowRef& b) {
+      return a.file != b.file ? a.file < b.file : a.row < b.row;
+    });
+    Plateau p;
+    p.known_temperature = true;
+    p.min_c = refs[begin].t;
+    p.max_c = refs[end - 1].t;
+    double sum = 0.0;
+    for (const auto& r : part) {
+      p.rows.push_back(files[r.file].rows[r.row]);
+      p.lines.push_back(files[r.file].lines[r.row]);
+      sum += r.t;
+      if (p.sources.empty() || p.sources.back() != files[r.file].source) p.sources.push_back(files[r.file].source);
+    }
+    p.temperature_c = sum / static_cast<double>(part.size());
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+TemperatureValidation read_temperature_validation(const std::filesystem::path& path, double tol) {
+  const TemperatureRows rows = read_temperature_rows(path);
+  TemperatureValidation out;
+  out.has_temperature = rows.has_temperature;
+  const std::vector<Plateau> plateaus = group_plateaus(std::span<const TemperatureRows>(&rows, 1));
+  for (const auto& p : plateaus) {
+    const std::vector<TurntablePoint> points = group_points(p.rows, p.lines, tol);
+    for (const auto& q : points) {
+      out.points.push_back(q);
+      if (out.has_temperature) out.temperature_c.push_back(p.temperature_c);
+    }
+  }
+  return out;
+}
+
+}  // namespace starcal::ground

@@ -1,0 +1,213 @@
+// The ground fit of the temperature model: temperature columns and plateau
+// grouping, the byte-identical path without temperatures, the regression,
+// and the accuracy bars at validation temperatures between the plateaus.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "starcal/ground/core/thermal_plateaus.hpp"
+#include "starcal/ground/fit/fit_command.hpp"
+#include "starcal/ground/fit/thermal_report.hpp"
+#include "starcal/ground/sim/simulator.hpp"
+#include "starcal/ground/table/table_writer.hpp"
+#include "support/cli_contract.hpp"
+
+namespace {
+
+using namespace starcal::ground;
+using starcal::badinput::read_bytes;
+using starcal::badinput::read_text;
+using starcal::badinput::TempDir;
+using starcal::badinput::write_text;
+namespace fs = std::filesystem;
+
+// The simulated tracker's thermal behaviour about 20 degC: focal length
+// +25 ppm/degC, principal point +0.04 / -0.03 px/degC, k1 +0.4 %/degC.
+SensorModel sensor_at(double t) {
+  SensorModel s = preset_sensor("paper");
+  const double d = t - 20.0;
+  s.intrinsics.f_px *= 1.0 + 25e-6 * d;
+  s.intrinsics.x0_px += 0.04 * d;
+  s.intrinsics.y0_px -= 0.03 * d;
+  s.distortion.k1 *= 1.0 + 0.004 * d;
+  return s;
+}
+
+SimulatedCampaign simulate_at(double t, std::uint64_t seed, int frames, int validation_points) {
+  SimulationConfig c = preset_config("paper");
+  c.seed = seed;
+  c.frames = frames;
+  c.validation_points = validation_points;
+  return simulate(sensor_at(t), c);
+}
+
+/// CSV text of rows, with a temperature_c column when `t` is finite.
+std::string csv_of(const std::vector<TurntableRow>& rows, double t) {
+  const bool with_t = std::isfinite(t);
+  std::string out = "# simulated\nazimuth_deg,elevation_deg,x_px,y_px";
+  out += with_t ? ",temperature_c\n" : "\n";
+  char b[160];
+  for (const auto& r : rows) {
+    std::snprintf(b, sizeof b, "%.12g,%.12g,%.10f,%.10f", r.azimuth_deg, r.elevation_deg, r.x_px, r.y_px);
+    out += b;
+    if (with_t) {
+      std::snprintf(b, sizeof b, ",%.6g", t);
+      out += b;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+FitCommandOptions cheap(const fs::path& dir) {
+  FitCommandOptions o;
+  o.table = dir / "t.bin";
+  o.report = dir / "r.json";
+  o.fit.methods = {"polynomial", "zone"};
+  return o;
+}
+
+// ---- inputs -------------------------------------------------------------------
+
+std::string frames_text(const std::vector<double>& temps) {
+  std::string s = "azimuth_deg,elevation_deg,x_px,y_px,temperature_c\n";
+  for (double t : temps) s += "0,0,511,511," + std::to_string(t) + "\n";
+  return s;
+}
+
+std::vector<Plateau> plateaus_of(const std::string& text) {
+  const TemperatureRows rows = parse_temperature_rows_text(text, "c.csv");
+  return group_plateaus(std::span<const TemperatureRows>(&rows, 1));
+}
+
+TEST(ThermalPlateaus, GroupsByGapsAndRefusesSpreadWithoutAGap) {
+  const auto p = plateaus_of(frames_text({20.0, -20.5, 21.0, -19.5, 60.0}));
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_DOUBLE_EQ(p[0].temperature_c, -20.0);
+  EXPECT_DOUBLE_EQ(p[1].temperature_c, 20.5);
+  EXPECT_EQ(p[1].lines, (std::vector<std::size_t>{2, 4}));
+  EXPECT_EQ(p[2].rows.size(), 1u);
+  // 20, 22, 24: no gap of 5 degC, a spread of 4: refused at the row that breaks it.
+  try {
+    plateaus_of(frames_text({20.0, 22.0, 24.0}));
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c.csv:4: temperature_c 24"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ThermalPlateaus, RefusesOutOfRangeAndNonNumbersAtTheirLine) {
+  for (const std::string bad : {"151", "-100.5", "nan", "inf", "abc", ""}) {
+    const std::string text = "azimuth_deg,elevation_deg,x_px,y_px,temperature_c\n0,0,1,1,20\n0,0,1,1," + bad + "\n";
+    try {
+      parse_temperature_rows_text(text, "c.csv");
+      FAIL() << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("c.csv:3: column 'temperature_c'", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(ThermalPlateaus, RefusesFilesWithAndWithoutTheColumn) {
+  std::vector<TemperatureRows> files{parse_temperature_rows_text(frames_text({20.0}), "a.csv"),
+                                     parse_temperature_rows_text("azimuth_deg,elevation_deg,x_px,y_px\n0,0,1,1\n", "b.csv")};
+  try {
+    group_plateaus(files);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("b.csv:2: no temperature_c column, but a.csv has one", 0), 0u) << e.what();
+  }
+  files[0] = files[1];
+  files[0].source = "c.csv";
+  EXPECT_THROW(group_plateaus(files), std::runtime_error);  // two files, no temperatures
+}
+
+// ---- without temperatures: the table as before ---------------------------------
+
+TEST(ThermalFit, WithoutTemperatureColumnTheTableIsTheSingleTemperatureOne) {
+  TempDir d("thermal-plain");
+  const SimulatedCampaign sim = simulate_at(20.0, 7, 4, 40);
+  write_text(d / "plain.csv", csv_of(sim.campaign, NAN));
+  write_text(d / "warm.csv", csv_of(sim.campaign, 20.0));
+  write_text(d / "v.csv", csv_of(sim.validation, NAN));
+  // The unchanged path: read, fit, pack.
+  std::vector<TurntablePoint> v = read_validation_csv(d / "v.csv");
+  FitOptions fo;
+  fo.methods = {"polynomial", "zone"};
+  const auto expected = pack_table(fit_calibration(read_campaign_csv(d / "plain.csv"), &v, fo).model,
+                                   starcal::common::ScalarKind::kF64);
+  for (const char* name : {"plain.csv", "warm.csv"}) {
+    FitCommandOptions o = cheap(d.path());
+    o.campaign = d / name;
+    o.validation = d / "v.csv";
+    const auto r = run_fit_command(o);
+    EXPECT_EQ(read_bytes(d / "t.bin"), expected) << name;
+    EXPECT_FALSE(r.thermal.has_value());
+    EXPECT_FALSE(r.report.contains("thermal"));
+  }
+}
+
+// ---- the temperature model --------------------------------------------------
+
+/// Campaigns at -20, 20, 60 degC; one validation file at 0, 20, 40 degC.
+struct ThermalCase {
+  TempDir dir{"thermal"};
+  FitCommandResult result;
+  ThermalCase() {
+    std::vector<fs::path> campaigns;
+    std::string validation;
+    const double plateau[] = {-20.0, 20.0, 60.0};
+    const double check[] = {0.0, 20.0, 40.0};
+    for (int k = 0; k < 3; ++k) {
+      const SimulatedCampaign c = simulate_at(plateau[k], 11 + static_cast<std::uint64_t>(k), 6, 10);
+      campaigns.push_back(dir / ("c" + std::to_string(k) + ".csv"));
+      write_text(campaigns.back(), csv_of(c.campaign, plateau[k]));
+      const SimulatedCampaign v = simulate_at(check[k], 21 + static_cast<std::uint64_t>(k), 6, 150);
+      const std::string text = csv_of(v.validation, check[k]);
+      validation += k == 0 ? text : text.substr(text.find("temperature_c\n") + 14);
+    }
+    write_text(dir / "v.csv", validation);
+    FitCommandOptions o = cheap(dir.path());
+    o.campaigns = campaigns;
+    o.validation = dir / "v.csv";
+    result = run_fit_command(o);
+  }
+};
+
+const ThermalCase& thermal_case() {
+  static const ThermalCase c;
+  return c;
+}
+
+TEST(ThermalFit, BarsAtTheValidationTemperatures) {
+  const auto& r = thermal_case().result;
+  ASSERT_TRUE(r.thermal.has_value());
+  const ThermalFit& t = *r.thermal;
+  ASSERT_EQ(t.plateaus.size(), 3u);
+  EXPECT_EQ(t.reference, 1u);
+  ASSERT_EQ(t.by_temperature.size(), 3u);
+  const TemperatureFigures* own = nullptr;
+  for (const auto& b : t.by_temperature) {
+    if (b.temperature_c == 20.0) own = &b;
+  }
+  ASSERT_NE(own, nullptr);
+  for (const auto& b : t.by_temperature) {
+    std::printf("%6.1f degC: zone_thermal %.2f / %.2f  single table %.2f / %.2f  (own %.2f / %.2f)\n", b.temperature_c,
+                b.zone_thermal.x_3sigma_arcsec, b.zone_thermal.y_3sigma_arcsec, b.zone.x_3sigma_arcsec,
+                b.zone.y_3sigma_arcsec, own->zone.x_3sigma_arcsec, own->zone.y_3sigma_arcsec);
+    ASSERT_TRUE(b.zone_thermal.has_3sigma());
+    if (b.temperature_c == 20.0) continue;
+    EXPECT_LE(b.zone_thermal.x_3sigma_arcsec, 0.4 * b.zone.x_3sigma_arcsec) << b.temperature_c;
+    EXPECT_LE(b.zone_thermal.y_3sigma_arcsec, 0.4 * b.zone.y_3sigma_arcsec) << b.temperature_c;
+    EXPECT_LE(b.zone_thermal.x_3sigma_arcsec, 1.15 * own->zone.x_3sigma_arcsec) << b.temperature_c;
+    EXPECT_LE(b.zone_thermal.y_3sigma_arcsec, 1.15 * own->zone.y_3sigma_arcsec) << b.temperature_c;
+  }
+}
+
+}  // namespace
