@@ -210,4 +210,118 @@ TEST(ThermalFit, BarsAtTheValidationTemperatures) {
   }
 }
 
+// Leaf key paths of a report (as the report-key docs test forms them).
+void key_paths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string key = prefix == "methods" ? "METHOD" : it.key();
+      key_paths(it.value(), prefix.empty() ? key : prefix + "." + key, out);
+    }
+  } else if (j.is_array() && !j.empty() && j.front().is_object()) {
+    for (const auto& e : j) key_paths(e, prefix + "[]", out);
+  } else {
+    out.push_back(prefix);
+  }
+}
+
+TEST(ThermalFit, ReportCarriesTheModelAndEveryKeyIsDocumented) {
+  const auto& r = thermal_case().result;
+  ASSERT_TRUE(r.thermal.has_value());
+  const nlohmann::json& j = r.report;
+  ASSERT_TRUE(j.contains("thermal"));
+  EXPECT_EQ(j["thermal"]["plateaus"].size(), 3u);
+  EXPECT_EQ(j["thermal"]["parameters"].size(), 21u);
+  EXPECT_EQ(j["thermal"]["order"], 1);
+  // Three plateaus, two coefficients: standard errors exist; the quadratic cannot be checked without one.
+  EXPECT_TRUE(j["thermal"]["parameters"][0]["d1_standard_error"].is_number());
+  EXPECT_FALSE(j["thermal"]["leave_one_plateau_out"][1]["available"].get<bool>());
+  EXPECT_TRUE(j["thermal"]["leave_one_plateau_out"][0]["pooled"]["x_3sigma_arcsec"].is_number());
+  EXPECT_EQ(j["methods"]["zone_thermal"]["validation"]["by_temperature"].size(), 3u);
+  EXPECT_EQ(j["methods"]["zone"]["validation"]["by_temperature"].size(), 3u);
+  // The focal length grows by 25 ppm/degC; the fitted f also carries the
+  // core's share of the radial term (k1 changes with T too), so its slope
+  // is that within 10 %, and the x0, y0 slopes within 0.01 px/degC.
+  namespace thp = starcal::common::thp;
+  const double f = r.thermal->model.intrinsics.f_px;
+  EXPECT_NEAR(r.thermal->regression.d1[thp::kF], 25e-6 * f, 0.1 * 25e-6 * f);
+  EXPECT_NEAR(r.thermal->regression.d1[thp::kX0], 0.04, 0.01);
+  EXPECT_NEAR(r.thermal->regression.d1[thp::kY0], -0.03, 0.01);
+  EXPECT_EQ(r.thermal->model.thermal->order, 1);
+  EXPECT_DOUBLE_EQ(r.thermal->model.thermal->reference_c, 20.0);
+  std::vector<std::string> paths;
+  key_paths(j, "", paths);
+  const std::string doc = read_text(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  std::size_t checked = 0;
+  for (const auto& p : paths) {
+    if (p.rfind("thermal", 0) != 0 && p.find("by_temperature") == std::string::npos) continue;
+    ++checked;
+    EXPECT_NE(doc.find("`" + p + "`"), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
+  }
+  EXPECT_GT(checked, 40u);
+}
+
+TEST(ThermalFit, RegressionRecoversPolynomialsInTemperature) {
+  std::srand(5);
+  for (int order = 1; order <= 2; ++order) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> d;
+      std::vector<ThermalParams> p;
+      ThermalParams a{}, b{}, c{};
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        a[k] = std::rand() % 2001 - 1000.0;
+        b[k] = (std::rand() % 2001 - 1000.0) * 1e-3;
+        c[k] = order == 2 ? (std::rand() % 2001 - 1000.0) * 1e-5 : 0.0;
+      }
+      const int n = order + 1 + trial % 3;
+      for (int i = 0; i < n; ++i) {
+        const double di = -40.0 + 80.0 * i / (n - 1) + (std::rand() % 100) * 0.01;
+        d.push_back(di);
+        ThermalParams v{};
+        for (std::size_t k = 0; k < v.size(); ++k) v[k] = a[k] + di * (b[k] + di * c[k]);
+        p.push_back(v);
+      }
+      const ThermalRegression r = regress_thermal(d, p, order);
+      EXPECT_EQ(r.has_standard_errors, n > order + 1);
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_NEAR(r.value[k], a[k], 1e-8 * (1.0 + std::abs(a[k])));
+        EXPECT_NEAR(r.d1[k], b[k], 1e-9 * (1.0 + std::abs(a[k])));
+        EXPECT_NEAR(r.d2[k], c[k], 1e-10 * (1.0 + std::abs(a[k])));
+      }
+    }
+  }
+  EXPECT_THROW(regress_thermal({0.0, 1.0}, std::vector<ThermalParams>(2), 2), std::invalid_argument);
+}
+
+TEST(ThermalFit, CommandLineTakesSeveralCampaignsAndRefusesMixedOnes) {
+  const auto& c = thermal_case();
+  const auto& d = c.dir;
+  const std::string campaigns = starcal::badinput::quote(d / "c0.csv") + " " + starcal::badinput::quote(d / "c1.csv") +
+                                " " + starcal::badinput::quote(d / "c2.csv");
+  TempDir out("thermal-cli");
+  auto r = starcal::badinput::run_cli("fit " + campaigns + " --validation " + starcal::badinput::quote(d / "v.csv") +
+                                          " --methods zone,polynomial --quiet --table " +
+                                          starcal::badinput::quote(out / "t.bin") + " --report " +
+                                          starcal::badinput::quote(out / "r.json"),
+                                      out.path());
+  ASSERT_EQ(r.status, 0) << r.all();
+  EXPECT_EQ(read_bytes(out / "t.bin"), read_bytes(d / "t.bin"));
+  const auto report = nlohmann::json::parse(read_text(out / "r.json"));
+  EXPECT_EQ(report["thermal"]["plateaus"].size(), 3u);
+  // A campaign without the column among ones with it: refused at its first row, nothing written.
+  std::string plain = read_text(d / "c1.csv");
+  plain = plain.substr(0, plain.find('\n') + 1) + "azimuth_deg,elevation_deg,x_px,y_px,t\n" +
+          plain.substr(plain.find("temperature_c\n") + 14);
+  write_text(out / "plain.csv", plain);
+  r = starcal::badinput::run_cli("fit " + starcal::badinput::quote(d / "c0.csv") + " " +
+                                     starcal::badinput::quote(out / "plain.csv") + " --validation " +
+                                     starcal::badinput::quote(d / "v.csv") + " --quiet --table " +
+                                     starcal::badinput::quote(out / "t2.bin") + " --report " +
+                                     starcal::badinput::quote(out / "r2.json"),
+                                 out.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.errors.find("plain.csv:3: no temperature_c column, but"), std::string::npos) << r.all();
+  EXPECT_FALSE(fs::exists(out / "t2.bin"));
+  EXPECT_FALSE(fs::exists(out / "r2.json"));
+}
+
 }  // namespace
