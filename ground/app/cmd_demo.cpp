@@ -1,6 +1,7 @@
 // starcal demo [--out DIR]: the whole chain on the built-in paper-like sensor:
 // simulate, fit (through the files, as a user would), and print the paper's
-// Table 1 with our figures beside the paper's.
+// Table 1 with our figures beside the paper's; then beyond the paper, the
+// S-curve compensation and the temperature model.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -73,6 +74,44 @@ void beyond_the_paper(const std::filesystem::path& dir) {
               dir.string().c_str());
 }
 
+/// Beyond the paper: the thermal preset's plateau campaigns (-20, 20, 60
+/// degC) fitted as one table at the middle plateau and as the temperature
+/// model, both at the validation temperatures (0, 20, 40 degC).
+void thermal_line(const std::filesystem::path& dir) {
+  using namespace starcal::ground;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
+  const SensorModel sensor = preset_sensor("thermal");
+  const ThermalSimulation sim = simulate_thermal(sensor, preset_config("thermal"));
+  FitCommandOptions o;
+  for (std::size_t k = 0; k < sim.plateau_c.size(); ++k) {
+    o.campaigns.push_back(dir / thermal_campaign_file_name(sim.plateau_c[k]));
+    write_file_atomically(o.campaigns.back(), rows_to_csv(sim.plateaus[k], "starcal demo: thermal preset, one plateau"));
+  }
+  o.campaign = o.campaigns.front();
+  o.validation = dir / "validation.csv";
+  write_file_atomically(o.validation, rows_to_csv(sim.validation, "starcal demo: thermal preset, validation points"));
+  write_file_atomically(dir / "truth.json", thermal_truth_json(sim).dump(2) + "\n");
+  o.table = dir / "table.bin";
+  o.report = dir / "report.json";
+  o.plots = dir / "plots";
+  o.fit.methods = {"polynomial", "zone"};
+  const FitCommandResult r = run_fit_command(o);
+  const ThermalFit& t = *r.thermal;
+  std::printf("\nBeyond the paper: temperature model, thermal preset (plateaus");
+  for (const auto& p : t.plateaus) std::printf(" %.1f", p.temperature_c);
+  std::printf(" degC; order %d, reference %.1f degC)\n", static_cast<int>(t.model.thermal->order), t.model.thermal->reference_c);
+  std::printf("%-22s %22s %22s\n", "validation 3 sigma", "one table at T_ref", "temperature model");
+  for (const auto& b : t.by_temperature) {
+    std::printf("%8.1f degC (%3zu pts) %10.2f / %-10.2f %10.2f / %-10.2f\n", b.temperature_c, b.zone.points,
+                b.zone.x_3sigma_arcsec, b.zone.y_3sigma_arcsec, b.zone_thermal.x_3sigma_arcsec,
+                b.zone_thermal.y_3sigma_arcsec);
+  }
+  std::printf("Outputs in %s: campaign_*.csv, validation.csv, truth.json, table.bin, report.json, plots/\n",
+              dir.string().c_str());
+}
+
 void run(const std::string& out_dir) {
   using namespace starcal::ground;
   const std::filesystem::path dir(out_dir);
@@ -119,6 +158,7 @@ void run(const std::string& out_dir) {
               r.fit.attitude_x_3sigma_arcsec, r.fit.attitude_y_3sigma_arcsec);
   std::printf("Outputs in %s: campaign.csv, validation.csv, truth.json, table.bin, report.json, plots/\n", dir.string().c_str());
   beyond_the_paper(dir / "physical");
+  thermal_line(dir / "thermal");
 }
 
 }  // namespace

@@ -82,6 +82,29 @@ std::vector<std::pair<std::size_t, std::size_t>> split_plateaus(std::span<const 
   return out;
 }
 
+/// Mean temperature of the rows of each point (rows within the angle
+/// tolerance of its pose), through the rows sorted by azimuth.
+std::vector<double> point_temperatures(const Plateau& p, const std::vector<TurntablePoint>& points, double tol) {
+  std::vector<std::size_t> order(p.rows.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.rows[a].azimuth_deg < p.rows[b].azimuth_deg; });
+  std::vector<double> out;
+  out.reserve(points.size());
+  for (const auto& q : points) {
+    auto it = std::lower_bound(order.begin(), order.end(), q.azimuth_deg - tol,
+                               [&](std::size_t k, double az) { return p.rows[k].azimuth_deg < az; });
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (; it != order.end() && p.rows[*it].azimuth_deg <= q.azimuth_deg + tol; ++it) {
+      if (std::abs(p.rows[*it].elevation_deg - q.elevation_deg) > tol) continue;
+      sum += p.row_temperature_c[*it];
+      ++n;
+    }
+    out.push_back(n > 0 ? sum / static_cast<double>(n) : p.temperature_c);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string Plateau::source() const {
@@ -152,6 +175,7 @@ std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files) {
     for (const auto& r : part) {
       p.rows.push_back(files[r.file].rows[r.row]);
       p.lines.push_back(files[r.file].lines[r.row]);
+      p.row_temperature_c.push_back(r.t);
       sum += r.t;
       if (p.sources.empty() || p.sources.back() != files[r.file].source) p.sources.push_back(files[r.file].source);
     }
@@ -168,10 +192,11 @@ TemperatureValidation read_temperature_validation(const std::filesystem::path& p
   const std::vector<Plateau> plateaus = group_plateaus(std::span<const TemperatureRows>(&rows, 1));
   for (const auto& p : plateaus) {
     const std::vector<TurntablePoint> points = group_points(p.rows, p.lines, tol);
-    for (const auto& q : points) {
-      out.points.push_back(q);
-      if (out.has_temperature) out.temperature_c.push_back(p.temperature_c);
-    }
+    out.points.insert(out.points.end(), points.begin(), points.end());
+    if (!out.has_temperature) continue;
+    const std::vector<double> t = point_temperatures(p, points, tol);
+    out.temperature_c.insert(out.temperature_c.end(), t.begin(), t.end());
+    out.plateau_c.insert(out.plateau_c.end(), points.size(), p.temperature_c);
   }
   return out;
 }

@@ -292,13 +292,13 @@ void evaluate_thermal(ThermalFit& t) {
   r.validation_errors = thermal_errors(t.model, t.reference_fit.validation_points, t.validation_temperature_c);
   r.validation = three_sigma(r.validation_errors);
   const MethodResult* zone = t.reference_fit.method("zone");
-  std::vector<double> temps = t.validation_temperature_c;
+  std::vector<double> temps = t.validation_plateau_c;
   std::sort(temps.begin(), temps.end());
   temps.erase(std::unique(temps.begin(), temps.end()), temps.end());
   for (double temp : temps) {
     std::vector<Eigen::Vector2d> a, b;
-    for (std::size_t k = 0; k < t.validation_temperature_c.size(); ++k) {
-      if (t.validation_temperature_c[k] != temp) continue;
+    for (std::size_t k = 0; k < t.validation_plateau_c.size(); ++k) {
+      if (t.validation_plateau_c[k] != temp) continue;
       a.push_back(r.validation_errors[k]);
       b.push_back(zone->validation_errors[k]);
     }
@@ -311,12 +311,14 @@ void evaluate_thermal(ThermalFit& t) {
 ThermalFit fit_thermal(const std::vector<Plateau>& plateaus, const TemperatureValidation& validation,
                        const FitOptions& opt, const CampaignOptions& copt) {
   if (plateaus.size() < 2) throw std::invalid_argument("fit_thermal: fewer than 2 plateaus");
-  if (!validation.has_temperature || validation.temperature_c.size() != validation.points.size()) {
+  if (!validation.has_temperature || validation.temperature_c.size() != validation.points.size() ||
+      validation.plateau_c.size() != validation.points.size()) {
     throw std::invalid_argument("fit_thermal: the validation points carry no temperature");
   }
   ThermalFit t;
   t.reference = reference_plateau(plateaus);
   t.validation_temperature_c = validation.temperature_c;
+  t.validation_plateau_c = validation.plateau_c;
   const Plateau& ref = plateaus[t.reference];
   t.reference_fit = fit_calibration(build_campaign(ref.rows, ref.lines, ref.source(), copt), &validation.points, opt);
   const Alignment& al = t.reference_fit.interior.alignment;

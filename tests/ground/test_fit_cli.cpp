@@ -141,6 +141,10 @@ TEST(FitCli, DemoPrintsTable1) {
   for (const char* f : {"campaign.csv", "validation.csv", "truth.json", "table.bin", "report.json"}) {
     EXPECT_TRUE(fs::exists(s.dir / "d" / f)) << f;
   }
+  EXPECT_NE(out.find("Beyond the paper: temperature model"), std::string::npos) << out;
+  for (const char* f : {"campaign_m20c.csv", "campaign_p20c.csv", "campaign_p60c.csv", "validation.csv", "report.json"}) {
+    EXPECT_TRUE(fs::exists(s.dir / "d" / "thermal" / f)) << f;
+  }
 }
 
 }  // namespace

@@ -50,6 +50,7 @@ struct Plateau {
   double min_c = 0.0, max_c = 0.0;
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
+  std::vector<double> row_temperature_c;  ///< per row, when known_temperature
   std::vector<std::string> sources;  ///< contributing files, in the order given
   /// For messages: the file, or the files joined by " + " (the lines are
   /// then those of the files, in that order).
@@ -64,11 +65,12 @@ std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files);
 
 /// A validation set whose points may carry a temperature: the rows grouped
 /// into plateaus by the same rule, then into points per plateau
-/// (group_points); a point's temperature is its plateau's.
+/// (group_points); a point's temperature is the mean of its rows'.
 struct TemperatureValidation {
   bool has_temperature = false;
   std::vector<TurntablePoint> points;
   std::vector<double> temperature_c;  ///< per point, when has_temperature
+  std::vector<double> plateau_c;      ///< per point: its plateau's temperature (figures are grouped by it)
 };
 TemperatureValidation read_temperature_validation(const std::filesystem::path& path, double angle_tolerance_deg = 1e-3);
 

@@ -72,7 +72,7 @@ struct LeaveOnePlateauOut {
 
 /// Figures at one validation temperature.
 struct TemperatureFigures {
-  double temperature_c = 0.0;
+  double temperature_c = 0.0;  ///< the validation plateau's (mean of its rows)
   AxisFigures zone_thermal;  ///< the temperature model at its own temperature
   AxisFigures zone;          ///< the single reference-plateau table
 };
@@ -86,7 +86,8 @@ struct ThermalFit {
   std::string order_note;        ///< how the order was chosen
   CalibrationModel model;        ///< the table: optics at T_ref, cells refitted, thermal set
   MethodResult zone_thermal;     ///< "zone_thermal": each point at its own temperature
-  std::vector<double> validation_temperature_c;  ///< per validation point
+  std::vector<double> validation_temperature_c;  ///< per validation point: its own temperature
+  std::vector<double> validation_plateau_c;      ///< per validation point: its validation plateau's
   std::vector<TemperatureFigures> by_temperature;  ///< per distinct validation temperature
 };
 
