@@ -27,24 +27,12 @@ using starcal::badinput::TempDir;
 using starcal::badinput::write_text;
 namespace fs = std::filesystem;
 
-// The simulated tracker's thermal behaviour about 20 degC: focal length
-// +25 ppm/degC, principal point +0.04 / -0.03 px/degC, k1 +0.4 %/degC.
-SensorModel sensor_at(double t) {
-  SensorModel s = preset_sensor("paper");
-  const double d = t - 20.0;
-  s.intrinsics.f_px *= 1.0 + 25e-6 * d;
-  s.intrinsics.x0_px += 0.04 * d;
-  s.intrinsics.y0_px -= 0.03 * d;
-  s.distortion.k1 *= 1.0 + 0.004 * d;
-  return s;
-}
-
-SimulatedCampaign simulate_at(double t, std::uint64_t seed, int frames, int validation_points) {
+SimulatedCampaign simulate_paper(std::uint64_t seed, int frames, int validation_points) {
   SimulationConfig c = preset_config("paper");
   c.seed = seed;
   c.frames = frames;
   c.validation_points = validation_points;
-  return simulate(sensor_at(t), c);
+  return simulate(preset_sensor("paper"), c);
 }
 
 /// CSV text of rows, with a temperature_c column when `t` is finite.
@@ -132,7 +120,7 @@ TEST(ThermalPlateaus, RefusesFilesWithAndWithoutTheColumn) {
 
 TEST(ThermalFit, WithoutTemperatureColumnTheTableIsTheSingleTemperatureOne) {
   TempDir d("thermal-plain");
-  const SimulatedCampaign sim = simulate_at(20.0, 7, 4, 40);
+  const SimulatedCampaign sim = simulate_paper(7, 4, 40);
   write_text(d / "plain.csv", csv_of(sim.campaign, NAN));
   write_text(d / "warm.csv", csv_of(sim.campaign, 20.0));
   write_text(d / "v.csv", csv_of(sim.validation, NAN));
@@ -155,24 +143,22 @@ TEST(ThermalFit, WithoutTemperatureColumnTheTableIsTheSingleTemperatureOne) {
 
 // ---- the temperature model --------------------------------------------------
 
-/// Campaigns at -20, 20, 60 degC; one validation file at 0, 20, 40 degC.
+/// The thermal preset, smaller: campaigns at -20, 20, 60 degC (6 frames per
+/// node), one validation file at 0, 20, 40 degC (150 points each).
 struct ThermalCase {
   TempDir dir{"thermal"};
   FitCommandResult result;
   ThermalCase() {
+    SimulationConfig cfg = preset_config("thermal");
+    cfg.frames = 6;
+    cfg.validation_points = 150;
+    const ThermalSimulation sim = simulate_thermal(preset_sensor("thermal"), cfg);
     std::vector<fs::path> campaigns;
-    std::string validation;
-    const double plateau[] = {-20.0, 20.0, 60.0};
-    const double check[] = {0.0, 20.0, 40.0};
-    for (int k = 0; k < 3; ++k) {
-      const SimulatedCampaign c = simulate_at(plateau[k], 11 + static_cast<std::uint64_t>(k), 6, 10);
+    for (std::size_t k = 0; k < sim.plateau_c.size(); ++k) {
       campaigns.push_back(dir / ("c" + std::to_string(k) + ".csv"));
-      write_text(campaigns.back(), csv_of(c.campaign, plateau[k]));
-      const SimulatedCampaign v = simulate_at(check[k], 21 + static_cast<std::uint64_t>(k), 6, 150);
-      const std::string text = csv_of(v.validation, check[k]);
-      validation += k == 0 ? text : text.substr(text.find("temperature_c\n") + 14);
+      write_text(campaigns.back(), rows_to_csv(sim.plateaus[k], "plateau"));
     }
-    write_text(dir / "v.csv", validation);
+    write_text(dir / "v.csv", rows_to_csv(sim.validation, "validation"));
     FitCommandOptions o = cheap(dir.path());
     o.campaigns = campaigns;
     o.validation = dir / "v.csv";
@@ -194,7 +180,7 @@ TEST(ThermalFit, BarsAtTheValidationTemperatures) {
   ASSERT_EQ(t.by_temperature.size(), 3u);
   const TemperatureFigures* own = nullptr;
   for (const auto& b : t.by_temperature) {
-    if (b.temperature_c == 20.0) own = &b;
+    if (std::abs(b.temperature_c - 20.0) < 0.5) own = &b;  // the rows' mean, jittered by +-0.3 degC
   }
   ASSERT_NE(own, nullptr);
   for (const auto& b : t.by_temperature) {
@@ -202,7 +188,7 @@ TEST(ThermalFit, BarsAtTheValidationTemperatures) {
                 b.zone_thermal.x_3sigma_arcsec, b.zone_thermal.y_3sigma_arcsec, b.zone.x_3sigma_arcsec,
                 b.zone.y_3sigma_arcsec, own->zone.x_3sigma_arcsec, own->zone.y_3sigma_arcsec);
     ASSERT_TRUE(b.zone_thermal.has_3sigma());
-    if (b.temperature_c == 20.0) continue;
+    if (&b == own) continue;
     EXPECT_LE(b.zone_thermal.x_3sigma_arcsec, 0.4 * b.zone.x_3sigma_arcsec) << b.temperature_c;
     EXPECT_LE(b.zone_thermal.y_3sigma_arcsec, 0.4 * b.zone.y_3sigma_arcsec) << b.temperature_c;
     EXPECT_LE(b.zone_thermal.x_3sigma_arcsec, 1.15 * own->zone.x_3sigma_arcsec) << b.temperature_c;
@@ -247,7 +233,7 @@ TEST(ThermalFit, ReportCarriesTheModelAndEveryKeyIsDocumented) {
   EXPECT_NEAR(r.thermal->regression.d1[thp::kX0], 0.04, 0.01);
   EXPECT_NEAR(r.thermal->regression.d1[thp::kY0], -0.03, 0.01);
   EXPECT_EQ(r.thermal->model.thermal->order, 1);
-  EXPECT_DOUBLE_EQ(r.thermal->model.thermal->reference_c, 20.0);
+  EXPECT_NEAR(r.thermal->model.thermal->reference_c, 20.0, 0.3);
   std::vector<std::string> paths;
   key_paths(j, "", paths);
   const std::string doc = read_text(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
