@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include <Eigen/Dense>
+#include <unsupported/Eigen/LevenbergMarquardt>
 
 #include "starcal/ground/core/geometry.hpp"
 #include "starcal/ground/core/interior_orientation.hpp"
 #include "starcal/ground/core/residual_field.hpp"
-#include "starcal/ground/models/zone_model.hpp"
 #include "starcal/ground/models/zone_model.hpp"
 
 namespace starcal::ground {
@@ -174,8 +174,10 @@ InteriorOrientationFit core_fit(const Campaign& c, const FitOptions& opt) {
   return io;
 }
 
-/// Largest difference of two models' corrections over the phase at rho2 = 0 and 1.
-double model_change(const common::ScurveModel& a, const common::ScurveModel& b) {
+/// Largest difference of two models' corrections over the phase at rho2 = 0
+/// and 1, and at the scan sites (there a moved centre shows too).
+double model_change(const common::ScurveModel& a, const common::ScurveModel& b,
+                    const std::vector<ScurveSiteFigures>& sites) {
   double d = 0.0;
   for (int k = 0; k < 256; ++k) {
     const double p = (k + 0.5) / 256.0;
@@ -185,8 +187,250 @@ double model_change(const common::ScurveModel& a, const common::ScurveModel& b) 
       d = std::max(d, std::abs(common::scurve_axis_correction(a.y_base, a.y_slope, a.bins, p, rho2) -
                                common::scurve_axis_correction(b.y_base, b.y_slope, b.bins, p, rho2)));
     }
+    for (const auto& s : sites) {
+      const double x = std::floor(s.x_px) + p, y = std::floor(s.y_px) + p;
+      double ax = 0.0, ay = 0.0, bx = 0.0, by = 0.0;
+      common::scurve_apply(a, x, y, ax, ay);
+      common::scurve_apply(b, x, y, bx, by);
+      d = std::max({d, std::abs(ax - bx), std::abs(ay - by)});
+    }
   }
   return d;
+}
+
+
+// ---- The centre of the field dependence ----
+//
+// The PSF widens with the distance from the optical axis, which the 6° core
+// cannot place: its principal point trades against the alignment's tilt and
+// lands tens of pixels off. rho2 about the wrong point orders the sites' PSF
+// widths wrongly (about 0.035 in rho2, ~0.005 px of S-curve, at a site 6° out
+// with the point 30 px off). So the centre is estimated from the scan too:
+// for a given centre the tables and site offsets are linear and solved
+// exactly (variable projection), leaving two unknowns for Levenberg–Marquardt.
+// It is kept only when the held-out scan figure improves on the principal
+// point (a scan whose sites cannot tell the centre falls back).
+
+/// The rows of one axis: the shape basis at the measured phase (independent
+/// of the centre), the site, the target and the measured position.
+struct AxisRows {
+  Eigen::MatrixXd shape;
+  std::vector<int> site;
+  Eigen::VectorXd target, x, y;
+  Eigen::Index size() const { return target.size(); }
+};
+
+template <class Use>
+AxisRows axis_rows(const Layout& L, const std::vector<Obs>& obs, int axis, Use use) {
+  Eigen::Index n = 0;
+  for (const auto& o : obs) n += use(o) ? 1 : 0;
+  AxisRows r;
+  r.shape.resize(n, L.shape());
+  r.site.reserve(static_cast<std::size_t>(n));
+  r.target.resize(n);
+  r.x.resize(n);
+  r.y.resize(n);
+  Eigen::VectorXd f(L.shape());
+  Eigen::Index i = 0;
+  for (const auto& o : obs) {
+    if (!use(o)) continue;
+    shape_basis(L.harmonics, axis == 0 ? o.x : o.y, f);
+    r.shape.row(i) = f.transpose();
+    r.site.push_back(o.site);
+    r.target(i) = target(o, axis);
+    r.x(i) = o.x;
+    r.y(i) = o.y;
+    ++i;
+  }
+  return r;
+}
+
+/// The design of the rows with rho2 about centre c (the columns of design_row).
+Eigen::MatrixXd centred_design(const Layout& L, const AxisRows& r, const Eigen::Vector2d& c, double inv_radius2) {
+  const int s = L.shape();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(r.size(), L.unknowns());
+  A.leftCols(s) = r.shape;
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    const double dx = r.x(i) - c.x(), dy = r.y(i) - c.y();
+    A.block(i, s, 1, s) = ((dx * dx + dy * dy) * inv_radius2) * r.shape.row(i);
+    A(i, L.table() + r.site[static_cast<std::size_t>(i)]) = 1.0;
+  }
+  return A;
+}
+
+/// The linear unknowns at centre c; false when singular.
+bool solve_at(const Layout& L, const AxisRows& r, const Eigen::Vector2d& c, double inv_radius2, Eigen::VectorXd& x) {
+  if (r.size() <= L.unknowns()) return false;
+  const Eigen::MatrixXd A = centred_design(L, r, c, inv_radius2);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A.transpose() * A);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || !(ldlt.rcond() > 1e-14)) return false;
+  x = ldlt.solve(A.transpose() * r.target);
+  return x.allFinite();
+}
+
+/// Residuals of both axes (one PSF, one centre) with the linear unknowns
+/// eliminated; the centre in units of `scale_px` for conditioning.
+struct CentreResiduals : Eigen::DenseFunctor<double> {
+  const Layout* layout;
+  const AxisRows* rows[2];
+  double inv_radius2, scale_px;
+
+  CentreResiduals(const Layout& L, const AxisRows& rx, const AxisRows& ry, double inv_r2, double scale)
+      : Eigen::DenseFunctor<double>(2, static_cast<int>(rx.size() + ry.size())), layout(&L), rows{&rx, &ry},
+        inv_radius2(inv_r2), scale_px(scale) {}
+
+  int operator()(const InputType& u, ValueType& f) const {
+    const Eigen::Vector2d c = Eigen::Vector2d(u(0), u(1)) * scale_px;
+    Eigen::Index at = 0;
+    for (const AxisRows* r : rows) {
+      Eigen::VectorXd x;
+      if (!solve_at(*layout, *r, c, inv_radius2, x)) {
+        f.setConstant(1.0);  // 1 px at every row: worse than any solution, the step is rejected
+        return 0;
+      }
+      f.segment(at, r->size()) = r->target - centred_design(*layout, *r, c, inv_radius2) * x;
+      at += r->size();
+    }
+    return 0;
+  }
+  /// Central differences (also the Jacobian of the centre's standard error).
+  int df(const InputType& u, JacobianType& J) const {
+    constexpr double h = 1e-4;  // in units of scale_px: ~0.07 px
+    ValueType fp(values()), fm(values());
+    for (int k = 0; k < 2; ++k) {
+      InputType up = u, um = u;
+      up(k) += h;
+      um(k) -= h;
+      (*this)(up, fp);
+      (*this)(um, fm);
+      J.col(k) = (fp - fm) / (2.0 * h);
+    }
+    return 0;
+  }
+};
+
+struct CentreFit {
+  bool ok = false;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+};
+
+/// The centre from the rows (Levenberg–Marquardt from `start`); the formal
+/// covariance from the reduced Jacobian (whose JᵀJ is the Schur complement of
+/// the full problem's, so the linear unknowns' uncertainty is accounted for).
+CentreFit fit_centre(const Layout& L, const AxisRows& rx, const AxisRows& ry, const Eigen::Vector2d& start,
+                     double inv_radius2) {
+  CentreFit out;
+  const double scale = 1.0 / std::sqrt(inv_radius2);
+  CentreResiduals problem(L, rx, ry, inv_radius2, scale);
+  Eigen::LevenbergMarquardt<CentreResiduals> lm(problem);
+  lm.setMaxfev(60);
+  Eigen::VectorXd u = start / scale;
+  lm.minimize(u);
+  if (!u.allFinite()) return out;
+  out.centre = u * scale;
+  Eigen::VectorXd xx, xy;
+  if (!solve_at(L, rx, out.centre, inv_radius2, xx) || !solve_at(L, ry, out.centre, inv_radius2, xy)) return out;
+  Eigen::VectorXd f(problem.values());
+  Eigen::MatrixXd J(problem.values(), 2);
+  problem(u, f);
+  problem.df(u, J);
+  const double dof = static_cast<double>(problem.values()) - 2.0 - 2.0 * static_cast<double>(L.unknowns());
+  if (!(dof > 0.0)) return out;
+  const Eigen::Matrix2d JtJ = J.transpose() * J;
+  if (!(std::abs(JtJ.determinant()) > 0.0)) return out;
+  out.covariance = (f.squaredNorm() / dof) * JtJ.inverse() * (scale * scale);
+  out.ok = out.covariance.allFinite();
+  return out;
+}
+
+/// Held-out sum of squares (both axes) and count of the rows of `fold`, the
+/// tables fitted on the other folds with rho2 about `centre`, or, when
+/// `refit`, about the centre fitted on those folds alone. False when singular.
+bool held_out_at(const Layout& L, const std::vector<Obs>& obs, int fold, const Eigen::Vector2d& centre, bool refit,
+                 double inv_radius2, double& ss, std::size_t& n) {
+  AxisRows train[2], test[2];
+  for (int axis = 0; axis < 2; ++axis) {
+    train[axis] = axis_rows(L, obs, axis, [&](const Obs& o) { return o.fold[axis] != fold; });
+    test[axis] = axis_rows(L, obs, axis, [&](const Obs& o) { return o.fold[axis] == fold; });
+  }
+  Eigen::Vector2d c = centre;
+  if (refit) {
+    const CentreFit cf = fit_centre(L, train[0], train[1], centre, inv_radius2);
+    if (!cf.ok) return false;
+    c = cf.centre;
+  }
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::VectorXd x;
+    if (!solve_at(L, train[axis], c, inv_radius2, x)) return false;
+    ss += (test[axis].target - centred_design(L, test[axis], c, inv_radius2) * x).squaredNorm();
+    n += static_cast<std::size_t>(test[axis].size());
+  }
+  return true;
+}
+
+
+double rho2_about(double x, double y, const Eigen::Vector2d& c, double inv_radius2) {
+  const double dx = x - c.x(), dy = y - c.y();
+  return (dx * dx + dy * dy) * inv_radius2;
+}
+
+/// The centre of the field dependence for this round: the principal point,
+/// or the centre fitted to the scan when the held-out figure (the same folds
+/// as the shape's size, the centre refitted on each fold's training data)
+/// improves on the principal point's and the centre lies on the detector.
+Eigen::Vector2d choose_centre(const Layout& L, const std::vector<Obs>& obs, const Eigen::Vector2d& principal,
+                              double inv_radius2, double w, double h, const ScurveFitOptions& so,
+                              ScurveCentreFigures& figures) {
+  figures = ScurveCentreFigures{};
+  figures.principal_x_px = principal.x();
+  figures.principal_y_px = principal.y();
+  figures.x_px = principal.x();
+  figures.y_px = principal.y();
+  if (!L.slope) {
+    figures.reason = "no field dependence fitted";
+    return principal;
+  }
+  if (!so.fit_centre) {
+    figures.reason = "not asked for";
+    return principal;
+  }
+  double ss_fixed = 0.0, ss_fitted = 0.0;
+  std::size_t n_fixed = 0, n_fitted = 0;
+  bool ok = true;
+  for (int fold = 0; fold < so.folds && ok; ++fold) {
+    ok = held_out_at(L, obs, fold, principal, false, inv_radius2, ss_fixed, n_fixed) &&
+         held_out_at(L, obs, fold, principal, true, inv_radius2, ss_fitted, n_fitted);
+  }
+  const AxisRows rx = axis_rows(L, obs, 0, [](const Obs&) { return true; });
+  const AxisRows ry = axis_rows(L, obs, 1, [](const Obs&) { return true; });
+  const CentreFit all = fit_centre(L, rx, ry, principal, inv_radius2);
+  if (!ok || !all.ok || n_fixed == 0 || n_fitted == 0) {
+    figures.reason = "the centre cannot be fitted to this scan (singular)";
+    return principal;
+  }
+  figures.fitted_x_px = all.centre.x();
+  figures.fitted_y_px = all.centre.y();
+  figures.fitted_se_x_px = std::sqrt(std::max(0.0, all.covariance(0, 0)));
+  figures.fitted_se_y_px = std::sqrt(std::max(0.0, all.covariance(1, 1)));
+  figures.held_out_rms_principal_px = std::sqrt(ss_fixed / static_cast<double>(n_fixed));
+  figures.held_out_rms_fitted_px = std::sqrt(ss_fitted / static_cast<double>(n_fitted));
+  figures.candidates_evaluated = true;
+  const bool on_detector = all.centre.x() >= -0.5 && all.centre.x() < w - 0.5 && all.centre.y() >= -0.5 &&
+                           all.centre.y() < h - 0.5;
+  if (!on_detector) {
+    figures.reason = "the fitted centre lies off the detector";
+    return principal;
+  }
+  if (!(figures.held_out_rms_fitted_px < figures.held_out_rms_principal_px)) {
+    figures.reason = "the fitted centre does not improve the held-out scan figure";
+    return principal;
+  }
+  figures.fitted = true;
+  figures.reason = "the fitted centre improves the held-out scan figure";
+  figures.x_px = all.centre.x();
+  figures.y_px = all.centre.y();
+  return all.centre;
 }
 
 }  // namespace
@@ -350,6 +594,14 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
              "the scan cannot determine the S-curve: the least-squares problem is singular for every shape size");
     }
     const Layout L{best_h, slope, nsites};
+    fit.held_out_rms_px = best;
+    const Eigen::Vector2d principal(io.intrinsics.x0_px, io.intrinsics.y0_px);
+    const Eigen::Vector2d centre = choose_centre(L, obs, principal, inv_radius2, w, h, so, fit.centre);
+    if (fit.centre.fitted) {
+      fit.held_out_rms_px = fit.centre.held_out_rms_fitted_px;
+      for (auto& o : obs) o.rho2 = rho2_about(o.x, o.y, centre, inv_radius2);
+      for (auto& f : figs) f.rho2 = rho2_about(f.x_px, f.y_px, centre, inv_radius2);
+    }
     AxisSolution sx, sy;
     const auto all = [](const Obs&) { return true; };
     if (!solve_axis(L, obs, 0, all, sx) || !solve_axis(L, obs, 1, all, sy)) {
@@ -384,17 +636,16 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
     if (best_bins == 0) throw std::invalid_argument("fit_scurve: no usable bin count among the candidates");
     common::ScurveModel model;
     model.bins = static_cast<std::uint16_t>(best_bins);
-    model.centre_x_px = io.intrinsics.x0_px;
-    model.centre_y_px = io.intrinsics.y0_px;
+    model.centre_x_px = centre.x();
+    model.centre_y_px = centre.y();
     model.inv_radius2 = inv_radius2;
     fill_axis(L, best_bins, sx.x, model.x_base, model.x_slope);
     fill_axis(L, best_bins, sy.x, model.y_base, model.y_slope);
-    fit.last_change_px = have_model ? model_change(model, fit.model) : std::numeric_limits<double>::infinity();
+    fit.last_change_px = have_model ? model_change(model, fit.model, figs) : std::numeric_limits<double>::infinity();
     fit.model = model;
     have_model = true;
     fit.field_dependence = slope;
     fit.harmonics = best_h;
-    fit.held_out_rms_px = best;
     fit.rounds = round;
     fit.positions = obs.size();
     // Standard errors of the table values, through the tabulation's linear map.

@@ -39,11 +39,27 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
   nlohmann::json candidates = nlohmann::json::array();
   for (const auto& k : s.candidates) candidates.push_back({{"harmonics", k.harmonics}, {"held_out_rms_px", k.held_out_rms_px}});
   const MethodResult* poly = cf.method("polynomial");
+  const ScurveCentreFigures& ce = s.centre;
+  nlohmann::json centre_candidates = nlohmann::json::array();
+  if (ce.candidates_evaluated) {
+    centre_candidates.push_back({{"centre", "principal_point"},
+                                 {"x_px", ce.principal_x_px},
+                                 {"y_px", ce.principal_y_px},
+                                 {"held_out_rms_px", ce.held_out_rms_principal_px}});
+    centre_candidates.push_back({{"centre", "fitted"},
+                                 {"x_px", ce.fitted_x_px},
+                                 {"y_px", ce.fitted_y_px},
+                                 {"standard_error_px", {{"x", ce.fitted_se_x_px}, {"y", ce.fitted_se_y_px}}},
+                                 {"held_out_rms_px", ce.held_out_rms_fitted_px}});
+  }
+  const nlohmann::json centre_se = ce.fitted ? nlohmann::json{{"x", ce.fitted_se_x_px}, {"y", ce.fitted_se_y_px}}
+                                             : nlohmann::json(nullptr);
   j["scurve"] = {
       {"scan", scan_path},
       {"model",
        "per axis a periodic linear-interpolation table over the measured sub-pixel phase, value = base + slope * rho2, "
-       "rho2 = ((x - centre_x)^2 + (y - centre_y)^2) * inv_radius2; the correction is added to the measured centroid "
+       "rho2 = ((x - centre_x)^2 + (y - centre_y)^2) * inv_radius2 (centre: fitted to the scan or the principal "
+       "point); the correction is added to the measured centroid "
        "before the polynomial and zone terms"},
       {"fit",
        "linear least squares per axis of (ideal - measured) at every averaged scan position: a shape of the measured "
@@ -62,6 +78,12 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
       {"harmonics", s.harmonics},
       {"field_dependence", s.field_dependence},
       {"centre_px", {{"x", m.centre_x_px}, {"y", m.centre_y_px}}},
+      {"centre_fitted", ce.fitted},
+      {"centre_standard_error_px", centre_se},
+      {"centre_chosen_by", "held-out scan data (the same folds, the centre refitted on each fold's training part): the "
+                           "fitted centre when it lowers the held-out rms and lies on the detector, else the principal "
+                           "point; here: " + ce.reason},
+      {"centre_candidates", centre_candidates},
       {"inv_radius2_per_px2", m.inv_radius2},
       {"x_base_px", table_values(m.x_base, m.bins)},
       {"x_slope_px", table_values(m.x_slope, m.bins)},
@@ -92,6 +114,18 @@ std::string scurve_summary_text(const ScurveCompensation& c) {
   std::snprintf(b, sizeof b, "S-curve from %zu scan sites (%zu positions): %d bins (held-out rms %.4f px), %s, %d rounds\n",
                 s.sites.size(), s.positions, s.model.bins, s.held_out_rms_px,
                 s.field_dependence ? "shape linear in rho2" : "one shape for the field", s.rounds);
+  o += b;
+  const ScurveCentreFigures& ce = s.centre;
+  if (ce.fitted) {
+    std::snprintf(b, sizeof b,
+                  "  centre of the field dependence fitted: (%.1f, %.1f) +- (%.1f, %.1f) px (held-out rms %.5f px; "
+                  "%.5f px about the principal point (%.1f, %.1f))\n",
+                  ce.x_px, ce.y_px, ce.fitted_se_x_px, ce.fitted_se_y_px, ce.held_out_rms_fitted_px,
+                  ce.held_out_rms_principal_px, ce.principal_x_px, ce.principal_y_px);
+  } else {
+    std::snprintf(b, sizeof b, "  centre of the field dependence: the principal point (%.1f, %.1f) px (%s)\n", ce.x_px,
+                  ce.y_px, ce.reason.c_str());
+  }
   o += b;
   for (const auto& f : s.sites) {
     std::snprintf(b, sizeof b, "  site az %7.3f el %7.3f deg: amplitude %.4f / %.4f px, residual rms %.4f / %.4f px\n",

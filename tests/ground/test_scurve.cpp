@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -165,14 +166,41 @@ TEST(ScurveCompensation, RecoversTheTrueSCurveAtEverySite) {
     const Eigen::Vector2d rms = truth_rms(sensor, f.model, az, el);
     std::printf("site az %.2f el %.2f: fitted - true S-curve rms %.4f / %.4f px (bins %d)\n", az, el, rms.x(), rms.y(),
                 f.model.bins);
-    // The goal is 0.005 px at every site; one of the five diagonal sites
-    // misses it by ~0.0001 px (the field dependence is centred on the fitted
-    // principal point, which the 6 deg core places ~30 px off, so rho2 orders
-    // the outer sites' PSF widths imperfectly). Held here at 0.0055 px so that
-    // a regression shows; docs/results.md states the miss.
-    EXPECT_LE(rms.x(), 0.0055) << az << " " << el;
-    EXPECT_LE(rms.y(), 0.0055) << az << " " << el;
+    EXPECT_LE(rms.x(), 0.005) << az << " " << el;
+    EXPECT_LE(rms.y(), 0.005) << az << " " << el;
   }
+  // The PSF widens about the TRUE principal point, which the 6 deg core fit
+  // misplaces by tens of pixels (it trades against the alignment's tilt): the
+  // centre of the field dependence is fitted to the scan, and it lands nearer
+  // the truth than the core fit's principal point, within its standard error.
+  const auto& ce = f.centre;
+  ASSERT_TRUE(ce.fitted) << ce.reason;
+  EXPECT_LT(ce.held_out_rms_fitted_px, ce.held_out_rms_principal_px);
+  EXPECT_EQ(f.model.centre_x_px, ce.x_px);
+  EXPECT_EQ(f.model.centre_y_px, ce.y_px);
+  const Eigen::Vector2d truth(sensor.intrinsics.x0_px, sensor.intrinsics.y0_px);
+  const double miss = (Eigen::Vector2d(ce.x_px, ce.y_px) - truth).norm();
+  const double core_miss = (Eigen::Vector2d(ce.principal_x_px, ce.principal_y_px) - truth).norm();
+  std::printf("centre (%.1f, %.1f) +- (%.1f, %.1f) px, %.1f px from the truth; principal point %.1f px from it\n", ce.x_px,
+              ce.y_px, ce.fitted_se_x_px, ce.fitted_se_y_px, miss, core_miss);
+  EXPECT_LT(miss, core_miss);
+  EXPECT_GT(ce.fitted_se_x_px, 0.0);
+  EXPECT_GT(ce.fitted_se_y_px, 0.0);
+  EXPECT_LT(std::abs(ce.x_px - truth.x()), 3.0 * ce.fitted_se_x_px);
+  EXPECT_LT(std::abs(ce.y_px - truth.y()), 3.0 * ce.fitted_se_y_px);
+  // About the principal point instead, the worst site is worse.
+  ScurveFitOptions about_principal;
+  about_principal.fit_centre = false;
+  const ScurveFit pp = fit_scurve(campaign_of(c.sim), scan_of(c.scan), cheap_options(), about_principal);
+  EXPECT_FALSE(pp.centre.fitted);
+  double worst = 0.0, worst_pp = 0.0;
+  for (const auto& [az, el] : c.scan.config.sites) {
+    const Eigen::Vector2d a = truth_rms(sensor, f.model, az, el), b = truth_rms(sensor, pp.model, az, el);
+    std::printf("site az %.2f el %.2f: about the principal point %.4f / %.4f px\n", az, el, b.x(), b.y());
+    worst = std::max(worst, a.maxCoeff());
+    worst_pp = std::max(worst_pp, b.maxCoeff());
+  }
+  EXPECT_LT(worst, worst_pp);
   // A real S-curve was there to recover (not a vacuous bar): the uncorrected
   // error is several times the tolerance at every site.
   starcal::common::ScurveModel none = f.model;
@@ -257,6 +285,26 @@ TEST(ScurveCompensation, RefusesScansThatCannotDetermineIt) {
   for (auto& r : pose.rows) r.azimuth_deg += 20.0;
   const std::string e4 = refusal(pose, c);
   EXPECT_NE(e4.find("off the detector by the campaign"), std::string::npos) << e4;
+}
+
+TEST(ScurveCompensation, OneSiteKeepsThePrincipalPointAsCentre) {
+  // One site cannot tell how the S-curve changes over the field, so neither
+  // its slope on rho2 nor the centre of rho2 is fitted.
+  const SensorModel sensor = preset_sensor("physical");
+  SimulationConfig cfg = preset_config("physical");
+  cfg.lattice = 6;
+  cfg.frames = 4;
+  cfg.validation_points = 0;
+  const Campaign c = campaign_of(simulate(sensor, cfg));
+  ScanConfig one;
+  one.sites = {{0.0, 0.0}};
+  one.frames = 4;
+  const ScurveFit f = fit_scurve(c, scan_of(simulate_scan(sensor, cfg, one)), cheap_options());
+  EXPECT_FALSE(f.field_dependence);
+  EXPECT_FALSE(f.centre.fitted);
+  EXPECT_FALSE(f.centre.candidates_evaluated);
+  EXPECT_EQ(f.model.centre_x_px, f.intrinsics.x0_px);
+  EXPECT_EQ(f.model.centre_y_px, f.intrinsics.y0_px);
 }
 
 // ---- through the command line ----

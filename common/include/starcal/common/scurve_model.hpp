@@ -35,7 +35,7 @@ inline constexpr double kScurveMaxCorrectionPx = 1.0;
 
 struct ScurveModel {
   std::uint16_t bins = 0;        ///< kScurveMinBins..kScurveMaxBins
-  double centre_x_px = 0.0;      ///< centre of the field dependence (the principal point)
+  double centre_x_px = 0.0;      ///< centre of the field dependence (fitted to the scan, or the principal point)
   double centre_y_px = 0.0;
   double inv_radius2 = 0.0;      ///< 1/px^2: rho2 = r^2 * inv_radius2 is about 1 in the corners
   std::array<double, kScurveMaxBins> x_base{};   ///< px, bins used

@@ -20,11 +20,17 @@
 //   - an affine trend per site: its offset fitted, its gradient from the
 //     campaign's zone model at the site (a free gradient would trade against
 //     the ramp at a site that does not cross the half pixel);
+// rho2 is measured about a centre fitted to the scan (variable projection:
+// for a trial centre the rest is linear; Levenberg–Marquardt moves the
+// centre), since the PSF widens about the true optical axis and the 6° core
+// misplaces the principal point by tens of pixels; the fitted centre is kept
+// when it lowers the held-out scan figure and lies on the detector, else the
+// principal point is the centre;
 // then the shape tabulated into ScurveModel's periodic table (a node on the
 // half pixel takes the middle of the jump; the fewest bins that reproduce the
 // shape at every scan position to 0.001 px rms), and rounds of (remove the S-curve
 // from the nodes → refit the alignment and interior orientation on the core →
-// refit the S-curve) until the table changes by less than 1e-4 px. The
+// refit the S-curve) until the correction changes by less than 1e-4 px. The
 // number of harmonics is chosen by held-out scan data (k-fold over strips of
 // measured phase: the shape must predict the bias between the phases it was
 // fitted on), never by the validation set.
@@ -60,6 +66,23 @@ struct ScurveFitOptions {
   /// A scan whose residuals stay above this after the fit is not an affine
   /// trend plus an S-curve (another sensor, a moving turntable): refused.
   double max_residual_rms_px = 0.2;
+  /// Fit the centre of the field dependence (kept only when the held-out
+  /// figure improves on the principal point's); false: the principal point.
+  bool fit_centre = true;
+};
+
+/// The centre of the field dependence: the principal point of the core fit,
+/// or fitted to the scan (variable projection, Levenberg–Marquardt) when the
+/// held-out scan figure says it predicts better.
+struct ScurveCentreFigures {
+  bool fitted = false;                ///< the model's centre is the fitted one
+  std::string reason;                 ///< why fitted or not
+  double x_px = 0.0, y_px = 0.0;      ///< the centre used (the model's)
+  double principal_x_px = 0.0, principal_y_px = 0.0;
+  bool candidates_evaluated = false;  ///< the figures below are set
+  double fitted_x_px = 0.0, fitted_y_px = 0.0;
+  double fitted_se_x_px = 0.0, fitted_se_y_px = 0.0;  ///< formal standard errors
+  double held_out_rms_principal_px = 0.0, held_out_rms_fitted_px = 0.0;  ///< both axes pooled
 };
 
 struct ScurveSiteFigures {
@@ -88,7 +111,8 @@ struct ScurveFit {
   double tabulation_rms_px = 0.0;  ///< table against the fitted shape at the scan positions
   int folds = 0;
   std::vector<ScurveCandidate> candidates;
-  double held_out_rms_px = 0.0;  ///< of the chosen bins
+  double held_out_rms_px = 0.0;  ///< of the chosen shape size and centre
+  ScurveCentreFigures centre;
   double residual_rms_x_px = 0.0, residual_rms_y_px = 0.0;
   /// Standard errors (px, px per rho2) of the table values, bins used.
   std::vector<double> se_x_base, se_x_slope, se_y_base, se_y_slope;
