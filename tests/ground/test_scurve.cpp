@@ -15,6 +15,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -387,6 +388,27 @@ TEST(ScurveCli, FitWithAScanAndItsRefusals) {
   EXPECT_EQ(r["scurve"]["sites"].size(), 5u);
   EXPECT_TRUE(r["scurve"].contains("held_out_rms_px"));
   EXPECT_TRUE(r["scurve"]["standard_errors"].contains("x_base_px"));
+  // The centre of the field dependence and its candidates, every key of them
+  // documented in docs/conventions.md.
+  ASSERT_TRUE(r["scurve"]["centre_fitted"].is_boolean());
+  ASSERT_EQ(r["scurve"]["centre_candidates"].size(), 2u);
+  EXPECT_EQ(r["scurve"]["centre_standard_error_px"].is_null(), !r["scurve"]["centre_fitted"].get<bool>());
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  std::vector<std::string> keys;
+  const auto walk = [&](const auto& self, const nlohmann::json& j, const std::string& path) -> void {
+    if (j.is_object()) {
+      for (auto it = j.begin(); it != j.end(); ++it) self(self, it.value(), path + "." + it.key());
+    } else if (j.is_array() && !j.empty() && j.front().is_object()) {
+      for (const auto& e : j) self(self, e, path + "[]");
+    } else {
+      keys.push_back(path);
+    }
+  };
+  for (auto it = r["scurve"].begin(); it != r["scurve"].end(); ++it) {
+    if (it.key().rfind("centre", 0) == 0) walk(walk, it.value(), "scurve." + it.key());
+  }
+  EXPECT_GE(keys.size(), 10u);
+  for (const auto& k : keys) EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
   // Bad scans: refused with the file (and line), nothing written.
   auto expect_refused = [&](const std::string& name, const std::string& text, const std::string& want) {
     const fs::path scan = d / (name + ".csv");
