@@ -246,6 +246,38 @@ TEST(ThermalFit, ReportCarriesTheModelAndEveryKeyIsDocumented) {
   EXPECT_GT(checked, 40u);
 }
 
+TEST(ThermalFit, TwoPlateausGiveALinearModelWithoutStandardErrors) {
+  const auto& c = thermal_case();
+  TempDir out("thermal-two");
+  FitCommandOptions o = cheap(out.path());
+  o.campaigns = {c.dir / "c0.csv", c.dir / "c2.csv"};  // -20 and 60 degC
+  o.validation = c.dir / "v.csv";
+  const auto r = run_fit_command(o);
+  ASSERT_TRUE(r.thermal.has_value());
+  EXPECT_EQ(r.thermal->plateaus.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.thermal->model.thermal->reference_c, r.thermal->plateaus[r.thermal->reference].temperature_c);
+  EXPECT_EQ(r.thermal->model.thermal->order, 1);
+  EXPECT_FALSE(r.thermal->regression.has_standard_errors);
+  const auto& j = r.report["thermal"];
+  EXPECT_TRUE(j["parameters"][0]["d1_standard_error"].is_null());
+  EXPECT_NE(j["standard_errors_note"].get<std::string>().find("null"), std::string::npos);
+  EXPECT_FALSE(j["leave_one_plateau_out"][0]["available"].get<bool>());
+  // Between the plateaus the model still beats the single table by far.
+  for (const auto& b : r.thermal->by_temperature) {
+    if (std::abs(b.temperature_c - 20.0) > 1.0 && std::abs(b.temperature_c + 20.0) > 1.0) {
+      EXPECT_LT(b.zone_thermal.x_3sigma_arcsec, 0.5 * b.zone.x_3sigma_arcsec) << b.temperature_c;
+    }
+  }
+  // Without a validation set: refused, naming the campaign and what is missing.
+  o.validation.clear();
+  try {
+    run_fit_command(o);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("needs --validation with a temperature_c column"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ThermalFit, RegressionRecoversPolynomialsInTemperature) {
   std::srand(5);
   for (int order = 1; order <= 2; ++order) {
