@@ -1,4 +1,5 @@
 #include "starcal/ground/core/campaign.hpp"
+#include "starcal/ground/io/input_error.hpp"
 
 #include <algorithm>
 #include <array>
@@ -20,16 +21,7 @@ namespace {
 
 constexpr std::array<std::string_view, 4> kColumns{"azimuth_deg", "elevation_deg", "x_px", "y_px"};
 
-/// "SOURCE:LINE: reason", or "SOURCE: reason" when no line applies.
-[[noreturn]] void fail(std::string_view source, std::size_t line, const std::string& reason) {
-  throw std::runtime_error(std::string(source) + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + reason);
-}
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 /// Sorted cluster centres of values (consecutive sorted values within tol
 /// belong to one cluster), and each value's cluster index.
@@ -106,9 +98,9 @@ void wrap_turntable_angles(std::vector<TurntableRow>& rows, std::span<const std:
                                                       {&rows[k].elevation_deg, "elevation_deg"}};
     for (const auto& [value, column] : angles) {
       if (!(*value >= kMinAngleDeg && *value <= kMaxAngleDeg)) {
-        fail(source, lines[k],
-             std::string("column '") + column + "': " + fmt(*value) + " deg is out of range: turntable angles are read in [" +
-                 fmt(kMinAngleDeg) + ", " + fmt(kMaxAngleDeg) + "] deg");
+        fail_at(source, lines[k],
+             std::string("column '") + column + "': " + number_text(*value) + " deg is out of range: turntable angles are read in [" +
+                 number_text(kMinAngleDeg) + ", " + number_text(kMaxAngleDeg) + "] deg");
       }
       *value = wrap_angle_deg(*value);
     }
@@ -122,7 +114,7 @@ std::size_t Campaign::present_count() const {
 Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std::size_t> lines,
                         std::string_view source, const CampaignOptions& opt) {
   if (rows.size() != lines.size()) throw std::invalid_argument("build_campaign: rows and lines differ in size");
-  if (rows.empty()) fail(source, 0, "no frames");
+  if (rows.empty()) fail_at(source, 0, "no frames");
   Campaign c;
   c.source = std::string(source);
   c.total_frames = rows.size();
@@ -136,7 +128,7 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
   c.elevations_deg = cluster(el, opt.angle_tolerance_deg, ie_of);
   const int naz = c.n_az(), nel = c.n_el();
   if (naz < 3 || nel < 3) {
-    fail(source, lines[0],
+    fail_at(source, lines[0],
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuth(s) and " + std::to_string(nel) +
              " distinct elevation(s); a campaign needs a lattice of at least 3 x 3");
   }
@@ -146,7 +138,7 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
   // before the naz x nel grid is allocated and before naz*nel can overflow
   // (reliability finding: 50 000 scattered points exhausted the memory).
   if (static_cast<std::size_t>(naz) * static_cast<std::size_t>(nel) > 2u * rows.size()) {
-    fail(source, lines[0],
+    fail_at(source, lines[0],
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuths and " + std::to_string(nel) +
              " distinct elevations, more than " + std::to_string(rows.size()) +
              " frames can cover; the points are off any lattice");
@@ -176,16 +168,16 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
   for (int a = 0; a < naz; ++a) {
     const int used = used_az[static_cast<std::size_t>(a)];
     if (2 * used < nel || used < 2) {
-      fail(source, first_line_az[static_cast<std::size_t>(a)],
-           "point off the lattice: azimuth " + fmt(c.azimuths_deg[static_cast<std::size_t>(a)]) + " deg is used by only " +
+      fail_at(source, first_line_az[static_cast<std::size_t>(a)],
+           "point off the lattice: azimuth " + number_text(c.azimuths_deg[static_cast<std::size_t>(a)]) + " deg is used by only " +
                std::to_string(used) + " of " + std::to_string(nel) + " elevations");
     }
   }
   for (int e = 0; e < nel; ++e) {
     const int used = used_el[static_cast<std::size_t>(e)];
     if (2 * used < naz || used < 2) {
-      fail(source, first_line_el[static_cast<std::size_t>(e)],
-           "point off the lattice: elevation " + fmt(c.elevations_deg[static_cast<std::size_t>(e)]) +
+      fail_at(source, first_line_el[static_cast<std::size_t>(e)],
+           "point off the lattice: elevation " + number_text(c.elevations_deg[static_cast<std::size_t>(e)]) +
                " deg is used by only " + std::to_string(used) + " of " + std::to_string(naz) + " azimuths");
     }
   }
@@ -208,15 +200,15 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
         ++present;
       }
       if (f.size() == 1) {
-        fail(source, lines[f.front()],
-             "node (azimuth " + fmt(n.azimuth_deg) + ", elevation " + fmt(n.elevation_deg) +
+        fail_at(source, lines[f.front()],
+             "node (azimuth " + number_text(n.azimuth_deg) + ", elevation " + number_text(n.elevation_deg) +
                  " deg) has a single frame: the robust average and the noise estimate need at least 2 "
                  "frames per node");
       }
     }
   }
   if (present < 9) {
-    fail(source, lines[0], "too few nodes: " + std::to_string(present) + " lattice nodes hold frames, at least 9 are needed");
+    fail_at(source, lines[0], "too few nodes: " + std::to_string(present) + " lattice nodes hold frames, at least 9 are needed");
   }
   // Pooled robust clip (median ± k·σ, σ = 1.4826·MAD over all nodes' deviations).
   std::vector<double> med_x(frames_of.size()), med_y(frames_of.size());
@@ -277,8 +269,8 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
         node.x_px = med_x[n] + dx;
         node.y_px = med_y[n] + dy;
         if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
-          fail(source, node.first_line,
-               "node (azimuth " + fmt(node.azimuth_deg) + ", elevation " + fmt(node.elevation_deg) +
+          fail_at(source, node.first_line,
+               "node (azimuth " + number_text(node.azimuth_deg) + ", elevation " + number_text(node.elevation_deg) +
                    " deg): the mean centroid overflows");
         }
       }
@@ -294,7 +286,7 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
     c.noise_y_px = std::sqrt(ss_y / static_cast<double>(dof));
   }
   if (c.present_count() < 9) {
-    fail(source, lines[0], "too few nodes after rejecting outlier frames: " + std::to_string(c.present_count()));
+    fail_at(source, lines[0], "too few nodes after rejecting outlier frames: " + std::to_string(c.present_count()));
   }
   return c;
 }

@@ -1,4 +1,5 @@
 #include "starcal/ground/core/thermal_plateaus.hpp"
+#include "starcal/ground/io/input_error.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,15 +18,7 @@ namespace {
 constexpr std::array<std::string_view, 4> kColumns{"azimuth_deg", "elevation_deg", "x_px", "y_px"};
 constexpr std::array<std::string_view, 1> kOptional{kTemperatureColumn};
 
-[[noreturn]] void fail(std::string_view source, std::size_t line, const std::string& reason) {
-  throw std::runtime_error(std::string(source) + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + reason);
-}
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 TemperatureRows rows_of(const CsvColumns& csv, const std::vector<bool>& present, std::string_view name) {
   TemperatureRows out;
@@ -41,9 +34,9 @@ TemperatureRows rows_of(const CsvColumns& csv, const std::vector<bool>& present,
     for (std::size_t r = 0; r < csv.rows(); ++r) {
       const double t = out.temperature_c[r];
       if (!(t >= kMinTemperatureC && t <= kMaxTemperatureC)) {
-        fail(name, out.lines[r],
-             "column 'temperature_c': " + fmt(t) + " degC is out of range: temperatures are read in [" +
-                 fmt(kMinTemperatureC) + ", " + fmt(kMaxTemperatureC) + "] degC");
+        fail_at(name, out.lines[r],
+             "column 'temperature_c': " + number_text(t) + " degC is out of range: temperatures are read in [" +
+                 number_text(kMinTemperatureC) + ", " + number_text(kMaxTemperatureC) + "] degC");
       }
     }
   }
@@ -67,12 +60,12 @@ std::vector<std::pair<std::size_t, std::size_t>> split_plateaus(std::span<const 
       if (refs[k].t - refs[begin].t > kPlateauSpreadC) {
         const auto& a = files[refs[begin].file];
         const auto& b = files[refs[k].file];
-        fail(b.source, b.lines[refs[k].row],
-             "temperature_c " + fmt(refs[k].t) + " degC is " + fmt(refs[k].t - refs[begin].t) +
+        fail_at(b.source, b.lines[refs[k].row],
+             "temperature_c " + number_text(refs[k].t) + " degC is " + number_text(refs[k].t - refs[begin].t) +
                  " degC from the coldest row of its plateau (" + a.source + ":" +
-                 std::to_string(a.lines[refs[begin].row]) + ", " + fmt(refs[begin].t) +
-                 " degC) with no gap of " + fmt(kPlateauGapC) + " degC between: a plateau spans at most " +
-                 fmt(kPlateauSpreadC) + " degC and plateaus are at least " + fmt(kPlateauGapC) + " degC apart");
+                 std::to_string(a.lines[refs[begin].row]) + ", " + number_text(refs[begin].t) +
+                 " degC) with no gap of " + number_text(kPlateauGapC) + " degC between: a plateau spans at most " +
+                 number_text(kPlateauSpreadC) + " degC and plateaus are at least " + number_text(kPlateauGapC) + " degC apart");
       }
       continue;
     }
@@ -139,12 +132,12 @@ std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files) {
     }
   }
   if (with != nullptr && without != nullptr) {
-    fail(without->source, without->lines.empty() ? 0 : without->lines.front(),
+    fail_at(without->source, without->lines.empty() ? 0 : without->lines.front(),
          "no temperature_c column, but " + with->source +
              " has one: give every campaign file its temperature_c column, or none");
   }
   if (count_without > 1) {
-    fail(files[1].source, files[1].lines.empty() ? 0 : files[1].lines.front(),
+    fail_at(files[1].source, files[1].lines.empty() ? 0 : files[1].lines.front(),
          "several campaign files without a temperature_c column: the plateaus of a temperature model are told apart "
          "by that column");
   }

@@ -15,16 +15,6 @@ namespace {
 
 constexpr const char* kTooFewPoints = "fewer than 10 points: no 3 sigma figure";
 
-nlohmann::json figures(const AxisFigures& f) {
-  nlohmann::json j = {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
-                      {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
-  if (!f.has_3sigma()) {
-    j["x_3sigma_arcsec"] = nullptr;
-    j["y_3sigma_arcsec"] = nullptr;
-    j["note"] = kTooFewPoints;
-  }
-  return j;
-}
 
 /// "x / y" with the given printf format for each, or "n/a" when the set is too small.
 std::string pair_text(const AxisFigures& f, double x, double y, const char* each_format) {
@@ -42,6 +32,17 @@ nlohmann::json node_ref(const ResidualField& f, int lattice_index) {
 }
 
 }  // namespace
+
+nlohmann::json figures_json(const AxisFigures& f) {
+  nlohmann::json j = {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
+                      {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
+  if (!f.has_3sigma()) {
+    j["x_3sigma_arcsec"] = nullptr;
+    j["y_3sigma_arcsec"] = nullptr;
+    j["note"] = kTooFewPoints;
+  }
+  return j;
+}
 
 nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx) {
   const auto& io = fit.interior;
@@ -130,12 +131,12 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                {"flagged_cells", flagged}};
   nlohmann::json methods = nlohmann::json::object();
   for (const auto& mr : fit.methods) {
-    nlohmann::json v = figures(mr.validation);
+    nlohmann::json v = figures_json(mr.validation);
     v["kind"] = fit.validation_kind;
     if (fit.validation_kind == "cross_validation") {
       v["scheme"] = mr.cross_validation_folds > 0 ? std::to_string(mr.cross_validation_folds) + "_fold" : "leave_one_node_out";
     }
-    methods[mr.name] = {{"description", mr.description}, {"train", figures(mr.train)}, {"validation", v}};
+    methods[mr.name] = {{"description", mr.description}, {"train", figures_json(mr.train)}, {"validation", v}};
   }
   j["methods"] = methods;
   j["validation"] = {{"kind", fit.validation_kind},

@@ -1,4 +1,5 @@
 #include "starcal/ground/fit/scurve_report.hpp"
+#include "starcal/ground/fit/fit_report.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,11 +7,6 @@
 namespace starcal::ground {
 
 namespace {
-
-nlohmann::json figures(const AxisFigures& f) {
-  return {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
-          {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
-}
 
 nlohmann::json table_values(const std::array<double, common::kScurveMaxBins>& v, int bins) {
   return std::vector<double>(v.begin(), v.begin() + bins);
@@ -21,10 +17,10 @@ nlohmann::json table_values(const std::array<double, common::kScurveMaxBins>& v,
 void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std::string& scan_path) {
   const ScurveFit& s = c.scurve;
   const CalibrationFit& cf = c.corrected;
-  nlohmann::json v = figures(c.zone_scurve.validation);
+  nlohmann::json v = figures_json(c.zone_scurve.validation);
   v["kind"] = cf.validation_kind;
   j["methods"]["zone_scurve"] = {{"description", c.zone_scurve.description},
-                                 {"train", figures(c.zone_scurve.train)},
+                                 {"train", figures_json(c.zone_scurve.train)},
                                  {"validation", v}};
   const common::ScurveModel& m = s.model;
   nlohmann::json sites = nlohmann::json::array();
@@ -101,7 +97,7 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
        {{"intrinsics", {{"f_px", cf.interior.intrinsics.f_px}, {"x0_px", cf.interior.intrinsics.x0_px}, {"y0_px", cf.interior.intrinsics.y0_px}}},
         {"alignment_rad", {{"phi1", cf.interior.alignment.phi1}, {"phi2", cf.interior.alignment.phi2}, {"phi3", cf.interior.alignment.phi3}}},
         {"core_rms_px", cf.interior.rms_px},
-        {"polynomial_validation", poly != nullptr ? figures(poly->validation) : nlohmann::json(nullptr)},
+        {"polynomial_validation", poly != nullptr ? figures_json(poly->validation) : nlohmann::json(nullptr)},
         {"boundary_jump_3sigma_arcsec", cf.jump.three_sigma_arcsec},
         {"note", "the polynomial and zone mesh of the table are fitted on S-curve-corrected nodes"}}}};
   j["table"]["contents"] = "zone division + S-curve (fitted on S-curve-corrected nodes)";

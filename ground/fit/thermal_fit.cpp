@@ -78,31 +78,6 @@ Intrinsics fit_intrinsics(const Campaign& c, const Alignment& al, double core_ha
   return {s[0], s[1], s[2]};
 }
 
-/// The polynomial of eq. 7 on the field's present nodes in a given normalisation.
-PolynomialModel fit_polynomial_in(const ResidualField& field, const PolynomialModel& norm) {
-  PolynomialModel p = norm;
-  std::vector<const NodeResidual*> used;
-  for (const auto& node : field.nodes) {
-    if (node.present) used.push_back(&node);
-  }
-  if (used.size() < 9) throw std::runtime_error("polynomial fit: fewer than 9 nodes");
-  Eigen::MatrixXd M(static_cast<Eigen::Index>(used.size()), 9);
-  Eigen::MatrixXd rhs(M.rows(), 2);
-  for (std::size_t k = 0; k < used.size(); ++k) {
-    const auto i = static_cast<Eigen::Index>(k);
-    const auto m = polynomial_monomials((used[k]->x_px - p.centre_x) * p.inv_scale, (used[k]->y_px - p.centre_y) * p.inv_scale);
-    for (int c = 0; c < 9; ++c) M(i, c) = m[static_cast<std::size_t>(c)];
-    rhs(i, 0) = used[k]->dx_px;
-    rhs(i, 1) = used[k]->dy_px;
-  }
-  const Eigen::MatrixXd sol = M.colPivHouseholderQr().solve(rhs);
-  for (std::size_t c = 0; c < 9; ++c) {
-    p.rx[c] = sol(static_cast<Eigen::Index>(c), 0);
-    p.ry[c] = sol(static_cast<Eigen::Index>(c), 1);
-  }
-  return p;
-}
-
 PlateauOptics plateau_optics(const Plateau& pl, const Alignment& al, const PolynomialModel& norm,
                              const FitOptions& opt, const CampaignOptions& copt) {
   PlateauOptics o;

@@ -1,21 +1,11 @@
 #include "starcal/ground/fit/thermal_report.hpp"
+#include "starcal/ground/fit/fit_report.hpp"
 
 #include <cstdio>
 
 namespace starcal::ground {
 
 namespace {
-
-nlohmann::json figures(const AxisFigures& f) {
-  nlohmann::json j = {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
-                      {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
-  if (!f.has_3sigma()) {
-    j["x_3sigma_arcsec"] = nullptr;
-    j["y_3sigma_arcsec"] = nullptr;
-    j["note"] = "fewer than 10 points: no 3 sigma figure";
-  }
-  return j;
-}
 
 nlohmann::json se_or_null(bool has, double v) { return has ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -43,10 +33,10 @@ nlohmann::json leave_one_out_json(const ThermalFit& t) {
       out.push_back(j);
       continue;
     }
-    j["pooled"] = figures(l.pooled);
+    j["pooled"] = figures_json(l.pooled);
     nlohmann::json per = nlohmann::json::array();
     for (std::size_t i = 0; i < l.per_plateau.size(); ++i) {
-      nlohmann::json f = figures(l.per_plateau[i]);
+      nlohmann::json f = figures_json(l.per_plateau[i]);
       f["temperature_c"] = t.plateaus[i].temperature_c;
       per.push_back(f);
     }
@@ -73,7 +63,7 @@ nlohmann::json plateaus_json(const ThermalFit& t) {
 nlohmann::json by_temperature_json(const ThermalFit& t, bool thermal) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& b : t.by_temperature) {
-    nlohmann::json f = figures(thermal ? b.zone_thermal : b.zone);
+    nlohmann::json f = figures_json(thermal ? b.zone_thermal : b.zone);
     f["temperature_c"] = b.temperature_c;
     out.push_back(f);
   }
@@ -92,10 +82,10 @@ std::string thermal_param_name(std::size_t k) {
 
 void add_thermal_report(nlohmann::json& j, const ThermalFit& t, const CalibrationFit& reference) {
   const MethodResult& z = t.zone_thermal;
-  nlohmann::json v = figures(z.validation);
+  nlohmann::json v = figures_json(z.validation);
   v["kind"] = reference.validation_kind;
   v["by_temperature"] = by_temperature_json(t, true);
-  j["methods"]["zone_thermal"] = {{"description", z.description}, {"train", figures(z.train)}, {"validation", v}};
+  j["methods"]["zone_thermal"] = {{"description", z.description}, {"train", figures_json(z.train)}, {"validation", v}};
   j["methods"]["zone"]["validation"]["by_temperature"] = by_temperature_json(t, false);
   const common::ThermalModel& m = *t.model.thermal;
   const CalibrationModel& tm = t.model;

@@ -9,6 +9,7 @@ starcal_ground_library(io
     csv_records.cpp
     sha256.cpp
     status_names.cpp
+    input_error.cpp
     input_file.cpp
     svg_plot.cpp
     turntable_rows.cpp

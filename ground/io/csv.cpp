@@ -1,4 +1,5 @@
 #include "starcal/ground/io/csv.hpp"
+#include "starcal/ground/io/input_error.hpp"
 
 #include "starcal/ground/io/input_file.hpp"
 
@@ -31,9 +32,6 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   }
 }
 
-[[noreturn]] void fail(std::string_view name, std::size_t line, const std::string& reason) {
-  throw std::runtime_error(std::string(name) + ":" + std::to_string(line) + ": " + reason);
-}
 
 std::string quoted_excerpt(std::string_view s) {
   constexpr std::size_t kMax = 40;
@@ -95,8 +93,8 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
     std::string_view line = text.substr(pos, nl - pos);
     pos = nl + 1;
     ++line_no;
-    if (line.size() > kMaxCsvLineBytes) fail(name, line_no, "line longer than 1 MiB");
-    if (line.find('\0') != std::string_view::npos) fail(name, line_no, "NUL byte in text");
+    if (line.size() > kMaxCsvLineBytes) fail_at(name, line_no, "line longer than 1 MiB");
+    if (line.find('\0') != std::string_view::npos) fail_at(name, line_no, "NUL byte in text");
     const std::string_view t = trim(line);
     if (t.empty() || t.front() == '#') continue;
     auto fields = split_fields(t);
@@ -109,10 +107,10 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
           }
         }
         if (found == 0) {
-          fail(name, line_no, "header lacks required column '" + std::string(required[k]) + "'");
+          fail_at(name, line_no, "header lacks required column '" + std::string(required[k]) + "'");
         }
         if (found > 1) {
-          fail(name, line_no, "header has column '" + std::string(required[k]) + "' more than once");
+          fail_at(name, line_no, "header has column '" + std::string(required[k]) + "' more than once");
         }
       }
       header_fields = fields.size();
@@ -120,14 +118,14 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
       continue;
     }
     if (fields.size() != header_fields) {
-      fail(name, line_no,
+      fail_at(name, line_no,
            "expected " + std::to_string(header_fields) + " fields as in the header, found " +
                std::to_string(fields.size()));
     }
     for (std::size_t k = 0; k < required.size(); ++k) {
       const std::string_view f = fields[index_of[k]];
       const std::string col = "column '" + std::string(required[k]) + "': ";
-      if (f.empty()) fail(name, line_no, col + "empty field");
+      if (f.empty()) fail_at(name, line_no, col + "empty field");
       double v = 0.0;
       if (!parse_finite_double(f, v)) {
         double probe = 0.0;
@@ -135,16 +133,16 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
         const bool one_sign = !(b != f.data() && b < f.data() + f.size() && (*b == '-' || *b == '+'));
         const auto r = std::from_chars(b, f.data() + f.size(), probe);
         if (one_sign && r.ec == std::errc{} && r.ptr == f.data() + f.size()) {
-          fail(name, line_no, col + quoted_excerpt(f) + " is not finite");
+          fail_at(name, line_no, col + quoted_excerpt(f) + " is not finite");
         }
-        fail(name, line_no, col + quoted_excerpt(f) + " is not a number");
+        fail_at(name, line_no, col + quoted_excerpt(f) + " is not a number");
       }
       out.columns[k].push_back(v);
     }
     out.line_numbers.push_back(line_no);
   }
-  if (!have_header) fail(name, line_no == 0 ? 1 : line_no, "empty file: no header row");
-  if (out.line_numbers.empty()) fail(name, line_no, "no data rows after the header");
+  if (!have_header) fail_at(name, line_no == 0 ? 1 : line_no, "empty file: no header row");
+  if (out.line_numbers.empty()) fail_at(name, line_no, "no data rows after the header");
   return out;
 }
 

@@ -1,4 +1,5 @@
 #include "starcal/ground/io/csv_records.hpp"
+#include "starcal/ground/io/input_error.hpp"
 #include "starcal/ground/io/input_file.hpp"
 
 #include <charconv>
@@ -11,9 +12,6 @@ namespace starcal::ground {
 
 namespace {
 
-[[noreturn]] void fail(std::string_view name, std::size_t line, const std::string& reason) {
-  throw std::runtime_error(std::string(name) + ":" + std::to_string(line) + ": " + reason);
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -40,7 +38,7 @@ std::vector<std::string> split_quoted(std::string_view line, std::string_view na
       std::string f;
       std::size_t k = j + 1;
       for (;;) {
-        if (k >= line.size()) fail(name, line_no, "a quoted field is not closed on its line");
+        if (k >= line.size()) fail_at(name, line_no, "a quoted field is not closed on its line");
         if (line[k] == '"') {
           if (k + 1 < line.size() && line[k + 1] == '"') {
             f += '"';
@@ -55,13 +53,13 @@ std::vector<std::string> split_quoted(std::string_view line, std::string_view na
       while (after < line.size() && (line[after] == ' ' || line[after] == '\t' || line[after] == '\r')) ++after;
       out.push_back(std::move(f));
       if (after == line.size()) return out;
-      if (line[after] != ',') fail(name, line_no, "text after a closing quote");
+      if (line[after] != ',') fail_at(name, line_no, "text after a closing quote");
       i = after + 1;
       continue;
     }
     const std::size_t comma = line.find(',', i);
     const std::string_view raw = comma == std::string_view::npos ? line.substr(i) : line.substr(i, comma - i);
-    if (raw.find('"') != std::string_view::npos) fail(name, line_no, "a quote inside an unquoted field " + excerpt(raw));
+    if (raw.find('"') != std::string_view::npos) fail_at(name, line_no, "a quote inside an unquoted field " + excerpt(raw));
     out.emplace_back(trim(raw));
     if (comma == std::string_view::npos) return out;
     i = comma + 1;
@@ -86,7 +84,7 @@ CsvRecords read_csv_records_text(std::string_view text, std::string_view name) {
     const std::string_view line = text.substr(pos, nl - pos);
     pos = nl + 1;
     ++line_no;
-    if (line.find('\0') != std::string_view::npos) fail(name, line_no, "NUL byte in text");
+    if (line.find('\0') != std::string_view::npos) fail_at(name, line_no, "NUL byte in text");
     const std::string_view t = trim(line);
     if (t.empty() || t.front() == '#') continue;
     auto fields = split_quoted(t, name, line_no);
@@ -97,14 +95,14 @@ CsvRecords read_csv_records_text(std::string_view text, std::string_view name) {
       continue;
     }
     if (fields.size() != r.header.size()) {
-      fail(name, line_no,
+      fail_at(name, line_no,
            "expected " + std::to_string(r.header.size()) + " fields as in the header, found " +
                std::to_string(fields.size()));
     }
     r.rows.push_back(std::move(fields));
     r.line_numbers.push_back(line_no);
   }
-  if (!have_header) fail(name, line_no == 0 ? 1 : line_no, "empty file: no header row");
+  if (!have_header) fail_at(name, line_no == 0 ? 1 : line_no, "empty file: no header row");
   return r;
 }
 
@@ -124,28 +122,28 @@ CsvColumns numeric_columns(const CsvRecords& rec, std::span<const std::string_vi
     for (std::size_t c = 0; c < rec.header.size(); ++c) {
       if (rec.header[c] == required[k] && found++ == 0) index_of[k] = c;
     }
-    if (found == 0) fail(rec.name, rec.header_line, "header lacks required column '" + std::string(required[k]) + "'");
-    if (found > 1) fail(rec.name, rec.header_line, "header has column '" + std::string(required[k]) + "' more than once");
+    if (found == 0) fail_at(rec.name, rec.header_line, "header lacks required column '" + std::string(required[k]) + "'");
+    if (found > 1) fail_at(rec.name, rec.header_line, "header has column '" + std::string(required[k]) + "' more than once");
   }
   for (std::size_t r = 0; r < rec.rows.size(); ++r) {
     const std::size_t line = rec.line_numbers[r];
     for (std::size_t k = 0; k < required.size(); ++k) {
       const std::string_view f = rec.rows[r][index_of[k]];
       const std::string col = "column '" + std::string(required[k]) + "': ";
-      if (f.empty()) fail(rec.name, line, col + "empty field");
+      if (f.empty()) fail_at(rec.name, line, col + "empty field");
       double v = 0.0;
       if (!parse_finite_double(f, v)) {
         double probe = 0.0;
         const char* b = f.data() + (f.front() == '+' ? 1 : 0);
         const auto p = std::from_chars(b, f.data() + f.size(), probe);
-        if (p.ec == std::errc{} && p.ptr == f.data() + f.size()) fail(rec.name, line, col + excerpt(f) + " is not finite");
-        fail(rec.name, line, col + excerpt(f) + " is not a number");
+        if (p.ec == std::errc{} && p.ptr == f.data() + f.size()) fail_at(rec.name, line, col + excerpt(f) + " is not finite");
+        fail_at(rec.name, line, col + excerpt(f) + " is not a number");
       }
       out.columns[k].push_back(v);
     }
     out.line_numbers.push_back(line);
   }
-  if (out.line_numbers.empty()) fail(rec.name, rec.header_line, "no data rows after the header");
+  if (out.line_numbers.empty()) fail_at(rec.name, rec.header_line, "no data rows after the header");
   return out;
 }
 

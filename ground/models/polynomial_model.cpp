@@ -24,19 +24,13 @@ Eigen::Vector2d polynomial_correction(const PolynomialModel& p, double x, double
   return {dx, dy};
 }
 
-PolynomialModel fit_polynomial(const ResidualField& field) {
-  PolynomialModel p;
-  p.centre_x = field.intrinsics.x0_px;
-  p.centre_y = field.intrinsics.y0_px;
-  double rmax = 0.0;
+PolynomialModel fit_polynomial_in(const ResidualField& field, const PolynomialModel& normalisation) {
+  PolynomialModel p = normalisation;
   std::vector<const NodeResidual*> used;
   for (const auto& n : field.nodes) {
-    if (!n.present) continue;
-    used.push_back(&n);
-    rmax = std::max(rmax, std::hypot(n.x_px - p.centre_x, n.y_px - p.centre_y));
+    if (n.present) used.push_back(&n);
   }
-  if (used.size() < 9 || !(rmax > 0.0)) throw std::runtime_error("polynomial fit: fewer than 9 nodes");
-  p.inv_scale = 1.0 / rmax;
+  if (used.size() < 9) throw std::runtime_error("polynomial fit: fewer than 9 nodes");
   Eigen::MatrixXd M(static_cast<Eigen::Index>(used.size()), 9);
   Eigen::MatrixXd rhs(M.rows(), 2);
   for (std::size_t k = 0; k < used.size(); ++k) {
@@ -52,6 +46,22 @@ PolynomialModel fit_polynomial(const ResidualField& field) {
     p.ry[c] = sol(static_cast<Eigen::Index>(c), 1);
   }
   return p;
+}
+
+PolynomialModel fit_polynomial(const ResidualField& field) {
+  PolynomialModel p;
+  p.centre_x = field.intrinsics.x0_px;
+  p.centre_y = field.intrinsics.y0_px;
+  double rmax = 0.0;
+  std::size_t present = 0;
+  for (const auto& n : field.nodes) {
+    if (!n.present) continue;
+    ++present;
+    rmax = std::max(rmax, std::hypot(n.x_px - p.centre_x, n.y_px - p.centre_y));
+  }
+  if (present < 9 || !(rmax > 0.0)) throw std::runtime_error("polynomial fit: fewer than 9 nodes");
+  p.inv_scale = 1.0 / rmax;
+  return fit_polynomial_in(field, p);
 }
 
 Eigen::Vector2d PolynomialDistortion::correction(double x, double y) const { return polynomial_correction(model_, x, y); }

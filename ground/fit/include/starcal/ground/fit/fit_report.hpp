@@ -30,6 +30,10 @@ struct ReportContext {
   std::string opencv_path;                  ///< the OpenCV camera file written, if any
 };
 
+/// One figure set as the report writes it everywhere (x/y 3 sigma, points,
+/// means; null 3 sigma with a note below 10 points).
+nlohmann::json figures_json(const AxisFigures& f);
+
 nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx);
 
 /// A short human summary (stdout of `fit`).

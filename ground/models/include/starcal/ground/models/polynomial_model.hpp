@@ -24,6 +24,11 @@ Eigen::Vector2d polynomial_correction(const PolynomialModel& p, double x_px, dou
 /// point, inv_scale = 1 / (largest distance of a present node from it).
 PolynomialModel fit_polynomial(const ResidualField& field);
 
+/// The same least squares in a given normalisation (its centre and
+/// inv_scale are kept): comparable coefficients across fields, e.g. the
+/// plateaus of a temperature model.
+PolynomialModel fit_polynomial_in(const ResidualField& field, const PolynomialModel& normalisation);
+
 /// The global polynomial alone as one of the fitter's models (report key "polynomial").
 class PolynomialDistortion final : public DistortionModel {
  public:
