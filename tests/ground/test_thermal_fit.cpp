@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/report_keys.hpp"
 #include "starcal/ground/core/thermal_plateaus.hpp"
 #include "starcal/ground/fit/fit_command.hpp"
 #include "starcal/ground/fit/thermal_report.hpp"
@@ -196,19 +197,6 @@ TEST(ThermalFit, BarsAtTheValidationTemperatures) {
   }
 }
 
-// Leaf key paths of a report (as the report-key docs test forms them).
-void key_paths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string key = prefix == "methods" ? "METHOD" : it.key();
-      key_paths(it.value(), prefix.empty() ? key : prefix + "." + key, out);
-    }
-  } else if (j.is_array() && !j.empty() && j.front().is_object()) {
-    for (const auto& e : j) key_paths(e, prefix + "[]", out);
-  } else {
-    out.push_back(prefix);
-  }
-}
 
 TEST(ThermalFit, ReportCarriesTheModelAndEveryKeyIsDocumented) {
   const auto& r = thermal_case().result;
@@ -235,7 +223,7 @@ TEST(ThermalFit, ReportCarriesTheModelAndEveryKeyIsDocumented) {
   EXPECT_EQ(r.thermal->model.thermal->order, 1);
   EXPECT_NEAR(r.thermal->model.thermal->reference_c, 20.0, 0.3);
   std::vector<std::string> paths;
-  key_paths(j, "", paths);
+  starcal::test::key_paths(j, "", paths);
   const std::string doc = read_text(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
   std::size_t checked = 0;
   for (const auto& p : paths) {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <regex>
 
+#include "support/report_keys.hpp"
 #include "starcal/common/crc32.hpp"
 #include "starcal/ground/core/campaign.hpp"
 #include "starcal/common/table_header.hpp"
@@ -368,22 +369,6 @@ TEST(Apply, AColumnAlreadyInTheInputIsNotRepeated) {
 
 fs::path source_root() { return fs::path(STARCAL_SOURCE_DIR); }
 
-// Leaf key paths of a report: objects by key, arrays of objects as "[]",
-// the model names under methods as METHOD.
-void key_paths(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string key = prefix == "methods" ? "METHOD" : it.key();
-      key_paths(it.value(), prefix.empty() ? key : prefix + "." + key, out);
-    }
-  } else if (j.is_array() && !j.empty() && j.front().is_object()) {
-    for (const auto& e : j) key_paths(e, prefix + "[]", out);
-  } else if (j.is_array() && j.empty()) {
-    out.push_back(prefix + "[]");  // a list of records that happens to be empty here
-  } else {
-    out.push_back(prefix);
-  }
-}
 
 TEST(Docs, EveryReportKeyIsDocumented) {
   const auto& f = validated_fit();
@@ -391,8 +376,8 @@ TEST(Docs, EveryReportKeyIsDocumented) {
   const std::string doc = read_text(source_root() / "docs" / "conventions.md");
   ASSERT_FALSE(doc.empty());
   std::vector<std::string> paths;
-  key_paths(f.report, "", paths);
-  key_paths(fit_baseline().report, "", paths);  // the cross-validated form
+  starcal::test::key_paths(f.report, "", paths);
+  starcal::test::key_paths(fit_baseline().report, "", paths);  // the cross-validated form
   std::sort(paths.begin(), paths.end());
   paths.erase(std::unique(paths.begin(), paths.end()), paths.end());
   EXPECT_GT(paths.size(), 60u);
