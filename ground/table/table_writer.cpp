@@ -199,6 +199,8 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   // The pixel-phase correction, when the fit has one: an S-curve block
   // (format version 2). Without it the table is version 1, byte for byte.
   if (model.scurve) src.scurve = &*model.scurve;
+  // The temperature model, when the fit has one: a thermal block.
+  if (model.thermal) src.thermal = &*model.thermal;
 
   std::vector<std::uint8_t> bytes(std::max<std::size_t>(common::encoded_table_size(src, kind), 1u));
   std::size_t written = 0;

@@ -29,7 +29,7 @@ namespace starcal::common {
 /// Block kinds. Numbers are part of the format; never reuse one.
 enum class BlockTag : std::uint16_t {
   kScurve = 1,   ///< pixel-phase (S-curve) correction, table_scurve_block.hpp
-  kThermal = 2,  ///< temperature model of the optics, thermal_model.hpp (reserved: not yet read)
+  kThermal = 2,  ///< temperature model of the optics, table_thermal_block.hpp (optional)
 };
 
 /// Block header byte offsets (relative to the block's start).
@@ -50,7 +50,9 @@ inline constexpr std::size_t kMaxTableBlocks = 8u;
 static_assert(kMaxBlockRegion % kBlockAlign == 0u, "block region limit aligned");
 
 /// The tags this version of the code understands.
-constexpr bool block_tag_known(std::uint16_t tag) { return tag == static_cast<std::uint16_t>(BlockTag::kScurve); }
+constexpr bool block_tag_known(std::uint16_t tag) {
+  return tag == static_cast<std::uint16_t>(BlockTag::kScurve) || tag == static_cast<std::uint16_t>(BlockTag::kThermal);
+}
 
 constexpr std::size_t block_padded_length(std::size_t payload) {
   return (payload + (kBlockAlign - 1u)) & ~(kBlockAlign - 1u);

@@ -15,6 +15,8 @@
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/common/table_scurve_block.hpp"
+#include "starcal/common/table_thermal_block.hpp"
+#include "starcal/common/thermal_model.hpp"
 
 namespace starcal::common {
 
@@ -39,6 +41,8 @@ struct TableSource {
   /// Optional pixel-phase correction: written as an S-curve block (format
   /// version 2); without it the table is version 1.
   const ScurveModel* scurve = nullptr;
+  /// Optional: the temperature model (a thermal block after the S-curve one).
+  const ThermalModel* thermal = nullptr;
 };
 
 /// Least-squares affine map node position -> lattice index (u ≈ i, v ≈ j),
@@ -119,7 +123,7 @@ constexpr const char* encode_error_name(EncodeError e) {
     case EncodeError::kNonFinite: return "a value is NaN or infinite";
     case EncodeError::kFixedOverflow: return "a value does not fit the fixed-point format";
     case EncodeError::kMissingArray: return "a required array is missing";
-    case EncodeError::kBadBlock: return "an optional block is malformed (S-curve bins outside the format's limits, or too large)";
+    case EncodeError::kBadBlock: return "an optional block is malformed (S-curve bins outside the format's limits, a temperature model of an order other than 1 or 2, or too large)";
   }
   return "unknown";
 }
@@ -176,12 +180,35 @@ inline std::size_t scurve_block_size(const ScurveModel& m, ScalarKind kind) {
   return kBlockHeaderSize + block_padded_length(scurve_payload_size(w, m.bins));
 }
 
+/// Bytes of the thermal block (header, payload, padding) in kind; 0 when
+/// the model's order is not 1 or 2, or order 1 carries a non-zero d2.
+inline std::size_t thermal_block_size(const ThermalModel& m, ScalarKind kind) {
+  const std::size_t w = scalar_width(static_cast<std::uint8_t>(kind));
+  if (w == 0u || (m.order != 1u && m.order != 2u)) return 0u;
+  if (m.order == 1u) {
+    for (std::size_t k = 0; k < kThermalParams; ++k) {
+      if (m.d2[k] != 0.0) return 0u;
+    }
+  }
+  return kBlockHeaderSize + block_padded_length(thermal_payload_size(w));
+}
+
 /// Size in bytes of the table src encodes to in kind (0 for bad input).
 inline std::size_t encoded_table_size(const TableSource& src, ScalarKind kind) {
   const std::size_t body = encoded_table_size(kind, src.nx, src.ny);
-  if (body == 0u || src.scurve == nullptr) return body;
-  const std::size_t block = scurve_block_size(*src.scurve, kind);
-  return block == 0u ? 0u : body + block;
+  if (body == 0u) return body;
+  std::size_t total = body;
+  if (src.scurve != nullptr) {
+    const std::size_t block = scurve_block_size(*src.scurve, kind);
+    if (block == 0u) return 0u;
+    total += block;
+  }
+  if (src.thermal != nullptr) {
+    const std::size_t block = thermal_block_size(*src.thermal, kind);
+    if (block == 0u) return 0u;
+    total += block;
+  }
+  return total;
 }
 
 /// Appends the S-curve block of m to the valid table table[0, size) (version
@@ -237,6 +264,55 @@ inline EncodeError append_scurve_block(std::uint8_t* table, std::size_t& size, s
   return EncodeError::kNone;
 }
 
+/// Appends the thermal block of m to the valid table table[0, size) (version
+/// 1 or 2, without a thermal block), as append_scurve_block does. Optional
+/// (not "must understand"): a runtime that skips it corrects at reference_c.
+inline EncodeError append_thermal_block(std::uint8_t* table, std::size_t& size, std::size_t capacity,
+                                        const ThermalModel& m) {
+  if (table == nullptr || size < kHeaderSize + kCrcSize) return EncodeError::kMissingArray;
+  const auto kind = static_cast<ScalarKind>(get_u8(table + hdr::kKind));
+  const std::size_t w = scalar_width(static_cast<std::uint8_t>(kind));
+  const std::size_t block = thermal_block_size(m, kind);
+  if (block == 0u) return EncodeError::kBadBlock;
+  const std::size_t total = size + block;
+  if (total > capacity) return EncodeError::kBufferTooSmall;
+  const std::size_t body_end = table_geometry(w, get_u16(table + hdr::kNx), get_u16(table + hdr::kNy)).body_end;
+  if (total - kCrcSize - body_end > kMaxBlockRegion) return EncodeError::kBadBlock;
+  std::uint8_t q[3] = {0, 0, 0};
+  if (kind == ScalarKind::kFixed) {
+    double max_abs[3] = {0, 0, 0};
+    for (std::size_t k = 0; k < thb::kCount; ++k) {
+      const double v = thermal_scalar(m, k);
+      if (!std::isfinite(v)) return EncodeError::kNonFinite;
+      const auto c = static_cast<std::size_t>(thermal_q_class(k));
+      max_abs[c] = std::fabs(v) > max_abs[c] ? std::fabs(v) : max_abs[c];
+    }
+    for (std::size_t c = 0; c < 3u; ++c) q[c] = choose_q(max_abs[c]);
+  }
+  std::uint8_t* b = table + (size - kCrcSize);  // the block replaces the old CRC
+  std::uint8_t* pl = b + kBlockHeaderSize;
+  for (std::size_t k = 0; k < block; ++k) b[k] = 0u;
+  for (std::size_t k = 0; k < thb::kCount; ++k) {
+    const std::uint8_t qk = q[static_cast<std::size_t>(thermal_q_class(k))];
+    const EncodeError e = put_scalar(pl + thb::kScalars + w * k, kind, thermal_scalar(m, k), qk);
+    if (e != EncodeError::kNone) {
+      for (std::size_t j = 0; j < block; ++j) b[j] = 0u;  // the old CRC is rewritten below
+      put_u32(table + size - kCrcSize, crc32(table, size - kCrcSize));
+      return e;
+    }
+  }
+  put_u16(b + blk::kTag, static_cast<std::uint16_t>(BlockTag::kThermal));
+  put_u16(b + blk::kFlags, 0u);
+  put_u32(b + blk::kLength, static_cast<std::uint32_t>(thermal_payload_size(w)));
+  put_u8(pl + thb::kOrder, m.order);
+  for (std::size_t c = 0; c < 3u; ++c) put_u8(pl + thermal_q_offset(static_cast<ThermalQClass>(c)), q[c]);
+  put_u16(table + hdr::kVersion, kFormatVersionBlocks);
+  put_u32(table + hdr::kTotalSize, static_cast<std::uint32_t>(total));
+  put_u32(table + total - kCrcSize, crc32(table, total - kCrcSize));
+  size = total;
+  return EncodeError::kNone;
+}
+
 /// Encodes the version-1 body of src in kind into out[0, size).
 inline EncodeError encode_table_body(const TableSource& src, ScalarKind kind, std::uint8_t* out, std::size_t size) {
   const std::size_t w = scalar_width(static_cast<std::uint8_t>(kind));
@@ -276,7 +352,8 @@ inline EncodeError encode_table_body(const TableSource& src, ScalarKind kind, st
 }
 
 /// Encodes src in kind into out[0, size); returns kNone and the size
-/// written: version 1 without an S-curve, else version 2 with its block.
+/// written: version 1 without a block, else version 2 with its blocks (the
+/// S-curve, then the temperature model).
 inline EncodeError encode_table(const TableSource& src, ScalarKind kind, std::uint8_t* out, std::size_t capacity,
                                 std::size_t& written) {
   written = 0;
@@ -290,12 +367,17 @@ inline EncodeError encode_table(const TableSource& src, ScalarKind kind, std::ui
     return EncodeError::kBadDimensions;
   }
   if (src.scurve != nullptr && scurve_block_size(*src.scurve, kind) == 0u) return EncodeError::kBadBlock;
+  if (src.thermal != nullptr && thermal_block_size(*src.thermal, kind) == 0u) return EncodeError::kBadBlock;
   if (capacity < encoded_table_size(src, kind)) return EncodeError::kBufferTooSmall;
   EncodeError e = encode_table_body(src, kind, out, size);
   if (e != EncodeError::kNone) return e;
   std::size_t total = size;
   if (src.scurve != nullptr) {
     e = append_scurve_block(out, total, capacity, *src.scurve);
+    if (e != EncodeError::kNone) return e;
+  }
+  if (src.thermal != nullptr) {
+    e = append_thermal_block(out, total, capacity, *src.thermal);
     if (e != EncodeError::kNone) return e;
   }
   written = total;

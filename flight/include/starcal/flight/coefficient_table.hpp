@@ -18,6 +18,7 @@
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/scurve_table.hpp"
 #include "starcal/flight/stored_number.hpp"
+#include "starcal/flight/thermal_table.hpp"
 
 namespace starcal::flight {
 
@@ -210,6 +211,11 @@ struct CoefficientTable {
   // everything else; bins == 0 without one.
   typename ScurveRepr<Scalar>::Type scurve{};
 
+  // The temperature model of a version-2 table's thermal block
+  // (thermal_table.hpp), evaluated once per frame into a ThermalFrame
+  // (thermal_frame.hpp); order == 0 without one.
+  typename ThermalRepr<Scalar>::Type thermal{};
+
   // Derived at load (build_lookup_grid, lookup_grid_builder.hpp): a lookup grid over
   // the detector [det_lo, det_hi) in square-ish bins of 2^grid_kx x 2^grid_ky
   // px, so that most stars find their cell with one load. A bin records
@@ -317,6 +323,7 @@ std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
   s = crc_feed(s, t.cell_words, cells * static_cast<std::size_t>(CellWord::kCount));
   s = crc_feed(s, t.cell_flags, cells);
   s = scurve_crc_update(s, t.scurve);
+  s = thermal_crc_update(s, t.thermal);
   const std::int32_t gdims[4] = {t.grid_kx, t.grid_ky, t.grid_nx, t.grid_ny};
   s = crc_feed(s, gdims, 4);
   s = crc_feed(s, &t.grid_inv_wx, 1);

@@ -65,6 +65,7 @@
 #include "starcal/flight/config.hpp"
 #include "starcal/flight/scurve_corrector.hpp"
 #include "starcal/flight/star_vector.hpp"
+#include "starcal/flight/thermal_frame.hpp"
 
 namespace starcal::flight {
 
@@ -78,9 +79,11 @@ namespace detail {
 /// (floating point). The one body of the correction: correct_star() and the
 /// frame batch (frame_corrector.hpp) both call it, so that they agree bit for
 /// bit and a batch loop over it vectorises (no branch, no call).
-template <bool kPairLoads = false, typename T, std::size_t NX, std::size_t NY>
-STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T, NX, NY>& t, T x, T y,
-                                                      std::uint32_t ci, common::StarStatus st) {
+/// The optics o (f, f_sq, x0, y0, rx, ry) are the table's own, or a frame's
+/// (thermal_frame.hpp): the same members, read through the same code.
+template <bool kPairLoads = false, typename T, std::size_t NX, std::size_t NY, typename Optics>
+STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T, NX, NY>& t, const Optics& o, T x,
+                                                      T y, std::uint32_t ci, common::StarStatus st) {
   // Eq. 7, re-associated around the shared squares so that both dependency
   // chains are short:  Δ = xn·(r0 + r2·xn + r3·yn + r5·xn² + r7·yn²)
   //                      + yn·(r1 + r4·yn + r6·xn² + r8·yn²)
@@ -88,8 +91,8 @@ STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T,
   const T yn = y * t.inv_scale - t.centre_ys;
   const T x2 = xn * xn;
   const T y2 = yn * yn;
-  const T* a = t.rx;
-  const T* b = t.ry;
+  const T* a = o.rx;
+  const T* b = o.ry;
   const T pax = (a[0] + a[2] * xn + a[3] * yn) + (a[5] * x2 + a[7] * y2);
   const T pbx = (a[1] + a[4] * yn) + (a[6] * x2 + a[8] * y2);
   const T pay = (b[0] + b[2] * xn + b[3] * yn) + (b[5] * x2 + b[7] * y2);
@@ -118,16 +121,16 @@ STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T,
   const T yc = y + (dpy + dcy);
 
   // Eq. 10.
-  const T ex = t.x0 - xc;
-  const T ey = t.y0 - yc;
-  const T n2 = ex * ex + ey * ey + t.f_sq;
+  const T ex = o.x0 - xc;
+  const T ey = o.y0 - yc;
+  const T n2 = ex * ex + ey * ey + o.f_sq;
   const T inv_norm = T(1) / std::sqrt(n2);
   CorrectedStar<T, T> r;
   r.x_px = xc;
   r.y_px = yc;
   r.v.x = ex * inv_norm;
   r.v.y = ey * inv_norm;
-  r.v.z = t.f * inv_norm;
+  r.v.z = o.f * inv_norm;
   // The last check: n2 >= f² > 0, so the vector is a finite unit vector
   // exactly when n2 is finite (an overflow gives the zero vector, a NaN
   // anywhere a NaN vector). A select, not a branch: the batch vectorises.
@@ -138,10 +141,11 @@ STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T,
 
 }  // namespace detail
 
-/// The floating-point path (double or float).
-template <typename T, std::size_t NX, std::size_t NY,
-          typename = std::enable_if_t<std::is_floating_point<T>::value>>
-inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
+namespace detail {
+
+/// The floating-point path (double or float) with optics o.
+template <typename T, std::size_t NX, std::size_t NY, typename Optics>
+inline CorrectedStar<T, T> correct_star_with(const CoefficientTable<T, NX, NY>& t, const Optics& o, T x, T y) {
   using Table = CoefficientTable<T, NX, NY>;
   common::StarStatus st = common::kStarOk;
   std::uint32_t e = Table::kGridSlow;
@@ -167,40 +171,32 @@ inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T 
     y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
   }
   const std::uint32_t ci = cell_of(t, e, x, y, st);
-  return detail::correct_in_cell(t, x, y, ci, st);
+  return correct_in_cell(t, o, x, y, ci, st);
 }
 
-/// The fixed-point path (see the range analysis above). No float anywhere.
+/// The fixed-point input step: the S-curve and the grid entry for a star on
+/// the detector, else the off-detector flag and the clamp into the box.
 template <std::size_t NX, std::size_t NY>
-inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx xin,
-                                                      FixedPx yin) {
-  using R = TableRepr<FixedPx>;
-  using fx::round_shift;
-  CorrectedStar<FixedPx, FixedUnit> r;
-  common::StarStatus st = common::kStarOk;
-  std::int64_t x = xin.raw();
-  std::int64_t y = yin.raw();
-  using Table = CoefficientTable<FixedPx, NX, NY>;
-  std::uint32_t e = Table::kGridSlow;
+inline std::uint32_t fixed_entry(const CoefficientTable<FixedPx, NX, NY>& t, std::int64_t& x, std::int64_t& y,
+                                 common::StarStatus& st) {
   if (x >= t.det_lo_x && x < t.det_hi_x && y >= t.det_lo_y && y < t.det_hi_y) {
     if (t.scurve.bins != 0) scurve_correct(t.scurve, x, y);  // first, on the measured centroid
-    e = grid_entry(t, static_cast<std::int32_t>(x), static_cast<std::int32_t>(y));
-  } else {
-    st |= common::kStarOffDetector;
-    x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);
-    y = fx::clamp_i64(y, t.box_lo_y, t.box_hi_y);
+    return grid_entry(t, static_cast<std::int32_t>(x), static_cast<std::int32_t>(y));
   }
+  st |= common::kStarOffDetector;
+  x = fx::clamp_i64(x, t.box_lo_x, t.box_hi_x);
+  y = fx::clamp_i64(y, t.box_lo_y, t.box_hi_y);
+  return CoefficientTable<FixedPx, NX, NY>::kGridSlow;
+}
 
-  // Every product below takes two 32-bit operands (fx::mul_i32: one SMULL
-  // on a 32-bit core; the range analysis above bounds each operand), and
-  // every rounding but the table-scaled ones shifts by a constant.
+/// Eq. 7 in Q29 normalised coordinates, Q49 accumulation, one rounding:
+/// the polynomial's correction in Q20 (range analysis above).
+template <std::size_t NX, std::size_t NY, typename Optics>
+inline void fixed_polynomial(const CoefficientTable<FixedPx, NX, NY>& t, const Optics& o, std::int32_t xi,
+                             std::int32_t yi, std::int64_t& dpx, std::int64_t& dpy) {
   using fx::mul_i32;
   using fx::mul_round;
-  using fx::round_shift_c;
-  const std::int32_t xi = static_cast<std::int32_t>(x);  // the box is within +-2^30 raw
-  const std::int32_t yi = static_cast<std::int32_t>(y);
-
-  // Eq. 7 in Q29 normalised coordinates, Q49 accumulation, one rounding.
+  using fx::round_shift;
   constexpr std::int64_t kNormClamp = 805306368;  // 1.5 in Q29
   const std::int32_t sh_n = t.inv_scale.shift - 13;  // Q16·(m 2^-shift) -> Q29
   // |x - centre| <= 1.5 W (both in the box) < 2^30 raw
@@ -220,14 +216,22 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   std::int64_t accx = 0;  // one multiply-accumulate (SMLAL) per term
   std::int64_t accy = 0;
   for (int k = 0; k < 9; ++k) {
-    accx += mul_i32(t.rx[k], m[k]);
-    accy += mul_i32(t.ry[k], m[k]);
+    accx += mul_i32(o.rx[k], m[k]);
+    accy += mul_i32(o.ry[k], m[k]);
   }
-  const std::int64_t dpx = round_shift_c<29>(accx);  // Q20
-  const std::int64_t dpy = round_shift_c<29>(accy);
+  dpx = fx::round_shift_c<29>(accx);  // Q20
+  dpy = fx::round_shift_c<29>(accy);
+}
 
-  // Eq. 8, local form, Q20.
-  const std::uint32_t ci = cell_of(t, e, xi, yi, st);
+/// Eq. 8, local form, Q20: the cell term of cell ci.
+template <std::size_t NX, std::size_t NY>
+inline void fixed_cell_term(const CoefficientTable<FixedPx, NX, NY>& t, std::uint32_t ci, std::int32_t xi,
+                            std::int32_t yi, std::int64_t& dcx, std::int64_t& dcy) {
+  using R = TableRepr<FixedPx>;
+  using fx::mul_i32;
+  using fx::mul_round;
+  using fx::round_shift;
+  using fx::round_shift_c;
   const std::int32_t* g = t.cell(ci);
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * 1048576;
   const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
@@ -237,36 +241,104 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   const std::int32_t u = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
       round_shift(mul_i32(yi - g[CellWord::kAy], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp)));
   const std::int32_t su = fx::word(static_cast<std::int32_t>(mul_round<20>(s, u)));  // <= 2^30
-  const std::int64_t dcx = g[CellWord::gx(0)] + round_shift_c<20>(mul_i32(g[CellWord::gx(1)], s) +
-                                                                  mul_i32(g[CellWord::gx(2)], u) +
-                                                                  mul_i32(g[CellWord::gx(3)], su));
-  const std::int64_t dcy = g[CellWord::gy(0)] + round_shift_c<20>(mul_i32(g[CellWord::gy(1)], s) +
-                                                                  mul_i32(g[CellWord::gy(2)], u) +
-                                                                  mul_i32(g[CellWord::gy(3)], su));
+  dcx = g[CellWord::gx(0)] + round_shift_c<20>(mul_i32(g[CellWord::gx(1)], s) + mul_i32(g[CellWord::gx(2)], u) +
+                                               mul_i32(g[CellWord::gx(3)], su));
+  dcy = g[CellWord::gy(0)] + round_shift_c<20>(mul_i32(g[CellWord::gy(1)], s) + mul_i32(g[CellWord::gy(2)], u) +
+                                               mul_i32(g[CellWord::gy(3)], su));
+}
 
-  constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
-  const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20
-  const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
-  // No saturation needed (range analysis): |x| < 1.25·8192 px = 2^29.4 raw,
-  // |Δ| <= 2048 px = 2^27 raw, so the sum is below 2^30.
-  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + round_shift_c<4>(dx)));
-  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + round_shift_c<4>(dy)));
-
-  // Eq. 10 via a = -(x'-x0)/f, b = -(y'-y0)/f: L = (a, b, 1)/sqrt(1 + a² + b²).
+/// Eq. 10 via a = -(x'-x0)/f, b = -(y'-y0)/f: L = (a, b, 1)/sqrt(1 + a² + b²),
+/// from the box point (x, y) and its total correction (dx, dy) in Q20.
+template <typename Optics>
+inline void fixed_vector(const Optics& o, std::int64_t x, std::int64_t y, std::int64_t dx, std::int64_t dy,
+                         CorrectedStar<FixedPx, FixedUnit>& r) {
+  using fx::mul_i32;
+  using fx::mul_round;
+  using fx::round_shift;
+  using fx::round_shift_c;
   // ex (Q18) needs 33 bits; a, b are clamped to +-1 (Q30), 32-bit from there on.
-  const std::int64_t ex = (static_cast<std::int64_t>(t.x0) - x) * 4 - round_shift_c<2>(dx);  // Q18
-  const std::int64_t ey = (static_cast<std::int64_t>(t.y0) - y) * 4 - round_shift_c<2>(dy);
-  const std::int32_t sh_f = t.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
+  const std::int64_t ex = (static_cast<std::int64_t>(o.x0) - x) * 4 - round_shift_c<2>(dx);  // Q18
+  const std::int64_t ey = (static_cast<std::int64_t>(o.y0) - y) * 4 - round_shift_c<2>(dy);
+  const std::int32_t sh_f = o.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
   constexpr std::int64_t kOne = 1073741824;  // 1.0 in Q30
-  const std::int32_t av = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * t.inv_f.m, sh_f), -kOne, kOne)));
-  const std::int32_t bv = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * t.inv_f.m, sh_f), -kOne, kOne)));
+  const std::int32_t av = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * o.inv_f.m, sh_f), -kOne, kOne)));
+  const std::int32_t bv = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * o.inv_f.m, sh_f), -kOne, kOne)));
   const std::int64_t n = kOne + round_shift_c<30>(mul_i32(av, av) + mul_i32(bv, bv));
   const std::int32_t rn = fx::word(fx::rsqrt_q30(n));
   // |a|, |b| <= 2^30 and rn <= 2^30 (rsqrt_q30 of n >= 1): |a·rn| >> 30 <= 2^30.
   r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(av, rn)));
   r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(bv, rn)));
   r.v.z = FixedUnit::from_raw(rn);
+}
+
+/// The fixed-point path (see the range analysis above) with optics o. No
+/// float anywhere. Every product takes two 32-bit operands (fx::mul_i32: one
+/// SMULL on a 32-bit core; the range analysis bounds each operand), and
+/// every rounding but the table-scaled ones shifts by a constant.
+template <std::size_t NX, std::size_t NY, typename Optics>
+inline CorrectedStar<FixedPx, FixedUnit> correct_star_with(const CoefficientTable<FixedPx, NX, NY>& t,
+                                                           const Optics& o, FixedPx xin, FixedPx yin) {
+  using R = TableRepr<FixedPx>;
+  CorrectedStar<FixedPx, FixedUnit> r;
+  common::StarStatus st = common::kStarOk;
+  std::int64_t x = xin.raw();
+  std::int64_t y = yin.raw();
+  const std::uint32_t e = fixed_entry(t, x, y, st);
+  const std::int32_t xi = static_cast<std::int32_t>(x);  // the box is within +-2^30 raw
+  const std::int32_t yi = static_cast<std::int32_t>(y);
+  std::int64_t dpx = 0, dpy = 0, dcx = 0, dcy = 0;
+  fixed_polynomial(t, o, xi, yi, dpx, dpy);
+  const std::uint32_t ci = cell_of(t, e, xi, yi, st);
+  fixed_cell_term(t, ci, xi, yi, dcx, dcy);
+  constexpr std::int64_t kCorrClamp = R::kMaxCorrection * 1048576;
+  const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20
+  const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
+  // No saturation needed (range analysis): |x| < 1.25·8192 px = 2^29.4 raw,
+  // |Δ| <= 2048 px = 2^27 raw, so the sum is below 2^30.
+  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + fx::round_shift_c<4>(dx)));
+  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + fx::round_shift_c<4>(dy)));
+  fixed_vector(o, x, y, dx, dy, r);
   r.status = st;
+  return r;
+}
+
+/// A star for a frame that does not belong to the table: the input echoed,
+/// the zero vector, kStarNoTable.
+template <typename Px, typename Vec>
+inline CorrectedStar<Px, Vec> frame_mismatch_star(Px x, Px y) {
+  CorrectedStar<Px, Vec> bad;
+  bad.x_px = x;
+  bad.y_px = y;
+  bad.status = common::kStarNoTable;
+  return bad;
+}
+
+}  // namespace detail
+
+/// The floating-point path (double or float), the table's own optics.
+template <typename T, std::size_t NX, std::size_t NY,
+          typename = std::enable_if_t<std::is_floating_point<T>::value>>
+inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
+  return detail::correct_star_with(t, t, x, y);
+}
+
+/// The fixed-point path, the table's own optics.
+template <std::size_t NX, std::size_t NY>
+inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx x,
+                                                      FixedPx y) {
+  return detail::correct_star_with(t, t, x, y);
+}
+
+/// Any runtime, with the optics of a frame (thermal_frame.hpp): the frame's
+/// status (kStarTemperatureOutsideCalibration) is OR'ed into the star's.
+template <typename Scalar, std::size_t NX, std::size_t NY>
+inline CorrectedStar<Scalar, typename TableRepr<Scalar>::Vec> correct_star(const CoefficientTable<Scalar, NX, NY>& t,
+                                                                          const ThermalFrame<Scalar>& o, Scalar x,
+                                                                          Scalar y) {
+  using Vec = typename TableRepr<Scalar>::Vec;
+  if (!frame_matches(t, o)) return detail::frame_mismatch_star<Scalar, Vec>(x, y);
+  CorrectedStar<Scalar, Vec> r = detail::correct_star_with(t, o, x, y);
+  r.status = static_cast<common::StarStatus>(r.status | o.status);
   return r;
 }
 
@@ -279,6 +351,17 @@ inline std::size_t correct_batch(const CoefficientTable<Scalar, NX, NY>& t, cons
   if (x == nullptr || y == nullptr || out == nullptr) return 0u;
   const std::size_t n = count < kMaxBatchStars ? count : kMaxBatchStars;
   for (std::size_t k = 0; k < n; ++k) out[k] = correct_star(t, x[k], y[k]);
+  return n;
+}
+
+/// The same with the optics of a frame (thermal_frame.hpp).
+template <typename Scalar, std::size_t NX, std::size_t NY>
+inline std::size_t correct_batch(const CoefficientTable<Scalar, NX, NY>& t, const ThermalFrame<Scalar>& o,
+                                 const Scalar* x, const Scalar* y, std::size_t count,
+                                 CorrectedStar<Scalar, typename TableRepr<Scalar>::Vec>* out) {
+  if (x == nullptr || y == nullptr || out == nullptr) return 0u;
+  const std::size_t n = count < kMaxBatchStars ? count : kMaxBatchStars;
+  for (std::size_t k = 0; k < n; ++k) out[k] = correct_star(t, o, x[k], y[k]);
   return n;
 }
 

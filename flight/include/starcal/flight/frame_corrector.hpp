@@ -52,13 +52,15 @@ inline void store_star(Frame& out, std::size_t k, const Star& r) {
 /// Pass 1 of correct_frame() (floating point). Its own function so that the
 /// restrict-qualified parameters tell the compiler that the outputs alias
 /// neither the inputs nor the table (else it cannot vectorise the loop).
-template <bool kScurve, typename T, std::size_t NX, std::size_t NY>
-inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, const T* STARCAL_RESTRICT x,
+template <bool kScurve, typename T, std::size_t NX, std::size_t NY, typename Optics>
+inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, const Optics* STARCAL_RESTRICT op,
+                       const T* STARCAL_RESTRICT x,
                        const T* STARCAL_RESTRICT y, std::size_t n, T* STARCAL_RESTRICT ox, T* STARCAL_RESTRICT oy,
                        T* STARCAL_RESTRICT ovx, T* STARCAL_RESTRICT ovy, T* STARCAL_RESTRICT ovz,
                        std::uint16_t* STARCAL_RESTRICT ost) {
   using Table = CoefficientTable<T, NX, NY>;
   const Table& t = *tp;
+  const Optics& o = *op;
   const T lo_x = t.det_lo_x, hi_x = t.det_hi_x, lo_y = t.det_lo_y, hi_y = t.det_hi_y;
   const T glo_x = t.grid_lo_x, glo_y = t.grid_lo_y;
   const T bin_max_x = static_cast<T>(t.grid_nx - 1), bin_max_y = static_cast<T>(t.grid_ny - 1);
@@ -100,7 +102,7 @@ inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, c
     // 32-bit indices (else it widens the index arithmetic to 64 bits).
     const std::uint32_t cell = (redo ? 0u : ci) & Table::kGridCellMask;
     const CorrectedStar<T, T> r = detail::correct_in_cell<true>(
-        t, xk, yk, cell, static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u));
+        t, o, xk, yk, cell, static_cast<common::StarStatus>((e >> Table::kGridStatusShift) & 3u));
     ox[k] = r.x_px;
     oy[k] = r.y_px;
     ovx[k] = r.v.x;
@@ -108,6 +110,33 @@ inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, c
     ovz[k] = r.v.z;
     ost[k] = redo ? kFrameRedo : r.status;
   }
+}
+
+}  // namespace detail
+
+namespace detail {
+
+/// The frame batch with optics o (the table itself, or a ThermalFrame) and
+/// the status bits every star gets.
+template <typename Scalar, std::size_t NX, std::size_t NY, std::size_t Capacity, typename Optics>
+inline std::size_t correct_frame_with(const CoefficientTable<Scalar, NX, NY>& t, const Optics& o, common::StarStatus extra,
+                                      const Scalar* x, const Scalar* y, std::size_t n, StarFrame<Scalar, Capacity>& out) {
+  if constexpr (TableRepr<Scalar>::kFixed) {
+    for (std::size_t k = 0; k < n; ++k) store_star(out, k, correct_star_with(t, o, x[k], y[k]));
+  } else {
+    if (t.scurve.bins != 0) {
+      frame_pass<true>(&t, &o, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
+    } else {
+      frame_pass<false>(&t, &o, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (out.status[k] == kFrameRedo) store_star(out, k, correct_star_with(t, o, x[k], y[k]));
+    }
+  }
+  if (extra != 0u) {
+    for (std::size_t k = 0; k < n; ++k) out.status[k] = static_cast<std::uint16_t>(out.status[k] | extra);
+  }
+  return n;
 }
 
 }  // namespace detail
@@ -121,17 +150,25 @@ inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, cons
   out.count = 0u;
   if (x == nullptr || y == nullptr) return 0u;
   const std::size_t n = count < Capacity ? count : Capacity;
-  if constexpr (TableRepr<Scalar>::kFixed) {
-    for (std::size_t k = 0; k < n; ++k) detail::store_star(out, k, correct_star(t, x[k], y[k]));
+  detail::correct_frame_with(t, t, common::kStarOk, x, y, n, out);
+  out.count = n;
+  return n;
+}
+
+/// The same with the optics of a frame (thermal_frame.hpp): each star as
+/// correct_star(t, o, x, y) gives it. A frame made from another table gives
+/// every star the zero vector and kStarNoTable.
+template <typename Scalar, std::size_t NX, std::size_t NY, std::size_t Capacity>
+inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, const ThermalFrame<Scalar>& o,
+                                 const Scalar* x, const Scalar* y, std::size_t count, StarFrame<Scalar, Capacity>& out) {
+  out.count = 0u;
+  if (x == nullptr || y == nullptr) return 0u;
+  const std::size_t n = count < Capacity ? count : Capacity;
+  if (frame_matches(t, o)) {
+    detail::correct_frame_with(t, o, o.status, x, y, n, out);
   } else {
-    if (t.scurve.bins != 0) {
-      detail::frame_pass<true>(&t, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
-    } else {
-      detail::frame_pass<false>(&t, x, y, n, out.x_px, out.y_px, out.vx, out.vy, out.vz, out.status);
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      if (out.status[k] == detail::kFrameRedo) detail::store_star(out, k, correct_star(t, x[k], y[k]));
-    }
+    using Vec = typename TableRepr<Scalar>::Vec;
+    for (std::size_t k = 0; k < n; ++k) detail::store_star(out, k, detail::frame_mismatch_star<Scalar, Vec>(x[k], y[k]));
   }
   out.count = n;
   return n;

@@ -42,6 +42,7 @@
 #include "starcal/flight/scurve_decoder.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_plausibility.hpp"
+#include "starcal/flight/thermal_decoder.hpp"
 
 namespace starcal::flight {
 
@@ -515,14 +516,16 @@ TableStatus derive_geometry(Table& t) {
 }
 
 /// The optional blocks of a version-2 table (common/table_blocks.hpp): the
-/// container's rules, then each known block's own checks. A version-1 table
-/// has none; either way t.scurve is reset first (the slot may hold an older
-/// table's).
+/// container's rules, then the S-curve block's own checks (the thermal
+/// block's come after the body's plausibility, decode_table). A version-1
+/// table has none; either way t.scurve and t.thermal are reset first (the
+/// slot may hold an older table's).
 template <typename Table>
-TableStatus decode_blocks(const std::uint8_t* bytes, const common::TableHeader& h, Table& t) {
+TableStatus decode_blocks(const std::uint8_t* bytes, const common::TableHeader& h, Table& t, common::BlockList& list) {
   t.scurve.bins = 0;
+  t.thermal.order = 0;
+  list = common::BlockList{};
   if (h.version == common::kFormatVersionPlain) return TableStatus::kOk;
-  common::BlockList list;
   const TableStatus st = common::parse_table_blocks(bytes, h.geometry.body_end, h.geometry.crc_offset, list);
   if (st != TableStatus::kOk) return st;
   const common::BlockRef* scurve = list.find(common::BlockTag::kScurve);
@@ -549,12 +552,19 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   if (st != TableStatus::kOk) return st;
   st = detail::derive_geometry(t);
   if (st != TableStatus::kOk) return st;
-  st = detail::decode_blocks(bytes, h, t);
+  common::BlockList blocks;
+  st = detail::decode_blocks(bytes, h, t, blocks);
   if (st != TableStatus::kOk) return st;
   // What a lens can do (table_plausibility.hpp): read from the stored
   // numbers, so every runtime decides alike.
   st = check_table_plausible(bytes, h);
   if (st != TableStatus::kOk) return st;
+  // The temperature model: the same premises at every usable temperature.
+  const common::BlockRef* thermal = blocks.find(common::BlockTag::kThermal);
+  if (thermal != nullptr) {
+    st = decode_thermal_block(bytes, *thermal, h, t);
+    if (st != TableStatus::kOk) return st;
+  }
   build_lookup_grid(t, t.scurve.bins != 0 ? kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }

@@ -298,8 +298,11 @@ inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i,
   return common::TableStatus::kOk;
 }
 
-/// Σ|r_k|·max|m_k| over the detector (Q20), each axis.
-inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& bx, std::int64_t& by) {
+/// Σ|r_k|·max|m_k| over the detector (Q20), each axis. abs_r, when given,
+/// holds |rx[0..8]|, |ry[0..8]| (Q20) to use instead of the stored ones (the
+/// largest magnitudes over a temperature range, thermal_decoder.hpp).
+inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& bx, std::int64_t& by,
+                                            const std::int64_t* abs_r = nullptr) {
   ScaledMul inv_scale{};
   std::int64_t cx = 0, cy = 0;
   if (!v.mul(common::sc::kInvScale, inv_scale) || !v.px(common::sc::kCentreX, cx) || !v.px(common::sc::kCentreY, cy)) {
@@ -325,6 +328,10 @@ inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& 
   for (std::size_t k = 0; k < 9u; ++k) {
     std::int64_t rx = 0, ry = 0;  // |r| <= 256 px (Q20 < 2^29), m < 2^31: each product < 2^60
     if (!v.coef(common::sc::kRx + k, rx) || !v.coef(common::sc::kRy + k, ry)) return common::TableStatus::kOutOfRange;
+    if (abs_r != nullptr) {
+      rx = abs_r[k];
+      ry = abs_r[9u + k];
+    }
     accx += fx::round_shift(absv(rx) * m[k], 29);
     accy += fx::round_shift(absv(ry) * m[k], 29);
   }
@@ -334,8 +341,9 @@ inline common::TableStatus polynomial_bound(const StoredTable& v, std::int64_t& 
 }
 
 /// The total correction bound on each axis (Q20): polynomial + the largest cell term.
-inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& bx, std::int64_t& by) {
-  common::TableStatus st = polynomial_bound(v, bx, by);
+inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& bx, std::int64_t& by,
+                                            const std::int64_t* abs_r = nullptr) {
+  common::TableStatus st = polynomial_bound(v, bx, by, abs_r);
   if (st != common::TableStatus::kOk) return st;
   std::int64_t cell_x = 0, cell_y = 0;
   for (std::int32_t j = 0; j + 1 < v.h->ny; ++j) {  // bounded by the format's mesh limit
@@ -352,10 +360,11 @@ inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& 
   return common::TableStatus::kOk;
 }
 
-/// B <= min(max(W, H) / kCorrectionCapDivisor, min(W, H) / 4) on each axis.
-inline common::TableStatus check_correction_bound(const StoredTable& v) {
+/// B <= min(max(W, H) / kCorrectionCapDivisor, min(W, H) / 4) on each axis
+/// (abs_r: as for polynomial_bound).
+inline common::TableStatus check_correction_bound(const StoredTable& v, const std::int64_t* abs_r = nullptr) {
   std::int64_t bx = 0, by = 0;
-  const common::TableStatus st = correction_bound(v, bx, by);
+  const common::TableStatus st = correction_bound(v, bx, by, abs_r);
   if (st != common::TableStatus::kOk) return st;
   const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
   const std::int64_t mindim = v.h->detector_width < v.h->detector_height ? v.h->detector_width : v.h->detector_height;

@@ -1,0 +1,106 @@
+// The temperature model in the runtime's own representation: one member of
+// CoefficientTable (`thermal`), decoded from a table's thermal block
+// (common/table_thermal_block.hpp) by thermal_decoder.hpp, and evaluated
+// once per frame by thermal_frame.hpp. order == 0: the table has none.
+//
+// Every parameter p (f, x0, y0, rx[9], ry[9]; thermal_model.hpp) follows
+//   p(T) = p(T_ref) + d·(d1 + d·d2),  d = T_used - T_ref,
+// with T_used the frame's temperature clamped to the usable range [lo, hi]
+// (the calibrated range widened by kThermalMarginC). dp_lo <= 0 <= dp_hi
+// bound the change d·(d1 + d·d2) over that range; the decoder proved the
+// body's premises for every parameter value p(T_ref) + [dp_lo, dp_hi], and
+// the frame's change is clamped into it, so that no rounding can leave the
+// range the corrector's analysis covers (and at T_ref the change is exactly
+// zero: the table's own optics).
+//
+// Floating point: every field in the runtime scalar, evaluated in it.
+// Fixed point (integers only): temperatures in Q16 °C, d1 and d2 in Q32,
+// the change of a parameter in Q24 (thermal_delta_q24), its bounds in the
+// parameter's runtime Q (f, x0, y0 Q16; rx, ry Q20). Range analysis, with
+// the block's limits |d| <= 205 °C (span <= 200 °C plus the margins),
+// |d1| <= 64 px/°C, |d2| <= 1/16 px/°C²:
+//   d (Q16) < 2^24;  d·d1 < 2^24·2^38 = 2^62;  d² (Q16) < 2^32;
+//   d²·d2 < 2^32·2^28 = 2^60;  the change < 2^14 px -> Q24 < 2^38.
+// Resolution: 2^-32 px/°C in d1 and 2^-24 px in the sum, below 1e-6 px
+// over the whole range.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "starcal/common/crc32.hpp"
+#include "starcal/common/thermal_model.hpp"
+#include "starcal/flight/fixed.hpp"
+
+namespace starcal::flight {
+
+inline constexpr std::size_t kThermalParams = common::kThermalParams;
+
+template <typename T>
+struct ThermalTable {
+  std::int32_t order = 0;  ///< 0: no thermal block
+  T reference{};           ///< °C
+  T lo{}, hi{};            ///< usable range, °C (calibrated range and margin)
+  T d1[kThermalParams]{}, d2[kThermalParams]{};
+  T dp_lo[kThermalParams]{}, dp_hi[kThermalParams]{};  ///< bounds of each change over [lo, hi]
+};
+
+struct FixedThermalTable {
+  static constexpr std::int32_t kQTemp = 16;
+  static constexpr std::int32_t kQD = 32;
+  static constexpr std::int32_t kQDelta = 24;
+  std::int32_t order = 0;
+  std::int32_t reference = 0, lo = 0, hi = 0;  ///< Q16 °C
+  std::int64_t d1[kThermalParams]{}, d2[kThermalParams]{};          ///< Q32
+  std::int32_t dp_lo[kThermalParams]{}, dp_hi[kThermalParams]{};    ///< runtime Q of the parameter
+};
+
+template <typename Scalar>
+struct ThermalRepr {
+  using Type = ThermalTable<Scalar>;
+};
+template <>
+struct ThermalRepr<FixedPx> {
+  using Type = FixedThermalTable;
+};
+
+/// The change of a parameter at d (Q16 °C) in Q24, from d1, d2 in Q32 (range
+/// analysis above). The one integer evaluation: the decoder's checks (for
+/// every runtime) and the fixed-point frame both use it.
+constexpr std::int64_t thermal_delta_q24(std::int64_t d_q16, std::int64_t d1_q32, std::int64_t d2_q32) {
+  const std::int64_t dd = fx::round_shift(d_q16 * d_q16, 16);  // Q16
+  return fx::round_shift(d_q16 * d1_q32, 24) + fx::round_shift(dd * d2_q32, 24);
+}
+
+/// Fractional bits of parameter k in the fixed-point runtime (f, x0, y0 are
+/// pixel values, Q16; rx, ry coefficients, Q20).
+constexpr std::int32_t thermal_param_q(std::size_t k) { return k < common::thp::kRx ? 16 : 20; }
+
+namespace detail {
+template <typename T>
+std::uint32_t thermal_feed(std::uint32_t state, const T* p, std::size_t count) {
+  static_assert(std::is_trivially_copyable<T>::value, "object bytes must be defined");
+  return common::crc32_update(state, reinterpret_cast<const std::uint8_t*>(p), sizeof(T) * count);
+}
+}  // namespace detail
+
+/// CRC-32 state fed with the content of a temperature model (for the
+/// scrub); nothing when the table has none, so that such a table's decoded
+/// CRC is what it was before the block existed.
+template <typename Thermal>
+std::uint32_t thermal_crc_update(std::uint32_t s, const Thermal& c) {
+  using detail::thermal_feed;
+  if (c.order == 0) return s;
+  s = thermal_feed(s, &c.order, 1);
+  s = thermal_feed(s, &c.reference, 1);
+  s = thermal_feed(s, &c.lo, 1);
+  s = thermal_feed(s, &c.hi, 1);
+  s = thermal_feed(s, c.d1, kThermalParams);
+  s = thermal_feed(s, c.d2, kThermalParams);
+  s = thermal_feed(s, c.dp_lo, kThermalParams);
+  s = thermal_feed(s, c.dp_hi, kThermalParams);
+  return s;
+}
+
+}  // namespace starcal::flight
