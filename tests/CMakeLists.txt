@@ -22,7 +22,8 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_scurve.cpp
   flight/test_table_decoder.cpp
   flight/test_table_plausibility.cpp
-  flight/test_table_store.cpp)
+  flight/test_table_store.cpp
+  flight/test_thermal.cpp)
 add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})
 target_include_directories(starcal_flight_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(starcal_flight_tests PRIVATE starcal::flight GTest::gtest_main)

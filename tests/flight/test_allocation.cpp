@@ -91,13 +91,14 @@ namespace st = starcal::testing;
 namespace {
 
 template <typename Scalar>
-long count_allocations(sc::ScalarKind kind, bool scurve = false) {
+long count_allocations(sc::ScalarKind kind, bool scurve = false, bool thermal = false) {
   static sf::TableStore<Scalar, 16, 16> store;
   using Out = sf::CorrectedStar<Scalar, typename sf::TableRepr<Scalar>::Vec>;
   static Scalar xs[256], ys[256];
   static Out out[256];
   static sf::StarFrame<Scalar, 256> frame;
-  const auto bytes = st::pack(scurve ? st::default_scurve_model() : st::default_model(), kind);  // allocates: outside the window
+  const auto bytes = st::pack(thermal ? st::default_thermal_model() : (scurve ? st::default_scurve_model() : st::default_model()),
+                              kind);  // allocates: outside the window
   for (int k = 0; k < 256; ++k) {
     const double x = 3.7 * k, y = 1023.0 - 3.9 * k;
     if constexpr (std::is_same<Scalar, sf::FixedPx>::value) {
@@ -122,6 +123,18 @@ long count_allocations(sc::ScalarKind kind, bool scurve = false) {
       ok = ok && one.status == 0u;
       ok = ok && sf::correct_batch(*reader.table(), xs, ys, 256, out) == 256u;
       ok = ok && sf::correct_frame(*reader.table(), xs, ys, 256, frame) == 256u;
+      // The per-frame optics and the corrections that use them.
+      static sf::ThermalFrame<Scalar> optics;
+      Scalar t_c{};
+      if constexpr (std::is_same<Scalar, sf::FixedPx>::value) {
+        t_c = sf::fixed_from_double<16>(41.5);
+      } else {
+        t_c = static_cast<Scalar>(41.5);
+      }
+      ok = ok && sf::frame_optics(*reader.table(), t_c, optics) == sc::TableStatus::kOk;
+      ok = ok && sf::correct_star(*reader.table(), optics, xs[10], ys[10]).status == 0u;
+      ok = ok && sf::correct_batch(*reader.table(), optics, xs, ys, 256, out) == 256u;
+      ok = ok && sf::correct_frame(*reader.table(), optics, xs, ys, 256, frame) == 256u;
     }
   }
   ok = ok && store.verify() == sc::TableStatus::kOk;
@@ -156,4 +169,11 @@ TEST(Allocation, NoneWithAnScurveBlock) {
   EXPECT_EQ(count_allocations<double>(sc::ScalarKind::kF64, true), 0);
   EXPECT_EQ(count_allocations<float>(sc::ScalarKind::kF32, true), 0);
   EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kFixed, true), 0);
+}
+
+TEST(Allocation, NoneWithAThermalBlock) {
+  EXPECT_EQ(count_allocations<double>(sc::ScalarKind::kF64, false, true), 0);
+  EXPECT_EQ(count_allocations<float>(sc::ScalarKind::kF32, false, true), 0);
+  EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kFixed, false, true), 0);
+  EXPECT_EQ(count_allocations<sf::FixedPx>(sc::ScalarKind::kF64, false, true), 0);
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "starcal/common/table_encoder.hpp"
+#include "starcal/common/thermal_model.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
 
@@ -34,6 +35,8 @@ struct SyntheticModel {
   double guess[6] = {};
   bool has_scurve = false;  ///< scurve is written as an S-curve block (format version 2)
   common::ScurveModel scurve{};
+  bool has_thermal = false;  ///< thermal is written as a thermal block (format version 2)
+  common::ThermalModel thermal{};
 
   std::size_t cells() const { return static_cast<std::size_t>(nx - 1) * static_cast<std::size_t>(ny - 1); }
 };
@@ -111,6 +114,7 @@ inline common::TableSource source_of(const SyntheticModel& m) {
   s.cell_flags = m.flags.data();
   s.lookup_steps = 3;
   s.scurve = m.has_scurve ? &m.scurve : nullptr;
+  s.thermal = m.has_thermal ? &m.thermal : nullptr;
   return s;
 }
 
@@ -154,6 +158,40 @@ inline SyntheticModel default_scurve_model(std::uint32_t seed = 1u) {
   SyntheticModel m = make_model(10, 10, MeshShape{}, seed);
   m.has_scurve = true;
   m.scurve = sawtooth_scurve(12, 0.042, 0.036, m.centre_x, m.centre_y, 724.0);
+  return m;
+}
+
+/// A temperature model of the paper's kind of lens, calibrated over
+/// [-20, 60] °C around 20 °C: focal length +25 ppm/°C, principal point
+/// 0.04 / -0.03 px/°C, every polynomial coefficient +0.4 %/°C, and (order 2)
+/// a small curvature in each.
+inline common::ThermalModel paper_thermal(const SyntheticModel& m, std::uint8_t order = 2) {
+  common::ThermalModel t;
+  t.reference_c = 20.0;
+  t.lo_c = -20.0;
+  t.hi_c = 60.0;
+  t.order = order;
+  const double q = order == 2 ? 1.0 : 0.0;
+  t.d1[common::thp::kF] = 25e-6 * m.f;
+  t.d2[common::thp::kF] = q * 2e-4;
+  t.d1[common::thp::kX0] = 0.04;
+  t.d2[common::thp::kX0] = q * -3e-4;
+  t.d1[common::thp::kY0] = -0.03;
+  t.d2[common::thp::kY0] = q * 2e-4;
+  for (std::size_t k = 0; k < 9u; ++k) {
+    t.d1[common::thp::kRx + k] = 0.004 * m.rx[k];
+    t.d1[common::thp::kRy + k] = 0.004 * m.ry[k];
+    t.d2[common::thp::kRx + k] = q * 2e-5 * m.rx[k];
+    t.d2[common::thp::kRy + k] = q * -2e-5 * m.ry[k];
+  }
+  return t;
+}
+
+/// The default model with the paper-like temperature model.
+inline SyntheticModel default_thermal_model(std::uint32_t seed = 1u, std::uint8_t order = 2) {
+  SyntheticModel m = make_model(10, 10, MeshShape{}, seed);
+  m.has_thermal = true;
+  m.thermal = paper_thermal(m, order);
   return m;
 }
 

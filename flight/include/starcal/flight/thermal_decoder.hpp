@@ -55,7 +55,7 @@ struct ThermalScalars {
 struct ThermalCanonical {
   std::int32_t order = 0;
   std::int64_t reference = 0, lo = 0, hi = 0;  ///< Q16 °C, lo/hi widened by the margin
-  std::int64_t d1[kThermalParams]{}, d2[kThermalParams]{};  ///< Q32
+  std::int64_t d1[kThermalParams]{}, d2[kThermalParams]{};  ///< Q44
   std::int64_t p_lo[kThermalParams]{}, p_hi[kThermalParams]{};    ///< each parameter's bounds, Q24 px
   std::int64_t dp_lo[kThermalParams]{}, dp_hi[kThermalParams]{};  ///< bounds of its change, Q24 px
 };
@@ -82,7 +82,7 @@ inline TableStatus thermal_structure(const std::uint8_t* bytes, const common::Bl
   return TableStatus::kOk;
 }
 
-/// Temperatures and coefficients in Q16 / Q32, within the block's limits.
+/// Temperatures and coefficients in Q16 / Q44, within the block's limits.
 inline TableStatus thermal_canonical(const ThermalScalars& s, std::int32_t order, ThermalCanonical& c) {
   namespace thb = common::thb;
   constexpr std::int64_t kOneC = 65536;
@@ -98,12 +98,13 @@ inline TableStatus thermal_canonical(const ThermalScalars& s, std::int32_t order
   c.reference = t[0];
   c.lo = t[1] - margin;
   c.hi = t[2] + margin;
-  const std::int64_t max_d1 = static_cast<std::int64_t>(common::kThermalMaxD1) * fx::pow2(32);
-  const std::int64_t max_d2 = static_cast<std::int64_t>(common::kThermalMaxD2 * 4294967296.0);
+  const std::int64_t max_d1 = static_cast<std::int64_t>(common::kThermalMaxD1) * fx::pow2(44);
+  const std::int64_t max_d2 = fx::pow2(40);  // kThermalMaxD2 = 2^-4
+  static_assert(common::kThermalMaxD2 == 0.0625, "d2 limit in Q44");
   for (std::size_t k = 0; k < kThermalParams; ++k) {
     const StoredNumber n2 = s(thb::kD2 + k);
-    if (!number_to_fixed_raw(s(thb::kD1 + k), 32, max_d1, c.d1[k])) return TableStatus::kOutOfRange;
-    if (!number_to_fixed_raw(n2, 32, max_d2, c.d2[k])) return TableStatus::kOutOfRange;
+    if (!number_to_fixed_raw(s(thb::kD1 + k), 44, max_d1, c.d1[k])) return TableStatus::kOutOfRange;
+    if (!number_to_fixed_raw(n2, 44, max_d2, c.d2[k])) return TableStatus::kOutOfRange;
     if (order == 1 && n2.mant != 0) return TableStatus::kOutOfRange;
   }
   return TableStatus::kOk;
@@ -115,7 +116,11 @@ inline TableStatus thermal_canonical(const ThermalScalars& s, std::int32_t order
 inline void thermal_bound_change(const ThermalCanonical& c, std::size_t k, std::int64_t& lo, std::int64_t& hi) {
   std::int64_t d[3] = {c.lo - c.reference, c.hi - c.reference, 0};
   if (c.d2[k] != 0) {
-    const std::int64_t v = -(c.d1[k] * 32768) / c.d2[k];  // -d1 / (2·d2), Q16
+    // -d1 / (2·d2) in Q16: d1·2^15 would overflow, so the quotient first
+    // (|d1 / d2| <= 2^50) and the remainder's share after.
+    const std::int64_t q = c.d1[k] / c.d2[k], r = c.d1[k] % c.d2[k];
+    const std::int64_t lim = fx::pow2(24);  // beyond the range either way
+    const std::int64_t v = (q > lim || q < -lim) ? (q > 0 ? -lim : lim) : -(q * 32768 + (r * 32768) / c.d2[k]);
     d[2] = fx::clamp_i64(v, d[0], d[1]);
   }
   lo = hi = 0;
@@ -124,6 +129,11 @@ inline void thermal_bound_change(const ThermalCanonical& c, std::size_t k, std::
     lo = p < lo ? p : lo;
     hi = p > hi ? p : hi;
   }
+  // Widened by the integer evaluation's rounding (2 units) and twice that
+  // again, so that the interval holds the exact change as well: the floating
+  // runtimes clamp their own evaluation into it.
+  lo -= 4;
+  hi += 4;
 }
 
 /// The body's premises at every usable temperature (see the header comment).

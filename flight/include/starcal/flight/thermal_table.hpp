@@ -14,15 +14,16 @@
 // zero: the table's own optics).
 //
 // Floating point: every field in the runtime scalar, evaluated in it.
-// Fixed point (integers only): temperatures in Q16 °C, d1 and d2 in Q32,
+// Fixed point (integers only): temperatures in Q16 °C, d1 and d2 in Q44,
 // the change of a parameter in Q24 (thermal_delta_q24), its bounds in the
 // parameter's runtime Q (f, x0, y0 Q16; rx, ry Q20). Range analysis, with
 // the block's limits |d| <= 205 °C (span <= 200 °C plus the margins),
-// |d1| <= 64 px/°C, |d2| <= 1/16 px/°C²:
-//   d (Q16) < 2^24;  d·d1 < 2^24·2^38 = 2^62;  d² (Q16) < 2^32;
-//   d²·d2 < 2^32·2^28 = 2^60;  the change < 2^14 px -> Q24 < 2^38.
-// Resolution: 2^-32 px/°C in d1 and 2^-24 px in the sum, below 1e-6 px
-// over the whole range.
+// |d1| <= 64 px/°C, |d2| <= 1/16 px/°C²: d (Q16) < 2^24, d1 < 2^50,
+// d2 < 2^40, d² (Q16) < 2^32. Each product is split so that it stays in
+// 64 bits: d = dh·2^12 + dl with |dh|, dl < 2^12 gives dh·d1, dl·d1 < 2^62;
+// d² = eh·2^16 + el with eh, el < 2^16 gives eh·d2, el·d2 < 2^56. The
+// change stays below 2^14 px (Q24 < 2^38). Resolution: 2^-44 px/°C in the
+// coefficients, and at most 2 units of Q24 (1.2e-7 px) in the sum.
 #pragma once
 
 #include <cstddef>
@@ -48,11 +49,11 @@ struct ThermalTable {
 
 struct FixedThermalTable {
   static constexpr std::int32_t kQTemp = 16;
-  static constexpr std::int32_t kQD = 32;
+  static constexpr std::int32_t kQD = 44;
   static constexpr std::int32_t kQDelta = 24;
   std::int32_t order = 0;
   std::int32_t reference = 0, lo = 0, hi = 0;  ///< Q16 °C
-  std::int64_t d1[kThermalParams]{}, d2[kThermalParams]{};          ///< Q32
+  std::int64_t d1[kThermalParams]{}, d2[kThermalParams]{};          ///< Q44
   std::int32_t dp_lo[kThermalParams]{}, dp_hi[kThermalParams]{};    ///< runtime Q of the parameter
 };
 
@@ -65,12 +66,18 @@ struct ThermalRepr<FixedPx> {
   using Type = FixedThermalTable;
 };
 
-/// The change of a parameter at d (Q16 °C) in Q24, from d1, d2 in Q32 (range
+/// The change of a parameter at d (Q16 °C) in Q24, from d1, d2 in Q44 (range
 /// analysis above). The one integer evaluation: the decoder's checks (for
 /// every runtime) and the fixed-point frame both use it.
-constexpr std::int64_t thermal_delta_q24(std::int64_t d_q16, std::int64_t d1_q32, std::int64_t d2_q32) {
-  const std::int64_t dd = fx::round_shift(d_q16 * d_q16, 16);  // Q16
-  return fx::round_shift(d_q16 * d1_q32, 24) + fx::round_shift(dd * d2_q32, 24);
+constexpr std::int64_t thermal_delta_q24(std::int64_t d_q16, std::int64_t d1_q44, std::int64_t d2_q44) {
+  // d·d1 / 2^36 (Q16·Q44 -> Q24)
+  const std::int64_t dh = d_q16 >> 12, dl = d_q16 & 4095;
+  const std::int64_t lin = fx::round_shift(dh * d1_q44, 24) + fx::round_shift(dl * d1_q44, 36);
+  // d²·d2 / 2^36 with d² in Q16
+  const std::int64_t dd = fx::round_shift(d_q16 * d_q16, 16);
+  const std::int64_t eh = dd >> 16, el = dd & 65535;
+  const std::int64_t quad = fx::round_shift(eh * d2_q44, 20) + fx::round_shift(el * d2_q44, 36);
+  return lin + quad;
 }
 
 /// Fractional bits of parameter k in the fixed-point runtime (f, x0, y0 are
