@@ -2,6 +2,8 @@
 // loaded from the tables pack_table() writes for the fitted sensor, in double,
 // float and fixed point:
 //   starcal/call/S     one star per call, independent stars (1024 per iteration)
+//   starcal/call_thermal/S  the same with the optics of a frame (frame_optics
+//                      once per 1024 stars, then correct_star(table, frame, x, y))
 //   starcal/latency/S  the next input depends on the previous output
 //   starcal/batch/S    flight::correct_batch over 1024 stars (array of structs)
 //   starcal/frame/S    flight::correct_frame over 1024 stars (the vectorised
@@ -83,6 +85,24 @@ void starcal_call(benchmark::State& state) {
   for (auto _ : state) {
     for (int k = 0; k < kBatch; ++k) {
       Result<S> r = flight::correct_star(t, in.x[static_cast<std::size_t>(k)], in.y[static_cast<std::size_t>(k)]);
+      benchmark::DoNotOptimize(r);
+    }
+  }
+  set_stars(state);
+}
+
+/// As starcal_call, with the optics of a frame at 31.5 °C (the temperature
+/// model's per-frame context), made once per 1024 stars inside the loop.
+template <typename S>
+void starcal_call_thermal(benchmark::State& state) {
+  const Table<S>& t = active_table<S>();
+  const Inputs<S>& in = inputs<S>();
+  flight::ThermalFrame<S> o;
+  for (auto _ : state) {
+    if (flight::frame_optics(t, to_scalar<S>(31.5), o) != common::TableStatus::kOk) state.SkipWithError("frame_optics");
+    benchmark::DoNotOptimize(o);
+    for (int k = 0; k < kBatch; ++k) {
+      Result<S> r = flight::correct_star(t, o, in.x[static_cast<std::size_t>(k)], in.y[static_cast<std::size_t>(k)]);
       benchmark::DoNotOptimize(r);
     }
   }
@@ -279,6 +299,9 @@ using starcal::flight::FixedPx;
 BENCHMARK(starcal_call<double>)->Name("starcal/call/f64");
 BENCHMARK(starcal_call<float>)->Name("starcal/call/f32");
 BENCHMARK(starcal_call<FixedPx>)->Name("starcal/call/fixed");
+BENCHMARK(starcal_call_thermal<double>)->Name("starcal/call_thermal/f64");
+BENCHMARK(starcal_call_thermal<float>)->Name("starcal/call_thermal/f32");
+BENCHMARK(starcal_call_thermal<FixedPx>)->Name("starcal/call_thermal/fixed");
 BENCHMARK(starcal_latency<double>)->Name("starcal/latency/f64");
 BENCHMARK(starcal_latency<float>)->Name("starcal/latency/f32");
 BENCHMARK(starcal_latency<FixedPx>)->Name("starcal/latency/fixed");

@@ -1,11 +1,13 @@
 // Instruction-counting driver, flight runtime only: loads a packed
 // table through TableStore and corrects N stars, one per call ("call") or in
 // flight::correct_batch calls of 1024 ("batch"), or flight::correct_frame
-// calls of 1024 ("frame", the vectorised SoA batch). Run under callgrind with N
+// calls of 1024 ("frame", the vectorised SoA batch), or one per call with the
+// optics of a frame at 31.5 °C ("thermal": flight::frame_optics once, then
+// correct_star(table, frame, x, y)). Run under callgrind with N
 // and 2N by bench/run_callgrind.py: the difference / N is the per-star cost
 // with every fixed cost (start-up, load, input generation) removed.
 //
-//   starcal_count_{v3,base} call|batch|frame f64|f32|fixed TABLE.bin N
+//   starcal_count_{v3,base} call|batch|frame|thermal f64|f32|fixed TABLE.bin N
 //
 // Inputs: a fixed LCG over the detector (the same sequence for every run), so
 // counts are exactly reproducible.
@@ -59,6 +61,20 @@ __attribute__((noinline)) std::uint64_t run_frames(const Table<S>& t, const S* x
   return acc;
 }
 
+/// One star per call with the optics of a frame (thermal_frame.hpp), made
+/// once for all the stars: what the temperature model costs per star.
+template <typename S>
+__attribute__((noinline)) std::uint64_t run_thermal_calls(const Table<S>& t, const starcal::flight::ThermalFrame<S>& o,
+                                                          const S* x, const S* y, std::size_t n) {
+  std::uint64_t acc = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Result<S> r = starcal::flight::correct_star(t, o, x[k], y[k]);
+    acc += r.status;
+    asm volatile("" : : "r"(&r) : "memory");
+  }
+  return acc;
+}
+
 template <typename S>
 int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
   auto store = std::make_unique<Store<S>>();
@@ -81,7 +97,13 @@ int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
   }
   std::vector<Result<S>> out(1024);
   auto frame = std::make_unique<starcal::flight::StarFrame<S, 1024>>();
-  const std::uint64_t acc = mode == 2   ? run_frames(t, x.data(), y.data(), n, *frame)
+  starcal::flight::ThermalFrame<S> optics;
+  if (starcal::flight::frame_optics(t, starcal::bench::to_scalar<S>(31.5), optics) != starcal::common::TableStatus::kOk) {
+    std::fprintf(stderr, "frame_optics failed\n");
+    return 1;
+  }
+  const std::uint64_t acc = mode == 3   ? run_thermal_calls(t, optics, x.data(), y.data(), n)
+                            : mode == 2 ? run_frames(t, x.data(), y.data(), n, *frame)
                             : mode == 1 ? run_batches(t, x.data(), y.data(), n, out.data())
                                         : run_calls(t, x.data(), y.data(), n);
   std::printf("%llu\n", static_cast<unsigned long long>(acc));
@@ -92,10 +114,12 @@ int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    std::fprintf(stderr, "usage: %s call|batch|frame f64|f32|fixed TABLE.bin N\n", argv[0]);
+    std::fprintf(stderr, "usage: %s call|batch|frame|thermal f64|f32|fixed TABLE.bin N\n", argv[0]);
     return 2;
   }
-  const int mode = std::strcmp(argv[1], "frame") == 0 ? 2 : (std::strcmp(argv[1], "batch") == 0 ? 1 : 0);
+  const int mode = std::strcmp(argv[1], "thermal") == 0 ? 3
+                   : std::strcmp(argv[1], "frame") == 0 ? 2
+                                                        : (std::strcmp(argv[1], "batch") == 0 ? 1 : 0);
   std::FILE* f = std::fopen(argv[3], "rb");
   if (f == nullptr) {
     std::fprintf(stderr, "cannot open %s\n", argv[3]);

@@ -13,6 +13,9 @@ with N and 2N stars and reports (Ir(2N) - Ir(N)) / N: the fixed costs
 When the tables folder also holds table_scurve_KIND.bin (the same table
 with an S-curve block), the call mode runs on it too ("call_scurve") and
 "scurve_step" is the difference: what the S-curve step adds per star.
+"call_thermal" is the call mode with the optics of a frame
+(flight::frame_optics once, correct_star(table, frame, x, y) per star), and
+"thermal_ratio" its ratio to "call".
 
 usage: run_callgrind.py --out counts.json --tables DIR --driver v3=PATH --driver base=PATH [--n 8192]
 """
@@ -43,7 +46,7 @@ def count(driver, mode, kind, table, n, workdir):
            # g++'s "[clone .cold]" part, and entering it toggled collection OFF
            # (the walk/rim slow path went uncounted).
            "--toggle-collect=*run_calls*long)", "--toggle-collect=*run_batches*Vec>*)",
-           "--toggle-collect=*run_frames*1024ul>&)",
+           "--toggle-collect=*run_frames*1024ul>&)", "--toggle-collect=*run_thermal_calls*long)",
            driver, mode, kind, table, str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
@@ -83,6 +86,17 @@ def main():
                 per["scurve_step"][kind] = round(per["call_scurve"][kind] - per["call"][kind], 2)
                 print(f"{name:5s} call+S-curve {kind:5s}: {per['call_scurve'][kind]:8.2f} instructions/star"
                       f" (S-curve step {per['scurve_step'][kind]:+.2f})", flush=True)
+            # The same stars, one per call, with the optics of a frame (the
+            # temperature model's per-frame context): its per-star cost.
+            per["call_thermal"], per["thermal_ratio"] = {}, {}
+            for kind in ("f64", "f32", "fixed"):
+                table = os.path.join(args.tables, f"table_{kind}.bin")
+                a = count(path, "thermal", kind, table, args.n, work)
+                b = count(path, "thermal", kind, table, 2 * args.n, work)
+                per["call_thermal"][kind] = round((b - a) / args.n, 2)
+                per["thermal_ratio"][kind] = round(per["call_thermal"][kind] / per["call"][kind], 3)
+                print(f"{name:5s} call+frame optics {kind:5s}: {per['call_thermal'][kind]:8.2f} instructions/star"
+                      f" ({per['thermal_ratio'][kind]:.3f}x the table's own)", flush=True)
             result["drivers"][name] = per
     with open(args.out, "w") as f:
         json.dump(result, f, indent=2)

@@ -71,7 +71,7 @@ gtest_discover_tests(starcal_frame_tests DISCOVERY_TIMEOUT 120)
 # (the pure-C programs and the object checks are in tests/firmware/c_api.cmake).
 add_executable(starcal_c_api_tests ${CMAKE_CURRENT_SOURCE_DIR}/c_api/test_c_api.cpp)
 target_link_libraries(starcal_c_api_tests PRIVATE starcal::flight_c starcal::flight GTest::gtest_main)
-target_include_directories(starcal_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware)
+target_include_directories(starcal_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(starcal_c_api_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS})
 if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
   target_sources(starcal_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)

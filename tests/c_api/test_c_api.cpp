@@ -218,3 +218,95 @@ TEST(CApi, CorrectManyProcessesAtMostTheBatchLimit) {
 }
 
 }  // namespace
+
+// ---- per-frame temperature -------------------------------------------------
+
+#include "support/synthetic_table.hpp"
+
+namespace {
+
+template <typename S, typename CStore, typename CFrame, typename CStar, typename Init, typename Load, typename Act,
+          typename MakeFrame, typename InFrame, typename Correct>
+void check_frames(sc::ScalarKind kind, Init init, Load load, Act activate, MakeFrame make_frame, InFrame in_frame,
+                  Correct correct, S t_in, S t_out, S t_nan, bool has_nan) {
+  namespace st = starcal::testing;
+  const auto bytes = st::pack(st::default_thermal_model(), kind);
+  ASSERT_FALSE(bytes.empty());
+  auto store = make_store<CStore>();
+  ASSERT_EQ(init(store.get(), sizeof *store), STARCAL_TABLE_OK);
+  CFrame frame{};
+  EXPECT_EQ(make_frame(store.get(), t_in, &frame), STARCAL_TABLE_NO_ACTIVE_TABLE);  // nothing active yet
+  ASSERT_EQ(load(store.get(), bytes.data(), bytes.size()), STARCAL_TABLE_OK);
+  ASSERT_EQ(activate(store.get()), STARCAL_TABLE_OK);
+  ASSERT_EQ(make_frame(store.get(), t_in, &frame), STARCAL_TABLE_OK);
+  // The C++ runtime on the same bytes and temperature.
+  static fl::CoefficientTable<S, kCap, kCap> t;
+  ASSERT_EQ(fl::decode_table(bytes.data(), bytes.size(), t), sc::TableStatus::kOk);
+  fl::ThermalFrame<S> o;
+  ASSERT_EQ(fl::frame_optics(t, t_in, o), sc::TableStatus::kOk);
+  for (int k = 0; k < 64; ++k) {
+    const double x = 7.1 + 15.9 * k, y = 1010.3 - 14.7 * k;
+    S xs{}, ys{};
+    if constexpr (std::is_same<S, fl::FixedPx>::value) {
+      xs = fl::fixed_from_double<16>(x);
+      ys = fl::fixed_from_double<16>(y);
+    } else {
+      xs = static_cast<S>(x);
+      ys = static_cast<S>(y);
+    }
+    const auto want = fl::correct_star(t, o, xs, ys);
+    CStar got{};
+    if constexpr (std::is_same<S, fl::FixedPx>::value) {
+      in_frame(store.get(), &frame, xs.raw(), ys.raw(), &got);
+      EXPECT_EQ(got.vx_q30, want.v.x.raw());
+      EXPECT_EQ(got.vz_q30, want.v.z.raw());
+      EXPECT_EQ(got.x_q16, want.x_px.raw());
+    } else {
+      in_frame(store.get(), &frame, xs, ys, &got);
+      EXPECT_EQ(bits(got.vx), bits(want.v.x));
+      EXPECT_EQ(bits(got.vz), bits(want.v.z));
+      EXPECT_EQ(bits(got.x_px), bits(want.x_px));
+    }
+    EXPECT_EQ(got.status, want.status);
+  }
+  // Outside the range: the bit on every star.
+  ASSERT_EQ(make_frame(store.get(), t_out, &frame), STARCAL_TABLE_OK);
+  CStar s{};
+  if constexpr (std::is_same<S, fl::FixedPx>::value) {
+    EXPECT_NE(in_frame(store.get(), &frame, 300 * 65536, 400 * 65536, &s) & STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION, 0);
+  } else {
+    EXPECT_NE(in_frame(store.get(), &frame, S(300), S(400), &s) & STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION, 0);
+  }
+  // Non-finite: refused, the frame as it was.
+  if (has_nan) {
+    const CFrame before = frame;
+    EXPECT_EQ(make_frame(store.get(), t_nan, &frame), STARCAL_TABLE_NON_FINITE);
+    EXPECT_EQ(std::memcmp(&before, &frame, sizeof frame), 0);
+  }
+  // After another table is activated the old frame no longer applies.
+  const auto other = st::pack(st::default_thermal_model(5u), kind);
+  ASSERT_EQ(load(store.get(), other.data(), other.size()), STARCAL_TABLE_OK);
+  ASSERT_EQ(activate(store.get()), STARCAL_TABLE_OK);
+  if constexpr (std::is_same<S, fl::FixedPx>::value) {
+    EXPECT_EQ(in_frame(store.get(), &frame, 300 * 65536, 400 * 65536, &s), STARCAL_STAR_NO_TABLE);
+  } else {
+    EXPECT_EQ(in_frame(store.get(), &frame, S(300), S(400), &s), STARCAL_STAR_NO_TABLE);
+  }
+  (void)correct;
+}
+
+}  // namespace
+
+TEST(CApi, FramesCarryTheTemperatureOfTheActiveTable) {
+  check_frames<double, starcal_store_f64, starcal_frame_f64, starcal_star_f64>(
+      sc::ScalarKind::kF64, starcal_f64_init, starcal_f64_load, starcal_f64_activate, starcal_f64_frame,
+      starcal_f64_correct_in_frame, starcal_f64_correct, 33.5, 80.0, std::numeric_limits<double>::quiet_NaN(), true);
+  check_frames<float, starcal_store_f32, starcal_frame_f32, starcal_star_f32>(
+      sc::ScalarKind::kF32, starcal_f32_init, starcal_f32_load, starcal_f32_activate, starcal_f32_frame,
+      starcal_f32_correct_in_frame, starcal_f32_correct, 33.5f, -40.0f, std::numeric_limits<float>::infinity(), true);
+  check_frames<fl::FixedPx, starcal_store_fixed, starcal_frame_fixed, starcal_star_fixed>(
+      sc::ScalarKind::kFixed, starcal_fixed_init, starcal_fixed_load, starcal_fixed_activate,
+      [](const starcal_store_fixed* s, fl::FixedPx t, starcal_frame_fixed* f) { return starcal_fixed_frame(s, t.raw(), f); },
+      starcal_fixed_correct_in_frame, starcal_fixed_correct, fl::fixed_from_double<16>(33.5),
+      fl::fixed_from_double<16>(70.0), fl::FixedPx{}, false);
+}
