@@ -6,7 +6,14 @@
 // xc_px,yc_px,vx,vy,vz,status,status_names. xc/yc is the corrected centroid
 // x + Δ; status is the StarStatus bit set of common/status.hpp and
 // status_names its bit names joined by '|' ("ok" for 0).
+// The temperature (a table with a temperature model): --temperature T for
+// every row, else each row's temperature_c column (a row without a finite
+// one is refused, naming its line); the optics are those at that temperature
+// (flight::frame_optics), and status carries temperature_outside_calibration
+// (64) where the temperature was clamped to the table's range. A table
+// without a temperature model ignores the temperature (same answers).
 #include <charconv>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -52,14 +59,20 @@ std::string number_text(T v) {
   return s;
 }
 
+/// One star with the table's own optics (frame == nullptr) or a frame's.
+template <typename Scalar, typename Table>
+auto correct_one(const Table& t, const starcal::flight::ThermalFrame<Scalar>* frame, Scalar x, Scalar y) {
+  return frame == nullptr ? starcal::flight::correct_star(t, x, y) : starcal::flight::correct_star(t, *frame, x, y);
+}
+
 template <typename Scalar>
-StarText correct(const auto& t, double x, double y) {
+StarText correct(const auto& t, const starcal::flight::ThermalFrame<Scalar>* frame, double x, double y) {
   namespace sf = starcal::flight;
   StarText o;
   double c[5];
   unsigned status = 0;
   if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
-    const auto r = sf::correct_star(t, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
+    const auto r = correct_one<Scalar>(t, frame, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
     c[0] = sf::to_double(r.x_px);
     c[1] = sf::to_double(r.y_px);
     c[2] = sf::to_double(r.v.x);
@@ -68,7 +81,8 @@ StarText correct(const auto& t, double x, double y) {
     status = r.status;
   } else {
     // Saturating: a finite centroid beyond float's range is off the detector, as in double.
-    const auto r = sf::correct_star(t, sf::centroid_from_double<Scalar>(x), sf::centroid_from_double<Scalar>(y));
+    const auto r =
+        correct_one<Scalar>(t, frame, sf::centroid_from_double<Scalar>(x), sf::centroid_from_double<Scalar>(y));
     c[0] = static_cast<double>(r.x_px);
     c[1] = static_cast<double>(r.y_px);
     c[2] = static_cast<double>(r.v.x);
@@ -85,9 +99,32 @@ StarText correct(const auto& t, double x, double y) {
   return o;
 }
 
+/// Where each row's temperature comes from: none (the table's own optics),
+/// one for every row (--temperature), or the row's temperature_c column.
+struct TemperatureSource {
+  bool given = false;
+  double every_row = 0.0;
+  std::size_t column = 0;  ///< valid when has_column
+  bool has_column = false;
+};
+
+/// The frame of one row at temperature t (°C, finite).
+template <typename Scalar>
+void make_frame(const auto& t, double t_c, starcal::flight::ThermalFrame<Scalar>& frame) {
+  namespace sf = starcal::flight;
+  Scalar v{};
+  if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
+    v = sf::fixed_from_double<16>(t_c);  // saturates beyond ±32768 °C: clamped to the range either way
+  } else {
+    v = static_cast<Scalar>(t_c < -1e30 ? -1e30 : (t_c > 1e30 ? 1e30 : t_c));
+  }
+  if (sf::frame_optics(t, v, frame) != TableStatus::kOk) throw std::logic_error("frame_optics refused a finite temperature");
+}
+
 template <typename Scalar>
 std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table_path,
-                const starcal::ground::CsvRecords& rec, const starcal::ground::CsvColumns& csv) {
+                const starcal::ground::CsvRecords& rec, const starcal::ground::CsvColumns& csv,
+                const std::string& input_path, const TemperatureSource& temp) {
   namespace sf = starcal::flight;
   using starcal::ground::csv_field;
   auto store = std::make_unique<sf::TableStore<Scalar, kCap, kCap>>();
@@ -117,8 +154,21 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   }
   out += '\n';
   out.reserve(out.size() + (96 + 16 * rec.header.size()) * csv.rows());
+  sf::ThermalFrame<Scalar> frame;
+  if (temp.given) make_frame<Scalar>(t, temp.every_row, frame);
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    StarText s = correct<Scalar>(t, csv.columns[0][r], csv.columns[1][r]);
+    if (!temp.given && temp.has_column) {
+      double t_c = 0.0;
+      const std::string& field = temp.column < rec.rows[r].size() ? rec.rows[r][temp.column] : std::string();
+      if (!starcal::ground::parse_finite_double(field, t_c)) {
+        throw std::runtime_error(input_path + ":" + std::to_string(rec.line_numbers[r]) +
+                                 ": temperature_c is not a finite number ('" + field +
+                                 "'); the table has a temperature model (or give --temperature for every row)");
+      }
+      make_frame<Scalar>(t, t_c, frame);
+    }
+    const bool framed = temp.given || temp.has_column;
+    StarText s = correct<Scalar>(t, framed ? &frame : nullptr, csv.columns[0][r], csv.columns[1][r]);
     std::vector<std::string> row = rec.rows[r];
     std::string tail;
     for (std::size_t k = 0; k < kAddedCount; ++k) {
@@ -151,6 +201,10 @@ void starcal::app::add_apply_command(CLI::App& app) {
   sub->add_option("input", *input, "CSV with x_px,y_px columns (other columns are copied to the output)")->required();
   sub->add_option("--out", *out, "output CSV: the input columns, then xc_px,yc_px,vx,vy,vz,status,status_names")->required();
   starcal::app::add_scalar_option(sub, *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
+  auto temperature = std::make_shared<double>(0.0);
+  auto* temp_opt = sub->add_option("--temperature", *temperature,
+                                   "°C of every row, for a table with a temperature model (default: each row's "
+                                   "temperature_c column)");
   sub->callback([=] {
     const starcal::ground::FileRole inputs[] = {{*table, "table"}, {*input, "input CSV"}};
     const starcal::ground::FileRole outputs[] = {{*out, "output CSV"}};
@@ -166,11 +220,30 @@ void starcal::app::add_apply_command(CLI::App& app) {
     const std::string_view cols[] = {"x_px", "y_px"};
     const auto rec = starcal::ground::read_csv_records(*input);
     const auto csv = starcal::ground::numeric_columns(rec, cols);
+    // The temperature: --temperature, else the temperature_c column; a
+    // table with a temperature model needs one of them.
+    TemperatureSource temp;
+    temp.given = temp_opt->count() > 0;
+    temp.every_row = *temperature;
+    if (temp.given && !std::isfinite(temp.every_row)) throw std::runtime_error("--temperature must be a finite number (°C)");
+    const bool has_model = starcal::ground::read_thermal_block(bytes).has_value();
+    for (std::size_t c = 0; c < rec.header.size(); ++c) {
+      if (rec.header[c] == "temperature_c") {
+        temp.column = c;
+        temp.has_column = has_model;  // a table without a model: the column is only copied, as before
+      }
+    }
+    if (has_model && !temp.given && !temp.has_column) {
+      throw std::runtime_error(*table + ": the table has a temperature model: give --temperature, or a temperature_c "
+                               "column in " + *input);
+    }
     std::string text;
     switch (kind) {
-      case starcal::common::ScalarKind::kF64: text = run<double>(bytes, *table, rec, csv); break;
-      case starcal::common::ScalarKind::kF32: text = run<float>(bytes, *table, rec, csv); break;
-      case starcal::common::ScalarKind::kFixed: text = run<starcal::flight::FixedPx>(bytes, *table, rec, csv); break;
+      case starcal::common::ScalarKind::kF64: text = run<double>(bytes, *table, rec, csv, *input, temp); break;
+      case starcal::common::ScalarKind::kF32: text = run<float>(bytes, *table, rec, csv, *input, temp); break;
+      case starcal::common::ScalarKind::kFixed:
+        text = run<starcal::flight::FixedPx>(bytes, *table, rec, csv, *input, temp);
+        break;
     }
     starcal::ground::write_file_atomically(*out, std::string_view(text), inputs);
   });

@@ -1,5 +1,6 @@
 // starcal inspect T.bin [--json]: prints every header field, the mesh, a
-// coefficient summary, and verifies the table with the flight decoder (in
+// coefficient summary, the optional blocks (S-curve, temperature model), and
+// verifies the table with the flight decoder (in
 // each runtime scalar). --json prints the same as JSON, with the table facts
 // a fit report records (path, bytes, scalar, crc32). Exit status 1 with the
 // status name when the table is bad.
@@ -19,7 +20,8 @@ void starcal::app::add_inspect_command(CLI::App& app) {
   sub->add_option("table", *path, "packed coefficient table")->required();
   sub->add_flag("--json", *json,
                 "print JSON: path, bytes, scalar, crc32 (as a fit report's table entry), header fields, per-runtime "
-                "load status, verdict, and the text description line by line");
+                "load status, verdict, the temperature model (thermal, null without one), and the text description "
+                "line by line");
   sub->callback([=] {
     const auto bytes = starcal::ground::read_table_file(*path);
     const auto check = starcal::ground::check_table(bytes);
@@ -34,6 +36,27 @@ void starcal::app::add_inspect_command(CLI::App& app) {
         pos = nl + 1;
       }
       j["description"] = lines;
+      // The temperature model, when the table has one (null otherwise).
+      const auto thermal = starcal::ground::read_thermal_block(bytes);
+      if (thermal) {
+        nlohmann::json t;
+        t["order"] = thermal->order;
+        t["reference_c"] = thermal->reference_c;
+        t["lo_c"] = thermal->lo_c;
+        t["hi_c"] = thermal->hi_c;
+        t["margin_c"] = starcal::common::kThermalMarginC;
+        const char* names[3] = {"f", "x0", "y0"};
+        for (std::size_t k = 0; k < starcal::common::kThermalParams; ++k) {
+          const std::string name = k < 3u ? names[k]
+                                   : (k < starcal::common::thp::kRy ? "rx" + std::to_string(k - starcal::common::thp::kRx)
+                                                                     : "ry" + std::to_string(k - starcal::common::thp::kRy));
+          t["d1_per_c"][name] = thermal->d1[k];
+          t["d2_per_c2"][name] = thermal->d2[k];
+        }
+        j["thermal"] = t;
+      } else {
+        j["thermal"] = nullptr;
+      }
       std::cout << j.dump(2) << "\n";
     } else {
       std::cout << "table                " << *path << "\n" << text;

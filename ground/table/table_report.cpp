@@ -13,6 +13,7 @@
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_scurve_block.hpp"
+#include "starcal/common/table_thermal_block.hpp"
 #include "starcal/ground/io/input_file.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/stored_number.hpp"
@@ -70,6 +71,58 @@ void describe_scurve(std::ostringstream& o, const std::uint8_t* b, const common:
   }
 }
 
+/// The thermal block as a model (no range checks: the decoder's verdict
+/// covers them); false when its length or order is not the format's.
+bool thermal_from_block(const std::uint8_t* b, const common::BlockRef& ref, const common::TableHeader& h,
+                        common::ThermalModel& m) {
+  namespace thb = common::thb;
+  const std::uint8_t* p = b + ref.payload_offset;
+  const std::size_t w = h.geometry.width;
+  if (ref.length != common::thermal_payload_size(w)) return false;
+  const auto kind = static_cast<common::ScalarKind>(h.kind);
+  auto value = [&](std::size_t k) {
+    const int q = common::get_u8(p + common::thermal_q_offset(common::thermal_q_class(k)));
+    return flight::number_to_double(flight::read_stored(p + thb::kScalars + w * k, kind, q));
+  };
+  m.order = common::get_u8(p + thb::kOrder);
+  if (m.order != 1u && m.order != 2u) return false;
+  m.reference_c = value(thb::kReference);
+  m.lo_c = value(thb::kLo);
+  m.hi_c = value(thb::kHi);
+  for (std::size_t k = 0; k < common::kThermalParams; ++k) {
+    m.d1[k] = value(thb::kD1 + k);
+    m.d2[k] = value(thb::kD2 + k);
+  }
+  return true;
+}
+
+/// The thermal block: order, range, and the drift of f, x0, y0 and the
+/// polynomial (its largest coefficient change per °C).
+void describe_thermal(std::ostringstream& o, const std::uint8_t* b, const common::BlockRef& ref,
+                      const common::TableHeader& h) {
+  namespace thp = common::thp;
+  common::ThermalModel m;
+  if (!thermal_from_block(b, ref, h, m)) {
+    o << "  temperature model  malformed (" << ref.length << " payload bytes)\n";
+    return;
+  }
+  o << "  temperature model  order " << static_cast<int>(m.order) << ", reference " << fmt("%.2f", m.reference_c)
+    << " °C, calibrated " << fmt("%.2f", m.lo_c) << " .. " << fmt("%.2f", m.hi_c) << " °C, usable "
+    << fmt("%.2f", m.lo_c - common::kThermalMarginC) << " .. " << fmt("%.2f", m.hi_c + common::kThermalMarginC)
+    << " °C (beyond: clamped, flagged)\n";
+  const char* names[3] = {"f", "x0", "y0"};
+  for (std::size_t k = 0; k < 3u; ++k) {
+    o << "  drift " << names[k] << (k == 0 ? "            " : "           ") << fmt("%+.6g", m.d1[k]) << " px/°C, "
+      << fmt("%+.6g", m.d2[k]) << " px/°C²\n";
+  }
+  double r1 = 0.0, r2 = 0.0;
+  for (std::size_t k = thp::kRx; k < common::kThermalParams; ++k) {
+    r1 = std::max(r1, std::fabs(m.d1[k]));
+    r2 = std::max(r2, std::fabs(m.d2[k]));
+  }
+  o << "  drift rx, ry       up to " << fmt("%.6g", r1) << " px/°C, " << fmt("%.6g", r2) << " px/°C²\n";
+}
+
 /// Version 2: the blocks after the body.
 void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common::TableHeader& h) {
   if (h.version != common::kFormatVersionBlocks) {
@@ -84,14 +137,31 @@ void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common:
   for (std::size_t k = 0; k < list.count; ++k) {
     const common::BlockRef& r = list.blocks[k];
     const bool scurve = r.tag == static_cast<std::uint16_t>(common::BlockTag::kScurve);
-    o << "  block " << k << "            tag " << r.tag << (scurve ? " (S-curve)" : " (unknown)") << ", "
-      << r.length << " bytes" << ((r.flags & common::kBlockMustUnderstand) != 0u ? ", must understand" : ", optional")
-      << "\n";
+    const bool thermal = r.tag == static_cast<std::uint16_t>(common::BlockTag::kThermal);
+    o << "  block " << k << "            tag " << r.tag
+      << (scurve ? " (S-curve)" : (thermal ? " (temperature model)" : " (unknown)")) << ", " << r.length << " bytes"
+      << ((r.flags & common::kBlockMustUnderstand) != 0u ? ", must understand" : ", optional") << "\n";
     if (scurve) describe_scurve(o, b, r, h);
+    if (thermal) describe_thermal(o, b, r, h);
   }
 }
 
 }  // namespace
+
+std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint8_t> bytes) {
+  common::TableHeader h;
+  if (common::parse_table_header(bytes.data(), bytes.size(), h) != common::TableStatus::kOk) return std::nullopt;
+  if (h.version != common::kFormatVersionBlocks) return std::nullopt;
+  common::BlockList list;
+  if (common::parse_table_blocks(bytes.data(), h.geometry.body_end, h.geometry.crc_offset, list) !=
+      common::TableStatus::kOk) {
+    return std::nullopt;
+  }
+  const common::BlockRef* r = list.find(common::BlockTag::kThermal);
+  common::ThermalModel m;
+  if (r == nullptr || !thermal_from_block(bytes.data(), *r, h, m)) return std::nullopt;
+  return m;
+}
 
 std::string scalar_kind_name(std::uint8_t kind) {
   switch (kind) {

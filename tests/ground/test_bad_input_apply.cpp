@@ -7,6 +7,10 @@
 
 #include "support/fault_table.hpp"
 #include "support/cli_contract.hpp"
+// After fault_table.hpp: its put_scalar would otherwise meet the encoder's by
+// argument-dependent lookup.
+#include "starcal/common/table_encoder.hpp"
+#include "starcal/common/thermal_model.hpp"
 
 namespace {
 
@@ -460,3 +464,113 @@ TEST_F(InspectBadInput, ExportToAPathThatCannotBeWrittenLeavesNothing) {
 }
 
 }  // namespace
+
+// --- the temperature (a table with a temperature model) -------------------------
+
+namespace {
+
+/// The baseline table with a fixed temperature model appended (calibrated
+/// over [-20, 60] °C around 20 °C).
+std::vector<std::uint8_t> thermal_table() {
+  starcal::common::ThermalModel m;
+  m.reference_c = 20.0;
+  m.lo_c = -20.0;
+  m.hi_c = 60.0;
+  m.order = 2;
+  m.d1[starcal::common::thp::kF] = 0.075;
+  m.d2[starcal::common::thp::kF] = 2e-4;
+  m.d1[starcal::common::thp::kX0] = 0.04;
+  m.d1[starcal::common::thp::kY0] = -0.03;
+  for (std::size_t k = 0; k < 9u; ++k) m.d1[starcal::common::thp::kRx + k] = 0.001;
+  std::vector<std::uint8_t> b = fit_baseline().table;
+  std::size_t size = b.size();
+  b.resize(size + 1024u);
+  EXPECT_EQ(starcal::common::append_thermal_block(b.data(), size, b.size(), m), starcal::common::EncodeError::kNone);
+  b.resize(size);
+  return b;
+}
+
+/// The centroids with a temperature_c column: t(k) per row.
+template <typename F>
+std::string centroids_with_temperature(F t) {
+  std::string s = "x_px,y_px,temperature_c\n";
+  int k = 0;
+  for (const auto& l : lines_of(centroids_csv())) {
+    if (l == "x_px,y_px") continue;
+    s += l + "," + t(k++) + "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_F(ApplyBadInput, TemperatureColumnGivesEachRowItsOpticsAndFlagsTheClamped) {
+  const auto t = write_table("thermal.bin", thermal_table());
+  const auto p = write("temps.csv", centroids_with_temperature([](int k) {
+    return std::string(k % 3 == 0 ? "20" : (k % 3 == 1 ? "45.5" : "90"));
+  }));
+  const RunResult r = apply(p, t);
+  ASSERT_EQ(r.status, 0) << r.all();
+  const auto rows = parse_output(read_text(out_dir() / "o.csv"));
+  const auto plain = parse_output(plain_output());
+  ASSERT_EQ(rows.size(), plain.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const bool outside = k % 3 == 2;
+    EXPECT_EQ((rows[k].status & 64) != 0, outside) << k;
+    EXPECT_EQ(rows[k].status & ~64, plain[k].status) << k;
+    if (outside) EXPECT_NE(rows[k].status_names.find("temperature_outside_calibration"), std::string::npos);
+    // At the reference temperature the table's own optics: the plain table's stars.
+    if (k % 3 == 0) {
+      EXPECT_EQ(rows[k].xc, plain[k].xc) << k;
+      EXPECT_EQ(rows[k].vx, plain[k].vx) << k;
+    } else {
+      EXPECT_NE(rows[k].vx, plain[k].vx) << k;
+    }
+  }
+}
+
+TEST_F(ApplyBadInput, TemperatureOptionAppliesToEveryRow) {
+  const auto t = write_table("thermal.bin", thermal_table());
+  const auto p = write("temps.csv", centroids_with_temperature([](int) { return std::string("20"); }));
+  const RunResult r = apply(p, t, "--temperature 90");
+  ASSERT_EQ(r.status, 0) << r.all();
+  for (const auto& o : parse_output(read_text(out_dir() / "o.csv"))) EXPECT_NE(o.status & 64, 0);
+  const RunResult at_ref = apply(plain_, t, "--temperature 20");
+  ASSERT_EQ(at_ref.status, 0) << at_ref.all();
+  expect_same_stars(read_text(out_dir() / "o.csv"), plain_output());
+}
+
+TEST_F(ApplyBadInput, RowWithoutAFiniteTemperatureIsRefused) {
+  const auto t = write_table("thermal.bin", thermal_table());
+  for (const std::string bad : {"", "nan", "inf", "warm"}) {
+    const auto p = write("temps.csv", centroids_with_temperature([&](int k) { return k == 4 ? bad : std::string("21"); }));
+    expect_refused(apply(p, t), p, 6, {{"temperature_c"}, {"finite"}}, out_dir());
+  }
+}
+
+TEST_F(ApplyBadInput, TableWithATemperatureModelNeedsATemperature) {
+  const auto t = write_table("thermal.bin", thermal_table());
+  expect_refused(apply(plain_, t), t, 0, {{"temperature"}}, out_dir());
+  expect_refused(apply(plain_, t, "--temperature nan"), t, 0, {{"temperature"}, {"finite"}}, out_dir());
+}
+
+TEST_F(ApplyBadInput, TableWithoutATemperatureModelOnlyCopiesTheColumn) {
+  const auto p = write("temps.csv", centroids_with_temperature([](int k) { return k == 3 ? std::string() : std::string("77"); }));
+  const RunResult r = apply(p);
+  ASSERT_EQ(r.status, 0) << r.all();
+  expect_same_stars(read_text(out_dir() / "o.csv"), plain_output());
+}
+
+TEST_F(ApplyBadInput, InspectShowsTheTemperatureModel) {
+  const auto t = write_table("thermal.bin", thermal_table());
+  const RunResult r = run_cli("inspect " + quote(t), in_dir());
+  ASSERT_EQ(r.status, 0) << r.all();
+  EXPECT_NE(r.output.find("(temperature model)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("calibrated -20.00 .. 60.00 °C, usable -25.00 .. 65.00 °C"), std::string::npos) << r.output;
+  const RunResult j = run_cli("inspect --json " + quote(t), in_dir());
+  ASSERT_EQ(j.status, 0) << j.all();
+  EXPECT_NE(j.output.find("\"thermal\": {"), std::string::npos) << j.output;
+  EXPECT_NE(j.output.find("\"reference_c\": 20.0"), std::string::npos) << j.output;
+  const RunResult none = run_cli("inspect --json " + quote(table_), in_dir());
+  EXPECT_NE(none.output.find("\"thermal\": null"), std::string::npos) << none.output;
+}

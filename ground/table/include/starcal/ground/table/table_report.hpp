@@ -14,6 +14,7 @@
 
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
+#include "starcal/common/thermal_model.hpp"
 
 namespace starcal::ground {
 
@@ -38,6 +39,11 @@ struct TableCheck {
   common::TableStatus status = common::TableStatus::kOk;
 };
 TableCheck check_table(std::span<const std::uint8_t> bytes);
+
+/// The temperature model of a version-2 table's thermal block, read from the
+/// stored numbers; nullopt when the table has none (or it is malformed: the
+/// decoder's verdict says why).
+std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint8_t> bytes);
 
 /// Every header field, the mesh, a coefficient summary and the verdict.
 std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check);
