@@ -551,7 +551,10 @@ TEST_F(ApplyBadInput, RowWithoutAFiniteTemperatureIsRefused) {
 TEST_F(ApplyBadInput, TableWithATemperatureModelNeedsATemperature) {
   const auto t = write_table("thermal.bin", thermal_table());
   expect_refused(apply(plain_, t), t, 0, {{"temperature"}}, out_dir());
-  expect_refused(apply(plain_, t, "--temperature nan"), t, 0, {{"temperature"}, {"finite"}}, out_dir());
+  const RunResult r = apply(plain_, t, "--temperature nan");  // an option, not a file: named as such
+  EXPECT_EQ(r.status, 1) << r.all();
+  EXPECT_NE(r.errors.find("--temperature must be a finite number"), std::string::npos) << r.errors;
+  EXPECT_TRUE(entries(out_dir()).empty()) << joined(entries(out_dir()));
 }
 
 TEST_F(ApplyBadInput, TableWithoutATemperatureModelOnlyCopiesTheColumn) {

@@ -143,9 +143,13 @@ STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T,
 
 namespace detail {
 
-/// The floating-point path (double or float) with optics o.
+/// The floating-point path (double or float) with optics o. Inlined into
+/// each public overload (as a call, the optics as one more argument cost
+/// the table-only path 3 instructions per star). The fixed-point path is
+/// left to the compiler: forced inline, it cost 22 more.
 template <typename T, std::size_t NX, std::size_t NY, typename Optics>
-inline CorrectedStar<T, T> correct_star_with(const CoefficientTable<T, NX, NY>& t, const Optics& o, T x, T y) {
+STARCAL_HOT_INLINE CorrectedStar<T, T> correct_star_with(const CoefficientTable<T, NX, NY>& t, const Optics& o, T x,
+                                                        T y) {
   using Table = CoefficientTable<T, NX, NY>;
   common::StarStatus st = common::kStarOk;
   std::uint32_t e = Table::kGridSlow;
