@@ -9,7 +9,12 @@
 // for the same query centroids: the plain set (`starcal fit --scalar
 // f64|f32|fixed`, format version 1) and the S-curve set (the same tables
 // with a known pixel-phase correction added as an S-curve block, format
-// version 2; golden_scurve.cpp).
+// version 2; golden_scurve.cpp), and the thermal sets (the same tables with
+// a fixed temperature model added as a thermal block, golden_thermal.cpp,
+// corrected with the optics of a frame at 31.5 °C inside the calibrated
+// range, 65 °C at the end of the margin, and 90 °C beyond it: clamped, and
+// every star flagged). A non-finite temperature must be refused, leaving
+// the frame as it was.
 //
 // Per kind K (table of kind K in the runtime of scalar K):
 //   status                     == golden status (exact)
@@ -31,6 +36,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <type_traits>
 
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/common/byte_order.hpp"
@@ -41,27 +47,42 @@
 #include "golden/golden_types.h"
 #include "golden/stars_f64.h"
 #include "golden/stars_scurve_f64.h"
+#include "golden/stars_thermal_inside_f64.h"
+#include "golden/stars_thermal_margin_f64.h"
+#include "golden/stars_thermal_outside_f64.h"
 #if STARCAL_GOLDEN_F64
 #define starcal_golden_table_f64_IMPLEMENTATION
 #include "golden/table_f64.h"
 #define starcal_golden_table_scurve_f64_IMPLEMENTATION
 #include "golden/table_scurve_f64.h"
+#define starcal_golden_table_thermal_f64_IMPLEMENTATION
+#include "golden/table_thermal_f64.h"
 #endif
 #if STARCAL_GOLDEN_F32
 #include "golden/stars_f32.h"
 #include "golden/stars_scurve_f32.h"
+#include "golden/stars_thermal_inside_f32.h"
+#include "golden/stars_thermal_margin_f32.h"
+#include "golden/stars_thermal_outside_f32.h"
 #define starcal_golden_table_f32_IMPLEMENTATION
 #include "golden/table_f32.h"
 #define starcal_golden_table_scurve_f32_IMPLEMENTATION
 #include "golden/table_scurve_f32.h"
+#define starcal_golden_table_thermal_f32_IMPLEMENTATION
+#include "golden/table_thermal_f32.h"
 #endif
 #if STARCAL_GOLDEN_FIXED
 #include "golden/stars_fixed.h"
 #include "golden/stars_scurve_fixed.h"
+#include "golden/stars_thermal_inside_fixed.h"
+#include "golden/stars_thermal_margin_fixed.h"
+#include "golden/stars_thermal_outside_fixed.h"
 #define starcal_golden_table_fixed_IMPLEMENTATION
 #include "golden/table_fixed.h"
 #define starcal_golden_table_scurve_fixed_IMPLEMENTATION
 #include "golden/table_scurve_fixed.h"
+#define starcal_golden_table_thermal_fixed_IMPLEMENTATION
+#include "golden/table_thermal_fixed.h"
 #endif
 
 namespace starcal::golden {
@@ -100,7 +121,34 @@ struct GoldenSet {
   const starcal_golden_star* stars;
   const starcal_golden_star* f64_stars;
   const char* name;
+  bool thermal = false;       ///< correct with the optics of a frame at temperature_c
+  double temperature_c = 0.0;
 };
+
+/// The temperatures of the thermal sets (make-golden.sh applies the same).
+inline constexpr double kThermalInsideC = 31.5, kThermalMarginC = 65.0, kThermalOutsideC = 90.0;
+
+/// The frame of a set (the table's own optics for a set without a
+/// temperature), and the checks of a non-finite temperature.
+template <typename Report, typename Table, typename Scalar>
+fl::ThermalFrame<Scalar> set_frame(Report& r, const Table& t, const GoldenSet& set, Scalar temperature) {
+  fl::ThermalFrame<Scalar> o;
+  r.check(fl::frame_optics(t, temperature, o) == common::TableStatus::kOk, "frame optics at the set's temperature");
+  if constexpr (!std::is_same<Scalar, fl::FixedPx>::value) {
+    fl::ThermalFrame<Scalar> kept = o;
+    r.check(fl::frame_optics(t, static_cast<Scalar>(NAN), kept) == common::TableStatus::kNonFinite &&
+                std::memcmp(&kept, &o, sizeof o) == 0,
+            "non-finite temperature refused, frame kept");
+  }
+  (void)set;
+  return o;
+}
+
+/// One star of a set: with the frame's optics for a thermal set, else the table's.
+template <typename Table, typename Scalar>
+auto set_star(const Table& t, const GoldenSet& set, const fl::ThermalFrame<Scalar>& o, Scalar x, Scalar y) {
+  return set.thermal ? fl::correct_star(t, o, x, y) : fl::correct_star(t, x, y);
+}
 
 // Tables in static storage: a TableStore is two decoded slots (no heap, and
 // too large for a small firmware stack).
@@ -122,12 +170,13 @@ void check_f64_set(Report& r, const GoldenSet& set, std::size_t limit) {
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "f64: active table")) return;
   const auto& t = *reader.table();
+  const fl::ThermalFrame<double> o = set_frame(r, t, set, set.temperature_c);
   const std::size_t n = (limit == 0 || limit > kStars) ? kStars : limit;
   double worst = 0.0;
   int exact = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const starcal_golden_star& g = set.stars[k];
-    const auto c = fl::correct_star(t, g.x_px, g.y_px);
+    const auto c = set_star(t, set, o, g.x_px, g.y_px);
     const int i = static_cast<int>(k);
     r.check(c.status == g.status, "f64: status", i);
     const double e = std::fmax(std::fabs(c.v.x - g.vx), std::fmax(std::fabs(c.v.y - g.vy), std::fabs(c.v.z - g.vz)));
@@ -139,7 +188,7 @@ void check_f64_set(Report& r, const GoldenSet& set, std::size_t limit) {
   print_max("f64 vs host double", worst, kTolF64);
 }
 
-/// Both golden sets (the plain one and the S-curve one) in the f64 runtime.
+/// Every golden set (plain, S-curve, thermal at three temperatures) in the f64 runtime.
 template <typename Report>
 void check_f64(Report& r, std::size_t limit = 0) {
   const GoldenSet plain{starcal_golden_table_f64, sizeof starcal_golden_table_f64, starcal_golden_stars_f64,
@@ -148,6 +197,18 @@ void check_f64(Report& r, std::size_t limit = 0) {
                          starcal_golden_stars_scurve_f64, starcal_golden_stars_scurve_f64, "S-curve"};
   check_f64_set(r, plain, limit);
   check_f64_set(r, scurve, limit);
+  const GoldenSet inside{starcal_golden_table_thermal_f64, sizeof starcal_golden_table_thermal_f64,
+                         starcal_golden_stars_thermal_inside_f64, starcal_golden_stars_thermal_inside_f64,
+                         "thermal 31.5 C", true, kThermalInsideC};
+  const GoldenSet margin{starcal_golden_table_thermal_f64, sizeof starcal_golden_table_thermal_f64,
+                         starcal_golden_stars_thermal_margin_f64, starcal_golden_stars_thermal_margin_f64,
+                         "thermal 65 C", true, kThermalMarginC};
+  const GoldenSet outside{starcal_golden_table_thermal_f64, sizeof starcal_golden_table_thermal_f64,
+                          starcal_golden_stars_thermal_outside_f64, starcal_golden_stars_thermal_outside_f64,
+                          "thermal 90 C", true, kThermalOutsideC};
+  check_f64_set(r, inside, limit);
+  check_f64_set(r, margin, limit);
+  check_f64_set(r, outside, limit);
 }
 #endif
 
@@ -161,6 +222,7 @@ void check_f32_set(Report& r, const GoldenSet& set, std::size_t limit) {
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "f32: active table")) return;
   const auto& t = *reader.table();
+  const fl::ThermalFrame<float> o = set_frame(r, t, set, static_cast<float>(set.temperature_c));
   const std::size_t n = (limit == 0 || limit > kStars) ? kStars : limit;
   float xs[kStars], ys[kStars];
   fl::CorrectedStar<float, float> batch[kStars];
@@ -172,7 +234,7 @@ void check_f32_set(Report& r, const GoldenSet& set, std::size_t limit) {
     r.check(g.x_px == d.x_px && g.y_px == d.y_px, "f32: same query as f64", i);
     xs[k] = static_cast<float>(g.x_px);
     ys[k] = static_cast<float>(g.y_px);
-    const auto c = fl::correct_star(t, xs[k], ys[k]);
+    const auto c = set_star(t, set, o, xs[k], ys[k]);
     r.check(c.status == g.status, "f32: status", i);
     r.check(bits(c.v.x) == bits(static_cast<float>(g.vx)) && bits(c.v.y) == bits(static_cast<float>(g.vy)) &&
                 bits(c.v.z) == bits(static_cast<float>(g.vz)),
@@ -181,9 +243,10 @@ void check_f32_set(Report& r, const GoldenSet& set, std::size_t limit) {
     worst = std::fmax(worst, e);
     r.check_near(e, kTolF32, "f32: vector vs double", i);
   }
-  r.check(fl::correct_batch(t, xs, ys, n, batch) == n, "f32: batch count");
+  r.check((set.thermal ? fl::correct_batch(t, o, xs, ys, n, batch) : fl::correct_batch(t, xs, ys, n, batch)) == n,
+          "f32: batch count");
   for (std::size_t k = 0; k < n; ++k) {
-    const auto c = fl::correct_star(t, xs[k], ys[k]);
+    const auto c = set_star(t, set, o, xs[k], ys[k]);
     r.check(bits(batch[k].v.x) == bits(c.v.x) && bits(batch[k].v.y) == bits(c.v.y) &&
                 bits(batch[k].v.z) == bits(c.v.z) && batch[k].status == c.status,
             "f32: batch == single", static_cast<int>(k));
@@ -193,7 +256,7 @@ void check_f32_set(Report& r, const GoldenSet& set, std::size_t limit) {
   print_max("f32 vs double", worst, kTolF32);
 }
 
-/// Both golden sets (the plain one and the S-curve one) in the f32 runtime.
+/// Every golden set (plain, S-curve, thermal at three temperatures) in the f32 runtime.
 template <typename Report>
 void check_f32(Report& r, std::size_t limit = 0) {
   const GoldenSet plain{starcal_golden_table_f32, sizeof starcal_golden_table_f32, starcal_golden_stars_f32,
@@ -202,6 +265,18 @@ void check_f32(Report& r, std::size_t limit = 0) {
                          starcal_golden_stars_scurve_f32, starcal_golden_stars_scurve_f64, "S-curve"};
   check_f32_set(r, plain, limit);
   check_f32_set(r, scurve, limit);
+  const GoldenSet inside{starcal_golden_table_thermal_f32, sizeof starcal_golden_table_thermal_f32,
+                         starcal_golden_stars_thermal_inside_f32, starcal_golden_stars_thermal_inside_f64,
+                         "thermal 31.5 C", true, kThermalInsideC};
+  const GoldenSet margin{starcal_golden_table_thermal_f32, sizeof starcal_golden_table_thermal_f32,
+                         starcal_golden_stars_thermal_margin_f32, starcal_golden_stars_thermal_margin_f64,
+                         "thermal 65 C", true, kThermalMarginC};
+  const GoldenSet outside{starcal_golden_table_thermal_f32, sizeof starcal_golden_table_thermal_f32,
+                          starcal_golden_stars_thermal_outside_f32, starcal_golden_stars_thermal_outside_f64,
+                          "thermal 90 C", true, kThermalOutsideC};
+  check_f32_set(r, inside, limit);
+  check_f32_set(r, margin, limit);
+  check_f32_set(r, outside, limit);
 }
 #endif
 
@@ -216,6 +291,7 @@ void check_fixed_set(Report& r, const GoldenSet& set, std::size_t limit) {
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "fixed: active table")) return;
   const auto& t = *reader.table();
+  const fl::ThermalFrame<FixedPx> o = set_frame(r, t, set, fl::fixed_from_double<16>(set.temperature_c));
   const std::size_t n = (limit == 0 || limit > kStars) ? kStars : limit;
   FixedPx xs[kStars], ys[kStars];
   fl::CorrectedStar<FixedPx, fl::FixedUnit> batch[kStars];
@@ -227,7 +303,7 @@ void check_fixed_set(Report& r, const GoldenSet& set, std::size_t limit) {
     r.check(g.x_px == d.x_px && g.y_px == d.y_px, "fixed: same query as f64", i);
     xs[k] = fl::fixed_from_double<16>(g.x_px);
     ys[k] = fl::fixed_from_double<16>(g.y_px);
-    const auto c = fl::correct_star(t, xs[k], ys[k]);
+    const auto c = set_star(t, set, o, xs[k], ys[k]);
     r.check(c.status == g.status, "fixed: status", i);
     r.check(c.v.x.raw() == fl::fixed_from_double<30>(g.vx).raw() &&
                 c.v.y.raw() == fl::fixed_from_double<30>(g.vy).raw() &&
@@ -237,16 +313,17 @@ void check_fixed_set(Report& r, const GoldenSet& set, std::size_t limit) {
     worst = std::fmax(worst, e);
     r.check_near(e, kTolFixed, "fixed: vector vs double", i);
   }
-  r.check(fl::correct_batch(t, xs, ys, n, batch) == n, "fixed: batch count");
+  r.check((set.thermal ? fl::correct_batch(t, o, xs, ys, n, batch) : fl::correct_batch(t, xs, ys, n, batch)) == n,
+          "fixed: batch count");
   for (std::size_t k = 0; k < n; ++k) {
-    const auto c = fl::correct_star(t, xs[k], ys[k]);
+    const auto c = set_star(t, set, o, xs[k], ys[k]);
     r.check(batch[k].v.x == c.v.x && batch[k].v.y == c.v.y && batch[k].v.z == c.v.z && batch[k].status == c.status,
             "fixed: batch == single", static_cast<int>(k));
   }
   print_max("fixed vs double", worst, kTolFixed);
 }
 
-/// Both golden sets (the plain one and the S-curve one) in the fixed runtime.
+/// Every golden set (plain, S-curve, thermal at three temperatures) in the fixed runtime.
 template <typename Report>
 void check_fixed(Report& r, std::size_t limit = 0) {
   const GoldenSet plain{starcal_golden_table_fixed, sizeof starcal_golden_table_fixed, starcal_golden_stars_fixed,
@@ -255,6 +332,18 @@ void check_fixed(Report& r, std::size_t limit = 0) {
                          starcal_golden_stars_scurve_fixed, starcal_golden_stars_scurve_f64, "S-curve"};
   check_fixed_set(r, plain, limit);
   check_fixed_set(r, scurve, limit);
+  const GoldenSet inside{starcal_golden_table_thermal_fixed, sizeof starcal_golden_table_thermal_fixed,
+                         starcal_golden_stars_thermal_inside_fixed, starcal_golden_stars_thermal_inside_f64,
+                         "thermal 31.5 C", true, kThermalInsideC};
+  const GoldenSet margin{starcal_golden_table_thermal_fixed, sizeof starcal_golden_table_thermal_fixed,
+                         starcal_golden_stars_thermal_margin_fixed, starcal_golden_stars_thermal_margin_f64,
+                         "thermal 65 C", true, kThermalMarginC};
+  const GoldenSet outside{starcal_golden_table_thermal_fixed, sizeof starcal_golden_table_thermal_fixed,
+                          starcal_golden_stars_thermal_outside_fixed, starcal_golden_stars_thermal_outside_f64,
+                          "thermal 90 C", true, kThermalOutsideC};
+  check_fixed_set(r, inside, limit);
+  check_fixed_set(r, margin, limit);
+  check_fixed_set(r, outside, limit);
 }
 #endif
 
