@@ -33,6 +33,10 @@
 //   premises: W, H <= 8192 px; nodes in [-W/2, 1.5W]; centre, x0, y0 in the
 //   box [-W/4, 1.25W] x [-H/4, 1.25H]; f >= 1.5·max(W, H); |rx|,|ry| <= 256 px;
 //   |g| <= 512 px; |guess slopes| <= 1 cell/px; |guess offsets| <= 16384.
+//   The optics f, x0, y0, rx, ry are the table's own or a frame's
+//   (thermal_frame.hpp); the decoder checks the premises on them at every
+//   temperature a frame can ask for (thermal_decoder.hpp), and a frame's
+//   values are clamped into the checked bounds.
 //   input  x, y: clamped into the box (stars outside are flagged off-detector),
 //          so |x| < 1.25·8192 < 2^14 px, raw Q16 < 2^30.
 //   xn, yn (Q29): dx·m, dx < 2^30 raw, m < 2^31 -> product < 2^61; then
