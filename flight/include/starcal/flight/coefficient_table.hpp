@@ -18,6 +18,7 @@
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/scurve_table.hpp"
 #include "starcal/flight/stored_number.hpp"
+#include "starcal/flight/thermal_table.hpp"
 
 namespace starcal::flight {
 
@@ -225,6 +226,11 @@ struct CoefficientTable {
   // everything else; bins == 0 without one.
   typename ScurveRepr<Scalar>::Type scurve{};
 
+  // The temperature model of a version-2 table's thermal block
+  // (thermal_table.hpp), evaluated once per frame into a ThermalFrame
+  // (thermal_frame.hpp); order == 0 without one.
+  typename ThermalRepr<Scalar>::Type thermal{};
+
   // Derived at load (build_lookup_grid, lookup_grid_builder.hpp): a lookup grid over
   // the detector [det_lo, det_hi) in square-ish bins of 2^grid_kx x 2^grid_ky
   // px, so that most stars find their cell with one load. A bin records
@@ -320,6 +326,7 @@ void for_each_member(const CoefficientTable<Scalar, MaxNx, MaxNy>& t, Visitor&& 
   constexpr std::size_t kWords = static_cast<std::size_t>(CellWord::kCount);
   v(t.cell_words, cells * kWords, Table::kMaxCells * kWords); v(t.cell_flags, cells, Table::kMaxCells);
   v(t.scurve);
+  v(t.thermal);
   v(t.grid_kx); v(t.grid_ky); v(t.grid_nx); v(t.grid_ny);
   v(t.grid_lo_x); v(t.grid_lo_y); v(t.grid_inv_wx); v(t.grid_inv_wy);
   v(t.grid, bins, Table::kGridCapX * Table::kGridCapY);
