@@ -13,12 +13,6 @@
 
 cmake_minimum_required(VERSION 3.25)
 
-# The one body allowed to be longer: the fixed-point correct_star of
-# corrector.hpp, a straight-line evaluation whose range analysis reads top
-# to bottom (file name, then the code on the line of its opening brace).
-set(allowed_file "corrector.hpp")
-set(allowed_head "FixedPx yin\\) *$")
-
 string(REPLACE "|" ";" files "${FILES}")
 set(head_end "\\)[ \t]*((const|noexcept|override|final)[ \t]*)*(->[^{};]*)?[ \t]*$")
 set(errors "")
@@ -80,9 +74,6 @@ foreach(f ${files})
         set(is_fn 0)
         if(head MATCHES "${head_end}")
           set(is_fn 1)
-        endif()
-        if(name STREQUAL allowed_file AND head MATCHES "${allowed_head}")
-          set(is_fn 0)
         endif()
         list(APPEND stack ${n})
         list(APPEND stack_fn ${is_fn})
