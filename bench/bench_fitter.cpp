@@ -99,10 +99,10 @@ const LatticeData& lattice_data(int n) {
 // Process CPU time (the fit is single-threaded): on a shared machine the
 // wall time says more about the other processes than about the fit.
 double seconds_of_fit(const LatticeData& d, bool with_validation) {
-  if (!neural_net_model_registered()) throw std::logic_error("the neural net is not registered");
   const std::clock_t t0 = std::clock();
   const Campaign c = parse_campaign_csv_text(d.campaign_csv, "bench.csv");
   const CalibrationFit fit = fit_calibration(c, with_validation ? &d.validation : nullptr);
+  if (fit.method("neural_net") == nullptr) throw std::logic_error("the fit ran without the neural net");
   benchmark::DoNotOptimize(fit.methods.back().validation.x_3sigma_arcsec);
   return static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
 }
