@@ -52,10 +52,6 @@ void check_thermal_inputs(const FitCommandOptions& o, const std::vector<Plateau>
     throw std::runtime_error(o.validation.string() + ": no temperature_c column, but the campaign has " + what +
                              ": each validation point is evaluated at its own temperature");
   }
-  if (!o.scurve_scan.empty()) {
-    throw std::runtime_error(o.scurve_scan.string() + ": --scurve-scan with " + what +
-                             " is not supported: the S-curve is fitted on one plateau's campaign");
-  }
 }
 
 }  // namespace
@@ -81,17 +77,25 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   const std::vector<Plateau> plateaus = group_plateaus(files);
   FitOptions fo = o.fit;
   fo.opencv14 = fo.opencv14 || !o.export_opencv.empty();
-  // One plateau (or no temperature at all): the paper's calibration, as before.
-  const Campaign campaign = plateaus.size() == 1 ? build_campaign(plateaus[0].rows, plateaus[0].lines,
-                                                                  plateaus[0].source(), o.campaign_options)
-                                                 : Campaign{};
   TemperatureValidation validation;
   if (!o.validation.empty()) validation = read_temperature_validation(o.validation, o.campaign_options.angle_tolerance_deg);
-  if (plateaus.size() == 1) {
-    r.fit = fit_calibration(campaign, o.validation.empty() ? nullptr : &validation.points, fo);
-  } else {
-    check_thermal_inputs(o, plateaus, validation);
-    r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options);
+  if (plateaus.size() > 1) check_thermal_inputs(o, plateaus, validation);
+  // One plateau (or no temperature at all): the paper's calibration, as
+  // before. Several: the scan (taken at one temperature) is fitted on the
+  // reference plateau's campaign.
+  const Plateau& scan_plateau = plateaus[plateaus.size() == 1 ? 0 : reference_plateau(plateaus)];
+  const Campaign campaign = plateaus.size() == 1 || !o.scurve_scan.empty()
+                                ? build_campaign(scan_plateau.rows, scan_plateau.lines, scan_plateau.source(),
+                                                 o.campaign_options)
+                                : Campaign{};
+  const std::vector<TurntablePoint>* validation_points = o.validation.empty() ? nullptr : &validation.points;
+  if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
+  if (!o.scurve_scan.empty()) {
+    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
+  }
+  if (plateaus.size() > 1) {
+    r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
     r.fit = std::move(r.thermal->reference_fit);
     r.fit.methods.push_back(r.thermal->zone_thermal);
   }
@@ -101,11 +105,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     if (cv == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
     opencv_yaml = opencv_camera_yaml(cv->camera());
   }
-  if (!o.scurve_scan.empty()) {
-    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
-    r.scurve = compensate_scurve(campaign, scan, o.validation.empty() ? nullptr : &validation.points, fo);
-    r.fit.methods.push_back(r.scurve->zone_scurve);
-  }
+  if (r.scurve) r.fit.methods.push_back(r.scurve->zone_scurve);
   std::vector<std::uint8_t> table;
   try {
     table = pack_table(r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model, kind);

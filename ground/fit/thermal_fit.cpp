@@ -79,12 +79,13 @@ Intrinsics fit_intrinsics(const Campaign& c, const Alignment& al, double core_ha
 }
 
 PlateauOptics plateau_optics(const Plateau& pl, const Alignment& al, const PolynomialModel& norm,
-                             const FitOptions& opt, const CampaignOptions& copt) {
+                             const FitOptions& opt, const CampaignOptions& copt, const common::ScurveModel* scurve) {
   PlateauOptics o;
   o.temperature_c = pl.temperature_c;
   o.rows = pl.rows.size();
   o.sources = pl.sources;
   o.campaign = build_campaign(pl.rows, pl.lines, pl.source(), copt);
+  if (scurve != nullptr) o.campaign = scurve_corrected(o.campaign, *scurve);
   o.nodes = o.campaign.present_count();
   o.intrinsics = fit_intrinsics(o.campaign, al, opt.core_half_deg);
   const ResidualField field = compute_residual_field(o.campaign, o.intrinsics, al);
@@ -208,6 +209,8 @@ int choose_order(const std::vector<LeaveOnePlateauOut>& lopo, std::size_t platea
   return quadratic ? 2 : 1;
 }
 
+}  // namespace
+
 std::size_t reference_plateau(const std::vector<Plateau>& plateaus) {
   const double mid = 0.5 * (plateaus.front().temperature_c + plateaus.back().temperature_c);
   std::size_t best = 0;
@@ -217,14 +220,17 @@ std::size_t reference_plateau(const std::vector<Plateau>& plateaus) {
   return best;
 }
 
+namespace {
+
 /// The table: optics of the regression at T_ref, the zone cells refitted
 /// against them on the reference plateau's nodes.
-CalibrationModel thermal_table(const ThermalFit& t, const FitOptions& opt) {
+CalibrationModel thermal_table(const ThermalFit& t, const CalibrationFit& base, const FitOptions& opt) {
   CalibrationModel m;
   m.detector_width_px = opt.detector_width_px;
   m.detector_height_px = opt.detector_height_px;
-  m.alignment = t.reference_fit.interior.alignment;
-  apply_thermal_params(t.regression.value, t.reference_fit.model.polynomial, m.intrinsics, m.polynomial);
+  m.alignment = base.interior.alignment;
+  m.scurve = base.model.scurve;
+  apply_thermal_params(t.regression.value, base.model.polynomial, m.intrinsics, m.polynomial);
   const ResidualField field = compute_residual_field(t.plateaus[t.reference].campaign, m.intrinsics, m.alignment);
   m.mesh = build_zone_mesh(field, m.polynomial);
   common::ThermalModel th;
@@ -256,6 +262,13 @@ void evaluate_thermal(ThermalFit& t) {
   MethodResult& r = t.zone_thermal;
   r.name = "zone_thermal";
   r.description = "zone division with the temperature model: f, x0, y0 and the polynomial at each point's temperature";
+  // The S-curve is removed from the validation centroids as the runtime does,
+  // before the temperature model (the plateaus' nodes are corrected already).
+  std::vector<EvalPoint> validation = t.reference_fit.validation_points;
+  if (t.model.scurve) {
+    r.description += ", on centroids with the pixel-phase (S-curve) correction from the sub-pixel scan removed first";
+    for (auto& p : validation) common::scurve_apply(*t.model.scurve, p.x_px, p.y_px, p.x_px, p.y_px);
+  }
   std::vector<EvalPoint> train;
   std::vector<double> train_t;
   for (const auto& p : t.plateaus) {
@@ -264,7 +277,7 @@ void evaluate_thermal(ThermalFit& t) {
   }
   r.train_errors = thermal_errors(t.model, train, train_t);
   r.train = three_sigma(r.train_errors);
-  r.validation_errors = thermal_errors(t.model, t.reference_fit.validation_points, t.validation_temperature_c);
+  r.validation_errors = thermal_errors(t.model, validation, t.validation_temperature_c);
   r.validation = three_sigma(r.validation_errors);
   const MethodResult* zone = t.reference_fit.method("zone");
   std::vector<double> temps = t.validation_plateau_c;
@@ -284,7 +297,7 @@ void evaluate_thermal(ThermalFit& t) {
 }  // namespace
 
 ThermalFit fit_thermal(const std::vector<Plateau>& plateaus, const TemperatureValidation& validation,
-                       const FitOptions& opt, const CampaignOptions& copt) {
+                       const FitOptions& opt, const CampaignOptions& copt, const ScurveCompensation* scurve) {
   if (plateaus.size() < 2) throw std::invalid_argument("fit_thermal: fewer than 2 plateaus");
   if (!validation.has_temperature || validation.temperature_c.size() != validation.points.size() ||
       validation.plateau_c.size() != validation.points.size()) {
@@ -296,20 +309,22 @@ ThermalFit fit_thermal(const std::vector<Plateau>& plateaus, const TemperatureVa
   t.validation_plateau_c = validation.plateau_c;
   const Plateau& ref = plateaus[t.reference];
   t.reference_fit = fit_calibration(build_campaign(ref.rows, ref.lines, ref.source(), copt), &validation.points, opt);
-  const Alignment& al = t.reference_fit.interior.alignment;
-  const PolynomialModel& norm = t.reference_fit.model.polynomial;
+  const CalibrationFit& base = scurve != nullptr ? scurve->corrected : t.reference_fit;
+  const common::ScurveModel* sc = scurve != nullptr ? &scurve->scurve.model : nullptr;
+  const Alignment& al = base.interior.alignment;
+  const PolynomialModel& norm = base.model.polynomial;
   std::vector<double> d;
   std::vector<ThermalParams> params;
   for (const auto& p : plateaus) {
     if (opt.progress) opt.progress("plateau optics", t.plateaus.size(), plateaus.size());
-    t.plateaus.push_back(plateau_optics(p, al, norm, opt, copt));
+    t.plateaus.push_back(plateau_optics(p, al, norm, opt, copt, sc));
     d.push_back(p.temperature_c - ref.temperature_c);
     params.push_back(t.plateaus.back().params);
   }
   for (int order = 1; order <= 2; ++order) t.leave_one_out.push_back(leave_one_plateau_out(t.plateaus, d, order, al, norm));
   const int order = choose_order(t.leave_one_out, t.plateaus.size(), t.order_note);
   t.regression = regress_thermal(d, params, order);
-  t.model = thermal_table(t, opt);
+  t.model = thermal_table(t, base, opt);
   evaluate_thermal(t);
   return t;
 }

@@ -116,6 +116,17 @@ void add_thermal_report(nlohmann::json& j, const ThermalFit& t, const Calibratio
        {{"intrinsics", {{"f_px", tm.intrinsics.f_px}, {"x0_px", tm.intrinsics.x0_px}, {"y0_px", tm.intrinsics.y0_px}}},
         {"note", "the table holds the model at T_ref and the zone cells refitted against it on the reference plateau's "
                  "nodes; the report's intrinsics, alignment_rad, mesh and methods.zone are the reference plateau's own fit"}}}};
+  if (tm.scurve) {
+    j["thermal"]["alignment_note"] =
+        "one alignment, the reference plateau's on S-curve-corrected nodes: every plateau's f, x0, y0 and polynomial "
+        "are fitted under it and in its polynomial normalisation, so that the coefficients are comparable";
+    j["thermal"]["scurve_note"] =
+        "the S-curve (section scurve) is fitted on the reference plateau's campaign and removed from every plateau's "
+        "nodes and every validation point before the plateau fits, the regression and the zone cells: the pixel-phase "
+        "bias follows the PSF, which the temperature model does not change";
+    j["table"]["contents"] = "zone division + temperature model + S-curve";
+    return;
+  }
   j["table"]["contents"] = "zone division + temperature model";
 }
 

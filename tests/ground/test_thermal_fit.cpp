@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@
 #include "starcal/ground/sim/simulator.hpp"
 #include "starcal/ground/table/table_writer.hpp"
 #include "support/cli_contract.hpp"
+#include "starcal/flight/runtime.hpp"
+#include "starcal/flight/fixed_convert.hpp"
 
 namespace {
 
@@ -228,6 +231,91 @@ TEST(ThermalFit, ReportCarriesTheModelAndEveryKeyIsDocumented) {
   std::size_t checked = 0;
   for (const auto& p : paths) {
     if (p.rfind("thermal", 0) != 0 && p.find("by_temperature") == std::string::npos) continue;
+    ++checked;
+    EXPECT_NE(doc.find("`" + p + "`"), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
+  }
+  EXPECT_GT(checked, 40u);
+}
+
+// A sub-pixel scan with several plateaus: the S-curve is fitted on the
+// reference plateau's campaign, removed from every plateau and validation
+// point before the temperature model, and the table carries both blocks.
+// The preset's centroider is the paper's, whose S-curve is small: this checks
+// that the combination works and that the temperature bars still hold, not
+// an S-curve gain.
+template <typename Scalar>
+bool decodes_with_both_blocks(const std::vector<std::uint8_t>& bytes) {
+  auto t = std::make_unique<starcal::flight::CoefficientTable<Scalar, 32, 32>>();
+  const auto st = starcal::flight::decode_table(bytes.data(), bytes.size(), *t);
+  EXPECT_EQ(st, starcal::common::TableStatus::kOk);
+  return st == starcal::common::TableStatus::kOk && t->scurve.bins != 0 && t->thermal.order != 0;
+}
+
+TEST(ThermalFit, ScanCombinesWithThePlateaus) {
+  const auto& c = thermal_case();
+  const SensorModel sensor = preset_sensor("thermal");
+  SimulationConfig cfg = preset_config("thermal");
+  cfg.frames = 6;
+  cfg.validation_points = 150;
+  ScanConfig sc;
+  sc.frames = 4;
+  SimulatedScan scan = simulate_scan(sensor, cfg, sc);
+  for (auto& row : scan.rows) row.temperature_c = sensor.thermal.reference_c;  // as `simulate --scan` writes it
+  TempDir out("thermal-scan");
+  write_text(out / "scan.csv", rows_to_csv(scan.rows, "scan"));
+  FitCommandOptions o = cheap(out.path());
+  o.campaigns = {c.dir / "c0.csv", c.dir / "c1.csv", c.dir / "c2.csv"};
+  o.validation = c.dir / "v.csv";
+  o.scurve_scan = out / "scan.csv";
+  const FitCommandResult r = run_fit_command(o);
+  ASSERT_TRUE(r.thermal.has_value());
+  ASSERT_TRUE(r.scurve.has_value());
+  const CalibrationModel& m = r.thermal->model;
+  ASSERT_TRUE(m.scurve.has_value());
+  ASSERT_TRUE(m.thermal.has_value());
+  EXPECT_GT(m.scurve->bins, 0);
+  for (auto kind : {starcal::common::ScalarKind::kF64, starcal::common::ScalarKind::kF32,
+                    starcal::common::ScalarKind::kFixed}) {
+    const auto bytes = pack_table(m, kind);
+    EXPECT_TRUE(decodes_with_both_blocks<double>(bytes));
+    EXPECT_TRUE(decodes_with_both_blocks<float>(bytes));
+    EXPECT_TRUE(decodes_with_both_blocks<starcal::flight::FixedPx>(bytes));
+  }
+  EXPECT_EQ(read_bytes(out / "t.bin"), pack_table(m, starcal::common::ScalarKind::kF64));
+  // The scan's S-curve is the reference plateau's, fitted as with one campaign.
+  EXPECT_EQ(r.thermal->reference, 1u);
+  const nlohmann::json& j = r.report;
+  EXPECT_TRUE(j["scurve"]["sites"].is_array());
+  EXPECT_EQ(j["scurve"]["sites"].size(), 5u);
+  EXPECT_TRUE(j["scurve"]["held_out_rms_px"].is_number());
+  EXPECT_TRUE(j["thermal"]["scurve_note"].is_string());
+  EXPECT_NE(j["methods"]["zone_thermal"]["description"].get<std::string>().find("S-curve"), std::string::npos);
+  EXPECT_EQ(j["table"]["contents"], "zone division + temperature model + S-curve");
+  // methods.zone stays the single reference table on uncorrected centroids.
+  const auto& plain = c.result.report["methods"]["zone"]["validation"];
+  EXPECT_EQ(j["methods"]["zone"]["validation"]["x_3sigma_arcsec"], plain["x_3sigma_arcsec"]);
+  for (const auto& b : r.thermal->by_temperature) {
+    std::printf("%6.1f degC: zone_thermal + S-curve %.2f / %.2f  single table %.2f / %.2f\n", b.temperature_c,
+                b.zone_thermal.x_3sigma_arcsec, b.zone_thermal.y_3sigma_arcsec, b.zone.x_3sigma_arcsec,
+                b.zone.y_3sigma_arcsec);
+    ASSERT_TRUE(b.zone_thermal.has_3sigma());
+    if (std::abs(b.temperature_c - 20.0) < 0.5) continue;
+    EXPECT_LE(b.zone_thermal.x_3sigma_arcsec, 0.4 * b.zone.x_3sigma_arcsec) << b.temperature_c;
+    EXPECT_LE(b.zone_thermal.y_3sigma_arcsec, 0.4 * b.zone.y_3sigma_arcsec) << b.temperature_c;
+  }
+  // inspect shows both blocks and loads the table.
+  const auto cli = starcal::badinput::run_cli("inspect " + starcal::badinput::quote(out / "t.bin"), out.path());
+  ASSERT_EQ(cli.status, 0) << cli.all();
+  EXPECT_NE(cli.all().find("(S-curve)"), std::string::npos) << cli.all();
+  EXPECT_NE(cli.all().find("(temperature model)"), std::string::npos) << cli.all();
+  // Every key the combination adds or changes is documented (the scurve
+  // section is the single-campaign one, documented as a whole).
+  std::vector<std::string> paths;
+  starcal::test::key_paths(j, "", paths);
+  const std::string doc = read_text(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  std::size_t checked = 0;
+  for (const auto& p : paths) {
+    if (p.rfind("thermal", 0) != 0 && p.rfind("methods", 0) != 0 && p.rfind("table", 0) != 0) continue;
     ++checked;
     EXPECT_NE(doc.find("`" + p + "`"), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
   }

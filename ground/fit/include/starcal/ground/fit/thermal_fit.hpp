@@ -23,6 +23,7 @@
 #include "starcal/common/thermal_model.hpp"
 #include "starcal/ground/core/thermal_plateaus.hpp"
 #include "starcal/ground/fit/calibration_fit.hpp"
+#include "starcal/ground/fit/scurve_fit.hpp"
 
 namespace starcal::ground {
 
@@ -95,11 +96,25 @@ struct ThermalFit {
 /// on the table's own optics at the used temperature).
 void thermal_optics_at(const CalibrationModel& table, double t, Intrinsics& in, PolynomialModel& p, bool& outside);
 
+/// The plateau whose temperature is nearest the middle of the range: the
+/// temperature model's reference (and the one a sub-pixel scan is fitted on).
+std::size_t reference_plateau(const std::vector<Plateau>& plateaus);
+
 /// Fits the temperature model to two or more plateaus (known temperatures,
 /// coldest first) and evaluates it on the validation points at their own
 /// temperatures. Throws std::runtime_error ("FILE: reason") when a plateau
 /// cannot be fitted.
+///
+/// With `scurve` (the compensation fitted on the reference plateau's
+/// campaign): its S-curve is removed from every plateau's nodes and from
+/// every validation point before the plateau optics, the regression and the
+/// zone cells; the shared alignment and normalisation are those of its
+/// corrected reference fit, and the table carries the S-curve too. The
+/// pixel-phase bias follows the PSF, which the temperature model leaves
+/// alone, so one scan at one temperature serves every plateau.
+/// `reference_fit` (the method "zone") stays on the uncorrected centroids.
 ThermalFit fit_thermal(const std::vector<Plateau>& plateaus, const TemperatureValidation& validation,
-                       const FitOptions& options = {}, const CampaignOptions& campaign_options = {});
+                       const FitOptions& options = {}, const CampaignOptions& campaign_options = {},
+                       const ScurveCompensation* scurve = nullptr);
 
 }  // namespace starcal::ground
