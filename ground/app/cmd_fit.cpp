@@ -52,7 +52,8 @@ void starcal::app::add_fit_command(CLI::App& app) {
   sub->add_option("--table", a->table, "output packed coefficient table")->required();
   sub->add_option("--scurve-scan", a->scurve_scan,
                   "sub-pixel scan CSV (same columns): fit the pixel-phase (S-curve) bias, remove it from every centroid "
-                  "before the polynomial and zone fits; the table is then zone + S-curve");
+                  "before the polynomial and zone fits; the table is then zone + S-curve (with several temperature plateaus: "
+                  "fitted on the reference plateau's campaign, removed from every plateau before the temperature model)");
   sub->add_option("--report", a->report, "output report JSON")->required();
   starcal::app::add_scalar_option(sub, a->scalar, "table scalar: f64, f32 or fixed")->capture_default_str();
   sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")
