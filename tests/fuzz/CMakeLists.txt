@@ -53,7 +53,8 @@ function(starcal_add_fuzzer)
 endfunction()
 
 # Campaign / apply CSV reader (ground/io/csv.cpp), strict numeric parse.
-set(csv_src ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp ${PROJECT_SOURCE_DIR}/ground/io/input_file.cpp)
+set(csv_src ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp ${PROJECT_SOURCE_DIR}/ground/io/input_file.cpp
+    ${PROJECT_SOURCE_DIR}/ground/io/input_error.cpp)
 set(csv_main ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp)
 if(STARCAL_BUILD_GROUND AND EXISTS ${csv_main})
   starcal_add_fuzzer(NAME fuzz_csv CORPUS csv
