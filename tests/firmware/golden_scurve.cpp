@@ -9,58 +9,28 @@
 //
 // usage: golden_scurve IN.bin OUT.bin
 #include <cmath>
-#include <cstdio>
-#include <vector>
 
 #include "starcal/common/byte_order.hpp"
 #include "starcal/common/scurve_model.hpp"
-#include "starcal/common/table_encoder.hpp"
-#include "starcal/common/table_layout.hpp"
+#include "golden_block_tool.hpp"
 
 int main(int argc, char** argv) {
   namespace sc = starcal::common;
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s IN.bin OUT.bin\n", argv[0]);
-    return 2;
-  }
-  std::FILE* in = std::fopen(argv[1], "rb");
-  if (in == nullptr) {
-    std::fprintf(stderr, "%s: cannot open\n", argv[1]);
-    return 1;
-  }
-  std::vector<std::uint8_t> bytes;
-  for (int c = std::fgetc(in); c != EOF; c = std::fgetc(in)) bytes.push_back(static_cast<std::uint8_t>(c));
-  std::fclose(in);
-  if (bytes.size() < sc::kHeaderSize + sc::kCrcSize) {
-    std::fprintf(stderr, "%s: not a table\n", argv[1]);
-    return 1;
-  }
-  const double w = sc::get_u16(bytes.data() + sc::hdr::kDetWidth), h = sc::get_u16(bytes.data() + sc::hdr::kDetHeight);
-  sc::ScurveModel m;
-  m.bins = 12;
-  m.centre_x_px = (w - 1.0) / 2.0;
-  m.centre_y_px = (h - 1.0) / 2.0;
-  m.inv_radius2 = 4.0 / (w * w + h * h);
-  for (int k = 0; k < m.bins; ++k) {
-    const double p = static_cast<double>(k) / m.bins;
-    const double shape = -(std::sin(2.0 * M_PI * p) + 0.3 * std::sin(4.0 * M_PI * p));
-    m.x_base[static_cast<std::size_t>(k)] = 0.05 * shape;
-    m.x_slope[static_cast<std::size_t>(k)] = 0.025 * shape;
-    m.y_base[static_cast<std::size_t>(k)] = 0.04 * shape;
-    m.y_slope[static_cast<std::size_t>(k)] = 0.02 * shape;
-  }
-  std::size_t size = bytes.size();
-  bytes.resize(size + 4096u);
-  const sc::EncodeError e = sc::append_scurve_block(bytes.data(), size, bytes.size(), m);
-  if (e != sc::EncodeError::kNone) {
-    std::fprintf(stderr, "%s: %s\n", argv[1], sc::encode_error_name(e));
-    return 1;
-  }
-  bytes.resize(size);
-  std::FILE* out = std::fopen(argv[2], "wb");
-  if (out == nullptr || std::fwrite(bytes.data(), 1, bytes.size(), out) != bytes.size() || std::fclose(out) != 0) {
-    std::fprintf(stderr, "%s: cannot write\n", argv[2]);
-    return 1;
-  }
-  return 0;
+  return append_block_to_table_file(argc, argv, [](std::uint8_t* bytes, std::size_t& size, std::size_t capacity) {
+    const double w = sc::get_u16(bytes + sc::hdr::kDetWidth), h = sc::get_u16(bytes + sc::hdr::kDetHeight);
+    sc::ScurveModel m;
+    m.bins = 12;
+    m.centre_x_px = (w - 1.0) / 2.0;
+    m.centre_y_px = (h - 1.0) / 2.0;
+    m.inv_radius2 = 4.0 / (w * w + h * h);
+    for (int k = 0; k < m.bins; ++k) {
+      const double p = static_cast<double>(k) / m.bins;
+      const double shape = -(std::sin(2.0 * M_PI * p) + 0.3 * std::sin(4.0 * M_PI * p));
+      m.x_base[static_cast<std::size_t>(k)] = 0.05 * shape;
+      m.x_slope[static_cast<std::size_t>(k)] = 0.025 * shape;
+      m.y_base[static_cast<std::size_t>(k)] = 0.04 * shape;
+      m.y_slope[static_cast<std::size_t>(k)] = 0.02 * shape;
+    }
+    return sc::append_scurve_block(bytes, size, capacity, m);
+  });
 }

@@ -8,61 +8,31 @@
 // the others 0.0005 px/°C, each with a small curvature.
 //
 // usage: golden_thermal IN.bin OUT.bin
-#include <cstdio>
-#include <vector>
 
-#include "starcal/common/table_encoder.hpp"
-#include "starcal/common/table_layout.hpp"
+#include "golden_block_tool.hpp"
 #include "starcal/common/thermal_model.hpp"
 
 int main(int argc, char** argv) {
   namespace sc = starcal::common;
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s IN.bin OUT.bin\n", argv[0]);
-    return 2;
-  }
-  std::FILE* in = std::fopen(argv[1], "rb");
-  if (in == nullptr) {
-    std::fprintf(stderr, "%s: cannot open\n", argv[1]);
-    return 1;
-  }
-  std::vector<std::uint8_t> bytes;
-  for (int c = std::fgetc(in); c != EOF; c = std::fgetc(in)) bytes.push_back(static_cast<std::uint8_t>(c));
-  std::fclose(in);
-  if (bytes.size() < sc::kHeaderSize + sc::kCrcSize) {
-    std::fprintf(stderr, "%s: not a table\n", argv[1]);
-    return 1;
-  }
-  sc::ThermalModel m;
-  m.reference_c = 20.0;
-  m.lo_c = -20.0;
-  m.hi_c = 60.0;
-  m.order = 2;
-  m.d1[sc::thp::kF] = 0.075;
-  m.d2[sc::thp::kF] = 2e-4;
-  m.d1[sc::thp::kX0] = 0.04;
-  m.d2[sc::thp::kX0] = -3e-4;
-  m.d1[sc::thp::kY0] = -0.03;
-  m.d2[sc::thp::kY0] = 2e-4;
-  for (std::size_t k = 0; k < 9u; ++k) {
-    const double slope = k < 2u ? 0.002 : 0.0005;
-    m.d1[sc::thp::kRx + k] = slope;
-    m.d1[sc::thp::kRy + k] = -slope;
-    m.d2[sc::thp::kRx + k] = 1e-5;
-    m.d2[sc::thp::kRy + k] = -1e-5;
-  }
-  std::size_t size = bytes.size();
-  bytes.resize(size + 4096u);
-  const sc::EncodeError e = sc::append_thermal_block(bytes.data(), size, bytes.size(), m);
-  if (e != sc::EncodeError::kNone) {
-    std::fprintf(stderr, "%s: %s\n", argv[1], sc::encode_error_name(e));
-    return 1;
-  }
-  bytes.resize(size);
-  std::FILE* out = std::fopen(argv[2], "wb");
-  if (out == nullptr || std::fwrite(bytes.data(), 1, bytes.size(), out) != bytes.size() || std::fclose(out) != 0) {
-    std::fprintf(stderr, "%s: cannot write\n", argv[2]);
-    return 1;
-  }
-  return 0;
+  return append_block_to_table_file(argc, argv, [](std::uint8_t* bytes, std::size_t& size, std::size_t capacity) {
+    sc::ThermalModel m;
+    m.reference_c = 20.0;
+    m.lo_c = -20.0;
+    m.hi_c = 60.0;
+    m.order = 2;
+    m.d1[sc::thp::kF] = 0.075;
+    m.d2[sc::thp::kF] = 2e-4;
+    m.d1[sc::thp::kX0] = 0.04;
+    m.d2[sc::thp::kX0] = -3e-4;
+    m.d1[sc::thp::kY0] = -0.03;
+    m.d2[sc::thp::kY0] = 2e-4;
+    for (std::size_t k = 0; k < 9u; ++k) {
+      const double slope = k < 2u ? 0.002 : 0.0005;
+      m.d1[sc::thp::kRx + k] = slope;
+      m.d1[sc::thp::kRy + k] = -slope;
+      m.d2[sc::thp::kRx + k] = 1e-5;
+      m.d2[sc::thp::kRy + k] = -1e-5;
+    }
+    return sc::append_thermal_block(bytes, size, capacity, m);
+  });
 }

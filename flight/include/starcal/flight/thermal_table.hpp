@@ -83,11 +83,10 @@ constexpr std::int64_t thermal_delta_q24(std::int64_t d_q16, std::int64_t d1_q44
 /// pixel values, Q16; rx, ry coefficients, Q20).
 constexpr std::int32_t thermal_param_q(std::size_t k) { return k < common::thp::kRx ? 16 : 20; }
 
-/// Every member of a temperature model, in declaration order (the
-/// visitor protocol of for_each_member in coefficient_table.hpp); the
-/// coefficient arrays are in use only when the table has a model.
-template <typename T, typename Visitor>
-void for_each_member(const ThermalTable<T>& c, Visitor&& v) {
+namespace detail {
+/// The member list both representations share (same names, other types).
+template <typename Thermal, typename Visitor>
+void thermal_members(const Thermal& c, Visitor&& v) {
   const std::size_t n = c.order == 0 ? 0u : kThermalParams;
   v(c.order);
   v(c.reference);
@@ -98,18 +97,18 @@ void for_each_member(const ThermalTable<T>& c, Visitor&& v) {
   v(c.dp_lo, n, kThermalParams);
   v(c.dp_hi, n, kThermalParams);
 }
+}  // namespace detail
 
+/// Every member of a temperature model, in declaration order (the
+/// visitor protocol of for_each_member in coefficient_table.hpp); the
+/// coefficient arrays are in use only when the table has a model.
+template <typename T, typename Visitor>
+void for_each_member(const ThermalTable<T>& c, Visitor&& v) {
+  detail::thermal_members(c, v);
+}
 template <typename Visitor>
 void for_each_member(const FixedThermalTable& c, Visitor&& v) {
-  const std::size_t n = c.order == 0 ? 0u : kThermalParams;
-  v(c.order);
-  v(c.reference);
-  v(c.lo);
-  v(c.hi);
-  v(c.d1, n, kThermalParams);
-  v(c.d2, n, kThermalParams);
-  v(c.dp_lo, n, kThermalParams);
-  v(c.dp_hi, n, kThermalParams);
+  detail::thermal_members(c, v);
 }
 
 }  // namespace starcal::flight
