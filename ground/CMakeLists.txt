@@ -9,6 +9,12 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# ERFA (Debian liberfa-dev): apparent star places for the orbit simulator.
+find_path(STARCAL_ERFA_INCLUDE_DIR erfa.h REQUIRED)
+find_library(STARCAL_ERFA_LIBRARY erfa REQUIRED)
+add_library(starcal_erfa INTERFACE)
+target_include_directories(starcal_erfa SYSTEM INTERFACE ${STARCAL_ERFA_INCLUDE_DIR})
+target_link_libraries(starcal_erfa INTERFACE ${STARCAL_ERFA_LIBRARY} m)
 
 # starcal_ground_library(<concern> SOURCES <files> DEPS <targets>): the static
 # library starcal_ground_<concern> from ground/<concern>/, whose public headers

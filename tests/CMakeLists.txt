@@ -93,6 +93,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_fit_cli.cpp
     ground/test_interior_orientation.cpp
     ground/test_neural_net.cpp
+    ground/test_orbit_simulation.cpp
     ground/test_paper_figures.cpp
     ground/test_radial_model.cpp
     ground/test_residual_field.cpp

@@ -1,6 +1,8 @@
 // starcal simulate: a simulated turntable campaign, a validation set and the
 // truth for one of the sensor presets (ground/sim/include/starcal/ground/sim/simulator.hpp);
-// for the thermal preset one campaign per plateau temperature.
+// for the thermal preset one campaign per plateau temperature; for the orbit
+// preset also the sky frames of the sensor on orbit (orbit_simulator.hpp).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -9,6 +11,7 @@
 
 #include "command.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/sim/orbit_simulator.hpp"
 #include "starcal/ground/sim/simulator.hpp"
 
 namespace {
@@ -25,7 +28,18 @@ struct SimulateArgs {
   int scan_frames = 10;
   std::vector<int> temperatures;
   std::vector<int> validation_temperatures;
+  // The orbit preset's options; 0 / NaN: not given (the preset's default).
+  int sky_frames = 0;
+  int holdout_frames = -1;
+  double focal_change_ppm = std::nan("");
+  double magnitude_limit = std::nan("");
 };
+
+/// Whether any of the orbit preset's own options was given.
+bool orbit_options_given(const SimulateArgs& a) {
+  return a.sky_frames != 0 || a.holdout_frames >= 0 || !std::isnan(a.focal_change_ppm) ||
+         !std::isnan(a.magnitude_limit);
+}
 
 /// The scan of --scan, checked; its rows in `csv`, its truth in `truth_doc`.
 std::size_t simulate_scan_rows(const SimulateArgs& a, const starcal::ground::SensorModel& sensor,
@@ -106,6 +120,66 @@ void run_thermal(const SimulateArgs& a, starcal::ground::SimulationConfig cfg,
   std::cout << "\n";
 }
 
+/// The orbit preset: the pre-launch turntable campaign and validation set
+/// (the paper preset's sensor), the sky frames on orbit with the changed
+/// optics (fit and holdout, with and without the velocity columns) and the
+/// truth of both; all as one set.
+void run_orbit(const SimulateArgs& a, const starcal::ground::SimulationConfig& cfg,
+               const starcal::ground::SensorModel& sensor) {
+  using namespace starcal::ground;
+  const SimulatedCampaign ground = simulate(sensor, cfg);
+  OrbitConfig oc;
+  oc.seed = a.seed;
+  if (a.sky_frames != 0) oc.fit_frames = a.sky_frames;
+  if (a.holdout_frames >= 0) oc.holdout_frames = a.holdout_frames;
+  if (!std::isnan(a.focal_change_ppm)) oc.change.focal_ppm = a.focal_change_ppm;
+  if (!std::isnan(a.magnitude_limit)) oc.magnitude_limit = a.magnitude_limit;
+  OrbitSimulation sky;
+  try {
+    sky = simulate_orbit(sensor, oc, bright_star_list());
+  } catch (const std::invalid_argument& e) {
+    throw starcal::app::CommandError(e.what());
+  }
+  const std::string comment = "starcal simulate --preset " + a.preset + " --seed " + std::to_string(a.seed);
+  const std::filesystem::path dir(a.out);
+  std::vector<FileRole> outputs = {{dir / "campaign.csv", "campaign"},
+                                   {dir / "validation.csv", "validation set"},
+                                   {dir / "observations.csv", "sky observations"},
+                                   {dir / "observations_no_velocity.csv", "sky observations without velocity"},
+                                   {dir / "holdout.csv", "sky holdout observations"},
+                                   {dir / "truth.json", "truth"}};
+  nlohmann::json truth_doc = truth_json(ground);
+  truth_doc["orbit"] = orbit_truth_json(sky);
+  std::vector<std::string> texts = {
+      rows_to_csv(ground.campaign, comment + ": pre-launch turntable campaign, one row per frame"),
+      rows_to_csv(ground.validation, comment + ": pre-launch validation, one row per point (mean of " +
+                                         std::to_string(cfg.frames) + " frames)"),
+      observations_to_csv(sky, sky.fit, true, comment + ": on orbit, fit frames, one row per star and frame"),
+      observations_to_csv(sky, sky.fit, false,
+                          comment + ": on orbit, the fit frames without the observer velocity"),
+      observations_to_csv(sky, sky.holdout, true, comment + ": on orbit, holdout frames, one row per star and frame")};
+  std::string scan_csv;
+  if (a.scan) (void)simulate_scan_rows(a, sensor, cfg, comment, truth_doc, scan_csv);
+  texts.push_back(truth_doc.dump(2) + "\n");
+  if (a.scan) {
+    outputs.push_back({dir / "scan.csv", "scan"});
+    texts.push_back(scan_csv);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
+  StagedOutputs set({}, outputs);
+  for (std::size_t k = 0; k < outputs.size(); ++k) set.stage(outputs[k].path, std::string_view(texts[k]));
+  set.commit();
+  std::cout << "wrote " << outputs[0].path.string() << " (" << ground.campaign.size() << " frames), "
+            << outputs[1].path.string() << " (" << ground.validation.size() << " points), "
+            << outputs[2].path.string() << " and " << outputs[3].path.string() << " (" << sky.fit.size()
+            << " stars in " << oc.fit_frames << " frames), " << outputs[4].path.string() << " ("
+            << sky.holdout.size() << " stars in " << oc.holdout_frames << " frames), " << outputs[5].path.string();
+  if (a.scan) std::cout << ", " << outputs.back().path.string();
+  std::cout << "\n";
+}
+
 void run(const SimulateArgs& a) {
   using namespace starcal::ground;
   SimulationConfig cfg = preset_config(a.preset);
@@ -127,6 +201,11 @@ void run(const SimulateArgs& a) {
     cfg.frames = a.frames;
   }
   if (a.validation_points >= 0) cfg.validation_points = a.validation_points;
+  if (a.preset != "orbit" && orbit_options_given(a)) {
+    throw starcal::app::CommandError("simulate: --sky-frames, --holdout-frames, --focal-change-ppm and "
+                                     "--magnitude-limit are for the orbit preset, not '" + a.preset + "'");
+  }
+  if (a.preset == "orbit") return run_orbit(a, cfg, sensor);
   if (sensor.thermal.enabled) return run_thermal(a, cfg, sensor);
   const SimulatedCampaign sim = simulate(sensor, cfg);
   const std::string comment = "starcal simulate --preset " + a.preset + " --seed " + std::to_string(a.seed);
@@ -166,10 +245,11 @@ void starcal::app::add_simulate_command(CLI::App& app) {
   auto* sub = app.add_subcommand("simulate", "Simulate a turntable calibration campaign, a validation set and the truth");
   sub->add_option("--out", args->out,
                   "output folder (campaign.csv, validation.csv, truth.json; thermal preset: campaign_m20c.csv, "
-                  "campaign_p20c.csv, campaign_p60c.csv, ... instead of campaign.csv)")
+                  "campaign_p20c.csv, campaign_p60c.csv, ... instead of campaign.csv; orbit preset: also "
+                  "observations.csv, observations_no_velocity.csv, holdout.csv)")
       ->required();
   sub->add_option("--preset", args->preset,
-                  "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal")
+                  "sensor preset: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal, orbit")
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "random seed (the output is deterministic given it)")
       ->check(starcal::app::unsigned_integer())
@@ -204,5 +284,17 @@ void starcal::app::add_simulate_command(CLI::App& app) {
       ->delimiter(',')
       ->check(starcal::app::integer_in(starcal::ground::kMinThermalTemperatureC,
                                        starcal::ground::kMaxThermalTemperatureC));
+  sub->add_option("--sky-frames", args->sky_frames,
+                  "orbit preset: frames in observations.csv (default 200)")
+      ->check(starcal::app::integer_in(1, starcal::ground::kMaxOrbitFrames));
+  sub->add_option("--holdout-frames", args->holdout_frames,
+                  "orbit preset: frames in holdout.csv, interleaved in time with the fit frames (default 100)")
+      ->check(starcal::app::integer_in(0, starcal::ground::kMaxOrbitFrames));
+  sub->add_option("--focal-change-ppm", args->focal_change_ppm,
+                  "orbit preset: change of the focal length on orbit, ppm (default 250)")
+      ->check(starcal::app::finite_in(-starcal::ground::kMaxFocalChangePpm, starcal::ground::kMaxFocalChangePpm));
+  sub->add_option("--magnitude-limit", args->magnitude_limit,
+                  "orbit preset: faintest visual magnitude measured (default 5.5; the star list ends at 6)")
+      ->check(starcal::app::finite_in(-1.5, 6.0));
   sub->callback([args] { run(*args); });
 }

@@ -6,35 +6,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "rng.hpp"
 #include "starcal/ground/core/geometry.hpp"
 
 namespace starcal::ground {
 
+using sim_detail::Rng;
+
 namespace {
-
-/// Portable, deterministic random numbers (the standard distributions are
-/// implementation-defined; a seed must give the same campaign everywhere).
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
-  std::uint64_t next() {  // splitmix64
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  double normal() {  // Box-Muller, one value per call
-    double u1 = uniform();
-    while (u1 <= 0.0) u1 = uniform();
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  }
-
- private:
-  std::uint64_t state_;
-};
 
 SensorModel paper_geometry() {
   SensorModel s;
@@ -77,7 +56,7 @@ DistortionParams paper_distortion() {
 }  // namespace
 
 std::vector<std::string> preset_names() {
-  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical", "thermal"};
+  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical", "thermal", "orbit"};
 }
 
 SensorModel sensor_at_temperature(const SensorModel& s, double temperature_c) {
@@ -96,7 +75,9 @@ SensorModel sensor_at_temperature(const SensorModel& s, double temperature_c) {
 SensorModel preset_sensor(std::string_view preset) {
   SensorModel s = paper_geometry();
   s.distortion = paper_distortion();
-  if (preset == "paper" || preset == "faults") return s;
+  // "orbit": the paper sensor before launch (its turntable campaign);
+  // orbit_simulator.hpp changes its optics for the sky frames.
+  if (preset == "paper" || preset == "faults" || preset == "orbit") return s;
   if (preset == "thermal") {
     // The paper preset's sensor at 20 °C, its optics following ThermalLaw's
     // default coefficients (those of the simulated tracker published with an
@@ -145,7 +126,7 @@ SensorModel preset_sensor(std::string_view preset) {
     return s;
   }
   throw std::invalid_argument("unknown preset '" + std::string(preset) +
-                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal)");
+                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal, orbit)");
 }
 
 SimulationConfig preset_config(std::string_view preset) {

@@ -77,7 +77,8 @@ TEST(ThermalSimulator, OtherPresetsWriteTheBytesTheyAlwaysWrote) {
   }
   ASSERT_FALSE(options.empty());
   for (const std::string& preset : sg::preset_names()) {
-    if (preset != "thermal") EXPECT_EQ(expected.count(preset), 1u) << preset << " is not in the list";
+    // The thermal and orbit presets came later (their own tests check them).
+    if (preset != "thermal" && preset != "orbit") EXPECT_EQ(expected.count(preset), 1u) << preset << " is not in the list";
   }
   EXPECT_EQ(expected.count("default"), 1u);
   TempDir tmp("sim-bytes");

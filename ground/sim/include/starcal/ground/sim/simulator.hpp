@@ -156,7 +156,9 @@ struct SimulatedCampaign {
 /// the centroid from a sampled PSF, SampledPsf, instead of the sine S-curve),
 /// and "thermal" (the paper preset's sensor at 20 °C with the default
 /// ThermalLaw; simulate_thermal() writes its plateau campaigns; simulate()
-/// gives the sensor at its reference temperature). Throws
+/// gives the sensor at its reference temperature), and "orbit" (the paper
+/// preset's sensor and campaign before launch; orbit_simulator.hpp takes it
+/// on orbit with changed optics). Throws
 /// std::invalid_argument on an unknown name.
 SensorModel preset_sensor(std::string_view preset);
 SimulationConfig preset_config(std::string_view preset);
