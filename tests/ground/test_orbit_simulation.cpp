@@ -325,6 +325,30 @@ TEST(OrbitSimulator, FramesLeanTowardsTheApex) {
   EXPECT_LT(a["mean_scale_ppm_holdout"].get<double>(), -40.0);
 }
 
+/// Every key path of `j` under `prefix` that holds a value or an array (arrays of objects as "[]").
+void key_paths(const nlohmann::json& j, const std::string& prefix, std::set<std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) {
+      const bool rows = v.is_array() && !v.empty() && v.front().is_object();
+      if (!v.is_object()) out.insert(prefix + "." + k + (rows ? "[]" : ""));
+      key_paths(v, prefix + "." + k, out);
+    }
+  } else if (j.is_array() && !j.empty() && j.front().is_object()) {
+    for (const auto& e : j) key_paths(e, prefix + "[]", out);
+  }
+}
+
+TEST(OrbitSimulator, EveryTruthKeyIsDocumented) {
+  const std::string doc = read_text(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  std::set<std::string> paths;
+  key_paths(orbit_files().truth["orbit"], "orbit", paths);
+  EXPECT_GT(paths.size(), 50u);
+  for (const auto& p : paths) EXPECT_NE(doc.find("`" + p + "`"), std::string::npos) << "docs/conventions.md lacks `" << p << "`";
+  for (const char* column : {"frame", "hip", "x_px", "ra_deg", "dec_deg", "pmra_mas_yr", "pmdec_mas_yr", "time_utc",
+                             "epoch_jyear", "vx_km_s", "vy_km_s", "vz_km_s", "temperature_c", "mag"})
+    EXPECT_NE(doc.find(std::string("`") + column + "`"), std::string::npos) << column;
+}
+
 TEST(OrbitSimulator, SameSeedSameBytes) {
   TempDir tmp("orbit-det");
   for (const char* run : {"a", "b"}) {
