@@ -296,6 +296,36 @@ TEST(OrbitSimulator, RowsTurnBackOntoTheErfaPlacesWithinTheNoise) {
   EXPECT_GE(misidentified_far, misidentified.size() * 9 / 10);
 }
 
+// The observer velocity: the Earth's barycentric velocity computed here with
+// eraEpv00 at the frame's time, plus a circular orbital velocity.
+TEST(OrbitSimulator, VelocitiesAreTheEarthsPlusTheOrbit) {
+  const auto& o = orbit_files().truth["orbit"];
+  const double speed = o["orbit"]["speed_km_s"];
+  EXPECT_NEAR(speed, 7.6126, 1e-3);
+  for (const auto& fr : o["frames"]) {
+    const std::string t = fr["time_utc"];
+    int y = 0, mo = 0, d = 0, h = 0, mi = 0;
+    double sec = 0.0, u1, u2, a1, a2, t1, t2, pvh[2][3], pvb[2][3];
+    ASSERT_EQ(std::sscanf(t.c_str(), "%d-%d-%dT%d:%d:%lfZ", &y, &mo, &d, &h, &mi, &sec), 6);
+    ASSERT_EQ(eraDtf2d("UTC", y, mo, d, h, mi, sec, &u1, &u2), 0);
+    ASSERT_EQ(eraUtctai(u1, u2, &a1, &a2), 0);
+    ASSERT_EQ(eraTaitt(a1, a2, &t1, &t2), 0);
+    ASSERT_EQ(eraEpv00(t1, t2, pvh, pvb), 0);
+    Eigen::Vector3d earth, sc_r, sc_v, obs;
+    for (int k = 0; k < 3; ++k) {
+      earth[k] = pvb[1][k] * ERFA_DAU / 1000.0 / 86400.0;
+      sc_r[k] = fr["spacecraft_position_km"][k];
+      sc_v[k] = fr["spacecraft_velocity_km_s"][k];
+      obs[k] = fr["observer_velocity_km_s"][k];
+      EXPECT_NEAR(fr["earth_velocity_km_s"][k].get<double>(), earth[k], 1e-6);
+    }
+    EXPECT_NEAR(sc_v.norm(), speed, 1e-9);
+    EXPECT_NEAR(sc_r.norm(), o["orbit"]["radius_km"].get<double>(), 1e-6);
+    EXPECT_NEAR(sc_r.dot(sc_v), 0.0, 1e-6);
+    EXPECT_NEAR((obs - earth - sc_v).norm(), 0.0, 1e-6);
+  }
+}
+
 TEST(OrbitSimulator, AboutOnePercentOfTheRowsAreMisidentified) {
   const auto& m = orbit_files().truth["orbit"]["misidentified"];
   const double rows = m["observations_rows"].get<double>() + m["holdout_rows"].get<double>();
