@@ -108,7 +108,7 @@ TEST(StarList, BadListsSayWhereAndWhy) {
 
 /// The apparent direction computed here, from the row's own numbers, with ERFA.
 Eigen::Vector3d erfa_apparent(double ra_deg, double dec_deg, const std::string& time_utc, const Eigen::Vector3d& v_km_s,
-                              double sun_distance_au) {
+                              double sun_distance_au, double pmra_mas_yr = 0.0, double pmdec_mas_yr = 0.0) {
   int y = 0, mo = 0, d = 0, h = 0, mi = 0;
   double sec = 0.0;
   EXPECT_EQ(std::sscanf(time_utc.c_str(), "%d-%d-%dT%d:%d:%lfZ", &y, &mo, &d, &h, &mi, &sec), 6) << time_utc;
@@ -117,7 +117,9 @@ Eigen::Vector3d erfa_apparent(double ra_deg, double dec_deg, const std::string& 
   EXPECT_EQ(eraUtctai(u1, u2, &a1, &a2), 0);
   EXPECT_EQ(eraTaitt(a1, a2, &t1, &t2), 0);
   double pob[3] = {0, 0, 0}, pco[3], ppr[3];
-  eraPmpx(ra_deg * ERFA_DD2R, dec_deg * ERFA_DD2R, 0.0, 0.0, 0.0, 0.0, eraEpj(t1, t2) - 2000.0, pob, pco);
+  const double mas = ERFA_DAS2R / 1000.0;
+  eraPmpx(ra_deg * ERFA_DD2R, dec_deg * ERFA_DD2R, pmra_mas_yr * mas / std::cos(dec_deg * ERFA_DD2R),
+          pmdec_mas_yr * mas, 0.0, 0.0, eraEpj(t1, t2) - 2000.0, pob, pco);
   double beta[3];
   for (int k = 0; k < 3; ++k) beta[k] = v_km_s[k] * 1000.0 / ERFA_CMPS;
   eraAb(pco, beta, sun_distance_au, std::sqrt(1.0 - eraPdp(beta, beta)), ppr);
@@ -171,6 +173,40 @@ TEST(OrbitSimulator, NoiseFreeCentroidsTurnBackOntoTheErfaPlaces) {
   EXPECT_NEAR(sim.after.intrinsics.f_px / sim.before.intrinsics.f_px - 1.0, 250e-6, 1e-12);
   EXPECT_NEAR(sim.after.intrinsics.x0_px - sim.before.intrinsics.x0_px, 0.3, 1e-12);
   EXPECT_NEAR(sim.after.intrinsics.y0_px - sim.before.intrinsics.y0_px, -0.2, 1e-12);
+}
+
+// A list with proper motions: the rows carry them, and the stars are seen
+// where they have moved to (26 years at up to 2"/yr: up to 0.7 px).
+TEST(OrbitSimulator, ProperMotionsMoveTheStars) {
+  sg::StarList list = sg::bright_star_list();
+  list.has_proper_motion = true;
+  for (std::size_t k = 0; k < list.stars.size(); ++k) {
+    list.stars[k].pmra_mas_yr = 2000.0 * std::sin(0.7 * static_cast<double>(k));
+    list.stars[k].pmdec_mas_yr = 2000.0 * std::cos(1.3 * static_cast<double>(k));
+  }
+  sg::OrbitConfig c;
+  c.fit_frames = 4;
+  c.holdout_frames = 0;
+  c.noise_px = 0.0;
+  c.misidentified_fraction = 0.0;
+  const auto sim = sg::simulate_orbit(sg::preset_sensor("paper"), c, list);
+  double worst = 0.0, moved = 0.0;
+  for (const auto& o : sim.fit) {
+    const auto& f = sim.frames[static_cast<std::size_t>(o.frame_index)];
+    const std::string t = sg::iso8601_utc(f.time);
+    const Eigen::Vector3d seen = f.attitude.transpose() * unproject(sim.after, o.x_px, o.y_px);
+    const double px = sim.after.intrinsics.f_px;
+    worst = std::max(worst, angle_px(seen, erfa_apparent(o.listed.ra_deg, o.listed.dec_deg, t, f.observer_velocity_km_s,
+                                                         f.sun_distance_au, o.listed.pmra_mas_yr, o.listed.pmdec_mas_yr),
+                                     px));
+    moved = std::max(moved, angle_px(seen, erfa_apparent(o.listed.ra_deg, o.listed.dec_deg, t, f.observer_velocity_km_s,
+                                                         f.sun_distance_au), px));
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(moved, 0.3);
+  const std::string csv = sg::observations_to_csv(sim, sim.fit, true, "c");
+  EXPECT_EQ(lines_of(csv)[1], "frame,hip,x_px,y_px,ra_deg,dec_deg,pmra_mas_yr,pmdec_mas_yr,time_utc,vx_km_s,vy_km_s,"
+                              "vz_km_s,temperature_c,mag");
 }
 
 struct OrbitFiles {
