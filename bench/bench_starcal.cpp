@@ -2,7 +2,7 @@
 // loaded from the tables pack_table() writes for the fitted sensor, in double,
 // float and fixed point:
 //   starcal/call/S     one star per call, independent stars (1024 per iteration)
-//   starcal/call_thermal/S  the same with the optics of a frame (frame_optics
+//   starcal/call_thermal/S  the same with the optics of a frame (optics_at
 //                      once per 1024 stars, then correct_star(table, frame, x, y))
 //   starcal/latency/S  the next input depends on the previous output
 //   starcal/batch/S    flight::correct_batch over 1024 stars (array of structs)
@@ -97,9 +97,9 @@ template <typename S>
 void starcal_call_thermal(benchmark::State& state) {
   const Table<S>& t = active_table<S>();
   const Inputs<S>& in = inputs<S>();
-  flight::ThermalFrame<S> o;
+  flight::FrameOptics<S> o;
   for (auto _ : state) {
-    if (flight::frame_optics(t, to_scalar<S>(31.5), o) != common::TableStatus::kOk) state.SkipWithError("frame_optics");
+    if (flight::optics_at(t, to_scalar<S>(31.5), o) != common::TableStatus::kOk) state.SkipWithError("optics_at");
     benchmark::DoNotOptimize(o);
     for (int k = 0; k < kBatch; ++k) {
       Result<S> r = flight::correct_star(t, o, in.x[static_cast<std::size_t>(k)], in.y[static_cast<std::size_t>(k)]);

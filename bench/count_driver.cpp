@@ -2,7 +2,7 @@
 // table through TableStore and corrects N stars, one per call ("call") or in
 // flight::correct_batch calls of 1024 ("batch"), or flight::correct_frame
 // calls of 1024 ("frame", the vectorised SoA batch), or one per call with the
-// optics of a frame at 31.5 °C ("thermal": flight::frame_optics once, then
+// optics of a frame at 31.5 °C ("thermal": flight::optics_at once, then
 // correct_star(table, frame, x, y)). Run under callgrind with N
 // and 2N by bench/run_callgrind.py: the difference / N is the per-star cost
 // with every fixed cost (start-up, load, input generation) removed.
@@ -61,10 +61,10 @@ __attribute__((noinline)) std::uint64_t run_frames(const Table<S>& t, const S* x
   return acc;
 }
 
-/// One star per call with the optics of a frame (thermal_frame.hpp), made
+/// One star per call with the optics of a frame (frame_optics.hpp), made
 /// once for all the stars: what the temperature model costs per star.
 template <typename S>
-__attribute__((noinline)) std::uint64_t run_thermal_calls(const Table<S>& t, const starcal::flight::ThermalFrame<S>& o,
+__attribute__((noinline)) std::uint64_t run_thermal_calls(const Table<S>& t, const starcal::flight::FrameOptics<S>& o,
                                                           const S* x, const S* y, std::size_t n) {
   std::uint64_t acc = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -97,9 +97,9 @@ int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
   }
   std::vector<Result<S>> out(1024);
   auto frame = std::make_unique<starcal::flight::StarFrame<S, 1024>>();
-  starcal::flight::ThermalFrame<S> optics;
-  if (starcal::flight::frame_optics(t, starcal::bench::to_scalar<S>(31.5), optics) != starcal::common::TableStatus::kOk) {
-    std::fprintf(stderr, "frame_optics failed\n");
+  starcal::flight::FrameOptics<S> optics;
+  if (starcal::flight::optics_at(t, starcal::bench::to_scalar<S>(31.5), optics) != starcal::common::TableStatus::kOk) {
+    std::fprintf(stderr, "optics_at failed\n");
     return 1;
   }
   const std::uint64_t acc = mode == 3   ? run_thermal_calls(t, optics, x.data(), y.data(), n)

@@ -14,7 +14,7 @@ When the tables folder also holds table_scurve_KIND.bin (the same table
 with an S-curve block), the call mode runs on it too ("call_scurve") and
 "scurve_step" is the difference: what the S-curve step adds per star.
 "call_thermal" is the call mode with the optics of a frame
-(flight::frame_optics once, correct_star(table, frame, x, y) per star), and
+(flight::optics_at once, correct_star(table, frame, x, y) per star), and
 "thermal_ratio" its ratio to "call".
 
 usage: run_callgrind.py --out counts.json --tables DIR --driver v3=PATH --driver base=PATH [--n 8192]

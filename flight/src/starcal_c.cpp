@@ -37,14 +37,14 @@ static_assert(alignof(starcal_store_f64) >= alignof(Store<double>) &&
                   alignof(starcal_store_f32) >= alignof(Store<float>) &&
                   alignof(starcal_store_fixed) >= alignof(Store<fl::FixedPx>),
               "the C storage is aligned for the store");
-static_assert(sizeof(starcal_frame_f64) == sizeof(fl::ThermalFrame<double>) &&
-                  sizeof(starcal_frame_f32) == sizeof(fl::ThermalFrame<float>) &&
-                  sizeof(starcal_frame_fixed) == sizeof(fl::ThermalFrame<fl::FixedPx>),
-              "STARCAL_FRAME_BYTES_* != sizeof(ThermalFrame<S>)");
-static_assert(alignof(starcal_frame_f64) >= alignof(fl::ThermalFrame<double>) &&
-                  alignof(starcal_frame_f32) >= alignof(fl::ThermalFrame<float>) &&
-                  alignof(starcal_frame_fixed) >= alignof(fl::ThermalFrame<fl::FixedPx>),
-              "the C frame storage is aligned for the frame");
+static_assert(sizeof(starcal_optics_f64) == sizeof(fl::FrameOptics<double>) &&
+                  sizeof(starcal_optics_f32) == sizeof(fl::FrameOptics<float>) &&
+                  sizeof(starcal_optics_fixed) == sizeof(fl::FrameOptics<fl::FixedPx>),
+              "STARCAL_OPTICS_BYTES_* != sizeof(FrameOptics<S>)");
+static_assert(alignof(starcal_optics_f64) >= alignof(fl::FrameOptics<double>) &&
+                  alignof(starcal_optics_f32) >= alignof(fl::FrameOptics<float>) &&
+                  alignof(starcal_optics_fixed) >= alignof(fl::FrameOptics<fl::FixedPx>),
+              "the C optics storage is aligned for the optics");
 static_assert(STARCAL_MAX_BATCH_STARS == fl::kMaxBatchStars, "batch limit");
 static_assert(STARCAL_Q16_ONE == (1 << fl::FixedPx::kFracBits) && STARCAL_Q30_ONE == (1 << fl::FixedUnit::kFracBits),
               "fixed-point formats");
@@ -82,10 +82,10 @@ static_assert(STARCAL_STAR_OK == sc::kStarOk && STARCAL_STAR_EXTRAPOLATED == sc:
 /// between the C values and the runtime's.
 template <typename Scalar>
 struct CKind;
-template <typename T, typename CStoreT, typename CStarT, typename CFrameT>
+template <typename T, typename CStoreT, typename CStarT, typename COpticsT>
 struct FloatKind {
   using CStore = CStoreT;
-  using CFrame = CFrameT;
+  using COptics = COpticsT;
   using CStar = CStarT;
   using In = T;
   static T in(In v) { return v; }
@@ -103,14 +103,14 @@ struct FloatKind {
   }
 };
 template <>
-struct CKind<double> : FloatKind<double, starcal_store_f64, starcal_star_f64, starcal_frame_f64> {};
+struct CKind<double> : FloatKind<double, starcal_store_f64, starcal_star_f64, starcal_optics_f64> {};
 template <>
-struct CKind<float> : FloatKind<float, starcal_store_f32, starcal_star_f32, starcal_frame_f32> {};
+struct CKind<float> : FloatKind<float, starcal_store_f32, starcal_star_f32, starcal_optics_f32> {};
 template <>
 struct CKind<fl::FixedPx> {
   using CStore = starcal_store_fixed;
   using CStar = starcal_star_fixed;
-  using CFrame = starcal_frame_fixed;
+  using COptics = starcal_optics_fixed;
   using In = std::int32_t;
   static fl::FixedPx in(In v) { return fl::FixedPx::from_raw(v); }
   static void echo(In x, In y, CStar& o) {
@@ -201,30 +201,30 @@ std::size_t correct_many(const typename CKind<S>::CStore* s, const typename CKin
   return n;
 }
 
-// The frame lives in the caller's bytes: frame() builds it there (placement
-// new, a copy of the frame made on the stack), the corrections read it.
+// The optics live in the caller's bytes: optics_at() builds them there (placement
+// new, a copy of the optics made on the stack), the corrections read them.
 template <typename S>
-using Frame = fl::ThermalFrame<S>;
-static_assert(std::is_trivially_copyable<Frame<double>>::value && std::is_trivially_copyable<Frame<float>>::value &&
-                  std::is_trivially_copyable<Frame<fl::FixedPx>>::value,
-              "frames are plain bytes");
+using Optics = fl::FrameOptics<S>;
+static_assert(std::is_trivially_copyable<Optics<double>>::value && std::is_trivially_copyable<Optics<float>>::value &&
+                  std::is_trivially_copyable<Optics<fl::FixedPx>>::value,
+              "optics are plain bytes");
 
 template <typename S>
-starcal_table_status frame(const typename CKind<S>::CStore* s, typename CKind<S>::In t, typename CKind<S>::CFrame* f) {
+starcal_table_status optics_at(const typename CKind<S>::CStore* s, typename CKind<S>::In t, typename CKind<S>::COptics* f) {
   const Store<S>* st = store_in<S>(s);
   if (st == nullptr || f == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
   const auto reader = st->acquire();
   if (reader.table() == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
-  Frame<S> made;
-  const sc::TableStatus r = fl::frame_optics(*reader.table(), CKind<S>::in(t), made);
-  if (r != sc::TableStatus::kOk) return to_c(r);  // the caller's frame unchanged
-  ::new (static_cast<void*>(f->bytes)) Frame<S>(made);
+  Optics<S> made;
+  const sc::TableStatus r = fl::optics_at(*reader.table(), CKind<S>::in(t), made);
+  if (r != sc::TableStatus::kOk) return to_c(r);  // the caller's optics unchanged
+  ::new (static_cast<void*>(f->bytes)) Optics<S>(made);
   return STARCAL_TABLE_OK;
 }
 
-/// One star against a pinned table with a frame (nullptr: no table or no frame).
+/// One star against a pinned table with optics (nullptr: no table or no optics).
 template <typename S>
-typename CKind<S>::CStar correct_one_in(const fl::CoefficientTable<S, kCap, kCap>* t, const Frame<S>* o,
+typename CKind<S>::CStar correct_one_in(const fl::CoefficientTable<S, kCap, kCap>* t, const Optics<S>* o,
                                         typename CKind<S>::In x, typename CKind<S>::In y) {
   typename CKind<S>::CStar r{};
   if (t == nullptr || o == nullptr) {
@@ -237,29 +237,29 @@ typename CKind<S>::CStar correct_one_in(const fl::CoefficientTable<S, kCap, kCap
 }
 
 template <typename S>
-const Frame<S>* frame_in(const typename CKind<S>::CFrame* f) {
-  return f == nullptr ? nullptr : std::launder(reinterpret_cast<const Frame<S>*>(f->bytes));
+const Optics<S>* optics_in(const typename CKind<S>::COptics* f) {
+  return f == nullptr ? nullptr : std::launder(reinterpret_cast<const Optics<S>*>(f->bytes));
 }
 
 template <typename S>
-std::uint8_t correct_in_frame(const typename CKind<S>::CStore* s, const typename CKind<S>::CFrame* f,
+std::uint8_t correct_in_frame(const typename CKind<S>::CStore* s, const typename CKind<S>::COptics* f,
                               typename CKind<S>::In x, typename CKind<S>::In y, typename CKind<S>::CStar* out) {
   const Store<S>* st = store_in<S>(s);
   const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();
-  const typename CKind<S>::CStar r = correct_one_in<S>(reader.table(), frame_in<S>(f), x, y);
+  const typename CKind<S>::CStar r = correct_one_in<S>(reader.table(), optics_in<S>(f), x, y);
   if (out != nullptr) *out = r;
   return r.status;
 }
 
 template <typename S>
-std::size_t correct_many_in_frame(const typename CKind<S>::CStore* s, const typename CKind<S>::CFrame* f,
+std::size_t correct_many_in_frame(const typename CKind<S>::CStore* s, const typename CKind<S>::COptics* f,
                                   const typename CKind<S>::In* x, const typename CKind<S>::In* y, std::size_t count,
                                   typename CKind<S>::CStar* out) {
   if (x == nullptr || y == nullptr || out == nullptr) return 0u;
   const std::size_t n = count < fl::kMaxBatchStars ? count : fl::kMaxBatchStars;
   const Store<S>* st = store_in<S>(s);
   const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();  // one pin for the batch
-  const Frame<S>* o = frame_in<S>(f);
+  const Optics<S>* o = optics_in<S>(f);
   for (std::size_t k = 0; k < n; ++k) out[k] = correct_one_in<S>(reader.table(), o, x[k], y[k]);
   return n;
 }
@@ -287,14 +287,14 @@ size_t starcal_f64_correct_many(const starcal_store_f64* s, const double* x, con
                                 starcal_star_f64* out) {
   return correct_many<double>(s, x, y, n, out);
 }
-starcal_table_status starcal_f64_frame(const starcal_store_f64* s, double t, starcal_frame_f64* f) {
-  return frame<double>(s, t, f);
+starcal_table_status starcal_f64_optics_at(const starcal_store_f64* s, double t, starcal_optics_f64* f) {
+  return optics_at<double>(s, t, f);
 }
-uint8_t starcal_f64_correct_in_frame(const starcal_store_f64* s, const starcal_frame_f64* f, double x, double y,
+uint8_t starcal_f64_correct_in_frame(const starcal_store_f64* s, const starcal_optics_f64* f, double x, double y,
                                   starcal_star_f64* out) {
   return correct_in_frame<double>(s, f, x, y, out);
 }
-size_t starcal_f64_correct_many_in_frame(const starcal_store_f64* s, const starcal_frame_f64* f, const double* x,
+size_t starcal_f64_correct_many_in_frame(const starcal_store_f64* s, const starcal_optics_f64* f, const double* x,
                                        const double* y, size_t n, starcal_star_f64* out) {
   return correct_many_in_frame<double>(s, f, x, y, n, out);
 }
@@ -310,14 +310,14 @@ size_t starcal_f32_correct_many(const starcal_store_f32* s, const float* x, cons
                                 starcal_star_f32* out) {
   return correct_many<float>(s, x, y, n, out);
 }
-starcal_table_status starcal_f32_frame(const starcal_store_f32* s, float t, starcal_frame_f32* f) {
-  return frame<float>(s, t, f);
+starcal_table_status starcal_f32_optics_at(const starcal_store_f32* s, float t, starcal_optics_f32* f) {
+  return optics_at<float>(s, t, f);
 }
-uint8_t starcal_f32_correct_in_frame(const starcal_store_f32* s, const starcal_frame_f32* f, float x, float y,
+uint8_t starcal_f32_correct_in_frame(const starcal_store_f32* s, const starcal_optics_f32* f, float x, float y,
                                   starcal_star_f32* out) {
   return correct_in_frame<float>(s, f, x, y, out);
 }
-size_t starcal_f32_correct_many_in_frame(const starcal_store_f32* s, const starcal_frame_f32* f, const float* x,
+size_t starcal_f32_correct_many_in_frame(const starcal_store_f32* s, const starcal_optics_f32* f, const float* x,
                                        const float* y, size_t n, starcal_star_f32* out) {
   return correct_many_in_frame<float>(s, f, x, y, n, out);
 }
@@ -335,14 +335,14 @@ size_t starcal_fixed_correct_many(const starcal_store_fixed* s, const int32_t* x
                                   starcal_star_fixed* out) {
   return correct_many<fl::FixedPx>(s, x, y, n, out);
 }
-starcal_table_status starcal_fixed_frame(const starcal_store_fixed* s, int32_t t, starcal_frame_fixed* f) {
-  return frame<fl::FixedPx>(s, t, f);
+starcal_table_status starcal_fixed_optics_at(const starcal_store_fixed* s, int32_t t, starcal_optics_fixed* f) {
+  return optics_at<fl::FixedPx>(s, t, f);
 }
-uint8_t starcal_fixed_correct_in_frame(const starcal_store_fixed* s, const starcal_frame_fixed* f, int32_t x, int32_t y,
+uint8_t starcal_fixed_correct_in_frame(const starcal_store_fixed* s, const starcal_optics_fixed* f, int32_t x, int32_t y,
                                   starcal_star_fixed* out) {
   return correct_in_frame<fl::FixedPx>(s, f, x, y, out);
 }
-size_t starcal_fixed_correct_many_in_frame(const starcal_store_fixed* s, const starcal_frame_fixed* f, const int32_t* x,
+size_t starcal_fixed_correct_many_in_frame(const starcal_store_fixed* s, const starcal_optics_fixed* f, const int32_t* x,
                                        const int32_t* y, size_t n, starcal_star_fixed* out) {
   return correct_many_in_frame<fl::FixedPx>(s, f, x, y, n, out);
 }

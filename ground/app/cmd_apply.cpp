@@ -9,7 +9,7 @@
 // The temperature (a table with a temperature model): --temperature T for
 // every row, else each row's temperature_c column (a row without a finite
 // one is refused, naming its line); the optics are those at that temperature
-// (flight::frame_optics), and status carries temperature_outside_calibration
+// (flight::optics_at), and status carries temperature_outside_calibration
 // (64) where the temperature was clamped to the table's range. A table
 // without a temperature model ignores the temperature (same answers).
 #include <charconv>
@@ -61,12 +61,12 @@ std::string number_text(T v) {
 
 /// One star with the table's own optics (frame == nullptr) or a frame's.
 template <typename Scalar, typename Table>
-auto correct_one(const Table& t, const starcal::flight::ThermalFrame<Scalar>* frame, Scalar x, Scalar y) {
+auto correct_one(const Table& t, const starcal::flight::FrameOptics<Scalar>* frame, Scalar x, Scalar y) {
   return frame == nullptr ? starcal::flight::correct_star(t, x, y) : starcal::flight::correct_star(t, *frame, x, y);
 }
 
 template <typename Scalar>
-StarText correct(const auto& t, const starcal::flight::ThermalFrame<Scalar>* frame, double x, double y) {
+StarText correct(const auto& t, const starcal::flight::FrameOptics<Scalar>* frame, double x, double y) {
   namespace sf = starcal::flight;
   StarText o;
   double c[5];
@@ -110,7 +110,7 @@ struct TemperatureSource {
 
 /// The frame of one row at temperature t (°C, finite).
 template <typename Scalar>
-void make_frame(const auto& t, double t_c, starcal::flight::ThermalFrame<Scalar>& frame) {
+void make_frame(const auto& t, double t_c, starcal::flight::FrameOptics<Scalar>& frame) {
   namespace sf = starcal::flight;
   Scalar v{};
   if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
@@ -118,7 +118,7 @@ void make_frame(const auto& t, double t_c, starcal::flight::ThermalFrame<Scalar>
   } else {
     v = static_cast<Scalar>(t_c < -1e30 ? -1e30 : (t_c > 1e30 ? 1e30 : t_c));
   }
-  if (sf::frame_optics(t, v, frame) != TableStatus::kOk) throw std::logic_error("frame_optics refused a finite temperature");
+  if (sf::optics_at(t, v, frame) != TableStatus::kOk) throw std::logic_error("optics_at refused a finite temperature");
 }
 
 template <typename Scalar>
@@ -154,7 +154,7 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   }
   out += '\n';
   out.reserve(out.size() + (96 + 16 * rec.header.size()) * csv.rows());
-  sf::ThermalFrame<Scalar> frame;
+  sf::FrameOptics<Scalar> frame;
   if (temp.given) make_frame<Scalar>(t, temp.every_row, frame);
   for (std::size_t r = 0; r < csv.rows(); ++r) {
     if (!temp.given && temp.has_column) {

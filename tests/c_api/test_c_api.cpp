@@ -227,7 +227,7 @@ namespace {
 
 template <typename S, typename CStore, typename CFrame, typename CStar, typename Init, typename Load, typename Act,
           typename MakeFrame, typename InFrame, typename Correct>
-void check_frames(sc::ScalarKind kind, Init init, Load load, Act activate, MakeFrame make_frame, InFrame in_frame,
+void check_optics(sc::ScalarKind kind, Init init, Load load, Act activate, MakeFrame make_frame, InFrame in_frame,
                   Correct correct, S t_in, S t_out, S t_nan, bool has_nan) {
   namespace st = starcal::testing;
   const auto bytes = st::pack(st::default_thermal_model(), kind);
@@ -242,8 +242,8 @@ void check_frames(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
   // The C++ runtime on the same bytes and temperature.
   static fl::CoefficientTable<S, kCap, kCap> t;
   ASSERT_EQ(fl::decode_table(bytes.data(), bytes.size(), t), sc::TableStatus::kOk);
-  fl::ThermalFrame<S> o;
-  ASSERT_EQ(fl::frame_optics(t, t_in, o), sc::TableStatus::kOk);
+  fl::FrameOptics<S> o;
+  ASSERT_EQ(fl::optics_at(t, t_in, o), sc::TableStatus::kOk);
   for (int k = 0; k < 64; ++k) {
     const double x = 7.1 + 15.9 * k, y = 1010.3 - 14.7 * k;
     S xs{}, ys{};
@@ -298,15 +298,15 @@ void check_frames(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
 }  // namespace
 
 TEST(CApi, FramesCarryTheTemperatureOfTheActiveTable) {
-  check_frames<double, starcal_store_f64, starcal_frame_f64, starcal_star_f64>(
-      sc::ScalarKind::kF64, starcal_f64_init, starcal_f64_load, starcal_f64_activate, starcal_f64_frame,
+  check_optics<double, starcal_store_f64, starcal_optics_f64, starcal_star_f64>(
+      sc::ScalarKind::kF64, starcal_f64_init, starcal_f64_load, starcal_f64_activate, starcal_f64_optics_at,
       starcal_f64_correct_in_frame, starcal_f64_correct, 33.5, 80.0, std::numeric_limits<double>::quiet_NaN(), true);
-  check_frames<float, starcal_store_f32, starcal_frame_f32, starcal_star_f32>(
-      sc::ScalarKind::kF32, starcal_f32_init, starcal_f32_load, starcal_f32_activate, starcal_f32_frame,
+  check_optics<float, starcal_store_f32, starcal_optics_f32, starcal_star_f32>(
+      sc::ScalarKind::kF32, starcal_f32_init, starcal_f32_load, starcal_f32_activate, starcal_f32_optics_at,
       starcal_f32_correct_in_frame, starcal_f32_correct, 33.5f, -40.0f, std::numeric_limits<float>::infinity(), true);
-  check_frames<fl::FixedPx, starcal_store_fixed, starcal_frame_fixed, starcal_star_fixed>(
+  check_optics<fl::FixedPx, starcal_store_fixed, starcal_optics_fixed, starcal_star_fixed>(
       sc::ScalarKind::kFixed, starcal_fixed_init, starcal_fixed_load, starcal_fixed_activate,
-      [](const starcal_store_fixed* s, fl::FixedPx t, starcal_frame_fixed* f) { return starcal_fixed_frame(s, t.raw(), f); },
+      [](const starcal_store_fixed* s, fl::FixedPx t, starcal_optics_fixed* f) { return starcal_fixed_optics_at(s, t.raw(), f); },
       starcal_fixed_correct_in_frame, starcal_fixed_correct, fl::fixed_from_double<16>(33.5),
       fl::fixed_from_double<16>(70.0), fl::FixedPx{}, false);
 }

@@ -131,12 +131,12 @@ inline constexpr double kThermalInsideC = 31.5, kThermalMarginC = 65.0, kThermal
 /// The frame of a set (the table's own optics for a set without a
 /// temperature), and the checks of a non-finite temperature.
 template <typename Report, typename Table, typename Scalar>
-fl::ThermalFrame<Scalar> set_frame(Report& r, const Table& t, const GoldenSet& set, Scalar temperature) {
-  fl::ThermalFrame<Scalar> o;
-  r.check(fl::frame_optics(t, temperature, o) == common::TableStatus::kOk, "frame optics at the set's temperature");
+fl::FrameOptics<Scalar> set_optics(Report& r, const Table& t, const GoldenSet& set, Scalar temperature) {
+  fl::FrameOptics<Scalar> o;
+  r.check(fl::optics_at(t, temperature, o) == common::TableStatus::kOk, "optics at the set's temperature");
   if constexpr (!std::is_same<Scalar, fl::FixedPx>::value) {
-    fl::ThermalFrame<Scalar> kept = o;
-    r.check(fl::frame_optics(t, static_cast<Scalar>(NAN), kept) == common::TableStatus::kNonFinite &&
+    fl::FrameOptics<Scalar> kept = o;
+    r.check(fl::optics_at(t, static_cast<Scalar>(NAN), kept) == common::TableStatus::kNonFinite &&
                 std::memcmp(&kept, &o, sizeof o) == 0,
             "non-finite temperature refused, frame kept");
   }
@@ -146,7 +146,7 @@ fl::ThermalFrame<Scalar> set_frame(Report& r, const Table& t, const GoldenSet& s
 
 /// One star of a set: with the frame's optics for a thermal set, else the table's.
 template <typename Table, typename Scalar>
-auto set_star(const Table& t, const GoldenSet& set, const fl::ThermalFrame<Scalar>& o, Scalar x, Scalar y) {
+auto set_star(const Table& t, const GoldenSet& set, const fl::FrameOptics<Scalar>& o, Scalar x, Scalar y) {
   return set.thermal ? fl::correct_star(t, o, x, y) : fl::correct_star(t, x, y);
 }
 
@@ -170,7 +170,7 @@ void check_f64_set(Report& r, const GoldenSet& set, std::size_t limit) {
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "f64: active table")) return;
   const auto& t = *reader.table();
-  const fl::ThermalFrame<double> o = set_frame(r, t, set, set.temperature_c);
+  const fl::FrameOptics<double> o = set_optics(r, t, set, set.temperature_c);
   const std::size_t n = (limit == 0 || limit > kStars) ? kStars : limit;
   double worst = 0.0;
   int exact = 0;
@@ -222,7 +222,7 @@ void check_f32_set(Report& r, const GoldenSet& set, std::size_t limit) {
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "f32: active table")) return;
   const auto& t = *reader.table();
-  const fl::ThermalFrame<float> o = set_frame(r, t, set, static_cast<float>(set.temperature_c));
+  const fl::FrameOptics<float> o = set_optics(r, t, set, static_cast<float>(set.temperature_c));
   const std::size_t n = (limit == 0 || limit > kStars) ? kStars : limit;
   float xs[kStars], ys[kStars];
   fl::CorrectedStar<float, float> batch[kStars];
@@ -291,7 +291,7 @@ void check_fixed_set(Report& r, const GoldenSet& set, std::size_t limit) {
   auto reader = st.acquire();
   if (!r.check(reader.table() != nullptr, "fixed: active table")) return;
   const auto& t = *reader.table();
-  const fl::ThermalFrame<FixedPx> o = set_frame(r, t, set, fl::fixed_from_double<16>(set.temperature_c));
+  const fl::FrameOptics<FixedPx> o = set_optics(r, t, set, fl::fixed_from_double<16>(set.temperature_c));
   const std::size_t n = (limit == 0 || limit > kStars) ? kStars : limit;
   FixedPx xs[kStars], ys[kStars];
   fl::CorrectedStar<FixedPx, fl::FixedUnit> batch[kStars];

@@ -124,14 +124,14 @@ long count_allocations(sc::ScalarKind kind, bool scurve = false, bool thermal = 
       ok = ok && sf::correct_batch(*reader.table(), xs, ys, 256, out) == 256u;
       ok = ok && sf::correct_frame(*reader.table(), xs, ys, 256, frame) == 256u;
       // The per-frame optics and the corrections that use them.
-      static sf::ThermalFrame<Scalar> optics;
+      static sf::FrameOptics<Scalar> optics;
       Scalar t_c{};
       if constexpr (std::is_same<Scalar, sf::FixedPx>::value) {
         t_c = sf::fixed_from_double<16>(41.5);
       } else {
         t_c = static_cast<Scalar>(41.5);
       }
-      ok = ok && sf::frame_optics(*reader.table(), t_c, optics) == sc::TableStatus::kOk;
+      ok = ok && sf::optics_at(*reader.table(), t_c, optics) == sc::TableStatus::kOk;
       ok = ok && sf::correct_star(*reader.table(), optics, xs[10], ys[10]).status == 0u;
       ok = ok && sf::correct_batch(*reader.table(), optics, xs, ys, 256, out) == 256u;
       ok = ok && sf::correct_frame(*reader.table(), optics, xs, ys, 256, frame) == 256u;

@@ -235,8 +235,8 @@ namespace {
 template <typename S>
 void expect_reference_optics(const st::SyntheticModel& m, double t_c, double tol_px, double tol_coef) {
   const auto& t = slot<S>();
-  sf::ThermalFrame<S> o;
-  ASSERT_EQ(sf::frame_optics(t, scalar<S>(t_c), o), sc::TableStatus::kOk);
+  sf::FrameOptics<S> o;
+  ASSERT_EQ(sf::optics_at(t, scalar<S>(t_c), o), sc::TableStatus::kOk);
   bool outside = false;
   const double used = sc::thermal_used_temperature(m.thermal, t_c, outside);
   EXPECT_EQ(o.status, outside ? sc::kStarTemperatureOutsideCalibration : sc::kStarOk) << t_c;
@@ -266,7 +266,7 @@ void expect_reference_optics(const st::SyntheticModel& m, double t_c, double tol
 
 }  // namespace
 
-TEST(ThermalFrame, OpticsFollowTheReferenceEvaluationAndClampBeyondTheMargin) {
+TEST(FrameOptics, OpticsFollowTheReferenceEvaluationAndClampBeyondTheMargin) {
   const auto m = st::default_thermal_model();
   ASSERT_EQ(load<double>(st::pack(m, sc::ScalarKind::kF64)), sc::TableStatus::kOk);
   ASSERT_EQ(load<float>(st::pack(m, sc::ScalarKind::kF32)), sc::TableStatus::kOk);
@@ -278,22 +278,22 @@ TEST(ThermalFrame, OpticsFollowTheReferenceEvaluationAndClampBeyondTheMargin) {
   }
 }
 
-TEST(ThermalFrame, NonFiniteTemperatureIsRefusedAndLeavesTheFrame) {
+TEST(FrameOptics, NonFiniteTemperatureIsRefusedAndLeavesTheFrame) {
   const auto m = st::default_thermal_model();
   ASSERT_EQ(load<double>(st::pack(m, sc::ScalarKind::kF64)), sc::TableStatus::kOk);
   ASSERT_EQ(load<float>(st::pack(m, sc::ScalarKind::kF32)), sc::TableStatus::kOk);
-  sf::ThermalFrame<double> o;
-  ASSERT_EQ(sf::frame_optics(slot<double>(), 100.0, o), sc::TableStatus::kOk);
-  const sf::ThermalFrame<double> before = o;
+  sf::FrameOptics<double> o;
+  ASSERT_EQ(sf::optics_at(slot<double>(), 100.0, o), sc::TableStatus::kOk);
+  const sf::FrameOptics<double> before = o;
   for (double t : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
                    -std::numeric_limits<double>::infinity()}) {
-    EXPECT_EQ(sf::frame_optics(slot<double>(), t, o), sc::TableStatus::kNonFinite);
+    EXPECT_EQ(sf::optics_at(slot<double>(), t, o), sc::TableStatus::kNonFinite);
     EXPECT_EQ(std::memcmp(&o, &before, sizeof o), 0);
   }
-  sf::ThermalFrame<float> of;
-  ASSERT_EQ(sf::frame_optics(slot<float>(), 10.0f, of), sc::TableStatus::kOk);
-  const sf::ThermalFrame<float> bf = of;
-  EXPECT_EQ(sf::frame_optics(slot<float>(), std::numeric_limits<float>::quiet_NaN(), of), sc::TableStatus::kNonFinite);
+  sf::FrameOptics<float> of;
+  ASSERT_EQ(sf::optics_at(slot<float>(), 10.0f, of), sc::TableStatus::kOk);
+  const sf::FrameOptics<float> bf = of;
+  EXPECT_EQ(sf::optics_at(slot<float>(), std::numeric_limits<float>::quiet_NaN(), of), sc::TableStatus::kNonFinite);
   EXPECT_EQ(std::memcmp(&of, &bf, sizeof of), 0);
   // The stars keep the previous (clamped, flagged) temperature.
   EXPECT_EQ(sf::correct_star(slot<double>(), o, 300.0, 400.0).status & sc::kStarTemperatureOutsideCalibration,
@@ -309,8 +309,8 @@ void expect_frame_is_table(const Bytes& b) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-40.0, 1100.0);
   for (double t_c : {-300.0, 0.0, 20.0, 1e6}) {
-    sf::ThermalFrame<S> o;
-    ASSERT_EQ(sf::frame_optics(t, scalar<S>(t_c), o), sc::TableStatus::kOk);
+    sf::FrameOptics<S> o;
+    ASSERT_EQ(sf::optics_at(t, scalar<S>(t_c), o), sc::TableStatus::kOk);
     EXPECT_EQ(o.status, sc::kStarOk);
     for (int k = 0; k < 2000; ++k) {
       const S x = scalar<S>(u(rng)), y = scalar<S>(u(rng));
@@ -321,7 +321,7 @@ void expect_frame_is_table(const Bytes& b) {
 
 }  // namespace
 
-TEST(ThermalFrame, WithoutTheBlockTheFrameIsTheTableAtAnyTemperature) {
+TEST(FrameOptics, WithoutTheBlockTheFrameIsTheTableAtAnyTemperature) {
   for (const auto& m : {st::default_model(), st::default_scurve_model()}) {  // version 1, version 2 with an S-curve
     expect_frame_is_table<double>(st::pack(m, sc::ScalarKind::kF64));
     expect_frame_is_table<float>(st::pack(m, sc::ScalarKind::kF32));
@@ -329,13 +329,13 @@ TEST(ThermalFrame, WithoutTheBlockTheFrameIsTheTableAtAnyTemperature) {
   }
 }
 
-TEST(ThermalFrame, AtTheReferenceTemperatureTheFrameIsTheTable) {
+TEST(FrameOptics, AtTheReferenceTemperatureTheFrameIsTheTable) {
   const auto m = st::default_thermal_model();
   auto check = [&](auto tag, sc::ScalarKind kind) {
     using S = decltype(tag);
     ASSERT_EQ(load<S>(st::pack(m, kind)), sc::TableStatus::kOk);
-    sf::ThermalFrame<S> o;
-    ASSERT_EQ(sf::frame_optics(slot<S>(), scalar<S>(20.0), o), sc::TableStatus::kOk);
+    sf::FrameOptics<S> o;
+    ASSERT_EQ(sf::optics_at(slot<S>(), scalar<S>(20.0), o), sc::TableStatus::kOk);
     for (int k = 0; k < 500; ++k) {
       const S x = scalar<S>(1.9 * k + 0.3), y = scalar<S>(1020.0 - 2.03 * k);
       ASSERT_TRUE(same_star<S>(sf::correct_star(slot<S>(), o, x, y), sf::correct_star(slot<S>(), x, y)));
@@ -346,16 +346,16 @@ TEST(ThermalFrame, AtTheReferenceTemperatureTheFrameIsTheTable) {
   check(sf::FixedPx{}, sc::ScalarKind::kFixed);
 }
 
-TEST(ThermalFrame, FrameOfAnotherTableGivesTheZeroVectorAndNoTable) {
+TEST(FrameOptics, FrameOfAnotherTableGivesTheZeroVectorAndNoTable) {
   ASSERT_EQ(load<double>(st::pack(st::default_thermal_model(), sc::ScalarKind::kF64), 0), sc::TableStatus::kOk);
   ASSERT_EQ(load<double>(st::pack(st::default_thermal_model(2u), sc::ScalarKind::kF64), 1), sc::TableStatus::kOk);
-  sf::ThermalFrame<double> o;
-  ASSERT_EQ(sf::frame_optics(slot<double>(0), 30.0, o), sc::TableStatus::kOk);
+  sf::FrameOptics<double> o;
+  ASSERT_EQ(sf::optics_at(slot<double>(0), 30.0, o), sc::TableStatus::kOk);
   const auto r = sf::correct_star(slot<double>(1), o, 300.0, 400.0);
   EXPECT_EQ(r.status, sc::kStarNoTable);
   EXPECT_EQ(r.v.x, 0.0);
   EXPECT_EQ(r.v.z, 0.0);
-  const sf::ThermalFrame<double> never;  // never made
+  const sf::FrameOptics<double> never;  // never made
   EXPECT_EQ(sf::correct_star(slot<double>(0), never, 300.0, 400.0).status, sc::kStarNoTable);
   static sf::StarFrame<double, 8> out;
   const double xs[2] = {1.0, 2.0}, ys[2] = {3.0, 4.0};
@@ -383,8 +383,8 @@ void expect_batch_and_frame_match_stars(const Bytes& b) {
   }
   xs[5] = scalar<S>(std::numeric_limits<double>::quiet_NaN());
   for (double t_c : {-30.0, 5.5, 61.0, 80.0}) {
-    sf::ThermalFrame<S> o;
-    ASSERT_EQ(sf::frame_optics(t, scalar<S>(t_c), o), sc::TableStatus::kOk);
+    sf::FrameOptics<S> o;
+    ASSERT_EQ(sf::optics_at(t, scalar<S>(t_c), o), sc::TableStatus::kOk);
     ASSERT_EQ(sf::correct_batch(t, o, xs, ys, kN, out), kN);
     ASSERT_EQ(sf::correct_frame(t, o, xs, ys, kN, frame), kN);
     for (std::size_t k = 0; k < kN; ++k) {
@@ -407,7 +407,7 @@ void expect_batch_and_frame_match_stars(const Bytes& b) {
 
 }  // namespace
 
-TEST(ThermalFrame, BatchAndFrameAreBitIdenticalToOneStarAtATime) {
+TEST(FrameOptics, BatchAndFrameAreBitIdenticalToOneStarAtATime) {
   auto m = st::default_thermal_model();
   m.has_scurve = true;
   m.scurve = st::default_scurve_model().scurve;
@@ -421,7 +421,7 @@ TEST(ThermalFrame, BatchAndFrameAreBitIdenticalToOneStarAtATime) {
   expect_batch_and_frame_match_stars<sf::FixedPx>(st::pack(m, sc::ScalarKind::kFixed));
 }
 
-TEST(ThermalFrame, FloatAndFixedAgreeWithDoubleAtSeveralTemperatures) {
+TEST(FrameOptics, FloatAndFixedAgreeWithDoubleAtSeveralTemperatures) {
   const auto m = st::without_cell_terms(st::default_thermal_model());
   static sf::CoefficientTable<double, 16, 16> td;
   static sf::CoefficientTable<float, 16, 16> tf;
@@ -434,12 +434,12 @@ TEST(ThermalFrame, FloatAndFixedAgreeWithDoubleAtSeveralTemperatures) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> ux(-0.5, m.width - 0.5), uy(-0.5, m.height - 0.5);
   for (double t_c : {-25.0, -7.5, 20.0, 44.0, 65.0, 90.0}) {
-    sf::ThermalFrame<double> od;
-    sf::ThermalFrame<float> of;
-    sf::ThermalFrame<sf::FixedPx> oq;
-    ASSERT_EQ(sf::frame_optics(td, t_c, od), sc::TableStatus::kOk);
-    ASSERT_EQ(sf::frame_optics(tf, static_cast<float>(t_c), of), sc::TableStatus::kOk);
-    ASSERT_EQ(sf::frame_optics(tq, sf::fixed_from_double<16>(t_c), oq), sc::TableStatus::kOk);
+    sf::FrameOptics<double> od;
+    sf::FrameOptics<float> of;
+    sf::FrameOptics<sf::FixedPx> oq;
+    ASSERT_EQ(sf::optics_at(td, t_c, od), sc::TableStatus::kOk);
+    ASSERT_EQ(sf::optics_at(tf, static_cast<float>(t_c), of), sc::TableStatus::kOk);
+    ASSERT_EQ(sf::optics_at(tq, sf::fixed_from_double<16>(t_c), oq), sc::TableStatus::kOk);
     double max_f = 0, max_q = 0, moved = 0;
     for (int k = 0; k < 50000; ++k) {
       const double x = ux(rng), y = uy(rng);
@@ -467,7 +467,7 @@ TEST(ThermalFrame, FloatAndFixedAgreeWithDoubleAtSeveralTemperatures) {
   }
 }
 
-TEST(ThermalFrame, ScrubCoversTheTemperatureModel) {
+TEST(FrameOptics, ScrubCoversTheTemperatureModel) {
   static sf::TableStore<double, 16, 16> store;
   const Bytes b = st::pack(st::default_thermal_model(), sc::ScalarKind::kF64);
   ASSERT_EQ(store.load_and_activate(b.data(), b.size()), sc::TableStatus::kOk);

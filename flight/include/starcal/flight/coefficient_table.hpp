@@ -227,8 +227,8 @@ struct CoefficientTable {
   typename ScurveRepr<Scalar>::Type scurve{};
 
   // The temperature model of a version-2 table's thermal block
-  // (thermal_table.hpp), evaluated once per frame into a ThermalFrame
-  // (thermal_frame.hpp); order == 0 without one.
+  // (thermal_table.hpp), evaluated once per frame into a FrameOptics
+  // (frame_optics.hpp); order == 0 without one.
   typename ThermalRepr<Scalar>::Type thermal{};
 
   // Derived at load (build_lookup_grid, lookup_grid_builder.hpp): a lookup grid over

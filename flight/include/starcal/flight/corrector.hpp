@@ -34,7 +34,7 @@
 //   box [-W/4, 1.25W] x [-H/4, 1.25H]; f >= 1.5·max(W, H); |rx|,|ry| <= 256 px;
 //   |g| <= 512 px; |guess slopes| <= 1 cell/px; |guess offsets| <= 16384.
 //   The optics f, x0, y0, rx, ry are the table's own or a frame's
-//   (thermal_frame.hpp); the decoder checks the premises on them at every
+//   (frame_optics.hpp); the decoder checks the premises on them at every
 //   temperature a frame can ask for (thermal_decoder.hpp), and a frame's
 //   values are clamped into the checked bounds.
 //   input  x, y: clamped into the box (stars outside are flagged off-detector),
@@ -69,7 +69,7 @@
 #include "starcal/flight/config.hpp"
 #include "starcal/flight/scurve_corrector.hpp"
 #include "starcal/flight/star_vector.hpp"
-#include "starcal/flight/thermal_frame.hpp"
+#include "starcal/flight/frame_optics.hpp"
 
 namespace starcal::flight {
 
@@ -84,7 +84,7 @@ namespace detail {
 /// frame batch (frame_corrector.hpp) both call it, so that they agree bit for
 /// bit and a batch loop over it vectorises (no branch, no call).
 /// The optics o (f, f_sq, x0, y0, rx, ry) are the table's own, or a frame's
-/// (thermal_frame.hpp): the same members, read through the same code.
+/// (frame_optics.hpp): the same members, read through the same code.
 template <bool kPairLoads = false, typename T, std::size_t NX, std::size_t NY, typename Optics>
 STARCAL_HOT_INLINE CorrectedStar<T, T> correct_in_cell(const CoefficientTable<T, NX, NY>& t, const Optics& o, T x,
                                                       T y, std::uint32_t ci, common::StarStatus st) {
@@ -313,7 +313,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star_with(const CoefficientTabl
 /// A star for a frame that does not belong to the table: the input echoed,
 /// the zero vector, kStarNoTable.
 template <typename Px, typename Vec>
-inline CorrectedStar<Px, Vec> frame_mismatch_star(Px x, Px y) {
+inline CorrectedStar<Px, Vec> optics_mismatch_star(Px x, Px y) {
   CorrectedStar<Px, Vec> bad;
   bad.x_px = x;
   bad.y_px = y;
@@ -337,14 +337,14 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<Fix
   return detail::correct_star_with(t, t, x, y);
 }
 
-/// Any runtime, with the optics of a frame (thermal_frame.hpp): the frame's
+/// Any runtime, with the optics of a frame (frame_optics.hpp): the frame's
 /// status (kStarTemperatureOutsideCalibration) is OR'ed into the star's.
 template <typename Scalar, std::size_t NX, std::size_t NY>
 inline CorrectedStar<Scalar, typename TableRepr<Scalar>::Vec> correct_star(const CoefficientTable<Scalar, NX, NY>& t,
-                                                                          const ThermalFrame<Scalar>& o, Scalar x,
+                                                                          const FrameOptics<Scalar>& o, Scalar x,
                                                                           Scalar y) {
   using Vec = typename TableRepr<Scalar>::Vec;
-  if (!frame_matches(t, o)) return detail::frame_mismatch_star<Scalar, Vec>(x, y);
+  if (!optics_match(t, o)) return detail::optics_mismatch_star<Scalar, Vec>(x, y);
   CorrectedStar<Scalar, Vec> r = detail::correct_star_with(t, o, x, y);
   r.status = static_cast<common::StarStatus>(r.status | o.status);
   return r;
@@ -362,9 +362,9 @@ inline std::size_t correct_batch(const CoefficientTable<Scalar, NX, NY>& t, cons
   return n;
 }
 
-/// The same with the optics of a frame (thermal_frame.hpp).
+/// The same with the optics of a frame (frame_optics.hpp).
 template <typename Scalar, std::size_t NX, std::size_t NY>
-inline std::size_t correct_batch(const CoefficientTable<Scalar, NX, NY>& t, const ThermalFrame<Scalar>& o,
+inline std::size_t correct_batch(const CoefficientTable<Scalar, NX, NY>& t, const FrameOptics<Scalar>& o,
                                  const Scalar* x, const Scalar* y, std::size_t count,
                                  CorrectedStar<Scalar, typename TableRepr<Scalar>::Vec>* out) {
   if (x == nullptr || y == nullptr || out == nullptr) return 0u;

@@ -116,7 +116,7 @@ inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, c
 
 namespace detail {
 
-/// The frame batch with optics o (the table itself, or a ThermalFrame) and
+/// The frame batch with optics o (the table itself, or a FrameOptics) and
 /// the status bits every star gets.
 template <typename Scalar, std::size_t NX, std::size_t NY, std::size_t Capacity, typename Optics>
 inline std::size_t correct_frame_with(const CoefficientTable<Scalar, NX, NY>& t, const Optics& o, common::StarStatus extra,
@@ -155,20 +155,20 @@ inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, cons
   return n;
 }
 
-/// The same with the optics of a frame (thermal_frame.hpp): each star as
+/// The same with the optics of a frame (frame_optics.hpp): each star as
 /// correct_star(t, o, x, y) gives it. A frame made from another table gives
 /// every star the zero vector and kStarNoTable.
 template <typename Scalar, std::size_t NX, std::size_t NY, std::size_t Capacity>
-inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, const ThermalFrame<Scalar>& o,
+inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, const FrameOptics<Scalar>& o,
                                  const Scalar* x, const Scalar* y, std::size_t count, StarFrame<Scalar, Capacity>& out) {
   out.count = 0u;
   if (x == nullptr || y == nullptr) return 0u;
   const std::size_t n = count < Capacity ? count : Capacity;
-  if (frame_matches(t, o)) {
+  if (optics_match(t, o)) {
     detail::correct_frame_with(t, o, o.status, x, y, n, out);
   } else {
     using Vec = typename TableRepr<Scalar>::Vec;
-    for (std::size_t k = 0; k < n; ++k) detail::store_star(out, k, detail::frame_mismatch_star<Scalar, Vec>(x[k], y[k]));
+    for (std::size_t k = 0; k < n; ++k) detail::store_star(out, k, detail::optics_mismatch_star<Scalar, Vec>(x[k], y[k]));
   }
   out.count = n;
   return n;

@@ -14,4 +14,4 @@
 #include "starcal/flight/star_vector.hpp"
 #include "starcal/flight/table_decoder.hpp"
 #include "starcal/flight/table_store.hpp"
-#include "starcal/flight/thermal_frame.hpp"
+#include "starcal/flight/frame_optics.hpp"

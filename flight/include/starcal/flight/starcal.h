@@ -76,11 +76,11 @@ extern "C" {
 #error "STARCAL_C_CAPACITY must be 10, 16 or 32 (mesh nodes per axis)"
 #endif
 
-/* Bytes of one frame's optics (sizeof the C++ ThermalFrame<Scalar>): the
+/* Bytes of one frame's optics (sizeof the C++ FrameOptics<Scalar>): the
  * same on every supported target. */
-#define STARCAL_FRAME_BYTES_F64 192u
-#define STARCAL_FRAME_BYTES_F32 100u
-#define STARCAL_FRAME_BYTES_FIXED 104u
+#define STARCAL_OPTICS_BYTES_F64 192u
+#define STARCAL_OPTICS_BYTES_F32 100u
+#define STARCAL_OPTICS_BYTES_FIXED 104u
 
 /* Largest batch one correct_many call processes (the C++ kMaxBatchStars). */
 #define STARCAL_MAX_BATCH_STARS 4096u
@@ -107,20 +107,20 @@ typedef union starcal_store_fixed {
 } starcal_store_fixed;
 
 /* The optics of one frame at one temperature (the table's temperature
- * model evaluated once): caller-owned storage, filled by starcal_<S>_frame. */
-typedef union starcal_frame_f64 {
-  unsigned char bytes[STARCAL_FRAME_BYTES_F64];
+ * model evaluated once): caller-owned storage, filled by starcal_<S>_optics_at. */
+typedef union starcal_optics_f64 {
+  unsigned char bytes[STARCAL_OPTICS_BYTES_F64];
   double align_double;
   uint64_t align_u64;
-} starcal_frame_f64;
-typedef union starcal_frame_f32 {
-  unsigned char bytes[STARCAL_FRAME_BYTES_F32];
+} starcal_optics_f64;
+typedef union starcal_optics_f32 {
+  unsigned char bytes[STARCAL_OPTICS_BYTES_F32];
   uint32_t align_u32; /* its widest member is 4 bytes */
-} starcal_frame_f32;
-typedef union starcal_frame_fixed {
-  unsigned char bytes[STARCAL_FRAME_BYTES_FIXED];
+} starcal_optics_f32;
+typedef union starcal_optics_fixed {
+  unsigned char bytes[STARCAL_OPTICS_BYTES_FIXED];
   uint32_t align_u32; /* its widest member is 4 bytes */
-} starcal_frame_fixed;
+} starcal_optics_fixed;
 
 /* ---- status codes (values are part of the interface: telemetry) ---------- */
 
@@ -152,7 +152,7 @@ typedef enum starcal_star_flag {
   STARCAL_STAR_FLAGGED_CELL = 2,  /* the cell has a synthesised corner or is disabled */
   STARCAL_STAR_OFF_DETECTOR = 4,  /* centroid outside the detector: corrected at the nearest box point */
   STARCAL_STAR_NON_FINITE = 8,    /* NaN/inf input: the zero vector */
-  STARCAL_STAR_NO_TABLE = 16,     /* no active table (or a frame of another table): the zero vector */
+  STARCAL_STAR_NO_TABLE = 16,     /* no active table (or optics of another table): the zero vector */
   STARCAL_STAR_NUMERICAL_FAULT = 32, /* the arithmetic gave no finite unit vector: do not use */
   STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION = 64 /* the frame's temperature was clamped to the table's range */
 } starcal_star_flag;
@@ -183,22 +183,21 @@ typedef struct starcal_star_fixed {
 /* ---- per-frame temperature ------------------------------------------------
  * A table with a temperature model (a thermal block) corrects each frame at
  * that frame's temperature. Once per frame, the writer of the frame calls
- *     starcal_<S>_frame(store, t, &frame)
+ *     starcal_<S>_optics_at(store, t, &optics)
  * which evaluates the ACTIVE table's optics at t (°C; the fixed-point
- * runtime: °C in Q16) into the caller's `frame`; then every star of the
+ * runtime: °C in Q16) into the caller's `optics`; then every star of the
  * frame goes through starcal_<S>_correct_in_frame / _correct_many_in_frame.
  *   - t beyond the table's calibrated range by more than its margin (5 °C,
  *     docs/conventions.md): the optics at the nearest end of the widened
  *     range, and every star gets STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION;
- *   - t NaN or infinite: STARCAL_TABLE_NON_FINITE, `frame` unchanged (the
+ *   - t NaN or infinite: STARCAL_TABLE_NON_FINITE, `optics` unchanged (the
  *     previous temperature stays in force);
- *   - no active table (or a NULL store / frame): STARCAL_TABLE_NO_ACTIVE_TABLE;
+ *   - no active table (or a NULL store / optics): STARCAL_TABLE_NO_ACTIVE_TABLE;
  *   - a table without a temperature model: its own optics at any t, no bit.
- * A frame belongs to the table it was made from: after an activate, a star
- * corrected with an older frame gets the zero vector and
- * STARCAL_STAR_NO_TABLE (make the frame again). starcal_<S>_correct keeps
- * correcting with the table's own optics (those at its reference
- * temperature), exactly as before.
+ * Optics belong to the table they were made from: after an activate, a star
+ * corrected with older optics gets the zero vector and STARCAL_STAR_NO_TABLE
+ * (make them again). starcal_<S>_correct keeps correcting with the table's
+ * own optics (those at its reference temperature).
  */
 
 /* ---- functions, per scalar ------------------------------------------------
@@ -221,10 +220,10 @@ starcal_table_status starcal_f64_verify(const starcal_store_f64* store);
 uint8_t starcal_f64_correct(const starcal_store_f64* store, double x_px, double y_px, starcal_star_f64* out);
 size_t starcal_f64_correct_many(const starcal_store_f64* store, const double* x_px, const double* y_px,
                                 size_t count, starcal_star_f64* out);
-starcal_table_status starcal_f64_frame(const starcal_store_f64* store, double t_c, starcal_frame_f64* frame);
-uint8_t starcal_f64_correct_in_frame(const starcal_store_f64* store, const starcal_frame_f64* frame, double x_px, double y_px,
+starcal_table_status starcal_f64_optics_at(const starcal_store_f64* store, double t_c, starcal_optics_f64* optics);
+uint8_t starcal_f64_correct_in_frame(const starcal_store_f64* store, const starcal_optics_f64* optics, double x_px, double y_px,
                                   starcal_star_f64* out);
-size_t starcal_f64_correct_many_in_frame(const starcal_store_f64* store, const starcal_frame_f64* frame,
+size_t starcal_f64_correct_many_in_frame(const starcal_store_f64* store, const starcal_optics_f64* optics,
                                        const double* x_px, const double* y_px, size_t count, starcal_star_f64* out);
 
 starcal_table_status starcal_f32_init(starcal_store_f32* store, size_t store_bytes);
@@ -234,10 +233,10 @@ starcal_table_status starcal_f32_verify(const starcal_store_f32* store);
 uint8_t starcal_f32_correct(const starcal_store_f32* store, float x_px, float y_px, starcal_star_f32* out);
 size_t starcal_f32_correct_many(const starcal_store_f32* store, const float* x_px, const float* y_px,
                                 size_t count, starcal_star_f32* out);
-starcal_table_status starcal_f32_frame(const starcal_store_f32* store, float t_c, starcal_frame_f32* frame);
-uint8_t starcal_f32_correct_in_frame(const starcal_store_f32* store, const starcal_frame_f32* frame, float x_px, float y_px,
+starcal_table_status starcal_f32_optics_at(const starcal_store_f32* store, float t_c, starcal_optics_f32* optics);
+uint8_t starcal_f32_correct_in_frame(const starcal_store_f32* store, const starcal_optics_f32* optics, float x_px, float y_px,
                                   starcal_star_f32* out);
-size_t starcal_f32_correct_many_in_frame(const starcal_store_f32* store, const starcal_frame_f32* frame,
+size_t starcal_f32_correct_many_in_frame(const starcal_store_f32* store, const starcal_optics_f32* optics,
                                        const float* x_px, const float* y_px, size_t count, starcal_star_f32* out);
 
 starcal_table_status starcal_fixed_init(starcal_store_fixed* store, size_t store_bytes);
@@ -248,10 +247,10 @@ uint8_t starcal_fixed_correct(const starcal_store_fixed* store, int32_t x_q16, i
                               starcal_star_fixed* out);
 size_t starcal_fixed_correct_many(const starcal_store_fixed* store, const int32_t* x_q16, const int32_t* y_q16,
                                   size_t count, starcal_star_fixed* out);
-starcal_table_status starcal_fixed_frame(const starcal_store_fixed* store, int32_t t_q16, starcal_frame_fixed* frame);
-uint8_t starcal_fixed_correct_in_frame(const starcal_store_fixed* store, const starcal_frame_fixed* frame, int32_t x_q16, int32_t y_q16,
+starcal_table_status starcal_fixed_optics_at(const starcal_store_fixed* store, int32_t t_q16, starcal_optics_fixed* optics);
+uint8_t starcal_fixed_correct_in_frame(const starcal_store_fixed* store, const starcal_optics_fixed* optics, int32_t x_q16, int32_t y_q16,
                                   starcal_star_fixed* out);
-size_t starcal_fixed_correct_many_in_frame(const starcal_store_fixed* store, const starcal_frame_fixed* frame,
+size_t starcal_fixed_correct_many_in_frame(const starcal_store_fixed* store, const starcal_optics_fixed* optics,
                                        const int32_t* x_q16, const int32_t* y_q16, size_t count, starcal_star_fixed* out);
 
 #ifdef __cplusplus

@@ -1,7 +1,7 @@
 // The temperature model in the runtime's own representation: one member of
 // CoefficientTable (`thermal`), decoded from a table's thermal block
 // (common/table_thermal_block.hpp) by thermal_decoder.hpp, and evaluated
-// once per frame by thermal_frame.hpp. order == 0: the table has none.
+// once per frame by frame_optics.hpp. order == 0: the table has none.
 //
 // Every parameter p (f, x0, y0, rx[9], ry[9]; thermal_model.hpp) follows
 //   p(T) = p(T_ref) + d·(d1 + d·d2),  d = T_used - T_ref,

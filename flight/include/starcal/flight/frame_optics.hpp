@@ -2,21 +2,21 @@
 // frame's temperature, so that each star pays nothing for it beyond reading
 // f, x0, y0 and the polynomial from the frame instead of the table.
 //
-//   ThermalFrame<double> frame;
-//   frame_optics(table, t_c, frame);           // once per frame
-//   correct_star(table, frame, x, y);          // per star (corrector.hpp)
+//   FrameOptics<double> optics;
+//   optics_at(table, t_c, optics);             // once per frame
+//   correct_star(table, optics, x, y);         // per star (corrector.hpp)
 //
-// frame_optics returns
-//   kOk          frame holds the optics at t_c (at the nearest end of the
+// optics_at returns
+//   kOk          optics holds the optics at t_c (at the nearest end of the
 //                usable range [lo_c - margin, hi_c + margin] when t_c lies
-//                beyond it: then frame.status is
+//                beyond it: then optics.status is
 //                kStarTemperatureOutsideCalibration and every star corrected
-//                with the frame carries that bit);
-//   kNonFinite   t_c NaN or infinite: frame unchanged (the previous
+//                with them carries that bit);
+//   kNonFinite   t_c NaN or infinite: optics unchanged (the previous
 //                temperature stays in force).
 // A table without a thermal block gives its own optics at every temperature
-// and no bit. The frame records which table it was made from (the packed
-// table's CRC); a star corrected against another table, or with a frame
+// and no bit. The optics record which table they were made from (the packed
+// table's CRC); a star corrected against another table, or with optics
 // never made, gets the zero vector and kStarNoTable.
 //
 // Temperatures: °C in the runtime scalar (double, float); the fixed-point
@@ -41,20 +41,20 @@ namespace starcal::flight {
 /// The optics of one frame, member for member as in CoefficientTable (the
 /// corrector reads either through the same names).
 template <typename Scalar>
-struct ThermalFrame {
+struct FrameOptics {
   using Repr = TableRepr<Scalar>;
   typename Repr::Px f{}, x0{}, y0{};
   typename Repr::Mul inv_f{};
   typename Repr::Px f_sq{};  ///< float/double only
   typename Repr::Coef rx[9]{}, ry[9]{};
   common::StarStatus status = common::kStarOk;  ///< OR'ed into every star
-  std::uint8_t ready = 0;                       ///< 1 once made by frame_optics
+  std::uint8_t ready = 0;                       ///< 1 once made by optics_at
   std::uint32_t table_crc = 0;                  ///< the table it was made from
 };
 
-/// Whether frame was made from table t (one compare per star, or per batch).
+/// Whether optics o were made from table t (one compare per star, or per batch).
 template <typename Scalar, std::size_t NX, std::size_t NY>
-inline bool frame_matches(const CoefficientTable<Scalar, NX, NY>& t, const ThermalFrame<Scalar>& o) {
+inline bool optics_match(const CoefficientTable<Scalar, NX, NY>& t, const FrameOptics<Scalar>& o) {
   return o.ready != 0u && o.table_crc == t.info.stored_crc;
 }
 
@@ -62,7 +62,7 @@ namespace detail {
 
 /// Copies the table's own optics (the thermal model's base values).
 template <typename Scalar, std::size_t NX, std::size_t NY>
-inline void frame_base(const CoefficientTable<Scalar, NX, NY>& t, ThermalFrame<Scalar>& o) {
+inline void optics_base(const CoefficientTable<Scalar, NX, NY>& t, FrameOptics<Scalar>& o) {
   o.f = t.f;
   o.x0 = t.x0;
   o.y0 = t.y0;
@@ -74,9 +74,9 @@ inline void frame_base(const CoefficientTable<Scalar, NX, NY>& t, ThermalFrame<S
   }
 }
 
-/// The frame's parameter array slots, in thermal_model.hpp's order.
+/// The optics' parameter array slots, in thermal_model.hpp's order.
 template <typename P, typename C>
-inline void frame_slots(P& f, P& x0, P& y0, C* rx, C* ry, P* (&px)[3], C* (&coef)[18]) {
+inline void optics_slots(P& f, P& x0, P& y0, C* rx, C* ry, P* (&px)[3], C* (&coef)[18]) {
   px[0] = &f;
   px[1] = &x0;
   px[2] = &y0;
@@ -90,10 +90,10 @@ inline void frame_slots(P& f, P& x0, P& y0, C* rx, C* ry, P* (&px)[3], C* (&coef
 
 /// Floating runtimes: the optics at t_c (°C), evaluated in T.
 template <typename T, std::size_t NX, std::size_t NY, typename = std::enable_if_t<std::is_floating_point<T>::value>>
-inline common::TableStatus frame_optics(const CoefficientTable<T, NX, NY>& t, T t_c, ThermalFrame<T>& o) {
+inline common::TableStatus optics_at(const CoefficientTable<T, NX, NY>& t, T t_c, FrameOptics<T>& o) {
   if (!std::isfinite(t_c)) return common::TableStatus::kNonFinite;
-  ThermalFrame<T> n;
-  detail::frame_base(t, n);
+  FrameOptics<T> n;
+  detail::optics_base(t, n);
   const auto& m = t.thermal;
   if (m.order != 0) {
     const bool outside = t_c < m.lo || t_c > m.hi;
@@ -101,7 +101,7 @@ inline common::TableStatus frame_optics(const CoefficientTable<T, NX, NY>& t, T 
     const T d = used - m.reference;
     T* px[3];
     T* coef[18];
-    detail::frame_slots(n.f, n.x0, n.y0, n.rx, n.ry, px, coef);
+    detail::optics_slots(n.f, n.x0, n.y0, n.rx, n.ry, px, coef);
     for (std::size_t k = 0; k < kThermalParams; ++k) {
       T c = d * (m.d1[k] + d * m.d2[k]);
       c = c < m.dp_lo[k] ? m.dp_lo[k] : (c > m.dp_hi[k] ? m.dp_hi[k] : c);  // the decoder's bounds
@@ -121,10 +121,10 @@ inline common::TableStatus frame_optics(const CoefficientTable<T, NX, NY>& t, T 
 /// Fixed point: the optics at t_q16 (°C in Q16), in integers only
 /// (thermal_table.hpp's range analysis).
 template <std::size_t NX, std::size_t NY>
-inline common::TableStatus frame_optics(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx t_q16,
-                                        ThermalFrame<FixedPx>& o) {
-  ThermalFrame<FixedPx> n;
-  detail::frame_base(t, n);
+inline common::TableStatus optics_at(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx t_q16,
+                                     FrameOptics<FixedPx>& o) {
+  FrameOptics<FixedPx> n;
+  detail::optics_base(t, n);
   const FixedThermalTable& m = t.thermal;
   if (m.order != 0) {
     const std::int32_t tc = t_q16.raw();
@@ -132,7 +132,7 @@ inline common::TableStatus frame_optics(const CoefficientTable<FixedPx, NX, NY>&
     const std::int64_t d = static_cast<std::int64_t>(tc < m.lo ? m.lo : (tc > m.hi ? m.hi : tc)) - m.reference;
     std::int32_t* px[3];
     std::int32_t* coef[18];
-    detail::frame_slots(n.f, n.x0, n.y0, n.rx, n.ry, px, coef);
+    detail::optics_slots(n.f, n.x0, n.y0, n.rx, n.ry, px, coef);
     for (std::size_t k = 0; k < kThermalParams; ++k) {
       const std::int64_t c = fx::round_shift(thermal_delta_q24(d, m.d1[k], m.d2[k]), 24 - thermal_param_q(k));
       std::int32_t& p = k < 3u ? *px[k] : *coef[k - 3u];
