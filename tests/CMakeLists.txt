@@ -167,3 +167,13 @@ if(STARCAL_BUILD_GROUND AND NOT CMAKE_CROSSCOMPILING)
     message(STATUS "OpenCV not found: the OpenCV camera-file test is skipped")
   endif()
 endif()
+
+# The library version macros (starcal_version.h) are the project version;
+# the negative control runs the same check against another version.
+add_test(NAME version.matches_project
+  COMMAND ${CMAKE_COMMAND} -DHEADER=${PROJECT_SOURCE_DIR}/flight/include/starcal/flight/starcal_version.h
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/check-version.cmake)
+add_test(NAME version.matches_project_negative_control
+  COMMAND ${CMAKE_COMMAND} -DHEADER=${PROJECT_SOURCE_DIR}/flight/include/starcal/flight/starcal_version.h
+          -DVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}.99 -P ${PROJECT_SOURCE_DIR}/cmake/check-version.cmake)
+set_tests_properties(version.matches_project_negative_control PROPERTIES WILL_FAIL TRUE)

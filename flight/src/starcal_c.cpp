@@ -49,34 +49,50 @@ static_assert(STARCAL_MAX_BATCH_STARS == fl::kMaxBatchStars, "batch limit");
 static_assert(STARCAL_Q16_ONE == (1 << fl::FixedPx::kFracBits) && STARCAL_Q30_ONE == (1 << fl::FixedUnit::kFracBits),
               "fixed-point formats");
 
-// The C enumerators are the C++ values, bit for bit.
+// The C enumerators are the C++ values, bit for bit: one assertion per value,
+// and one on each count, so that a status added on the C++ side without its
+// C name fails to compile here.
 constexpr bool same(starcal_table_status c, sc::TableStatus s) {
   return static_cast<int>(c) == static_cast<int>(s);
 }
-static_assert(same(STARCAL_TABLE_OK, sc::TableStatus::kOk) && same(STARCAL_TABLE_TOO_SHORT, sc::TableStatus::kTooShort) &&
-                  same(STARCAL_TABLE_BAD_MAGIC, sc::TableStatus::kBadMagic) &&
-                  same(STARCAL_TABLE_BAD_VERSION, sc::TableStatus::kBadVersion) &&
-                  same(STARCAL_TABLE_BAD_SCALAR_KIND, sc::TableStatus::kBadScalarKind) &&
-                  same(STARCAL_TABLE_SIZE_MISMATCH, sc::TableStatus::kSizeMismatch) &&
-                  same(STARCAL_TABLE_BAD_CRC, sc::TableStatus::kBadCrc) &&
-                  same(STARCAL_TABLE_DIMENSION_OUT_OF_RANGE, sc::TableStatus::kDimensionOutOfRange) &&
-                  same(STARCAL_TABLE_EXCEEDS_CAPACITY, sc::TableStatus::kExceedsCapacity) &&
-                  same(STARCAL_TABLE_NON_FINITE, sc::TableStatus::kNonFinite) &&
-                  same(STARCAL_TABLE_OUT_OF_RANGE, sc::TableStatus::kOutOfRange) &&
-                  same(STARCAL_TABLE_BAD_MESH, sc::TableStatus::kBadMesh) &&
-                  same(STARCAL_TABLE_LOOKUP_UNBOUNDED, sc::TableStatus::kLookupUnbounded) &&
-                  same(STARCAL_TABLE_RESERVED_NONZERO, sc::TableStatus::kReservedNonZero) &&
-                  same(STARCAL_TABLE_NO_ACTIVE_TABLE, sc::TableStatus::kNoActiveTable) &&
-                  same(STARCAL_TABLE_SLOT_BUSY, sc::TableStatus::kSlotBusy) &&
-                  same(STARCAL_TABLE_NOTHING_TO_ACTIVATE, sc::TableStatus::kNothingToActivate),
-              "starcal_table_status matches starcal::common::TableStatus");
-constexpr int kLastTableStatus = STARCAL_TABLE_NOTHING_TO_ACTIVATE;
-static_assert(STARCAL_STAR_OK == sc::kStarOk && STARCAL_STAR_EXTRAPOLATED == sc::kStarExtrapolated &&
-                  STARCAL_STAR_FLAGGED_CELL == sc::kStarFlaggedCell && STARCAL_STAR_OFF_DETECTOR == sc::kStarOffDetector &&
-                  STARCAL_STAR_NON_FINITE == sc::kStarNonFinite && STARCAL_STAR_NO_TABLE == sc::kStarNoTable &&
-                  STARCAL_STAR_NUMERICAL_FAULT == sc::kStarNumericalFault &&
-                  STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION == sc::kStarTemperatureOutsideCalibration,
-              "starcal_star_flag matches the StarStatus bits");
+static_assert(same(STARCAL_TABLE_OK, sc::TableStatus::kOk), "ok");
+static_assert(same(STARCAL_TABLE_TOO_SHORT, sc::TableStatus::kTooShort), "too_short");
+static_assert(same(STARCAL_TABLE_BAD_MAGIC, sc::TableStatus::kBadMagic), "bad_magic");
+static_assert(same(STARCAL_TABLE_BAD_VERSION, sc::TableStatus::kBadVersion), "bad_version");
+static_assert(same(STARCAL_TABLE_BAD_SCALAR_KIND, sc::TableStatus::kBadScalarKind), "bad_scalar_kind");
+static_assert(same(STARCAL_TABLE_SIZE_MISMATCH, sc::TableStatus::kSizeMismatch), "size_mismatch");
+static_assert(same(STARCAL_TABLE_BAD_CRC, sc::TableStatus::kBadCrc), "bad_crc");
+static_assert(same(STARCAL_TABLE_DIMENSION_OUT_OF_RANGE, sc::TableStatus::kDimensionOutOfRange), "dimension_out_of_range");
+static_assert(same(STARCAL_TABLE_EXCEEDS_CAPACITY, sc::TableStatus::kExceedsCapacity), "exceeds_capacity");
+static_assert(same(STARCAL_TABLE_NON_FINITE, sc::TableStatus::kNonFinite), "non_finite");
+static_assert(same(STARCAL_TABLE_OUT_OF_RANGE, sc::TableStatus::kOutOfRange), "out_of_range");
+static_assert(same(STARCAL_TABLE_BAD_MESH, sc::TableStatus::kBadMesh), "bad_mesh");
+static_assert(same(STARCAL_TABLE_LOOKUP_UNBOUNDED, sc::TableStatus::kLookupUnbounded), "lookup_unbounded");
+static_assert(same(STARCAL_TABLE_RESERVED_NONZERO, sc::TableStatus::kReservedNonZero), "reserved_nonzero");
+static_assert(same(STARCAL_TABLE_NO_ACTIVE_TABLE, sc::TableStatus::kNoActiveTable), "no_active_table");
+static_assert(same(STARCAL_TABLE_SLOT_BUSY, sc::TableStatus::kSlotBusy), "slot_busy");
+static_assert(same(STARCAL_TABLE_NOTHING_TO_ACTIVATE, sc::TableStatus::kNothingToActivate), "nothing_to_activate");
+static_assert(same(STARCAL_TABLE_BAD_BLOCK, sc::TableStatus::kBadBlock), "bad_block");
+static_assert(same(STARCAL_TABLE_UNKNOWN_BLOCK, sc::TableStatus::kUnknownBlock), "unknown_block");
+static_assert(same(STARCAL_TABLE_BAD_ALIGNMENT, sc::TableStatus::kBadAlignment), "bad_alignment");
+static_assert(STARCAL_TABLE_STATUS_COUNT == sc::kTableStatusCount,
+              "a TableStatus without a starcal_table_status: add it to starcal.h and assert it above");
+static_assert(STARCAL_STAR_OK == sc::kStarOk, "star ok");
+static_assert(STARCAL_STAR_EXTRAPOLATED == sc::kStarExtrapolated, "extrapolated");
+static_assert(STARCAL_STAR_FLAGGED_CELL == sc::kStarFlaggedCell, "flagged_cell");
+static_assert(STARCAL_STAR_OFF_DETECTOR == sc::kStarOffDetector, "off_detector");
+static_assert(STARCAL_STAR_NON_FINITE == sc::kStarNonFinite, "non_finite");
+static_assert(STARCAL_STAR_NO_TABLE == sc::kStarNoTable, "no_table");
+static_assert(STARCAL_STAR_NUMERICAL_FAULT == sc::kStarNumericalFault, "numerical_fault");
+static_assert(STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION == sc::kStarTemperatureOutsideCalibration,
+              "temperature_outside_calibration");
+static_assert(STARCAL_STAR_REFERENCE_TEMPERATURE == sc::kStarReferenceTemperature, "reference_temperature");
+static_assert(STARCAL_STAR_FLAG_COUNT == sc::kStarStatusBitCount,
+              "a StarStatus bit without a starcal_star_flag: add it to starcal.h and assert it above");
+
+// The table info is the C++ TableIdentity, field for field.
+static_assert(sizeof(starcal_table_info) == sizeof(fl::TableIdentity), "starcal_table_info == TableIdentity");
+static_assert(offsetof(starcal_table_info, reserved) == offsetof(fl::TableIdentity, reserved), "same layout");
 
 /// Per runtime scalar: the C storage and result types, and the conversions
 /// between the C values and the runtime's.
@@ -139,9 +155,16 @@ const Store<S>* store_in(const typename CKind<S>::CStore* s) {
 
 starcal_table_status to_c(sc::TableStatus s) { return static_cast<starcal_table_status>(s); }
 
+/// Whether p is aligned as a T (checked before anything is read through p).
+template <typename T>
+bool aligned_for(const void* p) {
+  return reinterpret_cast<std::uintptr_t>(p) % alignof(T) == 0u;
+}
+
 template <typename S>
 starcal_table_status init(typename CKind<S>::CStore* s, std::size_t bytes) {
   if (s == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
+  if (!aligned_for<typename CKind<S>::CStore>(s)) return STARCAL_TABLE_BAD_ALIGNMENT;
   if (bytes != sizeof(Store<S>)) return STARCAL_TABLE_SIZE_MISMATCH;
   // Placement new into the caller's storage (no allocation; c_api.symbols checks the library has no heap symbols).
   ::new (static_cast<void*>(s->bytes)) Store<S>();
@@ -158,6 +181,39 @@ template <typename S>
 starcal_table_status activate(typename CKind<S>::CStore* s) {
   Store<S>* st = store_in<S>(s);
   return st == nullptr ? STARCAL_TABLE_NO_ACTIVE_TABLE : to_c(st->activate());
+}
+
+template <typename S>
+starcal_table_status load_and_activate(typename CKind<S>::CStore* s, const std::uint8_t* bytes, std::size_t len) {
+  Store<S>* st = store_in<S>(s);
+  return st == nullptr ? STARCAL_TABLE_NO_ACTIVE_TABLE : to_c(st->load_and_activate(bytes, len));
+}
+
+template <typename S>
+starcal_table_status table_info(const typename CKind<S>::CStore* s, starcal_table_info* out) {
+  const Store<S>* st = store_in<S>(s);
+  if (st == nullptr || out == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
+  fl::TableIdentity id;
+  const sc::TableStatus r = st->identity(id);
+  if (r != sc::TableStatus::kOk) return to_c(r);
+  starcal_table_info c{};
+  c.crc32 = id.crc32;
+  c.activations = id.activations;
+  c.total_bytes = id.total_bytes;
+  c.thermal_lo_q16 = id.thermal_lo_q16;
+  c.thermal_hi_q16 = id.thermal_hi_q16;
+  c.thermal_reference_q16 = id.thermal_reference_q16;
+  c.format_version = id.format_version;
+  c.nx = id.nx;
+  c.ny = id.ny;
+  c.detector_width = id.detector_width;
+  c.detector_height = id.detector_height;
+  c.scurve_bins = id.scurve_bins;
+  c.scalar_kind = id.scalar_kind;
+  c.slot = id.slot;
+  c.thermal_order = id.thermal_order;
+  *out = c;
+  return STARCAL_TABLE_OK;
 }
 
 template <typename S>
@@ -193,10 +249,10 @@ std::uint8_t correct(const typename CKind<S>::CStore* s, typename CKind<S>::In x
 template <typename S>
 std::size_t correct_many(const typename CKind<S>::CStore* s, const typename CKind<S>::In* x,
                          const typename CKind<S>::In* y, std::size_t count, typename CKind<S>::CStar* out) {
-  if (x == nullptr || y == nullptr || out == nullptr) return 0u;
-  const std::size_t n = count < fl::kMaxBatchStars ? count : fl::kMaxBatchStars;
   const Store<S>* st = store_in<S>(s);
-  const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();  // one pin for the batch
+  if (st == nullptr || x == nullptr || y == nullptr || out == nullptr) return 0u;  // starcal.h: writes nothing
+  const std::size_t n = count < fl::kMaxBatchStars ? count : fl::kMaxBatchStars;
+  const auto reader = st->acquire();  // one pin for the batch
   for (std::size_t k = 0; k < n; ++k) out[k] = correct_one<S>(reader.table(), x[k], y[k]);
   return n;
 }
@@ -213,6 +269,7 @@ template <typename S>
 starcal_table_status optics_at(const typename CKind<S>::CStore* s, typename CKind<S>::In t, typename CKind<S>::COptics* f) {
   const Store<S>* st = store_in<S>(s);
   if (st == nullptr || f == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
+  if (!aligned_for<typename CKind<S>::COptics>(f)) return STARCAL_TABLE_BAD_ALIGNMENT;
   const auto reader = st->acquire();
   if (reader.table() == nullptr) return STARCAL_TABLE_NO_ACTIVE_TABLE;
   Optics<S> made;
@@ -255,10 +312,10 @@ template <typename S>
 std::size_t correct_many_in_frame(const typename CKind<S>::CStore* s, const typename CKind<S>::COptics* f,
                                   const typename CKind<S>::In* x, const typename CKind<S>::In* y, std::size_t count,
                                   typename CKind<S>::CStar* out) {
-  if (x == nullptr || y == nullptr || out == nullptr) return 0u;
-  const std::size_t n = count < fl::kMaxBatchStars ? count : fl::kMaxBatchStars;
   const Store<S>* st = store_in<S>(s);
-  const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();  // one pin for the batch
+  if (st == nullptr || x == nullptr || y == nullptr || out == nullptr) return 0u;  // starcal.h: writes nothing
+  const std::size_t n = count < fl::kMaxBatchStars ? count : fl::kMaxBatchStars;
+  const auto reader = st->acquire();  // one pin for the batch
   const Optics<S>* o = optics_in<S>(f);
   for (std::size_t k = 0; k < n; ++k) out[k] = correct_one_in<S>(reader.table(), o, x[k], y[k]);
   return n;
@@ -270,8 +327,17 @@ extern "C" {
 
 const char* starcal_table_status_name(starcal_table_status status) {
   const int v = static_cast<int>(status);
-  if (v < 0 || v > kLastTableStatus) return "unknown";
+  if (v < 0 || v >= STARCAL_TABLE_STATUS_COUNT) return "unknown";
   return sc::table_status_name(static_cast<sc::TableStatus>(v));
+}
+
+const char* starcal_star_flag_name(starcal_star_flag flag) {
+  const int v = static_cast<int>(flag);
+  if (v == STARCAL_STAR_OK) return "ok";
+  for (const sc::StarStatusBit& b : sc::kStarStatusBits) {
+    if (v == static_cast<int>(b.bit)) return b.name;
+  }
+  return "unknown";
 }
 
 // The three scalar families, spelled out (a macro would hide them from
@@ -280,6 +346,12 @@ starcal_table_status starcal_f64_init(starcal_store_f64* s, size_t n) { return i
 starcal_table_status starcal_f64_load(starcal_store_f64* s, const uint8_t* b, size_t n) { return load<double>(s, b, n); }
 starcal_table_status starcal_f64_activate(starcal_store_f64* s) { return activate<double>(s); }
 starcal_table_status starcal_f64_verify(const starcal_store_f64* s) { return verify<double>(s); }
+starcal_table_status starcal_f64_load_and_activate(starcal_store_f64* s, const uint8_t* b, size_t n) {
+  return load_and_activate<double>(s, b, n);
+}
+starcal_table_status starcal_f64_table_info(const starcal_store_f64* s, starcal_table_info* info) {
+  return table_info<double>(s, info);
+}
 uint8_t starcal_f64_correct(const starcal_store_f64* s, double x, double y, starcal_star_f64* out) {
   return correct<double>(s, x, y, out);
 }
@@ -303,6 +375,12 @@ starcal_table_status starcal_f32_init(starcal_store_f32* s, size_t n) { return i
 starcal_table_status starcal_f32_load(starcal_store_f32* s, const uint8_t* b, size_t n) { return load<float>(s, b, n); }
 starcal_table_status starcal_f32_activate(starcal_store_f32* s) { return activate<float>(s); }
 starcal_table_status starcal_f32_verify(const starcal_store_f32* s) { return verify<float>(s); }
+starcal_table_status starcal_f32_load_and_activate(starcal_store_f32* s, const uint8_t* b, size_t n) {
+  return load_and_activate<float>(s, b, n);
+}
+starcal_table_status starcal_f32_table_info(const starcal_store_f32* s, starcal_table_info* info) {
+  return table_info<float>(s, info);
+}
 uint8_t starcal_f32_correct(const starcal_store_f32* s, float x, float y, starcal_star_f32* out) {
   return correct<float>(s, x, y, out);
 }
@@ -328,6 +406,12 @@ starcal_table_status starcal_fixed_load(starcal_store_fixed* s, const uint8_t* b
 }
 starcal_table_status starcal_fixed_activate(starcal_store_fixed* s) { return activate<fl::FixedPx>(s); }
 starcal_table_status starcal_fixed_verify(const starcal_store_fixed* s) { return verify<fl::FixedPx>(s); }
+starcal_table_status starcal_fixed_load_and_activate(starcal_store_fixed* s, const uint8_t* b, size_t n) {
+  return load_and_activate<fl::FixedPx>(s, b, n);
+}
+starcal_table_status starcal_fixed_table_info(const starcal_store_fixed* s, starcal_table_info* info) {
+  return table_info<fl::FixedPx>(s, info);
+}
 uint8_t starcal_fixed_correct(const starcal_store_fixed* s, int32_t x, int32_t y, starcal_star_fixed* out) {
   return correct<fl::FixedPx>(s, x, y, out);
 }

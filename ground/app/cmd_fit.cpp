@@ -9,7 +9,9 @@
 #include "command.hpp"
 #include "scalar_option.hpp"
 #include "progress.hpp"
+#include "starcal/common/table_header.hpp"
 #include "starcal/ground/fit/fit_command.hpp"
+#include "starcal/ground/table/table_report.hpp"
 
 namespace {
 
@@ -102,5 +104,11 @@ void starcal::app::add_fit_command(CLI::App& app) {
     const std::size_t extra = a->export_opencv.empty() ? 2 : 3;
     std::cout << "wrote " << a->table << ", " << a->report << (extra == 3 ? ", " + a->export_opencv : std::string())
               << " and " << (r.written.size() - extra) << " plot files\n";
+    // The store the flight software needs for this table (inspect prints the same).
+    const auto bytes = starcal::ground::read_table_file(a->table);
+    starcal::common::TableHeader h;
+    if (starcal::common::parse_table_header(bytes.data(), bytes.size(), h) == starcal::common::TableStatus::kOk) {
+      std::cout << "store capacity: " << starcal::ground::store_capacity_text(h.nx, h.ny) << "\n";
+    }
   });
 }

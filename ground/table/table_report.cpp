@@ -243,6 +243,7 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
   o << "mesh                 " << nx << " x " << ny << " nodes";
   if (nx >= 2 && ny >= 2) o << ", " << (nx - 1) * (ny - 1) << " cells";
   o << "\n";
+  o << "store capacity       " << store_capacity_text(nx, ny) << "\n";
   o << "Q formats (fixed)    px " << int(b[hd::kQPx]) << ", coef " << int(b[hd::kQCoef]) << ", inv_scale "
     << int(b[hd::kQInvScale]) << ", inv_cell " << int(b[hd::kQInvCell]) << ", guess slope " << int(b[hd::kQGuessLin])
     << ", guess offset " << int(b[hd::kQGuessOff]) << "\n";
@@ -313,6 +314,16 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
     << common::table_status_name(check.as_f32) << " / " << common::table_status_name(check.as_fixed) << "\n";
   o << "verdict              " << common::table_status_name(check.status) << "\n";
   return o.str();
+}
+
+std::string store_capacity_text(unsigned nx, unsigned ny) {
+  const unsigned need = nx > ny ? nx : ny;
+  std::string s = "at least " + std::to_string(nx) + " x " + std::to_string(ny) + " nodes (C++ TableStore<Scalar, " +
+                  std::to_string(nx) + ", " + std::to_string(ny) + ">; C ";
+  for (unsigned c : {10u, 16u, 32u}) {
+    if (need <= c) return s + "STARCAL_C_CAPACITY=" + std::to_string(c) + " or more)";
+  }
+  return s + "interface: none, its largest STARCAL_C_CAPACITY is 32)";
 }
 
 }  // namespace starcal::ground

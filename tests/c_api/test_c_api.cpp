@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
 #include <new>
 #include <vector>
 
+#include "starcal/common/table_blocks.hpp"
+#include "starcal/common/table_header.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
 #include "starcal/flight/starcal.h"
@@ -23,6 +26,8 @@
 #include "golden/table_f32.h"
 #define starcal_golden_table_fixed_IMPLEMENTATION
 #include "golden/table_fixed.h"
+#define starcal_golden_table_scurve_f64_IMPLEMENTATION
+#include "golden/table_scurve_f64.h"
 
 namespace {
 
@@ -41,14 +46,77 @@ std::unique_ptr<T> make_store() {
 }
 
 TEST(CApi, StatusNamesAreTheRuntimes) {
-  for (int v = 0; v <= STARCAL_TABLE_NOTHING_TO_ACTIVATE; ++v) {
+  // Every C++ status has a C value and the same name; the next one has none.
+  ASSERT_EQ(STARCAL_TABLE_STATUS_COUNT, static_cast<int>(sc::kTableStatusCount));
+  for (int v = 0; v < STARCAL_TABLE_STATUS_COUNT; ++v) {
     EXPECT_STREQ(starcal_table_status_name(static_cast<starcal_table_status>(v)),
                  sc::table_status_name(static_cast<sc::TableStatus>(v)));
+    EXPECT_STRNE(starcal_table_status_name(static_cast<starcal_table_status>(v)), "unknown") << v;
   }
   EXPECT_STREQ(starcal_table_status_name(STARCAL_TABLE_BAD_CRC), "bad_crc");
-  EXPECT_STREQ(starcal_table_status_name(static_cast<starcal_table_status>(17)), "unknown");
+  EXPECT_STREQ(starcal_table_status_name(STARCAL_TABLE_BAD_BLOCK), "bad_block");
+  EXPECT_STREQ(starcal_table_status_name(STARCAL_TABLE_UNKNOWN_BLOCK), "unknown_block");
+  EXPECT_STREQ(starcal_table_status_name(STARCAL_TABLE_BAD_ALIGNMENT), "bad_alignment");
+  EXPECT_STREQ(starcal_table_status_name(static_cast<starcal_table_status>(STARCAL_TABLE_STATUS_COUNT)), "unknown");
   // (values outside the enumeration's range, e.g. 256 or -1, can only come from
   // C: c_api_golden.c checks them)
+}
+
+TEST(CApi, StarFlagNamesAreTheRuntimes) {
+  ASSERT_EQ(STARCAL_STAR_FLAG_COUNT, static_cast<int>(sc::kStarStatusBitCount));
+  EXPECT_STREQ(starcal_star_flag_name(STARCAL_STAR_OK), "ok");
+  for (const auto& b : sc::kStarStatusBits) {
+    EXPECT_STREQ(starcal_star_flag_name(static_cast<starcal_star_flag>(b.bit)), b.name);
+  }
+  EXPECT_STREQ(starcal_star_flag_name(STARCAL_STAR_REFERENCE_TEMPERATURE), "reference_temperature");
+  EXPECT_STREQ(starcal_star_flag_name(static_cast<starcal_star_flag>(3)), "unknown");  // two flags
+}
+
+// A version-2 table (the golden S-curve table) with its block region
+// replaced, re-sized and re-sealed with a valid CRC.
+std::vector<std::uint8_t> scurve_table() {
+  return std::vector<std::uint8_t>(starcal_golden_table_scurve_f64,
+                                   starcal_golden_table_scurve_f64 + starcal_golden_table_scurve_f64_LEN);
+}
+std::size_t body_end(const std::vector<std::uint8_t>& b) {
+  return sc::table_geometry(b[sc::hdr::kWidth], sc::get_u16(b.data() + sc::hdr::kNx), sc::get_u16(b.data() + sc::hdr::kNy))
+      .body_end;
+}
+std::vector<std::uint8_t> with_blocks(const std::vector<std::uint8_t>& region) {
+  std::vector<std::uint8_t> out = scurve_table();
+  out.resize(body_end(out));
+  out.insert(out.end(), region.begin(), region.end());
+  out.resize(out.size() + 4u);
+  sc::put_u32(out.data() + sc::hdr::kTotalSize, static_cast<std::uint32_t>(out.size()));
+  sc::put_u32(out.data() + out.size() - 4u, sc::crc32(out.data(), out.size() - 4u));
+  return out;
+}
+std::vector<std::uint8_t> scurve_region() {
+  std::vector<std::uint8_t> b = scurve_table();
+  const std::size_t from = body_end(b);
+  b.resize(b.size() - 4u);
+  b.erase(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(from));
+  return b;
+}
+
+TEST(CApi, BlockStatusesOfAVersion2TableHaveTheirCNames) {
+  auto s = make_store<starcal_store_f64>();
+  ASSERT_EQ(starcal_f64_init(s.get(), sizeof *s), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_f64_load(s.get(), starcal_golden_table_scurve_f64, starcal_golden_table_scurve_f64_size),
+            STARCAL_TABLE_OK);
+  std::vector<std::uint8_t> region = scurve_region();
+  std::vector<std::uint8_t> twice = region;
+  twice.insert(twice.end(), region.begin(), region.end());  // the S-curve block twice
+  starcal_table_status st = starcal_f64_load(s.get(), with_blocks(twice).data(), with_blocks(twice).size());
+  EXPECT_EQ(st, STARCAL_TABLE_BAD_BLOCK);
+  EXPECT_STREQ(starcal_table_status_name(st), "bad_block");
+  std::vector<std::uint8_t> must = region;
+  const std::uint8_t unknown[12] = {0x01, 0x70, static_cast<std::uint8_t>(sc::kBlockMustUnderstand & 0xFFu),
+                                    static_cast<std::uint8_t>(sc::kBlockMustUnderstand >> 8), 4, 0, 0, 0, 1, 2, 3, 4};
+  must.insert(must.end(), unknown, unknown + sizeof unknown);
+  st = starcal_f64_load(s.get(), with_blocks(must).data(), with_blocks(must).size());
+  EXPECT_EQ(st, STARCAL_TABLE_UNKNOWN_BLOCK);
+  EXPECT_STREQ(starcal_table_status_name(st), "unknown_block");
 }
 
 TEST(CApi, StoreSizesAreTheRuntimes) {
@@ -217,6 +285,115 @@ TEST(CApi, CorrectManyProcessesAtMostTheBatchLimit) {
   EXPECT_EQ(out[7].vz, 0.0f);
 }
 
+TEST(CApi, InitRefusesMisalignedStorage) {
+  // Storage from a byte pool: 8 more bytes than a store, the store placed 4
+  // bytes in (aligned for 4, not for the store's 8).
+  std::vector<std::uint64_t> pool(sizeof(starcal_store_f64) / 8u + 2u);
+  auto* bytes = reinterpret_cast<unsigned char*>(pool.data());
+  for (std::size_t off : {1u, 2u, 4u}) {
+    auto* s = reinterpret_cast<starcal_store_f64*>(bytes + off);
+    EXPECT_EQ(starcal_f64_init(s, sizeof(starcal_store_f64)), STARCAL_TABLE_BAD_ALIGNMENT) << off;
+  }
+  auto* aligned = reinterpret_cast<starcal_store_f64*>(bytes);
+  ASSERT_EQ(starcal_f64_init(aligned, sizeof *aligned), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_f64_load_and_activate(aligned, starcal_golden_table_f64, starcal_golden_table_f64_size),
+            STARCAL_TABLE_OK);
+  // Optics in misaligned storage are refused too, and not written.
+  std::vector<std::uint64_t> opool(sizeof(starcal_optics_f64) / 8u + 2u, 0u);
+  auto* o = reinterpret_cast<starcal_optics_f64*>(reinterpret_cast<unsigned char*>(opool.data()) + 4);
+  EXPECT_EQ(starcal_f64_optics_at(aligned, 20.0, o), STARCAL_TABLE_BAD_ALIGNMENT);
+  for (std::uint64_t w : opool) EXPECT_EQ(w, 0u);
+}
+
+TEST(CApi, CorrectManyWithANullStoreProcessesNothing) {
+  float x[3] = {100.0f, 200.0f, 300.0f}, y[3] = {50.0f, 60.0f, 70.0f};
+  starcal_star_f32 out[3];
+  std::memset(out, 0x5A, sizeof out);
+  EXPECT_EQ(starcal_f32_correct_many(nullptr, x, y, 3, out), 0u);
+  EXPECT_EQ(out[0].status, 0x5A);  // nothing written
+  // A store without an active table processes the batch: every star no_table.
+  auto s = make_store<starcal_store_f32>();
+  ASSERT_EQ(starcal_f32_init(s.get(), sizeof *s), STARCAL_TABLE_OK);
+  EXPECT_EQ(starcal_f32_correct_many(s.get(), x, y, 3, out), 3u);
+  for (const auto& o : out) {
+    EXPECT_EQ(o.status, STARCAL_STAR_NO_TABLE);
+    EXPECT_EQ(o.vz, 0.0f);
+  }
+}
+
+TEST(CApi, LoadAndActivateSwitchesOrLeavesTheActiveTable) {
+  auto s = make_store<starcal_store_fixed>();
+  ASSERT_EQ(starcal_fixed_init(s.get(), sizeof *s), STARCAL_TABLE_OK);
+  EXPECT_EQ(starcal_fixed_load_and_activate(nullptr, starcal_golden_table_fixed, starcal_golden_table_fixed_size),
+            STARCAL_TABLE_NO_ACTIVE_TABLE);
+  ASSERT_EQ(starcal_fixed_load_and_activate(s.get(), starcal_golden_table_fixed, starcal_golden_table_fixed_size),
+            STARCAL_TABLE_OK);
+  starcal_table_info info{};
+  ASSERT_EQ(starcal_fixed_table_info(s.get(), &info), STARCAL_TABLE_OK);
+  EXPECT_EQ(info.activations, 1u);
+  std::vector<std::uint8_t> bad(starcal_golden_table_fixed, starcal_golden_table_fixed + starcal_golden_table_fixed_size);
+  bad[64] ^= 1u;
+  EXPECT_EQ(starcal_fixed_load_and_activate(s.get(), bad.data(), bad.size()), STARCAL_TABLE_BAD_CRC);
+  ASSERT_EQ(starcal_fixed_table_info(s.get(), &info), STARCAL_TABLE_OK);
+  EXPECT_EQ(info.activations, 1u);  // the refused load activated nothing
+  EXPECT_EQ(info.slot, 0u);
+  starcal_star_fixed star{};
+  EXPECT_EQ(starcal_fixed_correct(s.get(), 300 * 65536, 400 * 65536, &star) & STARCAL_STAR_NO_TABLE, 0);
+  ASSERT_EQ(starcal_fixed_load_and_activate(s.get(), starcal_golden_table_fixed, starcal_golden_table_fixed_size),
+            STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_fixed_table_info(s.get(), &info), STARCAL_TABLE_OK);
+  EXPECT_EQ(info.activations, 2u);
+  EXPECT_EQ(info.slot, 1u);
+}
+
+TEST(CApi, TableInfoIdentifiesTheActiveTable) {
+  auto s = make_store<starcal_store_f32>();
+  ASSERT_EQ(starcal_f32_init(s.get(), sizeof *s), STARCAL_TABLE_OK);
+  starcal_table_info info;
+  std::memset(&info, 0x33, sizeof info);
+  const starcal_table_info untouched = info;
+  EXPECT_EQ(starcal_f32_table_info(s.get(), &info), STARCAL_TABLE_NO_ACTIVE_TABLE);
+  EXPECT_EQ(starcal_f32_table_info(nullptr, &info), STARCAL_TABLE_NO_ACTIVE_TABLE);
+  EXPECT_EQ(std::memcmp(&info, &untouched, sizeof info), 0);
+  ASSERT_EQ(starcal_f32_load_and_activate(s.get(), starcal_golden_table_f32, starcal_golden_table_f32_size),
+            STARCAL_TABLE_OK);
+  EXPECT_EQ(starcal_f32_table_info(s.get(), nullptr), STARCAL_TABLE_NO_ACTIVE_TABLE);
+  ASSERT_EQ(starcal_f32_table_info(s.get(), &info), STARCAL_TABLE_OK);
+  // Against the packed bytes themselves (the header parser of common/).
+  sc::TableHeader h;
+  ASSERT_EQ(sc::parse_table_header(starcal_golden_table_f32, starcal_golden_table_f32_size, h), sc::TableStatus::kOk);
+  EXPECT_EQ(info.crc32, h.stored_crc);
+  EXPECT_EQ(info.crc32, static_cast<std::uint32_t>(starcal_golden_table_f32_CRC32));
+  EXPECT_EQ(info.total_bytes, starcal_golden_table_f32_size);
+  EXPECT_EQ(info.format_version, h.version);
+  EXPECT_EQ(info.nx, h.nx);
+  EXPECT_EQ(info.ny, h.ny);
+  EXPECT_EQ(info.detector_width, h.detector_width);
+  EXPECT_EQ(info.scalar_kind, static_cast<std::uint8_t>(sc::ScalarKind::kF32));
+  EXPECT_EQ(info.scurve_bins, 0u);
+  EXPECT_EQ(info.thermal_order, 0u);
+  EXPECT_EQ(info.thermal_lo_q16, 0);
+  EXPECT_EQ(info.slot, 0u);
+  EXPECT_EQ(info.activations, 1u);
+  EXPECT_EQ(info.reserved[0] | info.reserved[1] | info.reserved[2], 0);
+  // A version-2 table with an S-curve block.
+  auto d = make_store<starcal_store_f64>();
+  ASSERT_EQ(starcal_f64_init(d.get(), sizeof *d), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_f64_load_and_activate(d.get(), starcal_golden_table_scurve_f64, starcal_golden_table_scurve_f64_size),
+            STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_f64_table_info(d.get(), &info), STARCAL_TABLE_OK);
+  EXPECT_EQ(info.format_version, 2u);
+  EXPECT_GT(info.scurve_bins, 0u);
+  EXPECT_EQ(info.scalar_kind, static_cast<std::uint8_t>(sc::ScalarKind::kF64));
+}
+
+TEST(CApi, VersionMacrosAreOneVersion) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%d.%d.%d", STARCAL_VERSION_MAJOR, STARCAL_VERSION_MINOR, STARCAL_VERSION_PATCH);
+  EXPECT_STREQ(s, STARCAL_VERSION_STRING);
+  EXPECT_EQ(STARCAL_VERSION_NUMBER, STARCAL_VERSION_MAJOR * 10000 + STARCAL_VERSION_MINOR * 100 + STARCAL_VERSION_PATCH);
+}
+
 }  // namespace
 
 // ---- per-frame temperature -------------------------------------------------
@@ -226,9 +403,9 @@ TEST(CApi, CorrectManyProcessesAtMostTheBatchLimit) {
 namespace {
 
 template <typename S, typename CStore, typename CFrame, typename CStar, typename Init, typename Load, typename Act,
-          typename MakeFrame, typename InFrame, typename Correct>
+          typename MakeFrame, typename InFrame, typename ManyInFrame, typename Correct>
 void check_optics(sc::ScalarKind kind, Init init, Load load, Act activate, MakeFrame make_frame, InFrame in_frame,
-                  Correct correct, S t_in, S t_out, S t_nan, bool has_nan) {
+                  ManyInFrame many_in_frame, Correct correct, S t_in, S t_out, S t_nan, bool has_nan) {
   namespace st = starcal::testing;
   const auto bytes = st::pack(st::default_thermal_model(), kind);
   ASSERT_FALSE(bytes.empty());
@@ -244,30 +421,57 @@ void check_optics(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
   ASSERT_EQ(fl::decode_table(bytes.data(), bytes.size(), t), sc::TableStatus::kOk);
   fl::FrameOptics<S> o;
   ASSERT_EQ(fl::optics_at(t, t_in, o), sc::TableStatus::kOk);
-  for (int k = 0; k < 64; ++k) {
+  using In = std::conditional_t<std::is_same<S, fl::FixedPx>::value, std::int32_t, S>;
+  constexpr int kN = 64;
+  In xin[kN], yin[kN];
+  CStar many[kN + 1];
+  many[kN].status = 0xEE;  // beyond the count: untouched
+  for (int k = 0; k < kN; ++k) {
     const double x = 7.1 + 15.9 * k, y = 1010.3 - 14.7 * k;
+    if constexpr (std::is_same<S, fl::FixedPx>::value) {
+      xin[k] = fl::fixed_from_double<16>(x).raw();
+      yin[k] = fl::fixed_from_double<16>(y).raw();
+    } else {
+      xin[k] = static_cast<S>(x);
+      yin[k] = static_cast<S>(y);
+    }
+  }
+  ASSERT_EQ(many_in_frame(store.get(), &frame, xin, yin, kN, many), static_cast<std::size_t>(kN));
+  EXPECT_EQ(many[kN].status, 0xEE);
+  EXPECT_EQ(many_in_frame(nullptr, &frame, xin, yin, kN, many), 0u);  // NULL store: nothing processed
+  for (int k = 0; k < kN; ++k) {
     S xs{}, ys{};
     if constexpr (std::is_same<S, fl::FixedPx>::value) {
-      xs = fl::fixed_from_double<16>(x);
-      ys = fl::fixed_from_double<16>(y);
+      xs = fl::FixedPx::from_raw(xin[k]);
+      ys = fl::FixedPx::from_raw(yin[k]);
     } else {
-      xs = static_cast<S>(x);
-      ys = static_cast<S>(y);
+      xs = xin[k];
+      ys = yin[k];
     }
     const auto want = fl::correct_star(t, o, xs, ys);
-    CStar got{};
+    const auto plain = fl::correct_star(t, xs, ys);  // the table's own optics: the reference temperature
+    CStar got{}, own{};
+    in_frame(store.get(), &frame, xin[k], yin[k], &got);
+    EXPECT_EQ(correct(store.get(), xin[k], yin[k], &own), plain.status);
+    EXPECT_NE(own.status & STARCAL_STAR_REFERENCE_TEMPERATURE, 0) << k;
+    EXPECT_EQ(got.status & STARCAL_STAR_REFERENCE_TEMPERATURE, 0) << k;
     if constexpr (std::is_same<S, fl::FixedPx>::value) {
-      in_frame(store.get(), &frame, xs.raw(), ys.raw(), &got);
       EXPECT_EQ(got.vx_q30, want.v.x.raw());
       EXPECT_EQ(got.vz_q30, want.v.z.raw());
       EXPECT_EQ(got.x_q16, want.x_px.raw());
+      EXPECT_EQ(many[k].vx_q30, want.v.x.raw());
+      EXPECT_EQ(many[k].vy_q30, want.v.y.raw());
+      EXPECT_EQ(own.vx_q30, plain.v.x.raw());
     } else {
-      in_frame(store.get(), &frame, xs, ys, &got);
       EXPECT_EQ(bits(got.vx), bits(want.v.x));
       EXPECT_EQ(bits(got.vz), bits(want.v.z));
       EXPECT_EQ(bits(got.x_px), bits(want.x_px));
+      EXPECT_EQ(bits(many[k].vx), bits(want.v.x));
+      EXPECT_EQ(bits(many[k].vy), bits(want.v.y));
+      EXPECT_EQ(bits(own.vx), bits(plain.v.x));
     }
     EXPECT_EQ(got.status, want.status);
+    EXPECT_EQ(many[k].status, want.status);
   }
   // Outside the range: the bit on every star.
   ASSERT_EQ(make_frame(store.get(), t_out, &frame), STARCAL_TABLE_OK);
@@ -292,7 +496,6 @@ void check_optics(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
   } else {
     EXPECT_EQ(in_frame(store.get(), &frame, S(300), S(400), &s), STARCAL_STAR_NO_TABLE);
   }
-  (void)correct;
 }
 
 }  // namespace
@@ -300,13 +503,43 @@ void check_optics(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
 TEST(CApi, FramesCarryTheTemperatureOfTheActiveTable) {
   check_optics<double, starcal_store_f64, starcal_optics_f64, starcal_star_f64>(
       sc::ScalarKind::kF64, starcal_f64_init, starcal_f64_load, starcal_f64_activate, starcal_f64_optics_at,
-      starcal_f64_correct_in_frame, starcal_f64_correct, 33.5, 80.0, std::numeric_limits<double>::quiet_NaN(), true);
+      starcal_f64_correct_in_frame, starcal_f64_correct_many_in_frame, starcal_f64_correct, 33.5, 80.0, std::numeric_limits<double>::quiet_NaN(), true);
   check_optics<float, starcal_store_f32, starcal_optics_f32, starcal_star_f32>(
       sc::ScalarKind::kF32, starcal_f32_init, starcal_f32_load, starcal_f32_activate, starcal_f32_optics_at,
-      starcal_f32_correct_in_frame, starcal_f32_correct, 33.5f, -40.0f, std::numeric_limits<float>::infinity(), true);
+      starcal_f32_correct_in_frame, starcal_f32_correct_many_in_frame, starcal_f32_correct, 33.5f, -40.0f, std::numeric_limits<float>::infinity(), true);
   check_optics<fl::FixedPx, starcal_store_fixed, starcal_optics_fixed, starcal_star_fixed>(
       sc::ScalarKind::kFixed, starcal_fixed_init, starcal_fixed_load, starcal_fixed_activate,
       [](const starcal_store_fixed* s, fl::FixedPx t, starcal_optics_fixed* f) { return starcal_fixed_optics_at(s, t.raw(), f); },
-      starcal_fixed_correct_in_frame, starcal_fixed_correct, fl::fixed_from_double<16>(33.5),
+      starcal_fixed_correct_in_frame, starcal_fixed_correct_many_in_frame, starcal_fixed_correct,
+      fl::fixed_from_double<16>(33.5),
       fl::fixed_from_double<16>(70.0), fl::FixedPx{}, false);
 }
+
+TEST(CApi, TableInfoReportsTheTemperatureModel) {
+  namespace st = starcal::testing;
+  const st::SyntheticModel m = st::default_thermal_model();
+  for (sc::ScalarKind kind : {sc::ScalarKind::kF64, sc::ScalarKind::kFixed}) {
+    const auto bytes = st::pack(m, kind);
+    ASSERT_FALSE(bytes.empty());
+    starcal_table_info info{};
+    if (kind == sc::ScalarKind::kF64) {
+      auto s = make_store<starcal_store_f64>();
+      ASSERT_EQ(starcal_f64_init(s.get(), sizeof *s), STARCAL_TABLE_OK);
+      ASSERT_EQ(starcal_f64_load_and_activate(s.get(), bytes.data(), bytes.size()), STARCAL_TABLE_OK);
+      ASSERT_EQ(starcal_f64_table_info(s.get(), &info), STARCAL_TABLE_OK);
+    } else {
+      auto s = make_store<starcal_store_fixed>();
+      ASSERT_EQ(starcal_fixed_init(s.get(), sizeof *s), STARCAL_TABLE_OK);
+      ASSERT_EQ(starcal_fixed_load_and_activate(s.get(), bytes.data(), bytes.size()), STARCAL_TABLE_OK);
+      ASSERT_EQ(starcal_fixed_table_info(s.get(), &info), STARCAL_TABLE_OK);
+    }
+    EXPECT_EQ(info.thermal_order, m.thermal.order);
+    // The calibrated range and reference of the model, in Q16 °C (what the table stores).
+    EXPECT_EQ(info.thermal_lo_q16, fl::fixed_from_double<16>(m.thermal.lo_c).raw());
+    EXPECT_EQ(info.thermal_hi_q16, fl::fixed_from_double<16>(m.thermal.hi_c).raw());
+    EXPECT_EQ(info.thermal_reference_q16, fl::fixed_from_double<16>(m.thermal.reference_c).raw());
+    EXPECT_EQ(info.format_version, 2u);
+    EXPECT_EQ(info.nx, 10u);
+  }
+}
+

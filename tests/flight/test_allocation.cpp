@@ -120,7 +120,8 @@ long count_allocations(sc::ScalarKind kind, bool scurve = false, bool thermal = 
     ok = ok && static_cast<bool>(reader);
     if (reader) {
       const auto one = sf::correct_star(*reader.table(), xs[10], ys[10]);
-      ok = ok && one.status == 0u;
+      // (a table with a temperature model corrected without optics: flagged as such)
+      ok = ok && one.status == (reader.table()->thermal.order != 0 ? sc::kStarReferenceTemperature : sc::kStarOk);
       ok = ok && sf::correct_batch(*reader.table(), xs, ys, 256, out) == 256u;
       ok = ok && sf::correct_frame(*reader.table(), xs, ys, 256, frame) == 256u;
       // The per-frame optics and the corrections that use them.

@@ -338,7 +338,31 @@ TEST(FrameOptics, AtTheReferenceTemperatureTheFrameIsTheTable) {
     ASSERT_EQ(sf::optics_at(slot<S>(), scalar<S>(20.0), o), sc::TableStatus::kOk);
     for (int k = 0; k < 500; ++k) {
       const S x = scalar<S>(1.9 * k + 0.3), y = scalar<S>(1020.0 - 2.03 * k);
-      ASSERT_TRUE(same_star<S>(sf::correct_star(slot<S>(), o, x, y), sf::correct_star(slot<S>(), x, y)));
+      // Without optics: the same vector, flagged as the reference temperature's.
+      auto plain = sf::correct_star(slot<S>(), x, y);
+      const auto framed = sf::correct_star(slot<S>(), o, x, y);
+      ASSERT_EQ(plain.status, framed.status | sc::kStarReferenceTemperature) << k;
+      ASSERT_EQ(framed.status & sc::kStarReferenceTemperature, 0) << k;
+      plain.status = framed.status;
+      ASSERT_TRUE(same_star<S>(framed, plain));
+    }
+    // The batch and the frame batch without optics carry the bit as correct_star does.
+    constexpr std::size_t kN = 40;
+    S xs[kN], ys[kN];
+    for (std::size_t k = 0; k < kN; ++k) {
+      xs[k] = scalar<S>(25.0 * static_cast<double>(k) + 3.3);
+      ys[k] = scalar<S>(1000.0 - 24.0 * static_cast<double>(k));
+    }
+    sf::CorrectedStar<S, typename sf::TableRepr<S>::Vec> batch[kN];
+    static sf::StarFrame<S, kN> frame;
+    ASSERT_EQ(sf::correct_batch(slot<S>(), xs, ys, kN, batch), kN);
+    ASSERT_EQ(sf::correct_frame(slot<S>(), xs, ys, kN, frame), kN);
+    for (std::size_t k = 0; k < kN; ++k) {
+      const auto one = sf::correct_star(slot<S>(), xs[k], ys[k]);
+      EXPECT_NE(one.status & sc::kStarReferenceTemperature, 0) << k;
+      EXPECT_TRUE(same_star<S>(batch[k], one)) << k;
+      EXPECT_EQ(frame.status[k], one.status) << k;
+      EXPECT_EQ(std::memcmp(&frame.vx[k], &one.v.x, sizeof one.v.x), 0) << k;
     }
   };
   check(double{}, sc::ScalarKind::kF64);

@@ -293,6 +293,11 @@ TEST(TableCommands, InspectExportApply) {
     ASSERT_EQ(run("inspect " + table.string(), &out), 0) << out;
     EXPECT_NE(out.find("verdict              ok"), std::string::npos) << out;
     EXPECT_NE(out.find(std::string("scalar kind          ") + kind), std::string::npos) << out;
+    // The smallest store that holds it (the paper table: 10 x 10 nodes).
+    EXPECT_NE(out.find("store capacity       at least 10 x 10 nodes (C++ TableStore<Scalar, 10, 10>; C "
+                       "STARCAL_C_CAPACITY=10 or more)"),
+              std::string::npos)
+        << out;
     // export-c: a header with the bytes; the symbol is validated.
     const fs::path h = d / (std::string("t_") + kind + ".h");
     ASSERT_EQ(run("export-c " + table.string() + " --out " + h.string() + " --symbol starcal_table_" + kind, &out), 0)
@@ -303,6 +308,14 @@ TEST(TableCommands, InspectExportApply) {
     EXPECT_NE(hs.str().find("const uint8_t starcal_table_" + std::string(kind) + "["), std::string::npos);
     EXPECT_NE(hs.str().find("#define starcal_table_" + std::string(kind) + "_LEN " + std::to_string(bytes.size())),
               std::string::npos);
+    // The capacity macros, and C89 comments only.
+    const std::string sym = "starcal_table_" + std::string(kind);
+    EXPECT_NE(hs.str().find("#define " + sym + "_NX 10u"), std::string::npos) << hs.str().substr(0, 2000);
+    EXPECT_NE(hs.str().find("#define " + sym + "_NY 10u"), std::string::npos);
+    EXPECT_NE(hs.str().find("#define " + sym + "_KIND " + std::to_string(int(*sg::parse_scalar_kind(kind)))),
+              std::string::npos);
+    EXPECT_NE(hs.str().find("#define " + sym + "_REQUIRE_CAPACITY(max_nx, max_ny)"), std::string::npos);
+    EXPECT_EQ(hs.str().find("//"), std::string::npos);
     EXPECT_NE(run("export-c " + table.string() + " --out " + (d / "bad.h").string() + " --symbol 9bad"), 0);
     EXPECT_NE(run("export-c " + table.string() + " --out " + (d / "bad.h").string() + " --symbol int"), 0);
     EXPECT_FALSE(fs::exists(d / "bad.h"));

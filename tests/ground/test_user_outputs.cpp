@@ -93,7 +93,9 @@ TEST(StatusNames, FromTheSharedTable) {
             "extrapolated|flagged_cell");
   EXPECT_EQ(g::star_status_names(starcal::common::kStarOffDetector), "off_detector");
   EXPECT_EQ(g::star_status_names(starcal::common::kStarNumericalFault), "numerical_fault");
-  EXPECT_EQ(g::star_status_names(128), "bits_128");
+  // All eight bits of the status byte now have names (bit 7: reference_temperature).
+  EXPECT_EQ(g::star_status_names(128), "reference_temperature");
+  EXPECT_EQ(g::star_status_names(64 | 128), "temperature_outside_calibration|reference_temperature");
   starcal::common::StarStatus all = 0;
   for (const auto& b : starcal::common::kStarStatusBits) {
     EXPECT_EQ(g::star_status_names(b.bit), b.name);
@@ -392,7 +394,7 @@ TEST(Docs, EveryStatusBitIsDocumentedWithItsValue) {
   for (const auto& b : starcal::common::kStarStatusBits) {
     EXPECT_NE(doc.find("| " + std::to_string(b.bit) + " | `" + b.name + "` |"), std::string::npos) << b.name;
   }
-  for (int s = 0; s <= static_cast<int>(starcal::common::TableStatus::kUnknownBlock); ++s) {
+  for (int s = 0; s < static_cast<int>(starcal::common::kTableStatusCount); ++s) {
     const char* name = starcal::common::table_status_name(static_cast<starcal::common::TableStatus>(s));
     EXPECT_NE(doc.find("| " + std::to_string(s) + " | `" + name + "` |"), std::string::npos) << name;
   }

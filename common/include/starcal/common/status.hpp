@@ -28,7 +28,13 @@ enum class TableStatus : std::uint8_t {
   kNothingToActivate = 16,  ///< activate() without a validated pending load
   kBadBlock = 17,           ///< an optional block overruns, repeats, is missing, or its payload has the wrong size
   kUnknownBlock = 18,       ///< a block this runtime does not know is marked "must understand"
+  kBadAlignment = 19,       ///< caller-provided storage not aligned for what is built in it (C interface)
 };
+
+/// How many TableStatus values there are (0 .. kTableStatusCount - 1): the C
+/// interface checks its enumeration against it, and the static_assert after
+/// table_status_name() ties it to the names.
+inline constexpr std::uint8_t kTableStatusCount = 20u;
 
 /// Human-readable name of a TableStatus (static storage, never null).
 constexpr const char* table_status_name(TableStatus s) {
@@ -52,9 +58,26 @@ constexpr const char* table_status_name(TableStatus s) {
     case TableStatus::kNothingToActivate: return "nothing_to_activate";
     case TableStatus::kBadBlock: return "bad_block";
     case TableStatus::kUnknownBlock: return "unknown_block";
+    case TableStatus::kBadAlignment: return "bad_alignment";
   }
   return "unknown";
 }
+
+namespace detail {
+/// Every value below kTableStatusCount has a name, the next one has none (a
+/// new enumerator without a name fails -Wswitch, one beyond the count fails here).
+constexpr bool table_status_count_is_exact() {
+  for (unsigned v = 0; v < kTableStatusCount; ++v) {
+    const char* n = table_status_name(static_cast<TableStatus>(v));
+    if (n[0] == 'u' && n[1] == 'n' && n[2] == 'k' && n[3] == 'n' && n[4] == 'o' && n[5] == 'w' && n[6] == 'n' &&
+        n[7] == '\0') {
+      return false;
+    }
+  }
+  return table_status_name(static_cast<TableStatus>(kTableStatusCount))[0] == 'u';
+}
+}  // namespace detail
+static_assert(detail::table_status_count_is_exact(), "kTableStatusCount must be the number of TableStatus values");
 
 /// Per-star status: bit flags, several may hold at once (the `status` column
 /// of `apply`). 0 = ok.
@@ -73,6 +96,11 @@ inline constexpr StarStatus kStarNumericalFault = 32u;
 /// more than the allowed extrapolation margin: the optics were evaluated at
 /// the nearest temperature the table allows (thermal block only).
 inline constexpr StarStatus kStarTemperatureOutsideCalibration = 64u;
+/// The table has a temperature model but the star was corrected without a
+/// frame's optics (plain correct_star / correct_batch / correct_frame): the
+/// vector is the one at the table's reference temperature, which is right
+/// only when the optics are at that temperature (docs/conventions.md).
+inline constexpr StarStatus kStarReferenceTemperature = 128u;
 
 /// The name of each StarStatus bit, in bit order: the one list that `apply`'s
 /// status_names column and docs/conventions.md are checked against.
@@ -85,6 +113,10 @@ inline constexpr StarStatusBit kStarStatusBits[] = {
     {kStarNonFinite, "non_finite"},      {kStarNoTable, "no_table"},
     {kStarNumericalFault, "numerical_fault"},
     {kStarTemperatureOutsideCalibration, "temperature_outside_calibration"},
+    {kStarReferenceTemperature, "reference_temperature"},
 };
+/// How many StarStatus bits there are (the entries of kStarStatusBits).
+inline constexpr std::uint8_t kStarStatusBitCount = 8u;
+static_assert(sizeof kStarStatusBits / sizeof kStarStatusBits[0] == kStarStatusBitCount, "one name per bit");
 
 }  // namespace starcal::common

@@ -129,8 +129,12 @@ static_assert(CellWord::gy(0) == CellWord::gx(0) + 1 && CellWord::kAt == CellWor
 
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
 struct CoefficientTable {
-  static_assert(MaxNx >= common::kMinMeshDim && MaxNy >= common::kMinMeshDim, "capacity below 2x2 nodes");
-  static_assert(MaxNx <= common::kMaxMeshDim && MaxNy <= common::kMaxMeshDim, "capacity above the format limit");
+  static_assert(MaxNx >= common::kMinMeshDim && MaxNy >= common::kMinMeshDim,
+                "starcal capacity <Scalar, MaxNx, MaxNy> (TableStore, CoefficientTable): MaxNx and MaxNy are mesh "
+                "nodes per axis and must be at least 2");
+  static_assert(MaxNx <= common::kMaxMeshDim && MaxNy <= common::kMaxMeshDim,
+                "starcal capacity <Scalar, MaxNx, MaxNy> (TableStore, CoefficientTable): MaxNx and MaxNy are mesh "
+                "nodes per axis and must be at most 128, the table format's limit");
   using Repr = TableRepr<Scalar>;
   using RuntimeScalar = Scalar;
   using Px = typename Repr::Px;

@@ -321,20 +321,34 @@ inline CorrectedStar<Px, Vec> optics_mismatch_star(Px x, Px y) {
   return bad;
 }
 
+/// The bit a star corrected with the table's own optics gets: a table with
+/// a temperature model is meant to be corrected with a frame's optics
+/// (frame_optics.hpp); without them the answer is the one at the reference
+/// temperature, flagged so that it is never mistaken for a clean one.
+template <typename Scalar, std::size_t NX, std::size_t NY>
+inline common::StarStatus without_optics_status(const CoefficientTable<Scalar, NX, NY>& t) {
+  return t.thermal.order != 0 ? common::kStarReferenceTemperature : common::kStarOk;
+}
+
 }  // namespace detail
 
-/// The floating-point path (double or float), the table's own optics.
+/// The floating-point path (double or float), the table's own optics
+/// (kStarReferenceTemperature when the table has a temperature model).
 template <typename T, std::size_t NX, std::size_t NY,
           typename = std::enable_if_t<std::is_floating_point<T>::value>>
 inline CorrectedStar<T, T> correct_star(const CoefficientTable<T, NX, NY>& t, T x, T y) {
-  return detail::correct_star_with(t, t, x, y);
+  CorrectedStar<T, T> r = detail::correct_star_with(t, t, x, y);
+  r.status = static_cast<common::StarStatus>(r.status | detail::without_optics_status(t));
+  return r;
 }
 
 /// The fixed-point path, the table's own optics.
 template <std::size_t NX, std::size_t NY>
 inline CorrectedStar<FixedPx, FixedUnit> correct_star(const CoefficientTable<FixedPx, NX, NY>& t, FixedPx x,
                                                       FixedPx y) {
-  return detail::correct_star_with(t, t, x, y);
+  CorrectedStar<FixedPx, FixedUnit> r = detail::correct_star_with(t, t, x, y);
+  r.status = static_cast<common::StarStatus>(r.status | detail::without_optics_status(t));
+  return r;
 }
 
 /// Any runtime, with the optics of a frame (frame_optics.hpp): the frame's

@@ -150,7 +150,7 @@ inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, cons
   out.count = 0u;
   if (x == nullptr || y == nullptr) return 0u;
   const std::size_t n = count < Capacity ? count : Capacity;
-  detail::correct_frame_with(t, t, common::kStarOk, x, y, n, out);
+  detail::correct_frame_with(t, t, detail::without_optics_status(t), x, y, n, out);
   out.count = n;
   return n;
 }

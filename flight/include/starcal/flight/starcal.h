@@ -29,14 +29,17 @@
  * Scalars: _f64 (double), _f32 (float), _fixed (32-bit fixed point: pixel
  * positions in Q16, star vector components in Q30; no floating point at all).
  *
- * Every status value equals the C++ runtime's (common/status.hpp) bit for bit;
- * starcal_c.cpp checks it at compile time.
+ * Every status value equals the C++ runtime's (common/status.hpp) bit for bit,
+ * and every C++ status has its C name here: starcal_c.cpp checks both at
+ * compile time (each value, and the counts).
  */
 #ifndef STARCAL_FLIGHT_STARCAL_H
 #define STARCAL_FLIGHT_STARCAL_H
 
 #include <stddef.h>
 #include <stdint.h>
+
+#include "starcal_version.h" /* STARCAL_VERSION_MAJOR / _MINOR / _PATCH / _STRING */
 
 #ifdef __cplusplus
 extern "C" {
@@ -142,8 +145,13 @@ typedef enum starcal_table_status {
   STARCAL_TABLE_RESERVED_NONZERO = 13,      /* a reserved field or Q byte is not what the kind requires */
   STARCAL_TABLE_NO_ACTIVE_TABLE = 14,       /* verify with no table (or a null store) */
   STARCAL_TABLE_SLOT_BUSY = 15,             /* a reader still uses the slot a load would overwrite: retry */
-  STARCAL_TABLE_NOTHING_TO_ACTIVATE = 16    /* activate without a validated load */
+  STARCAL_TABLE_NOTHING_TO_ACTIVATE = 16,   /* activate without a validated load */
+  STARCAL_TABLE_BAD_BLOCK = 17,             /* an optional block overruns, repeats, is missing or has the wrong size */
+  STARCAL_TABLE_UNKNOWN_BLOCK = 18,         /* a block this runtime does not know is marked "must understand" */
+  STARCAL_TABLE_BAD_ALIGNMENT = 19          /* init / optics_at: the caller's storage is not aligned for it */
 } starcal_table_status;
+/* How many table status values there are (0 .. STARCAL_TABLE_STATUS_COUNT - 1). */
+#define STARCAL_TABLE_STATUS_COUNT 20
 
 /* Per-star status: bit flags, several may hold at once; 0 = ok. */
 typedef enum starcal_star_flag {
@@ -154,11 +162,19 @@ typedef enum starcal_star_flag {
   STARCAL_STAR_NON_FINITE = 8,    /* NaN/inf input: the zero vector */
   STARCAL_STAR_NO_TABLE = 16,     /* no active table (or optics of another table): the zero vector */
   STARCAL_STAR_NUMERICAL_FAULT = 32, /* the arithmetic gave no finite unit vector: do not use */
-  STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION = 64 /* the frame's temperature was clamped to the table's range */
+  STARCAL_STAR_TEMPERATURE_OUTSIDE_CALIBRATION = 64, /* the frame's temperature was clamped to the table's range */
+  STARCAL_STAR_REFERENCE_TEMPERATURE = 128 /* a table with a temperature model corrected without optics: the
+                                              answer at its reference temperature (use _correct_in_frame) */
 } starcal_star_flag;
+/* How many star flag bits there are (bits 0 .. STARCAL_STAR_FLAG_COUNT - 1). */
+#define STARCAL_STAR_FLAG_COUNT 8
 
-/* Name of a table status ("ok", "bad_crc", ...): static storage, never NULL. */
+/* Name of a table status ("ok", "bad_crc", ...; "unknown" for a value outside
+ * the enumeration): static storage, never NULL. */
 const char* starcal_table_status_name(starcal_table_status status);
+/* Name of ONE star flag ("ok" for 0, "extrapolated", ...; "unknown" for a
+ * value that is not exactly one flag): static storage, never NULL. */
+const char* starcal_star_flag_name(starcal_star_flag flag);
 
 /* ---- one corrected star -------------------------------------------------- */
 
@@ -168,16 +184,19 @@ typedef struct starcal_star_f64 {
   double x_px, y_px;
   double vx, vy, vz;
   uint8_t status;
+  uint8_t reserved[7]; /* 0: the padding spelled out (no hidden bytes, -Wpadded) */
 } starcal_star_f64;
 typedef struct starcal_star_f32 {
   float x_px, y_px;
   float vx, vy, vz;
   uint8_t status;
+  uint8_t reserved[3]; /* 0 */
 } starcal_star_f32;
 typedef struct starcal_star_fixed {
   int32_t x_q16, y_q16;         /* pixels, Q16 */
   int32_t vx_q30, vy_q30, vz_q30; /* unit vector, Q30 */
   uint8_t status;
+  uint8_t reserved[3]; /* 0 */
 } starcal_star_fixed;
 
 /* ---- per-frame temperature ------------------------------------------------
@@ -196,26 +215,73 @@ typedef struct starcal_star_fixed {
  *   - a table without a temperature model: its own optics at any t, no bit.
  * Optics belong to the table they were made from: after an activate, a star
  * corrected with older optics gets the zero vector and STARCAL_STAR_NO_TABLE
- * (make them again). starcal_<S>_correct keeps correcting with the table's
- * own optics (those at its reference temperature).
+ * (make them again). starcal_<S>_correct / _correct_many correct with the
+ * table's own optics (those at its reference temperature) and, on a table
+ * with a temperature model, flag every star
+ * STARCAL_STAR_REFERENCE_TEMPERATURE (the vector is still that answer).
  */
+
+/* ---- the active table, for housekeeping telemetry ------------------------
+ * starcal_<S>_table_info(store, &info) fills `info` from the ACTIVE table:
+ * STARCAL_TABLE_OK, or STARCAL_TABLE_NO_ACTIVE_TABLE (no table, NULL store
+ * or NULL info; `info` unchanged). Integers only (the C++ TableIdentity,
+ * starcal/flight/table_identity.hpp, field for field). */
+typedef struct starcal_table_info {
+  uint32_t crc32;                 /* CRC-32 of the packed table (export-c's NAME_CRC32, inspect's crc32) */
+  uint32_t total_bytes;           /* size of the packed table */
+  int32_t thermal_lo_q16;         /* temperature model: calibrated range, degC in Q16 (0 without a model) */
+  int32_t thermal_hi_q16;
+  int32_t thermal_reference_q16;  /* its reference temperature, degC in Q16 */
+  uint16_t format_version;        /* 1: no blocks; 2: with optional blocks */
+  uint16_t nx, ny;                /* mesh nodes per axis */
+  uint16_t detector_width, detector_height;
+  uint16_t scurve_bins;           /* 0: no S-curve block */
+  uint16_t activations;           /* activations of this store since init, modulo 65536 */
+  uint8_t scalar_kind;            /* 1 f64, 2 f32, 3 fixed */
+  uint8_t slot;                   /* the store slot holding it (0 or 1) */
+  uint8_t thermal_order;          /* 0: no temperature model; 1 or 2 */
+  uint8_t reserved[3];            /* 0 */
+} starcal_table_info;
 
 /* ---- functions, per scalar ------------------------------------------------
  * init          constructs an empty store in `store`; store_bytes must be
- *               sizeof *store (else STARCAL_TABLE_SIZE_MISMATCH, nothing done).
+ *               sizeof *store (else STARCAL_TABLE_SIZE_MISMATCH, nothing done)
+ *               and `store` aligned as a starcal_store_<S> (8 bytes; else
+ *               STARCAL_TABLE_BAD_ALIGNMENT, nothing done: storage from a
+ *               byte pool or a packed section may not be).
  * load          decodes `len` bytes of a packed table into the inactive slot.
  * activate      switches to the loaded table.
+ * load_and_activate  load, then activate when the load succeeded (the
+ *               status of the first step that failed). STARCAL_TABLE_SLOT_BUSY
+ *               returns at once, nothing changed: see "Table busy" below.
  * verify        STARCAL_TABLE_OK while the active table is intact.
  * correct       one centroid; returns out's status flags. With no active
- *               table: the zero vector and STARCAL_STAR_NO_TABLE.
+ *               table (or a NULL store): the zero vector and
+ *               STARCAL_STAR_NO_TABLE.
  * correct_many  min(count, STARCAL_MAX_BATCH_STARS) centroids x[k], y[k] into
- *               out[k] against one table; returns how many were processed
- *               (0 when a pointer is NULL).
+ *               out[k] against one table; returns how many were processed.
+ *               With no active table, each of them gets the zero vector and
+ *               STARCAL_STAR_NO_TABLE. A NULL store, x, y or out: returns 0
+ *               and writes nothing.
  * A NULL store is refused: STARCAL_TABLE_NO_ACTIVE_TABLE / STARCAL_STAR_NO_TABLE.
+ *
+ * Table busy. A load never waits: when a reader (a correct call, or an
+ * optics_at) still pins the slot the load would overwrite, it returns
+ * STARCAL_TABLE_SLOT_BUSY at once and changes nothing. A pin lasts one call
+ * of a reader (at most one correct_many batch). On a single core, a table
+ * manager task of HIGHER priority than a reader that it preempted inside
+ * such a call must not retry in a loop: the reader cannot run to drop its
+ * pin while the manager spins, so the loop never ends. Retry on the
+ * manager's next activation instead (its next cycle, or a delay of at least
+ * one reader call), or run the table manager below the readers' priority.
+ * Readers never wait either: a correct call that meets a switch in progress
+ * retries a fixed, small number of times (then STARCAL_STAR_NO_TABLE).
  */
 starcal_table_status starcal_f64_init(starcal_store_f64* store, size_t store_bytes);
 starcal_table_status starcal_f64_load(starcal_store_f64* store, const uint8_t* bytes, size_t len);
 starcal_table_status starcal_f64_activate(starcal_store_f64* store);
+starcal_table_status starcal_f64_load_and_activate(starcal_store_f64* store, const uint8_t* bytes, size_t len);
+starcal_table_status starcal_f64_table_info(const starcal_store_f64* store, starcal_table_info* info);
 starcal_table_status starcal_f64_verify(const starcal_store_f64* store);
 uint8_t starcal_f64_correct(const starcal_store_f64* store, double x_px, double y_px, starcal_star_f64* out);
 size_t starcal_f64_correct_many(const starcal_store_f64* store, const double* x_px, const double* y_px,
@@ -229,6 +295,8 @@ size_t starcal_f64_correct_many_in_frame(const starcal_store_f64* store, const s
 starcal_table_status starcal_f32_init(starcal_store_f32* store, size_t store_bytes);
 starcal_table_status starcal_f32_load(starcal_store_f32* store, const uint8_t* bytes, size_t len);
 starcal_table_status starcal_f32_activate(starcal_store_f32* store);
+starcal_table_status starcal_f32_load_and_activate(starcal_store_f32* store, const uint8_t* bytes, size_t len);
+starcal_table_status starcal_f32_table_info(const starcal_store_f32* store, starcal_table_info* info);
 starcal_table_status starcal_f32_verify(const starcal_store_f32* store);
 uint8_t starcal_f32_correct(const starcal_store_f32* store, float x_px, float y_px, starcal_star_f32* out);
 size_t starcal_f32_correct_many(const starcal_store_f32* store, const float* x_px, const float* y_px,
@@ -242,6 +310,8 @@ size_t starcal_f32_correct_many_in_frame(const starcal_store_f32* store, const s
 starcal_table_status starcal_fixed_init(starcal_store_fixed* store, size_t store_bytes);
 starcal_table_status starcal_fixed_load(starcal_store_fixed* store, const uint8_t* bytes, size_t len);
 starcal_table_status starcal_fixed_activate(starcal_store_fixed* store);
+starcal_table_status starcal_fixed_load_and_activate(starcal_store_fixed* store, const uint8_t* bytes, size_t len);
+starcal_table_status starcal_fixed_table_info(const starcal_store_fixed* store, starcal_table_info* info);
 starcal_table_status starcal_fixed_verify(const starcal_store_fixed* store);
 uint8_t starcal_fixed_correct(const starcal_store_fixed* store, int32_t x_q16, int32_t y_q16,
                               starcal_star_fixed* out);

@@ -35,6 +35,7 @@
 #include "starcal/common/status.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/table_decoder.hpp"
+#include "starcal/flight/table_identity.hpp"
 
 namespace starcal::flight {
 
@@ -97,6 +98,11 @@ class TableStore {
   /// Makes the pending table active (one atomic store).
   common::TableStatus activate() {
     if (pending_ <= 0 || !slots_[pending_ - 1].valid) return common::TableStatus::kNothingToActivate;
+    // The activation number travels with the slot, written before the switch
+    // publishes it (the slot is inactive, so no reader is looking at it).
+    const std::int32_t a = active_.load();
+    const std::uint16_t before = a > 0 ? slots_[a - 1].activation : std::uint16_t{0};
+    slots_[pending_ - 1].activation = static_cast<std::uint16_t>(before + 1u);
     active_.store(pending_);
     pending_ = 0;
     return common::TableStatus::kOk;
@@ -117,6 +123,20 @@ class TableStore {
   }
 
   bool has_active() const { return active_.load() > 0; }
+
+  /// The active table's identity (table_identity.hpp) with its slot and the
+  /// store's activation count, read under a pin (any task); kNoActiveTable,
+  /// `out` unchanged, when there is none.
+  common::TableStatus identity(TableIdentity& out) const {
+    const Reader r = acquire();
+    if (r.table() == nullptr) return common::TableStatus::kNoActiveTable;
+    TableIdentity id = identity_of(*r.table());
+    const std::uint8_t slot = r.table() == &slots_[1].table ? 1u : 0u;
+    id.slot = slot;
+    id.activations = slots_[slot].activation;
+    out = id;
+    return common::TableStatus::kOk;
+  }
 
   /// Pins the active table for reading (bounded retry, see the header).
   Reader acquire() const {
@@ -151,6 +171,7 @@ class TableStore {
     Table table{};
     std::uint32_t decoded_crc = 0;
     bool valid = false;
+    std::uint16_t activation = 0;  ///< the store's activation count when this slot became active (in valid's padding)
     mutable std::atomic<std::uint32_t> readers{0u};
   };
   static_assert(std::atomic<std::uint32_t>::is_always_lock_free, "reader counts must be lock-free");

@@ -48,4 +48,9 @@ std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint
 /// Every header field, the mesh, a coefficient summary and the verdict.
 std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check);
 
+/// The smallest store that holds a table of nx x ny mesh nodes, as one line
+/// of text (after "store capacity"): the C++ TableStore<Scalar, nx, ny> and
+/// the smallest STARCAL_C_CAPACITY (10, 16, 32) of the C interface.
+std::string store_capacity_text(unsigned nx, unsigned ny);
+
 }  // namespace starcal::ground
