@@ -129,8 +129,12 @@ static_assert(CellWord::gy(0) == CellWord::gx(0) + 1 && CellWord::kAt == CellWor
 
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
 struct CoefficientTable {
-  static_assert(MaxNx >= common::kMinMeshDim && MaxNy >= common::kMinMeshDim, "capacity below 2x2 nodes");
-  static_assert(MaxNx <= common::kMaxMeshDim && MaxNy <= common::kMaxMeshDim, "capacity above the format limit");
+  static_assert(MaxNx >= common::kMinMeshDim && MaxNy >= common::kMinMeshDim,
+                "starcal capacity <Scalar, MaxNx, MaxNy> (TableStore, CoefficientTable): MaxNx and MaxNy are mesh "
+                "nodes per axis and must be at least 2");
+  static_assert(MaxNx <= common::kMaxMeshDim && MaxNy <= common::kMaxMeshDim,
+                "starcal capacity <Scalar, MaxNx, MaxNy> (TableStore, CoefficientTable): MaxNx and MaxNy are mesh "
+                "nodes per axis and must be at most 128, the table format's limit");
   using Repr = TableRepr<Scalar>;
   using RuntimeScalar = Scalar;
   using Px = typename Repr::Px;
@@ -227,8 +231,8 @@ struct CoefficientTable {
   typename ScurveRepr<Scalar>::Type scurve{};
 
   // The temperature model of a version-2 table's thermal block
-  // (thermal_table.hpp), evaluated once per frame into a ThermalFrame
-  // (thermal_frame.hpp); order == 0 without one.
+  // (thermal_table.hpp), evaluated once per frame into a FrameOptics
+  // (frame_optics.hpp); order == 0 without one.
   typename ThermalRepr<Scalar>::Type thermal{};
 
   // Derived at load (build_lookup_grid, lookup_grid_builder.hpp): a lookup grid over
