@@ -32,6 +32,7 @@ constexpr PaperRow kPaper[] = {{"radial", "Radial distortion formula", 13.6, 16.
 /// with the pixel-phase (S-curve) correction from a sub-pixel scan.
 void beyond_the_paper(const std::filesystem::path& dir) {
   using namespace starcal::ground;
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
@@ -79,6 +80,7 @@ void beyond_the_paper(const std::filesystem::path& dir) {
 /// model, both at the validation temperatures (0, 20, 40 degC).
 void thermal_line(const std::filesystem::path& dir) {
   using namespace starcal::ground;
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
@@ -115,6 +117,7 @@ void thermal_line(const std::filesystem::path& dir) {
 void run(const std::string& out_dir) {
   using namespace starcal::ground;
   const std::filesystem::path dir(out_dir);
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());

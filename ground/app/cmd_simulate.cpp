@@ -90,6 +90,7 @@ void run_thermal(const SimulateArgs& a, starcal::ground::SimulationConfig cfg,
     outputs.push_back({std::filesystem::path(a.out) / "scan.csv", "scan"});
     texts.push_back(scan_csv);
   }
+  check_output_folder({a.out, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec) throw starcal::app::CommandError(a.out + ": cannot create: " + ec.message());
@@ -139,6 +140,7 @@ void run(const SimulateArgs& a) {
   if (a.scan) scan_frames = simulate_scan_rows(a, sensor, cfg, comment, truth_doc, scan_csv);
   const std::string truth = truth_doc.dump(2) + "\n";
   const std::filesystem::path dir(a.out);
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());

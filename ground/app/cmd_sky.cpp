@@ -53,17 +53,23 @@ void run(const SkyArgs& a) {
   o.sky.drift_axis_deg = a.drift_axis_deg;
   o.sky.trend_window_s = a.trend_window_s;
   o.sky.magnitude_noise = !a.flat_noise;
-  if (!a.table_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(a.table_dir, ec);
-    if (ec) throw starcal::app::CommandError("sky: cannot create " + a.table_dir + ": " + ec.message());
-    o.table_dir = a.table_dir;
-  }
-
-  if (!a.report.empty()) {
-    const FileRole report_out[] = {{a.report, "report"}};
-    check_output_paths({}, report_out);  // a folder, FIFO or device at --report: refused before the long run
-  }
+  // Tables, plots and report as one set (no two the same file, none a
+  // folder, FIFO, device, link to a descriptor or system file): the folders,
+  // the report and the tables (their names are fixed: sky_<model>.bin) are
+  // checked before the long run, the whole set again under the folder locks
+  // before the first byte is written.
+  const auto output_set = [&](const std::vector<std::string>& tables, const std::vector<std::string>& plots) {
+    std::vector<FileRole> outputs;
+    for (const auto& name : tables) outputs.push_back({std::filesystem::path(a.table_dir) / name, "table"});
+    for (const auto& name : plots) outputs.push_back({std::filesystem::path(a.plots) / name, "plot"});
+    if (!a.report.empty()) outputs.push_back({a.report, "report"});
+    return outputs;
+  };
+  if (!a.table_dir.empty()) check_output_folder({a.table_dir, "table folder"});
+  if (!a.plots.empty()) check_output_folder({a.plots, "plot folder"});
+  check_output_paths({}, output_set(a.table_dir.empty() ? std::vector<std::string>{}
+                                                        : std::vector<std::string>{"sky_zone.bin", "sky_polynomial.bin"},
+                                    {}));
   // Everything is computed before anything is written.
   const SkyPipelineResult r = run_sky_pipeline(o);
   const auto plots = a.plots.empty() ? std::map<std::string, std::string>{} : sky_plots(r);
@@ -89,22 +95,26 @@ void run(const SkyArgs& a) {
               r.sky.mean_stars_per_frame);
   std::printf("time: simulate + fit %.2f s, sky %.2f s\n", r.seconds_simulate_fit, r.seconds_sky);
 
-  // Plots and report as one set, checked (no two the same file, none a
-  // folder, FIFO or device) before the first is written.
-  std::vector<FileRole> outputs;
-  for (const auto& [name, svg] : plots) outputs.push_back({std::filesystem::path(a.plots) / name, "plot"});
-  if (!a.report.empty()) outputs.push_back({a.report, "report"});
+  std::vector<std::string> tables_written, plots_written;
+  if (!a.table_dir.empty())
+    for (const auto& [name, bytes] : r.tables) tables_written.push_back(name);
+  for (const auto& [name, svg] : plots) plots_written.push_back(name);
+  const std::vector<FileRole> outputs = output_set(tables_written, plots_written);
   if (!outputs.empty()) {
     StagedOutputs set({}, outputs);
-    if (!a.plots.empty()) {
+    for (const std::string& folder : {a.table_dir, a.plots}) {
+      if (folder.empty()) continue;
       std::error_code ec;
-      std::filesystem::create_directories(a.plots, ec);
-      if (ec) throw starcal::app::CommandError("sky: cannot create " + a.plots + ": " + ec.message());
+      std::filesystem::create_directories(folder, ec);
+      if (ec) throw starcal::app::CommandError("sky: cannot create " + folder + ": " + ec.message());
     }
+    if (!a.table_dir.empty())
+      for (const auto& [name, bytes] : r.tables) set.stage(std::filesystem::path(a.table_dir) / name, std::span(bytes));
     for (const auto& [name, svg] : plots) set.stage(std::filesystem::path(a.plots) / name, svg);
     if (!a.report.empty()) set.stage(a.report, report);
     set.commit();
   }
+  if (!a.table_dir.empty()) std::printf("tables: %s (%zu files)\n", a.table_dir.c_str(), r.tables.size());
   if (!a.plots.empty()) std::printf("plots: %s (%zu files)\n", a.plots.c_str(), plots.size());
   if (!a.report.empty()) std::printf("report: %s\n", a.report.c_str());
 }

@@ -113,6 +113,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
   const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
+  check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
   ReportContext ctx;
   for (const auto& c : campaign_files) ctx.campaign_path += (ctx.campaign_path.empty() ? "" : ", ") + c.string();
   ctx.validation_path = o.validation.string();

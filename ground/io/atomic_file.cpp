@@ -209,20 +209,92 @@ struct FileIdentity {
   bool operator==(const FileIdentity& o) const { return dev == o.dev && ino == o.ino && name == o.name; }
 };
 
-/// Identity of an output; throws when it exists and is not a regular file.
-FileIdentity output_identity(const FileRole& out) {
-  struct stat st {};
-  if (::stat(out.path.c_str(), &st) == 0) {
-    if (!S_ISREG(st.st_mode)) {
-      throw std::runtime_error(out.path.string() + ": cannot write the " + out.role + ": it exists and is " +
-                               kind_of(st.st_mode) + ", not a regular file; nothing written");
-    }
-    return {st.st_dev, st.st_ino, {}};
+// --- where an output's bytes go --------------------------------------------
+//
+// An output is written by renaming a new file onto its path, so a path that
+// is a symbolic link would lose the link and never reach what it points at:
+// /dev/stdout (a link to /proc/self/fd/1) would be replaced by a regular
+// file, under root the system's own. So the path is followed link by link:
+// a link that ends at a regular file is written through (the file it leads
+// to is replaced, the link stays); a link to anything else, a dangling link,
+// and any hop that lies in a system folder are refused.
+
+/// Folders no output ever goes into (nor any folder under them).
+constexpr std::array<std::string_view, 12> kSystemFolders{"/bin", "/boot", "/dev",  "/etc",   "/lib", "/lib32",
+                                                           "/lib64", "/libx32", "/proc", "/sbin", "/sys", "/usr"};
+constexpr int kMaxLinkHops = 40;  // as the kernel's ELOOP limit
+
+/// The system folder `folder` (a canonical path) is in, or "" (also "/" itself).
+std::string system_folder_of(const fs::path& folder) {
+  const std::string f = folder.lexically_normal().string();
+  if (f == "/") return "/";
+  for (std::string_view s : kSystemFolders) {
+    if (f.compare(0, s.size(), s) == 0 && (f.size() == s.size() || f[s.size()] == '/')) return std::string(s);
   }
-  const fs::path abs = fs::absolute(out.path);
+  return {};
+}
+
+[[noreturn]] void refuse_output(const FileRole& out, const std::string& why) {
+  throw std::runtime_error(out.path.string() + ": refusing to write the " + out.role + ": " + why +
+                           "; nothing written");
+}
+
+/// Refuses a hop `p` (the output itself at hop 0, else where a link leads)
+/// that lies in a system folder.
+void refuse_system_folder(const FileRole& out, const fs::path& p, int hop) {
+  std::error_code ec;
+  fs::path folder = fs::weakly_canonical(p.parent_path(), ec);
+  if (ec) folder = p.parent_path();
+  const std::string sys = system_folder_of(folder);
+  if (sys.empty()) return;
+  const std::string where = hop == 0 ? "it is in " + folder.string() : "it leads to " + p.string();
+  const bool descriptor = sys == "/proc" || p.string().rfind("/dev/fd", 0) == 0 ||
+                          p.string().rfind("/dev/std", 0) == 0;
+  refuse_output(out, where + ", under the system folder " + sys +
+                         (descriptor ? " (standard output and open descriptors such as /dev/stdout or "
+                                       "/proc/self/fd/N are not files; starcal writes an output by replacing "
+                                       "a file, so name a file)"
+                                     : " (starcal writes an output by replacing a file and never replaces "
+                                       "one there; name a file in a folder of yours)"));
+}
+
+/// The path whose file an output replaces: the output itself, or the
+/// regular file its chain of symbolic links ends at. Throws (naming the
+/// output) on a system folder, on a dangling link, on a chain longer than 40
+/// links, and when what exists there is not a regular file.
+fs::path write_target(const FileRole& out) {
+  fs::path p = fs::absolute(out.path);
+  for (int hop = 0; hop <= kMaxLinkHops; ++hop) {
+    struct stat st {};
+    const bool exists = ::lstat(p.c_str(), &st) == 0;
+    if (exists && !S_ISLNK(st.st_mode) && !S_ISREG(st.st_mode)) {
+      refuse_output(out, (hop == 0 ? std::string("it exists and is ")
+                                   : "it is a symbolic link to " + p.string() + ", which is ") +
+                             kind_of(st.st_mode) + ", not a regular file");
+    }
+    refuse_system_folder(out, p, hop);
+    if (!exists) {
+      if (hop == 0) return p;  // a new file
+      refuse_output(out, "it is a symbolic link to " + p.string() +
+                             ", which does not exist (a dangling link is never replaced nor followed)");
+    }
+    if (S_ISREG(st.st_mode)) return p;
+    std::error_code ec;
+    const fs::path link = fs::read_symlink(p, ec);
+    if (ec) refuse_output(out, "cannot read the symbolic link " + p.string() + ": " + ec.message());
+    p = link.is_absolute() ? link : p.parent_path() / link;
+  }
+  refuse_output(out, "more than 40 symbolic links in a row");
+}
+
+/// Identity of an output (of the file it replaces); throws as write_target.
+FileIdentity output_identity(const FileRole& out) {
+  const fs::path target = write_target(out);
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0) return {st.st_dev, st.st_ino, {}};
   struct stat pst {};
-  if (::stat(abs.parent_path().c_str(), &pst) == 0) return {pst.st_dev, pst.st_ino, abs.filename().string()};
-  return {0, 0, abs.lexically_normal().string()};  // folder still to be created: its spelling
+  if (::stat(target.parent_path().c_str(), &pst) == 0) return {pst.st_dev, pst.st_ino, target.filename().string()};
+  return {0, 0, target.lexically_normal().string()};  // folder still to be created: its spelling
 }
 
 std::span<const std::uint8_t> bytes_of(std::string_view text) {
@@ -281,6 +353,23 @@ void write_temporary(const fs::path& target, std::span<const std::uint8_t> bytes
 
 }  // namespace
 
+void check_output_folder(const FileRole& folder) {
+  std::error_code ec;
+  fs::path real = fs::weakly_canonical(fs::absolute(folder.path), ec);
+  if (ec) real = fs::absolute(folder.path).lexically_normal();
+  const std::string sys = system_folder_of(real);
+  if (!sys.empty()) {
+    refuse_output(folder, "it is " + (real == fs::path(sys) ? std::string() : "in ") + real.string() +
+                              (sys == "/" ? ", the root folder" : ", under the system folder " + sys) +
+                              " (outputs go into a folder of yours)");
+  }
+  struct stat st {};
+  if (::stat(real.c_str(), &st) == 0 && !S_ISDIR(st.st_mode)) {
+    refuse_output(folder, std::string("it exists and is ") + (S_ISREG(st.st_mode) ? "a regular file" : kind_of(st.st_mode)) +
+                              ", not a folder");
+  }
+}
+
 void check_output_paths(std::span<const FileRole> inputs, std::span<const FileRole> outputs) {
   std::vector<std::pair<FileIdentity, const FileRole*>> seen;
   for (const auto& in : inputs) {
@@ -314,7 +403,7 @@ StagedOutputs::StagedOutputs(std::span<const FileRole> inputs, std::span<const F
   // Lock each distinct folder once, in a fixed order (device, inode).
   std::vector<std::tuple<dev_t, ino_t, fs::path>> folders;
   for (const auto& o : outputs_) {
-    const fs::path f = existing_folder_of(o.path);
+    const fs::path f = existing_folder_of(write_target(o));
     struct stat st {};
     if (::stat(f.c_str(), &st) == 0) folders.emplace_back(st.st_dev, st.st_ino, f);
   }
@@ -346,10 +435,10 @@ StagedOutputs::~StagedOutputs() {
 void StagedOutputs::stage(const fs::path& path, std::span<const std::uint8_t> bytes) {
   const auto it = std::find_if(outputs_.begin(), outputs_.end(), [&](const FileRole& o) { return o.path == path; });
   if (it == outputs_.end()) throw std::logic_error(path.string() + ": staged but not declared as an output");
-  (void)output_identity(*it);  // still not a folder, FIFO, device or socket
   Staged s;
-  s.target = path;
-  write_temporary(path, bytes, s.temporary, s.slot);
+  s.shown = path;
+  s.target = write_target(*it);  // still not a folder, FIFO, device, socket or system file
+  write_temporary(s.target, bytes, s.temporary, s.slot);
   staged_.push_back(std::move(s));
 }
 
@@ -365,13 +454,13 @@ std::vector<fs::path> StagedOutputs::commit() {
     if (ec) {
       std::string placed;
       for (const auto& p : done) placed += (placed.empty() ? "" : ", ") + p.string();
-      throw std::runtime_error(s.target.string() + ": cannot rename into place: " + ec.message() +
+      throw std::runtime_error(s.shown.string() + ": cannot rename into place: " + ec.message() +
                                (placed.empty() ? std::string("; nothing written")
                                                : " (already in place: " + placed + ")"));
     }
     unregister_temporary(s.slot);
     staged_.erase(staged_.begin());
-    done.push_back(s.target);
+    done.push_back(s.shown);
   }
   return done;
 }

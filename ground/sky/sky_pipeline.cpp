@@ -61,9 +61,8 @@ StarVectorFn flight_star_vector(const std::vector<std::uint8_t>& bytes, const st
 }
 
 StarVectorFn flight_model(const CalibrationModel& model, common::ScalarKind kind, const std::string& what,
-                          const std::filesystem::path& table_dir) {
-  const std::vector<std::uint8_t> bytes = pack_table(model, kind);
-  if (!table_dir.empty()) write_file_atomically(table_dir / ("sky_" + what + ".bin"), bytes);
+                          std::map<std::string, std::vector<std::uint8_t>>& tables) {
+  const std::vector<std::uint8_t>& bytes = tables["sky_" + what + ".bin"] = pack_table(model, kind);
   switch (kind) {
     case common::ScalarKind::kF64: return flight_star_vector<double>(bytes, what);
     case common::ScalarKind::kF32: return flight_star_vector<float>(bytes, what);
@@ -120,14 +119,14 @@ SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
     SkyMethodSummary s;
     s.name = name;
     if (name == "zone") {
-      models.push_back({name, flight_model(r.fit.model, opt.scalar, name, opt.table_dir)});
+      models.push_back({name, flight_model(r.fit.model, opt.scalar, name, r.tables)});
       s.applied_by = std::string("flight runtime (") + scalar_name(opt.scalar) + ")";
     } else if (name == "polynomial") {
       // The polynomial alone is the zone table with every cell term zero.
       CalibrationModel poly = r.fit.model;
       for (auto& g : poly.mesh.gx) g = {0.0, 0.0, 0.0, 0.0};
       for (auto& g : poly.mesh.gy) g = {0.0, 0.0, 0.0, 0.0};
-      models.push_back({name, flight_model(poly, opt.scalar, name, opt.table_dir)});
+      models.push_back({name, flight_model(poly, opt.scalar, name, r.tables)});
       s.applied_by = std::string("flight runtime (") + scalar_name(opt.scalar) + ", cell terms zero)";
     } else {
       const DistortionModel* m = r.fit.fitted(name);

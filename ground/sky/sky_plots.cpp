@@ -188,6 +188,7 @@ std::map<std::string, std::string> sky_plots(const SkyPipelineResult& r) {
 }
 
 std::vector<std::filesystem::path> write_sky_plots(const SkyPipelineResult& r, const std::filesystem::path& dir) {
+  check_output_folder({dir, "plot folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("sky: cannot create the plot folder " + dir.string() + ": " + ec.message());

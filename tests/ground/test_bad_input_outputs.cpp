@@ -151,6 +151,27 @@ TEST_F(OutputSafety, SimulateOutputsThatAreTheSameFileAreRefused) {
   EXPECT_FALSE(fs::exists(out_dir() / "truth.json"));
 }
 
+TEST_F(OutputSafety, SkyReportOverItsOwnTableIsRefusedBeforeTheRun) {
+  // Tables, plots and report of the sky test are one output set: a report
+  // named as one of the tables (sky_zone.bin) would replace it.
+  const fs::path tables = out_dir() / "tables";
+  const RunResult r = run_cli("sky --frames 20 --table-dir " + quote(tables) + " --report " +
+                                  quote(tables / "sky_zone.bin"),
+                              dir());
+  expect_refused_and_inputs_kept(r, tables / "sky_zone.bin", {"same file"});
+  EXPECT_FALSE(fs::exists(tables / "sky_polynomial.bin"));
+  EXPECT_EQ(r.output.find("sky test:"), std::string::npos) << "refused only after the run:\n" << r.output;
+}
+
+TEST_F(OutputSafety, SkyWritesItsTablesWithTheReport) {
+  const fs::path tables = out_dir() / "tables";
+  const RunResult r = run_cli("sky --frames 20 --table-dir " + quote(tables) + " --report " + quote(out_dir() / "sky.json"), dir());
+  ASSERT_EQ(r.status, 0) << r.all();
+  EXPECT_GT(fs::file_size(tables / "sky_zone.bin"), 0u);
+  EXPECT_GT(fs::file_size(tables / "sky_polynomial.bin"), 0u);
+  EXPECT_GT(fs::file_size(out_dir() / "sky.json"), 0u);
+}
+
 // --- an output that exists and is not a regular file -------------------------
 
 TEST_F(OutputSafety, FitReportOnAFifoIsRefusedWithoutOpeningIt) {
@@ -203,6 +224,122 @@ TEST_F(OutputSafety, ExportOutputOnACharacterDeviceIsRefused) {
   const RunResult r = run_cli("export-c " + quote(table_) + " --out " + quote(link) + " --symbol T", dir());
   expect_refused_and_inputs_kept(r, link, {"character device"});
   EXPECT_TRUE(fs::is_symlink(link));
+}
+
+// --- an output that is a symbolic link ------------------------------------------
+//
+// Every link here is made in the test's own folder; the real /dev/stdout is
+// never named. Under the test runner stdout is a file (.run.stdout), so a
+// link to /proc/self/fd/1 stats as a regular file: the case where a rename
+// used to replace the link (under root, /dev/stdout itself) and exit 0.
+
+TEST_F(OutputSafety, FitTableThroughALinkToProcSelfFdIsRefusedAndTheLinkKept) {
+  const fs::path link = out_dir() / "t.bin";
+  fs::create_symlink("/proc/self/fd/1", link);
+  const RunResult r = fit(link, out_dir() / "r.json");
+  expect_refused_and_inputs_kept(r, link, {"/proc"});
+  EXPECT_NE(r.errors.find("standard output"), std::string::npos) << r.errors;
+  EXPECT_TRUE(fs::is_symlink(link)) << "the link was replaced by a file";
+  EXPECT_EQ(fs::read_symlink(link), fs::path("/proc/self/fd/1"));
+  EXPECT_FALSE(fs::exists(out_dir() / "r.json"));
+}
+
+TEST_F(OutputSafety, EveryCommandRefusesAnOutputLinkedToProcSelfFd) {
+  const fs::path link = out_dir() / "fd1";
+  fs::create_symlink("/proc/self/fd/1", link);
+  const std::vector<std::string> commands{
+      "fit " + quote(campaign_) + " --table " + quote(out_dir() / "t.bin") + " --report " + quote(link),
+      "fit " + quote(campaign_) + " --table " + quote(out_dir() / "t.bin") + " --report " +
+          quote(out_dir() / "r.json") + " --export-opencv " + quote(link),
+      "apply --table " + quote(table_) + " " + quote(centroids_) + " --out " + quote(link),
+      "export-c " + quote(table_) + " --out " + quote(link) + " --symbol T",
+      "sky --frames 20 --report " + quote(link),
+  };
+  for (const auto& c : commands) {
+    SCOPED_TRACE(c);
+    const RunResult r = run_cli(c, dir());
+    expect_refused_and_inputs_kept(r, link, {"/proc"});
+    EXPECT_TRUE(fs::is_symlink(link)) << "the link was replaced by a file";
+    EXPECT_FALSE(fs::exists(out_dir() / "t.bin"));
+  }
+}
+
+TEST_F(OutputSafety, AnOutputFolderLinkedIntoASystemFolderIsRefused) {
+  // /proc: nothing can be created there even on the code before the check,
+  // so the test cannot write into a system folder whatever the code does.
+  const fs::path link = out_dir() / "sys";
+  fs::create_symlink("/proc", link);
+  const std::vector<std::string> commands{
+      "fit " + quote(campaign_) + " --table " + quote(out_dir() / "t.bin") + " --report " +
+          quote(out_dir() / "r.json") + " --plots " + quote(link / "starcal-plots"),
+      "fit " + quote(campaign_) + " --table " + quote(out_dir() / "t.bin") + " --report " +
+          quote(out_dir() / "r.json") + " --plots /proc/starcal-plots",
+      "simulate --out " + quote(link / "starcal-sim") + " --lattice 4 --frames 2 --validation-points 3",
+      "demo --out /proc/starcal-demo",
+      "sky --frames 20 --plots " + quote(link / "starcal-plots"),
+  };
+  for (const auto& c : commands) {
+    SCOPED_TRACE(c);
+    const RunResult r = run_cli(c, dir());
+    EXPECT_NE(r.status, 0) << r.all();
+    EXPECT_LT(r.status, 128) << r.all();
+    EXPECT_NE(r.errors.find("system folder /proc"), std::string::npos) << r.errors;
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_FALSE(fs::exists(out_dir() / "t.bin"));
+  }
+}
+
+TEST_F(OutputSafety, AReportOnADescriptorPathIsRefusedNamingTheReason) {
+  // Only paths whose folder resolves into /proc, where nothing can be
+  // created even by code without the check (never /dev/stdout itself: a
+  // rename onto it would replace the machine's link).
+  for (const std::string target : {"/dev/fd/1", "/proc/self/fd/1"}) {
+    SCOPED_TRACE(target);
+    const RunResult r = fit(out_dir() / "t.bin", target);
+    EXPECT_NE(r.status, 0) << r.all();
+    EXPECT_NE(r.errors.find("system folder"), std::string::npos) << r.errors;
+    EXPECT_NE(r.errors.find("standard output"), std::string::npos) << r.errors;
+    EXPECT_EQ(r.errors.find("No such file"), std::string::npos) << r.errors;
+    EXPECT_FALSE(fs::exists(out_dir() / "t.bin"));
+  }
+}
+
+TEST_F(OutputSafety, AnOutputLinkedToAFifoIsRefusedAndTheLinkKept) {
+  const fs::path fifo = dir() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  const fs::path link = out_dir() / "r.json";
+  fs::create_symlink(fifo, link);
+  const RunResult r = fit(out_dir() / "t.bin", link);
+  expect_refused_and_inputs_kept(r, link, {"fifo"});
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+TEST_F(OutputSafety, ADanglingOutputLinkIsRefusedAndKept) {
+  const fs::path link = out_dir() / "r.json";
+  fs::create_symlink(dir() / "nowhere" / "r.json", link);
+  const RunResult r = fit(out_dir() / "t.bin", link);
+  expect_refused_and_inputs_kept(r, link, {"does not exist"});
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_FALSE(fs::exists(dir() / "nowhere"));
+}
+
+TEST_F(OutputSafety, AnOutputLinkedToARegularFileIsWrittenThroughTheLink) {
+  // A chain of two links ending at a regular file in another folder: the
+  // file is replaced with the new table, both links stay links.
+  fs::create_directories(dir() / "store");
+  const fs::path real = dir() / "store" / "table.bin";
+  write_text(real, "old table");
+  const fs::path hop = dir() / "store" / "current.bin";
+  fs::create_symlink("table.bin", hop);  // relative: resolved beside the link
+  const fs::path link = out_dir() / "t.bin";
+  fs::create_symlink(hop, link);
+  const RunResult r = fit(link, out_dir() / "r.json");
+  ASSERT_EQ(r.status, 0) << r.all();
+  EXPECT_TRUE(fs::is_symlink(link)) << "the link was replaced by a file";
+  EXPECT_TRUE(fs::is_symlink(hop)) << "the second link was replaced by a file";
+  EXPECT_EQ(read_bytes(real), fit_baseline().table);
+  for (const auto& e : entries(dir() / "store")) EXPECT_EQ(e.rfind(".sc-", 0), std::string::npos) << e;
 }
 
 // --- one set at a time ---------------------------------------------------------

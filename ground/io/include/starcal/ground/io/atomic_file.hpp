@@ -9,6 +9,13 @@
 //  - an output that exists and is not a regular file (folder, FIFO,
 //    character or block device, socket) is refused, saying which; this is
 //    decided with stat(), never by opening the path (opening a FIFO blocks);
+//  - an output that is a symbolic link is followed: a chain of links that
+//    ends at a regular file is written through (that file is replaced, the
+//    links stay); a link to anything else, a dangling link, and an output
+//    or a link hop in a system folder (/, /bin, /boot, /dev, /etc, /lib*,
+//    /proc, /sbin, /sys, /usr) are refused: /dev/stdout, /dev/fd/N and
+//    /proc/self/fd/N are never replaced by a file, and a plot folder /dev
+//    never receives one;
 //  - the output folders are locked (flock) while the set is written, so two
 //    runs writing the same outputs cannot interleave their files;
 //  - each output is written completely under a short temporary name
@@ -38,6 +45,13 @@ struct FileRole {
 /// regular file. Inputs that do not exist are skipped (their reader reports
 /// them). Never opens a path.
 void check_output_paths(std::span<const FileRole> inputs, std::span<const FileRole> outputs);
+
+/// Throws std::runtime_error ("PATH: refusing to write the ROLE: reason;
+/// nothing written") when an output folder (a plot folder, --out of
+/// simulate or demo, a table folder) is, or leads through links into, a
+/// system folder (see above), or exists and is not a folder. Called before
+/// the folder is created, so that nothing is ever created there.
+void check_output_folder(const FileRole& folder);
 
 /// The prefix of every temporary name, so that a temporary left by a kill -9
 /// is recognisable: ".sc-" followed by 6 letters or digits.
@@ -69,7 +83,8 @@ class StagedOutputs {
 
  private:
   struct Staged {
-    std::filesystem::path temporary, target;
+    std::filesystem::path temporary, target;  ///< target: the file replaced (a link's end)
+    std::filesystem::path shown;               ///< the output as the user named it
     int slot = -1;  ///< cleanup slot of the signal handler
   };
   std::vector<FileRole> outputs_;

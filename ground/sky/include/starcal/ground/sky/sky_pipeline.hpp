@@ -28,9 +28,6 @@ struct SkyPipelineOptions {
   int validation_points = 200;
   common::ScalarKind scalar = common::ScalarKind::kF64;  ///< flight runtime scalar for the table models
   SkyTestOptions sky;
-  /// When set, the packed tables the sky test loaded are written here
-  /// (sky_zone.bin, sky_polynomial.bin).
-  std::filesystem::path table_dir;
 };
 
 struct SkyMethodSummary {
@@ -59,6 +56,11 @@ struct SkyPipelineResult {
   CalibrationFit fit;
   SkyTestResult sky;
   std::vector<SkyMethodSummary> methods;  ///< fit.methods order
+  /// The packed tables the sky test loaded, file name (sky_zone.bin,
+  /// sky_polynomial.bin) → bytes; written by the caller with its other
+  /// outputs as one set (never during the run, so that a table never lands
+  /// on a later output of the same run).
+  std::map<std::string, std::vector<std::uint8_t>> tables;
   double seconds_simulate_fit = 0.0;
   double seconds_sky = 0.0;
   const SkyMethodSummary* method(std::string_view name) const;
