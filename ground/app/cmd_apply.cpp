@@ -204,7 +204,9 @@ void starcal::app::add_apply_command(CLI::App& app) {
   auto temperature = std::make_shared<double>(0.0);
   auto* temp_opt = sub->add_option("--temperature", *temperature,
                                    "°C of every row, for a table with a temperature model (default: each row's "
-                                   "temperature_c column)");
+                                   "temperature_c column)")
+                        // the whole text one finite number: "" or "0x14" is not 0 or 20 °C
+                        ->check(starcal::app::finite_in(-273.15, 1000.0));
   sub->callback([=] {
     const starcal::ground::FileRole inputs[] = {{*table, "table"}, {*input, "input CSV"}};
     const starcal::ground::FileRole outputs[] = {{*out, "output CSV"}};

@@ -549,9 +549,27 @@ TEST_F(ApplyBadInput, TableWithATemperatureModelNeedsATemperature) {
   const auto t = write_table("thermal.bin", thermal_table());
   expect_refused(apply(plain_, t), t, 0, {{"temperature"}}, out_dir());
   const RunResult r = apply(plain_, t, "--temperature nan");  // an option, not a file: named as such
-  EXPECT_EQ(r.status, 1) << r.all();
-  EXPECT_NE(r.errors.find("--temperature must be a finite number"), std::string::npos) << r.errors;
+  EXPECT_NE(r.status, 0) << r.all();
+  EXPECT_LT(r.status, 128) << r.all();
+  EXPECT_NE(r.errors.find("--temperature: must be a finite number"), std::string::npos) << r.errors;
   EXPECT_TRUE(entries(out_dir()).empty()) << joined(entries(out_dir()));
+}
+
+TEST_F(ApplyBadInput, ATemperatureThatIsNotOneDecimalNumberIsRefused) {
+  // "" was read as 0 degC and "0x14" as 20 degC: the whole text must be one
+  // finite decimal number, as for every numeric option.
+  const auto t = write_table("thermal.bin", thermal_table());
+  for (const std::string bad : {"", "0x14", "20C", " 20", "1e", "-300"}) {
+    SCOPED_TRACE("'" + bad + "'");
+    const RunResult r = apply(plain_, t, "--temperature " + quote(bad));
+    EXPECT_NE(r.status, 0) << r.all();
+    EXPECT_LT(r.status, 128) << r.all();
+    EXPECT_NE(r.errors.find("--temperature"), std::string::npos) << r.errors;
+    EXPECT_NE(r.errors.find("finite number"), std::string::npos) << r.errors;
+    EXPECT_TRUE(entries(out_dir()).empty()) << joined(entries(out_dir()));
+  }
+  const RunResult ok = apply(plain_, t, "--temperature 20.0");
+  EXPECT_EQ(ok.status, 0) << ok.all();
 }
 
 TEST_F(ApplyBadInput, TableWithoutATemperatureModelOnlyCopiesTheColumn) {
