@@ -54,6 +54,7 @@ void beyond_the_paper(const std::filesystem::path& dir) {
   o.report = dir / "report.json";
   o.plots = dir / "plots";
   const FitCommandResult r = run_fit_command(o);
+  if (!r.scurve) throw std::logic_error("demo: the physical preset's own scan was left out: " + r.scurve_rejected.dump());
   const AxisFigures zone = true_frame_figures(r.fit, sim.validation, sim.validation_true_direction);
   const AxisFigures comp =
       true_frame_figures(r.scurve->corrected, sim.validation, sim.validation_true_direction, &r.scurve->scurve.model);

@@ -98,6 +98,7 @@ void starcal::app::add_fit_command(CLI::App& app) {
     if (!(a->core_deg > 0.0)) throw starcal::app::CommandError("fit: --core-deg must be positive");
     if (a->stars < 1) throw starcal::app::CommandError("fit: --stars must be at least 1");
     const auto r = starcal::ground::run_fit_command(o);
+    for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
     std::cout << r.summary;
     const std::size_t extra = a->export_opencv.empty() ? 2 : 3;
     std::cout << "wrote " << a->table << ", " << a->report << (extra == 3 ? ", " + a->export_opencv : std::string())

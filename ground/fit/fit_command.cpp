@@ -93,6 +93,22 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (!o.scurve_scan.empty()) {
     const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
     r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
+    // An S-curve that makes the held-out figure worse (a scan from another
+    // sensor) is left out of the table, and the report and stderr say why.
+    if (plateaus.size() == 1) {
+      if (auto why = scurve_rejection(r.fit, *r.scurve)) {
+        r.warnings.push_back(o.scurve_scan.string() + ": " + *why);
+        const AxisFigures& with = r.scurve->zone_scurve.validation;
+        const AxisFigures& without = r.fit.method("zone")->validation;
+        r.scurve_rejected = nlohmann::json{{"scan", o.scurve_scan.string()},
+                                           {"reason", *why},
+                                           {"zone_x_3sigma_arcsec", without.x_3sigma_arcsec},
+                                           {"zone_y_3sigma_arcsec", without.y_3sigma_arcsec},
+                                           {"zone_scurve_x_3sigma_arcsec", with.x_3sigma_arcsec},
+                                           {"zone_scurve_y_3sigma_arcsec", with.y_3sigma_arcsec}};
+        r.scurve.reset();
+      }
+    }
   }
   if (plateaus.size() > 1) {
     r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
@@ -129,12 +145,14 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (!o.scurve_scan.empty()) ctx.inputs.push_back(input_file_facts(o.scurve_scan));
   r.report = fit_report_json(r.fit, ctx);
   if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
+  if (!r.scurve_rejected.is_null()) r.report["scurve_rejected"] = r.scurve_rejected;
   if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
+  if (!r.scurve_rejected.is_null()) r.summary += "S-curve left out of the table (see the report's scurve_rejected)\n";
   if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).

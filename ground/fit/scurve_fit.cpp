@@ -735,6 +735,22 @@ AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const Turnta
   return three_sigma(err);
 }
 
+std::optional<std::string> scurve_rejection(const CalibrationFit& plain, const ScurveCompensation& compensation) {
+  const MethodResult* zone = plain.method("zone");
+  if (zone == nullptr) return std::nullopt;
+  const AxisFigures& without = zone->validation;
+  const AxisFigures& with = compensation.zone_scurve.validation;
+  if (!without.has_3sigma() || !with.has_3sigma()) return std::nullopt;
+  const double a = without.x_3sigma_arcsec + without.y_3sigma_arcsec;
+  const double b = with.x_3sigma_arcsec + with.y_3sigma_arcsec;
+  if (b < a) return std::nullopt;
+  return "the S-curve from the scan does not lower the zone model's held-out figure (" +
+         std::string(plain.validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation") +
+         ", x / y 3 sigma: " + fmt(without.x_3sigma_arcsec, "%.2f") + " / " + fmt(without.y_3sigma_arcsec, "%.2f") +
+         " arcsec without it, " + fmt(with.x_3sigma_arcsec, "%.2f") + " / " + fmt(with.y_3sigma_arcsec, "%.2f") +
+         " arcsec with it): is the scan from this sensor? The table is written without the S-curve";
+}
+
 ScurveCompensation compensate_scurve(const Campaign& campaign, const Scan& scan,
                                      const std::vector<TurntablePoint>* validation, const FitOptions& fit_options,
                                      const ScurveFitOptions& options) {

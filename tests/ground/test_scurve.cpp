@@ -363,6 +363,46 @@ TEST(ScurveCli, EarlierPresetsAndTablesAreUnchanged) {
   EXPECT_EQ(slurp(d / "r.json").find("zone_scurve"), std::string::npos);
 }
 
+TEST(ScurveCli, AScanFromAnotherSensorIsLeftOutOfTheTable) {
+  // The paper preset's scan passes every check of the scan itself, but its
+  // S-curve makes the physical sensor's validation figure worse: the table is
+  // the paper's (byte for byte the fit without a scan), and stderr and the
+  // report (scurve_rejected, documented) say why.
+  Scratch s("other-sensor");
+  const fs::path d = s.dir;
+  for (const char* preset : {"physical", "paper"}) {
+    ASSERT_EQ(run(std::string("simulate --preset ") + preset + " --out '" + (d / preset).string() +
+                      "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                  d),
+              0)
+        << slurp(d / "stderr");
+  }
+  const std::string base = "fit '" + (d / "physical" / "campaign.csv").string() + "' --validation '" +
+                           (d / "physical" / "validation.csv").string() + "' --quiet";
+  ASSERT_EQ(run(base + " --table '" + (d / "t.bin").string() + "' --report '" + (d / "r.json").string() +
+                    "' --scurve-scan '" + (d / "paper" / "scan.csv").string() + "'",
+                d),
+            0)
+      << slurp(d / "stderr");
+  EXPECT_NE(slurp(d / "stderr").find("does not lower the zone model's held-out figure"), std::string::npos)
+      << slurp(d / "stderr");
+  const auto r = nlohmann::json::parse(slurp(d / "r.json"));
+  EXPECT_FALSE(r["methods"].contains("zone_scurve"));
+  EXPECT_FALSE(r.contains("scurve"));
+  ASSERT_TRUE(r.contains("scurve_rejected"));
+  EXPECT_GT(r["scurve_rejected"]["zone_scurve_x_3sigma_arcsec"].get<double>() +
+                r["scurve_rejected"]["zone_scurve_y_3sigma_arcsec"].get<double>(),
+            r["scurve_rejected"]["zone_x_3sigma_arcsec"].get<double>() +
+                r["scurve_rejected"]["zone_y_3sigma_arcsec"].get<double>());
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  for (auto it = r["scurve_rejected"].begin(); it != r["scurve_rejected"].end(); ++it) {
+    const std::string k = "scurve_rejected." + it.key();
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
+  }
+  ASSERT_EQ(run(base + " --table '" + (d / "plain.bin").string() + "' --report '" + (d / "plain.json").string() + "'", d), 0);
+  EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the rejected S-curve";
+}
+
 TEST(ScurveCli, FitWithAScanAndItsRefusals) {
   Scratch s("cli");
   const fs::path d = s.dir, sim = d / "sim";

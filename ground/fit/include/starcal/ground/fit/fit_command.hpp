@@ -47,6 +47,11 @@ struct FitCommandResult {
   std::optional<ThermalFit> thermal;
   nlohmann::json report;
   std::string summary;
+  /// With --scurve-scan, when the S-curve did not lower the held-out figure
+  /// (scurve_rejection): what the report records as scurve_rejected; the
+  /// table is then the paper's, `scurve` empty. Null otherwise.
+  nlohmann::json scurve_rejected;
+  std::vector<std::string> warnings;  ///< printed on stderr by the command
   std::vector<std::filesystem::path> written;
 };
 

@@ -37,6 +37,7 @@
 #pragma once
 
 #include <span>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,16 @@ struct ScurveCompensation {
 AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const TurntableRow> measured,
                                std::span<const Eigen::Vector3d> true_direction,
                                const common::ScurveModel* scurve = nullptr);
+
+/// Why the S-curve must not go into the table, or nothing: a scan from
+/// another sensor (or turntable) can pass every check of the scan itself and
+/// still make the held-out figures worse. The S-curve is kept only when the
+/// zone model's held-out figure (validation set, or the nodes' leave-one-out
+/// cross-validation), x + y 3 sigma, is lower with it than without it
+/// (`plain`: the paper's fit of the same campaign and validation). Without
+/// 3-sigma figures (fewer than 10 points) there is nothing to compare:
+/// nothing is returned.
+std::optional<std::string> scurve_rejection(const CalibrationFit& plain, const ScurveCompensation& compensation);
 
 ScurveCompensation compensate_scurve(const Campaign& campaign, const Scan& scan,
                                      const std::vector<TurntablePoint>* validation, const FitOptions& fit_options,
