@@ -32,6 +32,30 @@ bool one_of(std::string_view s, std::initializer_list<std::string_view> words) {
   return false;
 }
 
+/// Empty unless `s` falls under a family of names the C standard library
+/// defines or reserves (<stdint.h> limits and constant macros, <errno.h>,
+/// <signal.h>, <locale.h>, <inttypes.h>, and the function prefixes C
+/// reserves for future library use); else which.
+std::string reserved_library_pattern(std::string_view s) {
+  auto upper_or_digit = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  auto lower = [](char c) { return c >= 'a' && c <= 'z'; };
+  auto starts = [&](std::string_view p) { return s.size() > p.size() && s.substr(0, p.size()) == p; };
+  auto ends = [&](std::string_view p) { return s.size() > p.size() && s.substr(s.size() - p.size()) == p; };
+  if ((starts("INT") || starts("UINT")) && (ends("_MAX") || ends("_MIN") || ends("_C"))) {
+    return "it is a <stdint.h> limit or constant macro (INT8_MAX, UINT8_MAX, INT64_C, ...)";
+  }
+  if (s.size() >= 2 && s[0] == 'E' && upper_or_digit(s[1])) return "names E followed by a capital or digit are <errno.h>'s";
+  if (starts("SIG") && (upper_or_digit(s[3]) || s[3] == '_')) return "names SIG... are <signal.h>'s";
+  if (starts("LC_") && upper_or_digit(s[3])) return "names LC_... are <locale.h>'s";
+  if ((starts("PRI") || starts("SCN")) && (lower(s[3]) || s[3] == 'X')) return "names PRI.../SCN... are <inttypes.h>'s";
+  for (std::string_view p : {"str", "mem", "wcs", "is", "to"}) {
+    if (starts(p) && lower(s[p.size()])) {
+      return "names " + std::string(p) + " followed by a lower-case letter are reserved for the C library";
+    }
+  }
+  return "";
+}
+
 /// Empty when `s` can name the array in C and C++ alike; else why not.
 std::string symbol_problem(std::string_view s) {
   auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
@@ -61,6 +85,20 @@ std::string symbol_problem(std::string_view s) {
                  "LONG_MIN", "ULONG_MAX", "EXIT_SUCCESS", "EXIT_FAILURE", "RAND_MAX", "main", "std"})) {
     return "it is a standard C macro or name";
   }
+  if (one_of(s, {"stdin", "stdout", "stderr", "printf", "fprintf", "sprintf", "snprintf", "puts", "putchar", "getchar",
+                 "fopen", "fclose", "fread", "fwrite", "fflush", "fseek", "ftell", "remove", "rename", "malloc",
+                 "calloc", "realloc", "free", "exit", "abort", "atexit", "abs", "labs", "div", "rand", "srand", "qsort",
+                 "bsearch", "atoi", "atol", "atof", "strtol", "strtoul", "strtod", "getenv", "system", "time", "clock",
+                 "signal", "raise", "longjmp", "sin", "cos", "tan", "sqrt", "pow", "exp", "log", "floor", "ceil",
+                 "round", "fabs", "fmod", "offsetof", "alignof", "static_assert", "bool", "complex", "imaginary",
+                 "I", "NDEBUG", "INFINITY", "NAN", "HUGE_VAL", "PTRDIFF_MAX", "PTRDIFF_MIN", "WCHAR_MAX", "WCHAR_MIN",
+                 "SCHAR_MAX", "SCHAR_MIN", "UCHAR_MAX", "CHAR_MAX", "CHAR_MIN", "SHRT_MAX", "SHRT_MIN", "USHRT_MAX",
+                 "LLONG_MAX", "LLONG_MIN", "ULLONG_MAX", "FLT_MAX", "DBL_MAX", "FLT_EPSILON", "DBL_EPSILON",
+                 "SEEK_SET", "SEEK_CUR", "SEEK_END", "FOPEN_MAX", "FILENAME_MAX", "TMP_MAX", "CLOCKS_PER_SEC",
+                 "MB_CUR_MAX"})) {
+    return "it is a C standard library name or macro";
+  }
+  if (const std::string why = reserved_library_pattern(s); !why.empty()) return why;
   if (s.size() >= 2 && s.substr(s.size() - 2) == "_t") {
     return "names ending in _t are the standard's types (uint8_t, size_t, ...)";
   }
@@ -77,6 +115,42 @@ std::string section_problem(std::string_view s) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
                     c == '.' || c == '$' || c == '-';
     if (!ok) return std::string("'") + c + "' is not allowed (letters, digits, '_', '.', '$', '-')";
+  }
+  // Sections the toolchain gives a meaning: code, start-up and exit hooks
+  // (the array's bytes would be executed or called as function pointers),
+  // zero-filled or thread-local storage, and the linker's own tables.
+  for (std::string_view root : {".text", ".init", ".fini", ".preinit_array", ".init_array", ".fini_array", ".ctors",
+                                ".dtors", ".plt", ".got", ".dynamic", ".interp", ".bss", ".sbss", ".tbss", ".tdata",
+                                ".eh_frame", ".eh_frame_hdr", ".gcc_except_table", ".jcr", ".note", ".debug",
+                                ".symtab", ".strtab", ".shstrtab", ".rel", ".rela", ".dynsym", ".dynstr", ".hash",
+                                ".gnu", ".vectors", ".isr_vector", ".stack", ".heap", ".noinit"}) {
+    if (s == root || (s.size() > root.size() && s.substr(0, root.size()) == root &&
+                      (s[root.size()] == '.' || s[root.size()] == '_' || s[root.size()] == '$'))) {
+      return "the toolchain gives " + std::string(root) +
+             "* a meaning (code, start-up or exit hooks, zero-filled, thread-local or linker data): put a table in "
+             "a read-only data section such as .rodata.starcal";
+    }
+  }
+  return "";
+}
+
+/// `name` as it can stand in a // comment of the generated C: control
+/// characters and backslashes (a trailing one would continue the comment
+/// onto the next line) become '?'.
+std::string comment_text(std::string_view name) {
+  std::string s(name);
+  for (char& c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f || c == '\\') c = '?';
+  }
+  return s;
+}
+
+/// Empty when the header's file name can be written in #include "..." of the
+/// source file; else why not.
+std::string include_name_problem(std::string_view name) {
+  for (char c : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "it holds a control character";
+    if (c == '"' || c == '\\') return std::string("'") + c + "' cannot stand in an #include \"...\" line";
   }
   return "";
 }
@@ -149,7 +223,7 @@ std::string header(const std::string& n, const starcal::common::TableHeader& h, 
     s += "// Declares " + n + "; define " + n + "_IMPLEMENTATION before including this header in exactly\n";
     s += "// one translation unit of the program (C or C++) to define it there, once.\n";
   } else {
-    s += "// Declares " + n + "; its one definition is " + source_name + " (compile and link it once).\n";
+    s += "// Declares " + n + "; its one definition is " + comment_text(source_name) + " (compile and link it once).\n";
   }
   s += "// C++: starcal::flight::TableStore<...>::load_and_activate(" + n + ", " + n + "_size);\n";
   s += "// C:   starcal_<scalar>_load(&store, " + n + ", " + n + "_size) (starcal/flight/starcal.h).\n";
@@ -186,6 +260,11 @@ void export_c(const std::string& path, const std::string& out, const std::string
   starcal::common::TableHeader h;
   (void)starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
   const std::string header_name = std::filesystem::path(out).filename().string();
+  if (!source.empty()) {
+    if (const std::string why = include_name_problem(header_name); !why.empty()) {
+      throw starcal::app::CommandError(out + ": the header's file name is not usable: " + why);
+    }
+  }
   const std::string def = definition(symbol, h, bytes.data(), p);
   if (source.empty()) {
     std::string s = header(symbol, h, "");
@@ -221,8 +300,11 @@ Placement
                      works for it; larger ones serve DMA, word-wise CRC units,
                      MPU regions or flash pages.
 NAME must be a C identifier of at most 47 characters that is no C or C++
-keyword, no standard macro or type (NULL, int, uint8_t, size_t, ...) and no
-reserved name (leading '_', '__').)";
+keyword, no standard library name, macro or type (NULL, stdin, printf,
+UINT8_MAX, uint8_t, size_t, ...), in no family the C library reserves (str...,
+mem..., is..., to..., E..., SIG..., INT..._MAX) and no reserved name (leading
+'_', '__'). SECTION must not be one the toolchain gives a meaning (.text*,
+.init*, .fini*, .init_array*, .ctors*, .bss*, .tdata*, .got*, ...).)";
 
 }  // namespace
 

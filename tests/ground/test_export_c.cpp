@@ -103,6 +103,49 @@ TEST_F(ExportC, RefusesUnusableSectionNames) {
   expect_refused("--symbol cal --section ''", "--section", "empty");
 }
 
+TEST_F(ExportC, RefusesCStandardLibraryNamesAndMacros) {
+  // Each of these compiles into a clash with <stdio.h>, <stdint.h>, ... in a
+  // translation unit that includes both (or is reserved for the library).
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"stdin", "C standard library"},  {"stdout", "C standard library"}, {"printf", "C standard library"},
+      {"malloc", "C standard library"}, {"UINT8_MAX", "<stdint.h>"},      {"INT64_C", "<stdint.h>"},
+      {"EINVAL", "<errno.h>"},          {"SIGINT", "<signal.h>"},          {"PRId32", "<inttypes.h>"},
+      {"strtab", "reserved for the C library"}, {"memtable", "reserved for the C library"},
+      {"isready", "reserved for the C library"}, {"LC_TABLE", "<locale.h>"}};
+  for (const auto& [symbol, why] : cases) expect_refused("--symbol " + quote(symbol), "--symbol", why);
+  // Ordinary names stay usable.
+  for (const char* ok : {"cal", "calibration_table", "fw_table", "Stdin_table", "E", "INT_table", "tbl"}) {
+    const RunResult r = export_c("--out " + quote(dir_ / "ok.h") + " --symbol " + ok);
+    EXPECT_EQ(r.status, 0) << ok << ": " << r.all();
+  }
+}
+
+TEST_F(ExportC, RefusesSectionsThatWouldRunOrMisplaceTheBytes) {
+  for (const char* bad : {".init_array", ".init_array.00100", ".fini_array", ".preinit_array", ".ctors", ".dtors",
+                          ".text", ".text.startup", ".init", ".fini", ".bss", ".tdata", ".got", ".plt"}) {
+    expect_refused(std::string("--symbol cal --section ") + bad, "--section", "toolchain");
+  }
+  const RunResult r = export_c("--out " + quote(dir_ / "ok.h") + " --symbol cal --section .rodata.starcal");
+  EXPECT_EQ(r.status, 0) << r.all();
+}
+
+TEST_F(ExportC, FileNamesCannotInjectLinesIntoTheGeneratedC) {
+  // The header's name goes into the source's #include "..." line: a quote
+  // or a backslash there is refused.
+  const RunResult q = export_c("--out " + quote(dir_ / "a\"b.h") + " --source " + quote(dir_ / "a.c") + " --symbol cal");
+  EXPECT_NE(q.status, 0) << q.all();
+  EXPECT_NE(q.errors.find("#include"), std::string::npos) << q.all();
+  EXPECT_FALSE(fs::exists(dir_ / "a.c"));
+  // The source's name goes into a // comment of the header: a newline in it
+  // would end the comment and put the rest of the name in the code.
+  const std::string source = "x.c\n#error injected\n";
+  const RunResult n = export_c("--out " + quote(dir_ / "n.h") + " --source " + quote(dir_ / source) + " --symbol cal");
+  ASSERT_EQ(n.status, 0) << n.all();
+  const std::string h = read_text(dir_ / "n.h");
+  EXPECT_EQ(h.find("\n#error injected"), std::string::npos) << h.substr(0, 800);
+  EXPECT_NE(h.find("x.c?#error injected?"), std::string::npos) << h.substr(0, 800);
+}
+
 TEST_F(ExportC, RefusesOneFileForBothOutputs) {
   const RunResult r = export_c("--out " + quote(dir_ / "cal.h") + " --source " + quote(dir_ / "cal.h") + " --symbol cal");
   EXPECT_NE(r.status, 0);
