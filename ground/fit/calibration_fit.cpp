@@ -109,7 +109,11 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
     const auto& n = campaign.nodes[static_cast<std::size_t>(k)];
     obs.push_back({n.azimuth_deg * kDegToRad, n.elevation_deg * kDegToRad, n.x_px, n.y_px});
   }
-  fit.interior = fit_interior_orientation(obs);
+  try {
+    fit.interior = fit_interior_orientation(obs);
+  } catch (const std::runtime_error& e) {  // the solver does not know the file: name it
+    throw std::runtime_error(campaign.source + ": " + e.what() + "; nothing written");
+  }
   if (!fit.interior.converged) {
     throw std::runtime_error(campaign.source + ": the pinhole/alignment fit did not converge (" +
                              fit.interior.lm_status_text + "); nothing written");

@@ -166,9 +166,14 @@ InteriorOrientationFit core_fit(const Campaign& c, const FitOptions& opt) {
     const auto& n = c.nodes[static_cast<std::size_t>(k)];
     obs.push_back({n.azimuth_deg * kDegToRad, n.elevation_deg * kDegToRad, n.x_px, n.y_px});
   }
-  InteriorOrientationFit io = fit_interior_orientation(obs);
+  InteriorOrientationFit io;
+  try {
+    io = fit_interior_orientation(obs);
+  } catch (const std::runtime_error& e) {  // the solver does not know the file: name it
+    throw std::runtime_error(c.source + ": " + e.what() + " (S-curve-corrected nodes); nothing written");
+  }
   if (!io.converged) {
-    throw std::runtime_error(c.source + ":0: the pinhole/alignment fit on S-curve-corrected nodes did not converge (" +
+    throw std::runtime_error(c.source + ": the pinhole/alignment fit on S-curve-corrected nodes did not converge (" +
                              io.lm_status_text + "); nothing written");
   }
   return io;

@@ -399,4 +399,33 @@ TEST_F(FitBadInput, UnknownScalarIsRefused) {
   EXPECT_TRUE(entries(out_dir()).empty()) << joined(entries(out_dir()));
 }
 
+// --- messages ---------------------------------------------------------------
+
+TEST_F(FitBadInput, APinholeFitRefusalNamesTheCampaign) {
+  // Azimuths of the wrong sign: the centroids do not move with the turntable
+  // as the pinhole model expects. The solver's message now names the file.
+  auto rows = base().rows;
+  for (auto& row : rows) {
+    auto f = split(row);
+    f[0] = f[0].rfind('-', 0) == 0 ? f[0].substr(1) : "-" + f[0];
+    row.clear();
+    for (std::size_t k = 0; k < f.size(); ++k) row += (k ? "," : "") + f[k];
+  }
+  const auto p = write_campaign(join_lines(base().comments) + base().header + "\n" + join_lines(rows));
+  const RunResult r = fit(p);
+  EXPECT_NE(r.status, 0) << r.all();
+  EXPECT_NE(r.errors.find(p.string() + ": pinhole fit"), std::string::npos) << r.errors;
+  EXPECT_FALSE(fs::exists(out_dir() / "t.bin"));
+}
+
+TEST_F(FitBadInput, ATemperatureJustOutOfRangeIsPrintedWithTheDigitsThatMakeItSo) {
+  std::string text = join_lines(base().comments) + base().header + ",temperature_c\n";
+  for (std::size_t k = 0; k < base().rows.size(); ++k) text += base().rows[k] + (k == 3 ? ",-100.0001\n" : ",20\n");
+  const auto p = write_campaign(text);
+  const RunResult r = fit(p);
+  EXPECT_NE(r.status, 0) << r.all();
+  EXPECT_NE(r.errors.find(p.string() + ":" + std::to_string(line_of_row(3))), std::string::npos) << r.errors;
+  EXPECT_NE(r.errors.find("-100.0001 degC is out of range"), std::string::npos) << r.errors;
+}
+
 }  // namespace
