@@ -56,6 +56,25 @@ void check_thermal_inputs(const FitCommandOptions& o, const std::vector<Plateau>
 
 }  // namespace
 
+namespace {
+
+/// A campaign file given twice (by the same or another spelling, or a link)
+/// would count every frame twice, or, with temperatures, make a plateau of
+/// the same frames twice: refused by device and inode before reading.
+void refuse_repeated_campaigns(const std::vector<std::filesystem::path>& files) {
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(files[i], files[j], ec) && !ec) {
+        throw std::runtime_error(files[i].string() + ": this campaign file is given twice (the same file as " +
+                                 files[j].string() + "); nothing written");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (o.table.empty() || o.report.empty()) throw std::invalid_argument("fit: --table and --report are required");
   const common::ScalarKind kind = scalar_kind(o.scalar);
@@ -71,6 +90,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   std::vector<FileRole> outputs{{o.table, "table"}, {o.report, "report"}};
   if (!o.export_opencv.empty()) outputs.push_back({o.export_opencv, "OpenCV camera file"});
   check_output_paths(inputs, outputs);
+  refuse_repeated_campaigns(campaign_files);
   FitCommandResult r;
   std::vector<TemperatureRows> files;
   for (const auto& c : campaign_files) files.push_back(read_temperature_rows(c));

@@ -428,4 +428,17 @@ TEST_F(FitBadInput, ATemperatureJustOutOfRangeIsPrintedWithTheDigitsThatMakeItSo
   EXPECT_NE(r.errors.find("-100.0001 degC is out of range"), std::string::npos) << r.errors;
 }
 
+TEST_F(FitBadInput, ACampaignFileGivenTwiceIsRefused) {
+  const auto p = write_campaign(plain_text());
+  const fs::path link = in_dir() / "again.csv";
+  fs::create_symlink(p, link);
+  for (const fs::path& second : {p, in_dir() / "." / "campaign.csv", link}) {
+    SCOPED_TRACE(second.string());
+    const RunResult r = fit(p, quote(second));
+    EXPECT_NE(r.status, 0) << r.all();
+    EXPECT_NE(r.errors.find("given twice"), std::string::npos) << r.errors;
+    EXPECT_FALSE(fs::exists(out_dir() / "t.bin"));
+  }
+}
+
 }  // namespace
