@@ -1,4 +1,4 @@
-// starcal inspect T.bin [--json]: prints every header field, the mesh, a
+// starcal inspect T.bin [--json] [--report R.json]: prints every header field, the mesh, a
 // coefficient summary, the optional blocks (S-curve, temperature model), and
 // verifies the table with the flight decoder (in
 // each runtime scalar). --json prints the same as JSON, with the table facts
@@ -10,8 +10,47 @@
 #include <string>
 
 #include "command.hpp"
+#include "starcal/ground/io/input_file.hpp"
 #include "starcal/ground/table/report_trace.hpp"
 #include "starcal/ground/table/table_report.hpp"
+
+namespace {
+
+/// --report R.json: the fit report records its table's size and stored
+/// CRC-32 (table.bytes, table.crc32); a report beside another run's table
+/// (a set mixed by a kill -9 between the renames, or files copied from two
+/// runs) is told apart by them. Throws "R.json: reason" on a mismatch or a
+/// report without them.
+void check_report_against_table(const std::string& report_path, const std::string& table_path,
+                                const nlohmann::json& facts) {
+  const std::string text = starcal::ground::read_input_file(
+      report_path, {std::size_t{1} << 30, 0, "report", "a fit report is far smaller"});
+  nlohmann::json rep;
+  try {
+    rep = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(report_path + ": not a JSON report: " + e.what());
+  }
+  const auto* t = rep.is_object() && rep.contains("table") ? &rep["table"] : nullptr;
+  if (t == nullptr || !t->is_object() || !t->contains("crc32") || !t->contains("bytes") || !(*t)["crc32"].is_string() ||
+      !(*t)["bytes"].is_number_unsigned()) {
+    throw std::runtime_error(report_path + ": the report records no table.crc32 and table.bytes (not a fit report)");
+  }
+  const std::string want_crc = (*t)["crc32"].get<std::string>();
+  const auto want_bytes = (*t)["bytes"].get<std::uint64_t>();
+  const std::string have_crc = facts.value("crc32", std::string());
+  const auto have_bytes = facts.value("bytes", std::uint64_t{0});
+  if (want_crc != have_crc || want_bytes != have_bytes) {
+    throw std::runtime_error(report_path + ": this report is not of " + table_path + ": it records a table of " +
+                             std::to_string(want_bytes) + " bytes with CRC-32 " + want_crc + ", the table has " +
+                             std::to_string(have_bytes) + " bytes with CRC-32 " +
+                             (have_crc.empty() ? std::string("(none)") : have_crc) +
+                             " (a mixed output set: another run's report or table, or a run stopped between "
+                             "its renames)");
+  }
+}
+
+}  // namespace
 
 void starcal::app::add_inspect_command(CLI::App& app) {
   auto* sub = app.add_subcommand("inspect", "Print and verify a packed coefficient table");
@@ -22,6 +61,10 @@ void starcal::app::add_inspect_command(CLI::App& app) {
                 "print JSON: path, bytes, scalar, crc32 (as a fit report's table entry), header fields, per-runtime "
                 "load status, verdict, the temperature model (thermal, null without one), and the text description "
                 "line by line");
+  auto report = std::make_shared<std::string>();
+  sub->add_option("--report", *report,
+                  "also check that this fit report is the table's (same table.bytes and table.crc32): exit 1 when "
+                  "the two come from different runs");
   sub->callback([=] {
     const auto bytes = starcal::ground::read_table_file(*path);
     const auto check = starcal::ground::check_table(bytes);
@@ -64,6 +107,10 @@ void starcal::app::add_inspect_command(CLI::App& app) {
     std::cout.flush();
     if (check.status != starcal::common::TableStatus::kOk) {
       throw std::runtime_error(*path + ": bad table: " + starcal::common::table_status_name(check.status));
+    }
+    if (!report->empty()) {
+      check_report_against_table(*report, *path, starcal::ground::table_facts_json(*path, bytes));
+      if (!*json) std::cout << "report               " << *report << ": of this table (bytes and CRC-32 agree)\n";
     }
   });
 }

@@ -379,6 +379,24 @@ TEST(StagedOutputsSignals, SigtermWhileStagedLeavesNoTemporaryAndNoTarget) {
   EXPECT_EQ(names.size(), 1u) << "left behind: " << joined(names);
 }
 
+TEST_F(OutputSafety, InspectTellsAReportFromAnotherRunOfTheTable) {
+  // What a kill -9 between the renames can leave: the new table beside the
+  // earlier report (or the reverse). The report records the table's size and
+  // CRC-32; inspect --report compares them.
+  ASSERT_EQ(fit(out_dir() / "t.bin", out_dir() / "r.json").status, 0);
+  ASSERT_EQ(fit(out_dir() / "t32.bin", out_dir() / "r32.json", "--scalar f32").status, 0);
+  const RunResult same = run_cli("inspect " + quote(out_dir() / "t.bin") + " --report " + quote(out_dir() / "r.json"), dir());
+  EXPECT_EQ(same.status, 0) << same.all();
+  EXPECT_NE(same.output.find("of this table"), std::string::npos) << same.output;
+  const RunResult mixed = run_cli("inspect " + quote(out_dir() / "t.bin") + " --report " + quote(out_dir() / "r32.json"), dir());
+  EXPECT_NE(mixed.status, 0) << mixed.all();
+  EXPECT_NE(mixed.errors.find("r32.json: this report is not of"), std::string::npos) << mixed.errors;
+  const RunResult not_a_report =
+      run_cli("inspect " + quote(out_dir() / "t.bin") + " --report " + quote(centroids_), dir());
+  EXPECT_NE(not_a_report.status, 0) << not_a_report.all();
+  EXPECT_NE(not_a_report.errors.find("centroids.csv"), std::string::npos) << not_a_report.errors;
+}
+
 // --- names at the 255-byte limit -------------------------------------------------
 
 TEST_F(OutputSafety, FitOutputsWithNamesOf255BytesAreWritten) {
