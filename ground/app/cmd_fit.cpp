@@ -54,7 +54,9 @@ void starcal::app::add_fit_command(CLI::App& app) {
                   "sub-pixel scan CSV (same columns): fit the pixel-phase (S-curve) bias, remove it from every centroid "
                   "before the polynomial and zone fits; the table is then zone + S-curve (with several temperature plateaus: "
                   "fitted on the reference plateau's campaign, removed from every plateau before the temperature model)");
-  sub->add_option("--report", a->report, "output report JSON")->required();
+  sub->add_option("--report", a->report,
+                  "output report JSON (without it: no report, and plots only with --plots; `inspect --report` then "
+                  "has nothing to check the table against)");
   starcal::app::add_scalar_option(sub, a->scalar, "table scalar: f64, f32 or fixed")->capture_default_str();
   sub->add_option("--core-deg", a->core_deg, "half-width of the core field for the pinhole fit, degrees")
       ->check(starcal::app::finite_in(0.0, 90.0, true))
@@ -100,8 +102,9 @@ void starcal::app::add_fit_command(CLI::App& app) {
     const auto r = starcal::ground::run_fit_command(o);
     for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
     std::cout << r.summary;
-    const std::size_t extra = a->export_opencv.empty() ? 2 : 3;
-    std::cout << "wrote " << a->table << ", " << a->report << (extra == 3 ? ", " + a->export_opencv : std::string())
-              << " and " << (r.written.size() - extra) << " plot files\n";
+    const std::size_t named = 1 + (a->report.empty() ? 0 : 1) + (a->export_opencv.empty() ? 0 : 1);
+    std::cout << "wrote " << a->table << (a->report.empty() ? std::string() : ", " + a->report)
+              << (a->export_opencv.empty() ? std::string() : ", " + a->export_opencv) << " and "
+              << (r.written.size() - named) << " plot files" << (a->report.empty() ? " (no report)" : "") << "\n";
   });
 }

@@ -76,7 +76,11 @@ void refuse_repeated_campaigns(const std::vector<std::filesystem::path>& files) 
 }  // namespace
 
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
-  if (o.table.empty() || o.report.empty()) throw std::invalid_argument("fit: --table and --report are required");
+  if (o.table.empty()) throw std::invalid_argument("fit: --table is required");
+  // Without a report (its path empty) there are plots only when a plot
+  // folder is named: the default folder is named after the report.
+  const bool with_report = !o.report.empty();
+  const bool with_plots = with_report || !o.plots.empty();
   const common::ScalarKind kind = scalar_kind(o.scalar);
   // Before reading anything: no output may be an input or another output,
   // or exist as anything but a regular file (the plot files are checked
@@ -87,7 +91,8 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   for (const auto& c : campaign_files) inputs.push_back({c, "campaign"});
   if (!o.validation.empty()) inputs.push_back({o.validation, "validation set"});
   if (!o.scurve_scan.empty()) inputs.push_back({o.scurve_scan, "sub-pixel scan"});
-  std::vector<FileRole> outputs{{o.table, "table"}, {o.report, "report"}};
+  std::vector<FileRole> outputs{{o.table, "table"}};
+  if (with_report) outputs.push_back({o.report, "report"});
   if (!o.export_opencv.empty()) outputs.push_back({o.export_opencv, "OpenCV camera file"});
   check_output_paths(inputs, outputs);
   refuse_repeated_campaigns(campaign_files);
@@ -149,7 +154,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
   const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
-  check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
+  if (with_plots) check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
   ReportContext ctx;
   for (const auto& c : campaign_files) ctx.campaign_path += (ctx.campaign_path.empty() ? "" : ", ") + c.string();
   ctx.validation_path = o.validation.string();
@@ -169,7 +174,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  const auto plots = fit_plots(r.fit);
+  const auto plots = with_plots ? fit_plots(r.fit) : decltype(fit_plots(r.fit)){};
   r.summary = fit_summary_text(r.fit);
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
   if (!r.scurve_rejected.is_null()) r.summary += "S-curve left out of the table (see the report's scurve_rejected)\n";
@@ -184,7 +189,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
       throw std::runtime_error(out.string() + ": cannot write: " + parent.string() + " is not a folder");
     }
   }
-  {
+  if (with_plots) {
     std::error_code ec;
     const std::filesystem::path pp = plots_dir.has_parent_path() ? plots_dir.parent_path() : std::filesystem::path(".");
     if (std::filesystem::exists(plots_dir, ec) ? !std::filesystem::is_directory(plots_dir, ec)
@@ -201,13 +206,13 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     StagedOutputs out(inputs, outputs);
     out.stage(o.table, std::span<const std::uint8_t>(table));
     std::error_code ec;
-    if (!std::filesystem::exists(plots_dir)) {
+    if (with_plots && !std::filesystem::exists(plots_dir)) {
       created_dir = std::filesystem::create_directories(plots_dir, ec);
       if (ec) throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder: " + ec.message());
     }
     for (const auto& [name, svg] : plots) out.stage(plots_dir / name, svg);
     if (!o.export_opencv.empty()) out.stage(o.export_opencv, opencv_yaml);
-    out.stage(o.report, report_text);
+    if (with_report) out.stage(o.report, report_text);
     r.written = out.commit();
   } catch (...) {
     std::error_code ec;

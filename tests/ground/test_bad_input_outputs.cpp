@@ -397,6 +397,21 @@ TEST_F(OutputSafety, InspectTellsAReportFromAnotherRunOfTheTable) {
   EXPECT_NE(not_a_report.errors.find("centroids.csv"), std::string::npos) << not_a_report.errors;
 }
 
+TEST_F(OutputSafety, FitWithoutAReportWritesTheTableAlone) {
+  const RunResult r = run_cli("fit " + quote(campaign_) + " --table " + quote(out_dir() / "t.bin"), dir());
+  ASSERT_EQ(r.status, 0) << r.all();
+  EXPECT_EQ(read_bytes(out_dir() / "t.bin"), fit_baseline().table);
+  EXPECT_EQ(entries(out_dir()), std::vector<std::string>{"t.bin"}) << joined(entries(out_dir()));
+  EXPECT_NE(r.output.find("(no report)"), std::string::npos) << r.output;
+  // With --plots, the plots too, still no report.
+  const RunResult p = run_cli("fit " + quote(campaign_) + " --table " + quote(out_dir() / "t2.bin") + " --plots " +
+                                  quote(out_dir() / "p"),
+                              dir());
+  ASSERT_EQ(p.status, 0) << p.all();
+  EXPECT_TRUE(fs::exists(out_dir() / "p" / "zone-residuals.svg"));
+  EXPECT_EQ(entries(out_dir()).size(), 3u) << joined(entries(out_dir()));
+}
+
 // --- names at the 255-byte limit -------------------------------------------------
 
 TEST_F(OutputSafety, FitOutputsWithNamesOf255BytesAreWritten) {

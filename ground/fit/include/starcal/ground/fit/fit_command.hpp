@@ -27,7 +27,7 @@ struct FitCommandOptions {
   std::vector<std::filesystem::path> campaigns;
   std::filesystem::path validation;  ///< empty: leave-one-node-out cross-validation
   std::filesystem::path table;
-  std::filesystem::path report;
+  std::filesystem::path report;  ///< empty: no report (and no plots unless `plots` is set)
   std::filesystem::path plots;  ///< empty: "<report without .json>-plots"
   std::string scalar = "f64";   ///< f64 | f32 | fixed
   std::filesystem::path export_opencv;  ///< non-empty: also write the OpenCV camera file (fit.opencv14 is implied)
