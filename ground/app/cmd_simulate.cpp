@@ -117,14 +117,14 @@ void run(const SimulateArgs& a) {
                                      "preset, not '" + a.preset + "'");
   }
   if (a.lattice != 0) {
-    if (a.lattice < 3) throw starcal::app::CommandError("simulate: --lattice must be at least 3");
+    if (a.lattice < 4) throw starcal::app::CommandError("simulate: --lattice must be at least 4");
     if (a.lattice != cfg.lattice && (!cfg.outlier_frames.empty() || !cfg.missing_nodes.empty())) {
       throw starcal::app::CommandError("simulate: the faults preset is defined on its 10 x 10 lattice");
     }
     cfg.lattice = a.lattice;
   }
   if (a.frames != 0) {
-    if (a.frames < 1) throw starcal::app::CommandError("simulate: --frames must be at least 1");
+    if (a.frames < 2) throw starcal::app::CommandError("simulate: --frames must be at least 2");
     cfg.frames = a.frames;
   }
   if (a.validation_points >= 0) cfg.validation_points = a.validation_points;
@@ -176,12 +176,16 @@ void starcal::app::add_simulate_command(CLI::App& app) {
   sub->add_option("--seed", args->seed, "random seed (the output is deterministic given it)")
       ->check(starcal::app::unsigned_integer())
       ->capture_default_str();
-  sub->add_option("--lattice", args->lattice, "nodes per axis (default: the preset's, 10 for paper)")
-      ->check(starcal::app::integer_in(3, 128));
-  sub->add_option("--frames", args->frames, "frames per node and per validation point (default 20)")
-      ->check(starcal::app::integer_in(1, 10000));
-  sub->add_option("--validation-points", args->validation_points, "validation points (default 200)")
-      ->check(starcal::app::integer_in(0, 1000000));
+  // The smallest values are the smallest fit accepts: 4 nodes per axis (3 x 3
+  // gives too few nodes for the polynomial and the neural net), 2 frames per
+  // node (the robust average and the noise estimate), 1 validation point (an
+  // empty validation file is refused).
+  sub->add_option("--lattice", args->lattice, "nodes per axis, 4..128 (default: the preset's, 10 for paper)")
+      ->check(starcal::app::integer_in(4, 128));
+  sub->add_option("--frames", args->frames, "frames per node and per validation point, 2..10000 (default 20)")
+      ->check(starcal::app::integer_in(2, 10000));
+  sub->add_option("--validation-points", args->validation_points, "validation points, 1..1000000 (default 200)")
+      ->check(starcal::app::integer_in(1, 1000000));
   sub->add_flag("--scan", args->scan,
                 "also write scan.csv: a sub-pixel turntable scan at the centre and four sites at 2/3 of the half field "
                 "(for fit --scurve-scan); truth.json then holds the S-curve truth at each site");

@@ -209,6 +209,25 @@ TEST_F(InputReading, SimulateWithZeroFramesIsRefused) {
                        {"whole number"});
 }
 
+TEST_F(InputReading, SimulateRefusesWhatFitWouldRefuse) {
+  // Each of these used to write a campaign or validation file that fit then
+  // refused (a node with a single frame, 3 x 3 nodes, an empty validation file).
+  for (const char* o : {"--frames 1", "--lattice 3", "--validation-points 0"}) {
+    SCOPED_TRACE(o);
+    expect_clean_refusal(run_cli("simulate --out " + quote(out_dir() / "s") + " " + o, dir()),
+                         std::string(o).substr(0, std::string(o).find(' ')), {"whole number"});
+    EXPECT_FALSE(fs::exists(out_dir() / "s" / "campaign.csv"));
+  }
+  // The smallest accepted values give files fit accepts.
+  ASSERT_EQ(run_cli("simulate --out " + quote(out_dir() / "s") + " --frames 2 --lattice 4 --validation-points 1", dir())
+                .status,
+            0);
+  const RunResult r = run_cli("fit " + quote(out_dir() / "s" / "campaign.csv") + " --validation " +
+                                  quote(out_dir() / "s" / "validation.csv") + " --table " + quote(out_dir() / "t.bin"),
+                              dir());
+  EXPECT_EQ(r.status, 0) << r.all();
+}
+
 TEST_F(InputReading, SimulateWithANegativeSeedIsRefused) {
   expect_clean_refusal(run_cli("simulate --out " + quote(out_dir() / "s") + " --seed -1", dir()), "--seed",
                        {"no sign"});
