@@ -81,7 +81,7 @@ Scan build_scan(std::span<const TurntableRow> rows, std::span<const std::size_t>
     site.noise_y_px = c.noise_y_px;
     for (const auto& n : c.nodes) {
       if (!n.present) continue;
-      site.points.push_back({n.azimuth_deg, n.elevation_deg, n.x_px, n.y_px, n.frames_used, n.first_line});
+      site.points.push_back({n.azimuth_deg, n.elevation_deg, n.x_px, n.y_px, n.frames_used, n.first_line, n.frames});
       site.azimuth_deg += n.azimuth_deg;
       site.elevation_deg += n.elevation_deg;
     }

@@ -1,5 +1,6 @@
 #include "starcal/ground/fit/fit_command.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <system_error>
@@ -73,6 +74,28 @@ void refuse_repeated_campaigns(const std::vector<std::filesystem::path>& files) 
   }
 }
 
+/// Scan positions with fewer frames in the file than the most of their site
+/// (a dropped frame): still fitted (two frames are enough for the robust
+/// mean), but reported, with a warning naming the first of them.
+nlohmann::json short_scan_positions(const Scan& scan, std::vector<std::string>& warnings) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& site : scan.sites) {
+    int most = 0;
+    for (const auto& p : site.points) most = std::max(most, p.frames);
+    for (const auto& p : site.points) {
+      if (p.frames < most) out.push_back({{"line", p.line}, {"frames", p.frames}, {"site_frames", most}});
+    }
+  }
+  if (!out.empty()) {
+    warnings.push_back(scan.source + ":" + std::to_string(out[0]["line"].get<std::size_t>()) + ": " +
+                       std::to_string(out.size()) + " scan position(s) with fewer frames than the others of their site (" +
+                       std::to_string(out[0]["frames"].get<int>()) + " instead of " +
+                       std::to_string(out[0]["site_frames"].get<int>()) +
+                       " here): a dropped frame? see the report's scan_short_positions");
+  }
+  return out;
+}
+
 }  // namespace
 
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
@@ -117,6 +140,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
   if (!o.scurve_scan.empty()) {
     const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    r.scan_short_positions = short_scan_positions(scan, r.warnings);
     r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
     // An S-curve that makes the held-out figure worse (a scan from another
     // sensor) is left out of the table, and the report and stderr say why.
@@ -171,6 +195,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   r.report = fit_report_json(r.fit, ctx);
   if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
   if (!r.scurve_rejected.is_null()) r.report["scurve_rejected"] = r.scurve_rejected;
+  if (!o.scurve_scan.empty()) r.report["scan_short_positions"] = r.scan_short_positions;
   if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

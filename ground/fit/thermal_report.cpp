@@ -60,14 +60,28 @@ nlohmann::json plateaus_json(const ThermalFit& t) {
   return out;
 }
 
+/// Outside the plateaus' range [lo_c, hi_c]: the temperature model is
+/// extrapolated there (and clamped beyond the margin), so a figure at such a
+/// temperature is not one of the calibrated range.
+bool outside_calibrated_range(const ThermalFit& t, double temperature_c) {
+  return temperature_c < t.model.thermal->lo_c || temperature_c > t.model.thermal->hi_c;
+}
+
 nlohmann::json by_temperature_json(const ThermalFit& t, bool thermal) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& b : t.by_temperature) {
     nlohmann::json f = figures_json(thermal ? b.zone_thermal : b.zone);
     f["temperature_c"] = b.temperature_c;
+    f["outside_calibrated_range"] = outside_calibrated_range(t, b.temperature_c);
     out.push_back(f);
   }
   return out;
+}
+
+std::size_t validation_points_outside(const ThermalFit& t) {
+  std::size_t n = 0;
+  for (double temp : t.validation_temperature_c) n += outside_calibrated_range(t, temp) ? 1u : 0u;
+  return n;
 }
 
 }  // namespace
@@ -97,6 +111,7 @@ void add_thermal_report(nlohmann::json& j, const ThermalFit& t, const Calibratio
       {"lo_c", m.lo_c},
       {"hi_c", m.hi_c},
       {"margin_c", common::kThermalMarginC},
+      {"validation_points_outside_range", validation_points_outside(t)},
       {"order", m.order},
       {"order_chosen_by", t.order_note},
       {"plateaus", plateaus_json(t)},
@@ -138,9 +153,15 @@ std::string thermal_summary_text(const ThermalFit& t) {
   o += b;
   for (const auto& f : t.by_temperature) {
     if (!f.zone_thermal.has_3sigma()) continue;
-    std::snprintf(b, sizeof b, "  %7.2f degC: zone_thermal %.2f / %.2f, single table %.2f / %.2f (3 sigma, arcsec)\n",
+    std::snprintf(b, sizeof b, "  %7.2f degC: zone_thermal %.2f / %.2f, single table %.2f / %.2f (3 sigma, arcsec)%s\n",
                   f.temperature_c, f.zone_thermal.x_3sigma_arcsec, f.zone_thermal.y_3sigma_arcsec,
-                  f.zone.x_3sigma_arcsec, f.zone.y_3sigma_arcsec);
+                  f.zone.x_3sigma_arcsec, f.zone.y_3sigma_arcsec,
+                  outside_calibrated_range(t, f.temperature_c) ? ", outside the calibrated range" : "");
+    o += b;
+  }
+  if (const std::size_t n = validation_points_outside(t); n > 0) {
+    std::snprintf(b, sizeof b, "  %zu of %zu validation points lie outside the calibrated range %.2f..%.2f degC\n", n,
+                  t.validation_temperature_c.size(), t.model.thermal->lo_c, t.model.thermal->hi_c);
     o += b;
   }
   return o;

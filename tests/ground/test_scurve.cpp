@@ -403,6 +403,43 @@ TEST(ScurveCli, AScanFromAnotherSensorIsLeftOutOfTheTable) {
   EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the rejected S-curve";
 }
 
+TEST(ScurveCli, AScanPositionWithADroppedFrameIsReported) {
+  Scratch s("dropped-frame");
+  const fs::path d = s.dir, sim = d / "sim";
+  ASSERT_EQ(run("simulate --preset physical --out '" + sim.string() +
+                    "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                d),
+            0)
+      << slurp(d / "stderr");
+  const std::string base = "fit '" + (sim / "campaign.csv").string() + "' --quiet --table '" + (d / "t.bin").string() +
+                           "' --report '" + (d / "r.json").string() + "' --scurve-scan ";
+  ASSERT_EQ(run(base + "'" + (sim / "scan.csv").string() + "'", d), 0) << slurp(d / "stderr");
+  EXPECT_TRUE(nlohmann::json::parse(slurp(d / "r.json"))["scan_short_positions"].empty());
+  // Drop the 10th frame row (a position in the middle of the first site).
+  std::istringstream in(slurp(sim / "scan.csv"));
+  std::string line, text;
+  int data_row = 0;
+  while (std::getline(in, line)) {
+    const bool data = !line.empty() && line[0] != '#' && line.rfind("azimuth", 0) != 0;
+    if (data && ++data_row == 10) continue;
+    text += line + "\n";
+  }
+  std::ofstream(d / "dropped.csv") << text;
+  ASSERT_EQ(run(base + "'" + (d / "dropped.csv").string() + "'", d), 0) << slurp(d / "stderr");
+  const std::string err = slurp(d / "stderr");
+  EXPECT_NE(err.find("dropped.csv:"), std::string::npos) << err;
+  EXPECT_NE(err.find("a dropped frame"), std::string::npos) << err;
+  const auto r = nlohmann::json::parse(slurp(d / "r.json"));
+  ASSERT_EQ(r["scan_short_positions"].size(), 1u) << r["scan_short_positions"].dump();
+  EXPECT_EQ(r["scan_short_positions"][0]["frames"], 3);
+  EXPECT_EQ(r["scan_short_positions"][0]["site_frames"], 4);
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  for (const char* k : {"scan_short_positions", "scan_short_positions[].line", "scan_short_positions[].frames",
+                        "scan_short_positions[].site_frames"}) {
+    EXPECT_NE(doc.find(std::string("`") + k + "`"), std::string::npos) << k;
+  }
+}
+
 TEST(ScurveCli, FitWithAScanAndItsRefusals) {
   Scratch s("cli");
   const fs::path d = s.dir, sim = d / "sim";

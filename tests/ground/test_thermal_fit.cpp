@@ -354,6 +354,31 @@ TEST(ThermalFit, TwoPlateausGiveALinearModelWithoutStandardErrors) {
   }
 }
 
+TEST(ThermalFit, ValidationOutsideTheCalibratedRangeIsMarkedAndCounted) {
+  // Plateaus 20 and 60 degC: the validation plateau at 0 degC lies outside
+  // the calibrated range, where the model is extrapolated.
+  const auto& c = thermal_case();
+  TempDir out("thermal-outside");
+  FitCommandOptions o = cheap(out.path());
+  o.campaigns = {c.dir / "c1.csv", c.dir / "c2.csv"};
+  o.validation = c.dir / "v.csv";
+  const auto r = run_fit_command(o);
+  ASSERT_TRUE(r.thermal.has_value());
+  const double lo = r.thermal->model.thermal->lo_c, hi = r.thermal->model.thermal->hi_c;
+  std::size_t outside = 0;
+  for (double t : r.thermal->validation_temperature_c) outside += (t < lo || t > hi) ? 1u : 0u;
+  ASSERT_GT(outside, 0u);
+  EXPECT_EQ(r.report["thermal"]["validation_points_outside_range"].get<std::size_t>(), outside);
+  std::size_t marked = 0;
+  for (const auto& b : r.report["methods"]["zone_thermal"]["validation"]["by_temperature"]) {
+    const double t = b["temperature_c"].get<double>();
+    EXPECT_EQ(b["outside_calibrated_range"].get<bool>(), t < lo || t > hi) << t;
+    marked += b["outside_calibrated_range"].get<bool>() ? 1u : 0u;
+  }
+  EXPECT_EQ(marked, 1u);
+  EXPECT_NE(r.summary.find("outside the calibrated range"), std::string::npos) << r.summary;
+}
+
 TEST(ThermalFit, RegressionRecoversPolynomialsInTemperature) {
   std::srand(5);
   for (int order = 1; order <= 2; ++order) {

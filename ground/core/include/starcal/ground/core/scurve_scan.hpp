@@ -37,6 +37,7 @@ struct ScanPoint {
   double y_px = 0.0;
   int frames_used = 0;
   std::size_t line = 0;  ///< first line of the position in the file
+  int frames = 0;        ///< frames in the file (before the clip)
 };
 
 struct ScanSite {

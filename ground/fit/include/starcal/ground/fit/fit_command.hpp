@@ -52,6 +52,9 @@ struct FitCommandResult {
   /// table is then the paper's, `scurve` empty. Null otherwise.
   nlohmann::json scurve_rejected;
   std::vector<std::string> warnings;  ///< printed on stderr by the command
+  /// With --scurve-scan: the scan positions with fewer frames than the most
+  /// of their site ({line, frames, site_frames}; the report's scan_short_positions).
+  nlohmann::json scan_short_positions = nlohmann::json::array();
   std::vector<std::filesystem::path> written;
 };
 
