@@ -32,6 +32,7 @@ constexpr PaperRow kPaper[] = {{"radial", "Radial distortion formula", 13.6, 16.
 /// with the pixel-phase (S-curve) correction from a sub-pixel scan.
 void beyond_the_paper(const std::filesystem::path& dir) {
   using namespace starcal::ground;
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
@@ -53,6 +54,7 @@ void beyond_the_paper(const std::filesystem::path& dir) {
   o.report = dir / "report.json";
   o.plots = dir / "plots";
   const FitCommandResult r = run_fit_command(o);
+  if (!r.scurve) throw std::logic_error("demo: the physical preset's own scan was left out: " + r.scurve_rejected.dump());
   const AxisFigures zone = true_frame_figures(r.fit, sim.validation, sim.validation_true_direction);
   const AxisFigures comp =
       true_frame_figures(r.scurve->corrected, sim.validation, sim.validation_true_direction, &r.scurve->scurve.model);
@@ -79,6 +81,7 @@ void beyond_the_paper(const std::filesystem::path& dir) {
 /// model, both at the validation temperatures (0, 20, 40 degC).
 void thermal_line(const std::filesystem::path& dir) {
   using namespace starcal::ground;
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
@@ -115,6 +118,7 @@ void thermal_line(const std::filesystem::path& dir) {
 void run(const std::string& out_dir) {
   using namespace starcal::ground;
   const std::filesystem::path dir(out_dir);
+  check_output_folder({dir, "output folder"});
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());

@@ -1,5 +1,6 @@
 #include "starcal/ground/fit/fit_command.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <system_error>
@@ -56,8 +57,53 @@ void check_thermal_inputs(const FitCommandOptions& o, const std::vector<Plateau>
 
 }  // namespace
 
+namespace {
+
+/// A campaign file given twice (by the same or another spelling, or a link)
+/// would count every frame twice, or, with temperatures, make a plateau of
+/// the same frames twice: refused by device and inode before reading.
+void refuse_repeated_campaigns(const std::vector<std::filesystem::path>& files) {
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(files[i], files[j], ec) && !ec) {
+        throw std::runtime_error(files[i].string() + ": this campaign file is given twice (the same file as " +
+                                 files[j].string() + "); nothing written");
+      }
+    }
+  }
+}
+
+/// Scan positions with fewer frames in the file than the most of their site
+/// (a dropped frame): still fitted (two frames are enough for the robust
+/// mean), but reported, with a warning naming the first of them.
+nlohmann::json short_scan_positions(const Scan& scan, std::vector<std::string>& warnings) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& site : scan.sites) {
+    int most = 0;
+    for (const auto& p : site.points) most = std::max(most, p.frames);
+    for (const auto& p : site.points) {
+      if (p.frames < most) out.push_back({{"line", p.line}, {"frames", p.frames}, {"site_frames", most}});
+    }
+  }
+  if (!out.empty()) {
+    warnings.push_back(scan.source + ":" + std::to_string(out[0]["line"].get<std::size_t>()) + ": " +
+                       std::to_string(out.size()) + " scan position(s) with fewer frames than the others of their site (" +
+                       std::to_string(out[0]["frames"].get<int>()) + " instead of " +
+                       std::to_string(out[0]["site_frames"].get<int>()) +
+                       " here): a dropped frame? see the report's scan_short_positions");
+  }
+  return out;
+}
+
+}  // namespace
+
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
-  if (o.table.empty() || o.report.empty()) throw std::invalid_argument("fit: --table and --report are required");
+  if (o.table.empty()) throw std::invalid_argument("fit: --table is required");
+  // Without a report (its path empty) there are plots only when a plot
+  // folder is named: the default folder is named after the report.
+  const bool with_report = !o.report.empty();
+  const bool with_plots = with_report || !o.plots.empty();
   const common::ScalarKind kind = scalar_kind(o.scalar);
   // Before reading anything: no output may be an input or another output,
   // or exist as anything but a regular file (the plot files are checked
@@ -68,9 +114,11 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   for (const auto& c : campaign_files) inputs.push_back({c, "campaign"});
   if (!o.validation.empty()) inputs.push_back({o.validation, "validation set"});
   if (!o.scurve_scan.empty()) inputs.push_back({o.scurve_scan, "sub-pixel scan"});
-  std::vector<FileRole> outputs{{o.table, "table"}, {o.report, "report"}};
+  std::vector<FileRole> outputs{{o.table, "table"}};
+  if (with_report) outputs.push_back({o.report, "report"});
   if (!o.export_opencv.empty()) outputs.push_back({o.export_opencv, "OpenCV camera file"});
   check_output_paths(inputs, outputs);
+  refuse_repeated_campaigns(campaign_files);
   FitCommandResult r;
   std::vector<TemperatureRows> files;
   for (const auto& c : campaign_files) files.push_back(read_temperature_rows(c));
@@ -92,7 +140,24 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
   if (!o.scurve_scan.empty()) {
     const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    r.scan_short_positions = short_scan_positions(scan, r.warnings);
     r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
+    // An S-curve that makes the held-out figure worse (a scan from another
+    // sensor) is left out of the table, and the report and stderr say why.
+    if (plateaus.size() == 1) {
+      if (auto why = scurve_rejection(r.fit, *r.scurve)) {
+        r.warnings.push_back(o.scurve_scan.string() + ": " + *why);
+        const AxisFigures& with = r.scurve->zone_scurve.validation;
+        const AxisFigures& without = r.fit.method("zone")->validation;
+        r.scurve_rejected = nlohmann::json{{"scan", o.scurve_scan.string()},
+                                           {"reason", *why},
+                                           {"zone_x_3sigma_arcsec", without.x_3sigma_arcsec},
+                                           {"zone_y_3sigma_arcsec", without.y_3sigma_arcsec},
+                                           {"zone_scurve_x_3sigma_arcsec", with.x_3sigma_arcsec},
+                                           {"zone_scurve_y_3sigma_arcsec", with.y_3sigma_arcsec}};
+        r.scurve.reset();
+      }
+    }
   }
   if (plateaus.size() > 1) {
     r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
@@ -113,6 +178,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
   const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
+  if (with_plots) check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
   ReportContext ctx;
   for (const auto& c : campaign_files) ctx.campaign_path += (ctx.campaign_path.empty() ? "" : ", ") + c.string();
   ctx.validation_path = o.validation.string();
@@ -128,12 +194,15 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (!o.scurve_scan.empty()) ctx.inputs.push_back(input_file_facts(o.scurve_scan));
   r.report = fit_report_json(r.fit, ctx);
   if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
+  if (!r.scurve_rejected.is_null()) r.report["scurve_rejected"] = r.scurve_rejected;
+  if (!o.scurve_scan.empty()) r.report["scan_short_positions"] = r.scan_short_positions;
   if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  const auto plots = fit_plots(r.fit);
+  const auto plots = with_plots ? fit_plots(r.fit) : decltype(fit_plots(r.fit)){};
   r.summary = fit_summary_text(r.fit);
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
+  if (!r.scurve_rejected.is_null()) r.summary += "S-curve left out of the table (see the report's scurve_rejected)\n";
   if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
@@ -145,7 +214,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
       throw std::runtime_error(out.string() + ": cannot write: " + parent.string() + " is not a folder");
     }
   }
-  {
+  if (with_plots) {
     std::error_code ec;
     const std::filesystem::path pp = plots_dir.has_parent_path() ? plots_dir.parent_path() : std::filesystem::path(".");
     if (std::filesystem::exists(plots_dir, ec) ? !std::filesystem::is_directory(plots_dir, ec)
@@ -162,13 +231,13 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     StagedOutputs out(inputs, outputs);
     out.stage(o.table, std::span<const std::uint8_t>(table));
     std::error_code ec;
-    if (!std::filesystem::exists(plots_dir)) {
+    if (with_plots && !std::filesystem::exists(plots_dir)) {
       created_dir = std::filesystem::create_directories(plots_dir, ec);
       if (ec) throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder: " + ec.message());
     }
     for (const auto& [name, svg] : plots) out.stage(plots_dir / name, svg);
     if (!o.export_opencv.empty()) out.stage(o.export_opencv, opencv_yaml);
-    out.stage(o.report, report_text);
+    if (with_report) out.stage(o.report, report_text);
     r.written = out.commit();
   } catch (...) {
     std::error_code ec;

@@ -166,9 +166,14 @@ InteriorOrientationFit core_fit(const Campaign& c, const FitOptions& opt) {
     const auto& n = c.nodes[static_cast<std::size_t>(k)];
     obs.push_back({n.azimuth_deg * kDegToRad, n.elevation_deg * kDegToRad, n.x_px, n.y_px});
   }
-  InteriorOrientationFit io = fit_interior_orientation(obs);
+  InteriorOrientationFit io;
+  try {
+    io = fit_interior_orientation(obs);
+  } catch (const std::runtime_error& e) {  // the solver does not know the file: name it
+    throw std::runtime_error(c.source + ": " + e.what() + " (S-curve-corrected nodes); nothing written");
+  }
   if (!io.converged) {
-    throw std::runtime_error(c.source + ":0: the pinhole/alignment fit on S-curve-corrected nodes did not converge (" +
+    throw std::runtime_error(c.source + ": the pinhole/alignment fit on S-curve-corrected nodes did not converge (" +
                              io.lm_status_text + "); nothing written");
   }
   return io;
@@ -733,6 +738,22 @@ AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const Turnta
   std::vector<Eigen::Vector2d> err;
   for (std::size_t k = 0; k < computed.size(); ++k) err.push_back(angle_error(true_direction[k], R * computed[k]));
   return three_sigma(err);
+}
+
+std::optional<std::string> scurve_rejection(const CalibrationFit& plain, const ScurveCompensation& compensation) {
+  const MethodResult* zone = plain.method("zone");
+  if (zone == nullptr) return std::nullopt;
+  const AxisFigures& without = zone->validation;
+  const AxisFigures& with = compensation.zone_scurve.validation;
+  if (!without.has_3sigma() || !with.has_3sigma()) return std::nullopt;
+  const double a = without.x_3sigma_arcsec + without.y_3sigma_arcsec;
+  const double b = with.x_3sigma_arcsec + with.y_3sigma_arcsec;
+  if (b < a) return std::nullopt;
+  return "the S-curve from the scan does not lower the zone model's held-out figure (" +
+         std::string(plain.validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation") +
+         ", x / y 3 sigma: " + fmt(without.x_3sigma_arcsec, "%.2f") + " / " + fmt(without.y_3sigma_arcsec, "%.2f") +
+         " arcsec without it, " + fmt(with.x_3sigma_arcsec, "%.2f") + " / " + fmt(with.y_3sigma_arcsec, "%.2f") +
+         " arcsec with it): is the scan from this sensor? The table is written without the S-curve";
 }
 
 ScurveCompensation compensate_scurve(const Campaign& campaign, const Scan& scan,

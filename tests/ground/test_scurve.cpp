@@ -363,6 +363,83 @@ TEST(ScurveCli, EarlierPresetsAndTablesAreUnchanged) {
   EXPECT_EQ(slurp(d / "r.json").find("zone_scurve"), std::string::npos);
 }
 
+TEST(ScurveCli, AScanFromAnotherSensorIsLeftOutOfTheTable) {
+  // The paper preset's scan passes every check of the scan itself, but its
+  // S-curve makes the physical sensor's validation figure worse: the table is
+  // the paper's (byte for byte the fit without a scan), and stderr and the
+  // report (scurve_rejected, documented) say why.
+  Scratch s("other-sensor");
+  const fs::path d = s.dir;
+  for (const char* preset : {"physical", "paper"}) {
+    ASSERT_EQ(run(std::string("simulate --preset ") + preset + " --out '" + (d / preset).string() +
+                      "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                  d),
+              0)
+        << slurp(d / "stderr");
+  }
+  const std::string base = "fit '" + (d / "physical" / "campaign.csv").string() + "' --validation '" +
+                           (d / "physical" / "validation.csv").string() + "' --quiet";
+  ASSERT_EQ(run(base + " --table '" + (d / "t.bin").string() + "' --report '" + (d / "r.json").string() +
+                    "' --scurve-scan '" + (d / "paper" / "scan.csv").string() + "'",
+                d),
+            0)
+      << slurp(d / "stderr");
+  EXPECT_NE(slurp(d / "stderr").find("does not lower the zone model's held-out figure"), std::string::npos)
+      << slurp(d / "stderr");
+  const auto r = nlohmann::json::parse(slurp(d / "r.json"));
+  EXPECT_FALSE(r["methods"].contains("zone_scurve"));
+  EXPECT_FALSE(r.contains("scurve"));
+  ASSERT_TRUE(r.contains("scurve_rejected"));
+  EXPECT_GT(r["scurve_rejected"]["zone_scurve_x_3sigma_arcsec"].get<double>() +
+                r["scurve_rejected"]["zone_scurve_y_3sigma_arcsec"].get<double>(),
+            r["scurve_rejected"]["zone_x_3sigma_arcsec"].get<double>() +
+                r["scurve_rejected"]["zone_y_3sigma_arcsec"].get<double>());
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  for (auto it = r["scurve_rejected"].begin(); it != r["scurve_rejected"].end(); ++it) {
+    const std::string k = "scurve_rejected." + it.key();
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
+  }
+  ASSERT_EQ(run(base + " --table '" + (d / "plain.bin").string() + "' --report '" + (d / "plain.json").string() + "'", d), 0);
+  EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the rejected S-curve";
+}
+
+TEST(ScurveCli, AScanPositionWithADroppedFrameIsReported) {
+  Scratch s("dropped-frame");
+  const fs::path d = s.dir, sim = d / "sim";
+  ASSERT_EQ(run("simulate --preset physical --out '" + sim.string() +
+                    "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                d),
+            0)
+      << slurp(d / "stderr");
+  const std::string base = "fit '" + (sim / "campaign.csv").string() + "' --quiet --table '" + (d / "t.bin").string() +
+                           "' --report '" + (d / "r.json").string() + "' --scurve-scan ";
+  ASSERT_EQ(run(base + "'" + (sim / "scan.csv").string() + "'", d), 0) << slurp(d / "stderr");
+  EXPECT_TRUE(nlohmann::json::parse(slurp(d / "r.json"))["scan_short_positions"].empty());
+  // Drop the 10th frame row (a position in the middle of the first site).
+  std::istringstream in(slurp(sim / "scan.csv"));
+  std::string line, text;
+  int data_row = 0;
+  while (std::getline(in, line)) {
+    const bool data = !line.empty() && line[0] != '#' && line.rfind("azimuth", 0) != 0;
+    if (data && ++data_row == 10) continue;
+    text += line + "\n";
+  }
+  std::ofstream(d / "dropped.csv") << text;
+  ASSERT_EQ(run(base + "'" + (d / "dropped.csv").string() + "'", d), 0) << slurp(d / "stderr");
+  const std::string err = slurp(d / "stderr");
+  EXPECT_NE(err.find("dropped.csv:"), std::string::npos) << err;
+  EXPECT_NE(err.find("a dropped frame"), std::string::npos) << err;
+  const auto r = nlohmann::json::parse(slurp(d / "r.json"));
+  ASSERT_EQ(r["scan_short_positions"].size(), 1u) << r["scan_short_positions"].dump();
+  EXPECT_EQ(r["scan_short_positions"][0]["frames"], 3);
+  EXPECT_EQ(r["scan_short_positions"][0]["site_frames"], 4);
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  for (const char* k : {"scan_short_positions", "scan_short_positions[].line", "scan_short_positions[].frames",
+                        "scan_short_positions[].site_frames"}) {
+    EXPECT_NE(doc.find(std::string("`") + k + "`"), std::string::npos) << k;
+  }
+}
+
 TEST(ScurveCli, FitWithAScanAndItsRefusals) {
   Scratch s("cli");
   const fs::path d = s.dir, sim = d / "sim";

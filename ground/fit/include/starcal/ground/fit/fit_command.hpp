@@ -27,7 +27,7 @@ struct FitCommandOptions {
   std::vector<std::filesystem::path> campaigns;
   std::filesystem::path validation;  ///< empty: leave-one-node-out cross-validation
   std::filesystem::path table;
-  std::filesystem::path report;
+  std::filesystem::path report;  ///< empty: no report (and no plots unless `plots` is set)
   std::filesystem::path plots;  ///< empty: "<report without .json>-plots"
   std::string scalar = "f64";   ///< f64 | f32 | fixed
   std::filesystem::path export_opencv;  ///< non-empty: also write the OpenCV camera file (fit.opencv14 is implied)
@@ -47,6 +47,14 @@ struct FitCommandResult {
   std::optional<ThermalFit> thermal;
   nlohmann::json report;
   std::string summary;
+  /// With --scurve-scan, when the S-curve did not lower the held-out figure
+  /// (scurve_rejection): what the report records as scurve_rejected; the
+  /// table is then the paper's, `scurve` empty. Null otherwise.
+  nlohmann::json scurve_rejected;
+  std::vector<std::string> warnings;  ///< printed on stderr by the command
+  /// With --scurve-scan: the scan positions with fewer frames than the most
+  /// of their site ({line, frames, site_frames}; the report's scan_short_positions).
+  nlohmann::json scan_short_positions = nlohmann::json::array();
   std::vector<std::filesystem::path> written;
 };
 
