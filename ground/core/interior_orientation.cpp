@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -48,6 +49,65 @@ struct PinholeFunctor : Eigen::DenseFunctor<double> {
   }
 };
 
+/// The start of the LM fit: φ1 = φ2 = 0 and φ3 the quarter turn about the
+/// boresight (0, 90, 180 or 270°) under which the centroids follow the
+/// turntable best, with f, x0, y0 from a linear fit under it (the paper's
+/// eq. 4 with that rotation). A tracker may be mounted at any of them; LM
+/// started at φ3 = 0 from a half turn away runs off, or is refused.
+Eigen::VectorXd initial_params(const std::vector<PinholeObservation>& obs) {
+  const auto n = static_cast<Eigen::Index>(obs.size());
+  double best_ssr = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best;
+  for (int quarter = 0; quarter < 4; ++quarter) {
+    const double phi3 = quarter * (kPi / 2.0);
+    const Eigen::Matrix3d A = rot_z(phi3);
+    // x = x0 + f·u, y = y0 + f·v with (u, v) the unit-f pinhole point.
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 3);
+    Eigen::VectorXd b(2 * n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const auto& o = obs[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d w = A * turntable_direction(o.azimuth_rad, o.elevation_rad);
+      M(2 * k, 0) = 1.0;
+      M(2 * k, 2) = -w.x() / w.z();
+      M(2 * k + 1, 1) = 1.0;
+      M(2 * k + 1, 2) = -w.y() / w.z();
+      b[2 * k] = o.x_px;
+      b[2 * k + 1] = o.y_px;
+    }
+    const Eigen::Vector3d c = M.colPivHouseholderQr().solve(b);
+    const double ssr = (M * c - b).squaredNorm();
+    if (!(c[2] > 0.0) || !std::isfinite(ssr) || !(ssr < best_ssr)) continue;
+    best_ssr = ssr;
+    best = Eigen::VectorXd(6);
+    best << 0.0, 0.0, phi3, c[2], c[0], c[1];
+  }
+  if (best.size() == 6 && best[2] == 0.0) {
+    // Upright: x ≈ x0 + f·tanα/cosβ, y ≈ y0 − f·tanβ fitted per axis, f their mean.
+    Eigen::MatrixXd Mx(n, 2), My(n, 2);
+    Eigen::VectorXd bx(n), by(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const auto& o = obs[static_cast<std::size_t>(k)];
+      Mx(k, 0) = 1.0;
+      Mx(k, 1) = std::tan(o.azimuth_rad) / std::cos(o.elevation_rad);
+      My(k, 0) = 1.0;
+      My(k, 1) = -std::tan(o.elevation_rad);
+      bx[k] = o.x_px;
+      by[k] = o.y_px;
+    }
+    const Eigen::Vector2d cx = Mx.colPivHouseholderQr().solve(bx);
+    const Eigen::Vector2d cy = My.colPivHouseholderQr().solve(by);
+    const double f0 = 0.5 * (cx[1] + cy[1]);
+    if (f0 > 0.0 && std::isfinite(f0) && cx[1] > 0.0 && cy[1] > 0.0) best << 0.0, 0.0, 0.0, f0, cx[0], cy[0];
+  }
+  if (best.size() != 6) {
+    throw std::runtime_error(
+        "pinhole fit: the centroids do not move with the turntable as the pinhole model expects (under no quarter "
+        "turn about the boresight: x with azimuth, y against elevation at 0 deg); check the columns and the sign "
+        "conventions");
+  }
+  return best;
+}
+
 const char* status_text(Eigen::LevenbergMarquardtSpace::Status s) {
   using namespace Eigen::LevenbergMarquardtSpace;
   switch (s) {
@@ -68,6 +128,39 @@ const char* status_text(Eigen::LevenbergMarquardtSpace::Status s) {
 }
 
 }  // namespace
+
+double wrap_angle(double a) {
+  double w = std::remainder(a, 2.0 * kPi);  // [−π, π]
+  if (w <= -kPi) w += 2.0 * kPi;
+  return w;
+}
+
+PrincipalPointCombinations principal_point_combinations(const PinholeParams& p,
+                                                        const Eigen::Matrix<double, 6, 6>& covariance) {
+  // Where the turntable's zero direction lands on the detector: the pinhole
+  // of the paper's eq. 5 at (α, β) = (0, 0). For φ3 = 0 it is x0 + f·φ2,
+  // y0 − f·φ1 to first order; for any φ3 it is what the core determines.
+  const auto centre = [](const PinholeParams& q) {
+    const Eigen::Vector3d w = rot_z(q[2]) * rot_y(q[1]) * rot_x(q[0]) * Eigen::Vector3d(0.0, 0.0, 1.0);
+    return Eigen::Vector2d(-(w.x() / w.z()) * q[3] + q[4], -(w.y() / w.z()) * q[3] + q[5]);
+  };
+  PrincipalPointCombinations out;
+  const Eigen::Vector2d c = centre(p);
+  out.x_px = c.x();
+  out.y_px = c.y();
+  Eigen::Matrix<double, 2, 6> g;
+  for (int k = 0; k < 6; ++k) {
+    const double h = k < 3 ? 1e-7 : 1e-4 * std::max(1.0, std::abs(p[k]));
+    PinholeParams a = p, b = p;
+    a[k] += h;
+    b[k] -= h;
+    g.col(k) = (centre(a) - centre(b)) / (2.0 * h);
+  }
+  const Eigen::Matrix2d cov = g * covariance * g.transpose();
+  out.x_se_px = std::sqrt(std::max(0.0, cov(0, 0)));
+  out.y_se_px = std::sqrt(std::max(0.0, cov(1, 1)));
+  return out;
+}
 
 PinholeParams pack_params(const Alignment& a, const Intrinsics& in) {
   PinholeParams p;
@@ -120,29 +213,7 @@ Eigen::MatrixXd pinhole_jacobian(const PinholeParams& p, const std::vector<Pinho
 
 InteriorOrientationFit fit_interior_orientation(const std::vector<PinholeObservation>& obs) {
   if (obs.size() < 5) throw std::runtime_error("pinhole fit: fewer than 5 nodes for 6 parameters");
-  // Start: x ≈ x0 + f·tanα/cosβ, y ≈ y0 − f·tanβ (eq. 4 with φ = 0), linear.
-  Eigen::MatrixXd M(static_cast<Eigen::Index>(obs.size()), 2);
-  Eigen::VectorXd bx(M.rows()), by(M.rows());
-  Eigen::MatrixXd N(M.rows(), 2);
-  for (std::size_t k = 0; k < obs.size(); ++k) {
-    const auto i = static_cast<Eigen::Index>(k);
-    M(i, 0) = 1.0;
-    M(i, 1) = std::tan(obs[k].azimuth_rad) / std::cos(obs[k].elevation_rad);
-    N(i, 0) = 1.0;
-    N(i, 1) = -std::tan(obs[k].elevation_rad);
-    bx[i] = obs[k].x_px;
-    by[i] = obs[k].y_px;
-  }
-  const Eigen::Vector2d cx = M.colPivHouseholderQr().solve(bx);
-  const Eigen::Vector2d cy = N.colPivHouseholderQr().solve(by);
-  const double f0 = 0.5 * (cx[1] + cy[1]);
-  if (!(f0 > 0.0) || !std::isfinite(f0) || cx[1] <= 0.0 || cy[1] <= 0.0) {
-    throw std::runtime_error(
-        "pinhole fit: the centroids do not move with the turntable as the pinhole model expects (x with azimuth, "
-        "y against elevation); check the columns and the sign conventions");
-  }
-  Eigen::VectorXd x(6);
-  x << 0.0, 0.0, 0.0, f0, cx[0], cy[0];
+  Eigen::VectorXd x = initial_params(obs);
   PinholeFunctor functor(obs);
   Eigen::LevenbergMarquardt<PinholeFunctor> lm(functor);
   lm.setXtol(1e-15);
@@ -158,6 +229,9 @@ InteriorOrientationFit fit_interior_orientation(const std::vector<PinholeObserva
   const bool status_ok = status == RelativeReductionTooSmall || status == RelativeErrorTooSmall ||
                          status == RelativeErrorAndReductionTooSmall || status == CosinusTooSmall ||
                          status == FtolTooSmall || status == XtolTooSmall || status == GtolTooSmall;
+  // The same rotation with every angle in (−π, π]: a start a quarter turn
+  // away can leave φ3 several turns out.
+  for (int k = 0; k < 3; ++k) x[k] = wrap_angle(x[k]);
   const PinholeParams p = x;
   unpack_params(p, out.alignment, out.intrinsics);
   const Eigen::VectorXd r = pinhole_residuals(p, obs);
@@ -175,14 +249,11 @@ InteriorOrientationFit fit_interior_orientation(const std::vector<PinholeObserva
       out.correlation(a, b) = d > 0.0 ? out.covariance(a, b) / d : (a == b ? 1.0 : 0.0);
     }
   }
-  // Gradients of the combinations with respect to (φ1, φ2, φ3, f, x0, y0).
-  PinholeParams gx, gy;
-  gx << 0.0, p[3], 0.0, p[1], 1.0, 0.0;
-  gy << -p[3], 0.0, 0.0, -p[0], 0.0, 1.0;
-  out.x0_plus_f_phi2 = p[4] + p[3] * p[1];
-  out.y0_minus_f_phi1 = p[5] - p[3] * p[0];
-  out.x0_plus_f_phi2_se = std::sqrt(std::max(0.0, (gx.transpose() * out.covariance * gx)(0, 0)));
-  out.y0_minus_f_phi1_se = std::sqrt(std::max(0.0, (gy.transpose() * out.covariance * gy)(0, 0)));
+  const PrincipalPointCombinations pc = principal_point_combinations(p, out.covariance);
+  out.x0_plus_f_phi2 = pc.x_px;
+  out.x0_plus_f_phi2_se = pc.x_se_px;
+  out.y0_minus_f_phi1 = pc.y_px;
+  out.y0_minus_f_phi1_se = pc.y_se_px;
   out.converged = status_ok && p.allFinite() && std::isfinite(out.rms_px) && p[3] > 0.0;
   return out;
 }

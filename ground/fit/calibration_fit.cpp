@@ -26,6 +26,15 @@ const DistortionModel* CalibrationFit::fitted(std::string_view name) const {
   return nullptr;
 }
 
+void CalibrationFit::set_table_method(const std::string& name) {
+  table_method = name;
+  if (const MethodResult* m = method(name)) {
+    const double s = std::sqrt(static_cast<double>(stars));
+    attitude_x_3sigma_arcsec = m->validation.x_3sigma_arcsec / s;
+    attitude_y_3sigma_arcsec = m->validation.y_3sigma_arcsec / s;
+  }
+}
+
 namespace {
 
 std::vector<std::shared_ptr<const ModelFitter>> selected_fitters(const std::vector<std::string>& names) {
@@ -85,6 +94,31 @@ std::vector<Eigen::Vector2d> cross_validate(const ModelFitter& fitter, const Res
 
 }  // namespace
 
+FittedMethod fit_method(const ModelFitter& fitter, const ResidualField& field, const std::vector<EvalPoint>& train_points,
+                        const std::vector<EvalPoint>* validation_points,
+                        const std::function<void(std::string_view, std::size_t, std::size_t)>& progress) {
+  FittedMethod out;
+  MethodResult& r = out.result;
+  r.name = std::string(fitter.name());
+  r.description = std::string(fitter.description());
+  out.model = fitter.fit(field);
+  const Intrinsics& in = field.intrinsics;
+  const Alignment& al = field.alignment;
+  r.train_errors = angle_errors(*out.model, in, al, train_points);
+  r.train = three_sigma(r.train_errors);
+  // §1.3 on points that were not fitted.
+  if (validation_points != nullptr) {
+    r.validation_errors = angle_errors(*out.model, in, al, *validation_points);
+  } else {
+    r.validation_errors = cross_validate(fitter, field, in, al, r.cross_validation_folds,
+                                         [&](std::size_t done, std::size_t total) {
+                                           if (progress) progress("cross-validate " + r.name, done, total);
+                                         });
+  }
+  r.validation = three_sigma(r.validation_errors);
+  return out;
+}
+
 CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<TurntablePoint>* validation,
                                const FitOptions& opt) {
   CalibrationFit fit;
@@ -125,50 +159,28 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
   const auto progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
     if (opt.progress) opt.progress(stage, done, total);
   };
+  if (validation != nullptr) {
+    fit.validation_kind = "validation_set";
+    for (const auto& p : *validation) fit.validation_points.push_back({p.azimuth_deg, p.elevation_deg, p.x_px, p.y_px});
+  } else {
+    fit.validation_kind = "cross_validation";
+    fit.validation_points = fit.train_points;
+  }
   for (std::size_t k = 0; k < fitters.size(); ++k) {
     progress("fit " + std::string(fitters[k]->name()), k, fitters.size());
-    fit.models.push_back(fitters[k]->fit(fit.field));
+    FittedMethod m = fit_method(*fitters[k], fit.field, fit.train_points,
+                                validation != nullptr ? &fit.validation_points : nullptr, progress);
+    fit.models.push_back(std::move(m.model));
+    fit.methods.push_back(std::move(m.result));
   }
   fit.model = fit_zone_model(fit.field, &fit.mesh_build);
   fit.model.detector_width_px = opt.detector_width_px;
   fit.model.detector_height_px = opt.detector_height_px;
-  const Intrinsics& in = fit.interior.intrinsics;
-  const Alignment& al = fit.interior.alignment;
-  for (std::size_t k = 0; k < fitters.size(); ++k) {
-    MethodResult r;
-    r.name = std::string(fitters[k]->name());
-    r.description = std::string(fitters[k]->description());
-    r.train_errors = angle_errors(*fit.models[k], in, al, fit.train_points);
-    r.train = three_sigma(r.train_errors);
-    fit.methods.push_back(std::move(r));
-  }
-  // §1.3 on points that were not fitted.
-  if (validation != nullptr) {
-    fit.validation_kind = "validation_set";
-    for (const auto& p : *validation) fit.validation_points.push_back({p.azimuth_deg, p.elevation_deg, p.x_px, p.y_px});
-    for (std::size_t k = 0; k < fitters.size(); ++k) {
-      fit.methods[k].validation_errors = angle_errors(*fit.models[k], in, al, fit.validation_points);
-    }
-  } else {
-    fit.validation_kind = "cross_validation";
-    fit.validation_points = fit.train_points;
-    for (std::size_t k = 0; k < fitters.size(); ++k) {
-      fit.methods[k].validation_errors = cross_validate(*fitters[k], fit.field, in, al, fit.methods[k].cross_validation_folds,
-                                                        [&](std::size_t done, std::size_t total) {
-                                                          progress("cross-validate " + fit.methods[k].name, done, total);
-                                                        });
-    }
-  }
-  for (auto& m : fit.methods) m.validation = three_sigma(m.validation_errors);
   for (const auto& p : fit.validation_points) {
     if (zone_correction(fit.model, p.x_px, p.y_px).extrapolated) ++fit.validation_extrapolated;
   }
   fit.jump = boundary_jump(fit.model, opt.boundary_samples_per_edge);
-  if (const MethodResult* z = fit.method("zone")) {
-    const double s = std::sqrt(static_cast<double>(opt.stars));
-    fit.attitude_x_3sigma_arcsec = z->validation.x_3sigma_arcsec / s;
-    fit.attitude_y_3sigma_arcsec = z->validation.y_3sigma_arcsec / s;
-  }
+  fit.set_table_method("zone");
   return fit;
 }
 

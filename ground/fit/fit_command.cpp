@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "starcal/ground/fit/fit_report.hpp"
+#include "starcal/ground/core/residual_field.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/models/opencv_camera.hpp"
 #include "starcal/ground/fit/scurve_report.hpp"
@@ -54,6 +55,37 @@ void check_thermal_inputs(const FitCommandOptions& o, const std::vector<Plateau>
   }
 }
 
+/// OpenCV's camera fitted to the measured centroids of the paper's fit under
+/// the table's alignment and focal length (not the core fit's), so that the
+/// camera file and the report's alignment_rad give the table's directions;
+/// evaluated as the other models (validation set or cross-validation).
+void add_opencv_under(CalibrationFit& fit, const CalibrationModel& table, const FitOptions& fo) {
+  const ResidualField field = compute_residual_field(fit.campaign, table.intrinsics, table.alignment);
+  const OpenCvFitter fitter(fo.detector_width_px, fo.detector_height_px);
+  const bool has_set = fit.validation_kind == "validation_set";
+  FittedMethod m = fit_method(fitter, field, fit.train_points, has_set ? &fit.validation_points : nullptr, fo.progress);
+  m.result.description += "; under the table's alignment and focal length, on the measured centroids";
+  fit.models.push_back(std::move(m.model));
+  fit.methods.push_back(std::move(m.result));
+}
+
+/// Which geometry the written table carries, and where it came from.
+TableGeometry table_geometry(const FitCommandResult& r, const CalibrationModel& table_model) {
+  TableGeometry g;
+  if (!r.thermal && !r.scurve) {
+    g.method = "zone";
+    return g;
+  }
+  g.model = &table_model;
+  g.method = r.thermal ? "zone_thermal" : "zone_scurve";
+  g.core = r.scurve ? &r.scurve->corrected.interior : &r.fit.interior;
+  g.pre_correction_note =
+      std::string("the paper's core fit on the measured centroids") + (r.thermal ? " of the reference plateau" : "") +
+      ", before " + (r.scurve ? "the S-curve is removed" : "the temperature model") +
+      ": what methods.zone, mesh, core and the plots are evaluated with; the written table's are the report's intrinsics and alignment_rad";
+  return g;
+}
+
 }  // namespace
 
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
@@ -76,7 +108,12 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   for (const auto& c : campaign_files) files.push_back(read_temperature_rows(c));
   const std::vector<Plateau> plateaus = group_plateaus(files);
   FitOptions fo = o.fit;
-  fo.opencv14 = fo.opencv14 || !o.export_opencv.empty();
+  // With a scan or a temperature model the table holds another alignment
+  // than the paper's core fit: the OpenCV camera is then fitted under the
+  // table's, once the table is known.
+  const bool table_geometry_differs = plateaus.size() > 1 || !o.scurve_scan.empty();
+  const bool want_opencv = fo.opencv14 || !o.export_opencv.empty();
+  fo.opencv14 = want_opencv && !table_geometry_differs;
   TemperatureValidation validation;
   if (!o.validation.empty()) validation = read_temperature_validation(o.validation, o.campaign_options.angle_tolerance_deg);
   if (plateaus.size() > 1) check_thermal_inputs(o, plateaus, validation);
@@ -97,8 +134,10 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (plateaus.size() > 1) {
     r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
     r.fit = std::move(r.thermal->reference_fit);
-    r.fit.methods.push_back(r.thermal->zone_thermal);
   }
+  const CalibrationModel& table_model = r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model;
+  if (want_opencv && table_geometry_differs) add_opencv_under(r.fit, table_model, fo);
+  if (r.thermal) r.fit.methods.push_back(r.thermal->zone_thermal);
   std::string opencv_yaml;
   if (!o.export_opencv.empty()) {
     const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"));
@@ -106,9 +145,11 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     opencv_yaml = opencv_camera_yaml(cv->camera());
   }
   if (r.scurve) r.fit.methods.push_back(r.scurve->zone_scurve);
+  const TableGeometry geometry = table_geometry(r, table_model);
+  r.fit.set_table_method(geometry.method);
   std::vector<std::uint8_t> table;
   try {
-    table = pack_table(r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model, kind);
+    table = pack_table(table_model, kind);
   } catch (const std::exception& e) {
     throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
@@ -129,12 +170,14 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   r.report = fit_report_json(r.fit, ctx);
   if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
   if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
+  add_table_geometry(r.report, geometry);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   const auto plots = fit_plots(r.fit);
   r.summary = fit_summary_text(r.fit);
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
   if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
+  r.summary += table_geometry_text(geometry);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
   for (const auto& target : outputs) {

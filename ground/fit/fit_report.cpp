@@ -31,6 +31,33 @@ nlohmann::json node_ref(const ResidualField& f, int lattice_index) {
           {"elevation_index", n.ie}};
 }
 
+void write_geometry(nlohmann::json& j, const Intrinsics& in, const Alignment& al, const InteriorOrientationFit& io) {
+  j["intrinsics"] = {{"f_px", in.f_px}, {"x0_px", in.x0_px}, {"y0_px", in.y0_px}};
+  j["alignment_rad"] = {{"phi1", al.phi1}, {"phi2", al.phi2}, {"phi3", al.phi3}};
+  const auto& se = io.standard_error;
+  j["standard_errors"] = {{"phi1_rad", se[0]}, {"phi2_rad", se[1]}, {"phi3_rad", se[2]},
+                          {"f_px", se[3]}, {"x0_px", se[4]}, {"y0_px", se[5]},
+                          {"definition", "sqrt(diag(sigma^2 (J^T J)^-1)), sigma^2 = SSR/(2n-6) of the core residuals"}};
+  nlohmann::json corr = nlohmann::json::array();
+  for (int a = 0; a < 6; ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < 6; ++b) row.push_back(io.correlation(a, b));
+    corr.push_back(row);
+  }
+  j["correlation"] = {{"order", {"phi1", "phi2", "phi3", "f", "x0", "y0"}}, {"matrix", corr}};
+  const PrincipalPointCombinations pc = principal_point_combinations(pack_params(al, in), io.covariance);
+  j["principal_point"] = {
+      {"note",
+       "Over a small core field the principal point trades almost exactly against a rotation: x0 against phi2 and "
+       "y0 against phi1 (see correlation). x0 and y0 alone are poorly determined; the combinations below, and the "
+       "star vectors, are well determined. The polynomial's low-order terms absorb the difference; the radial "
+       "baseline (no linear term) is hurt by it."},
+      {"corr_x0_phi2", io.correlation(4, 1)},
+      {"corr_y0_phi1", io.correlation(5, 0)},
+      {"x0_plus_f_phi2_px", {{"value", pc.x_px}, {"standard_error", pc.x_se_px}}},
+      {"y0_minus_f_phi1_px", {{"value", pc.y_px}, {"standard_error", pc.y_se_px}}}};
+}
+
 }  // namespace
 
 nlohmann::json figures_json(const AxisFigures& f) {
@@ -58,29 +85,7 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   j["inputs"] = inputs;
   j["input"] = {{"campaign", ctx.campaign_path}, {"validation", ctx.validation_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.validation_path)}};
   j["detector"] = {{"width_px", fit.model.detector_width_px}, {"height_px", fit.model.detector_height_px}};
-  j["intrinsics"] = {{"f_px", io.intrinsics.f_px}, {"x0_px", io.intrinsics.x0_px}, {"y0_px", io.intrinsics.y0_px}};
-  j["alignment_rad"] = {{"phi1", io.alignment.phi1}, {"phi2", io.alignment.phi2}, {"phi3", io.alignment.phi3}};
-  const auto& se = io.standard_error;
-  j["standard_errors"] = {{"phi1_rad", se[0]}, {"phi2_rad", se[1]}, {"phi3_rad", se[2]},
-                          {"f_px", se[3]}, {"x0_px", se[4]}, {"y0_px", se[5]},
-                          {"definition", "sqrt(diag(sigma^2 (J^T J)^-1)), sigma^2 = SSR/(2n-6) of the core residuals"}};
-  nlohmann::json corr = nlohmann::json::array();
-  for (int a = 0; a < 6; ++a) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int b = 0; b < 6; ++b) row.push_back(io.correlation(a, b));
-    corr.push_back(row);
-  }
-  j["correlation"] = {{"order", {"phi1", "phi2", "phi3", "f", "x0", "y0"}}, {"matrix", corr}};
-  j["principal_point"] = {
-      {"note",
-       "Over a small core field the principal point trades almost exactly against a rotation: x0 against phi2 and "
-       "y0 against phi1 (see correlation). x0 and y0 alone are poorly determined; the combinations below, and the "
-       "star vectors, are well determined. The polynomial's low-order terms absorb the difference; the radial "
-       "baseline (no linear term) is hurt by it."},
-      {"corr_x0_phi2", io.correlation(4, 1)},
-      {"corr_y0_phi1", io.correlation(5, 0)},
-      {"x0_plus_f_phi2_px", {{"value", io.x0_plus_f_phi2}, {"standard_error", io.x0_plus_f_phi2_se}}},
-      {"y0_minus_f_phi1_px", {{"value", io.y0_minus_f_phi1}, {"standard_error", io.y0_minus_f_phi1_se}}}};
+  write_geometry(j, io.intrinsics, io.alignment, io);
   j["core"] = {{"requested_half_deg", fit.core.requested_half_deg},
                {"used_half_deg", fit.core.used_half_deg},
                {"widened", fit.core.widened},
@@ -159,9 +164,9 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                         {"paper_3sigma_arcsec", 0.144}};
   j["attitude_estimate"] = {{"stars", fit.stars}, {"x_3sigma_arcsec", fit.attitude_x_3sigma_arcsec},
                             {"y_3sigma_arcsec", fit.attitude_y_3sigma_arcsec},
-                            {"method", "zone"}, {"from", fit.validation_kind},
+                            {"method", fit.table_method}, {"from", fit.validation_kind},
                             {"definition", "single-star 3 sigma / sqrt(stars) (the paper's section 1.3)"}};
-  if (const MethodResult* z = fit.method("zone"); z != nullptr && !z->validation.has_3sigma()) {
+  if (const MethodResult* z = fit.method(fit.table_method); z != nullptr && !z->validation.has_3sigma()) {
     j["attitude_estimate"]["x_3sigma_arcsec"] = nullptr;
     j["attitude_estimate"]["y_3sigma_arcsec"] = nullptr;
     j["attitude_estimate"]["note"] = kTooFewPoints;
@@ -182,6 +187,34 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                           {"lm_iterations", c.lm_iterations}};
   }
   return j;
+}
+
+void add_table_geometry(nlohmann::json& j, const TableGeometry& t) {
+  j["table"]["method"] = t.method;
+  if (t.model == nullptr || t.core == nullptr) return;
+  const nlohmann::json before = j;
+  write_geometry(j, t.model->intrinsics, t.model->alignment, *t.core);
+  nlohmann::json pre = {{"intrinsics", before["intrinsics"]},
+                        {"alignment_rad", before["alignment_rad"]},
+                        {"principal_point",
+                         {{"x0_plus_f_phi2_px", before["principal_point"]["x0_plus_f_phi2_px"]["value"]},
+                          {"y0_minus_f_phi1_px", before["principal_point"]["y0_minus_f_phi1_px"]["value"]}}},
+                        {"core_rms_px", before["core"]["rms_px"]},
+                        {"note", t.pre_correction_note}};
+  j["pre_correction_fit"] = pre;
+}
+
+std::string table_geometry_text(const TableGeometry& t) {
+  if (t.model == nullptr || t.core == nullptr) return "";
+  const Intrinsics& in = t.model->intrinsics;
+  const Alignment& al = t.model->alignment;
+  const PrincipalPointCombinations pc = principal_point_combinations(pack_params(al, in), t.core->covariance);
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "table (%s): f = %.3f px, x0 = %.3f px, y0 = %.3f px; phi = (%.6f, %.6f, %.6f) rad; x0+f*phi2 = %.3f, "
+                "y0-f*phi1 = %.3f px (the report's intrinsics, alignment_rad)\n",
+                t.method.c_str(), in.f_px, in.x0_px, in.y0_px, al.phi1, al.phi2, al.phi3, pc.x_px, pc.y_px);
+  return b;
 }
 
 std::string fit_summary_text(const CalibrationFit& fit) {
@@ -234,10 +267,12 @@ std::string fit_summary_text(const CalibrationFit& fit) {
          "  it is pessimistic for zone division (a left-out node is rebuilt from the polynomial), so it ranks zone\n"
          "  below what a validation set shows: pass --validation for the zone model's accuracy\n";
   }
-  const MethodResult* zone = fit.method("zone");
+  // The attitude estimate of the table that was written (its method).
+  const MethodResult* zone = fit.method(fit.table_method);
   const AxisFigures zone_validation = zone != nullptr ? zone->validation : AxisFigures{kMinPointsFor3Sigma};
-  std::snprintf(b, sizeof b, "boundary jump 3 sigma %.4f arcsec (max %.4f); attitude estimate (N = %d) %s arcsec%s\n",
-                fit.jump.three_sigma_arcsec, fit.jump.max_arcsec, fit.stars,
+  const std::string of_table = fit.table_method == "zone" ? "" : ", " + fit.table_method + " (the table)";
+  std::snprintf(b, sizeof b, "boundary jump 3 sigma %.4f arcsec (max %.4f); attitude estimate (N = %d%s) %s arcsec%s\n",
+                fit.jump.three_sigma_arcsec, fit.jump.max_arcsec, fit.stars, of_table.c_str(),
                 pair_text(zone_validation, fit.attitude_x_3sigma_arcsec, fit.attitude_y_3sigma_arcsec, "%.2f").c_str(),
                 zone_validation.has_3sigma() ? "" : " (fewer than 10 validation points)");
   o += b;

@@ -99,7 +99,9 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
         {"core_rms_px", cf.interior.rms_px},
         {"polynomial_validation", poly != nullptr ? figures_json(poly->validation) : nlohmann::json(nullptr)},
         {"boundary_jump_3sigma_arcsec", cf.jump.three_sigma_arcsec},
-        {"note", "the polynomial and zone mesh of the table are fitted on S-curve-corrected nodes"}}}};
+        {"note", "the polynomial and zone mesh of the table are fitted on S-curve-corrected nodes; this core fit's "
+                 "alignment is the report's alignment_rad (and without a temperature model its intrinsics the report's "
+                 "intrinsics); the fit before the S-curve is removed is pre_correction_fit"}}}};
   j["table"]["contents"] = "zone division + S-curve (fitted on S-curve-corrected nodes)";
 }
 

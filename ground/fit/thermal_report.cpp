@@ -115,7 +115,8 @@ void add_thermal_report(nlohmann::json& j, const ThermalFit& t, const Calibratio
       {"table",
        {{"intrinsics", {{"f_px", tm.intrinsics.f_px}, {"x0_px", tm.intrinsics.x0_px}, {"y0_px", tm.intrinsics.y0_px}}},
         {"note", "the table holds the model at T_ref and the zone cells refitted against it on the reference plateau's "
-                 "nodes; the report's intrinsics, alignment_rad, mesh and methods.zone are the reference plateau's own fit"}}}};
+                 "nodes; the report's intrinsics and alignment_rad are the table's, its mesh, core and methods.zone "
+                 "the reference plateau's own fit (pre_correction_fit)"}}}};
   if (tm.scurve) {
     j["thermal"]["alignment_note"] =
         "one alignment, the reference plateau's on S-curve-corrected nodes: every plateau's f, x0, y0 and polynomial "

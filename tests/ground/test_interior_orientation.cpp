@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "starcal/ground/fit/calibration_fit.hpp"
 #include "starcal/ground/core/geometry.hpp"
@@ -99,8 +100,11 @@ TEST(InteriorOrientation, NoiseOnlyWithinThreeStandardErrors) {
     // The correlations the report warns about are there.
     EXPECT_LT(fit.correlation(4, 1), -0.9);
     EXPECT_GT(fit.correlation(5, 0), 0.9);
-    EXPECT_NEAR(fit.x0_plus_f_phi2, s.intrinsics.x0_px + s.intrinsics.f_px * s.alignment.phi2, 3 * fit.x0_plus_f_phi2_se);
-    EXPECT_NEAR(fit.y0_minus_f_phi1, s.intrinsics.y0_px - s.intrinsics.f_px * s.alignment.phi1, 3 * fit.y0_minus_f_phi1_se);
+    // The pair is where the turntable's zero direction lands (x0 + f·φ2,
+    // y0 − f·φ1 to first order).
+    const PrincipalPointCombinations pc = principal_point_combinations(truth, fit.covariance);
+    EXPECT_NEAR(fit.x0_plus_f_phi2, pc.x_px, 3 * fit.x0_plus_f_phi2_se);
+    EXPECT_NEAR(fit.y0_minus_f_phi1, pc.y_px, 3 * fit.y0_minus_f_phi1_se);
   }
   EXPECT_EQ(outside, 0);
 }
@@ -119,6 +123,76 @@ TEST(InteriorOrientation, CoarseLatticeWidensTheCore) {
   const CoreSelection paper = select_core(campaign_of(simulate(preset_sensor("paper"), preset_config("paper"))), 3.0);
   EXPECT_FALSE(paper.widened);
   EXPECT_EQ(paper.node_indices.size(), 16u);
+}
+
+}  // namespace
+
+namespace {
+
+using namespace starcal::ground;
+
+double wrapped_difference(double a, double b) { return wrap_angle(a - b); }
+
+// A tracker may be mounted at any roll about its boresight: upright, a
+// quarter turn, a half turn, three quarters, or anything between. The fit
+// starts from the nearest quarter turn, returns the angles in (−π, π], and
+// the well-determined pair (where the turntable's zero direction lands)
+// matches the truth for every roll; the accuracy is the upright one.
+TEST(InteriorOrientation, AnyRollAboutTheBoresight) {
+  SimulationConfig cfg = preset_config("misaligned");
+  cfg.lattice = 7;
+  cfg.frames = 2;
+  cfg.validation_points = 80;
+  cfg.half_field_deg = 5.5;  // the corners stay on the detector at any roll
+  double upright_x = 0.0, upright_y = 0.0;
+  for (double roll_deg : {0.0, 90.0, 180.0, 270.0, 37.0, -131.0, 222.0}) {
+    SensorModel s = preset_sensor("misaligned");
+    s.alignment.phi3 += roll_deg * kDegToRad;
+    const SimulatedCampaign sim = simulate(s, cfg);
+    const auto val = points_of(sim);
+    FitOptions opt;
+    opt.methods = {"polynomial", "zone"};
+    const CalibrationFit fit = fit_calibration(campaign_of(sim), &val, opt);
+    ASSERT_TRUE(fit.interior.converged) << roll_deg;
+    const auto& io = fit.interior;
+    for (double phi : {io.alignment.phi1, io.alignment.phi2, io.alignment.phi3}) {
+      EXPECT_GT(phi, -kPi) << roll_deg;
+      EXPECT_LE(phi, kPi) << roll_deg;
+    }
+    EXPECT_NEAR(wrapped_difference(io.alignment.phi3, s.alignment.phi3), 0.0, 5.0 * io.standard_error[2] + 1e-6)
+        << roll_deg;
+    EXPECT_NEAR(io.intrinsics.f_px, s.intrinsics.f_px, 5.0 * io.standard_error[3] + 0.5) << roll_deg;
+    const PrincipalPointCombinations truth =
+        principal_point_combinations(pack_params(s.alignment, s.intrinsics), io.covariance);
+    // The distortion of the preset moves the core fit by a few tenths of a
+    // pixel whatever the roll; the pair is that close for every roll.
+    EXPECT_NEAR(io.x0_plus_f_phi2, truth.x_px, 1.0) << roll_deg;
+    EXPECT_NEAR(io.y0_minus_f_phi1, truth.y_px, 1.0) << roll_deg;
+    EXPECT_LT(io.x0_plus_f_phi2_se, 1.0) << roll_deg;
+    EXPECT_LT(io.y0_minus_f_phi1_se, 1.0) << roll_deg;
+    const MethodResult* zone = fit.method("zone");
+    ASSERT_NE(zone, nullptr);
+    std::printf("roll %6.1f deg: phi3 %.6f rad (truth %.6f), x0+f*phi2 %.3f (truth %.3f), zone %.2f / %.2f arcsec\n",
+                roll_deg, io.alignment.phi3, wrap_angle(s.alignment.phi3), io.x0_plus_f_phi2, truth.x_px,
+                zone->validation.x_3sigma_arcsec, zone->validation.y_3sigma_arcsec);
+    if (roll_deg == 0.0) {
+      upright_x = zone->validation.x_3sigma_arcsec;
+      upright_y = zone->validation.y_3sigma_arcsec;
+    }
+    // At a quarter turn the zone cells stay square on the detector; between
+    // them they are diamonds, which the bilinear cells follow less well.
+    const bool quarter = std::fmod(roll_deg, 90.0) == 0.0;
+    EXPECT_LT(zone->validation.x_3sigma_arcsec, (quarter ? 1.5 : 3.0) * upright_x + 1.0) << roll_deg;
+    EXPECT_LT(zone->validation.y_3sigma_arcsec, (quarter ? 1.5 : 3.0) * upright_y + 1.0) << roll_deg;
+  }
+}
+
+TEST(InteriorOrientation, WrapAngleIsInTheHalfOpenInterval) {
+  EXPECT_DOUBLE_EQ(wrap_angle(kPi), kPi);
+  EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);
+  EXPECT_NEAR(wrap_angle(3.0 * kPi / 2.0), -kPi / 2.0, 1e-15);
+  EXPECT_NEAR(wrap_angle(-58.1), -58.1 + 18.0 * kPi, 1e-12);
+  EXPECT_DOUBLE_EQ(wrap_angle(0.25), 0.25);
 }
 
 }  // namespace

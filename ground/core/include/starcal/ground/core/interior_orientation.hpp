@@ -26,6 +26,21 @@ using PinholeParams = Eigen::Matrix<double, 6, 1>;
 PinholeParams pack_params(const Alignment& a, const Intrinsics& in);
 void unpack_params(const PinholeParams& p, Alignment& a, Intrinsics& in);
 
+/// An angle wrapped to (−π, π].
+double wrap_angle(double a);
+
+/// The well-determined pair over a small core (the principal point trades
+/// against a rotation): the pixel where the turntable's zero direction
+/// (α, β) = (0, 0) lands, x0 − f·w1/w3, y0 − f·w2/w3 with w = A·(0, 0, 1).
+/// For φ3 = 0 these are x0 + f·φ2 and y0 − f·φ1 to first order; they hold
+/// for any φ3. Standard errors by the covariance (numerical gradient).
+struct PrincipalPointCombinations {
+  double x_px = 0.0, x_se_px = 0.0;
+  double y_px = 0.0, y_se_px = 0.0;
+};
+PrincipalPointCombinations principal_point_combinations(const PinholeParams& p,
+                                                        const Eigen::Matrix<double, 6, 6>& covariance);
+
 /// P of the paper's eq. 5: (ideal − actual) for each observation, interleaved x, y.
 Eigen::VectorXd pinhole_residuals(const PinholeParams& p, const std::vector<PinholeObservation>& obs);
 /// J of the paper's eq. 6, analytic: 2·n × 6.
@@ -52,7 +67,8 @@ struct InteriorOrientationFit {
 };
 
 /// LM with the analytic Jacobian, started from a linear fit of the
-/// observations. Throws std::runtime_error when there are fewer than 5
+/// observations under the quarter turn about the boresight (φ3 = 0, 90, 180
+/// or 270°) that fits them best; the angles are returned in (−π, π]. Throws std::runtime_error when there are fewer than 5
 /// observations or the start is inconsistent with the conventions of geometry.hpp.
 InteriorOrientationFit fit_interior_orientation(const std::vector<PinholeObservation>& obs);
 

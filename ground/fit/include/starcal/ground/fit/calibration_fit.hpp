@@ -61,12 +61,29 @@ struct CalibrationFit {
   std::size_t validation_extrapolated = 0;   ///< validation points outside the zone mesh
   BoundaryJump jump;
   int stars = 18;
-  double attitude_x_3sigma_arcsec = 0.0;  ///< zone validation figure / √N
+  /// The method that evaluates the written table ("zone"; `fit` sets
+  /// "zone_scurve" or "zone_thermal" when the table carries more).
+  std::string table_method = "zone";
+  double attitude_x_3sigma_arcsec = 0.0;  ///< table_method's validation figure / √N
   double attitude_y_3sigma_arcsec = 0.0;
+
+  /// Makes `name` the table's method and takes the attitude estimate from it.
+  void set_table_method(const std::string& name);
 
   const MethodResult* method(std::string_view name) const;
   const DistortionModel* fitted(std::string_view name) const;
 };
+
+/// One model fitted to a residual field and evaluated under the field's
+/// intrinsics and alignment: on `train_points`, and on `validation_points`
+/// (or, when null, by cross-validation as the fitter asks).
+struct FittedMethod {
+  std::unique_ptr<DistortionModel> model;
+  MethodResult result;
+};
+FittedMethod fit_method(const ModelFitter& fitter, const ResidualField& field, const std::vector<EvalPoint>& train_points,
+                        const std::vector<EvalPoint>* validation_points,
+                        const std::function<void(std::string_view, std::size_t, std::size_t)>& progress = {});
 
 /// Runs the pipeline. `validation` may be null: then every model is
 /// evaluated by cross-validation, leave one node out or k folds as its

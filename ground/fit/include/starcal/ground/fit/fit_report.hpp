@@ -36,6 +36,22 @@ nlohmann::json figures_json(const AxisFigures& f);
 
 nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx);
 
+/// The geometry of the table that was written, when it is not the paper's
+/// core fit of `fit_report_json` (a sub-pixel scan, a temperature model).
+struct TableGeometry {
+  std::string method;                          ///< the table's entry of `methods`
+  const CalibrationModel* model = nullptr;     ///< null: the core fit's own geometry
+  const InteriorOrientationFit* core = nullptr;  ///< the core fit whose alignment the table holds
+  std::string pre_correction_note;             ///< what the pre-correction fit is
+};
+/// Records table.method; with a model, the report's intrinsics,
+/// alignment_rad, standard_errors, correlation and principal_point become
+/// the table's (the covariance that of `core`), and the core fit of the
+/// report goes to pre_correction_fit.
+void add_table_geometry(nlohmann::json& report, const TableGeometry& table);
+/// One summary line with the table's geometry (empty for the core fit's own).
+std::string table_geometry_text(const TableGeometry& table);
+
 /// A short human summary (stdout of `fit`).
 std::string fit_summary_text(const CalibrationFit& fit);
 
