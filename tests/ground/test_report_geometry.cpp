@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
@@ -136,6 +137,16 @@ TEST_P(ReportGeometry, AlignmentOfTheReportGivesTheTablesVectors) {
     EXPECT_LT(sg::three_sigma(ecv).x_3sigma_arcsec,
               3.0 * report["methods"][m.table_method]["validation"]["x_3sigma_arcsec"].get<double>() + 2.0);
   }
+  // The attitude estimate (report and summary) is the written table's.
+  const auto& att = report.at("attitude_estimate");
+  EXPECT_EQ(att.at("method"), m.table_method);
+  const double table_x = report["methods"][m.table_method]["validation"]["x_3sigma_arcsec"].get<double>();
+  EXPECT_NEAR(att.at("x_3sigma_arcsec").get<double>(), table_x / std::sqrt(18.0), 1e-9);
+  char line[64];
+  std::snprintf(line, sizeof line, "%.2f / ", table_x / std::sqrt(18.0));
+  const std::size_t at = f.output.find("attitude estimate (N = 18");
+  ASSERT_NE(at, std::string::npos) << f.output;
+  EXPECT_NE(f.output.find(line, at), std::string::npos) << f.output;
   // With a correction the paper's own core fit stays in the report, named.
   EXPECT_EQ(report.contains("pre_correction_fit"), m.scan || m.thermal);
 }
