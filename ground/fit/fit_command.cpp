@@ -178,6 +178,17 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
   if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
   r.summary += table_geometry_text(geometry);
+  if (const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"))) {
+    const double k = opencv_max_abs_coefficient(cv->camera());
+    if (k > kOpenCvDegenerateCoefficient) {
+      char b[320];
+      std::snprintf(b, sizeof b,
+                    "warning: the OpenCV camera is degenerate (|coefficient| up to %.3g): its 14 coefficients cancel "
+                    "each other on these %zu nodes; trust it only where methods.opencv14 was validated, or use more nodes\n",
+                    k, r.fit.train_points.size());
+      r.summary += b;
+    }
+  }
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
   for (const auto& target : outputs) {

@@ -184,7 +184,9 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                           {"fx_px", c.fx}, {"fy_px", c.fy}, {"cx_px", c.cx}, {"cy_px", c.cy},
                           {"distortion", c.dist},
                           {"train_rms_px", c.train_rms_px},
-                          {"lm_iterations", c.lm_iterations}};
+                          {"lm_iterations", c.lm_iterations},
+                          {"max_abs_coefficient", opencv_max_abs_coefficient(c)},
+                          {"degenerate", opencv_max_abs_coefficient(c) > kOpenCvDegenerateCoefficient}};
   }
   return j;
 }

@@ -3,6 +3,7 @@
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -128,6 +129,12 @@ OpenCvCamera fit_opencv_camera(const std::vector<Eigen::Vector2d>& normalised,
   c.train_rms_px = std::sqrt(r.squaredNorm() / static_cast<double>(centroids_px.size()));
   c.lm_iterations = static_cast<int>(lm.iter);
   return c;
+}
+
+double opencv_max_abs_coefficient(const OpenCvCamera& c) {
+  double m = 0.0;
+  for (std::size_t k = 0; k < 12; ++k) m = std::max(m, std::abs(c.dist[k]));
+  return m;
 }
 
 std::string opencv_camera_yaml(const OpenCvCamera& c) {

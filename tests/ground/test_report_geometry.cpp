@@ -124,6 +124,10 @@ TEST_P(ReportGeometry, AlignmentOfTheReportGivesTheTablesVectors) {
   c.cy = cv.at("cy_px").get<double>();
   const auto dist = cv.at("distortion").get<std::vector<double>>();
   for (std::size_t k = 0; k < dist.size() && k < c.dist.size(); ++k) c.dist[k] = dist[k];
+  // A 14-coefficient fit to 36 nodes is degenerate: said in report and summary.
+  EXPECT_EQ(cv.at("degenerate").get<bool>(), cv.at("max_abs_coefficient").get<double>() > 100.0);
+  EXPECT_EQ(f.output.find("OpenCV camera is degenerate") != std::string::npos, cv.at("degenerate").get<bool>());
+  if (m.name == "scan") EXPECT_TRUE(cv.at("degenerate").get<bool>());
   std::vector<Eigen::Vector2d> ecv;
   for (const auto& r : rows) {
     const Eigen::Vector2d n = sg::opencv_undistort(c, r.x_px, r.y_px);

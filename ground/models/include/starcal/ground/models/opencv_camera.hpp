@@ -52,6 +52,12 @@ OpenCvCamera fit_opencv_camera(const std::vector<Eigen::Vector2d>& normalised,
                                const std::vector<Eigen::Vector2d>& centroids_px, const Intrinsics& initial,
                                int coefficients = 14);
 
+/// The largest |k1..k6, s1..s4, p1, p2| of the camera; above
+/// kOpenCvDegenerateCoefficient the fit is degenerate: it reproduces the
+/// nodes, but coefficients that cancel each other follow nothing between them.
+double opencv_max_abs_coefficient(const OpenCvCamera& c);
+inline constexpr double kOpenCvDegenerateCoefficient = 100.0;
+
 /// The camera as an OpenCV FileStorage YAML file (cv::FileStorage reads it):
 /// camera_matrix (3×3) and distortion_coefficients (1×N) as !!opencv-matrix,
 /// image_width, image_height.
