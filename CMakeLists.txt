@@ -4,10 +4,10 @@ project(starcal VERSION 0.1.0 LANGUAGES CXX)
 # Which parts to build. Built on its own, starcal builds the ground fitter and
 # the tests. Vendored into a firmware project (add_subdirectory), it is a
 # library: only the flight runtime (starcal::flight, starcal::flight_c) and
-# common/ are configured, nothing looks for Eigen, CLI11, nlohmann-json or
+# common/ are configured, nothing looks for Eigen, CLI11, nlohmann-json, OpenSSL or
 # GoogleTest, and the options below turn the rest back on if wanted.
 set(STARCAL_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
-option(STARCAL_BUILD_GROUND "Build the ground fitter and the starcal CLI (needs Eigen, CLI11, nlohmann-json)"
+option(STARCAL_BUILD_GROUND "Build the ground fitter and the starcal CLI (needs Eigen, CLI11, nlohmann-json, OpenSSL)"
        ${STARCAL_IS_TOP_LEVEL})
 option(STARCAL_BUILD_TESTS "Build the test suite (needs GoogleTest)" ${STARCAL_IS_TOP_LEVEL})
 option(STARCAL_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OpenCV)" OFF)

@@ -9,6 +9,8 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# libcrypto's EVP digest: the SHA-256 of every input file the reports record.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # starcal_ground_library(<concern> SOURCES <files> DEPS <targets>): the static
 # library starcal_ground_<concern> from ground/<concern>/, whose public headers

@@ -1,6 +1,7 @@
 # Files in and out: bounded reading of input files, strict numeric CSV reading,
 # whole CSV records (apply), turntable rows as CSV text, atomic file
-# replacement, SVG plots, SHA-256, the names of the per-star status bits.
+# replacement, SVG plots, SHA-256 (OpenSSL's libcrypto), the names of the
+# per-star status bits.
 # Depends on nothing else in ground/.
 starcal_ground_library(io
   SOURCES
@@ -14,3 +15,5 @@ starcal_ground_library(io
     svg_plot.cpp
     turntable_rows.cpp
   DEPS starcal::common)
+# Private: no ground header includes OpenSSL's.
+target_link_libraries(starcal_ground_io PRIVATE OpenSSL::Crypto)

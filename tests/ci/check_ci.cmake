@@ -31,7 +31,7 @@ endif()
 
 read_list(${ROOT}/.ci/packages light)
 read_list(${ROOT}/.ci/packages-test heavy)
-foreach(p cmake ninja-build g++ libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev)
+foreach(p cmake ninja-build g++ libeigen3-dev libcli11-dev nlohmann-json3-dev libgtest-dev libssl-dev)
   if(NOT p IN_LIST light)
     message(FATAL_ERROR ".ci/packages lacks ${p} (the default build needs it)")
   endif()

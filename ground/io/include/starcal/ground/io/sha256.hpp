@@ -1,12 +1,17 @@
 // SHA-256 (FIPS 180-4) of a byte string, as 64 lowercase hex digits: the
 // checksum a report records for each input file, comparable with `sha256sum`.
+// Computed by OpenSSL's EVP digest (libcrypto): a maintained, tested
+// implementation rather than one of our own.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st;  // OpenSSL's EVP_MD_CTX, kept out of this header
 
 namespace starcal::ground {
 
@@ -19,11 +24,11 @@ class Sha256 {
   std::string hex_digest();
 
  private:
-  void block(const std::uint8_t* p);
-  std::array<std::uint32_t, 8> h_;
-  std::array<std::uint8_t, 64> buf_{};
-  std::size_t used_ = 0;
-  std::uint64_t length_ = 0;  ///< bytes so far
+  struct FreeContext {
+    void operator()(evp_md_ctx_st* c) const;
+  };
+  std::unique_ptr<evp_md_ctx_st, FreeContext> ctx_;
+  bool finished_ = false;
 };
 
 std::string sha256_hex(std::span<const std::uint8_t> bytes);
