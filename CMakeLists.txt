@@ -41,9 +41,8 @@ if(STARCAL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# ---- firmware targets: begin ------------------------------------------------
-# Bare-metal test images, golden-data check, size probes (tests/firmware) and
-# the consumer examples (tests/consumer). Bare-metal presets turn
+# Firmware targets: bare-metal test images, golden-data check, size probes
+# (tests/firmware) and the consumer examples (tests/consumer). Bare-metal presets turn
 # STARCAL_BUILD_TESTS off (no GoogleTest there) and this on.
 option(STARCAL_BUILD_FIRMWARE_TESTS "Build tests/firmware and tests/consumer" ${STARCAL_BUILD_TESTS})
 if(STARCAL_BUILD_FIRMWARE_TESTS)
@@ -54,4 +53,3 @@ if(STARCAL_BUILD_FIRMWARE_TESTS)
     add_subdirectory(tests/consumer)
   endif()
 endif()
-# ---- firmware targets: end --------------------------------------------------

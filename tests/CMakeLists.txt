@@ -1,12 +1,31 @@
-# GoogleTest: the host's package when it is there, else built from
-# /usr/src/googletest (cross builds cannot use the host's libgtest).
-find_package(GTest QUIET)
-if(NOT GTest_FOUND OR CMAKE_CROSSCOMPILING)
+# GoogleTest: the package's CMake config (GTest::gtest, GTest::gtest_main)
+# when it is there, else built from its source tree (Debian's libgtest-dev
+# ships both). Cross builds always build the source tree: the host's libgtest
+# is for the host.
+set(STARCAL_GTEST_SOURCE_DIR /usr/src/googletest CACHE PATH
+    "GoogleTest source tree, built when no GTest CMake package is used")
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(GTest CONFIG QUIET)
+endif()
+if(NOT GTest_FOUND)
+  if(NOT EXISTS ${STARCAL_GTEST_SOURCE_DIR}/CMakeLists.txt)
+    message(FATAL_ERROR "GoogleTest: no GTest CMake package found and no source tree at "
+                        "STARCAL_GTEST_SOURCE_DIR=${STARCAL_GTEST_SOURCE_DIR}")
+  endif()
   set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
   set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
-  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  add_subdirectory(${STARCAL_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
 endif()
 include(GoogleTest)
+
+# QEMU 7.2 qemu-ppc traps glibc's ISA 3.0 mffs forms (sin, cos, atan2, ...
+# in the fixtures): a test executable run there links the handler that
+# emulates them; see the file's header. Nothing elsewhere.
+function(starcal_qemu_ppc_fixup target)
+  if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
+  endif()
+endfunction()
 
 # Shared test helpers live in tests/support/ and are included as
 # "support/<name>.hpp" (tests/ is every test target's include root).
@@ -29,17 +48,16 @@ add_executable(starcal_flight_tests ${STARCAL_FLIGHT_TEST_SOURCES})
 target_include_directories(starcal_flight_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(starcal_flight_tests PRIVATE starcal::flight GTest::gtest_main)
 target_compile_options(starcal_flight_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS})
+# The RAM-upset tests reach into a store's active table
+# (TableStoreFaultInjection, table_store.hpp): only test targets define this.
+target_compile_definitions(starcal_flight_tests PRIVATE STARCAL_FAULT_INJECTION)
 # Bit-identical float results across x86-64, PowerPC and AArch64
 # (test_golden_bits.cpp): no fused multiply-add contraction, which GCC does
 # by default in C++ where the ISA has FMA. Target-wide: the runtime is
 # header-only, and inline functions instantiated in several test files must
 # be compiled the same way (the linker keeps one copy).
 target_compile_options(starcal_flight_tests PRIVATE -ffp-contract=off)
-if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
-  # QEMU 7.2 qemu-ppc traps glibc's ISA 3.0 mffs forms (sin, cos, atan2, ...
-  # in the fixtures): emulate them; see the file's header.
-  target_sources(starcal_flight_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
-endif()
+starcal_qemu_ppc_fixup(starcal_flight_tests)
 gtest_discover_tests(starcal_flight_tests DISCOVERY_TIMEOUT 120)
 
 # The frame batch: its own executable, built with what lets the
@@ -63,9 +81,7 @@ if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AN
     target_compile_options(starcal_frame_tests PRIVATE -march=${STARCAL_FRAME_TEST_MARCH})
   endif()
 endif()
-if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
-  target_sources(starcal_frame_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
-endif()
+starcal_qemu_ppc_fixup(starcal_frame_tests)
 gtest_discover_tests(starcal_frame_tests DISCOVERY_TIMEOUT 120)
 
 # The C interface (starcal::flight_c) driven from C++: ctest names c_api.CApi.*
@@ -74,9 +90,8 @@ add_executable(starcal_c_api_tests ${CMAKE_CURRENT_SOURCE_DIR}/c_api/test_c_api.
 target_link_libraries(starcal_c_api_tests PRIVATE starcal::flight_c starcal::flight GTest::gtest_main)
 target_include_directories(starcal_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(starcal_c_api_tests PRIVATE ${STARCAL_FLIGHT_WARNINGS})
-if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "powerpc")
-  target_sources(starcal_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware/qemu_ppc_mffs_fixup.cpp)
-endif()
+target_compile_definitions(starcal_c_api_tests PRIVATE STARCAL_FAULT_INJECTION)
+starcal_qemu_ppc_fixup(starcal_c_api_tests)
 gtest_discover_tests(starcal_c_api_tests TEST_PREFIX "c_api." DISCOVERY_TIMEOUT 120)
 
 # Ground tests: fitter, simulator, CLI contracts.
@@ -114,18 +129,16 @@ if(STARCAL_BUILD_GROUND)
   gtest_discover_tests(starcal_ground_tests DISCOVERY_TIMEOUT 120)
 endif()
 
-# ---- Reliability: libFuzzer targets, see tests/fuzz/ and docs/reliability.md ----
+# The libFuzzer targets: tests/fuzz/ and docs/reliability.md.
 if(STARCAL_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
-# ---- end of reliability section ----
 
-# ---- Flight runtime: every common/ and flight/ header compiles alone and together
-# with g++ and clang++ under the flight flags; see tests/header_check/ ----
+# Every common/ and flight/ header compiles alone and together with g++ and
+# clang++ under the flight flags; see tests/header_check/.
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(header_check)
 endif()
-# ---- end of flight runtime section ----
 
 # ground/'s one-way dependency order: includes and library links.
 if(STARCAL_BUILD_GROUND)

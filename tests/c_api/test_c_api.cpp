@@ -122,7 +122,7 @@ TEST(CApi, VerifyCatchesAnUpsetInTheDecodedTable) {
   EXPECT_EQ(starcal_fixed_verify(s.get()), STARCAL_TABLE_OK);
   // the store the C interface built in these bytes, as the C++ runtime sees it
   auto* store = std::launder(reinterpret_cast<fl::TableStore<fl::FixedPx, kCap, kCap>*>(s->bytes));
-  store->active_for_fault_injection()->rx[3] ^= 0x100;
+  fl::TableStoreFaultInjection::active_table(*store)->rx[3] ^= 0x100;
   EXPECT_EQ(starcal_fixed_verify(s.get()), STARCAL_TABLE_BAD_CRC);
 }
 
@@ -254,20 +254,33 @@ void check_frames(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
       xs = static_cast<S>(x);
       ys = static_cast<S>(y);
     }
+    // In the frame, and without one (the table's own optics).
     const auto want = fl::correct_star(t, o, xs, ys);
-    CStar got{};
+    const auto want_plain = fl::correct_star(t, xs, ys);
+    CStar got{}, plain{};
     if constexpr (std::is_same<S, fl::FixedPx>::value) {
       in_frame(store.get(), &frame, xs.raw(), ys.raw(), &got);
-      EXPECT_EQ(got.vx_q30, want.v.x.raw());
-      EXPECT_EQ(got.vz_q30, want.v.z.raw());
-      EXPECT_EQ(got.x_q16, want.x_px.raw());
+      correct(store.get(), xs.raw(), ys.raw(), &plain);
+      for (const auto& [c, r] : {std::pair{got, want}, std::pair{plain, want_plain}}) {
+        EXPECT_EQ(c.vx_q30, r.v.x.raw()) << k;
+        EXPECT_EQ(c.vy_q30, r.v.y.raw()) << k;
+        EXPECT_EQ(c.vz_q30, r.v.z.raw()) << k;
+        EXPECT_EQ(c.x_q16, r.x_px.raw()) << k;
+        EXPECT_EQ(c.y_q16, r.y_px.raw()) << k;
+      }
     } else {
       in_frame(store.get(), &frame, xs, ys, &got);
-      EXPECT_EQ(bits(got.vx), bits(want.v.x));
-      EXPECT_EQ(bits(got.vz), bits(want.v.z));
-      EXPECT_EQ(bits(got.x_px), bits(want.x_px));
+      correct(store.get(), xs, ys, &plain);
+      for (const auto& [c, r] : {std::pair{got, want}, std::pair{plain, want_plain}}) {
+        EXPECT_EQ(bits(c.vx), bits(r.v.x)) << k;
+        EXPECT_EQ(bits(c.vy), bits(r.v.y)) << k;
+        EXPECT_EQ(bits(c.vz), bits(r.v.z)) << k;
+        EXPECT_EQ(bits(c.x_px), bits(r.x_px)) << k;
+        EXPECT_EQ(bits(c.y_px), bits(r.y_px)) << k;
+      }
     }
-    EXPECT_EQ(got.status, want.status);
+    EXPECT_EQ(got.status, want.status) << k;
+    EXPECT_EQ(plain.status, want_plain.status) << k;
   }
   // Outside the range: the bit on every star.
   ASSERT_EQ(make_frame(store.get(), t_out, &frame), STARCAL_TABLE_OK);
@@ -292,7 +305,6 @@ void check_frames(sc::ScalarKind kind, Init init, Load load, Act activate, MakeF
   } else {
     EXPECT_EQ(in_frame(store.get(), &frame, S(300), S(400), &s), STARCAL_STAR_NO_TABLE);
   }
-  (void)correct;
 }
 
 }  // namespace

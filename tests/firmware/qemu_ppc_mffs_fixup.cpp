@@ -1,5 +1,6 @@
 // Test-harness fix for PowerPC under QEMU 7.2 user mode (ppc-be preset only;
-// linked into starcal_flight_tests when the target processor is powerpc).
+// linked into every test executable run under qemu-ppc: starcal_qemu_ppc_fixup()
+// in tests/CMakeLists.txt).
 //
 // Debian 12's 32-bit PowerPC glibc (2.36) saves and sets the rounding mode in
 // sin, cos, sincos, atan2, exp, ... with the ISA 3.0 forms of mffs

@@ -1,5 +1,5 @@
-// Zero allocations in load, activate, verify, correct and batch correct
-//: global operator new/delete are replaced and counted, and on
+// Zero allocations in load, activate, verify, correct and batch correct:
+// global operator new/delete are replaced and counted, and on
 // glibc malloc/calloc/realloc/free too (glibc has no malloc hooks any more,
 // so the executable interposes them and forwards to __libc_*). Counting is
 // only armed inside the measured window.

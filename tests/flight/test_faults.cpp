@@ -102,24 +102,27 @@ TYPED_TEST_SUITE(FlightFaults, Scalars);
 // ---------------------------------------------------------------------------
 // Centroids the corrector cannot trust.
 
-TYPED_TEST(FlightFaults, NonFiniteCentroidsAreFlaggedWithTheZeroVector) {
+// A fixed-point centroid has no NaN or infinity: this one runs in the two
+// floating runtimes only.
+template <typename S>
+class FlightFloatingFaults : public ::testing::Test {};
+using FloatingScalars = ::testing::Types<double, float>;
+TYPED_TEST_SUITE(FlightFloatingFaults, FloatingScalars);
+
+TYPED_TEST(FlightFloatingFaults, NonFiniteCentroidsAreFlaggedWithTheZeroVector) {
   using S = TypeParam;
-  if constexpr (std::is_same<S, flight::FixedPx>::value) {
-    GTEST_SKIP() << "a fixed-point centroid cannot be non-finite";
-  } else {
-    auto store = std::make_unique<Store<S>>();
-    ASSERT_EQ(store->load_and_activate(table(ScalarKind::kF64).data(), table(ScalarKind::kF64).size()),
-              TableStatus::kOk);
-    const S nan = std::numeric_limits<S>::quiet_NaN();
-    const S inf = std::numeric_limits<S>::infinity();
-    const S cases[][2] = {{nan, S(500)}, {S(500), nan}, {inf, S(500)}, {S(500), -inf}, {nan, nan}, {-inf, inf}};
-    for (const auto& c : cases) {
-      const auto r = flight::correct_star(*store->active_unguarded(), c[0], c[1]);
-      EXPECT_NE(r.status & common::kStarNonFinite, 0u) << c[0] << "," << c[1];
-      EXPECT_EQ(r.v.x, S(0));
-      EXPECT_EQ(r.v.y, S(0));
-      EXPECT_EQ(r.v.z, S(0));
-    }
+  auto store = std::make_unique<Store<S>>();
+  ASSERT_EQ(store->load_and_activate(table(ScalarKind::kF64).data(), table(ScalarKind::kF64).size()),
+            TableStatus::kOk);
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  const S inf = std::numeric_limits<S>::infinity();
+  const S cases[][2] = {{nan, S(500)}, {S(500), nan}, {inf, S(500)}, {S(500), -inf}, {nan, nan}, {-inf, inf}};
+  for (const auto& c : cases) {
+    const auto r = flight::correct_star(*store->active_unguarded(), c[0], c[1]);
+    EXPECT_NE(r.status & common::kStarNonFinite, 0u) << c[0] << "," << c[1];
+    EXPECT_EQ(r.v.x, S(0));
+    EXPECT_EQ(r.v.y, S(0));
+    EXPECT_EQ(r.v.z, S(0));
   }
 }
 
@@ -176,7 +179,7 @@ TYPED_TEST(FlightFaults, VerifyCatchesABitFlipInEachDecodedField) {
     const auto bytes = table(kind);
     ASSERT_EQ(store->load_and_activate(bytes.data(), bytes.size()), TableStatus::kOk);
     ASSERT_EQ(store->verify(), TableStatus::kOk);
-    auto* t = store->active_for_fault_injection();
+    auto* t = flight::TableStoreFaultInjection::active_table(*store);
     ASSERT_NE(t, nullptr);
     // One field of each kind; flip, verify, restore, verify again.
     std::vector<std::pair<const char*, std::pair<void*, std::size_t>>> fields = {
@@ -216,7 +219,7 @@ TYPED_TEST(FlightFaults, EveryUndetectedUpsetLeavesEveryAnswerUnchanged) {
   const auto bytes = table(ScalarKind::kF64, 5, 4);
   ASSERT_EQ(store->load_and_activate(bytes.data(), bytes.size()), TableStatus::kOk);
   const auto reference = answers<S>(*store->active_unguarded());
-  auto* t = store->active_for_fault_injection();
+  auto* t = flight::TableStoreFaultInjection::active_table(*store);
   auto* raw = reinterpret_cast<unsigned char*>(t);
   std::size_t caught = 0, harmless = 0;
   for (std::size_t k = 0; k < sizeof *t; ++k) {

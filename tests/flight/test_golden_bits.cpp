@@ -13,6 +13,7 @@
 #define STARCAL_GOLDEN_F32 1
 #define STARCAL_GOLDEN_FIXED 1
 #include "firmware/golden_checks.hpp"
+#include "starcal/common/byte_order.hpp"
 
 namespace {
 
@@ -27,12 +28,34 @@ struct GtestReport {
   }
 };
 
-TEST(GoldenBits, ByteOrderOfThisProcessor) {
+// The table is little-endian on every processor: common/'s readers and
+// writers give the same values and bytes here as on x86-64. On a big-endian
+// processor (qemu-ppc) a reader in host order would fail here, before the
+// golden comparisons below.
+TEST(GoldenBits, TableByteOrderIsLittleEndianOnThisProcessor) {
+  namespace sc = starcal::common;
   const std::uint32_t one = 1u;
   unsigned char b0 = 0;
   std::memcpy(&b0, &one, 1);
   std::printf("  this processor is %s-endian\n", b0 == 1 ? "little" : "big");
-  EXPECT_EQ(b0 == 1, __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
+  const std::uint8_t in[8] = {0x01, 0x23, 0x45, 0x67, 0x89, 0xAB, 0xCD, 0xEF};
+  EXPECT_EQ(sc::get_u16(in), 0x2301u);
+  EXPECT_EQ(sc::get_u32(in), 0x67452301u);
+  EXPECT_EQ(sc::get_u64(in), 0xEFCDAB8967452301ull);
+  EXPECT_EQ(sc::get_i32(in + 4), -271733879);  // 0xEFCDAB89
+  const std::uint8_t f32_one_and_half[4] = {0x00, 0x00, 0xC0, 0x3F};
+  EXPECT_EQ(sc::f32_from_bits(sc::get_u32(f32_one_and_half)), 1.5f);
+  const std::uint8_t f64_minus_two_and_quarter[8] = {0, 0, 0, 0, 0, 0, 0x02, 0xC0};
+  EXPECT_EQ(sc::get_f64(f64_minus_two_and_quarter), -2.25);
+  std::uint8_t out[8] = {};
+  sc::put_u16(out, 0x0A0Bu);
+  EXPECT_EQ(std::memcmp(out, "\x0B\x0A", 2), 0);
+  sc::put_u32(out, 0x0A0B0C0Du);
+  EXPECT_EQ(std::memcmp(out, "\x0D\x0C\x0B\x0A", 4), 0);
+  sc::put_f32(out, 1.5f);
+  EXPECT_EQ(std::memcmp(out, f32_one_and_half, 4), 0);
+  sc::put_f64(out, -2.25);
+  EXPECT_EQ(std::memcmp(out, f64_minus_two_and_quarter, 8), 0);
 }
 
 TEST(GoldenBits, DoubleMatchesHost) {

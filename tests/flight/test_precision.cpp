@@ -1,6 +1,6 @@
 // float within 0.02″ and fixed point within 0.005″ of double: the maximum
-// angle between star vectors over 10^6 random centroids on the detector
-//. Each runtime is fed the centroid in its own scalar.
+// angle between star vectors over 10^6 random centroids on the detector.
+// Each runtime is fed the centroid in its own scalar.
 #include <gtest/gtest.h>
 
 #include <cstdio>

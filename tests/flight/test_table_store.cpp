@@ -224,7 +224,7 @@ TEST(TableStore, ScrubCatchesRamUpsetInDecodedCoefficients) {
   const auto b = st::pack(st::default_model(), sc::ScalarKind::kF64);
   ASSERT_EQ(store.load_and_activate(b.data(), b.size()), TableStatus::kOk);
   EXPECT_EQ(store.verify(), TableStatus::kOk);
-  auto* t = store.active_for_fault_injection();
+  auto* t = starcal::flight::TableStoreFaultInjection::active_table(store);
   ASSERT_NE(t, nullptr);
   const double saved = t->cell(17)[starcal::flight::CellWord::gy(2)];
   t->cell(17)[starcal::flight::CellWord::gy(2)] = std::nextafter(saved, 1e9);  // one-bit upset

@@ -472,6 +472,6 @@ TEST(ThermalFrame, ScrubCoversTheTemperatureModel) {
   const Bytes b = st::pack(st::default_thermal_model(), sc::ScalarKind::kF64);
   ASSERT_EQ(store.load_and_activate(b.data(), b.size()), sc::TableStatus::kOk);
   ASSERT_EQ(store.verify(), sc::TableStatus::kOk);
-  store.active_for_fault_injection()->thermal.d1[sc::thp::kF] += 1e-9;
+  starcal::flight::TableStoreFaultInjection::active_table(store)->thermal.d1[sc::thp::kF] += 1e-9;
   EXPECT_EQ(store.verify(), sc::TableStatus::kBadCrc);
 }

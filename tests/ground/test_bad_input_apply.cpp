@@ -1,14 +1,12 @@
 // Bad-input matrix of `starcal apply`, `starcal inspect` and `starcal
 // export-c`, one test per case, through the real CLI. The table is
-// the fit of a small simulated campaign (test_bad_input_util.hpp), or one
-// crafted with the common/ primitives (tests/flight/test_faults_table.hpp)
+// the fit of a small simulated campaign (support/cli_contract.hpp), or one
+// crafted with the common/ encoder (support/synthetic_table.hpp)
 // when a case needs a table the fitter would never write.
 #include <cmath>
 
 #include "support/synthetic_table.hpp"
 #include "support/cli_contract.hpp"
-// After fault_table.hpp: its put_scalar would otherwise meet the encoder's by
-// argument-dependent lookup.
 #include "starcal/common/table_encoder.hpp"
 #include "starcal/common/thermal_model.hpp"
 

@@ -2,7 +2,7 @@
 // the figures: a report traceable to its inputs and table, a choice of
 // models with progress and honest labels, plots with their data, an OpenCV
 // camera file, and an apply output that keeps the input's columns. Through
-// the real CLI on the small simulated campaign of test_bad_input_util.hpp.
+// the real CLI on the small simulated campaign of support/cli_contract.hpp.
 #include <algorithm>
 #include <cstdlib>
 #include <regex>

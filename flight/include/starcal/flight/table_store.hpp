@@ -38,6 +38,13 @@
 
 namespace starcal::flight {
 
+/// Test-only access to a store's active decoded table, to simulate a RAM
+/// upset for verify(). Only declared here (TableStore befriends it); it is
+/// defined at the end of this header where STARCAL_FAULT_INJECTION is
+/// defined, which only the test targets do (tests/CMakeLists.txt), so flight
+/// code that names it does not compile.
+struct TableStoreFaultInjection;
+
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
 class TableStore {
  public:
@@ -139,14 +146,9 @@ class TableStore {
     return a <= 0 ? nullptr : &slots_[a - 1].table;
   }
 
-  /// Test/fault-injection access to the active slot's decoded table (to
-  /// simulate a RAM upset for verify()). Not for flight use.
-  Table* active_for_fault_injection() {
-    const std::int32_t a = active_.load();
-    return a <= 0 ? nullptr : &slots_[a - 1].table;
-  }
-
  private:
+  friend struct TableStoreFaultInjection;
+
   struct Slot {
     Table table{};
     std::uint32_t decoded_crc = 0;
@@ -162,5 +164,16 @@ class TableStore {
   std::atomic<std::int32_t> active_{0};
   std::int32_t pending_ = 0;  // writer-only
 };
+
+#ifdef STARCAL_FAULT_INJECTION
+struct TableStoreFaultInjection {
+  /// The active slot's decoded table, writable; nullptr when none.
+  template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
+  static CoefficientTable<Scalar, MaxNx, MaxNy>* active_table(TableStore<Scalar, MaxNx, MaxNy>& store) {
+    const std::int32_t a = store.active_.load();
+    return a <= 0 ? nullptr : &store.slots_[a - 1].table;
+  }
+};
+#endif
 
 }  // namespace starcal::flight
