@@ -173,13 +173,13 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   }
   j["plots_dir"] = ctx.plots_dir;
   if (const auto* cv = dynamic_cast<const OpenCvDistortion*>(fit.fitted("opencv14"))) {
-    const OpenCvCamera& c = cv->camera();
+    const OpenCvCamera& cam = cv->camera();
     j["opencv_camera"] = {{"path", ctx.opencv_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.opencv_path)},
-                          {"coefficients", c.coefficients},
-                          {"fx_px", c.fx}, {"fy_px", c.fy}, {"cx_px", c.cx}, {"cy_px", c.cy},
-                          {"distortion", c.dist},
-                          {"train_rms_px", c.train_rms_px},
-                          {"lm_iterations", c.lm_iterations}};
+                          {"coefficients", cam.coefficients},
+                          {"fx_px", cam.fx}, {"fy_px", cam.fy}, {"cx_px", cam.cx}, {"cy_px", cam.cy},
+                          {"distortion", cam.dist},
+                          {"train_rms_px", cam.train_rms_px},
+                          {"lm_iterations", cam.lm_iterations}};
   }
   return j;
 }

@@ -82,7 +82,6 @@ inline double f64_from_bits(std::uint64_t u) {
 
 inline void put_f32(std::uint8_t* p, float v) { put_u32(p, f32_bits(v)); }
 inline void put_f64(std::uint8_t* p, double v) { put_u64(p, f64_bits(v)); }
-inline float get_f32(const std::uint8_t* p) { return f32_from_bits(get_u32(p)); }
 inline double get_f64(const std::uint8_t* p) { return f64_from_bits(get_u64(p)); }
 
 }  // namespace starcal::common

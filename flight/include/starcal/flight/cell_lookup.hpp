@@ -63,9 +63,7 @@ struct CellHit {
   std::int32_t i = 0;
   std::int32_t j = 0;
   bool extrapolated = false;
-  /// j*(nx-1) + i
-  std::int32_t cell() const { return cell_index; }
-  std::int32_t cell_index = 0;
+  std::int32_t cell_index = 0;  ///< j*(nx-1) + i
 };
 
 template <typename Table>

@@ -163,13 +163,6 @@ class Fixed {
   static constexpr Fixed from_int(std::int32_t v) {
     return from_raw(fx::saturate_i32(static_cast<std::int64_t>(v) * fx::pow2(Q)));
   }
-  /// The exact ratio num/den (den != 0), rounded; for constants without float.
-  static constexpr Fixed from_ratio(std::int32_t num, std::int32_t den) {
-    const std::int64_t n = static_cast<std::int64_t>(num) * fx::pow2(Q);
-    const std::int64_t d = den;
-    const std::int64_t q = ((n < 0) != (d < 0)) ? (n - d / 2) / d : (n + d / 2) / d;
-    return from_raw(fx::saturate_i32(q));
-  }
   static constexpr Fixed max() { return from_raw(2147483647); }
   static constexpr Fixed lowest() { return from_raw(-2147483647 - 1); }
   static constexpr Fixed epsilon() { return from_raw(1); }
