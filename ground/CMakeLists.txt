@@ -15,6 +15,8 @@ find_library(STARCAL_ERFA_LIBRARY erfa REQUIRED)
 add_library(starcal_erfa INTERFACE)
 target_include_directories(starcal_erfa SYSTEM INTERFACE ${STARCAL_ERFA_INCLUDE_DIR})
 target_link_libraries(starcal_erfa INTERFACE ${STARCAL_ERFA_LIBRARY} m)
+# libcrypto's EVP digest: the SHA-256 of every input file the reports record.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # starcal_ground_library(<concern> SOURCES <files> DEPS <targets>): the static
 # library starcal_ground_<concern> from ground/<concern>/, whose public headers
