@@ -2,7 +2,7 @@
 # library per concern, each in its own folder. A library uses only the ones
 # below it (docs/design.md draws the picture):
 #
-#   app -> sky -> fit -> table -> models -> core -> io
+#   app -> recal -> sky -> fit -> table -> models -> core -> io
 #          sky -> sim -> core, io
 #
 # tests/layering/check_ground_layers.cmake checks the includes and the link graph.
@@ -32,12 +32,13 @@ add_subdirectory(sim)
 add_subdirectory(table)
 add_subdirectory(fit)
 add_subdirectory(sky)
+add_subdirectory(recal)
 
 # Every ground library, for the tests and the benchmarks.
 add_library(starcal_ground INTERFACE)
 add_library(starcal::ground ALIAS starcal_ground)
 target_link_libraries(starcal_ground INTERFACE
   starcal_ground_io starcal_ground_core starcal_ground_models starcal_ground_sim
-  starcal_ground_table starcal_ground_fit starcal_ground_sky)
+  starcal_ground_table starcal_ground_fit starcal_ground_sky starcal_ground_recal)
 
 add_subdirectory(app)

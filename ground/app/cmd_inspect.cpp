@@ -57,6 +57,18 @@ void starcal::app::add_inspect_command(CLI::App& app) {
       } else {
         j["thermal"] = nullptr;
       }
+      // The recalibration block, when the table has one (null otherwise).
+      const auto recal = starcal::ground::read_recalibration_block(bytes);
+      if (recal) {
+        j["recalibration"] = {
+            {"start", recal->from_table ? "table" : "nominal_pinhole"},
+            {"base_table_crc32", recal->from_table ? nlohmann::json(starcal::ground::crc32_hex(recal->base_crc32))
+                                                   : nlohmann::json(nullptr)},
+            {"base_table_bytes", recal->from_table ? nlohmann::json(recal->base_bytes) : nlohmann::json(nullptr)},
+            {"change", {{"f_px", recal->df_px}, {"x0_px", recal->dx0_px}, {"y0_px", recal->dy0_px}, {"radial_px", recal->radial_px}}}};
+      } else {
+        j["recalibration"] = nullptr;
+      }
       std::cout << j.dump(2) << "\n";
     } else {
       std::cout << "table                " << *path << "\n" << text;

@@ -22,6 +22,7 @@ void add_demo_command(CLI::App& app);
 void add_export_c_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
+void add_recalibrate_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_sky_command(CLI::App& app);
 

@@ -14,6 +14,7 @@
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_scurve_block.hpp"
+#include "starcal/common/table_recalibration_block.hpp"
 #include "starcal/common/table_thermal_block.hpp"
 #include "starcal/ground/io/input_file.hpp"
 #include "starcal/flight/fixed.hpp"
@@ -125,6 +126,40 @@ void describe_thermal(std::ostringstream& o, const std::uint8_t* b, const common
 }
 
 /// Version 2: the blocks after the body.
+std::optional<RecalibrationBlock> recalibration_from_block(const std::uint8_t* b, const common::BlockRef& r) {
+  if (common::check_recalibration_block(b, r) != common::TableStatus::kOk) return std::nullopt;
+  namespace rb = common::recal_blk;
+  const std::uint8_t* p = b + r.payload_offset;
+  RecalibrationBlock out;
+  out.from_table = p[rb::kStart] == common::kRecalStartTable;
+  out.base_crc32 = common::get_u32(p + rb::kBaseCrc);
+  out.base_bytes = common::get_u32(p + rb::kBaseSize);
+  out.df_px = common::get_f64(p + rb::kDeltaF);
+  out.dx0_px = common::get_f64(p + rb::kDeltaX0);
+  out.dy0_px = common::get_f64(p + rb::kDeltaY0);
+  out.radial_px = common::get_f64(p + rb::kRadial);
+  return out;
+}
+
+void describe_recalibration(std::ostringstream& o, const std::uint8_t* b, const common::BlockRef& r) {
+  const auto m = recalibration_from_block(b, r);
+  if (!m) {
+    o << "    malformed\n";
+    return;
+  }
+  char buf[200];
+  if (m->from_table) {
+    std::snprintf(buf, sizeof buf, "    recalibrated from table CRC-32 %08" PRIx32 " (%" PRIu32 " bytes)\n", m->base_crc32,
+                  m->base_bytes);
+  } else {
+    std::snprintf(buf, sizeof buf, "    recalibrated from a nominal pinhole (no base table)\n");
+  }
+  o << buf;
+  std::snprintf(buf, sizeof buf, "    change: f %+.6f px, x0 %+.6f px, y0 %+.6f px, radial %+.6f px\n", m->df_px, m->dx0_px,
+                m->dy0_px, m->radial_px);
+  o << buf;
+}
+
 void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common::TableHeader& h) {
   if (h.version != common::kFormatVersionBlocks) {
     o << "blocks               none (format version 1)\n";
@@ -139,11 +174,14 @@ void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common:
     const common::BlockRef& r = list.blocks[k];
     const bool scurve = r.tag == static_cast<std::uint16_t>(common::BlockTag::kScurve);
     const bool thermal = r.tag == static_cast<std::uint16_t>(common::BlockTag::kThermal);
+    const bool recal = r.tag == static_cast<std::uint16_t>(common::BlockTag::kRecalibration);
     o << "  block " << k << "            tag " << r.tag
-      << (scurve ? " (S-curve)" : (thermal ? " (temperature model)" : " (unknown)")) << ", " << r.length << " bytes"
+      << (scurve ? " (S-curve)" : (thermal ? " (temperature model)" : (recal ? " (recalibration)" : " (unknown)")))
+      << ", " << r.length << " bytes"
       << ((r.flags & common::kBlockMustUnderstand) != 0u ? ", must understand" : ", optional") << "\n";
     if (scurve) describe_scurve(o, b, r, h);
     if (thermal) describe_thermal(o, b, r, h);
+    if (recal) describe_recalibration(o, b, r);
   }
 }
 
@@ -162,6 +200,20 @@ std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint
   common::ThermalModel m;
   if (r == nullptr || !thermal_from_block(bytes.data(), *r, h, m)) return std::nullopt;
   return m;
+}
+
+std::optional<RecalibrationBlock> read_recalibration_block(std::span<const std::uint8_t> bytes) {
+  common::TableHeader h;
+  if (common::parse_table_header(bytes.data(), bytes.size(), h) != common::TableStatus::kOk) return std::nullopt;
+  if (h.version != common::kFormatVersionBlocks) return std::nullopt;
+  common::BlockList list;
+  if (common::parse_table_blocks(bytes.data(), h.geometry.body_end, h.geometry.crc_offset, list) !=
+      common::TableStatus::kOk) {
+    return std::nullopt;
+  }
+  const common::BlockRef* r = list.find(common::BlockTag::kRecalibration);
+  if (r == nullptr) return std::nullopt;
+  return recalibration_from_block(bytes.data(), *r);
 }
 
 std::string scalar_kind_name(std::uint8_t kind) {

@@ -10,7 +10,7 @@
 cmake_minimum_required(VERSION 3.25)
 
 # The order, lowest first: what each layer may use.
-set(layers io core models sim table fit sky app)
+set(layers io core models sim table fit sky recal app)
 set(allowed_io "")
 set(allowed_core io)
 set(allowed_models core io)
@@ -18,7 +18,8 @@ set(allowed_sim core io)
 set(allowed_table models core io)
 set(allowed_fit table models core io)
 set(allowed_sky fit sim table models core io)
-set(allowed_app sky fit sim table models core io)
+set(allowed_recal sky fit sim table models core io)
+set(allowed_app recal sky fit sim table models core io)
 
 set(errors "")
 

@@ -37,6 +37,7 @@
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_layout.hpp"
+#include "starcal/common/table_recalibration_block.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/lookup_grid_builder.hpp"
@@ -530,6 +531,12 @@ TableStatus decode_blocks(const std::uint8_t* bytes, const common::TableHeader& 
   if (h.version == common::kFormatVersionPlain) return TableStatus::kOk;
   const TableStatus st = common::parse_table_blocks(bytes, h.geometry.body_end, h.geometry.crc_offset, list);
   if (st != TableStatus::kOk) return st;
+  // The recalibration block holds provenance only; its layout is checked.
+  const common::BlockRef* recal = list.find(common::BlockTag::kRecalibration);
+  if (recal != nullptr) {
+    const TableStatus rs = common::check_recalibration_block(bytes, *recal);
+    if (rs != TableStatus::kOk) return rs;
+  }
   const common::BlockRef* scurve = list.find(common::BlockTag::kScurve);
   if (scurve != nullptr) return decode_scurve_block(bytes, *scurve, h, t);
   return TableStatus::kOk;

@@ -45,6 +45,17 @@ TableCheck check_table(std::span<const std::uint8_t> bytes);
 /// decoder's verdict says why).
 std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint8_t> bytes);
 
+/// The recalibration block of a version-2 table (what `recalibrate` wrote:
+/// the base table and the change of optics), read from its bytes; nullopt
+/// when the table has none (or it is malformed).
+struct RecalibrationBlock {
+  bool from_table = false;  ///< false: recalibrated from a nominal pinhole
+  std::uint32_t base_crc32 = 0;
+  std::uint32_t base_bytes = 0;
+  double df_px = 0.0, dx0_px = 0.0, dy0_px = 0.0, radial_px = 0.0;
+};
+std::optional<RecalibrationBlock> read_recalibration_block(std::span<const std::uint8_t> bytes);
+
 /// Every header field, the mesh, a coefficient summary and the verdict.
 std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check);
 
