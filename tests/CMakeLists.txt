@@ -95,6 +95,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_neural_net.cpp
     ground/test_paper_figures.cpp
     ground/test_radial_model.cpp
+    ground/test_recalibrate.cpp
     ground/test_residual_field.cpp
     ground/test_scurve.cpp
     ground/test_sky.cpp

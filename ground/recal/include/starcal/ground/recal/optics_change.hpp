@@ -29,7 +29,7 @@ struct OpticsChange {
 struct BaseStar {
   double xc = 0.0, yc = 0.0;        ///< corrected centroid x', y', px
   double f = 0.0, x0 = 0.0, y0 = 0.0;  ///< base optics of the star's frame, px
-  double xn = 0.0, yn = 0.0;        ///< normalised coordinates of the base polynomial
+  double xn = 0.0, yn = 0.0;        ///< normalised coordinates of the base polynomial (after its S-curve step)
 };
 
 /// The star vector (sensor frame) of the base star under the change.
