@@ -24,6 +24,7 @@ std::string num(double v) {
 
 /// The held-out points before and after, matched by row (same order).
 struct Pair {
+  long long frame;
   double x, y, r, bx, by, ax, ay;  // px; ΔLx, ΔLy arcsec
 };
 
@@ -34,7 +35,7 @@ std::vector<Pair> pairs(const RecalibrationResult& r) {
   for (std::size_t k = 0; k < b.size() && k < a.size(); ++k) {
     const StarRow& s = r.observations.rows[b[k].row];
     const double rad = std::hypot(s.x_px - r.base_x0, s.y_px - r.base_y0);
-    out.push_back({s.x_px, s.y_px, rad, b[k].ex_arcsec, b[k].ey_arcsec, a[k].ex_arcsec, a[k].ey_arcsec});
+    out.push_back({s.frame, s.x_px, s.y_px, rad, b[k].ex_arcsec, b[k].ey_arcsec, a[k].ex_arcsec, a[k].ey_arcsec});
   }
   return out;
 }
@@ -77,10 +78,10 @@ std::string radius_svg(const std::vector<Pair>& p) {
 
 std::vector<std::pair<std::string, std::string>> recalibration_plots(const RecalibrationResult& r) {
   const std::vector<Pair> p = pairs(r);
-  std::string field = "x_px,y_px,before_x_arcsec,before_y_arcsec,after_x_arcsec,after_y_arcsec\n";
+  std::string field = "frame,x_px,y_px,before_x_arcsec,before_y_arcsec,after_x_arcsec,after_y_arcsec\n";
   std::string radius = "radius_px,before_arcsec,after_arcsec\n";
   for (const Pair& q : p) {
-    field += num(q.x) + "," + num(q.y) + "," + num(q.bx) + "," + num(q.by) + "," + num(q.ax) + "," + num(q.ay) + "\n";
+    field += std::to_string(q.frame) + "," + num(q.x) + "," + num(q.y) + "," + num(q.bx) + "," + num(q.by) + "," + num(q.ax) + "," + num(q.ay) + "\n";
     radius += num(q.r) + "," + num(std::hypot(q.bx, q.by)) + "," + num(std::hypot(q.ax, q.ay)) + "\n";
   }
   return {{"recal-residual-field.svg", field_svg(r, p)},

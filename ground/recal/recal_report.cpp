@@ -37,6 +37,12 @@ nlohmann::json figures_json(const HoldoutFigures& h) {
           {"stars", h.stars}};
 }
 
+nlohmann::json fold_focal_lengths(const RecalibrationResult& r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const OpticsChange& c : r.holdout.fold_changes) out.push_back(r.base_f + c.df_px);
+  return out;
+}
+
 nlohmann::json rows_json(const RecalibrationResult& r) {
   std::size_t used = 0, skipped_rows = 0;
   for (const StarFrame& f : r.screening.frames) used += f.rows.size();
@@ -107,6 +113,7 @@ nlohmann::json recalibration_report(const RecalibrationResult& r, const RecalRep
   rc["holdout"] = {{"folds", r.holdout.folds},
                    {"scheme", "k-fold by frame: frame k is scored in fold k mod folds with the change fitted on the other "
                               "folds' frames; residuals after each frame's own attitude"},
+                   {"fold_focal_length_px", fold_focal_lengths(r)},
                    {"before", figures_json(r.holdout.before)},
                    {"after", figures_json(r.holdout.after)}};
   rc["warnings"] = r.warnings;
