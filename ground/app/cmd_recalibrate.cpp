@@ -23,7 +23,7 @@ namespace g = starcal::ground;
 using starcal::app::CommandError;
 
 struct RecalArgs {
-  std::vector<std::string> observations;
+  std::vector<std::string> observations, score;
   std::string table, table_out, report, plots, detector, principal_point, free = "focal,principal_point,radial", site;
   double focal_px = 0.0, catalog_epoch = 2000.0, pressure_hpa = 1013.25, air_temperature_c = 10.0, humidity = 0.5;
 };
@@ -85,6 +85,7 @@ g::RecalibrateOptions options_from(const RecalArgs& a) {
     o.principal_point = std::make_pair(pp[0], pp[1]);
   }
   o.free = parse_free(a.free);
+  for (const auto& p : a.score) o.score.emplace_back(p);
   o.place.catalog_epoch_jyear = a.catalog_epoch;
   if (!a.site.empty()) {
     const auto s = numbers(a.site, ',', 3, "--site");
@@ -99,11 +100,13 @@ g::RecalibrateOptions options_from(const RecalArgs& a) {
 void write_outputs(const RecalArgs& a, const g::RecalibrationResult& r) {
   std::vector<g::FileRole> inputs;
   for (const auto& p : a.observations) inputs.push_back({p, "observations"});
+  for (const auto& p : a.score) inputs.push_back({p, "scored observations"});
   if (!a.table.empty()) inputs.push_back({a.table, "base table"});
   std::vector<g::FileRole> outputs{{a.table_out, "table"}, {a.report, "report"}};
   g::RecalReportContext ctx;
   ctx.command_line = starcal::app::invocation();
   for (const auto& p : a.observations) ctx.inputs.push_back(g::input_file_facts(p));
+  for (const auto& p : a.score) ctx.inputs.push_back(g::input_file_facts(p));
   if (!a.table.empty()) ctx.inputs.push_back(g::input_file_facts(a.table));
   ctx.base_table_path = a.table;
   ctx.table_path = a.table_out;
@@ -150,6 +153,7 @@ void starcal::app::add_recalibrate_command(CLI::App& app) {
   focal->needs(det);
   sub->add_option("--table-out", a->table_out, "output: the recalibrated table")->required();
   sub->add_option("--report", a->report, "output: report JSON")->required();
+  sub->add_option("--score", a->score, "other observation CSV(s) to score the base and the new optics on (never fitted)");
   sub->add_option("--plots", a->plots, "folder for the plots (svg with csv beside); none without it");
   sub->add_option("--free", a->free, "parameters to fit, comma-separated: focal, principal_point, radial")->capture_default_str();
   sub->add_option("--catalog-epoch", a->catalog_epoch, "Julian epoch of the catalogue places (proper motion)")
@@ -168,6 +172,7 @@ void starcal::app::add_recalibrate_command(CLI::App& app) {
       // Before any work: no output may be an input (nothing written otherwise).
       std::vector<g::FileRole> inputs, outputs{{a->table_out, "table"}, {a->report, "report"}};
       for (const auto& p : a->observations) inputs.push_back({p, "observations"});
+      for (const auto& p : a->score) inputs.push_back({p, "scored observations"});
       if (!a->table.empty()) inputs.push_back({a->table, "base table"});
       g::check_output_paths(inputs, outputs);
     }

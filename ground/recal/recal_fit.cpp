@@ -267,6 +267,11 @@ void score_frame(const RecalStars& s, const StarFrame& f, const OpticsChange& c,
 
 }  // namespace
 
+void score_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c,
+                  std::vector<ResidualPoint>& out) {
+  for (const StarFrame& f : frames) score_frame(s, f, c, out);
+}
+
 Holdout kfold_holdout(const RecalStars& s, std::span<const StarFrame> frames, const FreeParameters& free) {
   Holdout h;
   h.folds = static_cast<int>(std::min<std::size_t>(5, frames.size()));

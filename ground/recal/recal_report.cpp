@@ -116,6 +116,15 @@ nlohmann::json recalibration_report(const RecalibrationResult& r, const RecalRep
                    {"fold_focal_length_px", fold_focal_lengths(r)},
                    {"before", figures_json(r.holdout.before)},
                    {"after", figures_json(r.holdout.after)}};
+  if (r.separate) {
+    rc["scored_files"] = {{"frames_used", r.separate->frames_used},
+                          {"frames_skipped", r.separate->frames_skipped},
+                          {"rejected", r.separate->rejected},
+                          {"before", figures_json(r.separate->before)},
+                          {"after", figures_json(r.separate->after)}};
+  } else {
+    rc["scored_files"] = nullptr;
+  }
   rc["warnings"] = r.warnings;
   j["recalibration"] = rc;
   return j;

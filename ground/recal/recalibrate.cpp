@@ -157,6 +157,29 @@ void add_warnings(RecalibrationResult& r) {
   }
 }
 
+/// The base and the new optics on other files' frames, screened with the
+/// new optics (the same stars for both).
+void score_separately(const RecalibrateOptions& o, RecalibrationResult& r) {
+  if (o.score.empty()) return;
+  RecalibrationResult s;
+  s.observations = read_star_observations(o.score);
+  if (s.observations.has_velocity != r.observations.has_velocity) {
+    fail_at(o.score.front().string(), 0, "the scored files and the fitted ones must both have, or both lack, the velocity columns");
+  }
+  make_stars(o, s);
+  const Screening sc = screen_frames(s.stars, frames_of(s.observations), r.fit.change, 0.1 / s.base_f);
+  SeparateScore out;
+  out.frames_used = sc.frames.size();
+  out.frames_skipped = sc.skipped.size();
+  out.rejected = sc.rejected.size();
+  std::vector<ResidualPoint> before, after;
+  score_frames(s.stars, sc.frames, OpticsChange{}, before);
+  score_frames(s.stars, sc.frames, r.fit.change, after);
+  out.before = residual_figures(std::move(before));
+  out.after = residual_figures(std::move(after));
+  r.separate = std::move(out);
+}
+
 }  // namespace
 
 RecalibrationResult recalibrate(const RecalibrateOptions& o) {
@@ -176,6 +199,7 @@ RecalibrationResult recalibrate(const RecalibrateOptions& o) {
   require_enough(r.screening, where);
   r.fit = fit_optics_change(r.stars, r.screening.frames, o.free, rough.change);
   r.holdout = kfold_holdout(r.stars, r.screening.frames, o.free);
+  score_separately(o, r);
   add_warnings(r);
   try {
     r.new_table = recalibrated_table(r.base_table, r.fit.change, r.from_table);

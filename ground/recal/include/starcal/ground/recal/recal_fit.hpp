@@ -95,6 +95,11 @@ struct Holdout {
 /// The fold of frame k is k mod folds (folds = min(5, frames)).
 Holdout kfold_holdout(const RecalStars& s, std::span<const StarFrame> frames, const FreeParameters& free);
 
+/// The residuals (arcsec) of every star of the frames under the change,
+/// each frame after its own attitude; appended to `out`.
+void score_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c,
+                  std::vector<ResidualPoint>& out);
+
 /// 3σ and rms of the residual components (arcsec).
 HoldoutFigures residual_figures(std::vector<ResidualPoint> points);
 

@@ -25,6 +25,14 @@ struct RecalibrateOptions {
   std::optional<std::pair<double, double>> principal_point;  ///< default: the detector centre
   FreeParameters free;
   PlaceOptions place;
+  /// Other frames to score the base and the new optics on (never fitted).
+  std::vector<std::filesystem::path> score;
+};
+
+/// The base and the new optics on the frames of separate files.
+struct SeparateScore {
+  std::size_t frames_used = 0, frames_skipped = 0, rejected = 0;
+  HoldoutFigures before, after;
 };
 
 inline constexpr std::size_t kMinFrames = 3;
@@ -44,6 +52,7 @@ struct RecalibrationResult {
   double base_f = 0.0, base_x0 = 0.0, base_y0 = 0.0;  ///< the base table's stored optics
   int detector_width = 0, detector_height = 0;
   std::vector<std::string> warnings;                  ///< also printed by the command
+  std::optional<SeparateScore> separate;              ///< with RecalibrateOptions::score
 };
 
 /// Throws std::runtime_error with the file, line and reason on bad input, and
