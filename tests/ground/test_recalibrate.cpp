@@ -347,16 +347,23 @@ TEST(RecalibrateCli, WritesATableInspectNamesAsARecalibrationAndDocumentsEveryKe
   o.truth.df_px = 0.6;
   o.frames = 30;
   write_text(d / "obs.csv", synthesize(o).csv);
+  o.seed = 8;  // other frames of the same tracker, scored only
+  o.frames = 10;
+  write_text(d / "other.csv", synthesize(o).csv);
   auto base = g::nominal_table(kW, kH, kF0, 511.5, 511.5);
   starcal::badinput::write_bytes(d / "base.bin", base);
   const auto r = run_cli("recalibrate " + quote(d / "obs.csv") + " --table " + quote(d / "base.bin") + " --table-out " +
-                             quote(d / "new.bin") + " --report " + quote(d / "r.json") + " --plots " + quote(d / "plots"),
+                             quote(d / "new.bin") + " --report " + quote(d / "r.json") + " --plots " + quote(d / "plots") +
+                             " --score " + quote(d / "other.csv"),
                          d.path());
   ASSERT_EQ(r.status, 0) << r.all();
   EXPECT_NE(r.errors.find("aberration"), std::string::npos);  // no velocity: said on stderr
   const auto j = nlohmann::json::parse(read_text(d / "r.json"));
   EXPECT_FALSE(j["recalibration"]["aberration_corrected"].get<bool>());
   EXPECT_NEAR(j["recalibration"]["focal_length_px"]["after"].get<double>() - kF0, 0.6, 0.1);
+  EXPECT_EQ(j["recalibration"]["scored_files"]["frames_used"].get<int>(), 10);
+  EXPECT_LT(j["recalibration"]["scored_files"]["after"]["x_3sigma_arcsec"].get<double>(),
+            j["recalibration"]["scored_files"]["before"]["x_3sigma_arcsec"].get<double>());
   const auto insp = run_cli("inspect --json " + quote(d / "new.bin"), d.path());
   ASSERT_EQ(insp.status, 0) << insp.all();
   const auto ij = nlohmann::json::parse(insp.output);
