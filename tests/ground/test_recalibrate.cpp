@@ -490,3 +490,24 @@ TEST(RecalibrateRealSky, FourPublicImagesGiveAFocalLengthThatHoldsOnHeldOutFrame
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RecalibrateCli, RefractionNeedsEachRowsUtcTimeAndIsNotTakenWithVelocities) {
+  TempDir d("recal-site");
+  write_text(d / "obs.csv", "frame,x_px,y_px,ra_deg,dec_deg,epoch_jyear\n0,10,10,20,5,2026.5\n");
+  auto r = run_cli(command(d, quote(d / "obs.csv"), "--site 48.1,11.6,520"), d.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.errors.find("obs.csv:2: refraction (--site) needs each row's time_utc"), std::string::npos) << r.all();
+  write_text(d / "obs.csv",
+             "frame,x_px,y_px,ra_deg,dec_deg,time_utc,vx_km_s,vy_km_s,vz_km_s\n0,10,10,20,5,2026-06-01T22:00:00Z,1,2,3\n");
+  r = run_cli(command(d, quote(d / "obs.csv"), "--site 48.1,11.6,520"), d.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.errors.find("give --site or the velocity columns, not both"), std::string::npos) << r.all();
+  write_text(d / "obs.csv", "frame,x_px,y_px,ra_deg,dec_deg,time_utc\n0,10,10,20,5,2026-06-01 22:00\n");
+  r = run_cli(command(d, quote(d / "obs.csv")), d.path());
+  EXPECT_NE(r.errors.find("obs.csv:2: column 'time_utc'"), std::string::npos) << r.all();
+  EXPECT_FALSE(std::filesystem::exists(d / "new.bin"));
+}
+
+}  // namespace
