@@ -39,7 +39,7 @@ std::filesystem::path observations(int rows) {
   std::normal_distribution<double> n01(0.0, 1.0);
   std::ofstream out(path);
   out << "frame,x_px,y_px,ra_deg,dec_deg\n";
-  const g::OpticsChange truth{0.75, 0.0, 0.0, 0.0};
+  const g::OpticsDelta truth{0.75, 0.0, 0.0, 0.0};
   for (int r = 0; r < rows; ++r) {
     static Eigen::Matrix3d c;
     if (r % 50 == 0) c = Eigen::Quaterniond(Eigen::Vector4d(n01(rng), n01(rng), n01(rng), n01(rng)).normalized()).toRotationMatrix();

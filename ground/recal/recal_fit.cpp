@@ -29,7 +29,7 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-OpticsChange change_from(const Eigen::VectorXd& x, const std::array<bool, 4>& free, const OpticsChange& fixed) {
+OpticsDelta change_from(const Eigen::VectorXd& x, const std::array<bool, 4>& free, const OpticsDelta& fixed) {
   double p[4] = {fixed.df_px, fixed.dx0_px, fixed.dy0_px, fixed.radial_px};
   Eigen::Index k = 0;
   for (int i = 0; i < 4; ++i) {
@@ -45,7 +45,7 @@ struct ReducedResiduals {
   std::span<const StarFrame> frames;
   std::size_t count = 0;
 
-  void operator()(const OpticsChange& c, Eigen::VectorXd& out) const {
+  void operator()(const OpticsDelta& c, Eigen::VectorXd& out) const {
     out.resize(static_cast<Eigen::Index>(count));
     Eigen::Index at = 0;
     for (const StarFrame& f : frames) {
@@ -61,8 +61,8 @@ struct ReducedResiduals {
 struct ChangeFunctor : Eigen::DenseFunctor<double> {
   ReducedResiduals res;
   std::array<bool, 4> free;
-  OpticsChange fixed;
-  ChangeFunctor(ReducedResiduals r, std::array<bool, 4> fr, OpticsChange fx, int n)
+  OpticsDelta fixed;
+  ChangeFunctor(ReducedResiduals r, std::array<bool, 4> fr, OpticsDelta fx, int n)
       : Eigen::DenseFunctor<double>(n, static_cast<int>(r.count)), res(r), free(fr), fixed(fx) {}
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) const {
     res(change_from(x, free, fixed), fvec);
@@ -115,7 +115,7 @@ std::vector<StarFrame> group_frames(std::span<const std::size_t> row_file, std::
   return out;
 }
 
-Eigen::Matrix3d frame_attitude(const RecalStars& s, std::span<const std::size_t> rows, const OpticsChange& c) {
+Eigen::Matrix3d frame_attitude(const RecalStars& s, std::span<const std::size_t> rows, const OpticsDelta& c) {
   std::vector<Eigen::Vector3d> body(rows.size()), ref(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     body[k] = recalibrated_vector(s.base[rows[k]], c);
@@ -124,7 +124,7 @@ Eigen::Matrix3d frame_attitude(const RecalStars& s, std::span<const std::size_t>
   return solve_attitude_svd(body, ref);
 }
 
-Eigen::Vector2d star_residual(const RecalStars& s, std::size_t row, const Eigen::Matrix3d& att, const OpticsChange& c) {
+Eigen::Vector2d star_residual(const RecalStars& s, std::size_t row, const Eigen::Matrix3d& att, const OpticsDelta& c) {
   const Eigen::Vector3d lc = recalibrated_vector(s.base[row], c);
   const Eigen::Vector3d lr = att * s.ref[row];
   return Eigen::Vector2d((lc.y() - lr.y()) / lr.z(), (lc.x() - lr.x()) / lr.z());
@@ -133,7 +133,7 @@ Eigen::Vector2d star_residual(const RecalStars& s, std::size_t row, const Eigen:
 namespace {
 
 /// One frame screened: drops the worst star while it is beyond the limit.
-StarFrame screen_one(const RecalStars& s, const StarFrame& f, const OpticsChange& c, double pooled_sigma,
+StarFrame screen_one(const RecalStars& s, const StarFrame& f, const OpticsDelta& c, double pooled_sigma,
                      double floor_rad, std::vector<RejectedStar>& rejected) {
   StarFrame kept = f;
   while (kept.rows.size() >= kMinStarsPerFrame) {
@@ -150,7 +150,7 @@ StarFrame screen_one(const RecalStars& s, const StarFrame& f, const OpticsChange
   return kept;
 }
 
-double pooled_sigma(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c) {
+double pooled_sigma(const RecalStars& s, std::span<const StarFrame> frames, const OpticsDelta& c) {
   std::vector<double> comp;
   for (const StarFrame& f : frames) {
     if (f.rows.size() < kMinStarsPerFrame) continue;
@@ -168,7 +168,7 @@ double pooled_sigma(const RecalStars& s, std::span<const StarFrame> frames, cons
 
 }  // namespace
 
-Screening screen_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c, double floor_rad) {
+Screening screen_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsDelta& c, double floor_rad) {
   Screening out;
   // First each frame against its own scatter, then all against the pooled σ
   // of the frames so cleaned (a frame's own median is noisy with few stars).
@@ -183,7 +183,7 @@ Screening screen_frames(const RecalStars& s, std::span<const StarFrame> frames, 
 }
 
 OpticsFit fit_optics_change(const RecalStars& s, std::span<const StarFrame> frames, const FreeParameters& free,
-                            const OpticsChange& start) {
+                            const OpticsDelta& start) {
   OpticsFit out;
   out.free = {free.focal, free.principal_point, free.principal_point, free.radial};
   ReducedResiduals res{&s, frames, 0};
@@ -257,7 +257,7 @@ HoldoutFigures residual_figures(std::vector<ResidualPoint> points) {
 
 namespace {
 
-void score_frame(const RecalStars& s, const StarFrame& f, const OpticsChange& c, std::vector<ResidualPoint>& out) {
+void score_frame(const RecalStars& s, const StarFrame& f, const OpticsDelta& c, std::vector<ResidualPoint>& out) {
   const Eigen::Matrix3d att = frame_attitude(s, f.rows, c);
   for (std::size_t r : f.rows) {
     const Eigen::Vector2d e = star_residual(s, r, att, c) * kRadToArcsec;
@@ -267,7 +267,7 @@ void score_frame(const RecalStars& s, const StarFrame& f, const OpticsChange& c,
 
 }  // namespace
 
-void score_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c,
+void score_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsDelta& c,
                   std::vector<ResidualPoint>& out) {
   for (const StarFrame& f : frames) score_frame(s, f, c, out);
 }
@@ -288,9 +288,9 @@ Holdout kfold_holdout(const RecalStars& s, std::span<const StarFrame> frames, co
         fit_frames.push_back(frames[i]);
       }
     }
-    const OpticsChange c = fit_optics_change(s, fit_frames, free).change;
+    const OpticsDelta c = fit_optics_change(s, fit_frames, free).change;
     for (std::size_t i : score_idx) {
-      score_frame(s, frames[i], OpticsChange{}, before);
+      score_frame(s, frames[i], OpticsDelta{}, before);
       score_frame(s, frames[i], c, after);
     }
     h.fitted.push_back(std::move(fit_idx));

@@ -39,7 +39,7 @@ nlohmann::json figures_json(const HoldoutFigures& h) {
 
 nlohmann::json fold_focal_lengths(const RecalibrationResult& r) {
   nlohmann::json out = nlohmann::json::array();
-  for (const OpticsChange& c : r.holdout.fold_changes) out.push_back(r.base_f + c.df_px);
+  for (const OpticsDelta& c : r.holdout.fold_changes) out.push_back(r.base_f + c.df_px);
   return out;
 }
 
@@ -64,7 +64,7 @@ nlohmann::json rows_json(const RecalibrationResult& r) {
 
 nlohmann::json optics_json(const RecalibrationResult& r) {
   const OpticsFit& f = r.fit;
-  const OpticsChange& c = f.change;
+  const OpticsDelta& c = f.change;
   nlohmann::json pp_se = f.free[1] ? nlohmann::json::array({std::sqrt(f.covariance(1, 1)), std::sqrt(f.covariance(2, 2))})
                                    : nlohmann::json(nullptr);
   return {

@@ -95,7 +95,7 @@ std::vector<std::uint8_t> kept_blocks(std::span<const std::uint8_t> base, const 
   return out;
 }
 
-std::vector<std::uint8_t> recalibration_block(const common::TableHeader& h, const OpticsChange& c, bool from_table) {
+std::vector<std::uint8_t> recalibration_block(const common::TableHeader& h, const OpticsDelta& c, bool from_table) {
   namespace rb = common::recal_blk;
   std::vector<std::uint8_t> b(common::kBlockHeaderSize + rb::kLength, 0u);
   common::put_u16(b.data() + common::blk::kTag, static_cast<std::uint16_t>(common::BlockTag::kRecalibration));
@@ -138,7 +138,7 @@ std::vector<std::uint8_t> nominal_table(int width_px, int height_px, double f_px
   return pack_table(m, common::ScalarKind::kF64);
 }
 
-std::vector<std::uint8_t> recalibrated_table(std::span<const std::uint8_t> base, const OpticsChange& c, bool from_table) {
+std::vector<std::uint8_t> recalibrated_table(std::span<const std::uint8_t> base, const OpticsDelta& c, bool from_table) {
   const common::TableHeader h = parse_header(base);
   std::vector<std::uint8_t> out(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(h.geometry.body_end));
   add_to(out, h, sc::kF, c.df_px, "f");

@@ -173,7 +173,7 @@ void score_separately(const RecalibrateOptions& o, RecalibrationResult& r) {
   out.frames_skipped = sc.skipped.size();
   out.rejected = sc.rejected.size();
   std::vector<ResidualPoint> before, after;
-  score_frames(s.stars, sc.frames, OpticsChange{}, before);
+  score_frames(s.stars, sc.frames, OpticsDelta{}, before);
   score_frames(s.stars, sc.frames, r.fit.change, after);
   out.before = residual_figures(std::move(before));
   out.after = residual_figures(std::move(after));
@@ -190,7 +190,7 @@ RecalibrationResult recalibrate(const RecalibrateOptions& o) {
   const std::string where = o.observations.front().string();
   // A star within 0.1 px of its frame's fit is never called misidentified.
   const double floor_rad = 0.1 / r.base_f;
-  Screening first = screen_frames(r.stars, r.frames_read, OpticsChange{}, floor_rad);
+  Screening first = screen_frames(r.stars, r.frames_read, OpticsDelta{}, floor_rad);
   require_enough(first, where);
   const OpticsFit rough = fit_optics_change(r.stars, first.frames, o.free);
   // Screen again with the fitted optics (a large change of f at the field's

@@ -50,7 +50,7 @@ struct Synthetic {
 };
 
 struct SynthOptions {
-  g::OpticsChange truth;
+  g::OpticsDelta truth;
   int frames = 60;
   int stars = 40;
   double noise_px = 0.05;
@@ -255,7 +255,7 @@ double angle_arcsec(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 TEST(RecalibratedTable, LoadsInEveryScalarAndGivesTheModelsVectors) {
   auto m = starcal::testing::default_scurve_model();
-  const g::OpticsChange c{0.8, 0.7, -0.4, 0.5};
+  const g::OpticsDelta c{0.8, 0.7, -0.4, 0.5};
   for (const sc::ScalarKind kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
     const auto base = starcal::testing::pack(m, kind);
     const auto out = g::recalibrated_table(base, c, true);
@@ -300,7 +300,7 @@ TEST(RecalibratedTable, LoadsInEveryScalarAndGivesTheModelsVectors) {
     EXPECT_EQ(block->base_bytes, base.size());
     EXPECT_DOUBLE_EQ(block->df_px, 0.8);
     // A recalibration of the recalibrated table replaces the block (one per table).
-    const auto again = g::recalibrated_table(out, g::OpticsChange{0.1, 0, 0, 0}, true);
+    const auto again = g::recalibrated_table(out, g::OpticsDelta{0.1, 0, 0, 0}, true);
     EXPECT_EQ(g::check_table(again).status, sc::TableStatus::kOk);
     EXPECT_EQ(again.size(), out.size());
   }
@@ -309,7 +309,7 @@ TEST(RecalibratedTable, LoadsInEveryScalarAndGivesTheModelsVectors) {
 TEST(RecalibratedTable, KeepsTheTemperatureBlockAndItsModel) {
   const auto m = starcal::testing::default_thermal_model();
   const auto base = starcal::testing::pack(m, sc::ScalarKind::kF64);
-  const auto out = g::recalibrated_table(base, g::OpticsChange{0.5, 0.0, 0.0, 0.0}, true);
+  const auto out = g::recalibrated_table(base, g::OpticsDelta{0.5, 0.0, 0.0, 0.0}, true);
   const auto before = g::read_thermal_block(base), after = g::read_thermal_block(out);
   ASSERT_TRUE(before && after);
   EXPECT_EQ(before->d1, after->d1);
@@ -318,7 +318,7 @@ TEST(RecalibratedTable, KeepsTheTemperatureBlockAndItsModel) {
 
 TEST(RecalibratedTable, AnOldDecoderSkipsTheBlockAndADamagedBlockIsRefused) {
   const auto base = starcal::testing::pack(starcal::testing::default_model(), sc::ScalarKind::kF64);
-  auto out = g::recalibrated_table(base, g::OpticsChange{0.5, 0.0, 0.0, 0.0}, true);
+  auto out = g::recalibrated_table(base, g::OpticsDelta{0.5, 0.0, 0.0, 0.0}, true);
   // The block is optional: its must-understand bit is clear.
   sc::TableHeader h;
   ASSERT_EQ(sc::parse_table_header(out.data(), out.size(), h), sc::TableStatus::kOk);

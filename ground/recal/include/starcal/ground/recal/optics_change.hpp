@@ -17,7 +17,7 @@
 
 namespace starcal::ground {
 
-struct OpticsChange {
+struct OpticsDelta {
   double df_px = 0.0;      ///< Δf
   double dx0_px = 0.0;     ///< Δx0
   double dy0_px = 0.0;     ///< Δy0
@@ -33,7 +33,7 @@ struct BaseStar {
 };
 
 /// The star vector (sensor frame) of the base star under the change.
-inline Eigen::Vector3d recalibrated_vector(const BaseStar& s, const OpticsChange& c) {
+inline Eigen::Vector3d recalibrated_vector(const BaseStar& s, const OpticsDelta& c) {
   const double rho2 = s.xn * s.xn + s.yn * s.yn;
   const double u = s.xc + c.radial_px * s.xn * rho2 - (s.x0 + c.dx0_px);
   const double v = s.yc + c.radial_px * s.yn * rho2 - (s.y0 + c.dy0_px);

@@ -33,9 +33,9 @@ struct StarFrame {
 std::vector<StarFrame> group_frames(std::span<const std::size_t> row_file, std::span<const long long> row_frame);
 
 /// The frame's attitude C (b ≈ C·r) under the change, from its rows.
-Eigen::Matrix3d frame_attitude(const RecalStars& s, std::span<const std::size_t> rows, const OpticsChange& c);
+Eigen::Matrix3d frame_attitude(const RecalStars& s, std::span<const std::size_t> rows, const OpticsDelta& c);
 /// (ΔLx, ΔLy) of a star, radians (docs/conventions.md, eqs. 11-12 of the paper).
-Eigen::Vector2d star_residual(const RecalStars& s, std::size_t row, const Eigen::Matrix3d& att, const OpticsChange& c);
+Eigen::Vector2d star_residual(const RecalStars& s, std::size_t row, const Eigen::Matrix3d& att, const OpticsDelta& c);
 
 struct RejectedStar {
   std::size_t row = 0;
@@ -53,14 +53,14 @@ inline constexpr double kRejectSigma = 5.0;
 /// Per frame: fit, drop the star farthest off if it is beyond 5σ (σ from the
 /// frame's own median residual, and from the pooled robust σ of all frames),
 /// refit, until none is; a star within `floor_rad` is never dropped.
-Screening screen_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c, double floor_rad);
+Screening screen_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsDelta& c, double floor_rad);
 
 struct FreeParameters {
   bool focal = true, principal_point = true, radial = true;
 };
 
 struct OpticsFit {
-  OpticsChange change;
+  OpticsDelta change;
   std::array<std::string, 4> names{"focal_length", "principal_point_x", "principal_point_y", "radial"};
   std::array<bool, 4> free{};
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  ///< px², zero rows/columns for fixed parameters
@@ -73,7 +73,7 @@ struct OpticsFit {
 
 /// Least squares over the frames (all their rows), starting at `start`.
 OpticsFit fit_optics_change(const RecalStars& s, std::span<const StarFrame> frames, const FreeParameters& free,
-                            const OpticsChange& start = {});
+                            const OpticsDelta& start = {});
 
 struct ResidualPoint {
   std::size_t row = 0;
@@ -90,14 +90,14 @@ struct Holdout {
   std::vector<std::vector<std::size_t>> fitted;  ///< per fold: indices (into frames) fitted
   std::vector<std::vector<std::size_t>> scored;  ///< per fold: indices scored
   HoldoutFigures before, after;                  ///< base optics, and each fold's fit
-  std::vector<OpticsChange> fold_changes;
+  std::vector<OpticsDelta> fold_changes;
 };
 /// The fold of frame k is k mod folds (folds = min(5, frames)).
 Holdout kfold_holdout(const RecalStars& s, std::span<const StarFrame> frames, const FreeParameters& free);
 
 /// The residuals (arcsec) of every star of the frames under the change,
 /// each frame after its own attitude; appended to `out`.
-void score_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsChange& c,
+void score_frames(const RecalStars& s, std::span<const StarFrame> frames, const OpticsDelta& c,
                   std::vector<ResidualPoint>& out);
 
 /// 3σ and rms of the residual components (arcsec).

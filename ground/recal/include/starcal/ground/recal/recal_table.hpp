@@ -22,7 +22,7 @@ std::vector<std::uint8_t> nominal_table(int width_px, int height_px, double f_px
 /// (the block then names no base table). Throws std::invalid_argument when the
 /// change cannot be stored (a fixed-point value beyond its Q format) or any
 /// runtime (double, float, fixed point) refuses the result.
-std::vector<std::uint8_t> recalibrated_table(std::span<const std::uint8_t> base, const OpticsChange& change,
+std::vector<std::uint8_t> recalibrated_table(std::span<const std::uint8_t> base, const OpticsDelta& change,
                                              bool from_table);
 
 }  // namespace starcal::ground
