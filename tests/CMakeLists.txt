@@ -112,6 +112,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_paper_figures.cpp
     ground/test_radial_model.cpp
     ground/test_report_geometry.cpp
+    ground/test_recalibrate.cpp
     ground/test_residual_field.cpp
     ground/test_scurve.cpp
     ground/test_sky.cpp
@@ -146,7 +147,7 @@ endif()
 if(STARCAL_BUILD_GROUND)
   set(links_file ${CMAKE_CURRENT_BINARY_DIR}/ground_links.cmake)
   set(links_text "")
-  foreach(layer io core models sim table fit sky app)
+  foreach(layer io core models sim table fit sky recal app)
     if(layer STREQUAL "app")
       set(target starcal)
     else()
