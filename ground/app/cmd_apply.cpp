@@ -1,4 +1,4 @@
-// starcal apply --table T.bin IN.csv --out OUT.csv [--scalar f64|f32|fixed]
+// starcal apply --table T.bin IN.csv --out OUT.csv [--scalar f64|f32|fixed] [--columns x_px=X,y_px=Y]
 // Corrects every centroid of IN.csv THROUGH THE FLIGHT RUNTIME (TableStore +
 // correct_star in the chosen scalar; default: the table's stored kind) and
 // writes one row per input row, same order: every input column as it was
@@ -22,6 +22,7 @@
 
 #include "command.hpp"
 #include "scalar_option.hpp"
+#include "turntable_format_option.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
@@ -201,6 +202,10 @@ void starcal::app::add_apply_command(CLI::App& app) {
   sub->add_option("input", *input, "CSV with x_px,y_px columns (other columns are copied to the output)")->required();
   sub->add_option("--out", *out, "output CSV: the input columns, then xc_px,yc_px,vx,vy,vz,status,status_names")->required();
   starcal::app::add_scalar_option(sub, *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
+  auto columns = std::make_shared<std::string>();
+  constexpr std::string_view kStarColumns[] = {"x_px", "y_px", "temperature_c"};
+  starcal::app::add_columns_option(sub, *columns, kStarColumns,
+                                   "the file's own names of the centroid columns, e.g. x_px=X,y_px=Y");
   auto temperature = std::make_shared<double>(0.0);
   auto* temp_opt = sub->add_option("--temperature", *temperature,
                                    "°C of every row, for a table with a temperature model (default: each row's "
@@ -217,7 +222,8 @@ void starcal::app::add_apply_command(CLI::App& app) {
     }
     starcal::common::ScalarKind kind = static_cast<starcal::common::ScalarKind>(h.kind);
     if (!scalar->empty()) kind = starcal::app::scalar_kind(*scalar);
-    const std::string_view cols[] = {"x_px", "y_px"};
+    const auto names = starcal::app::turntable_format(*columns, "deg").columns;
+    const std::string_view cols[] = {names.in_file("x_px"), names.in_file("y_px")};
     const auto rec = starcal::ground::read_csv_records(*input);
     const auto csv = starcal::ground::numeric_columns(rec, cols);
     // The temperature: --temperature, else the temperature_c column; a
@@ -228,7 +234,7 @@ void starcal::app::add_apply_command(CLI::App& app) {
     if (temp.given && !std::isfinite(temp.every_row)) throw std::runtime_error("--temperature must be a finite number (°C)");
     const bool has_model = starcal::ground::read_thermal_block(bytes).has_value();
     for (std::size_t c = 0; c < rec.header.size(); ++c) {
-      if (rec.header[c] == "temperature_c") {
+      if (starcal::ground::same_column_name(rec.header[c], names.in_file("temperature_c"))) {
         temp.column = c;
         temp.has_column = has_model;  // a table without a model: the column is only copied, as before
       }

@@ -1,5 +1,6 @@
 // starcal fit CAMPAIGN.csv [CAMPAIGN.csv ...] [--validation V.csv] --table OUT.bin --report OUT.json
 //   [--scalar f64|f32|fixed] [--core-deg D] [--stars N] [--plots DIR]
+//   [--columns azimuth_deg=AZ,...] [--angle-unit deg|rad|arcsec] [--node-tolerance-deg D] [--plateau-width-c W]
 // The paper's calibration end to end: see starcal/ground/fit/fit_command.hpp.
 #include <iostream>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "command.hpp"
 #include "scalar_option.hpp"
 #include "progress.hpp"
+#include "turntable_format_option.hpp"
 #include "starcal/ground/fit/fit_command.hpp"
 
 namespace {
@@ -20,6 +22,9 @@ struct FitArgs {
   int stars = 18;
   int width = 1024, height = 1024;
   std::string methods, export_opencv;
+  std::string columns, angle_unit = "deg";
+  double node_tolerance_deg = 0.0;  ///< 0: derived from the lattice spacing
+  double plateau_width_c = starcal::ground::kPlateauSpreadC;
   bool quiet = false;
 };
 
@@ -73,6 +78,15 @@ void starcal::app::add_fit_command(CLI::App& app) {
                   "models to compare, comma-separated: zone and polynomial always run; radial and neural_net on request "
                   "(default: all)");
   sub->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  starcal::app::add_turntable_format_options(sub, a->columns, a->angle_unit);
+  sub->add_option("--node-tolerance-deg", a->node_tolerance_deg,
+                  "rows whose azimuths (elevations) agree within this are one lattice node (default: a quarter of the "
+                  "lattice spacing found in the file, which holds measured encoder angles)")
+      ->check(starcal::app::finite_in(0.0, 90.0, true));
+  sub->add_option("--plateau-width-c", a->plateau_width_c,
+                  "largest temperature spread of one plateau, degC (plateaus are at least 5 degC apart)")
+      ->check(starcal::app::finite_in(0.0, starcal::ground::kPlateauGapC, true))
+      ->capture_default_str();
   sub->add_option("--export-opencv", a->export_opencv,
                   "also write OpenCV's 14-coefficient camera model (FileStorage YAML), fitted to the same nodes; "
                   "its figures are methods.opencv14 of the report");
@@ -88,6 +102,9 @@ void starcal::app::add_fit_command(CLI::App& app) {
     o.scalar = a->scalar;
     o.command_line = starcal::app::invocation();
     o.export_opencv = a->export_opencv;
+    o.format = starcal::app::turntable_format(a->columns, a->angle_unit);
+    o.campaign_options.angle_tolerance_deg = a->node_tolerance_deg;
+    o.plateau_width_c = a->plateau_width_c;
     o.fit.core_half_deg = a->core_deg;
     o.fit.stars = a->stars;
     o.fit.detector_width_px = a->width;

@@ -48,6 +48,33 @@ std::vector<double> cluster(const std::vector<double>& values, double tol, std::
   return centres;
 }
 
+/// The node tolerance of one axis derived from its lattice spacing: the
+/// smallest gap between consecutive sorted values that is at least
+/// 1/kSpacingGapRatio of the largest gap (the smaller gaps are the scatter of
+/// measured angles about their node), times kNodeToleranceFraction. One
+/// value (no gap): the fixed fallback, and the lattice check refuses the file.
+double derived_tolerance(std::vector<double> values) {
+  constexpr double kSpacingGapRatio = 8.0;
+  std::sort(values.begin(), values.end());
+  double largest = 0.0;
+  for (std::size_t k = 1; k < values.size(); ++k) largest = std::max(largest, values[k] - values[k - 1]);
+  if (!(largest > 0.0)) return kFallbackNodeToleranceDeg;
+  double spacing = largest;
+  for (std::size_t k = 1; k < values.size(); ++k) {
+    const double gap = values[k] - values[k - 1];
+    if (gap >= largest / kSpacingGapRatio) spacing = std::min(spacing, gap);
+  }
+  return kNodeToleranceFraction * spacing;
+}
+
+/// What a failed grouping tells the user: the tolerances used and what to do.
+std::string grouping_hint(double az_tol, double el_tol, bool derived) {
+  return " (rows are one node when their azimuths agree within " + number_text(az_tol) + " deg, elevations within " +
+         number_text(el_tol) + " deg" + (derived ? ": a quarter of the lattice spacing" : ", as --node-tolerance-deg set") +
+         "; angles scattering more, or a pose off the lattice, break this: check the angle columns and --angle-unit, "
+         "or set --node-tolerance-deg)";
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const std::size_t m = v.size() / 2;
@@ -124,13 +151,17 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
     el[k] = rows[k].elevation_deg;
   }
   std::vector<int> ia_of, ie_of;
-  c.azimuths_deg = cluster(az, opt.angle_tolerance_deg, ia_of);
-  c.elevations_deg = cluster(el, opt.angle_tolerance_deg, ie_of);
+  const bool derived = !(opt.angle_tolerance_deg > 0.0);
+  c.azimuth_tolerance_deg = derived ? derived_tolerance(az) : opt.angle_tolerance_deg;
+  c.elevation_tolerance_deg = derived ? derived_tolerance(el) : opt.angle_tolerance_deg;
+  c.azimuths_deg = cluster(az, c.azimuth_tolerance_deg, ia_of);
+  c.elevations_deg = cluster(el, c.elevation_tolerance_deg, ie_of);
+  const std::string hint = grouping_hint(c.azimuth_tolerance_deg, c.elevation_tolerance_deg, derived);
   const int naz = c.n_az(), nel = c.n_el();
   if (naz < 3 || nel < 3) {
     fail_at(source, lines[0],
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuth(s) and " + std::to_string(nel) +
-             " distinct elevation(s); a campaign needs a lattice of at least 3 x 3");
+             " distinct elevation(s); a campaign needs a lattice of at least 3 x 3" + hint);
   }
   // A lattice uses every azimuth at at least half the elevations (checked
   // below), so it has at least naz*nel/2 distinct nodes, each with a frame:
@@ -141,7 +172,7 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
     fail_at(source, lines[0],
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuths and " + std::to_string(nel) +
              " distinct elevations, more than " + std::to_string(rows.size()) +
-             " frames can cover; the points are off any lattice");
+             " frames can cover; the points are off any lattice" + hint);
   }
   // Occupancy of the lattice, from the distinct (az, el) pairs only: a
   // scatter of points has as many distinct values as points, and a dense
@@ -170,7 +201,7 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
     if (2 * used < nel || used < 2) {
       fail_at(source, first_line_az[static_cast<std::size_t>(a)],
            "point off the lattice: azimuth " + number_text(c.azimuths_deg[static_cast<std::size_t>(a)]) + " deg is used by only " +
-               std::to_string(used) + " of " + std::to_string(nel) + " elevations");
+               std::to_string(used) + " of " + std::to_string(nel) + " elevations" + hint);
     }
   }
   for (int e = 0; e < nel; ++e) {
@@ -178,7 +209,7 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
     if (2 * used < naz || used < 2) {
       fail_at(source, first_line_el[static_cast<std::size_t>(e)],
            "point off the lattice: elevation " + number_text(c.elevations_deg[static_cast<std::size_t>(e)]) +
-               " deg is used by only " + std::to_string(used) + " of " + std::to_string(naz) + " azimuths");
+               " deg is used by only " + std::to_string(used) + " of " + std::to_string(naz) + " azimuths" + hint);
     }
   }
   // Now naz·nel ≤ 2·(distinct nodes) ≤ 2·rows: the dense table is bounded.
@@ -203,12 +234,12 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
         fail_at(source, lines[f.front()],
              "node (azimuth " + number_text(n.azimuth_deg) + ", elevation " + number_text(n.elevation_deg) +
                  " deg) has a single frame: the robust average and the noise estimate need at least 2 "
-                 "frames per node");
+                 "frames per node" + hint);
       }
     }
   }
   if (present < 9) {
-    fail_at(source, lines[0], "too few nodes: " + std::to_string(present) + " lattice nodes hold frames, at least 9 are needed");
+    fail_at(source, lines[0], "too few nodes: " + std::to_string(present) + " lattice nodes hold frames, at least 9 are needed" + hint);
   }
   // Pooled robust clip (median ± k·σ, σ = 1.4826·MAD over all nodes' deviations).
   std::vector<double> med_x(frames_of.size()), med_y(frames_of.size());
@@ -234,6 +265,22 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
   // Noise-free data has σ = 0; a floor keeps exact repeats from being rejected.
   const double lim_x = std::max(opt.clip_sigmas * c.clip_sigma_x_px, 1e-9);
   const double lim_y = std::max(opt.clip_sigmas * c.clip_sigma_y_px, 1e-9);
+  // Each axis value's mean offset of its frames from the value itself (a
+  // rounding residue: the value is their mean), so that a node's measured
+  // direction below is exactly the lattice value when its frames all carry it.
+  std::vector<double> az_residue(static_cast<std::size_t>(naz), 0.0), el_residue(static_cast<std::size_t>(nel), 0.0);
+  {
+    std::vector<int> az_count(static_cast<std::size_t>(naz), 0), el_count(static_cast<std::size_t>(nel), 0);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const auto a = static_cast<std::size_t>(ia_of[k]), e = static_cast<std::size_t>(ie_of[k]);
+      az_residue[a] += rows[k].azimuth_deg - c.azimuths_deg[a];
+      el_residue[e] += rows[k].elevation_deg - c.elevations_deg[e];
+      ++az_count[a];
+      ++el_count[e];
+    }
+    for (int a = 0; a < naz; ++a) az_residue[static_cast<std::size_t>(a)] /= az_count[static_cast<std::size_t>(a)];
+    for (int e = 0; e < nel; ++e) el_residue[static_cast<std::size_t>(e)] /= el_count[static_cast<std::size_t>(e)];
+  }
   double ss_x = 0.0, ss_y = 0.0;
   std::size_t dof = 0;
   for (int a = 0; a < naz; ++a) {
@@ -255,6 +302,16 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
       node.frames_used = static_cast<int>(kept.size());
       node.present = !kept.empty();
       if (!node.present) continue;
+      // The node's direction is that of its measured angles (the mean over
+      // the kept frames), not the lattice value: a turntable logs the angle
+      // its encoders read, which scatters about the commanded pose.
+      double daz = 0.0, del = 0.0;
+      for (std::size_t k : kept) {
+        daz += rows[k].azimuth_deg - node.azimuth_deg;
+        del += rows[k].elevation_deg - node.elevation_deg;
+      }
+      node.azimuth_deg += daz / static_cast<double>(kept.size()) - az_residue[static_cast<std::size_t>(a)];
+      node.elevation_deg += del / static_cast<double>(kept.size()) - el_residue[static_cast<std::size_t>(e)];
       node.x_px = sx / static_cast<double>(kept.size());
       node.y_px = sy / static_cast<double>(kept.size());
       if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
@@ -291,30 +348,52 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
   return c;
 }
 
-void read_turntable_rows(const std::filesystem::path& path, std::vector<TurntableRow>& rows,
-                         std::vector<std::size_t>& lines) {
-  const CsvColumns csv = read_numeric_csv(path, kColumns);
-  rows.resize(csv.rows());
+std::array<std::string_view, 4> turntable_columns(const TurntableFormat& format) {
+  std::array<std::string_view, 4> out{};
+  for (std::size_t k = 0; k < kColumns.size(); ++k) out[k] = format.columns.in_file(kColumns[k]);
+  return out;
+}
+
+std::vector<TurntableRow> turntable_rows_of(const CsvColumns& csv, const TurntableFormat& format) {
+  std::vector<TurntableRow> rows(csv.rows());
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
+    rows[r] = {angle_in_degrees(csv.columns[0][r], format.angle_unit), angle_in_degrees(csv.columns[1][r], format.angle_unit),
+               csv.columns[2][r], csv.columns[3][r]};
   }
+  return rows;
+}
+
+void check_angles_in_degrees(std::span<const TurntableRow> rows, std::span<const std::size_t> lines, std::string_view source) {
+  double largest = 0.0;
+  for (const auto& r : rows) largest = std::max({largest, std::abs(r.azimuth_deg), std::abs(r.elevation_deg)});
+  if (!rows.empty() && largest <= kSmallestLatticeHalfSpanDeg) {
+    fail_at(source, lines.empty() ? 0 : lines[0],
+            "every turntable angle lies within +-" + number_text(kSmallestLatticeHalfSpanDeg) + " deg (the largest is " +
+                number_text(largest) +
+                " deg): a star tracker's field spans degrees, so these cannot be degrees; radians read as degrees? "
+                "give --angle-unit rad (or arcsec)");
+  }
+}
+
+void read_turntable_rows(const std::filesystem::path& path, std::vector<TurntableRow>& rows,
+                         std::vector<std::size_t>& lines, const TurntableFormat& format) {
+  const CsvColumns csv = read_numeric_csv(path, turntable_columns(format));
+  rows = turntable_rows_of(csv, format);
   lines = csv.line_numbers;
 }
 
-Campaign read_campaign_csv(const std::filesystem::path& path, const CampaignOptions& options) {
+Campaign read_campaign_csv(const std::filesystem::path& path, const CampaignOptions& options, const TurntableFormat& format) {
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
-  read_turntable_rows(path, rows, lines);
+  read_turntable_rows(path, rows, lines, format);
   wrap_turntable_angles(rows, lines, path.string());
   return build_campaign(rows, lines, path.string(), options);
 }
 
-Campaign parse_campaign_csv_text(std::string_view text, std::string_view name, const CampaignOptions& options) {
-  const CsvColumns csv = read_numeric_csv_text(text, name, kColumns);
-  std::vector<TurntableRow> rows(csv.rows());
-  for (std::size_t r = 0; r < csv.rows(); ++r) {
-    rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
-  }
+Campaign parse_campaign_csv_text(std::string_view text, std::string_view name, const CampaignOptions& options,
+                                 const TurntableFormat& format) {
+  const CsvColumns csv = read_numeric_csv_text(text, name, turntable_columns(format));
+  std::vector<TurntableRow> rows = turntable_rows_of(csv, format);
   wrap_turntable_angles(rows, csv.line_numbers, name);
   return build_campaign(rows, csv.line_numbers, name, options);
 }
@@ -355,10 +434,11 @@ std::vector<TurntablePoint> group_points(std::span<const TurntableRow> rows, std
   return out;
 }
 
-std::vector<TurntablePoint> read_validation_csv(const std::filesystem::path& path, double tol) {
+std::vector<TurntablePoint> read_validation_csv(const std::filesystem::path& path, double tol,
+                                                const TurntableFormat& format) {
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
-  read_turntable_rows(path, rows, lines);
+  read_turntable_rows(path, rows, lines, format);
   wrap_turntable_angles(rows, lines, path.string());
   return group_points(rows, lines, tol);
 }

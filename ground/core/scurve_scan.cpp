@@ -62,7 +62,9 @@ Scan build_scan(std::span<const TurntableRow> rows, std::span<const std::size_t>
   const std::vector<int> label = site_labels(rows);
   const int sites = *std::max_element(label.begin(), label.end()) + 1;
   CampaignOptions site_options = options;
-  site_options.angle_tolerance_deg = std::min(options.angle_tolerance_deg, kScanAngleToleranceDeg);
+  site_options.angle_tolerance_deg = options.angle_tolerance_deg > 0.0
+                                         ? std::min(options.angle_tolerance_deg, kScanAngleToleranceDeg)
+                                         : kScanAngleToleranceDeg;
   for (int s = 0; s < sites; ++s) {
     std::vector<TurntableRow> site_rows;
     std::vector<std::size_t> site_lines;
@@ -94,10 +96,10 @@ Scan build_scan(std::span<const TurntableRow> rows, std::span<const std::size_t>
   return scan;
 }
 
-Scan read_scan_csv(const std::filesystem::path& path, const CampaignOptions& options) {
+Scan read_scan_csv(const std::filesystem::path& path, const CampaignOptions& options, const TurntableFormat& format) {
   std::vector<TurntableRow> rows;
   std::vector<std::size_t> lines;
-  read_turntable_rows(path, rows, lines);
+  read_turntable_rows(path, rows, lines, format);
   return build_scan(rows, lines, path.string(), options);
 }
 

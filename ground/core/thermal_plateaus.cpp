@@ -15,18 +15,14 @@ namespace starcal::ground {
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kColumns{"azimuth_deg", "elevation_deg", "x_px", "y_px"};
-constexpr std::array<std::string_view, 1> kOptional{kTemperatureColumn};
 
 
 
-TemperatureRows rows_of(const CsvColumns& csv, const std::vector<bool>& present, std::string_view name) {
+TemperatureRows rows_of(const CsvColumns& csv, const std::vector<bool>& present, std::string_view name,
+                        const TurntableFormat& format) {
   TemperatureRows out;
   out.source = std::string(name);
-  out.rows.resize(csv.rows());
-  for (std::size_t r = 0; r < csv.rows(); ++r) {
-    out.rows[r] = {csv.columns[0][r], csv.columns[1][r], csv.columns[2][r], csv.columns[3][r]};
-  }
+  out.rows = turntable_rows_of(csv, format);
   out.lines = csv.line_numbers;
   out.has_temperature = present[0];
   if (out.has_temperature) {
@@ -52,12 +48,12 @@ struct RowRef {
 
 /// The plateaus of rows (refs sorted by temperature): [begin, end) ranges.
 std::vector<std::pair<std::size_t, std::size_t>> split_plateaus(std::span<const RowRef> refs,
-                                                                std::span<const TemperatureRows> files) {
+                                                                std::span<const TemperatureRows> files, double width_c) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   std::size_t begin = 0;
   for (std::size_t k = 1; k <= refs.size(); ++k) {
     if (k < refs.size() && refs[k].t - refs[k - 1].t < kPlateauGapC) {
-      if (refs[k].t - refs[begin].t > kPlateauSpreadC) {
+      if (refs[k].t - refs[begin].t > width_c) {
         const auto& a = files[refs[begin].file];
         const auto& b = files[refs[k].file];
         fail_at(b.source, b.lines[refs[k].row],
@@ -65,7 +61,8 @@ std::vector<std::pair<std::size_t, std::size_t>> split_plateaus(std::span<const 
                  " degC from the coldest row of its plateau (" + a.source + ":" +
                  std::to_string(a.lines[refs[begin].row]) + ", " + number_text(refs[begin].t) +
                  " degC) with no gap of " + number_text(kPlateauGapC) + " degC between: a plateau spans at most " +
-                 number_text(kPlateauSpreadC) + " degC and plateaus are at least " + number_text(kPlateauGapC) + " degC apart");
+                 number_text(width_c) + " degC (--plateau-width-c) and plateaus are at least " + number_text(kPlateauGapC) +
+                 " degC apart");
       }
       continue;
     }
@@ -106,19 +103,23 @@ std::string Plateau::source() const {
   return s;
 }
 
-TemperatureRows read_temperature_rows(const std::filesystem::path& path) {
+TemperatureRows read_temperature_rows(const std::filesystem::path& path, const TurntableFormat& format) {
   std::vector<bool> present;
-  const CsvColumns csv = read_numeric_csv(path, kColumns, kOptional, present);
-  return rows_of(csv, present, path.string());
+  const auto columns = turntable_columns(format);
+  const std::array<std::string_view, 1> optional{format.columns.in_file(kTemperatureColumn)};
+  const CsvColumns csv = read_numeric_csv(path, columns, optional, present);
+  return rows_of(csv, present, path.string(), format);
 }
 
-TemperatureRows parse_temperature_rows_text(std::string_view text, std::string_view name) {
+TemperatureRows parse_temperature_rows_text(std::string_view text, std::string_view name, const TurntableFormat& format) {
   std::vector<bool> present;
-  const CsvColumns csv = read_numeric_csv_text(text, name, kColumns, kOptional, present);
-  return rows_of(csv, present, name);
+  const auto columns = turntable_columns(format);
+  const std::array<std::string_view, 1> optional{format.columns.in_file(kTemperatureColumn)};
+  const CsvColumns csv = read_numeric_csv_text(text, name, columns, optional, present);
+  return rows_of(csv, present, name, format);
 }
 
-std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files) {
+std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files, double width_c) {
   if (files.empty()) throw std::invalid_argument("group_plateaus: no files");
   const TemperatureRows* with = nullptr;
   const TemperatureRows* without = nullptr;
@@ -155,7 +156,7 @@ std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files) {
   // Stable: within a plateau, rows keep their file and line order.
   std::stable_sort(refs.begin(), refs.end(), [](const RowRef& a, const RowRef& b) { return a.t < b.t; });
   std::vector<Plateau> out;
-  for (const auto& [begin, end] : split_plateaus(refs, files)) {
+  for (const auto& [begin, end] : split_plateaus(refs, files, width_c)) {
     std::vector<RowRef> part(refs.begin() + static_cast<std::ptrdiff_t>(begin), refs.begin() + static_cast<std::ptrdiff_t>(end));
     std::stable_sort(part.begin(), part.end(), [](const RowRef& a, const RowRef& b) {
       return a.file != b.file ? a.file < b.file : a.row < b.row;
@@ -178,11 +179,12 @@ std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files) {
   return out;
 }
 
-TemperatureValidation read_temperature_validation(const std::filesystem::path& path, double tol) {
-  const TemperatureRows rows = read_temperature_rows(path);
+TemperatureValidation read_temperature_validation(const std::filesystem::path& path, double tol,
+                                                  const TurntableFormat& format, double plateau_width_c) {
+  const TemperatureRows rows = read_temperature_rows(path, format);
   TemperatureValidation out;
   out.has_temperature = rows.has_temperature;
-  const std::vector<Plateau> plateaus = group_plateaus(std::span<const TemperatureRows>(&rows, 1));
+  const std::vector<Plateau> plateaus = group_plateaus(std::span<const TemperatureRows>(&rows, 1), plateau_width_c);
   for (const auto& p : plateaus) {
     const std::vector<TurntablePoint> points = group_points(p.rows, p.lines, tol);
     out.points.insert(out.points.end(), points.begin(), points.end());

@@ -26,6 +26,10 @@ AxisFigures three_sigma(std::span<const Eigen::Vector2d> e) {
   f.y_3sigma_arcsec = 3.0 * std::sqrt(ss.y() / n1) * kArcsecPerRad;
   f.x_mean_arcsec = mean.x() * kArcsecPerRad;
   f.y_mean_arcsec = mean.y() * kArcsecPerRad;
+  for (const auto& v : e) {
+    f.x_max_arcsec = std::max(f.x_max_arcsec, std::abs(v.x()) * kArcsecPerRad);
+    f.y_max_arcsec = std::max(f.y_max_arcsec, std::abs(v.y()) * kArcsecPerRad);
+  }
   return f;
 }
 

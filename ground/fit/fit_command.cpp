@@ -73,12 +73,16 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   check_output_paths(inputs, outputs);
   FitCommandResult r;
   std::vector<TemperatureRows> files;
-  for (const auto& c : campaign_files) files.push_back(read_temperature_rows(c));
-  const std::vector<Plateau> plateaus = group_plateaus(files);
+  for (const auto& c : campaign_files) {
+    files.push_back(read_temperature_rows(c, o.format));
+    check_angles_in_degrees(files.back().rows, files.back().lines, files.back().source);
+  }
+  const std::vector<Plateau> plateaus = group_plateaus(files, o.plateau_width_c);
   FitOptions fo = o.fit;
   fo.opencv14 = fo.opencv14 || !o.export_opencv.empty();
   TemperatureValidation validation;
-  if (!o.validation.empty()) validation = read_temperature_validation(o.validation, o.campaign_options.angle_tolerance_deg);
+  if (!o.validation.empty()) validation = read_temperature_validation(o.validation, point_tolerance_deg(o.campaign_options), o.format,
+                                                                          o.plateau_width_c);
   if (plateaus.size() > 1) check_thermal_inputs(o, plateaus, validation);
   // One plateau (or no temperature at all): the paper's calibration, as
   // before. Several: the scan (taken at one temperature) is fitted on the
@@ -91,7 +95,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   const std::vector<TurntablePoint>* validation_points = o.validation.empty() ? nullptr : &validation.points;
   if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
   if (!o.scurve_scan.empty()) {
-    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options, o.format);
     r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
   }
   if (plateaus.size() > 1) {

@@ -25,6 +25,15 @@ std::string pair_text(const AxisFigures& f, double x, double y, const char* each
   return b;
 }
 
+/// A 3σ pair with its max beside it: "0.52 / 0.61 (max 0.90 / 1.02)", or "n/a".
+std::string figures_with_max_text(const AxisFigures& f) {
+  if (!f.has_3sigma()) return "n/a";
+  char b[128];
+  std::snprintf(b, sizeof b, "%.2f / %.2f (max %.2f / %.2f)", f.x_3sigma_arcsec, f.y_3sigma_arcsec, f.x_max_arcsec,
+                f.y_max_arcsec);
+  return b;
+}
+
 nlohmann::json node_ref(const ResidualField& f, int lattice_index) {
   const auto& n = f.nodes[static_cast<std::size_t>(lattice_index)];
   return {{"azimuth_deg", n.azimuth_deg}, {"elevation_deg", n.elevation_deg}, {"azimuth_index", n.ia},
@@ -35,7 +44,8 @@ nlohmann::json node_ref(const ResidualField& f, int lattice_index) {
 
 nlohmann::json figures_json(const AxisFigures& f) {
   nlohmann::json j = {{"x_3sigma_arcsec", f.x_3sigma_arcsec}, {"y_3sigma_arcsec", f.y_3sigma_arcsec}, {"points", f.points},
-                      {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec}};
+                      {"x_mean_arcsec", f.x_mean_arcsec}, {"y_mean_arcsec", f.y_mean_arcsec},
+                      {"x_max_arcsec", f.x_max_arcsec}, {"y_max_arcsec", f.y_max_arcsec}};
   if (!f.has_3sigma()) {
     j["x_3sigma_arcsec"] = nullptr;
     j["y_3sigma_arcsec"] = nullptr;
@@ -212,21 +222,14 @@ std::string fit_summary_text(const CalibrationFit& fit) {
     }
     o += "\n";
   }
-  std::snprintf(b, sizeof b, "%-12s %18s %18s   (3 sigma, arcsec, x/y; validation = %s)\n", "method", "train", "validation",
-                fit.validation_kind.c_str());
+  std::snprintf(b, sizeof b, "%-12s %-34s %-34s (3 sigma and max |error|, arcsec, x/y; validation = %s)\n", "method", "train",
+                "validation", fit.validation_kind.c_str());
   o += b;
   const bool cv = fit.validation_kind == "cross_validation";
   for (const auto& m : fit.methods) {
     const std::string scheme = !cv ? "" : m.cross_validation_folds > 0 ? "  " + std::to_string(m.cross_validation_folds) + "-fold" : "  leave-one-out";
-    if (m.train.has_3sigma() && m.validation.has_3sigma()) {
-      std::snprintf(b, sizeof b, "%-12s %8.2f / %-8.2f %8.2f / %-8.2f%s\n", m.name.c_str(), m.train.x_3sigma_arcsec,
-                    m.train.y_3sigma_arcsec, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec, scheme.c_str());
-    } else {
-      std::snprintf(b, sizeof b, "%-12s %18s %18s%s\n", m.name.c_str(),
-                    pair_text(m.train, m.train.x_3sigma_arcsec, m.train.y_3sigma_arcsec, "%.2f").c_str(),
-                    pair_text(m.validation, m.validation.x_3sigma_arcsec, m.validation.y_3sigma_arcsec, "%.2f").c_str(),
-                    scheme.c_str());
-    }
+    std::snprintf(b, sizeof b, "%-12s %-34s %-34s%s\n", m.name.c_str(), figures_with_max_text(m.train).c_str(),
+                  figures_with_max_text(m.validation).c_str(), scheme.c_str());
     o += b;
   }
   if (cv) {
@@ -316,9 +319,7 @@ std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
     const double scale = 1000.0;
     char b[200];
     std::snprintf(b, sizeof b, "3 sigma x/y: train %s\", validation %s\"; arrows = error in px x %.0f",
-                  pair_text(mr.train, mr.train.x_3sigma_arcsec, mr.train.y_3sigma_arcsec, "%.2f").c_str(),
-                  pair_text(mr.validation, mr.validation.x_3sigma_arcsec, mr.validation.y_3sigma_arcsec, "%.2f").c_str(),
-                  scale);
+                  figures_with_max_text(mr.train).c_str(), figures_with_max_text(mr.validation).c_str(), scale);
     p.note(b);
     p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
     // Mesh lines for orientation.

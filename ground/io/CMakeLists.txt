@@ -6,6 +6,7 @@ starcal_ground_library(io
   SOURCES
     atomic_file.cpp
     csv.cpp
+    column_names.cpp
     csv_records.cpp
     sha256.cpp
     status_names.cpp

@@ -1,6 +1,7 @@
 #include "starcal/ground/io/csv.hpp"
 #include "starcal/ground/io/input_error.hpp"
 
+#include "starcal/ground/io/column_names.hpp"
 #include "starcal/ground/io/input_file.hpp"
 
 #include <charconv>
@@ -33,10 +34,9 @@ std::vector<std::string_view> split_fields(std::string_view line) {
 }
 
 
-std::string quoted_excerpt(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out(s.substr(0, kMax));
-  if (s.size() > kMax) out += "...";
+std::string quoted_excerpt(std::string_view s, std::size_t max = 40) {
+  std::string out(s.substr(0, max));
+  if (s.size() > max) out += "...";
   return "'" + out + "'";
 }
 
@@ -59,6 +59,46 @@ std::vector<std::string_view> header_fields_of(std::string_view text) {
 }
 
 }  // namespace
+
+std::vector<std::size_t> find_header_columns(std::span<const std::string_view> header,
+                                             std::span<const std::string_view> required, std::string_view name,
+                                             std::size_t line) {
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    if (header[c].empty()) continue;
+    for (std::size_t d = 0; d < c; ++d) {
+      if (same_column_name(header[c], header[d])) {
+        fail_at(name, line, "header has column '" + std::string(header[c]) + "' more than once (fields " +
+                                std::to_string(d + 1) + " and " + std::to_string(c + 1) + ")");
+      }
+    }
+  }
+  std::vector<std::size_t> index_of(required.size(), 0);
+  for (std::size_t k = 0; k < required.size(); ++k) {
+    bool found = false;
+    for (std::size_t c = 0; c < header.size() && !found; ++c) {
+      if (same_column_name(header[c], required[k])) {
+        index_of[k] = c;
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string seen, wanted;
+      for (const auto f : header) {
+        if (!seen.empty()) seen += ',';
+        seen += f;
+      }
+      for (const auto r : required) {
+        if (!wanted.empty()) wanted += ", ";
+        wanted += r;
+      }
+      fail_at(name, line,
+              "header lacks required column '" + std::string(required[k]) + "': the header found is " +
+                  quoted_excerpt(seen, 80) + ", the names expected are " + wanted +
+                  " (case does not count; --columns names other ones, e.g. azimuth_deg=AZ)");
+    }
+  }
+  return index_of;
+}
 
 bool parse_finite_double(std::string_view field, double& out) {
   if (field.empty()) return false;
@@ -99,20 +139,7 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
     if (t.empty() || t.front() == '#') continue;
     auto fields = split_fields(t);
     if (!have_header) {
-      for (std::size_t k = 0; k < required.size(); ++k) {
-        std::size_t found = 0;
-        for (std::size_t c = 0; c < fields.size(); ++c) {
-          if (fields[c] == required[k]) {
-            if (found++ == 0) index_of[k] = c;
-          }
-        }
-        if (found == 0) {
-          fail_at(name, line_no, "header lacks required column '" + std::string(required[k]) + "'");
-        }
-        if (found > 1) {
-          fail_at(name, line_no, "header has column '" + std::string(required[k]) + "' more than once");
-        }
-      }
+      index_of = find_header_columns(fields, required, name, line_no);
       header_fields = fields.size();
       have_header = true;
       continue;
@@ -153,7 +180,7 @@ CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name,
   std::vector<std::string_view> wanted(required.begin(), required.end());
   present.assign(optional.size(), false);
   for (std::size_t k = 0; k < optional.size(); ++k) {
-    for (const auto& field : header) present[k] = present[k] || field == optional[k];
+    for (const auto& field : header) present[k] = present[k] || same_column_name(field, optional[k]);
     if (present[k]) wanted.push_back(optional[k]);
   }
   return read_numeric_csv_text(text, name, wanted);

@@ -116,15 +116,8 @@ CsvRecords read_csv_records(const std::filesystem::path& path) {
 CsvColumns numeric_columns(const CsvRecords& rec, std::span<const std::string_view> required) {
   CsvColumns out;
   out.columns.assign(required.size(), {});
-  std::vector<std::size_t> index_of(required.size(), 0);
-  for (std::size_t k = 0; k < required.size(); ++k) {
-    std::size_t found = 0;
-    for (std::size_t c = 0; c < rec.header.size(); ++c) {
-      if (rec.header[c] == required[k] && found++ == 0) index_of[k] = c;
-    }
-    if (found == 0) fail_at(rec.name, rec.header_line, "header lacks required column '" + std::string(required[k]) + "'");
-    if (found > 1) fail_at(rec.name, rec.header_line, "header has column '" + std::string(required[k]) + "' more than once");
-  }
+  const std::vector<std::string_view> header(rec.header.begin(), rec.header.end());
+  const std::vector<std::size_t> index_of = find_header_columns(header, required, rec.name, rec.header_line);
   for (std::size_t r = 0; r < rec.rows.size(); ++r) {
     const std::size_t line = rec.line_numbers[r];
     for (std::size_t k = 0; k < required.size(); ++k) {

@@ -54,7 +54,7 @@ endfunction()
 
 # Campaign / apply CSV reader (ground/io/csv.cpp), strict numeric parse.
 set(csv_src ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp ${PROJECT_SOURCE_DIR}/ground/io/input_file.cpp
-    ${PROJECT_SOURCE_DIR}/ground/io/input_error.cpp)
+    ${PROJECT_SOURCE_DIR}/ground/io/input_error.cpp ${PROJECT_SOURCE_DIR}/ground/io/column_names.cpp)
 set(csv_main ${PROJECT_SOURCE_DIR}/ground/io/csv.cpp)
 if(STARCAL_BUILD_GROUND AND EXISTS ${csv_main})
   starcal_add_fuzzer(NAME fuzz_csv CORPUS csv

@@ -204,6 +204,17 @@ TEST_F(InputReading, NumericFitOptionsOutOfRangeAreRefused) {
   }
 }
 
+TEST_F(InputReading, ToleranceWidthAndFormatOptionsOutOfRangeAreRefused) {
+  const auto p = write_campaign(join_lines(base().comments) + base().header + "\n" + join_lines(base().rows));
+  for (const char* o : {"--node-tolerance-deg 0", "--node-tolerance-deg -0.1", "--node-tolerance-deg nan",
+                        "--node-tolerance-deg 91", "--plateau-width-c 0", "--plateau-width-c 6", "--plateau-width-c inf"}) {
+    SCOPED_TRACE(o);
+    expect_clean_refusal(fit(p, o), std::string(o).substr(0, std::string(o).find(' ')), {"finite"});
+  }
+  expect_clean_refusal(fit(p, "--angle-unit grad"), "--angle-unit", {"deg, rad or arcsec"});
+  expect_clean_refusal(fit(p, "--columns x_px"), "--columns", {"EXPECTED=NAME"});
+}
+
 TEST_F(InputReading, SimulateWithZeroFramesIsRefused) {
   expect_clean_refusal(run_cli("simulate --out " + quote(out_dir() / "s") + " --frames 0", dir()), "--frames",
                        {"whole number"});

@@ -67,4 +67,29 @@ TEST(Csv, MissingFileNamesThePath) {
   }
 }
 
+
+TEST(Csv, HeaderNamesIgnoreCaseAndSurroundingBlanks) {
+  const auto c = read_numeric_csv_text("  X_PX , y_Px \n1,2\n", "t.csv", kXY);
+  ASSERT_EQ(c.rows(), 1u);
+  EXPECT_DOUBLE_EQ(c.columns[0][0], 1.0);
+  EXPECT_DOUBLE_EQ(c.columns[1][0], 2.0);
+}
+
+TEST(Csv, AnyDuplicatedHeaderNameIsRefusedWithItsName) {
+  // Not only a required column: "note" twice is as ambiguous.
+  EXPECT_NE(error_of("note,x_px,y_px,NOTE\n1,2,3,4\n").find("campaign.csv:1: header has column 'NOTE' more than once"),
+            std::string::npos)
+      << error_of("note,x_px,y_px,NOTE\n1,2,3,4\n");
+  EXPECT_NE(error_of("x_px,y_px,X_px\n1,2,3\n").find("campaign.csv:1: header has column 'X_px' more than once"),
+            std::string::npos);
+}
+
+TEST(Csv, MissingColumnEchoesTheHeaderAndTheNamesExpected) {
+  const std::string e = error_of("# lab logger\r\nAZ,EL,X,Y\r\n1,2,3,4\r\n");
+  EXPECT_NE(e.find("campaign.csv:2: header lacks required column 'x_px'"), std::string::npos) << e;
+  EXPECT_NE(e.find("the header found is 'AZ,EL,X,Y'"), std::string::npos) << e;
+  EXPECT_NE(e.find("the names expected are x_px, y_px"), std::string::npos) << e;
+  EXPECT_NE(e.find("--columns"), std::string::npos) << e;
+}
+
 }  // namespace

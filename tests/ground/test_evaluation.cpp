@@ -2,6 +2,8 @@
 // boundary jump, on inputs whose answers are known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 #include <vector>
@@ -45,6 +47,14 @@ TEST(Evaluation, ThreeSigmaIsThreeSampleDeviationsInArcsec) {
   EXPECT_NEAR(f.y_3sigma_arcsec, 3.0 * std::sqrt(ss.y() / 499.0) * kArcsecPerRad, 1e-9);
   EXPECT_NEAR(f.x_mean_arcsec, mean.x() * kArcsecPerRad, 1e-12);
   EXPECT_NEAR(f.y_mean_arcsec, mean.y() * kArcsecPerRad, 1e-12);
+  double max_x = 0.0, max_y = 0.0;
+  for (const auto& v : e) {
+    max_x = std::max(max_x, std::abs(v.x()));
+    max_y = std::max(max_y, std::abs(v.y()));
+  }
+  EXPECT_NEAR(f.x_max_arcsec, max_x * kArcsecPerRad, 1e-12);
+  EXPECT_NEAR(f.y_max_arcsec, max_y * kArcsecPerRad, 1e-12);
+  EXPECT_GT(f.y_max_arcsec, f.y_3sigma_arcsec / 3.0);
   const AxisFigures none = three_sigma({});
   EXPECT_EQ(none.points, 0u);
   EXPECT_EQ(none.x_3sigma_arcsec, 0.0);

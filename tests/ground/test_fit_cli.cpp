@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -145,6 +146,81 @@ TEST(FitCli, DemoPrintsTable1) {
   for (const char* f : {"campaign_m20c.csv", "campaign_p20c.csv", "campaign_p60c.csv", "validation.csv", "report.json"}) {
     EXPECT_TRUE(fs::exists(s.dir / "d" / "thermal" / f)) << f;
   }
+}
+
+
+/// A file of the simulator's as a lab's logger writes it: its own column
+/// names (upper case, a frame counter first), angles in radians, CRLF.
+void write_lab_file(const fs::path& from, const fs::path& to) {
+  std::ifstream in(from);
+  std::ofstream out(to, std::ios::binary);
+  std::string line;
+  bool header = false;
+  long frame = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      out << line << "\r\n";
+      continue;
+    }
+    if (!header) {
+      out << "Frame, AZ ,EL,X,Y\r\n";
+      header = true;
+      continue;
+    }
+    double az = 0, el = 0;
+    std::string x, y;
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+    az = std::stod(line.substr(0, c1));
+    el = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+    x = line.substr(c2 + 1, c3 - c2 - 1);
+    y = line.substr(c3 + 1);
+    char b[96];
+    std::snprintf(b, sizeof b, "%.17g,%.17g", az * 3.14159265358979323846 / 180.0, el * 3.14159265358979323846 / 180.0);
+    out << frame++ << "," << b << "," << x << "," << y << "\r\n";
+  }
+}
+
+TEST(FitCli, LabFileWithItsOwnColumnsRadiansAndCrlfFitsLikeTheCampaignColumns) {
+  Scratch s("lab");
+  ASSERT_EQ(run("simulate --out '" + (s.dir / "sim").string() + "' --lattice 6 --frames 4 --seed 5", s.dir / "o1", s.dir / "e1"), 0)
+      << slurp(s.dir / "e1");
+  const fs::path campaign = s.dir / "sim" / "campaign.csv", validation = s.dir / "sim" / "validation.csv";
+  write_lab_file(campaign, s.dir / "lab.csv");
+  write_lab_file(validation, s.dir / "lab-val.csv");
+  const std::string methods = " --methods zone,polynomial --quiet";
+  ASSERT_EQ(run("fit '" + campaign.string() + "' --validation '" + validation.string() + "' --table '" +
+                    (s.dir / "a.bin").string() + "' --report '" + (s.dir / "a.json").string() + "'" + methods,
+                s.dir / "o2", s.dir / "e2"),
+            0)
+      << slurp(s.dir / "e2");
+  const std::string lab = "fit '" + (s.dir / "lab.csv").string() + "' --validation '" + (s.dir / "lab-val.csv").string() +
+                          "' --table '" + (s.dir / "b.bin").string() + "' --report '" + (s.dir / "b.json").string() + "'" +
+                          methods;
+  // Without the options: the header is refused, echoing what it found.
+  EXPECT_NE(run(lab, s.dir / "o3", s.dir / "e3"), 0);
+  const std::string e3 = slurp(s.dir / "e3");
+  EXPECT_NE(e3.find("lab.csv:2: header lacks required column 'azimuth_deg': the header found is 'Frame,AZ,EL,X,Y'"),
+            std::string::npos)
+      << e3;
+  // Names but no unit: radians read as degrees are refused with the hint.
+  const std::string names = " --columns 'azimuth_deg=az,elevation_deg=EL,x_px=X,y_px=Y'";
+  EXPECT_NE(run(lab + names, s.dir / "o4", s.dir / "e4"), 0);
+  const std::string e4 = slurp(s.dir / "e4");
+  EXPECT_NE(e4.find("lab.csv:3: every turntable angle lies within +-0.3 deg"), std::string::npos) << e4;
+  EXPECT_NE(e4.find("--angle-unit rad"), std::string::npos) << e4;
+  EXPECT_FALSE(fs::exists(s.dir / "b.bin"));
+  // A name the command does not read is refused before anything runs.
+  EXPECT_NE(run(lab + " --columns 'azimut_deg=AZ'", s.dir / "o5", s.dir / "e5"), 0);
+  EXPECT_NE(slurp(s.dir / "e5").find("'azimut_deg' is not a column this command reads"), std::string::npos) << slurp(s.dir / "e5");
+  ASSERT_EQ(run(lab + names + " --angle-unit rad", s.dir / "o6", s.dir / "e6"), 0) << slurp(s.dir / "e6");
+  const auto a = nlohmann::json::parse(slurp(s.dir / "a.json"));
+  const auto b = nlohmann::json::parse(slurp(s.dir / "b.json"));
+  for (const char* set : {"train", "validation"}) {
+    for (const char* k : {"x_3sigma_arcsec", "y_3sigma_arcsec", "x_max_arcsec", "y_max_arcsec"}) {
+      EXPECT_NEAR(b["methods"]["zone"][set][k].get<double>(), a["methods"]["zone"][set][k].get<double>(), 1e-6) << set << k;
+    }
+  }
+  EXPECT_EQ(b["validation"]["points"], a["validation"]["points"]);
 }
 
 }  // namespace

@@ -94,6 +94,21 @@ TEST(ThermalPlateaus, GroupsByGapsAndRefusesSpreadWithoutAGap) {
   }
 }
 
+TEST(ThermalPlateaus, PlateauWidthIsAnOption) {
+  // 20, 22.5: a spread of 2.5 degC and no gap of 5: refused at the default 2 degC width ...
+  const TemperatureRows rows = parse_temperature_rows_text(frames_text({20.0, 22.5, 60.0}), "c.csv");
+  try {
+    (void)group_plateaus(std::span<const TemperatureRows>(&rows, 1));
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("spans at most 2 degC (--plateau-width-c)"), std::string::npos) << e.what();
+  }
+  // ... one plateau at 3 degC.
+  const auto p = group_plateaus(std::span<const TemperatureRows>(&rows, 1), 3.0);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_DOUBLE_EQ(p[0].temperature_c, 21.25);
+}
+
 TEST(ThermalPlateaus, RefusesOutOfRangeAndNonNumbersAtTheirLine) {
   for (const std::string bad : {"151", "-100.5", "nan", "inf", "abc", ""}) {
     const std::string text = "azimuth_deg,elevation_deg,x_px,y_px,temperature_c\n0,0,1,1,20\n0,0,1,1," + bad + "\n";

@@ -59,6 +59,7 @@ struct Scan {
 /// "SOURCE:LINE: reason" (the campaign reader's, for a site's frames).
 Scan build_scan(std::span<const TurntableRow> rows, std::span<const std::size_t> lines, std::string_view source,
                 const CampaignOptions& options = {});
-Scan read_scan_csv(const std::filesystem::path& path, const CampaignOptions& options = {});
+Scan read_scan_csv(const std::filesystem::path& path, const CampaignOptions& options = {},
+                   const TurntableFormat& format = {});
 
 }  // namespace starcal::ground

@@ -27,7 +27,7 @@ inline constexpr const char* kTemperatureColumn = "temperature_c";
 inline constexpr double kMinTemperatureC = -100.0;
 inline constexpr double kMaxTemperatureC = 150.0;
 inline constexpr double kPlateauGapC = 5.0;     ///< smallest gap between two plateaus
-inline constexpr double kPlateauSpreadC = 2.0;  ///< largest spread within one plateau
+inline constexpr double kPlateauSpreadC = 2.0;  ///< largest spread within one plateau, by default
 
 /// The rows of one campaign or validation file, angles wrapped.
 struct TemperatureRows {
@@ -40,8 +40,9 @@ struct TemperatureRows {
 
 /// Reads a file with the campaign columns and, when its header names it,
 /// `temperature_c` (finite, in range, else "PATH:LINE: reason").
-TemperatureRows read_temperature_rows(const std::filesystem::path& path);
-TemperatureRows parse_temperature_rows_text(std::string_view text, std::string_view name);
+TemperatureRows read_temperature_rows(const std::filesystem::path& path, const TurntableFormat& format = {});
+TemperatureRows parse_temperature_rows_text(std::string_view text, std::string_view name,
+                                            const TurntableFormat& format = {});
 
 /// One temperature plateau: rows of one or more files.
 struct Plateau {
@@ -61,7 +62,8 @@ struct Plateau {
 /// without the column is one plateau at an unknown temperature. Refused
 /// ("FILE:LINE: reason"): files with and without the column together,
 /// several files without it, a plateau spread beyond kPlateauSpreadC.
-std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files);
+/// `width_c` is the largest spread of one plateau (`--plateau-width-c`).
+std::vector<Plateau> group_plateaus(std::span<const TemperatureRows> files, double width_c = kPlateauSpreadC);
 
 /// A validation set whose points may carry a temperature: the rows grouped
 /// into plateaus by the same rule, then into points per plateau
@@ -72,6 +74,8 @@ struct TemperatureValidation {
   std::vector<double> temperature_c;  ///< per point, when has_temperature
   std::vector<double> plateau_c;      ///< per point: its plateau's temperature (figures are grouped by it)
 };
-TemperatureValidation read_temperature_validation(const std::filesystem::path& path, double angle_tolerance_deg = 1e-3);
+TemperatureValidation read_temperature_validation(const std::filesystem::path& path, double angle_tolerance_deg = 1e-3,
+                                                  const TurntableFormat& format = {},
+                                                  double plateau_width_c = kPlateauSpreadC);
 
 }  // namespace starcal::ground

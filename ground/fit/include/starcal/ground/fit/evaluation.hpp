@@ -36,6 +36,10 @@ struct AxisFigures {
   double y_3sigma_arcsec = 0.0;
   double x_mean_arcsec = 0.0;
   double y_mean_arcsec = 0.0;
+  /// The largest |error| of each component: beside every 3σ figure, since
+  /// one bad point hides in a 3σ over hundreds.
+  double x_max_arcsec = 0.0;
+  double y_max_arcsec = 0.0;
 };
 
 /// 3·std (sample standard deviation) of each component, radians in, arcsec out.

@@ -37,6 +37,10 @@ struct FitCommandOptions {
   std::filesystem::path scurve_scan;
   FitOptions fit;
   CampaignOptions campaign_options;
+  /// How every turntable CSV (campaigns, validation, scan) names its
+  /// columns and writes its angles (--columns, --angle-unit).
+  TurntableFormat format;
+  double plateau_width_c = kPlateauSpreadC;  ///< largest spread of one temperature plateau
 };
 
 struct FitCommandResult {

@@ -24,7 +24,7 @@ struct CsvColumns {
 /// Reads `path`. Accepted: '#' comment lines (after optional leading blanks),
 /// blank lines, a UTF-8 BOM, CRLF line ends. The first other line is the
 /// header; columns are found by name (order free, extra columns ignored,
-/// surrounding blanks trimmed). Missing or duplicated required columns, rows
+/// case and surrounding blanks ignored, find_header_columns). Missing or duplicated required columns, rows
 /// with the wrong field count, empty fields, non-numbers, trailing junk, NaN
 /// and infinities are errors. A file without data rows is an error.
 /// Throws std::runtime_error("PATH:LINE: reason").
@@ -43,6 +43,15 @@ CsvColumns read_numeric_csv(const std::filesystem::path& path, std::span<const s
 CsvColumns read_numeric_csv_text(std::string_view text, std::string_view name_for_errors,
                                  std::span<const std::string_view> required_columns,
                                  std::span<const std::string_view> optional_columns, std::vector<bool>& present);
+
+/// The index in `header` of each required column. Names match whatever
+/// their case and surrounding blanks. Refused ("NAME:LINE: reason"): a name
+/// the header holds twice (any column, not only the required ones), a
+/// required column it lacks (the message shows the header found and the
+/// names expected).
+std::vector<std::size_t> find_header_columns(std::span<const std::string_view> header,
+                                             std::span<const std::string_view> required, std::string_view name,
+                                             std::size_t line);
 
 /// Strict parse of one number (std::from_chars, whole field, finite).
 /// Returns false on any failure.
