@@ -48,29 +48,10 @@ std::vector<double> cluster(const std::vector<double>& values, double tol, std::
   return centres;
 }
 
-/// The node tolerance of one axis derived from its lattice spacing: the
-/// smallest gap between consecutive sorted values that is at least
-/// 1/kSpacingGapRatio of the largest gap (the smaller gaps are the scatter of
-/// measured angles about their node), times kNodeToleranceFraction. One
-/// value (no gap): the fixed fallback, and the lattice check refuses the file.
-double derived_tolerance(std::vector<double> values) {
-  constexpr double kSpacingGapRatio = 8.0;
-  std::sort(values.begin(), values.end());
-  double largest = 0.0;
-  for (std::size_t k = 1; k < values.size(); ++k) largest = std::max(largest, values[k] - values[k - 1]);
-  if (!(largest > 0.0)) return kFallbackNodeToleranceDeg;
-  double spacing = largest;
-  for (std::size_t k = 1; k < values.size(); ++k) {
-    const double gap = values[k] - values[k - 1];
-    if (gap >= largest / kSpacingGapRatio) spacing = std::min(spacing, gap);
-  }
-  return kNodeToleranceFraction * spacing;
-}
-
 /// What a failed grouping tells the user: the tolerances used and what to do.
 std::string grouping_hint(double az_tol, double el_tol, bool derived) {
   return " (rows are one node when their azimuths agree within " + number_text(az_tol) + " deg, elevations within " +
-         number_text(el_tol) + " deg" + (derived ? ": a quarter of the lattice spacing" : ", as --node-tolerance-deg set") +
+         number_text(el_tol) + " deg" + (derived ? ", derived from the lattice spacing" : ", as --node-tolerance-deg set") +
          "; angles scattering more, or a pose off the lattice, break this: check the angle columns and --angle-unit, "
          "or set --node-tolerance-deg)";
 }
@@ -87,6 +68,28 @@ double median(std::vector<double> v) {
   // instead of being refused); for every other value the two are the same
   // number, halving being exact.
   return 0.5 * lo + 0.5 * hi;
+}
+
+/// The node tolerance of one axis derived from its lattice spacing: the
+/// smallest gap between neighbouring sorted values that exceeds
+/// kSpacingToScatter times their median gap, times kNodeToleranceFraction.
+/// Every lattice value holds at least 2 rows, so more than half of the gaps
+/// lie within a node: the median gap measures the scatter of measured angles
+/// about their pose (0 for commanded angles). No such gap (one value, or
+/// scatter too wide for any lattice): the fixed fallback, and the lattice
+/// check refuses the file.
+double derived_tolerance(std::vector<double> values) {
+  constexpr double kSpacingToScatter = 1000.0;
+  std::sort(values.begin(), values.end());
+  if (values.size() < 2) return kFallbackNodeToleranceDeg;
+  std::vector<double> gaps(values.size() - 1);
+  for (std::size_t k = 1; k < values.size(); ++k) gaps[k - 1] = values[k] - values[k - 1];
+  const double scatter = median(gaps);
+  double spacing = HUGE_VAL;
+  for (const double gap : gaps) {
+    if (gap > kSpacingToScatter * scatter) spacing = std::min(spacing, gap);
+  }
+  return spacing < HUGE_VAL ? kNodeToleranceFraction * spacing : kFallbackNodeToleranceDeg;
 }
 
 }  // namespace

@@ -228,7 +228,7 @@ std::string fit_summary_text(const CalibrationFit& fit) {
   const bool cv = fit.validation_kind == "cross_validation";
   for (const auto& m : fit.methods) {
     const std::string scheme = !cv ? "" : m.cross_validation_folds > 0 ? "  " + std::to_string(m.cross_validation_folds) + "-fold" : "  leave-one-out";
-    std::snprintf(b, sizeof b, "%-12s %-34s %-34s%s\n", m.name.c_str(), figures_with_max_text(m.train).c_str(),
+    std::snprintf(b, sizeof b, "%-12s %-34s %s%s\n", m.name.c_str(), figures_with_max_text(m.train).c_str(),
                   figures_with_max_text(m.validation).c_str(), scheme.c_str());
     o += b;
   }

@@ -205,7 +205,7 @@ TEST(Campaign, JitterTooLargeForTheLatticeIsRefusedWithWhatToDo) {
     e = x.what();
   }
   EXPECT_NE(e.find("wild.csv:"), std::string::npos) << e;
-  EXPECT_NE(e.find(": a quarter of the lattice spacing"), std::string::npos) << e;
+  EXPECT_NE(e.find("derived from the lattice spacing"), std::string::npos) << e;
   EXPECT_NE(e.find("--node-tolerance-deg"), std::string::npos) << e;
 }
 
