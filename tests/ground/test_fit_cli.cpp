@@ -221,6 +221,15 @@ TEST(FitCli, LabFileWithItsOwnColumnsRadiansAndCrlfFitsLikeTheCampaignColumns) {
     }
   }
   EXPECT_EQ(b["validation"]["points"], a["validation"]["points"]);
+  // apply reads the star CSV's own centroid names too, and keeps its header.
+  std::ofstream(s.dir / "stars.csv", std::ios::binary) << "# stars\r\nid,X,Y\r\n1,512.5,300.25\r\n";
+  const std::string apply = "apply --table '" + (s.dir / "b.bin").string() + "' '" + (s.dir / "stars.csv").string() +
+                            "' --out '" + (s.dir / "stars-out.csv").string() + "'";
+  EXPECT_NE(run(apply, s.dir / "o7", s.dir / "e7"), 0);
+  EXPECT_NE(slurp(s.dir / "e7").find("stars.csv:2: header lacks required column 'x_px'"), std::string::npos) << slurp(s.dir / "e7");
+  ASSERT_EQ(run(apply + " --columns x_px=X,y_px=Y", s.dir / "o8", s.dir / "e8"), 0) << slurp(s.dir / "e8");
+  EXPECT_EQ(slurp(s.dir / "stars-out.csv").rfind("id,X,Y,xc_px,yc_px,vx,vy,vz,status,status_names\n", 0), 0u)
+      << slurp(s.dir / "stars-out.csv");
 }
 
 }  // namespace
