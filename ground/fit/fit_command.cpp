@@ -153,8 +153,11 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   refuse_repeated_campaigns(campaign_files);
   FitCommandResult r;
   std::vector<TemperatureRows> files;
-  for (const auto& c : campaign_files) files.push_back(read_temperature_rows(c));
-  const std::vector<Plateau> plateaus = group_plateaus(files);
+  for (const auto& c : campaign_files) {
+    files.push_back(read_temperature_rows(c, o.format));
+    check_angles_in_degrees(files.back().rows, files.back().lines, files.back().source);
+  }
+  const std::vector<Plateau> plateaus = group_plateaus(files, o.plateau_width_c);
   FitOptions fo = o.fit;
   // With a scan or a temperature model the table holds another alignment
   // than the paper's core fit: the OpenCV camera is then fitted under the
@@ -163,7 +166,8 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   const bool want_opencv = fo.opencv14 || !o.export_opencv.empty();
   fo.opencv14 = want_opencv && !table_geometry_differs;
   TemperatureValidation validation;
-  if (!o.validation.empty()) validation = read_temperature_validation(o.validation, o.campaign_options.angle_tolerance_deg);
+  if (!o.validation.empty()) validation = read_temperature_validation(o.validation, point_tolerance_deg(o.campaign_options), o.format,
+                                                                          o.plateau_width_c);
   if (plateaus.size() > 1) check_thermal_inputs(o, plateaus, validation);
   // One plateau (or no temperature at all): the paper's calibration, as
   // before. Several: the scan (taken at one temperature) is fitted on the
@@ -176,7 +180,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   const std::vector<TurntablePoint>* validation_points = o.validation.empty() ? nullptr : &validation.points;
   if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
   if (!o.scurve_scan.empty()) {
-    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options);
+    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options, o.format);
     r.scan_short_positions = short_scan_positions(scan, r.warnings);
     r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
     // An S-curve that makes the held-out figure worse (a scan from another

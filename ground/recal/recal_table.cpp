@@ -40,7 +40,7 @@ double stored_value(const std::vector<std::uint8_t>& b, const common::TableHeade
   const std::uint8_t* p = b.data() + common::scalar_offset(h.geometry, index);
   switch (static_cast<common::ScalarKind>(h.kind)) {
     case common::ScalarKind::kF64: return common::get_f64(p);
-    case common::ScalarKind::kF32: return static_cast<double>(common::get_f32(p));
+    case common::ScalarKind::kF32: return static_cast<double>(common::f32_from_bits(common::get_u32(p)));
     case common::ScalarKind::kFixed: {
       const int q = common::header_q(h, common::q_class_of(index, h.geometry.nodes));
       return std::ldexp(static_cast<double>(common::get_i32(p)), -q);

@@ -30,17 +30,17 @@ std::unique_ptr<Table> decode_base(const std::vector<std::uint8_t>& bytes, const
 
 /// One row through the base table (correct_star in double, as `apply`).
 BaseStar base_star(const Table& t, const StarRow& s, bool thermal) {
-  flight::ThermalFrame<double> frame;
+  flight::FrameOptics<double> optics;
   BaseStar b;
   flight::CorrectedStar<double, double> r;
   if (thermal) {
-    if (flight::frame_optics(t, s.temperature_c, frame) != common::TableStatus::kOk) {
-      throw std::logic_error("frame_optics refused a finite temperature");
+    if (flight::optics_at(t, s.temperature_c, optics) != common::TableStatus::kOk) {
+      throw std::logic_error("optics_at refused a finite temperature");
     }
-    r = flight::correct_star(t, frame, s.x_px, s.y_px);
-    b.f = frame.f;
-    b.x0 = frame.x0;
-    b.y0 = frame.y0;
+    r = flight::correct_star(t, optics, s.x_px, s.y_px);
+    b.f = optics.f;
+    b.x0 = optics.x0;
+    b.y0 = optics.y0;
   } else {
     r = flight::correct_star(t, s.x_px, s.y_px);
     b.f = t.f;
