@@ -56,7 +56,7 @@ Bytes with_region(const Bytes& b, const Bytes& region) {
   out.resize(out.size() + 4u);
   sc::put_u16(out.data() + sc::hdr::kVersion, sc::kFormatVersionBlocks);
   sc::put_u32(out.data() + sc::hdr::kTotalSize, static_cast<std::uint32_t>(out.size()));
-  sc::put_u32(out.data() + out.size() - 4u, sc::crc32(out.data(), out.size() - 4u));
+  st::reseal(out);
   return out;
 }
 
@@ -203,11 +203,21 @@ TEST(TableVersion2, ScurveBlockRefusals) {
   EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base0, std::nan("")); })),
             sc::TableStatus::kNonFinite);
   // A correction that could exceed a pixel: |base| + |slope|·max rho2 > 1
-  // (bin 3: slope -0.021 px, max rho2 about 1.02, so 0.99 fails, 0.95 passes).
+  // (every x base set alike, so that the phase slope stays that of the
+  // slopes; the largest slope about 0.027 px, max rho2 about 1.02: 0.99
+  // fails, 0.95 passes).
+  auto every_x_base = [&](double v) {
+    return [v, x_base0](Bytes& p) {
+      for (std::size_t k = 0; k < 12u; ++k) sc::put_f64(p.data() + x_base0 + 8u * k, v);
+    };
+  };
+  EXPECT_EQ(load_all(patched(m, K, every_x_base(0.99))), sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(load_all(patched(m, K, every_x_base(0.95))), sc::TableStatus::kOk);
+  // One bin of 0.95 px among bases of about 0.04 px: within a pixel, but the
+  // correction changes by 11 px per pixel of centroid there (the phase slope).
   const std::size_t x_base3 = x_base0 + 8u * 3u;
-  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base3, 0.99); })),
+  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base3, 0.95); })),
             sc::TableStatus::kOutOfRange);
-  EXPECT_EQ(load_all(patched(m, K, [&](Bytes& p) { sc::put_f64(p.data() + x_base3, 0.95); })), sc::TableStatus::kOk);
   // Centre far outside the detector; a radius so small that rho2 explodes.
   EXPECT_EQ(load_all(patched(m, K, [](Bytes& p) { sc::put_f64(p.data() + sc::scb::kScalars, 5000.0); })),
             sc::TableStatus::kOutOfRange);

@@ -25,12 +25,6 @@ namespace {
 using StoreD = sf::TableStore<double, 12, 12>;
 using StoreQ = sf::TableStore<sf::FixedPx, 12, 12>;
 
-/// Re-seals a modified table (recomputes the CRC) so that content checks are reached.
-void reseal(std::vector<std::uint8_t>& b) {
-  const std::size_t n = b.size() - 4;
-  sc::put_u32(b.data() + n, sc::crc32(b.data(), n));
-}
-
 /// The status a flip of byte `pos` must produce (header fields checked before the CRC).
 bool flip_status_ok(std::size_t pos, TableStatus s) {
   namespace h = sc::hdr;
@@ -114,11 +108,11 @@ TEST(TableStore, DimensionsOutOfRangeAndAboveCapacity) {
   for (std::uint16_t bad : {std::uint16_t{0}, std::uint16_t{1}, std::uint16_t{129}, std::uint16_t{65535}}) {
     auto c = b;
     sc::put_u16(c.data() + sc::hdr::kNx, bad);
-    reseal(c);
+    st::reseal(c);
     EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kDimensionOutOfRange) << bad;
     sc::put_u16(c.data() + sc::hdr::kNx, m.nx);
     sc::put_u16(c.data() + sc::hdr::kNy, bad);
-    reseal(c);
+    st::reseal(c);
     EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kDimensionOutOfRange) << bad;
   }
   // 14 x 10 nodes is a valid table but exceeds a 12 x 12 capacity.
@@ -133,7 +127,7 @@ TEST(TableStore, DimensionsOutOfRangeAndAboveCapacity) {
   // Detector dimensions.
   c = b;
   sc::put_u16(c.data() + sc::hdr::kDetWidth, 2);
-  reseal(c);
+  st::reseal(c);
   EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kDimensionOutOfRange);
   EXPECT_EQ(sf::decode_table(nullptr, 100, t), TableStatus::kTooShort);
 }
@@ -150,14 +144,14 @@ TEST(TableStore, ContentChecks) {
     ASSERT_TRUE(b.empty());  // the encoder refuses it
     b = st::pack(m, sc::ScalarKind::kF64);
     sc::put_f64(b.data() + 32 + 8 * (sc::sc::kRx + 4), std::numeric_limits<double>::quiet_NaN());
-    reseal(b);
+    st::reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kNonFinite);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kNonFinite);
   }
   {
     auto b = st::pack(m, sc::ScalarKind::kF64);
     sc::put_f64(b.data() + 32 + 8 * sc::sc::kRx, 1e300);  // absurd: every runtime refuses it
-    reseal(b);
+    st::reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), tf), TableStatus::kOutOfRange);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kOutOfRange);
@@ -165,11 +159,11 @@ TEST(TableStore, ContentChecks) {
   {
     auto b = st::pack(m, sc::ScalarKind::kF64);
     sc::put_f64(b.data() + 32 + 8 * sc::sc::kF, -5.0);
-    reseal(b);
+    st::reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
     b = st::pack(m, sc::ScalarKind::kF64);
     sc::put_f64(b.data() + 32 + 8 * sc::sc::kInvScale, 0.0);
-    reseal(b);
+    st::reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kOutOfRange);
   }
@@ -188,14 +182,14 @@ TEST(TableStore, ContentChecks) {
   {  // reserved, flags
     auto b = st::pack(m, sc::ScalarKind::kF64);
     b[sc::hdr::kReserved8] = 1;
-    reseal(b);
+    st::reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kReservedNonZero);
     b = st::pack(m, sc::ScalarKind::kF64);
     const auto g = sc::table_geometry(8, m.nx, m.ny);
     constexpr std::uint8_t kUnknownFlag = 0x10;
     static_assert((kUnknownFlag & sc::kCellFlagsKnown) == 0, "a bit no table may set");
     b[g.flags_offset + 3] = kUnknownFlag;
-    reseal(b);
+    st::reseal(b);
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
   }
   {  // fixed premises: a detector wider than the fixed path supports (the

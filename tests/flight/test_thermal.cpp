@@ -80,7 +80,7 @@ Bytes patched(const st::SyntheticModel& m, sc::ScalarKind kind, F f) {
   if (r == nullptr) return b;
   std::uint8_t* p = b.data() + r->payload_offset;
   f(p, r->length);
-  sc::put_u32(b.data() + b.size() - 4u, sc::crc32(b.data(), b.size() - 4u));
+  st::reseal(b);
   return b;
 }
 
@@ -362,6 +362,102 @@ TEST(ThermalFrame, FrameOfAnotherTableGivesTheZeroVectorAndNoTable) {
   ASSERT_EQ(sf::correct_frame(slot<double>(1), o, xs, ys, 2, out), 2u);
   EXPECT_EQ(out.status[0], sc::kStarNoTable);
   EXPECT_EQ(out.vz[1], 0.0);
+}
+
+namespace {
+
+/// t with an unknown optional block (4 payload bytes) before its CRC:
+/// version 2, resealed. Returns the payload's offset.
+std::size_t add_free_block(Bytes& t) {
+  Bytes b(12u, 0u);
+  sc::put_u16(b.data(), 0x7F01u);  // unknown, not must-understand: skipped
+  sc::put_u32(b.data() + 4, 4u);
+  t.insert(t.end() - 4, b.begin(), b.end());
+  sc::put_u16(t.data() + sc::hdr::kVersion, sc::kFormatVersionBlocks);
+  sc::put_u32(t.data() + sc::hdr::kTotalSize, static_cast<std::uint32_t>(t.size()));
+  st::reseal(t);
+  return t.size() - 8u;
+}
+
+/// Sets the 4 bytes at `at` so that t's CRC becomes `target` (CRC-32 is
+/// affine over GF(2): solve for the bits to flip), and reseals.
+bool forge_crc(Bytes& t, std::size_t at, std::uint32_t target) {
+  const std::size_t n = t.size() - 4u;
+  const std::uint32_t base = sc::crc32(t.data(), n);
+  std::uint32_t col[32];
+  for (int i = 0; i < 32; ++i) {
+    t[at + static_cast<std::size_t>(i / 8)] ^= static_cast<std::uint8_t>(1u << (i % 8));
+    col[i] = sc::crc32(t.data(), n) ^ base;
+    t[at + static_cast<std::size_t>(i / 8)] ^= static_cast<std::uint8_t>(1u << (i % 8));
+  }
+  // Gaussian elimination: rows = the 32 columns with their bit masks.
+  std::uint32_t vec[32], mask[32];
+  for (int i = 0; i < 32; ++i) {
+    vec[i] = col[i];
+    mask[i] = 1u << i;
+  }
+  std::uint32_t want = base ^ target, flips = 0u;
+  for (int bit = 31, row = 0; bit >= 0; --bit) {
+    int p = -1;
+    for (int r = row; r < 32 && p < 0; ++r) p = (vec[r] >> bit) & 1u ? r : -1;
+    if (p < 0) continue;
+    std::swap(vec[p], vec[row]);
+    std::swap(mask[p], mask[row]);
+    for (int r = 0; r < 32; ++r) {
+      if (r != row && ((vec[r] >> bit) & 1u)) {
+        vec[r] ^= vec[row];
+        mask[r] ^= mask[row];
+      }
+    }
+    if ((want >> bit) & 1u) {
+      want ^= vec[row];
+      flips ^= mask[row];
+    }
+    ++row;
+  }
+  if (want != 0u) return false;
+  for (int i = 0; i < 32; ++i) {
+    if ((flips >> i) & 1u) t[at + static_cast<std::size_t>(i / 8)] ^= static_cast<std::uint8_t>(1u << (i % 8));
+  }
+  st::reseal(t);
+  return sc::get_u32(t.data() + n) == target;
+}
+
+template <typename S>
+void expect_frame_tied_to_its_load(sc::ScalarKind kind) {
+  static sf::TableStore<S, 16, 16> store;
+  Bytes a = st::pack(st::default_thermal_model(), kind);
+  st::SyntheticModel mb = st::default_thermal_model();
+  mb.f *= 1.01;  // another lens: ~700" apart near the detector's edge
+  mb.thermal = st::paper_thermal(mb);
+  Bytes b = st::pack(mb, kind);
+  add_free_block(a);
+  const std::size_t at = add_free_block(b);
+  ASSERT_TRUE(forge_crc(b, at, sc::get_u32(a.data() + a.size() - 4u)));
+  ASSERT_EQ(store.load_and_activate(a.data(), a.size()), sc::TableStatus::kOk);
+  sf::ThermalFrame<S> o;
+  ASSERT_EQ(sf::frame_optics(*store.active_unguarded(), scalar<S>(30.0), o), sc::TableStatus::kOk);
+  const S x = scalar<S>(300.25), y = scalar<S>(400.5);
+  ASSERT_EQ(sf::correct_star(*store.active_unguarded(), o, x, y).status, sc::kStarOk);
+  // Another table with the same CRC, activated: the old frame is refused.
+  ASSERT_EQ(store.load_and_activate(b.data(), b.size()), sc::TableStatus::kOk);
+  ASSERT_EQ(store.active_unguarded()->info.stored_crc, o.table_crc);
+  const auto r = sf::correct_star(*store.active_unguarded(), o, x, y);
+  EXPECT_EQ(r.status, sc::kStarNoTable);
+  // The same bytes as before, loaded again: a new load, the old frame refused.
+  ASSERT_EQ(store.load_and_activate(a.data(), a.size()), sc::TableStatus::kOk);
+  EXPECT_EQ(sf::correct_star(*store.active_unguarded(), o, x, y).status, sc::kStarNoTable);
+  sf::ThermalFrame<S> fresh;
+  ASSERT_EQ(sf::frame_optics(*store.active_unguarded(), scalar<S>(30.0), fresh), sc::TableStatus::kOk);
+  EXPECT_EQ(sf::correct_star(*store.active_unguarded(), fresh, x, y).status, sc::kStarOk);
+}
+
+}  // namespace
+
+TEST(ThermalFrame, FrameIsTiedToItsLoadNotToTheTableCrc) {
+  expect_frame_tied_to_its_load<double>(sc::ScalarKind::kF64);
+  expect_frame_tied_to_its_load<float>(sc::ScalarKind::kF32);
+  expect_frame_tied_to_its_load<sf::FixedPx>(sc::ScalarKind::kFixed);
 }
 
 namespace {

@@ -15,6 +15,8 @@ endif()
 set(STARCAL_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs in its ctest")
 set(STARCAL_FUZZ_INPUT_TIMEOUT 10 CACHE STRING "Seconds one input may take before it counts as a hang")
 set(STARCAL_FUZZ_RSS_MB 2048 CACHE STRING "Memory limit (MB) of one fuzzer process")
+set(STARCAL_FUZZ_KEEP_CORPUS "" CACHE PATH
+    "Folder of corpora kept from run to run (<folder>/<target>); empty: a fresh corpus in the build tree each run")
 
 set(STARCAL_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 set(STARCAL_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../corpus)
@@ -23,7 +25,7 @@ add_custom_target(starcal_fuzzers)
 
 # starcal_add_fuzzer(NAME <target> CORPUS <dir under tests/corpus> SOURCES ... [LIBS ...])
 function(starcal_add_fuzzer)
-  cmake_parse_arguments(F "" "NAME;CORPUS;MAX_LEN" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(F "" "NAME;CORPUS;MAX_LEN;DICT" "SOURCES;LIBS" ${ARGN})
   add_executable(${F_NAME} ${F_SOURCES})
   target_compile_options(${F_NAME} PRIVATE ${STARCAL_FUZZ_FLAGS} -Wall -Wextra)
   target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
@@ -34,6 +36,12 @@ function(starcal_add_fuzzer)
   set(max_len "")
   if(F_MAX_LEN)
     set(max_len -DMAX_LEN=${F_MAX_LEN})
+  endif()
+  if(F_DICT)
+    list(APPEND max_len -DDICT=${CMAKE_CURRENT_SOURCE_DIR}/${F_DICT})
+  endif()
+  if(STARCAL_FUZZ_KEEP_CORPUS)
+    list(APPEND max_len -DKEEP=${STARCAL_FUZZ_KEEP_CORPUS})
   endif()
   add_test(NAME fuzz.${F_NAME}
     COMMAND ${CMAKE_COMMAND}
@@ -79,8 +87,17 @@ endif()
 
 # Flight table loader, all three runtime scalars, and the corrector on what it accepts.
 if(EXISTS ${PROJECT_SOURCE_DIR}/flight/include/starcal/flight/table_decoder.hpp)
-  starcal_add_fuzzer(NAME fuzz_table CORPUS table
+  starcal_add_fuzzer(NAME fuzz_table CORPUS table DICT fuzz_table.dict
     SOURCES fuzz_table.cpp
     LIBS starcal::flight)
   target_compile_features(fuzz_table PRIVATE cxx_std_17)
+  target_include_directories(fuzz_table PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # Differential: the same table in double, float and FixedPx must get the
+  # same load decision, the same status bits and vectors within the scalar
+  # bounds (same seeds and dictionary).
+  starcal_add_fuzzer(NAME fuzz_table_diff CORPUS table DICT fuzz_table.dict
+    SOURCES fuzz_table_diff.cpp
+    LIBS starcal::flight)
+  target_compile_features(fuzz_table_diff PRIVATE cxx_std_17)
+  target_include_directories(fuzz_table_diff PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()

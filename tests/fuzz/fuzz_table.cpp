@@ -1,16 +1,19 @@
 // libFuzzer target: the flight table loader (decode_table) in all three
 // runtime scalars (double, float, FixedPx), and the corrector on whatever it
 // accepts. Input: byte 0 is a mode, the rest is the packed table.
-//   mode bit 0: re-seal the CRC after mutation, so that the fuzzer explores
-//               the content checks behind the CRC (a random mutation almost
-//               never passes a CRC-32).
+//   mode bit 0: re-seal the CRC after mutation (tests/support/table_seal.hpp:
+//               after the body in version 1, at the declared end in version
+//               2), so that the fuzzer explores the content checks behind the
+//               CRC, the S-curve and temperature blocks included (a random
+//               mutation almost never passes a CRC-32).
 // Checks, beyond "no crash, no sanitizer report, no leak, no hang":
 //  - the structural verdicts (too short, magic, version, kind, size,
 //    dimensions, capacity, CRC) do not depend on the runtime scalar;
 //  - a loaded table corrects probe centroids (its nodes, cell centres,
 //    detector corners, off-detector and non-finite points) to a status made
 //    of known flags and, whenever the status has no off-detector or
-//    non-finite flag, a finite unit vector with z > 0.
+//    non-finite flag, a finite unit vector with z > 0; the same with the
+//    optics of frames at temperatures below, inside and above the range.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -25,6 +28,8 @@
 #include "starcal/flight/corrector.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/table_decoder.hpp"
+#include "starcal/flight/thermal_frame.hpp"
+#include "support/table_seal.hpp"
 
 namespace {
 
@@ -59,7 +64,10 @@ bool structural(TableStatus s) {
 
 constexpr common::StarStatus kKnownFlags = common::kStarExtrapolated | common::kStarFlaggedCell |
                                            common::kStarOffDetector | common::kStarNonFinite |
-                                           common::kStarNoTable;
+                                           common::kStarNoTable | common::kStarTemperatureOutsideCalibration;
+
+/// Frame temperatures (°C): far below, at and inside the usual range, far above.
+constexpr double kFrameTemperatures[] = {-1000.0, -25.0, 20.0, 65.0, 1000.0};
 
 void check_vector(double vx, double vy, double vz, common::StarStatus st, double x, double y, double tol) {
   if ((st & ~kKnownFlags) != 0u) finding("unknown status flag", st, 0);
@@ -107,17 +115,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const std::uint8_t mode = data[0];
   std::vector<std::uint8_t> t(data + 1, data + size);
-  if ((mode & 1u) != 0u && t.size() >= common::kHeaderSize + common::kCrcSize) {
-    const std::size_t width = common::scalar_width(t[common::hdr::kKind]);
-    const std::uint16_t nx = common::get_u16(t.data() + common::hdr::kNx);
-    const std::uint16_t ny = common::get_u16(t.data() + common::hdr::kNy);
-    if (width != 0u && nx >= 2u && ny >= 2u && nx <= common::kMaxMeshDim && ny <= common::kMaxMeshDim) {
-      const auto g = common::table_geometry(width, nx, ny);
-      if (g.crc_offset + common::kCrcSize <= t.size()) {
-        common::put_u32(t.data() + g.crc_offset, common::crc32(t.data(), g.crc_offset));
-      }
-    }
-  }
+  if ((mode & 1u) != 0u) testing::reseal(t);
   // Exact-size heap copy, so ASan sees any read past the buffer's end.
   std::uint8_t* buf = new std::uint8_t[t.size() == 0 ? 1 : t.size()];
   if (!t.empty()) std::memcpy(buf, t.data(), t.size());
@@ -137,6 +135,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto r = flight::correct_star(g_d, xs[k], ys[k]);
       check_vector(r.v.x, r.v.y, r.v.z, r.status, xs[k], ys[k], 1e-9);
     }
+    for (double tc : kFrameTemperatures) {
+      flight::ThermalFrame<double> o;
+      if (flight::frame_optics(g_d, tc, o) != TableStatus::kOk) finding("frame optics refused", tc);
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        const auto q = flight::correct_star(g_d, o, xs[k], ys[k]);
+        check_vector(q.v.x, q.v.y, q.v.z, q.status, xs[k], ys[k], 1e-9);
+      }
+    }
     const auto r = flight::correct_star(g_d, std::nan(""), 1.0);
     if ((r.status & common::kStarNonFinite) == 0u) finding("NaN input not flagged");
   }
@@ -148,6 +154,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t k = 0; k < xs.size(); ++k) {
       const auto r = flight::correct_star(g_f, static_cast<float>(xs[k]), static_cast<float>(ys[k]));
       check_vector(r.v.x, r.v.y, r.v.z, r.status, xs[k], ys[k], 1e-5);
+    }
+    for (double tc : kFrameTemperatures) {
+      flight::ThermalFrame<float> o;
+      if (flight::frame_optics(g_f, static_cast<float>(tc), o) != TableStatus::kOk) finding("frame optics refused", tc);
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        const auto q = flight::correct_star(g_f, o, static_cast<float>(xs[k]), static_cast<float>(ys[k]));
+        check_vector(q.v.x, q.v.y, q.v.z, q.status, xs[k], ys[k], 1e-5);
+      }
     }
     const auto r = flight::correct_star(g_f, INFINITY, 1.0f);
     if ((r.status & common::kStarNonFinite) == 0u) finding("inf input not flagged");
@@ -163,6 +177,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto r = flight::correct_star(g_x, flight::fixed_from_double<16>(x), flight::fixed_from_double<16>(y));
       check_vector(flight::to_double(r.v.x), flight::to_double(r.v.y), flight::to_double(r.v.z), r.status, x, y,
                    1e-6);
+    }
+    for (double tc : kFrameTemperatures) {
+      flight::ThermalFrame<flight::FixedPx> o;
+      if (flight::frame_optics(g_x, flight::fixed_from_double<16>(tc), o) != TableStatus::kOk) {
+        finding("frame optics refused", tc);
+      }
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        const double x = std::fmax(-30000.0, std::fmin(30000.0, xs[k]));
+        const double y = std::fmax(-30000.0, std::fmin(30000.0, ys[k]));
+        const auto q =
+            flight::correct_star(g_x, o, flight::fixed_from_double<16>(x), flight::fixed_from_double<16>(y));
+        check_vector(flight::to_double(q.v.x), flight::to_double(q.v.y), flight::to_double(q.v.z), q.status, x, y,
+                     1e-6);
+      }
     }
   }
   return 0;

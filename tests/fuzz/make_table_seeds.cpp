@@ -1,34 +1,82 @@
-// Writes the seed corpus of fuzz_table (tests/corpus/table/) from the flight
-// tests' table builder: valid tables of each stored kind and a few shapes,
-// each prefixed by the fuzz input's mode byte (1 = re-seal the CRC).
+// Writes the seed corpus of fuzz_table and fuzz_table_diff (tests/corpus/table/)
+// from the flight tests' table builder: valid tables of each stored kind and a
+// few shapes, version 1 (no block) and version 2 (an S-curve block, a
+// temperature block, both, an unknown optional block, an unknown
+// must-understand block), each prefixed by the fuzz input's mode byte
+// (1 = re-seal the CRC).
 //   c++ -std=c++17 -Icommon/include -Iflight/include -Itests tests/fuzz/make_table_seeds.cpp -o /tmp/seeds
 //   /tmp/seeds tests/corpus/table
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "support/synthetic_table.hpp"
 
+namespace {
+
+namespace sc = starcal::common;
+namespace st = starcal::testing;
+using Bytes = std::vector<std::uint8_t>;
+
+/// t with one more block (tag, flags, a 4-byte payload) before its CRC: a
+/// version-2 table, resealed.
+Bytes with_block(Bytes t, std::uint16_t tag, std::uint16_t flags) {
+  Bytes b(12u, 0u);
+  sc::put_u16(b.data(), tag);
+  sc::put_u16(b.data() + 2, flags);
+  sc::put_u32(b.data() + 4, 4u);
+  sc::put_u32(b.data() + 8, 0x5EEDu);
+  t.insert(t.end() - 4, b.begin(), b.end());
+  sc::put_u16(t.data() + sc::hdr::kVersion, sc::kFormatVersionBlocks);
+  sc::put_u32(t.data() + sc::hdr::kTotalSize, static_cast<std::uint32_t>(t.size()));
+  st::reseal(t);
+  return t;
+}
+
+bool write_seed(const std::string& path, unsigned char mode, const Bytes& t) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  std::fputc(mode, f);
+  std::fwrite(t.data(), 1, t.size(), f);
+  return std::fclose(f) == 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
-  using starcal::common::ScalarKind;
+  using sc::ScalarKind;
   const char* names[] = {"", "f64", "f32", "fixed"};
   struct Shape { unsigned nx, ny; int flag; const char* tag; };
   const Shape shapes[] = {{5, 5, -1, "5x5"}, {2, 2, -1, "2x2"}, {10, 7, 3, "10x7_flagged"}};
+  constexpr std::uint16_t kUnknownTag = 0x7F01u;
   for (ScalarKind kind : {ScalarKind::kF64, ScalarKind::kF32, ScalarKind::kFixed}) {
+    std::vector<std::pair<std::string, Bytes>> seeds;
     for (const Shape& sh : shapes) {
-      starcal::testing::RegularMesh s;
+      st::RegularMesh s;
       s.nx = static_cast<std::uint16_t>(sh.nx);
       s.ny = static_cast<std::uint16_t>(sh.ny);
       s.flagged_cell = sh.flag;
-      const auto t = starcal::testing::pack(starcal::testing::regular_model(s), kind);
+      seeds.emplace_back(sh.tag, st::pack(st::regular_model(s), kind));
+    }
+    st::RegularMesh s;
+    const st::SyntheticModel plain = st::regular_model(s);
+    st::SyntheticModel scurve = plain, thermal = plain, both = plain;
+    scurve.has_scurve = both.has_scurve = true;
+    scurve.scurve = both.scurve = st::sawtooth_scurve(12, 0.042, 0.036, plain.centre_x, plain.centre_y, 724.0);
+    thermal.has_thermal = both.has_thermal = true;
+    thermal.thermal = both.thermal = st::paper_thermal(plain);
+    seeds.emplace_back("v2_scurve", st::pack(scurve, kind));
+    seeds.emplace_back("v2_thermal", st::pack(thermal, kind));
+    seeds.emplace_back("v2_scurve_thermal", st::pack(both, kind));
+    seeds.emplace_back("v2_unknown_optional", with_block(st::pack(thermal, kind), kUnknownTag, 0u));
+    seeds.emplace_back("v2_unknown_must_understand", with_block(st::pack(scurve, kind), kUnknownTag, 1u));
+    for (const auto& [tag, t] : seeds) {
+      if (t.empty()) return 1;
       for (unsigned char mode : {0, 1}) {
-        const std::string path = std::string(argv[1]) + "/" + names[static_cast<int>(kind)] + "_" + sh.tag +
-                                 (mode ? "_reseal" : "") + ".bin";
-        std::FILE* f = std::fopen(path.c_str(), "wb");
-        if (!f) return 1;
-        std::fputc(mode, f);
-        std::fwrite(t.data(), 1, t.size(), f);
-        std::fclose(f);
+        const std::string path =
+            std::string(argv[1]) + "/" + names[static_cast<int>(kind)] + "_" + tag + (mode ? "_reseal" : "") + ".bin";
+        if (!write_seed(path, mode, t)) return 1;
       }
     }
   }

@@ -1,10 +1,17 @@
 # Runs one libFuzzer binary for a bounded time (or replays its corpus once)
 # and fails on anything it reports. Invoked by the fuzz.* ctests:
 #   cmake -DFUZZER=... -DNAME=... -DSEEDS=dir -DWORK=dir [-DSECONDS=60 | -DREPLAY=ON]
-#         -DINPUT_TIMEOUT=10 -DRSS_MB=2048 [-DSUMMARY=file] [-DMAX_LEN=n] -P run_fuzzer.cmake
+#         -DINPUT_TIMEOUT=10 -DRSS_MB=2048 [-DSUMMARY=file] [-DMAX_LEN=n] [-DDICT=file] [-DKEEP=dir]
+#         -P run_fuzzer.cmake
 # The seed folder is only read; new inputs and crash artifacts go to WORK.
+# KEEP (the long-run preset): a corpus folder kept from run to run, KEEP/NAME.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/corpus ${WORK}/artifacts)
+set(corpus ${WORK}/corpus)
+if(KEEP AND NOT REPLAY)
+  set(corpus ${KEEP}/${NAME})
+  file(MAKE_DIRECTORY ${corpus})
+endif()
 set(log ${WORK}/fuzz.log)
 set(common_args -timeout=${INPUT_TIMEOUT} -rss_limit_mb=${RSS_MB} -malloc_limit_mb=${RSS_MB}
     -detect_leaks=1 -print_final_stats=1 -artifact_prefix=${WORK}/artifacts/)
@@ -21,8 +28,11 @@ else()
   if(MAX_LEN)
     set(extra -max_len=${MAX_LEN})
   endif()
+  if(DICT)
+    list(APPEND extra -dict=${DICT})
+  endif()
   execute_process(COMMAND ${FUZZER} ${common_args} -max_total_time=${SECONDS} ${extra}
-      ${WORK}/corpus ${dirs}
+      ${corpus} ${dirs}
     RESULT_VARIABLE rc OUTPUT_FILE ${log} ERROR_FILE ${log})
 endif()
 file(READ ${log} text)
@@ -49,7 +59,11 @@ endforeach()
 if(REPLAY)
   set(line "${NAME} replay: ${runs} inputs, exit ${rc}")
 else()
-  set(line "${NAME}: ${runs} executions in ${SECONDS} s, coverage ${cov}, corpus ${corp}, exit ${rc}")
+  set(rate "?")
+  if(runs MATCHES "^[0-9]+$" AND SECONDS GREATER 0)
+    math(EXPR rate "${runs} / ${SECONDS}")
+  endif()
+  set(line "${NAME}: ${runs} executions in ${SECONDS} s (${rate}/s), coverage ${cov}, corpus ${corp}, exit ${rc}")
 endif()
 message("${line}")
 if(SUMMARY AND NOT REPLAY)

@@ -19,6 +19,7 @@
 #include "starcal/common/thermal_model.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
+#include "support/table_seal.hpp"
 
 namespace starcal::common {
 inline std::ostream& operator<<(std::ostream& os, TableStatus s) { return os << table_status_name(s); }
@@ -280,19 +281,6 @@ inline std::vector<std::uint8_t> pack_beyond_limits(const SyntheticModel& m, com
   std::vector<std::uint8_t> out(common::table_geometry(w, m.nx, m.ny).total_size);
   if (common::encode_table_body(src, kind, out.data(), out.size()) != common::EncodeError::kNone) out.clear();
   return out;
-}
-
-/// Re-seals a (possibly edited) table: recomputes the CRC at the offset its
-/// header's dimensions imply. No-op if the buffer is too short for that.
-inline void reseal(std::vector<std::uint8_t>& t) {
-  if (t.size() < common::kHeaderSize + common::kCrcSize) return;
-  const std::size_t width = common::scalar_width(t[common::hdr::kKind]);
-  const std::uint16_t nx = common::get_u16(t.data() + common::hdr::kNx);
-  const std::uint16_t ny = common::get_u16(t.data() + common::hdr::kNy);
-  if (width == 0u || nx < 2u || ny < 2u) return;
-  const auto g = common::table_geometry(width, nx, ny);
-  if (g.crc_offset + common::kCrcSize > t.size()) return;
-  common::put_u32(t.data() + g.crc_offset, common::crc32(t.data(), g.crc_offset));
 }
 
 // ---- independent double reference -----------------------------------------

@@ -8,6 +8,7 @@
 //                    the range analysis in corrector.hpp).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -70,7 +71,14 @@ struct TableRepr<FixedPx> {
   static constexpr std::int64_t kOneCoef = fx::pow2(kQCoef);  // 1 px in Q20 (corrections, local s and t)
   static constexpr std::int64_t kOneVec = fx::pow2(FixedUnit::kFracBits);  // 1.0 in Q30 (unit vectors, a, b)
   static constexpr int kMulBitsInvScale = 31;
+  /// Smallest shift of inv_scale's ScaledMul (the corrector shifts by
+  /// shift - 13, at least 1; at most 61 more): inv_scale in about
+  /// [2^-45, 2^17). Every runtime applies it (table_decoder.hpp).
+  static constexpr std::int32_t kMinShiftInvScale = 14;
   static constexpr int kMulBitsInvCell = 31;
+  /// Smallest shift of inv_cell's ScaledMul (the corrector shifts by
+  /// shift - 4, at least 1; at most 61 more). Every runtime applies it.
+  static constexpr std::int32_t kMinShiftInvCell = 5;
   static constexpr int kMulBitsInvF = 30;
   static constexpr std::int32_t kMaxDetector = 8192;   // px
   static constexpr std::int64_t kMaxPolyCoef = 256;    // px, |rx[k]|, |ry[k]|
@@ -97,9 +105,23 @@ struct TableInfo {
   std::int32_t nx = 0;
   std::int32_t ny = 0;
   std::uint8_t lookup_steps = 0;
+  /// A new value at every decode (next_table_load_id): what a frame's optics
+  /// are tied to (thermal_frame.hpp), so that a frame never outlives the load
+  /// it was made from, whatever the content. Sits in what was padding.
+  std::uint16_t load_id = 0;
   std::uint32_t total_size = 0;
-  std::uint32_t stored_crc = 0;  ///< the packed table's CRC-32 (identifies the table)
+  std::uint32_t stored_crc = 0;  ///< the packed table's CRC-32 (identifies the content)
 };
+
+/// Decodes so far, process-wide (constant-initialised, no constructor).
+inline std::atomic<std::uint32_t> g_table_loads{0u};
+
+/// The identity of the next decode: 1..65535, cycling (never 0, the value
+/// of a table never decoded).
+inline std::uint16_t next_table_load_id() {
+  const std::uint32_t n = g_table_loads.fetch_add(1u);
+  return static_cast<std::uint16_t>(n % 65535u + 1u);
+}
 
 /// A mesh edge A -> B as a line: side(p) = a·px + b·py + c = (B - A) x (p - A),
 /// positive when p is left of A -> B. Precomputed at load so that an edge test
@@ -284,6 +306,7 @@ void for_each_member(const TableInfo& i, Visitor&& v) {
   v(i.nx);
   v(i.ny);
   v(i.lookup_steps);
+  v(i.load_id);
   v(i.total_size);
   v(i.stored_crc);
 }

@@ -74,11 +74,16 @@ STARCAL_HOT_INLINE void scurve_correct(const ScurveTable<T>& c, T& x, T& y) {
 }
 
 /// rho2 in Q26 for a Q16 point (see the range analysis above).
-STARCAL_HOT_INLINE std::int64_t scurve_rho2_fixed(const FixedScurveTable& c, std::int64_t x, std::int64_t y) {
-  const std::int64_t dx = x - c.centre_x;
-  const std::int64_t dy = y - c.centre_y;
+STARCAL_HOT_INLINE std::int64_t scurve_rho2_q26(std::int64_t cx, std::int64_t cy, const ScaledMul& inv_radius2,
+                                                std::int64_t x, std::int64_t y) {
+  const std::int64_t dx = x - cx;
+  const std::int64_t dy = y - cy;
   const std::int64_t d2 = fx::round_shift(dx * dx + dy * dy, 24);  // Q8
-  return fx::round_shift(d2 * c.inv_radius2.m, c.inv_radius2.shift - 18);
+  return fx::round_shift(d2 * inv_radius2.m, inv_radius2.shift - 18);
+}
+
+STARCAL_HOT_INLINE std::int64_t scurve_rho2_fixed(const FixedScurveTable& c, std::int64_t x, std::int64_t y) {
+  return scurve_rho2_q26(c.centre_x, c.centre_y, c.inv_radius2, x, y);
 }
 
 /// The S-curve step (fixed point, Q16 raw coordinates).

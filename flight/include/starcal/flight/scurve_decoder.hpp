@@ -9,9 +9,11 @@
 //   centre outside the clamp box, inv_radius2 < kScurveMinInvRadius2,
 //   max rho2 over the detector corners > kScurveMaxRho2,
 //   |slope| > kScurveMaxSlopePx, |base| + |slope|·max rho2 >
-//   kScurveMaxCorrectionPx                                                -> kOutOfRange
-// Floating runtimes check in double from the stored numbers, the
-// fixed-point runtime in integers (no floating point at load).
+//   kScurveMaxCorrectionPx, a phase slope bins·(|Δbase| + |Δslope|·max
+//   rho2) between neighbouring bins > kScurveMaxPhaseSlope               -> kOutOfRange
+// Every runtime decides in integers on the stored numbers (scurve_decide,
+// the fixed-point runtime's forms), so that all accept the same blocks; the
+// fixed-point runtime has no floating point at load.
 #pragma once
 
 #include <cstddef>
@@ -69,38 +71,85 @@ inline TableStatus scurve_structure(const std::uint8_t* bytes, const common::Blo
   return TableStatus::kOk;
 }
 
-/// Largest rho2 over the detector's corners (double).
-inline double scurve_max_rho2(double cx, double cy, double inv_r2, double w, double h) {
-  const double xs[2] = {-0.5 - cx, w - 0.5 - cx};
-  const double ys[2] = {-0.5 - cy, h - 0.5 - cy};
-  double m = 0.0;
-  for (double dx : xs) {
-    for (double dy : ys) m = (dx * dx + dy * dy) * inv_r2 > m ? (dx * dx + dy * dy) * inv_r2 : m;
-  }
-  return m;
+/// One value of the block in the fixed-point runtime's form: round(v·2^q),
+/// false beyond ±lim.
+inline bool scurve_raw(const ScurveScalars& s, std::size_t k, std::int32_t q, std::int64_t lim, std::int64_t& v) {
+  return number_to_fixed_raw(s(k), q, lim, v);
 }
 
-/// Floating runtimes: checks in double, then the line form per bin.
+/// Every bin and axis: |base| <= 1 px and |slope| <= kScurveMaxSlopePx in
+/// their Q forms, |base| + |slope|·r2max <= kScurveMaxCorrectionPx, and the
+/// phase slope bins·(|Δbase| + |Δslope|·r2max) <= kScurveMaxPhaseSlope to the
+/// next bin (cyclic). r2max: the largest rho2 over the detector, Q26.
+inline TableStatus scurve_decide_tables(const ScurveScalars& s, std::int64_t r2max) {
+  namespace scb = common::scb;
+  using S = FixedScurveTable;
+  static_assert(common::kScurveMaxCorrectionPx == 1.0 && common::kScurveMaxPhaseSlope == 1.0, "1 px in Q30");
+  static_assert(common::kScurveMaxSlopePx == 64.0, "slope limit in Q24");
+  constexpr std::int64_t kOnePx = fx::pow2(S::kQBase);
+  const std::size_t n = s.bins;
+  const std::int64_t lim[2] = {kOnePx, 64 * fx::pow2(S::kQSlope)};
+  for (std::size_t axis = 0; axis < 2u; ++axis) {
+    const std::size_t base0 = scb::kTables + 2u * n * axis;
+    for (std::size_t k = 0; k < n; ++k) {  // bounded by kScurveMaxBins
+      const std::size_t k1 = (k + 1u) % n;
+      std::int64_t v[4] = {};  // base k, slope k, base k1, slope k1
+      const std::size_t at[4] = {base0 + k, base0 + n + k, base0 + k1, base0 + n + k1};
+      for (std::size_t e = 0; e < 4u; ++e) {
+        if (!scurve_raw(s, at[e], e % 2u == 0u ? S::kQBase : S::kQSlope, lim[e % 2u], v[e])) {
+          return TableStatus::kOutOfRange;
+        }
+      }
+      const std::int64_t b = v[0] < 0 ? -v[0] : v[0], sl = v[1] < 0 ? -v[1] : v[1];
+      if (b + fx::round_shift(sl * r2max, 20) > kOnePx) return TableStatus::kOutOfRange;
+      const std::int64_t db = v[2] - v[0], ds = v[3] - v[1];
+      const std::int64_t step = (db < 0 ? -db : db) + fx::round_shift((ds < 0 ? -ds : ds) * r2max, 20);
+      if (static_cast<std::int64_t>(n) * step > kOnePx) return TableStatus::kOutOfRange;
+    }
+  }
+  return TableStatus::kOk;
+}
+
+/// The block's range decision for every runtime, in integers on the stored
+/// numbers (the forms of FixedScurveTable: centre Q16, inv_radius2 a 25-bit
+/// mantissa, rho2 Q26, base Q30, slope Q24), so that double, float and
+/// FixedPx accept exactly the same blocks. W, H: the detector in px.
+inline TableStatus scurve_decide(const ScurveScalars& s, std::int64_t W, std::int64_t H) {
+  namespace scb = common::scb;
+  using S = FixedScurveTable;
+  constexpr std::int64_t kOne = fx::pow2(16);
+  std::int64_t cx = 0, cy = 0;
+  if (!scurve_raw(s, scb::kCentreX, 16, fx::kI32Max, cx) || !scurve_raw(s, scb::kCentreY, 16, fx::kI32Max, cy)) {
+    return TableStatus::kOutOfRange;
+  }
+  // The clamp box [-W/4, 1.25W] x [-H/4, 1.25H] in Q16, as derive_bounds.
+  if (!(cx >= -W * kOne / 4 && cx <= W * kOne * 5 / 4 && cy >= -H * kOne / 4 && cy <= H * kOne * 5 / 4)) {
+    return TableStatus::kOutOfRange;
+  }
+  ScaledMul ir2{};
+  if (!number_to_scaled(s(scb::kInvRadius2), S::kMulBitsInvRadius2, ir2)) return TableStatus::kOutOfRange;
+  if (ir2.shift < 19 || ir2.shift > 64) return TableStatus::kOutOfRange;  // 2^-40 <= inv_radius2 <= 1
+  const std::int64_t xs[2] = {-kOne / 2, W * kOne - kOne / 2}, ys[2] = {-kOne / 2, H * kOne - kOne / 2};
+  std::int64_t r2max = 0;
+  for (std::int64_t x : xs) {
+    for (std::int64_t y : ys) {
+      const std::int64_t r = scurve_rho2_q26(cx, cy, ir2, x, y);
+      r2max = r > r2max ? r : r2max;
+    }
+  }
+  if (r2max > 16 * fx::pow2(S::kQRho2)) return TableStatus::kOutOfRange;
+  return scurve_decide_tables(s, r2max);
+}
+
+/// Floating runtimes: the integer decision, then the line form per bin.
 template <typename T, typename Table>
 TableStatus scurve_decode_float(const ScurveScalars& s, Table& t) {
   namespace scb = common::scb;
+  const TableStatus st = scurve_decide(s, t.info.detector_width, t.info.detector_height);
+  if (st != TableStatus::kOk) return st;
   const double cx = number_to_double(s(scb::kCentreX)), cy = number_to_double(s(scb::kCentreY));
   const double ir2 = number_to_double(s(scb::kInvRadius2));
-  const double W = t.info.detector_width, H = t.info.detector_height;
-  if (!(cx >= -W / 4 && cx <= 1.25 * W && cy >= -H / 4 && cy <= 1.25 * H)) return TableStatus::kOutOfRange;
-  if (!(ir2 >= common::kScurveMinInvRadius2)) return TableStatus::kOutOfRange;
-  const double r2max = scurve_max_rho2(cx, cy, ir2, W, H);
-  if (!(r2max <= common::kScurveMaxRho2)) return TableStatus::kOutOfRange;
   const std::size_t n = s.bins;
-  for (std::size_t k = 0; k < 4u * n; k += 1u) {
-    const double v = number_to_double(s(scb::kTables + k));
-    const bool slope = (k / n) % 2u == 1u;
-    const double other = number_to_double(s(scb::kTables + (slope ? k - n : k + n)));
-    const double bound = slope ? std::fabs(other) + std::fabs(v) * r2max : std::fabs(v) + std::fabs(other) * r2max;
-    if ((slope && !(std::fabs(v) <= common::kScurveMaxSlopePx)) || !(bound <= common::kScurveMaxCorrectionPx)) {
-      return TableStatus::kOutOfRange;
-    }
-  }
   auto& c = t.scurve;
   T* out[8] = {c.xa0, c.xa1, c.xb0, c.xb1, c.ya0, c.ya1, c.yb0, c.yb1};
   for (std::size_t axis = 0; axis < 2u; ++axis) {
@@ -153,32 +202,6 @@ TableStatus scurve_convert_fixed(const ScurveScalars& s, Table& t) {
   return TableStatus::kOk;
 }
 
-/// Fixed point: max rho2 (the runtime's own arithmetic) and the bound.
-template <typename Table>
-TableStatus scurve_check_fixed(Table& t) {
-  using S = FixedScurveTable;
-  auto& c = t.scurve;
-  const std::int64_t xs[2] = {t.det_lo_x, t.det_hi_x}, ys[2] = {t.det_lo_y, t.det_hi_y};
-  std::int64_t r2max = 0;
-  for (std::int64_t x : xs) {
-    for (std::int64_t y : ys) {
-      const std::int64_t r = scurve_rho2_fixed(c, x, y);
-      r2max = r > r2max ? r : r2max;
-    }
-  }
-  if (r2max > 16 * fx::pow2(S::kQRho2)) return TableStatus::kOutOfRange;
-  const std::int32_t* base[2] = {c.x_base, c.y_base};
-  const std::int32_t* slope[2] = {c.x_slope, c.y_slope};
-  for (std::size_t a = 0; a < 2u; ++a) {
-    for (std::int32_t k = 0; k < c.bins; ++k) {
-      const std::int64_t b = base[a][k] < 0 ? -static_cast<std::int64_t>(base[a][k]) : base[a][k];
-      const std::int64_t sl = slope[a][k] < 0 ? -static_cast<std::int64_t>(slope[a][k]) : slope[a][k];
-      if (b + fx::round_shift(sl * r2max, 20) > fx::pow2(S::kQBase)) return TableStatus::kOutOfRange;
-    }
-  }
-  return TableStatus::kOk;
-}
-
 }  // namespace detail
 
 /// Decodes the S-curve block b of a table whose body t holds (header h).
@@ -191,11 +214,11 @@ common::TableStatus decode_scurve_block(const std::uint8_t* bytes, const common:
   if (st != TableStatus::kOk) return st;
   if constexpr (Table::Repr::kFixed) {
     t.scurve.bins = 0;
+    st = detail::scurve_decide(s, t.info.detector_width, t.info.detector_height);
+    if (st != TableStatus::kOk) return st;
     st = detail::scurve_convert_fixed(s, t);
     if (st != TableStatus::kOk) return st;
     t.scurve.bins = static_cast<std::int32_t>(s.bins);
-    st = detail::scurve_check_fixed(t);
-    if (st != TableStatus::kOk) t.scurve.bins = 0;
     return st;
   } else {
     return detail::scurve_decode_float<typename Table::RuntimeScalar>(s, t);

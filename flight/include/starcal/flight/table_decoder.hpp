@@ -74,11 +74,25 @@ struct FieldCodec {
   }
   static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxGuessLin)); }
   static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxGuessOff)); }
-  static TableStatus inv_scale(const StoredNumber& n, T& out) { return positive(n, out); }
-  static TableStatus inv_cell(const StoredNumber& n, T& out) { return positive(n, out); }
-  static TableStatus positive(const StoredNumber& n, T& out) {
-    const TableStatus s = real(n, out, FloatRepr<T>::kMaxMul);
-    if (s != TableStatus::kOk) return s;
+  /// Positive, and within the fixed-point runtime's shift range (the same
+  /// decision on the stored number in every runtime: a tiny factor that
+  /// float would flush to zero, or that FixedPx cannot shift, is refused by all).
+  static TableStatus inv_scale(const StoredNumber& n, T& out) {
+    using R = TableRepr<FixedPx>;
+    return shiftable(n, R::kMulBitsInvScale, R::kMinShiftInvScale, out);
+  }
+  static TableStatus inv_cell(const StoredNumber& n, T& out) {
+    using R = TableRepr<FixedPx>;
+    return shiftable(n, R::kMulBitsInvCell, R::kMinShiftInvCell, out);
+  }
+  static TableStatus shiftable(const StoredNumber& n, int bits, std::int32_t min_shift, T& out) {
+    ScaledMul m{};
+    if (!number_to_scaled(n, bits, m) || m.shift < min_shift || m.shift > min_shift + 61) {
+      return n.finite ? TableStatus::kOutOfRange : TableStatus::kNonFinite;
+    }
+    // Within [2^(bits - 1 - min_shift - 61), 2^(bits - min_shift)): inside
+    // float's normal range, so the conversion is defined and positive.
+    out = static_cast<T>(number_to_double(n));
     return out > T(0) ? TableStatus::kOk : TableStatus::kOutOfRange;
   }
 };
@@ -114,8 +128,12 @@ struct FieldCodec<FixedPx> {
     if (out.shift < min_shift || out.shift > min_shift + 61) return TableStatus::kOutOfRange;
     return TableStatus::kOk;
   }
-  static TableStatus inv_scale(const StoredNumber& n, ScaledMul& out) { return scaled(n, R::kMulBitsInvScale, 14, out); }
-  static TableStatus inv_cell(const StoredNumber& n, ScaledMul& out) { return scaled(n, R::kMulBitsInvCell, 5, out); }
+  static TableStatus inv_scale(const StoredNumber& n, ScaledMul& out) {
+    return scaled(n, R::kMulBitsInvScale, R::kMinShiftInvScale, out);
+  }
+  static TableStatus inv_cell(const StoredNumber& n, ScaledMul& out) {
+    return scaled(n, R::kMulBitsInvCell, R::kMinShiftInvCell, out);
+  }
 };
 
 
@@ -153,9 +171,6 @@ TableStatus check_header_fields(const common::TableHeader& h) {
       h.detector_height < common::kMinDetectorDim || h.detector_height > common::kMaxDetectorDim) {
     return TableStatus::kDimensionOutOfRange;
   }
-  if constexpr (Repr::kFixed) {
-    if (h.detector_width > Repr::kMaxDetector || h.detector_height > Repr::kMaxDetector) return TableStatus::kOutOfRange;
-  }
   return TableStatus::kOk;
 }
 
@@ -170,6 +185,7 @@ void decode_info(const common::TableHeader& h, Table& t) {
   t.info.lookup_steps = h.lookup_steps;
   t.info.total_size = h.total_size;
   t.info.stored_crc = h.stored_crc;
+  t.info.load_id = next_table_load_id();
 }
 
 /// The 31 head scalars: polynomial, pinhole, index guess, inv_cell.
@@ -497,7 +513,17 @@ TableStatus decode_fields(const std::uint8_t* bytes, std::size_t len, Table& t, 
   decode_info(h, t);
   st = decode_head_scalars(num, t);
   if (st != TableStatus::kOk) return st;
-  return decode_mesh_scalars(num, bytes, t);
+  st = decode_mesh_scalars(num, bytes, t);
+  if (st != TableStatus::kOk) return st;
+  // The fixed-point runtime's own premise on the detector: after every check
+  // of the fields that all runtimes make, so that a NaN, a reserved byte or a
+  // value out of range gets the same status from every runtime.
+  if constexpr (Table::Repr::kFixed) {
+    if (h.detector_width > Table::Repr::kMaxDetector || h.detector_height > Table::Repr::kMaxDetector) {
+      return TableStatus::kOutOfRange;
+    }
+  }
+  return TableStatus::kOk;
 }
 
 /// Geometry derived from the fields, and the premises it must satisfy.

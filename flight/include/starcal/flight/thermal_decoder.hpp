@@ -20,8 +20,10 @@
 // without floating point.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_blocks.hpp"
@@ -165,14 +167,28 @@ inline TableStatus thermal_check_range(const std::uint8_t* bytes, const common::
   return plausibility::check_correction_bound(v, abs_r);
 }
 
+/// v (exact in double) as T, rounded up (lower end) or down (upper end).
+template <typename T>
+T thermal_end_in(double v, bool lower) {
+  T r = static_cast<T>(v);
+  const double back = static_cast<double>(r);
+  if (lower && back < v) r = std::nextafter(r, std::numeric_limits<T>::infinity());
+  if (!lower && back > v) r = std::nextafter(r, -std::numeric_limits<T>::infinity());
+  return r;
+}
+
 /// The runtime form: floating runtimes in their scalar.
 template <typename T>
 void thermal_store(const ThermalScalars& s, const ThermalCanonical& c, ThermalTable<T>& out) {
   namespace thb = common::thb;
   constexpr double kQ16 = 1.0 / 65536.0, kQ24 = 1.0 / 16777216.0;
   out.reference = static_cast<T>(static_cast<double>(c.reference) * kQ16);
-  out.lo = static_cast<T>(static_cast<double>(c.lo) * kQ16);
-  out.hi = static_cast<T>(static_cast<double>(c.hi) * kQ16);
+  // The usable range's ends rounded inwards to T (exact in double; float
+  // holds them exactly below 256 °C): for a temperature t in T, t < lo (t >
+  // hi) then holds exactly when it does for the Q16 ends, so that every
+  // runtime sets the outside-calibration bit at the same temperatures.
+  out.lo = thermal_end_in<T>(static_cast<double>(c.lo) * kQ16, true);
+  out.hi = thermal_end_in<T>(static_cast<double>(c.hi) * kQ16, false);
   for (std::size_t k = 0; k < kThermalParams; ++k) {
     out.d1[k] = static_cast<T>(number_to_double(s(thb::kD1 + k)));
     out.d2[k] = static_cast<T>(number_to_double(s(thb::kD2 + k)));

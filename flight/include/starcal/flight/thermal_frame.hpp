@@ -15,9 +15,12 @@
 //   kNonFinite   t_c NaN or infinite: frame unchanged (the previous
 //                temperature stays in force).
 // A table without a thermal block gives its own optics at every temperature
-// and no bit. The frame records which table it was made from (the packed
-// table's CRC); a star corrected against another table, or with a frame
-// never made, gets the zero vector and kStarNoTable.
+// and no bit. The frame records which load of a table it was made from (the
+// table's load_id, new at every decode, and its CRC): a star corrected
+// against another table, against the same slot reloaded (even with the same
+// bytes, or with another table whose CRC collides), or with a frame never
+// made, gets the zero vector and kStarNoTable. Make the frame again after
+// every activation.
 //
 // Temperatures: °C in the runtime scalar (double, float); the fixed-point
 // runtime takes °C in Q16 (FixedPx raw, no floating point anywhere), and
@@ -49,13 +52,16 @@ struct ThermalFrame {
   typename Repr::Coef rx[9]{}, ry[9]{};
   common::StarStatus status = common::kStarOk;  ///< OR'ed into every star
   std::uint8_t ready = 0;                       ///< 1 once made by frame_optics
-  std::uint32_t table_crc = 0;                  ///< the table it was made from
+  std::uint16_t table_load = 0;                 ///< the load it was made from (TableInfo::load_id)
+  std::uint32_t table_crc = 0;                  ///< the CRC of that table
 };
 
-/// Whether frame was made from table t (one compare per star, or per batch).
+/// Whether frame was made from this load of table t (one compare per star,
+/// or per batch): the load identity, not the content, so that a frame kept
+/// across a reload never corrects a table it was not made from.
 template <typename Scalar, std::size_t NX, std::size_t NY>
 inline bool frame_matches(const CoefficientTable<Scalar, NX, NY>& t, const ThermalFrame<Scalar>& o) {
-  return o.ready != 0u && o.table_crc == t.info.stored_crc;
+  return o.ready != 0u && o.table_load == t.info.load_id && o.table_crc == t.info.stored_crc;
 }
 
 namespace detail {
@@ -113,6 +119,7 @@ inline common::TableStatus frame_optics(const CoefficientTable<T, NX, NY>& t, T 
     n.status = outside ? common::kStarTemperatureOutsideCalibration : common::kStarOk;
   }
   n.ready = 1u;
+  n.table_load = t.info.load_id;
   n.table_crc = t.info.stored_crc;
   o = n;
   return common::TableStatus::kOk;
@@ -147,6 +154,7 @@ inline common::TableStatus frame_optics(const CoefficientTable<FixedPx, NX, NY>&
     n.status = outside ? common::kStarTemperatureOutsideCalibration : common::kStarOk;
   }
   n.ready = 1u;
+  n.table_load = t.info.load_id;
   n.table_crc = t.info.stored_crc;
   o = n;
   return common::TableStatus::kOk;

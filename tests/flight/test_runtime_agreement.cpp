@@ -1,0 +1,276 @@
+// The three runtimes (double, float, FixedPx) on tables at the edges of the
+// load limits: one load decision from all three (decided in integers on the
+// stored numbers), the same temperature-outside bit at the exact ends of the
+// usable range, the S-curve's phase slope bounded at load, and float within
+// its bound of double on every S-curve table that loads. Cases found by the
+// differential fuzz target (tests/fuzz/fuzz_table_diff.cpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "starcal/common/table_blocks.hpp"
+#include "starcal/common/table_scurve_block.hpp"
+#include "starcal/flight/fixed_convert.hpp"
+#include "starcal/flight/runtime.hpp"
+#include "support/synthetic_table.hpp"
+
+namespace sf = starcal::flight;
+namespace sc = starcal::common;
+namespace st = starcal::testing;
+
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+template <typename S>
+sf::CoefficientTable<S, 16, 16>& slot() {
+  static sf::CoefficientTable<S, 16, 16> t;
+  return t;
+}
+
+struct Decisions {
+  sc::TableStatus d, f, q;
+};
+
+Decisions load_three(const Bytes& b) {
+  return {sf::decode_table(b.data(), b.size(), slot<double>()), sf::decode_table(b.data(), b.size(), slot<float>()),
+          sf::decode_table(b.data(), b.size(), slot<sf::FixedPx>())};
+}
+
+#define EXPECT_ONE_DECISION(bytes, what)                                        \
+  do {                                                                          \
+    const Decisions dd = load_three(bytes);                                     \
+    EXPECT_EQ(dd.d, dd.f) << (what) << ": double and float decide differently"; \
+    EXPECT_EQ(dd.d, dd.q) << (what) << ": double and fixed decide differently"; \
+  } while (0)
+
+/// The payload of block `tag` of a version-2 table (nullptr if none).
+std::uint8_t* payload(Bytes& b, sc::BlockTag tag) {
+  const auto g = sc::table_geometry(b[sc::hdr::kWidth], sc::get_u16(b.data() + sc::hdr::kNx),
+                                    sc::get_u16(b.data() + sc::hdr::kNy));
+  sc::BlockList list;
+  if (sc::parse_table_blocks(b.data(), g.body_end, b.size() - 4u, list) != sc::TableStatus::kOk) return nullptr;
+  const sc::BlockRef* r = list.find(tag);
+  return r == nullptr ? nullptr : b.data() + r->payload_offset;
+}
+
+/// The f64 S-curve table with scalar k of its S-curve block set to v.
+Bytes scurve_with(std::size_t k, double v, const st::SyntheticModel& m = st::default_scurve_model()) {
+  Bytes b = st::pack(m, sc::ScalarKind::kF64);
+  std::uint8_t* p = payload(b, sc::BlockTag::kScurve);
+  if (p == nullptr) return Bytes{};
+  sc::put_f64(p + sc::scb::kScalars + 8u * k, v);
+  st::reseal(b);
+  return b;
+}
+
+template <typename S>
+S scalar(double v) {
+  if constexpr (std::is_same<S, sf::FixedPx>::value) {
+    return sf::fixed_from_double<16>(v);
+  } else {
+    return static_cast<S>(v);
+  }
+}
+
+}  // namespace
+
+// inv_scale far below what the fixed-point runtime can shift (and, at 1e-50,
+// below float's range): loaded by double (and float) before, refused by
+// FixedPx; now refused by all three.
+TEST(RuntimeAgreement, TinyInvScaleGetsOneDecision) {
+  for (double v : {1e-14, 1e-20, 1e-50, 100000.0}) {
+    Bytes b = st::pack(st::default_model(), sc::ScalarKind::kF64);
+    sc::put_f64(b.data() + sc::kHeaderSize + 8u * sc::sc::kInvScale, v);
+    st::reseal(b);
+    EXPECT_ONE_DECISION(b, v);
+  }
+}
+
+// inv_cell beyond either end of the fixed-point runtime's shift range on a
+// table whose mesh is also folded: bad_mesh from some runtimes, out_of_range
+// from others before; now out_of_range from all three (found by
+// fuzz_table_diff).
+TEST(RuntimeAgreement, InvCellAtEitherEndGetsOneDecision) {
+  for (double v : {1e-15, 5.9e-39, 1e9}) {
+    st::SyntheticModel m = st::default_model();
+    std::swap(m.node_x[11], m.node_x[12]);  // a folded cell
+    Bytes b = st::pack_beyond_limits(m, sc::ScalarKind::kF64);
+    ASSERT_FALSE(b.empty());
+    sc::put_f64(b.data() + sc::kHeaderSize + 8u * sc::sc::kInvCell, v);
+    st::reseal(b);
+    EXPECT_ONE_DECISION(b, v);
+    if (v < 1e-10 || v > 1e8) {
+      EXPECT_EQ(load_three(b).d, sc::TableStatus::kOutOfRange) << v;
+    }
+  }
+}
+
+// S-curve blocks on the edges of its limits, each decided differently by the
+// double check and the integer one before.
+TEST(RuntimeAgreement, ScurveEdgeTablesGetOneDecision) {
+  namespace scb = sc::scb;
+  const double W = 1024.0, kTiny = std::ldexp(1.0, -30);
+  EXPECT_ONE_DECISION(scurve_with(scb::kInvRadius2, 9.5e-13), "inv_radius2 between 2^-40 and 1e-12");
+  EXPECT_ONE_DECISION(scurve_with(scb::kInvRadius2, 9.1e-13), "inv_radius2 just above 2^-40");
+  EXPECT_ONE_DECISION(scurve_with(scb::kCentreX, 1.25 * W + kTiny), "centre just beyond 1.25 W");
+  EXPECT_ONE_DECISION(scurve_with(scb::kCentreX, -0.25 * W - kTiny), "centre just below -W/4");
+  EXPECT_ONE_DECISION(scurve_with(scb::kCentreY, 1.25 * W + kTiny), "centre y just beyond 1.25 H");
+  // Every x base at one pixel and a hair, slopes zero: a correction bound
+  // above 1 px in double, exactly 1 px in Q30.
+  st::SyntheticModel m = st::default_scurve_model();
+  for (std::size_t k = 0; k < m.scurve.bins; ++k) {
+    m.scurve.x_base[k] = 0.5;
+    m.scurve.x_slope[k] = 0.0;
+  }
+  Bytes b = st::pack(m, sc::ScalarKind::kF64);
+  ASSERT_FALSE(b.empty());
+  std::uint8_t* p = payload(b, sc::BlockTag::kScurve);
+  ASSERT_NE(p, nullptr);
+  for (std::size_t k = 0; k < m.scurve.bins; ++k) sc::put_f64(p + scb::kScalars + 8u * (scb::kTables + k), 1.0 + std::ldexp(1.0, -40));
+  st::reseal(b);
+  EXPECT_ONE_DECISION(b, "bases one pixel and 2^-40");
+  // The largest rho2 just above 16 by less than Q26 resolves.
+  const double corner2 = 2.0 * 512.0 * 512.0;  // centre (511.5, 511.5): every corner 512 px away on each axis
+  st::SyntheticModel mc = st::default_scurve_model();
+  mc.scurve.centre_x_px = mc.scurve.centre_y_px = 511.5;
+  for (std::size_t k = 0; k < mc.scurve.bins; ++k) mc.scurve.x_slope[k] = mc.scurve.y_slope[k] = 0.0;
+  const Bytes c = st::pack(mc, sc::ScalarKind::kF64);
+  ASSERT_FALSE(c.empty());
+  Bytes e = c;
+  sc::put_f64(payload(e, sc::BlockTag::kScurve) + scb::kScalars + 8u * scb::kInvRadius2,
+              16.0 / corner2 * (1.0 + 1e-12));
+  st::reseal(e);
+  EXPECT_ONE_DECISION(e, "max rho2 a hair above 16");
+}
+
+// Within every limit the S-curve block had, a correction that changes by
+// ±1 px between neighbouring bins of 64 (64 px per pixel of centroid) made
+// float and double differ by more than an arcsecond, with status 0. The
+// phase slope is now bounded (kScurveMaxPhaseSlope), by every runtime.
+TEST(RuntimeAgreement, SteepScurveIsRefusedByEveryRuntime) {
+  st::SyntheticModel m = st::default_scurve_model();
+  m.scurve.bins = 64;
+  for (std::size_t k = 0; k < 64u; ++k) {
+    m.scurve.x_base[k] = (k % 2u == 0u) ? 0.5 : -0.5;
+    m.scurve.y_base[k] = 0.0;
+    m.scurve.x_slope[k] = m.scurve.y_slope[k] = 0.0;
+  }
+  const Bytes b = st::pack(m, sc::ScalarKind::kF64);
+  ASSERT_FALSE(b.empty());
+  const Decisions d = load_three(b);
+  EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(d.f, sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(d.q, sc::TableStatus::kOutOfRange);
+  // The same shape at a phase slope of about 0.9 px/px loads in all three.
+  for (std::size_t k = 0; k < 64u; ++k) m.scurve.x_base[k] = (k % 2u == 0u) ? 0.007 : -0.007;
+  const Decisions ok = load_three(st::pack(m, sc::ScalarKind::kF64));
+  EXPECT_EQ(ok.d, sc::TableStatus::kOk);
+  EXPECT_EQ(ok.f, sc::TableStatus::kOk);
+  EXPECT_EQ(ok.q, sc::TableStatus::kOk);
+}
+
+// Property: over random S-curve tables (bins 4..64, random bases and slopes
+// scaled over two decades, so that some exceed a limit), with the focal
+// length at its smallest (1.5·max(W, H): the most arcseconds per pixel), on
+// every table that loads float is within 0.02″ of double for random
+// centroids on the detector, and the three runtimes decide alike.
+TEST(RuntimeAgreement, FloatWithinItsBoundOnEveryScurveTableThatLoads) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(-0.5, 1023.5);
+  std::uniform_int_distribution<int> nbins(4, 64);
+  int loaded = 0, refused = 0;
+  double worst = 0.0;
+  for (int table = 0; table < 240; ++table) {
+    st::SyntheticModel m = st::without_cell_terms(st::default_scurve_model(static_cast<std::uint32_t>(table)));
+    m.f = 1536.0;
+    m.scurve.bins = static_cast<std::uint16_t>(nbins(rng));
+    const double scale = std::pow(10.0, -2.5 + 2.0 * (0.5 + 0.5 * u(rng)));  // 0.003 .. 0.3 px
+    const double slope_scale = std::pow(10.0, -3.0 + 2.5 * (0.5 + 0.5 * u(rng)));
+    for (std::size_t k = 0; k < m.scurve.bins; ++k) {
+      m.scurve.x_base[k] = scale * u(rng);
+      m.scurve.y_base[k] = scale * u(rng);
+      m.scurve.x_slope[k] = slope_scale * u(rng);
+      m.scurve.y_slope[k] = slope_scale * u(rng);
+    }
+    const Bytes b = st::pack(m, sc::ScalarKind::kF64);
+    if (b.empty()) continue;
+    const Decisions d = load_three(b);
+    ASSERT_EQ(d.d, d.f) << table;
+    ASSERT_EQ(d.d, d.q) << table;
+    if (d.d != sc::TableStatus::kOk) {
+      ++refused;
+      continue;
+    }
+    ++loaded;
+    for (int k = 0; k < 2000; ++k) {
+      const double x = pos(rng), y = pos(rng);
+      const auto rd = sf::correct_star(slot<double>(), x, y);
+      const auto rf = sf::correct_star(slot<float>(), static_cast<float>(x), static_cast<float>(y));
+      if (rd.status != 0u) continue;
+      ASSERT_EQ(rd.status, rf.status) << table << " at " << x << ", " << y;
+      const double vd[3] = {rd.v.x, rd.v.y, rd.v.z}, vf[3] = {rf.v.x, rf.v.y, rf.v.z};
+      const double a = st::angle_arcsec(vd, vf);
+      worst = a > worst ? a : worst;
+      ASSERT_LE(a, 0.02) << "table " << table << " at " << x << ", " << y;
+    }
+  }
+  std::printf("  S-curve tables: %d loaded, %d refused; largest float-double angle %.5f\"\n", loaded, refused, worst);
+  EXPECT_GE(loaded, 40);
+  EXPECT_GE(refused, 10);
+}
+
+// The outside-calibration bit at the exact ends of the usable range: a
+// range end not representable in float (here above 256 °C) was rounded to
+// the nearest float, so a float temperature one float step inside the end
+// (exact in Q16 and double as well) was flagged by one runtime and not by
+// another.
+TEST(RuntimeAgreement, TemperatureOutsideBitAgreesAtTheExactEnds) {
+  st::SyntheticModel m = st::default_thermal_model();
+  m.thermal.reference_c = 800.0;
+  m.thermal.lo_c = 760.0;
+  // Upper end hi_c + 5 whose Q16 value is 3 mod 4 (float's step here is 4
+  // Q16 units): float's nearest rounding goes up, outside the range.
+  double hi = 840.3;
+  for (int k = 0; k < 8; ++k) {
+    const double q = std::round((hi + 5.0) * 65536.0);
+    if (std::fmod(q, 4.0) == 3.0) break;
+    hi += 1.0 / 65536.0;
+  }
+  m.thermal.hi_c = std::round(hi * 65536.0) / 65536.0;
+  double lo = 760.3;  // lower end: 1 mod 4, float's nearest rounds down
+  for (int k = 0; k < 8; ++k) {
+    const double q = std::round((lo - 5.0) * 65536.0);
+    if (std::fmod(q, 4.0) == 1.0) break;
+    lo += 1.0 / 65536.0;
+  }
+  m.thermal.lo_c = std::round(lo * 65536.0) / 65536.0;
+  for (sc::ScalarKind kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+    const Bytes b = st::pack(m, kind);
+    ASSERT_FALSE(b.empty());
+    const Decisions d = load_three(b);
+    ASSERT_EQ(d.d, sc::TableStatus::kOk);
+    ASSERT_EQ(d.f, sc::TableStatus::kOk);
+    ASSERT_EQ(d.q, sc::TableStatus::kOk);
+    const double ends[2] = {slot<sf::FixedPx>().thermal.lo / 65536.0, slot<sf::FixedPx>().thermal.hi / 65536.0};
+    for (double end : ends) {
+      const float near = static_cast<float>(end);
+      for (float t : {std::nextafter(near, -1e9f), near, std::nextafter(near, 1e9f)}) {
+        const double td = static_cast<double>(t);
+        ASSERT_EQ(td * 65536.0, std::round(td * 65536.0)) << "exact in Q16";
+        sf::ThermalFrame<double> od;
+        sf::ThermalFrame<float> of;
+        sf::ThermalFrame<sf::FixedPx> oq;
+        ASSERT_EQ(sf::frame_optics(slot<double>(), td, od), sc::TableStatus::kOk);
+        ASSERT_EQ(sf::frame_optics(slot<float>(), t, of), sc::TableStatus::kOk);
+        ASSERT_EQ(sf::frame_optics(slot<sf::FixedPx>(), scalar<sf::FixedPx>(td), oq), sc::TableStatus::kOk);
+        EXPECT_EQ(od.status, oq.status) << "double vs fixed at " << td << " (end " << end << ")";
+        EXPECT_EQ(of.status, oq.status) << "float vs fixed at " << td << " (end " << end << ")";
+      }
+    }
+  }
+}

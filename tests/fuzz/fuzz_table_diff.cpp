@@ -1,0 +1,154 @@
+// libFuzzer target, differential: one input becomes a table in all three
+// runtime scalars (double, float, FixedPx), and the three must agree.
+// Input: byte 0 is a mode (bit 0: re-seal the CRC, tests/support/table_seal.hpp),
+// the rest the packed table (seeds: tests/corpus/table, shared with fuzz_table).
+// Findings (each traps):
+//  - the load decision (status) differs between runtimes (but for the one
+//    documented premise of the fixed-point runtime alone: a detector wider or
+//    taller than 8192 px is kOutOfRange there, after the checks of the
+//    fields all runtimes make; such a table is not compared further);
+//  - for a loaded table, a probe star (cell interiors, away from the cell
+//    edges where a rounding may pick the neighbouring cell, and the
+//    detector's corners) gets different status bits, or a vector farther
+//    from double's than the documented bounds (float 0.02″, fixed point
+//    0.005″; docs/design.md), with the table's own optics and with the optics
+//    of frames at temperatures inside, at the exact ends of and beyond the
+//    usable range (temperatures exact in every scalar: multiples of 2^-16 °C).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "starcal/common/byte_order.hpp"
+#include "starcal/common/status.hpp"
+#include "starcal/common/table_layout.hpp"
+#include "starcal/flight/corrector.hpp"
+#include "starcal/flight/fixed_convert.hpp"
+#include "starcal/flight/table_decoder.hpp"
+#include "starcal/flight/thermal_frame.hpp"
+#include "support/table_seal.hpp"
+
+namespace {
+
+using namespace starcal;
+using common::TableStatus;
+
+constexpr std::size_t kCap = 24;
+flight::CoefficientTable<double, kCap, kCap> g_d;
+flight::CoefficientTable<float, kCap, kCap> g_f;
+flight::CoefficientTable<flight::FixedPx, kCap, kCap> g_x;
+
+constexpr double kFloatBoundArcsec = 0.02;
+constexpr double kFixedBoundArcsec = 0.005;
+
+[[noreturn]] void finding(const char* what, double a = 0.0, double b = 0.0, double c = 0.0) {
+  std::fprintf(stderr, "fuzz_table_diff: runtimes disagree: %s (%.17g, %.17g, %.17g)\n", what, a, b, c);
+  __builtin_trap();
+}
+
+double angle_arcsec(const double a[3], const double b[3]) {
+  const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+  return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) *
+         206264.80624709636;
+}
+
+/// Probe centroids: inside each enabled cell at (u, v) in {0.3, 0.7}² of its
+/// corners (double's nodes), and the detector's corners and centre.
+void probes(std::vector<double>& xs, std::vector<double>& ys) {
+  const double W = g_d.info.detector_width, H = g_d.info.detector_height;
+  const double fixed_pts[][2] = {{0.25, 0.25}, {W / 2 + 0.125, H / 2 + 0.375}, {W - 0.75, H - 0.75},
+                                 {W - 0.75, 0.25}, {0.25, H - 0.75}};
+  for (const auto& p : fixed_pts) {
+    xs.push_back(p[0]);
+    ys.push_back(p[1]);
+  }
+  const std::size_t nx = g_d.info.nx, ny = g_d.info.ny;
+  for (std::size_t j = 0; j + 1 < ny && j < 8; ++j) {
+    for (std::size_t i = 0; i + 1 < nx && i < 8; ++i) {
+      const std::size_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
+      for (double u : {0.3, 0.7}) {
+        for (double v : {0.3, 0.7}) {
+          const double x = (1 - u) * (1 - v) * g_d.node_x[a] + u * (1 - v) * g_d.node_x[b] +
+                           (1 - u) * v * g_d.node_x[c] + u * v * g_d.node_x[d];
+          const double y = (1 - u) * (1 - v) * g_d.node_y[a] + u * (1 - v) * g_d.node_y[b] +
+                           (1 - u) * v * g_d.node_y[c] + u * v * g_d.node_y[d];
+          // On a 2^-8 px grid: exact in float and in Q16 as well.
+          xs.push_back(std::round(x * 256.0) / 256.0);
+          ys.push_back(std::round(y * 256.0) / 256.0);
+        }
+      }
+    }
+  }
+}
+
+/// Compares the three runtimes' answers for every probe with the given optics.
+template <typename FrameD, typename FrameF, typename FrameX>
+void compare(const std::vector<double>& xs, const std::vector<double>& ys, const FrameD* od, const FrameF* of,
+             const FrameX* ox, double tc) {
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    const double x = xs[k], y = ys[k];
+    const float xf = static_cast<float>(x), yf = static_cast<float>(y);
+    const flight::FixedPx xq = flight::fixed_from_double<16>(x), yq = flight::fixed_from_double<16>(y);
+    const auto rd = od ? flight::correct_star(g_d, *od, x, y) : flight::correct_star(g_d, x, y);
+    const auto rf = of ? flight::correct_star(g_f, *of, xf, yf) : flight::correct_star(g_f, xf, yf);
+    const auto rx = ox ? flight::correct_star(g_x, *ox, xq, yq) : flight::correct_star(g_x, xq, yq);
+    if (rd.status != rf.status) finding("status bits, double vs float", rd.status, rf.status, tc);
+    if (rd.status != rx.status) finding("status bits, double vs fixed", rd.status, rx.status, tc);
+    const double vd[3] = {rd.v.x, rd.v.y, rd.v.z};
+    const double vf[3] = {rf.v.x, rf.v.y, rf.v.z};
+    const double vx[3] = {flight::to_double(rx.v.x), flight::to_double(rx.v.y), flight::to_double(rx.v.z)};
+    const double af = angle_arcsec(vd, vf), ax = angle_arcsec(vd, vx);
+    if (!(af <= kFloatBoundArcsec)) finding("vector, float vs double (arcsec; x, y)", af, x, y);
+    if (!(ax <= kFixedBoundArcsec)) finding("vector, fixed vs double (arcsec; x, y)", ax, x, y);
+  }
+}
+
+/// Frame temperatures: the reference, the calibrated ends, the usable range's
+/// exact ends and one step of 2^-16 °C beyond each, and far outside; all exact
+/// in double, float and Q16.
+void frame_temperatures(std::vector<double>& out) {
+  const auto& m = g_x.thermal;  // Q16 °C
+  const double q = 1.0 / 65536.0;
+  const double ref = m.reference * q, lo = m.lo * q, hi = m.hi * q;
+  for (double t : {ref, lo, hi, lo - q, hi + q, lo + q, hi - q, -2000.0, 2000.0, 0.5 * (lo + ref)}) {
+    if (std::fabs(t) < 256.0 || t == std::round(t)) out.push_back(t);  // exact in float (24 bits)
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  std::vector<std::uint8_t> t(data + 1, data + size);
+  if ((data[0] & 1u) != 0u) testing::reseal(t);
+  const TableStatus sd = flight::decode_table(t.data(), t.size(), g_d);
+  const TableStatus sf = flight::decode_table(t.data(), t.size(), g_f);
+  const TableStatus sx = flight::decode_table(t.data(), t.size(), g_x);
+  if (sd != sf) finding("load status, double vs float", double(sd), double(sf));
+  const std::int64_t fixed_max = flight::TableRepr<flight::FixedPx>::kMaxDetector;
+  const bool wide = t.size() >= common::kHeaderSize && (common::get_u16(t.data() + common::hdr::kDetWidth) > fixed_max ||
+                                                        common::get_u16(t.data() + common::hdr::kDetHeight) > fixed_max);
+  if (wide && sx == TableStatus::kOutOfRange) return 0;  // documented: the fixed-point runtime's own premise
+  if (sd != sx) finding("load status, double vs fixed", double(sd), double(sx));
+  if (sd != TableStatus::kOk) return 0;
+  std::vector<double> xs, ys;
+  probes(xs, ys);
+  compare<flight::ThermalFrame<double>, flight::ThermalFrame<float>, flight::ThermalFrame<flight::FixedPx>>(
+      xs, ys, nullptr, nullptr, nullptr, 0.0);
+  std::vector<double> temps;
+  frame_temperatures(temps);
+  for (double tc : temps) {
+    flight::ThermalFrame<double> od;
+    flight::ThermalFrame<float> of;
+    flight::ThermalFrame<flight::FixedPx> ox;
+    const TableStatus fd = flight::frame_optics(g_d, tc, od);
+    const TableStatus ff = flight::frame_optics(g_f, static_cast<float>(tc), of);
+    const TableStatus fq = flight::frame_optics(g_x, flight::fixed_from_double<16>(tc), ox);
+    if (fd != ff || fd != fq) finding("frame optics status", double(fd), double(ff), double(fq));
+    if (od.status != of.status || od.status != ox.status) finding("frame status", od.status, of.status, tc);
+    compare(xs, ys, &od, &of, &ox, tc);
+  }
+  return 0;
+}
