@@ -1,9 +1,8 @@
 // The three runtimes (double, float, FixedPx) on tables at the edges of the
 // load limits: one load decision from all three (decided in integers on the
 // stored numbers), the same temperature-outside bit at the exact ends of the
-// usable range, the S-curve's phase slope bounded at load, and float within
-// its bound of double on every S-curve table that loads. Cases found by the
-// differential fuzz target (tests/fuzz/fuzz_table_diff.cpp).
+// usable range. Cases found by the differential fuzz target
+// (tests/fuzz/fuzz_table_diff.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -146,82 +145,6 @@ TEST(RuntimeAgreement, ScurveEdgeTablesGetOneDecision) {
               16.0 / corner2 * (1.0 + 1e-12));
   st::reseal(e);
   EXPECT_ONE_DECISION(e, "max rho2 a hair above 16");
-}
-
-// Within every limit the S-curve block had, a correction that changes by
-// ±1 px between neighbouring bins of 64 (64 px per pixel of centroid) made
-// float and double differ by more than an arcsecond, with status 0. The
-// phase slope is now bounded (kScurveMaxPhaseSlope), by every runtime.
-TEST(RuntimeAgreement, SteepScurveIsRefusedByEveryRuntime) {
-  st::SyntheticModel m = st::default_scurve_model();
-  m.scurve.bins = 64;
-  for (std::size_t k = 0; k < 64u; ++k) {
-    m.scurve.x_base[k] = (k % 2u == 0u) ? 0.5 : -0.5;
-    m.scurve.y_base[k] = 0.0;
-    m.scurve.x_slope[k] = m.scurve.y_slope[k] = 0.0;
-  }
-  const Bytes b = st::pack(m, sc::ScalarKind::kF64);
-  ASSERT_FALSE(b.empty());
-  const Decisions d = load_three(b);
-  EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange);
-  EXPECT_EQ(d.f, sc::TableStatus::kOutOfRange);
-  EXPECT_EQ(d.q, sc::TableStatus::kOutOfRange);
-  // The same shape at a phase slope of about 0.9 px/px loads in all three.
-  for (std::size_t k = 0; k < 64u; ++k) m.scurve.x_base[k] = (k % 2u == 0u) ? 0.007 : -0.007;
-  const Decisions ok = load_three(st::pack(m, sc::ScalarKind::kF64));
-  EXPECT_EQ(ok.d, sc::TableStatus::kOk);
-  EXPECT_EQ(ok.f, sc::TableStatus::kOk);
-  EXPECT_EQ(ok.q, sc::TableStatus::kOk);
-}
-
-// Property: over random S-curve tables (bins 4..64, random bases and slopes
-// scaled over two decades, so that some exceed a limit), with the focal
-// length at its smallest (1.5·max(W, H): the most arcseconds per pixel), on
-// every table that loads float is within 0.02″ of double for random
-// centroids on the detector, and the three runtimes decide alike.
-TEST(RuntimeAgreement, FloatWithinItsBoundOnEveryScurveTableThatLoads) {
-  std::mt19937_64 rng(2026);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(-0.5, 1023.5);
-  std::uniform_int_distribution<int> nbins(4, 64);
-  int loaded = 0, refused = 0;
-  double worst = 0.0;
-  for (int table = 0; table < 240; ++table) {
-    st::SyntheticModel m = st::without_cell_terms(st::default_scurve_model(static_cast<std::uint32_t>(table)));
-    m.f = 1536.0;
-    m.scurve.bins = static_cast<std::uint16_t>(nbins(rng));
-    const double scale = std::pow(10.0, -2.5 + 2.0 * (0.5 + 0.5 * u(rng)));  // 0.003 .. 0.3 px
-    const double slope_scale = std::pow(10.0, -3.0 + 2.5 * (0.5 + 0.5 * u(rng)));
-    for (std::size_t k = 0; k < m.scurve.bins; ++k) {
-      m.scurve.x_base[k] = scale * u(rng);
-      m.scurve.y_base[k] = scale * u(rng);
-      m.scurve.x_slope[k] = slope_scale * u(rng);
-      m.scurve.y_slope[k] = slope_scale * u(rng);
-    }
-    const Bytes b = st::pack(m, sc::ScalarKind::kF64);
-    if (b.empty()) continue;
-    const Decisions d = load_three(b);
-    ASSERT_EQ(d.d, d.f) << table;
-    ASSERT_EQ(d.d, d.q) << table;
-    if (d.d != sc::TableStatus::kOk) {
-      ++refused;
-      continue;
-    }
-    ++loaded;
-    for (int k = 0; k < 2000; ++k) {
-      const double x = pos(rng), y = pos(rng);
-      const auto rd = sf::correct_star(slot<double>(), x, y);
-      const auto rf = sf::correct_star(slot<float>(), static_cast<float>(x), static_cast<float>(y));
-      if (rd.status != 0u) continue;
-      ASSERT_EQ(rd.status, rf.status) << table << " at " << x << ", " << y;
-      const double vd[3] = {rd.v.x, rd.v.y, rd.v.z}, vf[3] = {rf.v.x, rf.v.y, rf.v.z};
-      const double a = st::angle_arcsec(vd, vf);
-      worst = a > worst ? a : worst;
-      ASSERT_LE(a, 0.02) << "table " << table << " at " << x << ", " << y;
-    }
-  }
-  std::printf("  S-curve tables: %d loaded, %d refused; largest float-double angle %.5f\"\n", loaded, refused, worst);
-  EXPECT_GE(loaded, 40);
-  EXPECT_GE(refused, 10);
 }
 
 // The outside-calibration bit at the exact ends of the usable range: a

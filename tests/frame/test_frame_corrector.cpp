@@ -146,9 +146,7 @@ TYPED_TEST(FrameCorrector, EqualsCorrectStarBitForBitWithScurve) {
   expect_frame_equals_single<S, 10>(st::default_scurve_model(), 4u);
   auto m = st::make_model(12, 11, st::MeshShape{}, 77u);
   m.has_scurve = true;
-  // Off-centre, odd bin count, about as steep as the phase-slope limit allows
-  // (0.94 px/px on x).
-  m.scurve = st::sawtooth_scurve(7, 0.05, 0.045, 400.0, 600.0, 500.0);
+  m.scurve = st::sawtooth_scurve(7, 0.3, 0.25, 400.0, 600.0, 500.0);  // large, off-centre, odd bin count
   expect_frame_equals_single<S, 24>(m, 5u);
 }
 

@@ -21,9 +21,7 @@
 //   detector's corners <= kScurveMaxRho2; |slope| <= kScurveMaxSlopePx;
 //   |base[m]| + |slope[m]|·max rho2 <= kScurveMaxCorrectionPx for every m
 //   and axis (the correction of any centroid on the detector stays within a
-//   pixel; the fixed-point runtime's range analysis relies on it);
-//   bins·(|base[m+1] - base[m]| + |slope[m+1] - slope[m]|·max rho2) <=
-//   kScurveMaxPhaseSlope for every m (cyclic) and axis.
+//   pixel; the fixed-point runtime's range analysis relies on it).
 #pragma once
 
 #include <cmath>
@@ -56,12 +54,6 @@ inline constexpr std::size_t kTables = 3;  ///< x_base at 3, x_slope at 3 + bins
 inline constexpr double kScurveMaxRho2 = 16.0;
 inline constexpr double kScurveMinInvRadius2 = 1e-12;
 inline constexpr double kScurveMaxSlopePx = 64.0;
-/// Largest change of the correction per pixel of centroid along an axis
-/// (px/px): bins·(|Δbase| + |Δslope|·max rho2) between neighbouring bins.
-/// Below 1 the corrected position never folds back (a centroider's bias is
-/// monotonic), and the runtimes' rounding of a centroid is amplified at most
-/// twice, which keeps float within its bound of double.
-inline constexpr double kScurveMaxPhaseSlope = 1.0;
 
 /// Which Q byte applies to S-curve scalar k.
 enum class ScurveQClass : std::uint8_t { kCentre, kInvRadius2, kBase, kSlope };

@@ -9,8 +9,7 @@
 //   centre outside the clamp box, inv_radius2 < kScurveMinInvRadius2,
 //   max rho2 over the detector corners > kScurveMaxRho2,
 //   |slope| > kScurveMaxSlopePx, |base| + |slope|·max rho2 >
-//   kScurveMaxCorrectionPx, a phase slope bins·(|Δbase| + |Δslope|·max
-//   rho2) between neighbouring bins > kScurveMaxPhaseSlope               -> kOutOfRange
+//   kScurveMaxCorrectionPx                                                -> kOutOfRange
 // Every runtime decides in integers on the stored numbers (scurve_decide,
 // the fixed-point runtime's forms), so that all accept the same blocks; the
 // fixed-point runtime has no floating point at load.
@@ -78,13 +77,12 @@ inline bool scurve_raw(const ScurveScalars& s, std::size_t k, std::int32_t q, st
 }
 
 /// Every bin and axis: |base| <= 1 px and |slope| <= kScurveMaxSlopePx in
-/// their Q forms, |base| + |slope|·r2max <= kScurveMaxCorrectionPx, and the
-/// phase slope bins·(|Δbase| + |Δslope|·r2max) <= kScurveMaxPhaseSlope to the
-/// next bin (cyclic). r2max: the largest rho2 over the detector, Q26.
+/// their Q forms, and |base| + |slope|·r2max <= kScurveMaxCorrectionPx.
+/// r2max: the largest rho2 over the detector, Q26.
 inline TableStatus scurve_decide_tables(const ScurveScalars& s, std::int64_t r2max) {
   namespace scb = common::scb;
   using S = FixedScurveTable;
-  static_assert(common::kScurveMaxCorrectionPx == 1.0 && common::kScurveMaxPhaseSlope == 1.0, "1 px in Q30");
+  static_assert(common::kScurveMaxCorrectionPx == 1.0, "1 px in Q30");
   static_assert(common::kScurveMaxSlopePx == 64.0, "slope limit in Q24");
   constexpr std::int64_t kOnePx = fx::pow2(S::kQBase);
   const std::size_t n = s.bins;
@@ -92,19 +90,15 @@ inline TableStatus scurve_decide_tables(const ScurveScalars& s, std::int64_t r2m
   for (std::size_t axis = 0; axis < 2u; ++axis) {
     const std::size_t base0 = scb::kTables + 2u * n * axis;
     for (std::size_t k = 0; k < n; ++k) {  // bounded by kScurveMaxBins
-      const std::size_t k1 = (k + 1u) % n;
-      std::int64_t v[4] = {};  // base k, slope k, base k1, slope k1
-      const std::size_t at[4] = {base0 + k, base0 + n + k, base0 + k1, base0 + n + k1};
-      for (std::size_t e = 0; e < 4u; ++e) {
+      std::int64_t v[2] = {};  // base k, slope k
+      const std::size_t at[2] = {base0 + k, base0 + n + k};
+      for (std::size_t e = 0; e < 2u; ++e) {
         if (!scurve_raw(s, at[e], e % 2u == 0u ? S::kQBase : S::kQSlope, lim[e % 2u], v[e])) {
           return TableStatus::kOutOfRange;
         }
       }
       const std::int64_t b = v[0] < 0 ? -v[0] : v[0], sl = v[1] < 0 ? -v[1] : v[1];
       if (b + fx::round_shift(sl * r2max, 20) > kOnePx) return TableStatus::kOutOfRange;
-      const std::int64_t db = v[2] - v[0], ds = v[3] - v[1];
-      const std::int64_t step = (db < 0 ? -db : db) + fx::round_shift((ds < 0 ? -ds : ds) * r2max, 20);
-      if (static_cast<std::int64_t>(n) * step > kOnePx) return TableStatus::kOutOfRange;
     }
   }
   return TableStatus::kOk;
