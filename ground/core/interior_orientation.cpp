@@ -76,6 +76,12 @@ Eigen::VectorXd initial_params(const std::vector<PinholeObservation>& obs) {
     }
     const Eigen::Vector3d c = M.colPivHouseholderQr().solve(b);
     const double ssr = (M * c - b).squaredNorm();
+    // A start must explain most of the motion of the centroids. A roll 45°
+    // from this quarter turn leaves half the spread unexplained; a mirrored
+    // campaign (an azimuth of the wrong sign) fits no rotation: f comes out
+    // near 0 and the residual is the whole spread.
+    const double spread = (b - M.leftCols(2) * M.leftCols(2).colPivHouseholderQr().solve(b)).squaredNorm();
+    if (!(ssr < 0.75 * spread)) continue;
     if (!(c[2] > 0.0) || !std::isfinite(ssr) || !(ssr < best_ssr)) continue;
     best_ssr = ssr;
     best = Eigen::VectorXd(6);

@@ -418,7 +418,7 @@ TEST(OrbitSimulator, EveryTruthKeyIsDocumented) {
 TEST(OrbitSimulator, SameSeedSameBytes) {
   TempDir tmp("orbit-det");
   for (const char* run : {"a", "b"}) {
-    const auto r = run_cli("simulate --preset orbit --frames 1 --validation-points 5 --sky-frames 8 --holdout-frames 3 "
+    const auto r = run_cli("simulate --preset orbit --frames 2 --validation-points 5 --sky-frames 8 --holdout-frames 3 "
                            "--focal-change-ppm -100 --out " + quote(tmp / run), tmp.path());
     ASSERT_EQ(r.status, 0) << r.all();
   }
