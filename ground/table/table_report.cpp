@@ -9,6 +9,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "starcal/common/cell_flags.hpp"
 #include "starcal/common/table_blocks.hpp"
@@ -187,7 +188,11 @@ void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common:
 
 }  // namespace
 
-std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint8_t> bytes) {
+namespace {
+
+/// The block with this tag of a version-2 table (and its header), if any.
+std::optional<std::pair<common::TableHeader, common::BlockRef>> find_block(std::span<const std::uint8_t> bytes,
+                                                                           common::BlockTag tag) {
   common::TableHeader h;
   if (common::parse_table_header(bytes.data(), bytes.size(), h) != common::TableStatus::kOk) return std::nullopt;
   if (h.version != common::kFormatVersionBlocks) return std::nullopt;
@@ -196,24 +201,24 @@ std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint
       common::TableStatus::kOk) {
     return std::nullopt;
   }
-  const common::BlockRef* r = list.find(common::BlockTag::kThermal);
+  const common::BlockRef* r = list.find(tag);
+  if (r == nullptr) return std::nullopt;
+  return std::make_pair(h, *r);
+}
+
+}  // namespace
+
+std::optional<common::ThermalModel> read_thermal_block(std::span<const std::uint8_t> bytes) {
+  const auto b = find_block(bytes, common::BlockTag::kThermal);
   common::ThermalModel m;
-  if (r == nullptr || !thermal_from_block(bytes.data(), *r, h, m)) return std::nullopt;
+  if (!b || !thermal_from_block(bytes.data(), b->second, b->first, m)) return std::nullopt;
   return m;
 }
 
 std::optional<RecalibrationBlock> read_recalibration_block(std::span<const std::uint8_t> bytes) {
-  common::TableHeader h;
-  if (common::parse_table_header(bytes.data(), bytes.size(), h) != common::TableStatus::kOk) return std::nullopt;
-  if (h.version != common::kFormatVersionBlocks) return std::nullopt;
-  common::BlockList list;
-  if (common::parse_table_blocks(bytes.data(), h.geometry.body_end, h.geometry.crc_offset, list) !=
-      common::TableStatus::kOk) {
-    return std::nullopt;
-  }
-  const common::BlockRef* r = list.find(common::BlockTag::kRecalibration);
-  if (r == nullptr) return std::nullopt;
-  return recalibration_from_block(bytes.data(), *r);
+  const auto b = find_block(bytes, common::BlockTag::kRecalibration);
+  if (!b) return std::nullopt;
+  return recalibration_from_block(bytes.data(), b->second);
 }
 
 std::string scalar_kind_name(std::uint8_t kind) {

@@ -16,6 +16,7 @@
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
 #include "support/synthetic_table.hpp"
+#include "support/runtime_scalars.hpp"
 
 namespace sf = starcal::flight;
 namespace sc = starcal::common;
@@ -69,11 +70,7 @@ Bytes scurve_with(std::size_t k, double v, const st::SyntheticModel& m = st::def
 
 template <typename S>
 S scalar(double v) {
-  if constexpr (std::is_same<S, sf::FixedPx>::value) {
-    return sf::fixed_from_double<16>(v);
-  } else {
-    return static_cast<S>(v);
-  }
+  return starcal::testing::to_scalar<S>(v);
 }
 
 }  // namespace

@@ -92,6 +92,14 @@ inline void optics_slots(P& f, P& x0, P& y0, C* rx, C* ry, P* (&px)[3], C* (&coe
   }
 }
 
+/// Marks the optics as made from this load of table t (optics_match).
+template <typename Scalar, std::size_t NX, std::size_t NY>
+inline void optics_seal(const CoefficientTable<Scalar, NX, NY>& t, FrameOptics<Scalar>& o) {
+  o.ready = 1u;
+  o.table_load = t.info.load_id;
+  o.table_crc = t.info.stored_crc;
+}
+
 }  // namespace detail
 
 /// Floating runtimes: the optics at t_c (°C), evaluated in T.
@@ -118,9 +126,7 @@ inline common::TableStatus optics_at(const CoefficientTable<T, NX, NY>& t, T t_c
     n.inv_f = T(1) / n.f;
     n.status = outside ? common::kStarTemperatureOutsideCalibration : common::kStarOk;
   }
-  n.ready = 1u;
-  n.table_load = t.info.load_id;
-  n.table_crc = t.info.stored_crc;
+  detail::optics_seal(t, n);
   o = n;
   return common::TableStatus::kOk;
 }
@@ -153,9 +159,7 @@ inline common::TableStatus optics_at(const CoefficientTable<FixedPx, NX, NY>& t,
     }
     n.status = outside ? common::kStarTemperatureOutsideCalibration : common::kStarOk;
   }
-  n.ready = 1u;
-  n.table_load = t.info.load_id;
-  n.table_crc = t.info.stored_crc;
+  detail::optics_seal(t, n);
   o = n;
   return common::TableStatus::kOk;
 }
