@@ -1,8 +1,10 @@
 // starcal demo [--out DIR]: the whole chain on the built-in paper-like sensor:
 // simulate, fit (through the files, as a user would), and print the paper's
 // Table 1 with our figures beside the paper's; then beyond the paper, the
-// S-curve compensation and the temperature model.
+// S-curve compensation, the temperature model and the recalibration from
+// identified stars on orbit.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,7 +15,10 @@
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/fit/fit_command.hpp"
 #include "starcal/ground/fit/scurve_fit.hpp"
+#include "starcal/ground/recal/recalibrate.hpp"
+#include "starcal/ground/sim/orbit_simulator.hpp"
 #include "starcal/ground/sim/simulator.hpp"
+#include "starcal/ground/sim/star_list.hpp"
 
 namespace {
 
@@ -115,6 +120,59 @@ void thermal_line(const std::filesystem::path& dir) {
               dir.string().c_str());
 }
 
+/// Beyond the paper: the paper sensor on orbit after a change of optics (the
+/// orbit preset), its ground table (fitted above on the same sensor's
+/// campaign) against the table recalibrated from the identified stars, on
+/// frames never fitted; and the same fit without the observer velocity.
+void orbit_line(const std::filesystem::path& dir, const std::filesystem::path& ground_table) {
+  using namespace starcal::ground;
+  check_output_folder({dir, "output folder"});
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw starcal::app::CommandError(dir.string() + ": cannot create: " + ec.message());
+  const OrbitConfig oc;
+  const OrbitSimulation sky = simulate_orbit(preset_sensor("paper"), oc, bright_star_list());
+  const std::string comment = "starcal demo: orbit preset";
+  const FileRole outputs[] = {{dir / "observations.csv", "sky observations"},
+                              {dir / "observations_no_velocity.csv", "sky observations without velocity"},
+                              {dir / "holdout.csv", "sky holdout observations"},
+                              {dir / "truth.json", "truth"}};
+  {
+    StagedOutputs set({}, outputs);
+    set.stage(outputs[0].path, observations_to_csv(sky, sky.fit, true, comment + ", fit frames"));
+    set.stage(outputs[1].path, observations_to_csv(sky, sky.fit, false, comment + ", fit frames without velocity"));
+    set.stage(outputs[2].path, observations_to_csv(sky, sky.holdout, true, comment + ", holdout frames"));
+    set.stage(outputs[3].path, nlohmann::json{{"orbit", orbit_truth_json(sky)}}.dump(2) + "\n");
+    set.commit();
+  }
+  RecalibrateOptions o;
+  o.table = ground_table;
+  o.observations = {outputs[0].path};
+  o.score = {outputs[2].path};
+  const RecalibrationResult with = recalibrate(o);
+  o.observations = {outputs[1].path};
+  o.score.clear();  // the held-out file carries the velocity columns
+  const RecalibrationResult without = recalibrate(o);
+  const std::filesystem::path table = dir / "table.bin";
+  write_file_atomically(table, std::string(with.new_table.begin(), with.new_table.end()));
+  const auto ppm = [](const RecalibrationResult& r) { return 1e6 * r.fit.change.df_px / r.base_f; };
+  const auto se_ppm = [](const RecalibrationResult& r) { return 1e6 * std::sqrt(r.fit.covariance(0, 0)) / r.base_f; };
+  std::printf("\nBeyond the paper: recalibration from identified stars, orbit preset (the paper sensor after a change of\n"
+              "optics chosen by the simulator: f %+.0f ppm, principal point %+.1f / %+.1f px, k1 %+.3f; %zu fit frames, "
+              "%zu held-out frames)\n",
+              oc.change.focal_ppm, oc.change.x0_px, oc.change.y0_px, oc.change.k1, with.frames_read.size(),
+              with.separate->frames_used);
+  std::printf("%-44s %22s\n", "held-out frames, 3 sigma", "x / y arcsec");
+  std::printf("%-44s %8.2f / %-8.2f\n", "ground table on orbit", with.separate->before.x_3sigma_arcsec,
+              with.separate->before.y_3sigma_arcsec);
+  std::printf("%-44s %8.2f / %-8.2f\n", "recalibrated", with.separate->after.x_3sigma_arcsec,
+              with.separate->after.y_3sigma_arcsec);
+  std::printf("focal change: truth %+.1f ppm, recovered %+.1f +- %.1f ppm; without the velocity columns (aberration "
+              "left in) %+.1f ppm\n",
+              oc.change.focal_ppm, ppm(with), se_ppm(with), ppm(without));
+  std::printf("Outputs in %s: observations*.csv, holdout.csv, truth.json, table.bin\n", dir.string().c_str());
+}
+
 void run(const std::string& out_dir) {
   using namespace starcal::ground;
   const std::filesystem::path dir(out_dir);
@@ -163,6 +221,7 @@ void run(const std::string& out_dir) {
   std::printf("Outputs in %s: campaign.csv, validation.csv, truth.json, table.bin, report.json, plots/\n", dir.string().c_str());
   beyond_the_paper(dir / "physical");
   thermal_line(dir / "thermal");
+  orbit_line(dir / "orbit", o.table);
 }
 
 }  // namespace

@@ -146,6 +146,26 @@ TEST(FitCli, DemoPrintsTable1) {
   for (const char* f : {"campaign_m20c.csv", "campaign_p20c.csv", "campaign_p60c.csv", "validation.csv", "report.json"}) {
     EXPECT_TRUE(fs::exists(s.dir / "d" / "thermal" / f)) << f;
   }
+  // On orbit: the recalibrated table beats the ground table on frames never
+  // fitted, and the focal change is recovered within 10 % of the truth.
+  const auto at = out.find("ground table on orbit");
+  ASSERT_NE(at, std::string::npos) << out;
+  double gx = 0, gy = 0, rx = 0, ry = 0, truth = 0, got = 0, se = 0, nov = 0;
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "ground table on orbit %lf / %lf recalibrated %lf / %lf", &gx, &gy, &rx, &ry), 4);
+  const auto fc = out.find("focal change:");
+  ASSERT_NE(fc, std::string::npos);
+  ASSERT_EQ(std::sscanf(out.c_str() + fc,
+                        "focal change: truth %lf ppm, recovered %lf +- %lf ppm; without the velocity columns "
+                        "(aberration left in) %lf ppm",
+                        &truth, &got, &se, &nov),
+            4);
+  EXPECT_LT(rx, gx);
+  EXPECT_LT(ry, gy);
+  EXPECT_NEAR(got, truth, 0.1 * truth);
+  EXPECT_LT(nov, got - 5.0 * se);  // the aberration left in biases the focal length
+  for (const char* f : {"observations.csv", "observations_no_velocity.csv", "holdout.csv", "truth.json", "table.bin"}) {
+    EXPECT_TRUE(fs::exists(s.dir / "d" / "orbit" / f)) << f;
+  }
 }
 
 
