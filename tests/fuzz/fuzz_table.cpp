@@ -62,9 +62,11 @@ bool structural(TableStatus s) {
   }
 }
 
-constexpr common::StarStatus kKnownFlags = common::kStarExtrapolated | common::kStarFlaggedCell |
-                                           common::kStarOffDetector | common::kStarNonFinite |
-                                           common::kStarNoTable | common::kStarTemperatureOutsideCalibration;
+// Every documented bit but numerical_fault: a table that loads must never
+// make the runtime give up on a finite centroid (the plausibility checks'
+// promise), so that bit is a finding here too.
+constexpr common::StarStatus kKnownFlags =
+    static_cast<common::StarStatus>(common::kStarAllBits & ~common::kStarNumericalFault);
 
 /// Frame temperatures (°C): far below, at and inside the usual range, far above.
 constexpr double kFrameTemperatures[] = {-1000.0, -25.0, 20.0, 65.0, 1000.0};

@@ -119,4 +119,14 @@ inline constexpr StarStatusBit kStarStatusBits[] = {
 inline constexpr std::uint8_t kStarStatusBitCount = 8u;
 static_assert(sizeof kStarStatusBits / sizeof kStarStatusBits[0] == kStarStatusBitCount, "one name per bit");
 
+namespace detail {
+constexpr StarStatus all_star_status_bits() {
+  StarStatus all = 0u;
+  for (const StarStatusBit& b : kStarStatusBits) all = static_cast<StarStatus>(all | b.bit);
+  return all;
+}
+}  // namespace detail
+/// Every StarStatus bit the runtime sets (a status outside it is a fault of the runtime).
+inline constexpr StarStatus kStarAllBits = detail::all_star_status_bits();
+
 }  // namespace starcal::common
