@@ -289,8 +289,8 @@ TEST(RecalibratedTable, LoadsInEveryScalarAndGivesTheModelsVectors) {
     // rounding of f, x0, y0 and the coefficients.
     EXPECT_LT(worst_model, kind == sc::ScalarKind::kF64 ? 1e-6 : 0.01) << name;
     // The runtimes agree with double within the bounds the project holds them to.
-    EXPECT_LT(worst_f32, 0.05) << name;
-    EXPECT_LT(worst_fixed, 0.05) << name;
+    EXPECT_LT(worst_f32, 0.02) << name;  // the float runtime's bound, 0.02″
+    EXPECT_LT(worst_fixed, 0.005) << name;  // the fixed-point runtime's, 0.005″
     // The block names the base table.
     const auto block = g::read_recalibration_block(out);
     ASSERT_TRUE(block.has_value()) << name;
