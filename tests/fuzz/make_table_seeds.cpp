@@ -2,7 +2,7 @@
 // from the flight tests' table builder: valid tables of each stored kind and a
 // few shapes, version 1 (no block) and version 2 (an S-curve block, a
 // temperature block, both, an unknown optional block, an unknown
-// must-understand block), each prefixed by the fuzz input's mode byte
+// must-understand block, a recalibration block), each prefixed by the fuzz input's mode byte
 // (1 = re-seal the CRC).
 //   c++ -std=c++17 -Icommon/include -Iflight/include -Itests tests/fuzz/make_table_seeds.cpp -o /tmp/seeds
 //   /tmp/seeds tests/corpus/table
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "starcal/common/table_recalibration_block.hpp"
 #include "support/synthetic_table.hpp"
 
 namespace {
@@ -18,14 +19,14 @@ namespace sc = starcal::common;
 namespace st = starcal::testing;
 using Bytes = std::vector<std::uint8_t>;
 
-/// t with one more block (tag, flags, a 4-byte payload) before its CRC: a
-/// version-2 table, resealed.
-Bytes with_block(Bytes t, std::uint16_t tag, std::uint16_t flags) {
-  Bytes b(12u, 0u);
+/// t with one more block (tag, flags, payload; by default 4 bytes) before
+/// its CRC: a version-2 table, resealed.
+Bytes with_block(Bytes t, std::uint16_t tag, std::uint16_t flags, Bytes payload = {0xED, 0x5E, 0, 0}) {
+  Bytes b(8u, 0u);
   sc::put_u16(b.data(), tag);
   sc::put_u16(b.data() + 2, flags);
-  sc::put_u32(b.data() + 4, 4u);
-  sc::put_u32(b.data() + 8, 0x5EEDu);
+  sc::put_u32(b.data() + 4, static_cast<std::uint32_t>(payload.size()));
+  b.insert(b.end(), payload.begin(), payload.end());
   t.insert(t.end() - 4, b.begin(), b.end());
   sc::put_u16(t.data() + sc::hdr::kVersion, sc::kFormatVersionBlocks);
   sc::put_u32(t.data() + sc::hdr::kTotalSize, static_cast<std::uint32_t>(t.size()));
@@ -71,6 +72,17 @@ int main(int argc, char** argv) {
     seeds.emplace_back("v2_scurve_thermal", st::pack(both, kind));
     seeds.emplace_back("v2_unknown_optional", with_block(st::pack(thermal, kind), kUnknownTag, 0u));
     seeds.emplace_back("v2_unknown_must_understand", with_block(st::pack(scurve, kind), kUnknownTag, 1u));
+    // A recalibrated table: the change of optics recorded after a base table's CRC.
+    Bytes recal(sc::recal_blk::kLength, 0u);
+    sc::put_u32(recal.data() + sc::recal_blk::kBaseCrc, 0x1234ABCDu);
+    sc::put_u32(recal.data() + sc::recal_blk::kBaseSize, 4096u);
+    recal[sc::recal_blk::kStart] = sc::kRecalStartTable;
+    sc::put_f64(recal.data() + sc::recal_blk::kDeltaF, 0.72);
+    sc::put_f64(recal.data() + sc::recal_blk::kDeltaX0, 0.3);
+    sc::put_f64(recal.data() + sc::recal_blk::kDeltaY0, -0.2);
+    sc::put_f64(recal.data() + sc::recal_blk::kRadial, 0.05);
+    seeds.emplace_back("v2_recalibration",
+                       with_block(st::pack(both, kind), static_cast<std::uint16_t>(sc::BlockTag::kRecalibration), 0u, recal));
     for (const auto& [tag, t] : seeds) {
       if (t.empty()) return 1;
       for (unsigned char mode : {0, 1}) {
