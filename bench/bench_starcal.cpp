@@ -165,8 +165,8 @@ void starcal_frame(benchmark::State& state) {
       py = in.y[i];
     }
     const bool on = px >= t.det_lo_x && px < t.det_hi_x && py >= t.det_lo_y && py < t.det_hi_y;
-    const auto e = on ? flight::grid_entry(t, px, py) : Table<S>::kGridSlow;
-    redo += (flight::grid_cell(t, e, px, py) == Table<S>::kGridSlow) ? 1 : 0;
+    const auto e = on ? flight::detail::grid_entry(t, px, py) : Table<S>::kGridSlow;
+    redo += (flight::detail::grid_cell(t, e, px, py) == Table<S>::kGridSlow) ? 1 : 0;
   }
   state.counters["exact_path_share"] = static_cast<double>(redo) / kBatch;
 }

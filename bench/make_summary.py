@@ -26,7 +26,7 @@ FLOPS = {
     "eq10_star_vector": 12, # ex, ey (2), ex^2+ey^2+f^2 (5, f*f included), sqrt (1), 1/. (1), three products (3)
     "grid_lookup": 4,       # bin index: two (x - lo) * inv_bin
     "split_edge_test": 4,   # a*x + b*y + c on the bin's split edge (computed for every star in the frame)
-    "walk_lookup_per_step": 28,  # flight::locate_cell: four edge tests, 7 each
+    "walk_lookup_per_step": 28,  # flight::detail::locate_cell: four edge tests, 7 each
     "walk_guess": 8,        # affine index guess, 4 per axis
 }
 FLOPS_CORRECTION = FLOPS["eq7_polynomial"] + FLOPS["eq8_cell_term"] + FLOPS["sum_and_apply"] + FLOPS["eq10_star_vector"]

@@ -52,7 +52,7 @@ BaseStar base_star(const Table& t, const StarRow& s, bool thermal) {
   // The polynomial's coordinates as the runtime forms them: after the
   // S-curve step when the table has one (every row is on the detector).
   double xs = s.x_px, ys = s.y_px;
-  if (t.scurve.bins != 0) flight::scurve_correct(t.scurve, xs, ys);
+  if (t.scurve.bins != 0) flight::detail::scurve_correct(t.scurve, xs, ys);
   b.xn = xs * t.inv_scale - t.centre_xs;
   b.yn = ys * t.inv_scale - t.centre_ys;
   return b;

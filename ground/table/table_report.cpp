@@ -52,10 +52,10 @@ void describe_scurve(std::ostringstream& o, const std::uint8_t* b, const common:
     o << "  S-curve            malformed (" << bins << " bins, " << ref.length << " payload bytes)\n";
     return;
   }
-  const auto kind = static_cast<common::ScalarKind>(h.kind);
+  const flight::detail::StoredRun run{p + scb::kScalars, static_cast<common::ScalarKind>(h.kind), w};
   auto value = [&](std::size_t k) {
     const int q = common::get_u8(p + common::scurve_q_offset(common::scurve_q_class(k, bins)));
-    return flight::number_to_double(flight::read_stored(p + scb::kScalars + w * k, kind, q));
+    return flight::detail::number_to_double(run.at(k, q));
   };
   const double ir2 = value(scb::kInvRadius2);
   o << "  S-curve            " << bins << " bins, centre (" << fmt("%.3f", value(scb::kCentreX)) << ", "
@@ -82,10 +82,10 @@ bool thermal_from_block(const std::uint8_t* b, const common::BlockRef& ref, cons
   const std::uint8_t* p = b + ref.payload_offset;
   const std::size_t w = h.geometry.width;
   if (ref.length != common::thermal_payload_size(w)) return false;
-  const auto kind = static_cast<common::ScalarKind>(h.kind);
+  const flight::detail::StoredRun run{p + thb::kScalars, static_cast<common::ScalarKind>(h.kind), w};
   auto value = [&](std::size_t k) {
     const int q = common::get_u8(p + common::thermal_q_offset(common::thermal_q_class(k)));
-    return flight::number_to_double(flight::read_stored(p + thb::kScalars + w * k, kind, q));
+    return flight::detail::number_to_double(run.at(k, q));
   };
   m.order = common::get_u8(p + thb::kOrder);
   if (m.order != 1u && m.order != 2u) return false;
@@ -313,12 +313,8 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
     std::snprintf(buf, sizeof buf, "CRC-32               %08" PRIx32 " stored, %08" PRIx32 " computed\n",
                   h.stored_crc, common::crc32(b, h.geometry.crc_offset));
     o << buf;
-    const auto kind = static_cast<common::ScalarKind>(h.kind);
     const auto& g = h.geometry;
-    auto value = [&](std::size_t index) {
-      const int q = common::header_q(h, common::q_class_of(index, g.nodes));
-      return flight::number_to_double(flight::read_stored(b + common::scalar_offset(g, index), kind, q));
-    };
+    auto value = [&](std::size_t index) { return flight::detail::number_to_double(flight::detail::body_number(b, h, index)); };
     namespace sc = common::sc;
     o << "polynomial centre    (" << fmt("%.6f", value(sc::kCentreX)) << ", " << fmt("%.6f", value(sc::kCentreY))
       << ") px, inv_scale " << fmt("%.9g", value(sc::kInvScale)) << " 1/px\n";

@@ -92,7 +92,7 @@ void check_lookup(const CalibrationModel& model, const flight::CoefficientTable<
         x = static_cast<double>(xs);
         y = static_cast<double>(ys);
       }
-      const flight::CellHit hit = flight::locate_cell(t, px, py);
+      const flight::detail::CellHit hit = flight::detail::locate_cell(t, px, py);
       if (!hit.extrapolated) {
         if (!decoded_cell_contains(t, hit.i, hit.j, x, y, tol)) {
           fail("bounded cell lookup lands outside its cell at (" + std::to_string(x) + ", " + std::to_string(y) + ")");
@@ -102,7 +102,7 @@ void check_lookup(const CalibrationModel& model, const flight::CoefficientTable<
       for (int j = 0; j + 1 < ny; ++j) {
         for (int i = 0; i + 1 < nx; ++i) {
           if (decoded_cell_contains(t, i, j, x, y, -tol)) {
-            fail("bounded cell lookup (" + std::to_string(flight::kMaxLookupSteps) +
+            fail("bounded cell lookup (" + std::to_string(common::kMaxLookupSteps) +
                  " steps) misses cell (" + std::to_string(i) + ", " + std::to_string(j) + ") at (" +
                  std::to_string(x) + ", " + std::to_string(y) + "): mesh too distorted for the affine index guess");
           }
@@ -196,7 +196,7 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   src.gx = gx.data();
   src.gy = gy.data();
   src.cell_flags = m.cell_flags.data();
-  src.lookup_steps = static_cast<std::uint8_t>(flight::kMaxLookupSteps);
+  src.lookup_steps = static_cast<std::uint8_t>(common::kMaxLookupSteps);
   // The pixel-phase correction, when the fit has one: an S-curve block
   // (format version 2). Without it the table is version 1, byte for byte.
   if (model.scurve) src.scurve = &*model.scurve;

@@ -45,7 +45,7 @@ void sweep_and_check(const st::SyntheticModel& m, int steps, double margin) {
     for (int b = 0; b <= steps; ++b) {
       const double x = -margin + (m.width + 2 * margin) * a / steps + 0.123;
       const double y = -margin + (m.height + 2 * margin) * b / steps + 0.456;
-      const sf::CellHit hit = sf::locate_cell(t, x, y);
+      const sf::detail::CellHit hit = sf::detail::locate_cell(t, x, y);
       const int ci = hit.j * (m.nx - 1) + hit.i;
       int count = 0;
       const int exact = st::exact_cell(m, x, y, &count);
@@ -111,11 +111,11 @@ TEST(Corrector, RimClampsByIndexAndFlags) {
   auto& t = table_d();
   load(m, sc::ScalarKind::kF64, t);
   // Far left of the mesh, at mid height: column 0, extrapolated.
-  const sf::CellHit h = sf::locate_cell(t, 2.0, 512.0);
+  const sf::detail::CellHit h = sf::detail::locate_cell(t, 2.0, 512.0);
   EXPECT_EQ(h.i, 0);
   EXPECT_TRUE(h.extrapolated);
   // Far top-right corner: the corner cell by index.
-  const sf::CellHit c = sf::locate_cell(t, 1020.0, 1020.0);
+  const sf::detail::CellHit c = sf::detail::locate_cell(t, 1020.0, 1020.0);
   EXPECT_EQ(c.i, m.nx - 2);
   EXPECT_EQ(c.j, m.ny - 2);
   EXPECT_TRUE(c.extrapolated);
@@ -127,9 +127,9 @@ TEST(Corrector, RimClampsByIndexAndFlags) {
   for (int k = 0; k < 200; ++k) {
     const double y = 80.0 + 4.3 * k;
     const double x = m.node_x[0] - 30.0;
-    const sf::CellHit hd = sf::locate_cell(t, x, y);
-    const sf::CellHit hf = sf::locate_cell(tf, static_cast<float>(x), static_cast<float>(y));
-    const sf::CellHit hq = sf::locate_cell(tq, sf::fixed_from_double<16>(x).raw(), sf::fixed_from_double<16>(y).raw());
+    const sf::detail::CellHit hd = sf::detail::locate_cell(t, x, y);
+    const sf::detail::CellHit hf = sf::detail::locate_cell(tf, static_cast<float>(x), static_cast<float>(y));
+    const sf::detail::CellHit hq = sf::detail::locate_cell(tq, sf::fixed_from_double<16>(x).raw(), sf::fixed_from_double<16>(y).raw());
     EXPECT_EQ(hd.i, 0);
     EXPECT_EQ(hf.i, 0);
     EXPECT_EQ(hq.i, 0);
@@ -212,8 +212,8 @@ TEST(Corrector, FixedCellMatchesDoubleCellAwayFromEdges) {
   int differ = 0;
   for (int k = 0; k < 200000; ++k) {
     const double x = u(rng), y = u(rng);
-    const sf::CellHit hd = sf::locate_cell(t, x, y);
-    const sf::CellHit hq = sf::locate_cell(tq, sf::fixed_from_double<16>(x).raw(), sf::fixed_from_double<16>(y).raw());
+    const sf::detail::CellHit hd = sf::detail::locate_cell(t, x, y);
+    const sf::detail::CellHit hq = sf::detail::locate_cell(tq, sf::fixed_from_double<16>(x).raw(), sf::fixed_from_double<16>(y).raw());
     if (hd.i != hq.i || hd.j != hq.j) ++differ;  // only within rounding of an edge
   }
   EXPECT_LT(differ, 20);

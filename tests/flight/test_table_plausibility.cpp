@@ -228,10 +228,10 @@ TEST(TablePlausibility, PlainModelsUseLittleOfTheCorrectionCap) {
     const auto bytes = st::pack(m, sc::ScalarKind::kF64);
     sc::TableHeader h;
     ASSERT_EQ(sc::parse_table_header(bytes.data(), bytes.size(), h), sc::TableStatus::kOk);
-    const sf::plausibility::StoredTable v{bytes.data(), &h};
+    const sf::detail::plausibility::StoredTable v{bytes.data(), &h};
     std::int64_t bx = 0, by = 0;
-    ASSERT_EQ(sf::plausibility::correction_bound(v, bx, by), sc::TableStatus::kOk);
-    const double cap = w / static_cast<double>(sf::kCorrectionCapDivisor);
+    ASSERT_EQ(sf::detail::plausibility::correction_bound(v, bx, by), sc::TableStatus::kOk);
+    const double cap = w / static_cast<double>(sf::detail::premise::kCorrectionLensDivisor);
     std::printf("  W = %u: correction bound %.2f, %.2f px (cap %.0f px)\n", w, std::ldexp(bx, -20), std::ldexp(by, -20),
                 cap);
     EXPECT_LT(std::ldexp(std::max(bx, by), -20), cap);

@@ -1,15 +1,13 @@
-// Table decoding and the double-buffered store: every single byte flipped
-// and every truncation refused with the right status while the active table
-// keeps giving the same answers; dimensions out of range or above capacity;
-// non-finite and out-of-range values; the scrub; the slot-busy rule.
+// The double-buffered store: every single byte flipped and every truncation
+// refused with the right status while the active table keeps giving the same
+// answers; the scrub; the slot-busy rule. (The decoder's own statuses are
+// tested in test_table_decoder.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "starcal/common/byte_order.hpp"
-#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/crc32.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
@@ -100,115 +98,6 @@ void flip_every_byte(sc::ScalarKind kind) {
 TEST(TableStore, EveryByteFlipAndTruncationRefusedF64) { flip_every_byte<StoreD>(sc::ScalarKind::kF64); }
 TEST(TableStore, EveryByteFlipAndTruncationRefusedF32) { flip_every_byte<StoreD>(sc::ScalarKind::kF32); }
 TEST(TableStore, EveryByteFlipAndTruncationRefusedFixed) { flip_every_byte<StoreQ>(sc::ScalarKind::kFixed); }
-
-TEST(TableStore, DimensionsOutOfRangeAndAboveCapacity) {
-  static sf::CoefficientTable<double, 12, 12> t;
-  auto m = st::default_model();
-  auto b = st::pack(m, sc::ScalarKind::kF64);
-  for (std::uint16_t bad : {std::uint16_t{0}, std::uint16_t{1}, std::uint16_t{129}, std::uint16_t{65535}}) {
-    auto c = b;
-    sc::put_u16(c.data() + sc::hdr::kNx, bad);
-    st::reseal(c);
-    EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kDimensionOutOfRange) << bad;
-    sc::put_u16(c.data() + sc::hdr::kNx, m.nx);
-    sc::put_u16(c.data() + sc::hdr::kNy, bad);
-    st::reseal(c);
-    EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kDimensionOutOfRange) << bad;
-  }
-  // 14 x 10 nodes is a valid table but exceeds a 12 x 12 capacity.
-  const auto big = st::pack(st::make_model(14, 10, st::MeshShape{0.01, 60.0, 0, 0, 0, 512, 512}, 3), sc::ScalarKind::kF64);
-  EXPECT_EQ(sf::decode_table(big.data(), big.size(), t), TableStatus::kExceedsCapacity);
-  static sf::CoefficientTable<double, 16, 16> t16;
-  EXPECT_EQ(sf::decode_table(big.data(), big.size(), t16), TableStatus::kOk);
-  // A size field larger than the buffer is never trusted.
-  auto c = b;
-  sc::put_u32(c.data() + sc::hdr::kTotalSize, 0xFFFFFFFFu);
-  EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kTooShort);
-  // Detector dimensions.
-  c = b;
-  sc::put_u16(c.data() + sc::hdr::kDetWidth, 2);
-  st::reseal(c);
-  EXPECT_EQ(sf::decode_table(c.data(), c.size(), t), TableStatus::kDimensionOutOfRange);
-  EXPECT_EQ(sf::decode_table(nullptr, 100, t), TableStatus::kTooShort);
-}
-
-TEST(TableStore, ContentChecks) {
-  static sf::CoefficientTable<double, 12, 12> td;
-  static sf::CoefficientTable<float, 12, 12> tf;
-  static sf::CoefficientTable<sf::FixedPx, 12, 12> tq;
-  auto m = st::default_model();
-  {
-    auto mm = m;
-    mm.rx[4] = std::numeric_limits<double>::quiet_NaN();
-    auto b = st::pack(mm, sc::ScalarKind::kF64);
-    ASSERT_TRUE(b.empty());  // the encoder refuses it
-    b = st::pack(m, sc::ScalarKind::kF64);
-    sc::put_f64(b.data() + 32 + 8 * (sc::sc::kRx + 4), std::numeric_limits<double>::quiet_NaN());
-    st::reseal(b);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kNonFinite);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kNonFinite);
-  }
-  {
-    auto b = st::pack(m, sc::ScalarKind::kF64);
-    sc::put_f64(b.data() + 32 + 8 * sc::sc::kRx, 1e300);  // absurd: every runtime refuses it
-    st::reseal(b);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), tf), TableStatus::kOutOfRange);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kOutOfRange);
-  }
-  {
-    auto b = st::pack(m, sc::ScalarKind::kF64);
-    sc::put_f64(b.data() + 32 + 8 * sc::sc::kF, -5.0);
-    st::reseal(b);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
-    b = st::pack(m, sc::ScalarKind::kF64);
-    sc::put_f64(b.data() + 32 + 8 * sc::sc::kInvScale, 0.0);
-    st::reseal(b);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kOutOfRange);
-  }
-  {  // a folded mesh
-    auto mm = m;
-    std::swap(mm.node_x[11], mm.node_x[12]);
-    auto b = st::pack(mm, sc::ScalarKind::kF64);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kBadMesh);
-  }
-  {  // a useless index guess
-    auto mm = m;
-    mm.guess[2] += 5.0;
-    auto b = st::pack(mm, sc::ScalarKind::kF64);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kLookupUnbounded);
-  }
-  {  // reserved, flags
-    auto b = st::pack(m, sc::ScalarKind::kF64);
-    b[sc::hdr::kReserved8] = 1;
-    st::reseal(b);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kReservedNonZero);
-    b = st::pack(m, sc::ScalarKind::kF64);
-    const auto g = sc::table_geometry(8, m.nx, m.ny);
-    constexpr std::uint8_t kUnknownFlag = 0x10;
-    static_assert((kUnknownFlag & sc::kCellFlagsKnown) == 0, "a bit no table may set");
-    b[g.flags_offset + 3] = kUnknownFlag;
-    st::reseal(b);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOutOfRange);
-  }
-  {  // fixed premises: a detector wider than the fixed path supports (the
-     // mesh spans it, as a calibration's would)
-    st::MeshShape shape;
-    shape.spacing = 800.0;
-    shape.cx = shape.cy = 4500.0;
-    shape.distortion = 2e-9;
-    auto mm = st::make_model(10, 10, shape, 1u);
-    mm.width = mm.height = 9000;
-    mm.f = 14000;
-    mm.x0 = mm.centre_x = 4500.0;
-    mm.y0 = mm.centre_y = 4500.0;
-    mm.inv_scale = 1.0 / 6000;
-    auto b = st::pack(mm, sc::ScalarKind::kF64);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), td), TableStatus::kOk);
-    EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kOutOfRange);
-  }
-}
 
 TEST(TableStore, ScrubCatchesRamUpsetInDecodedCoefficients) {
   static StoreD store;

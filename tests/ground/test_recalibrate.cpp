@@ -276,7 +276,7 @@ TEST(RecalibratedTable, LoadsInEveryScalarAndGivesTheModelsVectors) {
       const double x = u(rng), y = u(rng);
       const auto r = sf::correct_star(*bt, x, y);
       double xs = x, ys = y;
-      sf::scurve_correct(bt->scurve, xs, ys);  // the polynomial's coordinates, as the runtime forms them
+      sf::detail::scurve_correct(bt->scurve, xs, ys);  // the polynomial's coordinates, as the runtime forms them
       const g::BaseStar b{r.x_px, r.y_px, bt->f, bt->x0, bt->y0, xs * bt->inv_scale - bt->centre_xs, ys * bt->inv_scale - bt->centre_ys};
       const Eigen::Vector3d model = g::recalibrated_vector(b, c);
       const Eigen::Vector3d v64 = runtime_vector(t64, x, y);

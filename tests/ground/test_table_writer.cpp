@@ -231,11 +231,11 @@ TEST(TableWriter, PresetTablesUseLittleOfTheCorrectionCap) {
     const auto bytes = sg::pack_table(fit.model, sc::ScalarKind::kF64);
     sc::TableHeader h;
     ASSERT_EQ(sc::parse_table_header(bytes.data(), bytes.size(), h), sc::TableStatus::kOk);
-    const sf::plausibility::StoredTable v{bytes.data(), &h};
+    const sf::detail::plausibility::StoredTable v{bytes.data(), &h};
     std::int64_t bx = 0, by = 0;
-    ASSERT_EQ(sf::plausibility::correction_bound(v, bx, by), sc::TableStatus::kOk) << preset;
+    ASSERT_EQ(sf::detail::plausibility::correction_bound(v, bx, by), sc::TableStatus::kOk) << preset;
     const double bound = std::ldexp(static_cast<double>(std::max(bx, by)), -20);
-    const double cap = std::max(h.detector_width, h.detector_height) / static_cast<double>(sf::kCorrectionCapDivisor);
+    const double cap = std::max(h.detector_width, h.detector_height) / static_cast<double>(sf::detail::premise::kCorrectionLensDivisor);
     std::printf("  preset %-10s correction bound %6.2f px of the %.0f-px cap\n", preset.c_str(), bound, cap);
     EXPECT_LT(bound, cap / 2) << preset;
   }

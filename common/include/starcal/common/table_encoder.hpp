@@ -37,7 +37,7 @@ struct TableSource {
   const double* gx = nullptr;      ///< 4 per cell, index 4*(j*(nx-1)+i)+m
   const double* gy = nullptr;
   const std::uint8_t* cell_flags = nullptr;  ///< per cell
-  std::uint8_t lookup_steps = 3;
+  std::uint8_t lookup_steps = static_cast<std::uint8_t>(kMaxLookupSteps);
   /// Optional pixel-phase correction: written as an S-curve block (format
   /// version 2); without it the table is version 1.
   const ScurveModel* scurve = nullptr;

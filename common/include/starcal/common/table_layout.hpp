@@ -41,6 +41,16 @@ inline constexpr std::uint16_t kMaxMeshDim = 128u;
 inline constexpr std::uint16_t kMinDetectorDim = 8u;
 inline constexpr std::uint16_t kMaxDetectorDim = 32768u;
 inline constexpr std::uint8_t kMaxQ = 62u;  // value = raw·2^-q; q > 31 keeps small factors precise
+/// Walk steps of the bounded cell lookup (affine guess, then at most this
+/// many one-cell moves and a final check). The writer refuses a mesh whose
+/// index guess is not within kMaxLookupSteps-1 cells at every cell centre,
+/// and so does the flight decoder. The header's lookup_steps byte records
+/// the writer's value (it writes kMaxLookupSteps) and must lie in
+/// [1, kMaxLookupSteps]; the runtime walks kMaxLookupSteps steps whatever it
+/// says (docs/table-format.md): the decoder proves the bound itself, and
+/// walking fewer steps than that could only turn a star found by the walk
+/// into an extrapolated one.
+inline constexpr std::int32_t kMaxLookupSteps = 3;
 
 /// Header byte offsets.
 namespace hdr {

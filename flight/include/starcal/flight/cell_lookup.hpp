@@ -1,6 +1,6 @@
 // Bounded-time cell lookup on the zone mesh (the paper's §1.2; docs/design.md "Cell
 // lookup"): an affine guess of the lattice index, then at most
-// kMaxLookupSteps one-cell moves decided by the signs of the four edge tests,
+// common::kMaxLookupSteps one-cell moves decided by the signs of the four edge tests,
 // and a final check. Constant work per star, no search over the mesh.
 //
 // Edge test side(a, b, p) = (b - a) x (p - a): for an edge a -> b, positive
@@ -32,10 +32,11 @@
 #include <type_traits>
 
 #include "starcal/common/status.hpp"
+#include "starcal/common/table_layout.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/config.hpp"
 
-namespace starcal::flight {
+namespace starcal::flight::detail {
 
 /// a = w[i], b = w[i + 1]. With kPair, for float on a little-endian host, as
 /// one 64-bit load (memcpy, no aliasing question): a vectorising compiler then
@@ -118,8 +119,6 @@ STARCAL_HOT_INLINE void guess_cell(const Table& t, typename Table::Px x, typenam
   }
 }
 
-namespace detail {
-
 /// The bounded walk from the guessed cell `hit` (slow path: the guessed cell
 /// did not contain the point), then the rim rule.
 template <typename Table>
@@ -130,7 +129,7 @@ STARCAL_COLD CellHit walk_to_cell(const Table& t, typename Table::Px x, typename
   const std::int32_t jmax = t.info.ny - 2;
   bool settled = false;
   bool blocked = false;
-  for (std::int32_t step = 0; step <= kMaxLookupSteps; ++step) {
+  for (std::int32_t step = 0; step <= common::kMaxLookupSteps; ++step) {
     // Edges of cell (i,j): left v(i,j), right v(i+1,j), bottom h(i,j), top h(i,j+1).
     const auto L = t.vedge(hit.j * nx + hit.i);
     const auto Rt = t.vedge(hit.j * nx + hit.i + 1);
@@ -151,7 +150,7 @@ STARCAL_COLD CellHit walk_to_cell(const Table& t, typename Table::Px x, typename
       blocked = (di != 0) || (dj != 0);
       break;
     }
-    if (step == kMaxLookupSteps) break;
+    if (step == common::kMaxLookupSteps) break;
     hit.i = ni;
     hit.j = nj;
   }
@@ -172,8 +171,6 @@ STARCAL_COLD CellHit walk_to_cell(const Table& t, typename Table::Px x, typename
   hit.cell_index = hit.j * (nx - 1) + hit.i;
   return hit;
 }
-
-}  // namespace detail
 
 /// The cell of point (x, y) (measured centroid, px): the guessed cell when it
 /// contains the point (the common case: two multiply-adds per edge), else the
@@ -271,4 +268,4 @@ STARCAL_HOT_INLINE std::uint32_t cell_of(const Table& t, std::uint32_t e, typena
   return exact;
 }
 
-}  // namespace starcal::flight
+}  // namespace starcal::flight::detail

@@ -17,16 +17,12 @@
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/fixed.hpp"
+#include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/scurve_table.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/thermal_table.hpp"
 
 namespace starcal::flight {
-
-/// Walk steps of the bounded cell lookup (affine guess, then at most this
-/// many one-cell moves and a final check). The decoder refuses a table whose
-/// guess is not within kMaxLookupSteps-1 cells at every cell centre.
-inline constexpr std::int32_t kMaxLookupSteps = 3;
 
 template <typename Scalar>
 struct TableRepr;
@@ -58,7 +54,7 @@ struct TableRepr<FixedPx> {
   using EdgeA = std::int32_t;     // Q16 node differences
   using EdgeC = std::int64_t;     // Q32
   using Coef = std::int32_t;      // Q20
-  using Mul = ScaledMul;          // m * 2^-shift
+  using Mul = detail::ScaledMul;  // m * 2^-shift
   using GuessLin = std::int32_t;  // Q30
   using GuessOff = std::int32_t;  // Q16
   using Vec = FixedUnit;          // Q30
@@ -70,29 +66,78 @@ struct TableRepr<FixedPx> {
   static constexpr std::int64_t kOnePx = fx::pow2(kQPx);      // 1 px in Q16 (positions)
   static constexpr std::int64_t kOneCoef = fx::pow2(kQCoef);  // 1 px in Q20 (corrections, local s and t)
   static constexpr std::int64_t kOneVec = fx::pow2(FixedUnit::kFracBits);  // 1.0 in Q30 (unit vectors, a, b)
+  // Q formats of the corrector's intermediates (corrector.hpp, range analysis):
+  static constexpr std::int32_t kQNorm = 29;            // xn, yn (eq. 7 normalised coordinates), monomials
+  static constexpr std::int32_t kQLocal = kQCoef;       // s, t (eq. 8 cell coordinates, cells)
+  static constexpr std::int32_t kQEx = 18;              // ex, ey = x0 - x' (eq. 10)
+  // Shift offsets. A Q(a) value times a ScaledMul m·2^-shift is Q(a + shift);
+  // the corrector rounds it to Q(b) by shift - (b - a): the offset b - a.
+  static constexpr std::int32_t kShiftNorm = kQNorm - kQPx;               // Q16 px · inv_scale -> Q29 xn
+  static constexpr std::int32_t kShiftLocal = kQLocal - kQPx;             // Q16 px · inv_cell  -> Q20 s
+  static constexpr std::int32_t kShiftVec = FixedUnit::kFracBits - kQEx;  // Q18 ex · inv_f     -> Q30 a
+  /// fx::round_shift rounds by 1..62 bits: a stored factor is accepted when
+  /// shift - offset lies in that range, i.e. shift in [offset + 1, offset + 62].
+  static constexpr std::int32_t kMinRoundShift = 1;
+  static constexpr std::int32_t kMaxRoundShift = 62;
   static constexpr int kMulBitsInvScale = 31;
-  /// Smallest shift of inv_scale's ScaledMul (the corrector shifts by
-  /// shift - 13, at least 1; at most 61 more): inv_scale in about
-  /// [2^-45, 2^17). Every runtime applies it (table_decoder.hpp).
-  static constexpr std::int32_t kMinShiftInvScale = 14;
+  /// inv_scale's shift range (inv_scale in about [2^-45, 2^17)). Every
+  /// runtime applies it (table_decoder.hpp), so that all accept the same tables.
+  static constexpr std::int32_t kMinShiftInvScale = kShiftNorm + kMinRoundShift;
+  static constexpr std::int32_t kMaxShiftInvScale = kShiftNorm + kMaxRoundShift;
   static constexpr int kMulBitsInvCell = 31;
-  /// Smallest shift of inv_cell's ScaledMul (the corrector shifts by
-  /// shift - 4, at least 1; at most 61 more). Every runtime applies it.
-  static constexpr std::int32_t kMinShiftInvCell = 5;
+  /// inv_cell's shift range. Every runtime applies it.
+  static constexpr std::int32_t kMinShiftInvCell = kShiftLocal + kMinRoundShift;
+  static constexpr std::int32_t kMaxShiftInvCell = kShiftLocal + kMaxRoundShift;
   static constexpr int kMulBitsInvF = 30;
+  /// 1/f's shift range (derived at load from f; the fixed-point decoder's check).
+  static constexpr std::int32_t kMinShiftInvF = kShiftVec + kMinRoundShift;
+  static constexpr std::int32_t kMaxShiftInvF = kShiftVec + kMaxRoundShift;
   static constexpr std::int32_t kMaxDetector = 8192;   // px
-  static constexpr std::int64_t kMaxPolyCoef = 256;    // px, |rx[k]|, |ry[k]|
+  static constexpr std::int64_t kMaxPolyCoef = detail::premise::kPolyCoefMaxPx;  // px, |rx[k]|, |ry[k]|
   static constexpr std::int64_t kMaxCellCoef = 512;    // px, |g|
   static constexpr std::int64_t kMaxCorrection = 2048; // px, clamp of the total Δ
   static constexpr std::int64_t kMaxLocal = 32;        // |s|, |t| clamp (cells)
   static constexpr std::int64_t kMaxGuessLin = 1;      // cells per px, |ux|, |uy|, |vx|, |vy|
-  static constexpr std::int64_t kMaxStoredPx = 32767;  // px, |stored pixel values| (float runtimes) and f
+  static constexpr std::int64_t kMaxStoredPx = detail::premise::kFocalMaxPx;  // px, |stored pixel values| (float runtimes) and f
   static constexpr std::int64_t kMaxGuessOff = 16384;  // cells, |u0|, |v0| of the lattice-index guess
   // |xn|, |yn| (eq. 7 normalised coordinates) anywhere in the detector: 1.5 in Q29.
-  static constexpr std::int64_t kMaxNormQ29 = 805306368;
+  static constexpr std::int64_t kMaxNormQ29 = 3 * fx::pow2(kQNorm - 1);
   // The detector's low edge, -0.5 px in Q16 (pixel centres at integers).
-  static constexpr std::int64_t kDetLoQ16 = -32768;
+  static constexpr std::int64_t kDetLoQ16 = -fx::pow2(kQPx - 1);
 };
+// Why the names agree (each fails if one of the numbers it relates changes alone):
+namespace detail {
+using FixedRepr = TableRepr<FixedPx>;
+// The pixel format is FixedPx's, the vector format FixedUnit's: the corrector
+// reads inputs and writes outputs in them.
+static_assert(FixedRepr::kQPx == FixedPx::kFracBits && FixedRepr::kOneVec == fx::pow2(FixedUnit::kFracBits),
+              "Q16 pixels in, Q30 vectors out");
+// The corrector rounds by shift - offset; the decoder's range keeps that in
+// fx::round_shift's domain [1, 62] for every accepted table.
+static_assert(FixedRepr::kMinShiftInvScale - FixedRepr::kShiftNorm == 1 &&
+                  FixedRepr::kMaxShiftInvScale - FixedRepr::kShiftNorm == 62,
+              "inv_scale's accepted shifts give the corrector's xn rounding 1..62 bits");
+static_assert(FixedRepr::kMinShiftInvCell - FixedRepr::kShiftLocal == 1 &&
+                  FixedRepr::kMaxShiftInvCell - FixedRepr::kShiftLocal == 62,
+              "inv_cell's accepted shifts give the corrector's s, t rounding 1..62 bits");
+static_assert(FixedRepr::kMinShiftInvF - FixedRepr::kShiftVec == 1 && FixedRepr::kMaxShiftInvF - FixedRepr::kShiftVec == 62,
+              "1/f's accepted shifts give the corrector's a, b rounding 1..62 bits");
+// The corrector's constant conversions between the formats: Q16 -> Q18 by
+// x4 and Q20 -> Q18 by 2 bits (ex), Q20 -> Q16 by 4 bits (the output);
+// the ranges in corrector.hpp's analysis are worked out for these formats.
+static_assert(FixedRepr::kQEx - FixedRepr::kQPx == 2 && FixedRepr::kQCoef - FixedRepr::kQEx == 2 &&
+                  FixedRepr::kQNorm == 29 && FixedRepr::kQLocal == 20,
+              "the range analysis of corrector.hpp is for Q16 px, Q18 ex, Q20 corrections, Q29 xn");
+
+/// 1/f from f in Q16 (F): 2^16/F = round(2^62/F)·2^(16-62), as m·2^-shift
+/// with a kMulBitsInvF-bit m. The decoder (table_decoder.hpp) and a frame's
+/// optics (frame_optics.hpp) derive it alike; false for F <= 0.
+inline bool fixed_inv_f(std::int64_t F, ScaledMul& out) {
+  if (F <= 0) return false;
+  constexpr int kNumer = 62;  // the largest power of two an int64 quotient starts from
+  return scaled_from_parts((fx::pow2(kNumer) + F / 2) / F, FixedRepr::kQPx - kNumer, FixedRepr::kMulBitsInvF, out);
+}
+}  // namespace detail
 static_assert(TableRepr<FixedPx>::kMaxNormQ29 == 3 * fx::pow2(28), "1.5 in Q29");
 static_assert(TableRepr<FixedPx>::kDetLoQ16 == -fx::pow2(TableRepr<FixedPx>::kQPx - 1), "-0.5 px in Q16");
 
@@ -113,6 +158,8 @@ struct TableInfo {
   std::uint32_t stored_crc = 0;  ///< the packed table's CRC-32 (identifies the content)
 };
 
+namespace detail {
+
 /// Decodes so far, process-wide (constant-initialised, no constructor).
 inline std::atomic<std::uint32_t> g_table_loads{0u};
 
@@ -122,6 +169,8 @@ inline std::uint16_t next_table_load_id() {
   const std::uint32_t n = g_table_loads.fetch_add(1u);
   return static_cast<std::uint16_t>(n % 65535u + 1u);
 }
+
+}  // namespace detail
 
 /// A mesh edge A -> B as a line: side(p) = a·px + b·py + c = (B - A) x (p - A),
 /// positive when p is left of A -> B. Precomputed at load so that an edge test

@@ -29,7 +29,9 @@
 //
 // ---------------------------------------------------------------------------
 // Fixed-point range analysis (runtime scalar FixedPx = Q16 pixels; the
-// decoder enforces every premise, returning kOutOfRange otherwise):
+// decoder enforces every premise, returning kOutOfRange otherwise; the
+// premises are named in load_premises.hpp, the Q formats and the shift
+// offsets below in TableRepr<FixedPx>):
 //   premises: W, H <= 8192 px; nodes in [-W/2, 1.5W]; centre, x0, y0 in the
 //   box [-W/4, 1.25W] x [-H/4, 1.25H]; f >= 1.5·max(W, H); |rx|,|ry| <= 256 px;
 //   |g| <= 512 px; |guess slopes| <= 1 cell/px; |guess offsets| <= 16384.
@@ -202,33 +204,35 @@ inline std::uint32_t fixed_entry(const CoefficientTable<FixedPx, NX, NY>& t, std
 template <std::size_t NX, std::size_t NY, typename Optics>
 inline void fixed_polynomial(const CoefficientTable<FixedPx, NX, NY>& t, const Optics& o, std::int32_t xi,
                              std::int32_t yi, std::int64_t& dpx, std::int64_t& dpy) {
+  using R = TableRepr<FixedPx>;
   using fx::mul_i32;
   using fx::mul_round;
   using fx::round_shift;
-  constexpr std::int64_t kNormClamp = TableRepr<FixedPx>::kMaxNormQ29;  // 1.5 in Q29
-  const std::int32_t sh_n = t.inv_scale.shift - 13;  // Q16·(m 2^-shift) -> Q29
+  constexpr std::int32_t kQ = R::kQNorm;
+  constexpr std::int64_t kNormClamp = R::kMaxNormQ29;  // 1.5 in Q29
+  const std::int32_t sh_n = t.inv_scale.shift - R::kShiftNorm;  // Q16·(m 2^-shift) -> Q29
   // |x - centre| <= 1.5 W (both in the box) < 2^30 raw
   const std::int32_t xn = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
       round_shift(mul_i32(xi - t.centre_x, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp)));
   const std::int32_t yn = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
       round_shift(mul_i32(yi - t.centre_y, t.inv_scale.m), sh_n), -kNormClamp, kNormClamp)));
   // Monomials (Q29) of |xn|, |yn| <= 1.5: below 3.375·2^29 < 2^31.
-  const std::int32_t x2 = fx::word(static_cast<std::int32_t>(mul_round<29>(xn, xn)));
-  const std::int32_t xy = fx::word(static_cast<std::int32_t>(mul_round<29>(xn, yn)));
-  const std::int32_t y2 = fx::word(static_cast<std::int32_t>(mul_round<29>(yn, yn)));
+  const std::int32_t x2 = fx::word(static_cast<std::int32_t>(mul_round<kQ>(xn, xn)));
+  const std::int32_t xy = fx::word(static_cast<std::int32_t>(mul_round<kQ>(xn, yn)));
+  const std::int32_t y2 = fx::word(static_cast<std::int32_t>(mul_round<kQ>(yn, yn)));
   const std::int32_t m[9] = {xn, yn, x2, xy, y2,
-                             fx::word(static_cast<std::int32_t>(mul_round<29>(x2, xn))),
-                             fx::word(static_cast<std::int32_t>(mul_round<29>(x2, yn))),
-                             fx::word(static_cast<std::int32_t>(mul_round<29>(xn, y2))),
-                             fx::word(static_cast<std::int32_t>(mul_round<29>(y2, yn)))};
+                             fx::word(static_cast<std::int32_t>(mul_round<kQ>(x2, xn))),
+                             fx::word(static_cast<std::int32_t>(mul_round<kQ>(x2, yn))),
+                             fx::word(static_cast<std::int32_t>(mul_round<kQ>(xn, y2))),
+                             fx::word(static_cast<std::int32_t>(mul_round<kQ>(y2, yn)))};
   std::int64_t accx = 0;  // one multiply-accumulate (SMLAL) per term
   std::int64_t accy = 0;
   for (int k = 0; k < 9; ++k) {
     accx += mul_i32(o.rx[k], m[k]);
     accy += mul_i32(o.ry[k], m[k]);
   }
-  dpx = fx::round_shift_c<29>(accx);  // Q20
-  dpy = fx::round_shift_c<29>(accy);
+  dpx = fx::round_shift_c<kQ>(accx);  // Q20 (Q20 coefficients times Q29 monomials)
+  dpy = fx::round_shift_c<kQ>(accy);
 }
 
 /// Eq. 8, local form, Q20: the cell term of cell ci.
@@ -242,16 +246,17 @@ inline void fixed_cell_term(const CoefficientTable<FixedPx, NX, NY>& t, std::uin
   using fx::round_shift_c;
   const std::int32_t* g = t.cell(ci);
   constexpr std::int64_t kLocalClamp = R::kMaxLocal * R::kOneCoef;
-  const std::int32_t sh_c = t.inv_cell.shift - 4;  // Q16·(m 2^-shift) -> Q20
+  constexpr std::int32_t kQ = R::kQLocal;
+  const std::int32_t sh_c = t.inv_cell.shift - R::kShiftLocal;  // Q16·(m 2^-shift) -> Q20
   // |x - node| <= 1.75 W < 2^30 raw (nodes in [-W/2, 1.5 W]); s, u within +-2^25.
   const std::int32_t s = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
       round_shift(mul_i32(xi - g[CellWord::kAx], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp)));
   const std::int32_t u = fx::word(static_cast<std::int32_t>(fx::clamp_i64(
       round_shift(mul_i32(yi - g[CellWord::kAy], t.inv_cell.m), sh_c), -kLocalClamp, kLocalClamp)));
-  const std::int32_t su = fx::word(static_cast<std::int32_t>(mul_round<20>(s, u)));  // <= 2^30
-  dcx = g[CellWord::gx(0)] + round_shift_c<20>(mul_i32(g[CellWord::gx(1)], s) + mul_i32(g[CellWord::gx(2)], u) +
+  const std::int32_t su = fx::word(static_cast<std::int32_t>(mul_round<kQ>(s, u)));  // <= 2^30
+  dcx = g[CellWord::gx(0)] + round_shift_c<kQ>(mul_i32(g[CellWord::gx(1)], s) + mul_i32(g[CellWord::gx(2)], u) +
                                                mul_i32(g[CellWord::gx(3)], su));
-  dcy = g[CellWord::gy(0)] + round_shift_c<20>(mul_i32(g[CellWord::gy(1)], s) + mul_i32(g[CellWord::gy(2)], u) +
+  dcy = g[CellWord::gy(0)] + round_shift_c<kQ>(mul_i32(g[CellWord::gy(1)], s) + mul_i32(g[CellWord::gy(2)], u) +
                                                mul_i32(g[CellWord::gy(3)], su));
 }
 
@@ -260,22 +265,25 @@ inline void fixed_cell_term(const CoefficientTable<FixedPx, NX, NY>& t, std::uin
 template <typename Optics>
 inline void fixed_vector(const Optics& o, std::int64_t x, std::int64_t y, std::int64_t dx, std::int64_t dy,
                          CorrectedStar<FixedPx, FixedUnit>& r) {
+  using R = TableRepr<FixedPx>;
   using fx::mul_i32;
   using fx::mul_round;
   using fx::round_shift;
   using fx::round_shift_c;
+  constexpr std::int64_t kPxToEx = fx::pow2(R::kQEx - R::kQPx);  // Q16 -> Q18
+  constexpr std::int32_t kQV = FixedUnit::kFracBits;             // Q30
   // ex (Q18) needs 33 bits; a, b are clamped to +-1 (Q30), 32-bit from there on.
-  const std::int64_t ex = (static_cast<std::int64_t>(o.x0) - x) * 4 - round_shift_c<2>(dx);  // Q18
-  const std::int64_t ey = (static_cast<std::int64_t>(o.y0) - y) * 4 - round_shift_c<2>(dy);
-  const std::int32_t sh_f = o.inv_f.shift - 12;  // Q18·(m 2^-shift) -> Q30
-  constexpr std::int64_t kOne = TableRepr<FixedPx>::kOneVec;  // 1.0 in Q30
+  const std::int64_t ex = (static_cast<std::int64_t>(o.x0) - x) * kPxToEx - round_shift_c<R::kQCoef - R::kQEx>(dx);
+  const std::int64_t ey = (static_cast<std::int64_t>(o.y0) - y) * kPxToEx - round_shift_c<R::kQCoef - R::kQEx>(dy);
+  const std::int32_t sh_f = o.inv_f.shift - R::kShiftVec;  // Q18·(m 2^-shift) -> Q30
+  constexpr std::int64_t kOne = R::kOneVec;  // 1.0 in Q30
   const std::int32_t av = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ex * o.inv_f.m, sh_f), -kOne, kOne)));
   const std::int32_t bv = fx::word(static_cast<std::int32_t>(fx::clamp_i64(round_shift(ey * o.inv_f.m, sh_f), -kOne, kOne)));
-  const std::int64_t n = kOne + round_shift_c<30>(mul_i32(av, av) + mul_i32(bv, bv));
+  const std::int64_t n = kOne + round_shift_c<kQV>(mul_i32(av, av) + mul_i32(bv, bv));
   const std::int32_t rn = fx::word(fx::rsqrt_q30(n));
   // |a|, |b| <= 2^30 and rn <= 2^30 (rsqrt_q30 of n >= 1): |a·rn| >> 30 <= 2^30.
-  r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(av, rn)));
-  r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<30>(bv, rn)));
+  r.v.x = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<kQV>(av, rn)));
+  r.v.y = FixedUnit::from_raw(static_cast<std::int32_t>(mul_round<kQV>(bv, rn)));
   r.v.z = FixedUnit::from_raw(rn);
 }
 
@@ -303,8 +311,8 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star_with(const CoefficientTabl
   const std::int64_t dy = fx::clamp_i64(dpy + dcy, -kCorrClamp, kCorrClamp);
   // No saturation needed (range analysis): |x| < 1.25·8192 px = 2^29.4 raw,
   // |Δ| <= 2048 px = 2^27 raw, so the sum is below 2^30.
-  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + fx::round_shift_c<4>(dx)));
-  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + fx::round_shift_c<4>(dy)));
+  r.x_px = FixedPx::from_raw(static_cast<std::int32_t>(x + fx::round_shift_c<R::kQCoef - R::kQPx>(dx)));
+  r.y_px = FixedPx::from_raw(static_cast<std::int32_t>(y + fx::round_shift_c<R::kQCoef - R::kQPx>(dy)));
   fixed_vector(o, x, y, dx, dy, r);
   r.status = st;
   return r;

@@ -147,16 +147,14 @@ inline common::TableStatus optics_at(const CoefficientTable<FixedPx, NX, NY>& t,
     std::int32_t* coef[18];
     detail::optics_slots(n.f, n.x0, n.y0, n.rx, n.ry, px, coef);
     for (std::size_t k = 0; k < kThermalParams; ++k) {
-      const std::int64_t c = fx::round_shift(thermal_delta_q24(d, m.d1[k], m.d2[k]), 24 - thermal_param_q(k));
+      const std::int64_t c =
+          fx::round_shift(detail::thermal_delta_q24(d, m.d1[k], m.d2[k]), 24 - detail::thermal_param_q(k));
       std::int32_t& p = k < 3u ? *px[k] : *coef[k - 3u];
       p = static_cast<std::int32_t>(p + fx::clamp_i64(c, m.dp_lo[k], m.dp_hi[k]));  // the decoder's bounds
     }
     // 1/f as the decoder derives it (table_decoder.hpp); f stays within the
     // checked [1.5·max(W, H), 32767] px, so the shift stays in range.
-    const std::int64_t F = n.f;
-    if (!scaled_from_parts((fx::pow2(62) + F / 2) / F, 16 - 62, TableRepr<FixedPx>::kMulBitsInvF, n.inv_f)) {
-      return common::TableStatus::kOutOfRange;
-    }
+    if (!detail::fixed_inv_f(n.f, n.inv_f)) return common::TableStatus::kOutOfRange;
     n.status = outside ? common::kStarTemperatureOutsideCalibration : common::kStarOk;
   }
   detail::optics_seal(t, n);

@@ -59,8 +59,6 @@ STARCAL_HOT_INLINE std::int64_t scurve_axis_fixed(const std::int32_t* base, cons
   return round_shift(t0 + round_shift((t1 - t0) * u, 16), 14);
 }
 
-}  // namespace detail
-
 /// The S-curve step (double / float): (x, y) <- (x + c_x, y + c_y).
 template <typename T>
 STARCAL_HOT_INLINE void scurve_correct(const ScurveTable<T>& c, T& x, T& y) {
@@ -78,8 +76,9 @@ STARCAL_HOT_INLINE std::int64_t scurve_rho2_q26(std::int64_t cx, std::int64_t cy
                                                 std::int64_t x, std::int64_t y) {
   const std::int64_t dx = x - cx;
   const std::int64_t dy = y - cy;
-  const std::int64_t d2 = fx::round_shift(dx * dx + dy * dy, 24);  // Q8
-  return fx::round_shift(d2 * inv_radius2.m, inv_radius2.shift - 18);
+  using S = FixedScurveTable;
+  const std::int64_t d2 = fx::round_shift(dx * dx + dy * dy, 2 * 16 - S::kQD2);  // Q32 -> Q8
+  return fx::round_shift(d2 * inv_radius2.m, inv_radius2.shift - S::kShiftRho2);
 }
 
 STARCAL_HOT_INLINE std::int64_t scurve_rho2_fixed(const FixedScurveTable& c, std::int64_t x, std::int64_t y) {
@@ -94,5 +93,7 @@ STARCAL_HOT_INLINE void scurve_correct(const FixedScurveTable& c, std::int64_t& 
   x += cx;
   y += cy;
 }
+
+}  // namespace detail
 
 }  // namespace starcal::flight

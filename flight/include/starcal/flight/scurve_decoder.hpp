@@ -22,6 +22,7 @@
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/common/table_scurve_block.hpp"
+#include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/scurve_corrector.hpp"
 #include "starcal/flight/scurve_table.hpp"
 #include "starcal/flight/stored_number.hpp"
@@ -35,13 +36,11 @@ using common::TableStatus;
 /// The block's scalars, by S-curve index.
 struct ScurveScalars {
   const std::uint8_t* payload;
-  common::ScalarKind kind;
-  std::size_t width;
+  StoredRun run;  ///< from the payload's first scalar
   std::size_t bins;
   std::uint8_t q[4];
   StoredNumber operator()(std::size_t k) const {
-    const std::uint8_t qk = q[static_cast<std::size_t>(common::scurve_q_class(k, bins))];
-    return read_stored(payload + common::scb::kScalars + width * k, kind, qk);
+    return run.at(k, q[static_cast<std::size_t>(common::scurve_q_class(k, bins))]);
   }
 };
 
@@ -54,12 +53,11 @@ inline TableStatus scurve_structure(const std::uint8_t* bytes, const common::Blo
   const std::uint16_t bins = common::get_u16(p + scb::kBins);
   if (bins < common::kScurveMinBins || bins > common::kScurveMaxBins) return TableStatus::kBadBlock;
   s.payload = p;
-  s.kind = static_cast<common::ScalarKind>(h.kind);
-  s.width = h.geometry.width;
+  s.run = StoredRun{p + scb::kScalars, static_cast<common::ScalarKind>(h.kind), h.geometry.width};
   s.bins = bins;
-  if (b.length != common::scurve_payload_size(s.width, bins)) return TableStatus::kBadBlock;
+  if (b.length != common::scurve_payload_size(s.run.width, bins)) return TableStatus::kBadBlock;
   if (common::get_u16(p + scb::kReserved) != 0u) return TableStatus::kReservedNonZero;
-  const bool is_fixed = s.kind == common::ScalarKind::kFixed;
+  const bool is_fixed = s.run.kind == common::ScalarKind::kFixed;
   for (std::size_t c = 0; c < 4u; ++c) {
     s.q[c] = common::get_u8(p + common::scurve_q_offset(static_cast<common::ScurveQClass>(c)));
     if (is_fixed ? (s.q[c] > common::kMaxQ) : (s.q[c] != 0u)) return TableStatus::kReservedNonZero;
@@ -117,12 +115,16 @@ inline TableStatus scurve_decide(const ScurveScalars& s, std::int64_t W, std::in
     return TableStatus::kOutOfRange;
   }
   // The clamp box [-W/4, 1.25W] x [-H/4, 1.25H] in Q16, as derive_bounds.
-  if (!(cx >= -W * kOne / 4 && cx <= W * kOne * 5 / 4 && cy >= -H * kOne / 4 && cy <= H * kOne * 5 / 4)) {
+  using premise::kBoxHi;
+  using premise::kBoxLo;
+  if (!(cx >= kBoxLo.in_q(W, 16) && cx <= kBoxHi.in_q(W, 16) && cy >= kBoxLo.in_q(H, 16) && cy <= kBoxHi.in_q(H, 16))) {
     return TableStatus::kOutOfRange;
   }
   ScaledMul ir2{};
   if (!number_to_scaled(s(scb::kInvRadius2), S::kMulBitsInvRadius2, ir2)) return TableStatus::kOutOfRange;
-  if (ir2.shift < 19 || ir2.shift > 64) return TableStatus::kOutOfRange;  // 2^-40 <= inv_radius2 <= 1
+  if (ir2.shift < S::kMinShiftInvRadius2 || ir2.shift > S::kMaxShiftInvRadius2) {
+    return TableStatus::kOutOfRange;  // 2^-40 <= inv_radius2 <= 1
+  }
   const std::int64_t xs[2] = {-kOne / 2, W * kOne - kOne / 2}, ys[2] = {-kOne / 2, H * kOne - kOne / 2};
   std::int64_t r2max = 0;
   for (std::int64_t x : xs) {
@@ -182,7 +184,9 @@ TableStatus scurve_convert_fixed(const ScurveScalars& s, Table& t) {
     return TableStatus::kOutOfRange;
   }
   if (!number_to_scaled(s(scb::kInvRadius2), S::kMulBitsInvRadius2, c.inv_radius2)) return TableStatus::kOutOfRange;
-  if (c.inv_radius2.shift < 19 || c.inv_radius2.shift > 64) return TableStatus::kOutOfRange;  // 2^-40 <= inv_radius2 <= 1
+  if (c.inv_radius2.shift < S::kMinShiftInvRadius2 || c.inv_radius2.shift > S::kMaxShiftInvRadius2) {
+    return TableStatus::kOutOfRange;  // 2^-40 <= inv_radius2 <= 1
+  }
   const std::size_t n = s.bins;
   std::int32_t* out[4] = {c.x_base, c.x_slope, c.y_base, c.y_slope};
   for (std::size_t k = 0; k < 4u * n; ++k) {
@@ -196,27 +200,27 @@ TableStatus scurve_convert_fixed(const ScurveScalars& s, Table& t) {
   return TableStatus::kOk;
 }
 
-}  // namespace detail
-
 /// Decodes the S-curve block b of a table whose body t holds (header h).
 template <typename Table>
 common::TableStatus decode_scurve_block(const std::uint8_t* bytes, const common::BlockRef& b,
                                         const common::TableHeader& h, Table& t) {
   using common::TableStatus;
-  detail::ScurveScalars s{};
-  TableStatus st = detail::scurve_structure(bytes, b, h, s);
+  ScurveScalars s{};
+  TableStatus st = scurve_structure(bytes, b, h, s);
   if (st != TableStatus::kOk) return st;
   if constexpr (Table::Repr::kFixed) {
     t.scurve.bins = 0;
-    st = detail::scurve_decide(s, t.info.detector_width, t.info.detector_height);
+    st = scurve_decide(s, t.info.detector_width, t.info.detector_height);
     if (st != TableStatus::kOk) return st;
-    st = detail::scurve_convert_fixed(s, t);
+    st = scurve_convert_fixed(s, t);
     if (st != TableStatus::kOk) return st;
     t.scurve.bins = static_cast<std::int32_t>(s.bins);
     return st;
   } else {
-    return detail::scurve_decode_float<typename Table::RuntimeScalar>(s, t);
+    return scurve_decode_float<typename Table::RuntimeScalar>(s, t);
   }
 }
+
+}  // namespace detail
 
 }  // namespace starcal::flight

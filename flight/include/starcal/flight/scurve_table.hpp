@@ -47,9 +47,18 @@ struct FixedScurveTable {
   static constexpr std::int32_t kQSlope = 24;
   static constexpr std::int32_t kQRho2 = 26;
   static constexpr int kMulBitsInvRadius2 = 25;
+  static constexpr std::int32_t kQD2 = 8;  ///< the squared distance from the centre, px²
+  /// rho2 = d2·inv_radius2 is rounded from Q(kQD2 + shift) to Q26 by shift - kShiftRho2.
+  static constexpr std::int32_t kShiftRho2 = kQRho2 - kQD2;
+  /// inv_radius2's accepted shifts: the rounding above by at least 1 bit,
+  /// and inv_radius2 >= 2^-40 (a kMulBitsInvRadius2-bit m, at least 2^24, times 2^-64).
+  static constexpr std::int32_t kMinShiftInvRadius2 = kShiftRho2 + 1;
+  static constexpr std::int32_t kMaxShiftInvRadius2 = 64;
+  static_assert(kMaxShiftInvRadius2 - (kMulBitsInvRadius2 - 1) == 40 && kMinShiftInvRadius2 - kShiftRho2 == 1,
+                "2^-40 <= inv_radius2, and a rounding of 1..62 bits");
   std::int32_t bins = 0;  ///< 0: no S-curve
   std::int32_t centre_x = 0, centre_y = 0;  ///< Q16
-  ScaledMul inv_radius2{};
+  detail::ScaledMul inv_radius2{};
   std::int32_t x_base[kScurveEntries]{}, x_slope[kScurveEntries]{};
   std::int32_t y_base[kScurveEntries]{}, y_slope[kScurveEntries]{};
 };

@@ -2,17 +2,20 @@
 // into value = mant * 2^exp, and its conversion to each runtime
 // representation. Working from the integer bit pattern lets any stored kind
 // load into any runtime scalar, and lets the fixed-point runtime load an f64
-// table without a single floating-point instruction.
+// table without a single floating-point instruction. Internal to the decoders
+// (namespace detail): the stored forms are no part of the runtime's interface.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "starcal/common/byte_order.hpp"
+#include "starcal/common/table_header.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/fixed.hpp"
 
-namespace starcal::flight {
+namespace starcal::flight::detail {
 
 /// value = mant * 2^exp exactly; |mant| < 2^53.
 struct StoredNumber {
@@ -68,6 +71,28 @@ inline StoredNumber read_stored(const std::uint8_t* p, common::ScalarKind kind, 
   StoredNumber bad;
   bad.finite = false;
   return bad;
+}
+
+/// A run of stored scalars of one kind, `width` bytes each, from `first`:
+/// the one reader of a table's numbers (the body, the S-curve and thermal
+/// blocks, the ground's report), which differ only in where their run
+/// starts and which Q byte applies to which scalar.
+struct StoredRun {
+  const std::uint8_t* first = nullptr;
+  common::ScalarKind kind{};
+  std::size_t width = 0;
+  /// Scalar k of the run (q: its Q for kFixed).
+  StoredNumber at(std::size_t k, std::int32_t q) const { return read_stored(first + width * k, kind, q); }
+};
+
+/// The body's scalars of a table whose header h parsed kOk.
+inline StoredRun body_run(const std::uint8_t* bytes, const common::TableHeader& h) {
+  return StoredRun{bytes + h.geometry.scalars_offset, static_cast<common::ScalarKind>(h.kind), h.geometry.width};
+}
+
+/// Body scalar `index` (common::sc, then nodes and cells), with its class's Q.
+inline StoredNumber body_number(const std::uint8_t* bytes, const common::TableHeader& h, std::size_t index) {
+  return body_run(bytes, h).at(index, common::header_q(h, common::q_class_of(index, h.geometry.nodes)));
 }
 
 /// Exact for f64 (|mant| < 2^53); float gets one correct rounding.
@@ -137,4 +162,4 @@ inline bool number_to_scaled(const StoredNumber& n, int bits, ScaledMul& out) {
   return scaled_from_parts(n.mant, n.exp, bits, out);
 }
 
-}  // namespace starcal::flight
+}  // namespace starcal::flight::detail

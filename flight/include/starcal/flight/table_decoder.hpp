@@ -40,6 +40,7 @@
 #include "starcal/common/table_recalibration_block.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/lookup_grid_builder.hpp"
 #include "starcal/flight/scurve_decoder.hpp"
 #include "starcal/flight/stored_number.hpp"
@@ -80,18 +81,19 @@ struct FieldCodec {
   /// float would flush to zero, or that FixedPx cannot shift, is refused by all).
   static TableStatus inv_scale(const StoredNumber& n, T& out) {
     using R = TableRepr<FixedPx>;
-    return shiftable(n, R::kMulBitsInvScale, R::kMinShiftInvScale, out);
+    return shiftable(n, R::kMulBitsInvScale, R::kMinShiftInvScale, R::kMaxShiftInvScale, out);
   }
   static TableStatus inv_cell(const StoredNumber& n, T& out) {
     using R = TableRepr<FixedPx>;
-    return shiftable(n, R::kMulBitsInvCell, R::kMinShiftInvCell, out);
+    return shiftable(n, R::kMulBitsInvCell, R::kMinShiftInvCell, R::kMaxShiftInvCell, out);
   }
-  static TableStatus shiftable(const StoredNumber& n, int bits, std::int32_t min_shift, T& out) {
+  static TableStatus shiftable(const StoredNumber& n, int bits, std::int32_t min_shift, std::int32_t max_shift,
+                               T& out) {
     ScaledMul m{};
-    if (!number_to_scaled(n, bits, m) || m.shift < min_shift || m.shift > min_shift + 61) {
+    if (!number_to_scaled(n, bits, m) || m.shift < min_shift || m.shift > max_shift) {
       return n.finite ? TableStatus::kOutOfRange : TableStatus::kNonFinite;
     }
-    // Within [2^(bits - 1 - min_shift - 61), 2^(bits - min_shift)): inside
+    // Within [2^(bits - 1 - max_shift), 2^(bits - min_shift)): inside
     // float's normal range, so the conversion is defined and positive.
     out = static_cast<T>(number_to_double(n));
     return out > T(0) ? TableStatus::kOk : TableStatus::kOutOfRange;
@@ -122,18 +124,19 @@ struct FieldCodec<FixedPx> {
   static TableStatus guess_off(const StoredNumber& n, std::int32_t& out) {
     return fixed(n, R::kQGuessOff, R::kMaxGuessOff * fx::pow2(R::kQGuessOff), out);
   }
-  static TableStatus scaled(const StoredNumber& n, int bits, std::int32_t min_shift, ScaledMul& out) {
+  static TableStatus scaled(const StoredNumber& n, int bits, std::int32_t min_shift, std::int32_t max_shift,
+                            ScaledMul& out) {
     if (!n.finite) return TableStatus::kNonFinite;
     if (!number_to_scaled(n, bits, out)) return TableStatus::kOutOfRange;  // zero or negative
-    // The corrector shifts by (shift - min_shift + 1), which must lie in [1, 62].
-    if (out.shift < min_shift || out.shift > min_shift + 61) return TableStatus::kOutOfRange;
+    // The corrector rounds by shift - offset, which must lie in [1, 62] (TableRepr<FixedPx>).
+    if (out.shift < min_shift || out.shift > max_shift) return TableStatus::kOutOfRange;
     return TableStatus::kOk;
   }
   static TableStatus inv_scale(const StoredNumber& n, ScaledMul& out) {
-    return scaled(n, R::kMulBitsInvScale, R::kMinShiftInvScale, out);
+    return scaled(n, R::kMulBitsInvScale, R::kMinShiftInvScale, R::kMaxShiftInvScale, out);
   }
   static TableStatus inv_cell(const StoredNumber& n, ScaledMul& out) {
-    return scaled(n, R::kMulBitsInvCell, R::kMinShiftInvCell, out);
+    return scaled(n, R::kMulBitsInvCell, R::kMinShiftInvCell, R::kMaxShiftInvCell, out);
   }
 };
 
@@ -151,10 +154,7 @@ struct FirstFailure {
 struct StoredScalars {
   const std::uint8_t* bytes;
   const common::TableHeader& h;
-  StoredNumber operator()(std::size_t index) const {
-    const std::int32_t q = header_q(h, common::q_class_of(index, h.geometry.nodes));
-    return read_stored(bytes + common::scalar_offset(h.geometry, index), static_cast<common::ScalarKind>(h.kind), q);
-  }
+  StoredNumber operator()(std::size_t index) const { return body_number(bytes, h, index); }
 };
 
 /// Header fields covered by the CRC: reserved bytes, Q bytes, lookup steps,
@@ -167,7 +167,8 @@ TableStatus check_header_fields(const common::TableHeader& h) {
   for (int k = 0; k < 6; ++k) {
     if (is_fixed ? (qs[k] > common::kMaxQ) : (qs[k] != 0u)) return TableStatus::kReservedNonZero;
   }
-  if (h.lookup_steps < 1u || h.lookup_steps > kMaxLookupSteps) return TableStatus::kLookupUnbounded;
+  // Recorded and checked, not used by the walk (common::kMaxLookupSteps).
+  if (h.lookup_steps < 1u || h.lookup_steps > common::kMaxLookupSteps) return TableStatus::kLookupUnbounded;
   if (h.detector_width < common::kMinDetectorDim || h.detector_width > common::kMaxDetectorDim ||
       h.detector_height < common::kMinDetectorDim || h.detector_height > common::kMaxDetectorDim) {
     return TableStatus::kDimensionOutOfRange;
@@ -260,6 +261,12 @@ typename Repr::Px px_frac(std::int32_t dim, std::int32_t numer, std::int32_t den
   }
 }
 
+/// A premise's bound (load_premises.hpp) for a dimension of dim px.
+template <typename Repr>
+typename Repr::Px px_frac(std::int32_t dim, const DimFraction& b) {
+  return px_frac<Repr>(dim, static_cast<std::int32_t>(b.numer), static_cast<std::int32_t>(b.denom));
+}
+
 /// The detector [lo, hi) and the clamp box [-W/4, 1.25W] x [-H/4, 1.25H];
 /// then f > 0 and every node in [-W/2, 1.5W] x [-H/2, 1.5H].
 template <typename Table>
@@ -272,12 +279,12 @@ TableStatus derive_bounds(Table& t) {
   t.det_lo_y = t.det_lo_x;
   t.det_hi_x = static_cast<Px>(px_frac<Repr>(W, 1, 1) - px_frac<Repr>(1, 1, 2));
   t.det_hi_y = static_cast<Px>(px_frac<Repr>(H, 1, 1) - px_frac<Repr>(1, 1, 2));
-  t.box_lo_x = px_frac<Repr>(W, -1, 4);
-  t.box_hi_x = px_frac<Repr>(W, 5, 4);
-  t.box_lo_y = px_frac<Repr>(H, -1, 4);
-  t.box_hi_y = px_frac<Repr>(H, 5, 4);
-  const Px node_lo_x = px_frac<Repr>(W, -1, 2), node_hi_x = px_frac<Repr>(W, 3, 2);
-  const Px node_lo_y = px_frac<Repr>(H, -1, 2), node_hi_y = px_frac<Repr>(H, 3, 2);
+  t.box_lo_x = px_frac<Repr>(W, premise::kBoxLo);
+  t.box_hi_x = px_frac<Repr>(W, premise::kBoxHi);
+  t.box_lo_y = px_frac<Repr>(H, premise::kBoxLo);
+  t.box_hi_y = px_frac<Repr>(H, premise::kBoxHi);
+  const Px node_lo_x = px_frac<Repr>(W, premise::kNodeLo), node_hi_x = px_frac<Repr>(W, premise::kNodeHi);
+  const Px node_lo_y = px_frac<Repr>(H, premise::kNodeLo), node_hi_y = px_frac<Repr>(H, premise::kNodeHi);
   if (!(t.f > Px{})) return TableStatus::kOutOfRange;
   const std::size_t nodes = static_cast<std::size_t>(t.info.nx * t.info.ny);
   for (std::size_t k = 0; k < nodes; ++k) {
@@ -363,13 +370,9 @@ void derive_means(Table& t) {
 template <typename Table>
 TableStatus check_fixed_premises(Table& t) {
   using Repr = typename Table::Repr;
-  // 1/f = 2^16/F (F = f in Q16), as m·2^-shift with a 30-bit m.
-  const std::int64_t F = t.f;
-  if (!scaled_from_parts((fx::pow2(62) + F / 2) / F, 16 - 62, Repr::kMulBitsInvF, t.inv_f)) {
-    return TableStatus::kOutOfRange;
-  }
-  if (t.inv_f.shift < 13 || t.inv_f.shift > 74) return TableStatus::kOutOfRange;
-  const std::int32_t sh_n = t.inv_scale.shift - 13;
+  if (!fixed_inv_f(t.f, t.inv_f)) return TableStatus::kOutOfRange;
+  if (t.inv_f.shift < Repr::kMinShiftInvF || t.inv_f.shift > Repr::kMaxShiftInvF) return TableStatus::kOutOfRange;
+  const std::int32_t sh_n = t.inv_scale.shift - Repr::kShiftNorm;
   const std::int64_t corner_dx[2] = {t.det_lo_x - static_cast<std::int64_t>(t.centre_x),
                                      t.det_hi_x - static_cast<std::int64_t>(t.centre_x)};
   const std::int64_t corner_dy[2] = {t.det_lo_y - static_cast<std::int64_t>(t.centre_y),
@@ -396,7 +399,7 @@ TableStatus check_premises(Table& t) {
   const std::int32_t W = t.info.detector_width;
   const std::int32_t H = t.info.detector_height;
   const std::int32_t maxdim = W > H ? W : H;
-  if (!(t.f >= px_frac<Repr>(maxdim, 3, 2))) return TableStatus::kOutOfRange;  // field of view <= 37 degrees
+  if (!(t.f >= px_frac<Repr>(maxdim, premise::kFocalMin))) return TableStatus::kOutOfRange;  // field of view <= 37 degrees
   if constexpr (Repr::kFixed) {
     return check_fixed_premises(t);
   } else {
@@ -457,7 +460,7 @@ TableStatus check_lookup_bounded(const Table& t) {
       guess_cell(t, cx, cy, gi, gj);
       const std::int32_t di = gi > i ? gi - i : i - gi;
       const std::int32_t dj = gj > j ? gj - j : j - gj;
-      if (di > kMaxLookupSteps - 1 || dj > kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
+      if (di > common::kMaxLookupSteps - 1 || dj > common::kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
     }
   }
   return TableStatus::kOk;
@@ -568,13 +571,13 @@ TableStatus decode_blocks(const std::uint8_t* bytes, const common::TableHeader& 
   return TableStatus::kOk;
 }
 
-}  // namespace detail
-
 /// Margin of the lookup grid beyond the detector when the table corrects the
 /// centroid before the lookup: the S-curve moves an on-detector centroid by
 /// at most kScurveMaxCorrectionPx (plus rounding), never off the grid.
 inline constexpr std::int32_t kScurveGridMarginPx = 2;
 static_assert(common::kScurveMaxCorrectionPx < kScurveGridMarginPx, "grid margin covers the S-curve");
+
+}  // namespace detail
 
 /// Decodes and validates `len` bytes into `t`. On any status but kOk the
 /// content of `t` is unspecified (TableStore only ever decodes into its
@@ -592,15 +595,15 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   if (st != TableStatus::kOk) return st;
   // What a lens can do (table_plausibility.hpp): read from the stored
   // numbers, so every runtime decides alike.
-  st = check_table_plausible(bytes, h);
+  st = detail::check_table_plausible(bytes, h);
   if (st != TableStatus::kOk) return st;
   // The temperature model: the same premises at every usable temperature.
   const common::BlockRef* thermal = blocks.find(common::BlockTag::kThermal);
   if (thermal != nullptr) {
-    st = decode_thermal_block(bytes, *thermal, h, t);
+    st = detail::decode_thermal_block(bytes, *thermal, h, t);
     if (st != TableStatus::kOk) return st;
   }
-  build_lookup_grid(t, t.scurve.bins != 0 ? kScurveGridMarginPx : 0);
+  build_lookup_grid(t, t.scurve.bins != 0 ? detail::kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }
 

@@ -22,9 +22,9 @@
 //   |s|, |t| <= kMaxLocal cells wherever a star on the detector can use
 //   the cell (its corners, and the rim rule's intervals beyond the mesh)  -> kOutOfRange
 //   total correction bound B = max|Δ_poly| + max|Δ_cell| over the detector,
-//   each axis: B <= max(W, H)/kCorrectionCapDivisor (1/8)              -> kOutOfRange
+//   each axis: B <= max(W, H)/kCorrectionLensDivisor (1/8)             -> kOutOfRange
 //
-//   (and B <= min(W, H)/4)
+//   (and B <= min(W, H)/kCorrectionBoxDivisor (1/4); both in load_premises.hpp)
 //
 // The bound is an upper bound, not a sample: |Δ_poly| <= Σ|r_k|·max|m_k| with
 // the monomials' maxima over the detector in normalised coordinates, and the
@@ -46,20 +46,23 @@
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/fixed.hpp"
+#include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/stored_number.hpp"
 
 namespace starcal::flight {
 
-/// The total correction may be at most max(W, H) / this, on each axis, over
-/// the detector (128 px for a 1024-px detector): an eighth of the image is
-/// far beyond a star tracker's optics, and the bound of the widest simulated
-/// lens (the 30° preset, about 45 px) stays below half the cap
-/// (tests/ground/test_table_writer.cpp prints the bound of every preset).
-inline constexpr std::int64_t kCorrectionCapDivisor = 8;
-/// Cell edges shorter than the mean node spacing / this are refused.
-inline constexpr std::int64_t kMinEdgeFraction = 8;
+namespace detail {
+
+// The total correction may be at most max(W, H) / premise::kCorrectionLensDivisor,
+// on each axis, over the detector (128 px for a 1024-px detector): the
+// bound of the widest simulated lens (the 30° preset, about 45 px) stays
+// below half the cap (tests/ground/test_table_writer.cpp prints the bound of
+// every preset).
 
 namespace plausibility {
+
+/// Cell edges shorter than the mean node spacing / this are refused.
+inline constexpr std::int64_t kMinEdgeFraction = 8;
 
 /// A CRC-checked table (header parsed kOk), read in canonical forms: pixel
 /// values in Q16, coefficients in Q20, factors as a 30-bit ScaledMul.
@@ -67,11 +70,7 @@ struct StoredTable {
   const std::uint8_t* bytes = nullptr;
   const common::TableHeader* h = nullptr;
 
-  StoredNumber number(std::size_t index) const {
-    const auto q = common::header_q(*h, common::q_class_of(index, h->geometry.nodes));
-    return read_stored(bytes + common::scalar_offset(h->geometry, index), static_cast<common::ScalarKind>(h->kind),
-                       q);
-  }
+  StoredNumber number(std::size_t index) const { return body_number(bytes, *h, index); }
   bool px(std::size_t index, std::int64_t& out) const { return number_to_fixed_raw(number(index), TableRepr<FixedPx>::kQPx, fx::kI32Max, out); }
   bool coef(std::size_t index, std::int64_t& out) const {
     return number_to_fixed_raw(number(index), TableRepr<FixedPx>::kQCoef, TableRepr<FixedPx>::kMaxCellCoef * TableRepr<FixedPx>::kOneCoef, out);
@@ -125,10 +124,12 @@ inline bool stored_within(const StoredNumber& n, std::int64_t twice_lo, std::int
   return q >= twice_lo && (q < 2 * hi || (q == 2 * hi && r == 0));
 }
 
-/// f >= 1.5·max(W, H) and f <= 32767 px, exactly on the stored value.
+/// f >= 1.5·max(W, H) and f <= 32767 px (premise::kFocalMin, kFocalMaxPx),
+/// exactly on the stored value.
 inline common::TableStatus check_focal_length(const StoredTable& v) {
   const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
-  if (!stored_within(v.number(common::sc::kF), 3 * maxdim, TableRepr<FixedPx>::kMaxStoredPx)) return common::TableStatus::kOutOfRange;
+  const std::int64_t twice_lo = 2 * maxdim * premise::kFocalMin.numer / premise::kFocalMin.denom;  // exact
+  if (!stored_within(v.number(common::sc::kF), twice_lo, premise::kFocalMaxPx)) return common::TableStatus::kOutOfRange;
   return common::TableStatus::kOk;
 }
 
@@ -363,7 +364,7 @@ inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& 
   return common::TableStatus::kOk;
 }
 
-/// B <= min(max(W, H) / kCorrectionCapDivisor, min(W, H) / 4) on each axis
+/// B <= min(max(W, H) / kCorrectionLensDivisor, min(W, H) / kCorrectionBoxDivisor) on each axis
 /// (abs_r: as for polynomial_bound).
 inline common::TableStatus check_correction_bound(const StoredTable& v, const std::int64_t* abs_r = nullptr) {
   std::int64_t bx = 0, by = 0;
@@ -371,8 +372,8 @@ inline common::TableStatus check_correction_bound(const StoredTable& v, const st
   if (st != common::TableStatus::kOk) return st;
   const std::int64_t maxdim = v.h->detector_width > v.h->detector_height ? v.h->detector_width : v.h->detector_height;
   const std::int64_t mindim = v.h->detector_width < v.h->detector_height ? v.h->detector_width : v.h->detector_height;
-  const std::int64_t lens_cap = maxdim * TableRepr<FixedPx>::kOneCoef / kCorrectionCapDivisor;
-  const std::int64_t box_cap = mindim * TableRepr<FixedPx>::kOneCoef / 4;
+  const std::int64_t lens_cap = maxdim * TableRepr<FixedPx>::kOneCoef / premise::kCorrectionLensDivisor;
+  const std::int64_t box_cap = mindim * TableRepr<FixedPx>::kOneCoef / premise::kCorrectionBoxDivisor;
   const std::int64_t cap = lens_cap < box_cap ? lens_cap : box_cap;
   return (bx <= cap && by <= cap) ? common::TableStatus::kOk : common::TableStatus::kOutOfRange;
 }
@@ -393,5 +394,7 @@ inline common::TableStatus check_table_plausible(const std::uint8_t* bytes, cons
   if (st != TableStatus::kOk) return st;
   return plausibility::check_correction_bound(v);
 }
+
+}  // namespace detail
 
 }  // namespace starcal::flight

@@ -10,7 +10,8 @@
 //   order 1 with a non-zero d2                                      -> kOutOfRange
 //   at any temperature of the usable range [lo - margin, hi + margin]:
 //   f outside [1.5·max(W, H), 32767] px, (x0, y0) outside the box
-//   [-W/4, 1.25W] x [-H/4, 1.25H], |rx|, |ry| > 256 px, or the total
+//   [-W/4, 1.25W] x [-H/4, 1.25H], |rx|, |ry| > 256 px (the premises of
+//   load_premises.hpp, in Q24), or the total
 //   correction bound of table_plausibility.hpp, taken with each
 //   coefficient's largest magnitude over the range, above its cap  -> kOutOfRange
 // Each parameter is bounded over the range exactly: a quadratic in T has its
@@ -31,6 +32,7 @@
 #include "starcal/common/table_layout.hpp"
 #include "starcal/common/table_thermal_block.hpp"
 #include "starcal/flight/fixed.hpp"
+#include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_plausibility.hpp"
 #include "starcal/flight/thermal_table.hpp"
@@ -44,12 +46,10 @@ using common::TableStatus;
 /// The block's scalars, by thermal index.
 struct ThermalScalars {
   const std::uint8_t* payload;
-  common::ScalarKind kind;
-  std::size_t width;
+  StoredRun run;  ///< from the payload's first scalar
   std::uint8_t q[3];
   StoredNumber operator()(std::size_t k) const {
-    const std::uint8_t qk = q[static_cast<std::size_t>(common::thermal_q_class(k))];
-    return read_stored(payload + common::thb::kScalars + width * k, kind, qk);
+    return run.at(k, q[static_cast<std::size_t>(common::thermal_q_class(k))]);
   }
 };
 
@@ -67,13 +67,12 @@ inline TableStatus thermal_structure(const std::uint8_t* bytes, const common::Bl
                                      const common::TableHeader& h, ThermalScalars& s, std::int32_t& order) {
   namespace thb = common::thb;
   s.payload = bytes + b.payload_offset;
-  s.kind = static_cast<common::ScalarKind>(h.kind);
-  s.width = h.geometry.width;
-  if (b.length != common::thermal_payload_size(s.width)) return TableStatus::kBadBlock;
+  s.run = StoredRun{s.payload + thb::kScalars, static_cast<common::ScalarKind>(h.kind), h.geometry.width};
+  if (b.length != common::thermal_payload_size(s.run.width)) return TableStatus::kBadBlock;
   order = common::get_u8(s.payload + thb::kOrder);
   if (order != 1 && order != 2) return TableStatus::kBadBlock;
   if (common::get_u32(s.payload + thb::kReserved) != 0u) return TableStatus::kReservedNonZero;
-  const bool is_fixed = s.kind == common::ScalarKind::kFixed;
+  const bool is_fixed = s.run.kind == common::ScalarKind::kFixed;
   for (std::size_t c = 0; c < 3u; ++c) {
     s.q[c] = common::get_u8(s.payload + common::thermal_q_offset(static_cast<common::ThermalQClass>(c)));
     if (is_fixed ? (s.q[c] > common::kMaxQ) : (s.q[c] != 0u)) return TableStatus::kReservedNonZero;
@@ -141,6 +140,7 @@ inline void thermal_bound_change(const ThermalCanonical& c, std::size_t k, std::
 /// The body's premises at every usable temperature (see the header comment).
 inline TableStatus thermal_check_range(const std::uint8_t* bytes, const common::TableHeader& h, ThermalCanonical& c) {
   namespace thp = common::thp;
+  constexpr int kQ = 24;  // the parameters' bounds p_lo, p_hi
   const plausibility::StoredTable v{bytes, &h};
   const std::size_t index[3] = {common::sc::kF, common::sc::kX0, common::sc::kY0};
   std::int64_t abs_r[18] = {};
@@ -150,20 +150,25 @@ inline TableStatus thermal_check_range(const std::uint8_t* bytes, const common::
                                  : v.coef(k < thp::kRy ? common::sc::kRx + (k - thp::kRx) : common::sc::kRy + (k - thp::kRy), base);
     if (!ok) return TableStatus::kOutOfRange;
     thermal_bound_change(c, k, c.dp_lo[k], c.dp_hi[k]);
-    c.p_lo[k] = base * fx::pow2(24 - thermal_param_q(k)) + c.dp_lo[k];
-    c.p_hi[k] = base * fx::pow2(24 - thermal_param_q(k)) + c.dp_hi[k];
+    c.p_lo[k] = base * fx::pow2(kQ - thermal_param_q(k)) + c.dp_lo[k];
+    c.p_hi[k] = base * fx::pow2(kQ - thermal_param_q(k)) + c.dp_hi[k];
     if (k >= thp::kRx) {
       const std::int64_t m = (-c.p_lo[k] > c.p_hi[k] ? -c.p_lo[k] : c.p_hi[k]);
-      if (m > 256 * fx::pow2(24)) return TableStatus::kOutOfRange;
+      if (m > premise::kPolyCoefMaxPx * fx::pow2(kQ)) return TableStatus::kOutOfRange;
       abs_r[k - thp::kRx] = fx::round_shift(m, 4);  // Q20, rounded up at most half an LSB: still a bound
     }
   }
   const std::int64_t W = h.detector_width, H = h.detector_height;
   const std::int64_t maxdim = W > H ? W : H;
-  constexpr std::int64_t kQ22 = 4194304;  // a quarter pixel in Q24
-  if (c.p_lo[thp::kF] < 6 * maxdim * kQ22 || c.p_hi[thp::kF] > 32767 * fx::pow2(24)) return TableStatus::kOutOfRange;
-  if (c.p_lo[thp::kX0] < -W * kQ22 || c.p_hi[thp::kX0] > 5 * W * kQ22) return TableStatus::kOutOfRange;
-  if (c.p_lo[thp::kY0] < -H * kQ22 || c.p_hi[thp::kY0] > 5 * H * kQ22) return TableStatus::kOutOfRange;
+  if (c.p_lo[thp::kF] < premise::kFocalMin.in_q(maxdim, kQ) || c.p_hi[thp::kF] > premise::kFocalMaxPx * fx::pow2(kQ)) {
+    return TableStatus::kOutOfRange;
+  }
+  if (c.p_lo[thp::kX0] < premise::kBoxLo.in_q(W, kQ) || c.p_hi[thp::kX0] > premise::kBoxHi.in_q(W, kQ)) {
+    return TableStatus::kOutOfRange;
+  }
+  if (c.p_lo[thp::kY0] < premise::kBoxLo.in_q(H, kQ) || c.p_hi[thp::kY0] > premise::kBoxHi.in_q(H, kQ)) {
+    return TableStatus::kOutOfRange;
+  }
   return plausibility::check_correction_bound(v, abs_r);
 }
 
@@ -214,8 +219,6 @@ inline void thermal_store(const ThermalScalars&, const ThermalCanonical& c, Fixe
   out.order = c.order;
 }
 
-}  // namespace detail
-
 /// Decodes the thermal block b of a table whose body t holds (header h,
 /// plausibility already checked). On failure t.thermal.order stays 0.
 template <typename Table>
@@ -223,17 +226,19 @@ common::TableStatus decode_thermal_block(const std::uint8_t* bytes, const common
                                          const common::TableHeader& h, Table& t) {
   using common::TableStatus;
   t.thermal.order = 0;
-  detail::ThermalScalars s{};
+  ThermalScalars s{};
   std::int32_t order = 0;
-  TableStatus st = detail::thermal_structure(bytes, b, h, s, order);
+  TableStatus st = thermal_structure(bytes, b, h, s, order);
   if (st != TableStatus::kOk) return st;
-  detail::ThermalCanonical c{};
-  st = detail::thermal_canonical(s, order, c);
+  ThermalCanonical c{};
+  st = thermal_canonical(s, order, c);
   if (st != TableStatus::kOk) return st;
-  st = detail::thermal_check_range(bytes, h, c);
+  st = thermal_check_range(bytes, h, c);
   if (st != TableStatus::kOk) return st;
-  detail::thermal_store(s, c, t.thermal);
+  thermal_store(s, c, t.thermal);
   return TableStatus::kOk;
 }
+
+}  // namespace detail
 
 }  // namespace starcal::flight

@@ -65,6 +65,8 @@ struct ThermalRepr<FixedPx> {
   using Type = FixedThermalTable;
 };
 
+namespace detail {
+
 /// The change of a parameter at d (Q16 °C) in Q24, from d1, d2 in Q44 (range
 /// analysis above). The one integer evaluation: the decoder's checks (for
 /// every runtime) and the fixed-point frame both use it.
@@ -83,7 +85,6 @@ constexpr std::int64_t thermal_delta_q24(std::int64_t d_q16, std::int64_t d1_q44
 /// pixel values, Q16; rx, ry coefficients, Q20).
 constexpr std::int32_t thermal_param_q(std::size_t k) { return k < common::thp::kRx ? 16 : 20; }
 
-namespace detail {
 /// The member list both representations share (same names, other types).
 template <typename Thermal, typename Visitor>
 void thermal_members(const Thermal& c, Visitor&& v) {
