@@ -149,3 +149,35 @@ TEST(TableDecoder, ContentChecks) {
     EXPECT_EQ(sf::decode_table(b.data(), b.size(), tq), TableStatus::kOutOfRange);
   }
 }
+
+// The header's lookup_steps is reserved (docs/table-format.md): the cell walk
+// takes up to common::kMaxLookupSteps steps whatever the table records, so a
+// table recording 1 corrects every star exactly as the same table recording 3.
+TEST(TableDecoder, LookupStepsFieldDoesNotBoundTheWalk) {
+  auto m3 = st::default_model();
+  m3.guess[2] += 1.6;  // the index guess one to two cells off: the walk takes more than one step
+  m3.guess[5] += 1.6;
+  auto m1 = m3;
+  m1.lookup_steps = 1;
+  const auto b3 = st::pack(m3, sc::ScalarKind::kF64);
+  const auto b1 = st::pack(m1, sc::ScalarKind::kF64);
+  ASSERT_FALSE(b3.empty());
+  ASSERT_FALSE(b1.empty());
+  static sf::CoefficientTable<double, 16, 16> t3, t1;
+  ASSERT_EQ(sf::decode_table(b3.data(), b3.size(), t3), TableStatus::kOk);
+  ASSERT_EQ(sf::decode_table(b1.data(), b1.size(), t1), TableStatus::kOk);
+  EXPECT_EQ(t1.info.lookup_steps, 1u);
+  std::size_t in_mesh = 0;
+  for (double y = 3.25; y < 1020.0; y += 17.5) {
+    for (double x = 2.75; x < 1020.0; x += 17.5) {
+      const auto a = sf::correct_star(t3, x, y);
+      const auto b = sf::correct_star(t1, x, y);
+      ASSERT_EQ(a.status, b.status) << x << ", " << y;
+      ASSERT_EQ(a.v.x, b.v.x) << x << ", " << y;
+      ASSERT_EQ(a.v.y, b.v.y) << x << ", " << y;
+      ASSERT_EQ(a.v.z, b.v.z) << x << ", " << y;
+      in_mesh += (a.status & sc::kStarExtrapolated) == 0u ? 1u : 0u;
+    }
+  }
+  EXPECT_GT(in_mesh, 1000u);
+}
