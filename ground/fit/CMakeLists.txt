@@ -5,6 +5,7 @@ starcal_ground_library(fit
     calibration_fit.cpp
     evaluation.cpp
     fit_command.cpp
+    fit_plots.cpp
     fit_report.cpp
     scurve_fit.cpp
     scurve_report.cpp

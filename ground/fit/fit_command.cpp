@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "starcal/ground/fit/fit_plots.hpp"
 #include "starcal/ground/fit/fit_report.hpp"
 #include "starcal/ground/core/residual_field.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
@@ -179,6 +180,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
                                 : Campaign{};
   const std::vector<TurntablePoint>* validation_points = o.validation.empty() ? nullptr : &validation.points;
   if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
+  PlotFiles scan_plots;  // the S-curve's plots need the scan, read below
   if (!o.scurve_scan.empty()) {
     const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options, o.format);
     r.scan_short_positions = short_scan_positions(scan, r.warnings);
@@ -199,6 +201,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
         r.scurve.reset();
       }
     }
+    if (with_plots && r.scurve) add_scurve_plots(scan_plots, *r.scurve, scan, plateaus.size() == 1);
   }
   if (plateaus.size() > 1) {
     r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
@@ -245,7 +248,9 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   add_table_geometry(r.report, geometry);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  const auto plots = with_plots ? fit_plots(r.fit) : decltype(fit_plots(r.fit)){};
+  auto plots = with_plots ? fit_plots(r.fit) : decltype(fit_plots(r.fit)){};
+  plots.merge(scan_plots);
+  if (with_plots && r.thermal) add_thermal_plots(plots, *r.thermal, r.fit);
   r.summary = fit_summary_text(r.fit);
   if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
   if (!r.scurve_rejected.is_null()) r.summary += "S-curve left out of the table (see the report's scurve_rejected)\n";

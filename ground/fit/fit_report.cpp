@@ -6,7 +6,7 @@
 #include <string>
 
 #include "starcal/ground/core/geometry.hpp"
-#include "starcal/ground/io/svg_plot.hpp"
+#include "starcal/ground/fit/fit_plots.hpp"
 #include "starcal/ground/models/opencv_camera.hpp"
 
 namespace starcal::ground {
@@ -22,15 +22,6 @@ std::string pair_text(const AxisFigures& f, double x, double y, const char* each
   char fmt[32], b[96];
   std::snprintf(fmt, sizeof fmt, "%s / %s", each_format, each_format);
   std::snprintf(b, sizeof b, fmt, x, y);
-  return b;
-}
-
-/// A 3σ pair with its max beside it: "0.52 / 0.61 (max 0.90 / 1.02)", or "n/a".
-std::string figures_with_max_text(const AxisFigures& f) {
-  if (!f.has_3sigma()) return "n/a";
-  char b[128];
-  std::snprintf(b, sizeof b, "%.2f / %.2f (max %.2f / %.2f)", f.x_3sigma_arcsec, f.y_3sigma_arcsec, f.x_max_arcsec,
-                f.y_max_arcsec);
   return b;
 }
 
@@ -285,131 +276,6 @@ std::string fit_summary_text(const CalibrationFit& fit) {
     o += "validation: fewer than 10 points, so no 3 sigma figure\n";
   }
   return o;
-}
-
-namespace {
-
-std::string csv_num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
-void mesh_lines(SvgPlot& p, const ZoneMesh& m) {
-  for (int j = 0; j < m.ny; ++j) {
-    for (int i = 0; i < m.nx; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j * m.nx + i);
-      if (i + 1 < m.nx) p.line(m.node_x[k], m.node_y[k], m.node_x[k + 1], m.node_y[k + 1], "#ddd");
-      if (j + 1 < m.ny) p.line(m.node_x[k], m.node_y[k], m.node_x[k + static_cast<std::size_t>(m.nx)], m.node_y[k + static_cast<std::size_t>(m.nx)], "#ddd");
-    }
-  }
-}
-
-// The residual field Δ = ideal − actual at the nodes, before any correction:
-// what every model is fitted to.
-void distortion_plot(const CalibrationFit& fit, std::map<std::string, std::string>& out) {
-  const double w = fit.model.detector_width_px, h = fit.model.detector_height_px;
-  double dmax = 0.0;
-  for (const auto& n : fit.field.nodes) {
-    if (n.present) dmax = std::max(dmax, std::hypot(n.dx_px, n.dy_px));
-  }
-  // Longest arrow about one cell across.
-  const double cell = w / std::max(2, fit.campaign.n_az());
-  // The largest 1-2-5 step that keeps the longest arrow within a cell.
-  double scale = 1.0;
-  if (dmax > 0.0) {
-    const double want = cell / dmax, decade = std::pow(10.0, std::floor(std::log10(want)));
-    scale = want >= 5 * decade ? 5 * decade : want >= 2 * decade ? 2 * decade : decade;
-  }
-  SvgPlot p(760, 800, "distortion before correction: residual of the pinhole fit at the nodes");
-  char b[200];
-  std::snprintf(b, sizeof b, "arrows = ideal - measured centroid (the correction to add), px x %.0f; largest %.3f px", scale, dmax);
-  p.note(b);
-  p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
-  mesh_lines(p, fit.model.mesh);
-  std::string csv = "azimuth_deg,elevation_deg,x_px,y_px,dx_px,dy_px\n";
-  for (const auto& n : fit.field.nodes) {
-    if (!n.present) continue;
-    p.dot(n.x_px, n.y_px, 1.5, "#888");
-    p.arrow(n.x_px, n.y_px, n.dx_px * scale, n.dy_px * scale, "#bf5f1f");
-    csv += csv_num(n.azimuth_deg) + "," + csv_num(n.elevation_deg) + "," + csv_num(n.x_px) + "," + csv_num(n.y_px) + "," +
-           csv_num(n.dx_px) + "," + csv_num(n.dy_px) + "\n";
-  }
-  p.legend("node residual (x" + csv_num(scale) + ")", "#bf5f1f");
-  p.legend("node mesh", "#ddd");
-  p.legend("node (measured centroid)", "#888");
-  out["distortion.svg"] = p.str();
-  out["distortion.csv"] = csv;
-}
-
-}  // namespace
-
-std::map<std::string, std::string> fit_plots(const CalibrationFit& fit) {
-  std::map<std::string, std::string> out;
-  const auto& in = fit.interior.intrinsics;
-  const double w = fit.model.detector_width_px, h = fit.model.detector_height_px;
-  distortion_plot(fit, out);
-  for (const auto& mr : fit.methods) {
-    const DistortionModel* model = fit.fitted(mr.name);
-    if (model == nullptr) continue;
-    SvgPlot p(760, 800, "residual error after the " + mr.name + " correction (" + fit.validation_kind + ")");
-    const double scale = 1000.0;
-    char b[200];
-    std::snprintf(b, sizeof b, "3 sigma x/y: train %s\", validation %s\"; arrows = error in px x %.0f",
-                  figures_with_max_text(mr.train).c_str(), figures_with_max_text(mr.validation).c_str(), scale);
-    p.note(b);
-    p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
-    // Mesh lines for orientation.
-    const auto& m = fit.model.mesh;
-    mesh_lines(p, m);
-    for (std::size_t k = 0; k < m.node_x.size(); ++k) {
-      p.dot(m.node_x[k], m.node_y[k], m.node_synthesized[k] ? 3.5 : 1.5, m.node_synthesized[k] ? "#d00" : "#888");
-    }
-    // The error in pixels: the angle errors times f (ΔLy moves along x, ΔLx along y).
-    const auto& pts = fit.validation_points;
-    std::string csv = "azimuth_deg,elevation_deg,x_px,y_px,error_x_arcsec,error_y_arcsec,error_x_px,error_y_px\n";
-    for (std::size_t k = 0; k < pts.size() && k < mr.validation_errors.size(); ++k) {
-      const Eigen::Vector2d e = mr.validation_errors[k] * in.f_px;
-      p.arrow(pts[k].x_px, pts[k].y_px, -e.y() * scale, -e.x() * scale, "#1f5fbf");
-      csv += csv_num(pts[k].azimuth_deg) + "," + csv_num(pts[k].elevation_deg) + "," + csv_num(pts[k].x_px) + "," +
-             csv_num(pts[k].y_px) + "," + csv_num(mr.validation_errors[k].x() * kArcsecPerRad) + "," +
-             csv_num(mr.validation_errors[k].y() * kArcsecPerRad) + "," + csv_num(-e.y()) + "," + csv_num(-e.x()) + "\n";
-    }
-    p.line(20, h - 30, 20 + 0.05 * scale, h - 30, "#000", 2.0);
-    p.text(20, h - 40, "0.05 px", 10);
-    p.legend(fit.validation_kind == "validation_set" ? "validation point error (x1000)" : "cross-validated node error (x1000)", "#1f5fbf");
-    p.legend("node mesh", "#ddd");
-    p.legend("node", "#888");
-    p.legend("synthesised node", "#d00");
-    out[mr.name + "-residuals.svg"] = p.str();
-    out[mr.name + "-residuals.csv"] = csv;
-  }
-  {
-    const auto& s = fit.jump.samples;
-    double ymax = 0.0;
-    for (const auto& q : s) ymax = std::max(ymax, q.jump_arcsec);
-    SvgPlot p(900, 420, "boundary jump along interior cell edges (cf. the paper's Fig. 4)");
-    char b[200];
-    std::snprintf(b, sizeof b, "3 x RMS = %.4f arcsec (paper: 0.144), max %.4f arcsec, %zu edges", fit.jump.three_sigma_arcsec,
-                  fit.jump.max_arcsec, fit.jump.edges);
-    p.note(b);
-    p.set_axes(0, static_cast<double>(std::max<std::size_t>(s.size(), 1)), 0, ymax > 0 ? ymax * 1.1 : 1.0,
-               "edge sample (edges in order: vertical, then horizontal)", "jump (arcsec)");
-    std::vector<std::pair<double, double>> line;
-    for (std::size_t k = 0; k < s.size(); ++k) line.emplace_back(static_cast<double>(k), s[k].jump_arcsec);
-    p.polyline(line, "#bf1f1f", 0.8);
-    p.line(0, fit.jump.three_sigma_arcsec, static_cast<double>(s.size()), fit.jump.three_sigma_arcsec, "#1f5fbf", 1.0);
-    p.legend("jump at sample", "#bf1f1f");
-    p.legend("3 x RMS", "#1f5fbf");
-    out["boundary-jump.svg"] = p.str();
-    std::string csv = "sample,edge,x_px,y_px,jump_arcsec\n";
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      csv += std::to_string(k) + "," + std::to_string(s[k].edge) + "," + csv_num(s[k].x_px) + "," + csv_num(s[k].y_px) + "," +
-             csv_num(s[k].jump_arcsec) + "\n";
-    }
-    out["boundary-jump.csv"] = csv;
-  }
-  return out;
 }
 
 }  // namespace starcal::ground

@@ -52,6 +52,30 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   return t;
 }
 
+double quantile(std::vector<double> values, double q) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size()));
+  const std::size_t k = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
+  return values[std::min(k, values.size() - 1)];
+}
+
+double round_down_125(double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) return 1.0;
+  // The relative nudge keeps an exact 1-2-5 number (10, 200) itself despite
+  // the rounding of log10 and pow.
+  const double decade = std::pow(10.0, std::floor(std::log10(v) + 1e-12));
+  const double m = v / decade;
+  return (m >= 5.0 * (1 - 1e-12) ? 5.0 : m >= 2.0 * (1 - 1e-12) ? 2.0 : 1.0) * decade;
+}
+
+double arrow_scale(const std::vector<double>& lengths, double target) {
+  const double p95 = quantile(lengths, 0.95);
+  if (!(p95 > 0.0) || !(target > 0.0)) return 1.0;
+  return round_down_125(target / p95);
+}
+
 SvgPlot::SvgPlot(int w, int h, std::string title) : w_(w), h_(h), title_(std::move(title)) {}
 
 void SvgPlot::set_axes(double x_min, double x_max, double y_min, double y_max, std::string xl, std::string yl, bool y_down) {
@@ -139,6 +163,9 @@ void SvgPlot::text(double x, double y, std::string_view s, int size, std::string
 
 void SvgPlot::legend(std::string label, std::string colour) { legend_.emplace_back(std::move(label), std::move(colour)); }
 void SvgPlot::note(std::string s) { notes_.push_back(std::move(s)); }
+void SvgPlot::legend_arrow(double length, std::string label, std::string colour) {
+  legend_arrows_.push_back({length, std::move(label), std::move(colour)});
+}
 
 std::string SvgPlot::str() const {
   std::string o = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
@@ -176,6 +203,21 @@ std::string SvgPlot::str() const {
     o += "<line x1=\"" + num(r - 190) + "\" y1=\"" + num(y - 4) + "\" x2=\"" + num(r - 170) + "\" y2=\"" + num(y - 4) +
          "\" stroke=\"" + legend_[k].second + "\" stroke-width=\"3\"/>";
     o += "<text x=\"" + num(r - 165) + "\" y=\"" + num(y) + "\" font-size=\"10\">" + esc(legend_[k].first) + "</text>\n";
+  }
+  // Scale arrows: drawn with the data's x scale, so that each is exactly as
+  // long as an arrow of that length in the plot.
+  const double per_unit = (r - l) / (x1_ - x0_);
+  for (const auto& a : legend_arrows_) {
+    const double y = t + 14 + 14.0 * static_cast<double>(shown++);
+    const double len = std::clamp(a.length * per_unit, 0.0, 100.0);
+    const double x_tip = r - 190 + len;
+    o += "<g class=\"legend-arrow\" data-length-px=\"" + num(len) + "\"><line x1=\"" + num(r - 190) + "\" y1=\"" +
+         num(y - 4) + "\" x2=\"" + num(x_tip) + "\" y2=\"" + num(y - 4) + "\" stroke=\"" + a.colour +
+         "\" stroke-width=\"1.5\"/>";
+    o += "<polygon fill=\"" + a.colour + "\" points=\"" + num(x_tip) + "," + num(y - 4) + " " + num(x_tip - 5) + "," +
+         num(y - 6.5) + " " + num(x_tip - 5) + "," + num(y - 1.5) + "\"/>";
+    o += "<text x=\"" + num(r - 185 + std::max(len, 20.0)) + "\" y=\"" + num(y) + "\" font-size=\"10\">" + esc(a.label) +
+         "</text></g>\n";
   }
   o += "</svg>\n";
   return o;

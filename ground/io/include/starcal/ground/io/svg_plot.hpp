@@ -34,6 +34,10 @@ class SvgPlot {
   void legend(std::string label, std::string colour);
   /// A note line under the title.
   void note(std::string s);
+  /// A scale arrow under the legend lines: `length` in data x units (an
+  /// arrow of that length drawn with the plot's arrow scale), labelled with
+  /// what it stands for (e.g. "1 arcsec"). Always shown.
+  void legend_arrow(double length, std::string label, std::string colour = "#000");
 
   std::string str() const;
 
@@ -48,9 +52,27 @@ class SvgPlot {
   std::string body_;
   std::vector<std::pair<std::string, std::string>> legend_;
   std::vector<std::string> notes_;
+  struct LegendArrow {
+    double length;
+    std::string label, colour;
+  };
+  std::vector<LegendArrow> legend_arrows_;
   std::vector<std::string> drawn_colours_;
   void used(std::string_view colour);
 };
+
+/// The factor that draws vectors over a field legibly: the 95th percentile
+/// of `lengths` times the factor is at most `target` (both in data units),
+/// rounded down to 1, 2 or 5 times a power of ten so that it reads as a
+/// round number. Lengths scaled by s give a factor scaled by 1/s (to the
+/// rounding). 1 when every length is zero or none is finite.
+double arrow_scale(const std::vector<double>& lengths, double target);
+
+/// The q-quantile (0..1, nearest rank) of the finite values; 0 when none.
+double quantile(std::vector<double> values, double q);
+
+/// The largest 1-2-5 number not above v (v > 0), e.g. 0.3 -> 0.2, 70 -> 50.
+double round_down_125(double v);
 
 /// "Nice" tick positions covering [lo, hi].
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
