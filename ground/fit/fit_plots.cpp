@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <set>
 
 #include <Eigen/Dense>
 
@@ -21,10 +23,11 @@ std::string figures_with_max_text(const AxisFigures& f) {
   return b;
 }
 
-std::string temperature_tag(double t) {
+std::string temperature_tag(double t, int decimals) {
   char b[40];
-  std::snprintf(b, sizeof b, "%.4g", std::abs(t));
-  return (t < 0 ? "minus" : "") + std::string(b);
+  std::snprintf(b, sizeof b, "%.*f", std::clamp(decimals, 0, 6), std::abs(t));
+  const bool zero = std::strspn(b, "0.") == std::strlen(b);
+  return (t < 0 && !zero ? "minus" : "") + std::string(b);
 }
 
 namespace {
@@ -305,8 +308,11 @@ void thermal_parameter_plot(PlotFiles& out, const ThermalFit& t, std::size_t k) 
     return r.value[k] + r.d1[k] * d + r.d2[k] * d * d;
   };
   const std::size_t n = t.plateaus.size();
-  double ssr = 0.0;
-  for (const auto& p : t.plateaus) ssr += std::pow(p.params[k] - law(p.temperature_c), 2);
+  double ssr = 0.0, max_residual = 0.0;
+  for (const auto& p : t.plateaus) {
+    ssr += std::pow(p.params[k] - law(p.temperature_c), 2);
+    max_residual = std::max(max_residual, std::abs(p.params[k] - law(p.temperature_c)));
+  }
   const std::size_t cols = static_cast<std::size_t>(r.order) + 1;
   const bool bars = r.has_standard_errors && n > cols;
   const double se = bars ? std::sqrt(ssr / static_cast<double>(n - cols)) : 0.0;
@@ -329,21 +335,24 @@ void thermal_parameter_plot(PlotFiles& out, const ThermalFit& t, std::size_t k) 
   const std::string name = thermal_param_name(k);
   SvgPlot p(640, 420, "temperature law of " + name + " (order " + std::to_string(r.order) + ")");
   char b[240];
-  std::snprintf(b, sizeof b, "%s(T) = %.9g + %.6g (T - %g) + %.6g (T - %g)^2; per-plateau standard error %s", name.c_str(),
-                r.value[k], r.d1[k], t_ref, r.d2[k], t_ref,
-                bars ? fmt("%.3g", se).c_str() : "n/a (as many plateaus as coefficients)");
+  const std::string quadratic = r.order >= 2 ? " + " + fmt("%.6g", r.d2[k]) + " (T - " + fmt("%g", t_ref) + ")^2" : "";
+  std::snprintf(b, sizeof b, "%s(T) = %.9g + %.6g (T - %g)%s; per-plateau standard error %s (largest residual %s)",
+                name.c_str(), r.value[k], r.d1[k], t_ref, quadratic.c_str(),
+                bars ? fmt("%.3g", se).c_str() : "n/a (as many plateaus as coefficients)", fmt("%.3g", max_residual).c_str());
   p.note(b);
   if (r.has_standard_errors) {
-    std::snprintf(b, sizeof b, "standard errors: value %.3g, d1 %.3g per degC, d2 %.3g per degC^2", r.value_se[k], r.d1_se[k],
-                  r.d2_se[k]);
-    p.note(b);
+    std::snprintf(b, sizeof b, "standard errors of the law: value %.3g, d1 %.3g per degC", r.value_se[k], r.d1_se[k]);
+    p.note(b + (r.order >= 2 ? ", d2 " + fmt("%.3g", r.d2_se[k]) + " per degC^2" : std::string()));
   }
   p.set_axes(t_lo - t_pad, t_hi + t_pad, v_lo - v_pad, v_hi + v_pad, "temperature (degC)", name);
   p.polyline(curve, "#1f5fbf", 1.5);
   std::string csv = "temperature_c,value,law_value,residual,standard_error\n";
   for (const auto& q : t.plateaus) {
     if (bars) {
+      const double cap = 0.01 * (t_hi - t_lo + 2 * t_pad);
       p.line(q.temperature_c, q.params[k] - se, q.temperature_c, q.params[k] + se, "#444", 1.0);
+      p.line(q.temperature_c - cap, q.params[k] - se, q.temperature_c + cap, q.params[k] - se, "#444", 1.0);
+      p.line(q.temperature_c - cap, q.params[k] + se, q.temperature_c + cap, q.params[k] + se, "#444", 1.0);
     }
     p.dot(q.temperature_c, q.params[k], 3.5, "#bf1f1f");
     csv += csv_num(q.temperature_c) + "," + csv_num(q.params[k]) + "," + csv_num(law(q.temperature_c)) + "," +
@@ -381,9 +390,17 @@ void add_thermal_plots(PlotFiles& out, const ThermalFit& t, const CalibrationFit
   for (std::size_t k = 0; k < common::kThermalParams; ++k) thermal_parameter_plot(out, t, k);
   const MethodResult& z = t.zone_thermal;
   const std::vector<EvalPoint>& pts = reference.validation_points;
+  // Whole degrees name the plateaus (they are degrees apart), more decimals
+  // only when two would share a name.
+  int decimals = 0;
+  for (; decimals < 6; ++decimals) {
+    std::set<std::string> tags;
+    for (const TemperatureFigures& tf : t.by_temperature) tags.insert(temperature_tag(tf.temperature_c, decimals));
+    if (tags.size() == t.by_temperature.size()) break;
+  }
   for (const TemperatureFigures& tf : t.by_temperature) {
     ResidualPlotInput in;
-    in.name = "zone_thermal-residuals-" + temperature_tag(tf.temperature_c) + "C";
+    in.name = "zone_thermal-residuals-" + temperature_tag(tf.temperature_c, decimals) + "C";
     in.title = "residual error of the written table (temperature model) at " + fmt("%.4g", tf.temperature_c) + " degC";
     in.figures_note = "3 sigma x/y at this plateau: zone_thermal " + figures_with_max_text(tf.zone_thermal) +
                       "\", zone (one plateau) " + figures_with_max_text(tf.zone) + "\"";

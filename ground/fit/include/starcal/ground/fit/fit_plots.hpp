@@ -58,7 +58,8 @@ void add_scurve_plots(PlotFiles& out, const ScurveCompensation& c, const Scan& s
 /// fit (its validation points; `fit` moves it out of `t`).
 void add_thermal_plots(PlotFiles& out, const ThermalFit& t, const CalibrationFit& reference);
 
-/// The file-name form of a temperature: "20", "minus10", "22.5".
-std::string temperature_tag(double temperature_c);
+/// The file-name form of a temperature with `decimals` decimals: "20",
+/// "minus10", "22.5" (a value that rounds to zero has no sign).
+std::string temperature_tag(double temperature_c, int decimals = 0);
 
 }  // namespace starcal::ground
