@@ -24,6 +24,7 @@ struct FitArgs {
   int stars = 18;
   int width = 1024, height = 1024;
   std::string methods, export_opencv;
+  int opencv_model = 0;  ///< 0: chosen by the held-out figure
   std::string columns, angle_unit = "deg";
   double node_tolerance_deg = 0.0;  ///< 0: derived from the lattice spacing
   double plateau_width_c = starcal::ground::kPlateauSpreadC;
@@ -91,9 +92,14 @@ void starcal::app::add_fit_command(CLI::App& app) {
                   "largest temperature spread of one plateau, degC (plateaus are at least 5 degC apart)")
       ->check(starcal::app::finite_in(0.0, starcal::ground::kPlateauGapC, true))
       ->capture_default_str();
-  sub->add_option("--export-opencv", a->export_opencv,
-                  "also write OpenCV's 14-coefficient camera model (FileStorage YAML), fitted to the same nodes; "
-                  "its figures are methods.opencv14 of the report");
+  auto* export_opencv = sub->add_option("--export-opencv", a->export_opencv,
+                  "also write an OpenCV camera model (FileStorage YAML), fitted to the same nodes; "
+                  "its figures are methods.opencvN of the report (N = its coefficients), the choice opencv_camera");
+  sub->add_option("--opencv-model", a->opencv_model,
+                  "the OpenCV model written: 5, 8, 12 or 14 coefficients (k1 k2 p1 p2 k3 [k4 k5 k6] [s1 s2 s3 s4] "
+                  "[tx ty]); default: all four are fitted and the fewest within 10 % of the best held-out figure is written")
+      ->check(CLI::IsMember({5, 8, 12, 14}))
+      ->needs(export_opencv);
   sub->callback([a] {
     starcal::ground::FitCommandOptions o;
     for (const auto& c : a->campaigns) o.campaigns.emplace_back(c);
@@ -106,6 +112,7 @@ void starcal::app::add_fit_command(CLI::App& app) {
     o.scalar = a->scalar;
     o.command_line = starcal::app::invocation();
     o.export_opencv = a->export_opencv;
+    o.opencv_model = a->opencv_model;
     o.format = starcal::app::turntable_format(a->columns, a->angle_unit);
     o.campaign_options.angle_tolerance_deg = a->node_tolerance_deg;
     o.plateau_width_c = a->plateau_width_c;

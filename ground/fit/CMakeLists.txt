@@ -6,6 +6,7 @@ starcal_ground_library(fit
     evaluation.cpp
     fit_command.cpp
     fit_plots.cpp
+    opencv_choice.cpp
     fit_report.cpp
     scurve_fit.cpp
     scurve_report.cpp

@@ -159,7 +159,9 @@ CalibrationFit fit_calibration(const Campaign& campaign, const std::vector<Turnt
   }
   // Every model on all nodes.
   std::vector<std::shared_ptr<const ModelFitter>> fitters = selected_fitters(opt.methods);
-  if (opt.opencv14) fitters.push_back(std::make_shared<OpenCvFitter>(opt.detector_width_px, opt.detector_height_px));
+  for (int n : opt.opencv_models) {
+    fitters.push_back(std::make_shared<OpenCvFitter>(opt.detector_width_px, opt.detector_height_px, n));
+  }
   const auto progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
     if (opt.progress) opt.progress(stage, done, total);
   };

@@ -7,6 +7,7 @@
 
 #include "starcal/ground/fit/fit_plots.hpp"
 #include "starcal/ground/fit/fit_report.hpp"
+#include "starcal/ground/fit/opencv_choice.hpp"
 #include "starcal/ground/core/residual_field.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/models/opencv_camera.hpp"
@@ -61,14 +62,17 @@ void check_thermal_inputs(const FitCommandOptions& o, const std::vector<Plateau>
 /// the table's alignment and focal length (not the core fit's), so that the
 /// camera file and the report's alignment_rad give the table's directions;
 /// evaluated as the other models (validation set or cross-validation).
-void add_opencv_under(CalibrationFit& fit, const CalibrationModel& table, const FitOptions& fo) {
+void add_opencv_under(CalibrationFit& fit, const CalibrationModel& table, const FitOptions& fo,
+                      const std::vector<int>& models) {
   const ResidualField field = compute_residual_field(fit.campaign, table.intrinsics, table.alignment);
-  const OpenCvFitter fitter(fo.detector_width_px, fo.detector_height_px);
-  const bool has_set = fit.validation_kind == "validation_set";
-  FittedMethod m = fit_method(fitter, field, fit.train_points, has_set ? &fit.validation_points : nullptr, fo.progress);
-  m.result.description += "; under the table's alignment and focal length, on the measured centroids";
-  fit.models.push_back(std::move(m.model));
-  fit.methods.push_back(std::move(m.result));
+  for (int n : models) {
+    const OpenCvFitter fitter(fo.detector_width_px, fo.detector_height_px, n);
+    const bool has_set = fit.validation_kind == "validation_set";
+    FittedMethod m = fit_method(fitter, field, fit.train_points, has_set ? &fit.validation_points : nullptr, fo.progress);
+    m.result.description += "; under the table's alignment and focal length, on the measured centroids";
+    fit.models.push_back(std::move(m.model));
+    fit.methods.push_back(std::move(m.result));
+  }
 }
 
 /// Which geometry the written table carries, and where it came from.
@@ -133,6 +137,9 @@ nlohmann::json short_scan_positions(const Scan& scan, std::vector<std::string>& 
 
 FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (o.table.empty()) throw std::invalid_argument("fit: --table is required");
+  if (o.opencv_model != 0 && !is_opencv_model(o.opencv_model)) {
+    throw std::invalid_argument("fit: --opencv-model must be 5, 8, 12 or 14, not " + std::to_string(o.opencv_model));
+  }
   // Without a report (its path empty) there are plots only when a plot
   // folder is named: the default folder is named after the report.
   const bool with_report = !o.report.empty();
@@ -164,8 +171,13 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   // than the paper's core fit: the OpenCV camera is then fitted under the
   // table's, once the table is known.
   const bool table_geometry_differs = plateaus.size() > 1 || !o.scurve_scan.empty();
-  const bool want_opencv = fo.opencv14 || !o.export_opencv.empty();
-  fo.opencv14 = want_opencv && !table_geometry_differs;
+  if (!o.export_opencv.empty() && fo.opencv_models.empty()) {
+    fo.opencv_models = o.opencv_model == 0 ? std::vector<int>(kOpenCvModels.begin(), kOpenCvModels.end())
+                                           : std::vector<int>{o.opencv_model};
+  }
+  const std::vector<int> opencv_models = fo.opencv_models;
+  const bool want_opencv = !opencv_models.empty();
+  if (table_geometry_differs) fo.opencv_models.clear();
   TemperatureValidation validation;
   if (!o.validation.empty()) validation = read_temperature_validation(o.validation, point_tolerance_deg(o.campaign_options), o.format,
                                                                           o.plateau_width_c);
@@ -208,13 +220,13 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
     r.fit = std::move(r.thermal->reference_fit);
   }
   const CalibrationModel& table_model = r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model;
-  if (want_opencv && table_geometry_differs) add_opencv_under(r.fit, table_model, fo);
+  if (want_opencv && table_geometry_differs) add_opencv_under(r.fit, table_model, fo, opencv_models);
   if (r.thermal) r.fit.methods.push_back(r.thermal->zone_thermal);
   std::string opencv_yaml;
   if (!o.export_opencv.empty()) {
-    const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"));
-    if (cv == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
-    opencv_yaml = opencv_camera_yaml(cv->camera());
+    const OpenCvChoice choice = choose_opencv_model(r.fit);
+    if (choice.chosen == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
+    opencv_yaml = opencv_camera_yaml(choice.chosen->model->camera());
   }
   if (r.scurve) r.fit.methods.push_back(r.scurve->zone_scurve);
   const TableGeometry geometry = table_geometry(r, table_model);
@@ -256,17 +268,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (!r.scurve_rejected.is_null()) r.summary += "S-curve left out of the table (see the report's scurve_rejected)\n";
   if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
   r.summary += table_geometry_text(geometry);
-  if (const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"))) {
-    const double k = opencv_max_abs_coefficient(cv->camera());
-    if (k > kOpenCvDegenerateCoefficient) {
-      char b[320];
-      std::snprintf(b, sizeof b,
-                    "warning: the OpenCV camera is degenerate (|coefficient| up to %.3g): its 14 coefficients cancel "
-                    "each other on these %zu nodes; trust it only where methods.opencv14 was validated, or use more nodes\n",
-                    k, r.fit.train_points.size());
-      r.summary += b;
-    }
-  }
+  r.summary += opencv_summary_text(r.fit);
   // Before writing anything: every output must have a folder to go into, so
   // that a bad report path cannot leave a new table (or destroy an old one).
   for (const auto& target : outputs) {

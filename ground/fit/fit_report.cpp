@@ -7,7 +7,7 @@
 
 #include "starcal/ground/core/geometry.hpp"
 #include "starcal/ground/fit/fit_plots.hpp"
-#include "starcal/ground/models/opencv_camera.hpp"
+#include "starcal/ground/fit/opencv_choice.hpp"
 
 namespace starcal::ground {
 
@@ -178,17 +178,7 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
     j["table"] = {{"path", ctx.table_path}, {"scalar", ctx.scalar}, {"bytes", ctx.table_bytes}};
   }
   j["plots_dir"] = ctx.plots_dir;
-  if (const auto* cv = dynamic_cast<const OpenCvDistortion*>(fit.fitted("opencv14"))) {
-    const OpenCvCamera& cam = cv->camera();
-    j["opencv_camera"] = {{"path", ctx.opencv_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.opencv_path)},
-                          {"coefficients", cam.coefficients},
-                          {"fx_px", cam.fx}, {"fy_px", cam.fy}, {"cx_px", cam.cx}, {"cy_px", cam.cy},
-                          {"distortion", cam.dist},
-                          {"train_rms_px", cam.train_rms_px},
-                          {"lm_iterations", cam.lm_iterations},
-                          {"max_abs_coefficient", opencv_max_abs_coefficient(cam)},
-                          {"degenerate", opencv_max_abs_coefficient(cam) > kOpenCvDegenerateCoefficient}};
-  }
+  if (auto cv = opencv_camera_report(fit, ctx.opencv_path); !cv.is_null()) j["opencv_camera"] = std::move(cv);
   return j;
 }
 

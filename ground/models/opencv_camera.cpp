@@ -67,6 +67,12 @@ struct Reprojection {
 
 }  // namespace
 
+bool is_opencv_model(int coefficients) {
+  return std::find(kOpenCvModels.begin(), kOpenCvModels.end(), coefficients) != kOpenCvModels.end();
+}
+
+std::string opencv_model_name(int coefficients) { return "opencv" + std::to_string(coefficients); }
+
 Eigen::Vector2d opencv_project(const OpenCvCamera& c, double x, double y) {
   const auto& k = c.dist;
   const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
@@ -102,8 +108,8 @@ Eigen::Vector2d opencv_undistort(const OpenCvCamera& c, double u, double v, int 
 OpenCvCamera fit_opencv_camera(const std::vector<Eigen::Vector2d>& normalised,
                                const std::vector<Eigen::Vector2d>& centroids_px, const Intrinsics& initial,
                                int coefficients) {
-  if (coefficients != 5 && coefficients != 14) {
-    throw std::invalid_argument("OpenCV camera: 5 or 14 coefficients, not " + std::to_string(coefficients));
+  if (!is_opencv_model(coefficients)) {
+    throw std::invalid_argument("OpenCV camera: 5, 8, 12 or 14 coefficients, not " + std::to_string(coefficients));
   }
   if (normalised.size() != centroids_px.size() || normalised.size() < 10) {
     throw std::invalid_argument("OpenCV camera: needs at least 10 nodes, has " + std::to_string(centroids_px.size()));
@@ -161,9 +167,26 @@ Eigen::Vector2d OpenCvDistortion::correction(double x_px, double y_px) const {
   return {pinhole_.x0_px + pinhole_.f_px * n.x() - x_px, pinhole_.y0_px + pinhole_.f_px * n.y() - y_px};
 }
 
-std::string_view OpenCvFitter::description() const {
-  return "OpenCV camera model, 14 coefficients (rational + thin prism + tilt), fitted to the averaged nodes by "
-         "Levenberg-Marquardt; undistorted as cv::undistortPoints does";
+namespace {
+
+std::string opencv_description(int coefficients) {
+  const char* terms = coefficients == 5    ? "radial k1 k2 k3 + tangential p1 p2"
+                      : coefficients == 8  ? "rational radial k1..k6 + tangential"
+                      : coefficients == 12 ? "rational + tangential + thin prism s1..s4"
+                                           : "rational + tangential + thin prism + tilted sensor";
+  return "OpenCV camera model, " + std::to_string(coefficients) + " coefficients (" + terms +
+         "), fitted to the averaged nodes by Levenberg-Marquardt; undistorted as cv::undistortPoints does";
+}
+
+}  // namespace
+
+OpenCvFitter::OpenCvFitter(int image_width, int image_height, int coefficients)
+    : width_(image_width), height_(image_height), coefficients_(coefficients) {
+  if (!is_opencv_model(coefficients)) {
+    throw std::invalid_argument("OpenCV camera: 5, 8, 12 or 14 coefficients, not " + std::to_string(coefficients));
+  }
+  name_ = opencv_model_name(coefficients);
+  description_ = opencv_description(coefficients);
 }
 
 std::unique_ptr<DistortionModel> OpenCvFitter::fit(const ResidualField& field) const {
@@ -174,7 +197,7 @@ std::unique_ptr<DistortionModel> OpenCvFitter::fit(const ResidualField& field) c
     normalised.emplace_back((n.ideal_x_px - in.x0_px) / in.f_px, (n.ideal_y_px - in.y0_px) / in.f_px);
     centroids.emplace_back(n.x_px, n.y_px);
   }
-  OpenCvCamera c = fit_opencv_camera(normalised, centroids, in, 14);
+  OpenCvCamera c = fit_opencv_camera(normalised, centroids, in, coefficients_);
   c.image_width = width_;
   c.image_height = height_;
   return std::make_unique<OpenCvDistortion>(std::move(c), in);

@@ -31,24 +31,31 @@ cv::Mat dist_row(const g::OpenCvCamera& c) {
   return d;
 }
 
-// A star-tracker-like camera with every coefficient non-zero.
-g::OpenCvCamera random_camera(std::mt19937_64& rng) {
+// A star-tracker-like camera with every coefficient of its model non-zero
+// (OpenCV's models: the first 5, 8, 12 or 14 coefficients; the rest 0).
+g::OpenCvCamera random_camera(std::mt19937_64& rng, int coefficients = 14) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   g::OpenCvCamera c;
+  c.coefficients = coefficients;
   c.fx = 5000 + 20 * u(rng);
   c.fy = c.fx * (1 + 1e-4 * u(rng));
   c.cx = 511.5 + 3 * u(rng);
   c.cy = 511.5 + 3 * u(rng);
   const double scale[14] = {0.3, 2.0, 1e-3, 1e-3, 5.0, 0.1, 1.0, 3.0, 1e-3, 1e-2, 1e-3, 1e-2, 2e-3, 2e-3};
-  for (int k = 0; k < 14; ++k) c.dist[static_cast<std::size_t>(k)] = scale[k] * u(rng);
+  for (int k = 0; k < coefficients; ++k) c.dist[static_cast<std::size_t>(k)] = scale[k] * u(rng);
   return c;
 }
 
-TEST(OpenCvCamera, ForwardModelIsProjectPoints) {
+// Every model, and OpenCV told the model by the length of its distortion vector.
+class EveryModel : public ::testing::TestWithParam<int> {};
+INSTANTIATE_TEST_SUITE_P(OpenCvCamera, EveryModel, ::testing::ValuesIn(g::kOpenCvModels),
+                         [](const auto& info) { return "k" + std::to_string(info.param); });
+
+TEST_P(EveryModel, ForwardModelIsProjectPoints) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-0.1, 0.1);  // ±5.7°: beyond a 20° field's corners
   for (int trial = 0; trial < 20; ++trial) {
-    const g::OpenCvCamera c = random_camera(rng);
+    const g::OpenCvCamera c = random_camera(rng, GetParam());
     std::vector<cv::Point3d> obj;
     for (int k = 0; k < 50; ++k) obj.emplace_back(u(rng), u(rng), 1.0);
     std::vector<cv::Point2d> img;
@@ -61,11 +68,11 @@ TEST(OpenCvCamera, ForwardModelIsProjectPoints) {
   }
 }
 
-TEST(OpenCvCamera, UndistortionIsUndistortPoints) {
+TEST_P(EveryModel, UndistortionIsUndistortPoints) {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-0.5, 1023.5);
   for (int trial = 0; trial < 20; ++trial) {
-    const g::OpenCvCamera c = random_camera(rng);
+    const g::OpenCvCamera c = random_camera(rng, GetParam());
     cv::Mat src(1, 50, CV_64FC2), dst;
     for (int k = 0; k < 50; ++k) src.at<cv::Vec2d>(0, k) = cv::Vec2d(u(rng), u(rng));
     cv::undistortPoints(src, dst, camera_matrix(c), dist_row(c));  // OpenCV's default: 5 iterations
@@ -78,7 +85,9 @@ TEST(OpenCvCamera, UndistortionIsUndistortPoints) {
   }
 }
 
-TEST(OpenCvCamera, ExportedFileReproducesTheFittersEvaluation) {
+TEST_P(EveryModel, ExportedFileReproducesTheFittersEvaluation) {
+  const int n = GetParam();
+  const std::string name = g::opencv_model_name(n);
   g::SimulationConfig cfg = g::preset_config("paper");
   cfg.lattice = 8;
   cfg.frames = 3;
@@ -91,14 +100,17 @@ TEST(OpenCvCamera, ExportedFileReproducesTheFittersEvaluation) {
   for (const auto& r : sim.validation) validation.push_back({r.azimuth_deg, r.elevation_deg, r.x_px, r.y_px, 1, 0});
   g::FitOptions opt;
   opt.methods = {"zone"};
-  opt.opencv14 = true;
+  opt.opencv_models = {n};
   const g::CalibrationFit fit = g::fit_calibration(campaign, &validation, opt);
-  const auto* model = dynamic_cast<const g::OpenCvDistortion*>(fit.fitted("opencv14"));
+  const auto* model = dynamic_cast<const g::OpenCvDistortion*>(fit.fitted(name));
   ASSERT_NE(model, nullptr);
-  ASSERT_NE(fit.method("opencv14"), nullptr);
-  EXPECT_LT(fit.method("opencv14")->validation.x_3sigma_arcsec, 60.0);
+  ASSERT_NE(fit.method(name), nullptr);
+  EXPECT_EQ(model->camera().coefficients, n);
+  for (std::size_t k = static_cast<std::size_t>(n); k < 14; ++k) EXPECT_EQ(model->camera().dist[k], 0.0) << k;
+  EXPECT_LT(fit.method(name)->validation.x_3sigma_arcsec, 60.0);
 
-  const auto path = std::filesystem::temp_directory_path() / ("starcal-opencv-" + std::to_string(::getpid()) + ".yml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("starcal-opencv-" + std::to_string(::getpid()) + "-" + name + ".yml");
   std::ofstream(path) << g::opencv_camera_yaml(model->camera());
   cv::FileStorage fs(path.string(), cv::FileStorage::READ);
   ASSERT_TRUE(fs.isOpened());
@@ -111,11 +123,11 @@ TEST(OpenCvCamera, ExportedFileReproducesTheFittersEvaluation) {
   EXPECT_EQ(width, 1024);
   EXPECT_EQ(height, 1024);
   ASSERT_EQ(K.rows, 3);
-  ASSERT_EQ(D.cols, 14);
+  ASSERT_EQ(D.cols, n);
   const auto& c = model->camera();
   EXPECT_EQ(K.at<double>(0, 0), c.fx);  // the text holds every bit
   EXPECT_EQ(K.at<double>(1, 2), c.cy);
-  for (int k = 0; k < 14; ++k) EXPECT_EQ(D.at<double>(0, k), c.dist[static_cast<std::size_t>(k)]) << k;
+  for (int k = 0; k < n; ++k) EXPECT_EQ(D.at<double>(0, k), c.dist[static_cast<std::size_t>(k)]) << k;
 
   // cv::undistortPoints with the file, mapped through this project's pinhole
   // (x′ = x0 + f·xu), against the fitter's own correction of each point.
@@ -124,7 +136,11 @@ TEST(OpenCvCamera, ExportedFileReproducesTheFittersEvaluation) {
   for (std::size_t k = 0; k < validation.size(); ++k) {
     src.at<cv::Vec2d>(0, static_cast<int>(k)) = cv::Vec2d(validation[k].x_px, validation[k].y_px);
   }
-  cv::undistortPoints(src, dst, K, D);
+  // Iterated to convergence as the fitter's evaluation is: OpenCV's default
+  // 5 iterations fall short by microns of a pixel for a fitted rational
+  // model whose coefficients nearly cancel (a degenerate fit).
+  cv::undistortPoints(src, dst, K, D, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT, 100, 0.0));
   double worst = 0.0;
   for (std::size_t k = 0; k < validation.size(); ++k) {
     const cv::Vec2d n = dst.at<cv::Vec2d>(0, static_cast<int>(k));

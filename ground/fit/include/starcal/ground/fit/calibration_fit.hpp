@@ -28,8 +28,9 @@ struct FitOptions {
   /// zone and polynomial always run (the table is built from them); an
   /// unknown name is refused (std::invalid_argument naming the known ones).
   std::vector<std::string> methods;
-  /// Also fit and evaluate OpenCV's 14-coefficient camera model ("opencv14").
-  bool opencv14 = false;
+  /// Also fit and evaluate OpenCV's camera models with these numbers of
+  /// coefficients (kOpenCvModels: 5, 8, 12, 14; methods "opencv5" ...).
+  std::vector<int> opencv_models;
   /// Called at each step of the fit (stage name, steps done, steps in the
   /// stage); may be empty. `fit` prints it on stderr once a fit runs long.
   std::function<void(std::string_view stage, std::size_t done, std::size_t total)> progress;

@@ -30,7 +30,10 @@ struct FitCommandOptions {
   std::filesystem::path report;  ///< empty: no report (and no plots unless `plots` is set)
   std::filesystem::path plots;  ///< empty: "<report without .json>-plots"
   std::string scalar = "f64";   ///< f64 | f32 | fixed
-  std::filesystem::path export_opencv;  ///< non-empty: also write the OpenCV camera file (fit.opencv14 is implied)
+  std::filesystem::path export_opencv;  ///< non-empty: also write the OpenCV camera file (opencv_camera.hpp)
+  /// Its model (5, 8, 12 or 14 coefficients); 0: every one is fitted and the
+  /// file holds the one choose_opencv_model() picks (opencv_choice.hpp).
+  int opencv_model = 0;
   std::vector<std::string> command_line;  ///< recorded in the report
   /// Sub-pixel scan: when given, the S-curve is fitted from it and removed
   /// from every centroid first; the table is then zone + S-curve.
