@@ -113,8 +113,8 @@ TEST_P(ReportGeometry, AlignmentOfTheReportGivesTheTablesVectors) {
   for (const auto& r : rows) e.push_back(sg::angle_error(aligned_direction(al, r), r.v));
   expect_same_figure(report.at("methods").at(m.table_method).at("validation"), sg::three_sigma(e),
                      m.name + ": apply's vectors against alignment_rad");
-  // The OpenCV camera of the report (the file's numbers) under the same
-  // alignment gives methods.opencv14.
+  // The OpenCV camera of the report (the file's numbers, the chosen model)
+  // under the same alignment gives its methods.opencvN.
   const auto& cv = report.at("opencv_camera");
   sg::OpenCvCamera c;
   c.coefficients = cv.at("coefficients").get<int>();
@@ -127,13 +127,14 @@ TEST_P(ReportGeometry, AlignmentOfTheReportGivesTheTablesVectors) {
   // A 14-coefficient fit to 36 nodes is degenerate: said in report and summary.
   EXPECT_EQ(cv.at("degenerate").get<bool>(), cv.at("max_abs_coefficient").get<double>() > 100.0);
   EXPECT_EQ(f.output.find("OpenCV camera is degenerate") != std::string::npos, cv.at("degenerate").get<bool>());
-  if (m.name == "scan") EXPECT_TRUE(cv.at("degenerate").get<bool>());
+  if (m.name == "scan" && c.coefficients == 14) EXPECT_TRUE(cv.at("degenerate").get<bool>());
+  EXPECT_EQ(cv.at("method"), "opencv" + std::to_string(c.coefficients));
   std::vector<Eigen::Vector2d> ecv;
   for (const auto& r : rows) {
     const Eigen::Vector2d n = sg::opencv_undistort(c, r.x_px, r.y_px);
     ecv.push_back(sg::angle_error(aligned_direction(al, r), Eigen::Vector3d(-n.x(), -n.y(), 1.0).normalized()));
   }
-  expect_same_figure(report.at("methods").at("opencv14").at("validation"), sg::three_sigma(ecv),
+  expect_same_figure(report.at("methods").at(cv.at("method").get<std::string>()).at("validation"), sg::three_sigma(ecv),
                      m.name + ": the OpenCV camera against alignment_rad");
   // The thermal figures span 0..40 degC, which the camera file cannot follow;
   // at one temperature it is close to the table's.

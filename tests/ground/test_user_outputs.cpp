@@ -230,19 +230,72 @@ TEST(Report, TracesItsInputsAndTable) {
 TEST(Report, OpenCvCameraFileAndItsFigures) {
   const auto& f = validated_fit();
   ASSERT_EQ(f.run.status, 0) << f.run.all();
-  const auto& m = f.report.at("methods").at("opencv14");
-  for (const char* set : {"train", "validation"}) {
-    EXPECT_TRUE(m.at(set).at("x_3sigma_arcsec").is_number()) << set;
-    EXPECT_TRUE(m.at(set).at("y_3sigma_arcsec").is_number()) << set;
+  // Every OpenCV model is a candidate; the file holds the chosen one.
+  const auto& cv = f.report.at("opencv_camera");
+  ASSERT_EQ(cv.at("candidates").size(), 4u);
+  double best = 1e300;
+  for (const auto& c : cv.at("candidates")) best = std::min(best, c.at("held_out_arcsec").get<double>());
+  int fewest = 0;
+  for (const auto& c : cv.at("candidates")) {
+    const std::string name = c.at("method");
+    EXPECT_EQ(name, "opencv" + std::to_string(c.at("coefficients").get<int>()));
+    const auto& m = f.report.at("methods").at(name);
+    for (const char* set : {"train", "validation"}) {
+      EXPECT_TRUE(m.at(set).at("x_3sigma_arcsec").is_number()) << name << " " << set;
+      EXPECT_TRUE(m.at(set).at("y_3sigma_arcsec").is_number()) << name << " " << set;
+    }
+    EXPECT_EQ(m.at("validation").at("points"), 25);
+    const auto& v = m.at("validation");
+    EXPECT_DOUBLE_EQ(c.at("held_out_arcsec").get<double>(),
+                     v.at("x_3sigma_arcsec").get<double>() + v.at("y_3sigma_arcsec").get<double>());
+    EXPECT_EQ(c.at("validation").at("x_max_arcsec"), v.at("x_max_arcsec")) << "the max beside the 3 sigma";
+    const bool within = c.at("held_out_arcsec").get<double>() <= 1.1 * best;
+    EXPECT_EQ(c.at("within_tolerance").get<bool>(), within) << name;
+    if (within && fewest == 0) fewest = c.at("coefficients").get<int>();
   }
-  EXPECT_EQ(m.at("validation").at("points"), 25);
+  EXPECT_EQ(cv.at("model"), fewest) << "the fewest coefficients within 10 % of the best";
+  EXPECT_EQ(cv.at("coefficients"), fewest);
+  EXPECT_EQ(cv.at("chosen_by"), "held_out");
+  EXPECT_NE(f.run.output.find("OpenCV camera: opencv" + std::to_string(fewest)), std::string::npos) << f.run.output;
   const std::string yml = read_text(f.dir / "camera.yml");
   EXPECT_EQ(yml.rfind("%YAML:1.0\n", 0), 0u);
-  for (const char* k : {"camera_matrix: !!opencv-matrix", "distortion_coefficients: !!opencv-matrix", "cols: 14",
-                        "image_width: 1024", "image_height: 1024"}) {
+  for (const std::string k : {std::string("camera_matrix: !!opencv-matrix"), std::string("distortion_coefficients: !!opencv-matrix"),
+                              "cols: " + std::to_string(fewest), std::string("image_width: 1024"),
+                              std::string("image_height: 1024")}) {
     EXPECT_NE(yml.find(k), std::string::npos) << k;
   }
   EXPECT_EQ(f.report.at("opencv_camera").at("path"), (f.dir / "camera.yml").string());
+}
+
+TEST(Report, OpenCvModelOnRequestIsTheOnlyOneFittedAndOthersAreRefused) {
+  const auto& b = fit_baseline();
+  ASSERT_TRUE(b.ok) << b.why;
+  TempDir d("opencv-model");
+  const std::string io = quote(b.dir / "sim" / "campaign.csv") + " --validation " + quote(b.dir / "sim" / "validation.csv") +
+                         " --table " + quote(d / "t.bin") + " --report " + quote(d / "r.json") + " --methods zone --quiet";
+  for (int n : {8, 12}) {
+    const RunResult r = run_cli("fit " + io + " --export-opencv " + quote(d / "c.yml") + " --opencv-model " + std::to_string(n),
+                                d.path());
+    ASSERT_EQ(r.status, 0) << r.all();
+    const auto j = nlohmann::json::parse(read_text(d / "r.json"));
+    const auto& cv = j.at("opencv_camera");
+    EXPECT_EQ(cv.at("model"), n);
+    EXPECT_EQ(cv.at("chosen_by"), "requested");
+    ASSERT_EQ(cv.at("candidates").size(), 1u);
+    EXPECT_TRUE(j.at("methods").contains("opencv" + std::to_string(n)));
+    EXPECT_FALSE(j.at("methods").contains("opencv14"));
+    EXPECT_NE(read_text(d / "c.yml").find("cols: " + std::to_string(n)), std::string::npos);
+    EXPECT_EQ(r.output.find("OpenCV camera is degenerate") != std::string::npos, cv.at("degenerate").get<bool>());
+  }
+  fs::remove(d / "t.bin");
+  RunResult r = run_cli("fit " + io + " --export-opencv " + quote(d / "c2.yml") + " --opencv-model 7", d.path());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.all().find("--opencv-model"), std::string::npos) << r.all();
+  r = run_cli("fit " + io + " --opencv-model 5", d.path());
+  EXPECT_NE(r.status, 0) << "needs --export-opencv";
+  EXPECT_NE(r.all().find("--export-opencv"), std::string::npos) << r.all();
+  EXPECT_FALSE(fs::exists(d / "c2.yml"));
+  EXPECT_FALSE(fs::exists(d / "t.bin"));
 }
 
 TEST(Report, PlotsComeWithTheirDataAndTheDistortionMap) {
