@@ -335,9 +335,12 @@ void thermal_parameter_plot(PlotFiles& out, const ThermalFit& t, std::size_t k) 
   const std::string name = thermal_param_name(k);
   SvgPlot p(640, 420, "temperature law of " + name + " (order " + std::to_string(r.order) + ")");
   char b[240];
-  const std::string quadratic = r.order >= 2 ? " + " + fmt("%.6g", r.d2[k]) + " (T - " + fmt("%g", t_ref) + ")^2" : "";
-  std::snprintf(b, sizeof b, "%s(T) = %.9g + %.6g (T - %g)%s; per-plateau standard error %s (largest residual %s)",
-                name.c_str(), r.value[k], r.d1[k], t_ref, quadratic.c_str(),
+  const auto term = [&](double c, const char* power) {
+    return std::string(c < 0 ? " - " : " + ") + fmt("%.6g", std::abs(c)) + " (T - " + fmt("%g", t_ref) + ")" + power;
+  };
+  const std::string law_text = term(r.d1[k], "") + (r.order >= 2 ? term(r.d2[k], "^2") : std::string());
+  std::snprintf(b, sizeof b, "%s(T) = %.9g%s; per-plateau standard error %s (largest residual %s)", name.c_str(),
+                r.value[k], law_text.c_str(),
                 bars ? fmt("%.3g", se).c_str() : "n/a (as many plateaus as coefficients)", fmt("%.3g", max_residual).c_str());
   p.note(b);
   if (r.has_standard_errors) {
