@@ -225,8 +225,8 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   std::string opencv_yaml;
   if (!o.export_opencv.empty()) {
     const OpenCvChoice choice = choose_opencv_model(r.fit);
-    if (choice.chosen == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
-    opencv_yaml = opencv_camera_yaml(choice.chosen->model->camera());
+    if (choice.chosen() == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
+    opencv_yaml = opencv_camera_yaml(choice.chosen()->model->camera());
   }
   if (r.scurve) r.fit.methods.push_back(r.scurve->zone_scurve);
   const TableGeometry geometry = table_geometry(r, table_model);

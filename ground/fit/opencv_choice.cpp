@@ -1,6 +1,8 @@
 #include "starcal/ground/fit/opencv_choice.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 
 #include "starcal/ground/fit/fit_plots.hpp"
@@ -19,24 +21,28 @@ OpenCvChoice choose_opencv_model(const CalibrationFit& fit) {
     c.by_3sigma = c.by_3sigma && method->validation.has_3sigma();
   }
   if (c.candidates.empty()) return c;
-  double best = 0.0;
-  for (std::size_t k = 0; k < c.candidates.size(); ++k) {
-    OpenCvCandidate& o = c.candidates[k];
+  // A fit that diverged (a figure that is not finite) is never the best.
+  double best = std::numeric_limits<double>::infinity();
+  for (OpenCvCandidate& o : c.candidates) {
     const AxisFigures& v = o.method->validation;
     o.held_out_arcsec = c.by_3sigma ? v.x_3sigma_arcsec + v.y_3sigma_arcsec : v.x_max_arcsec + v.y_max_arcsec;
-    best = k == 0 ? o.held_out_arcsec : std::min(best, o.held_out_arcsec);
+    if (std::isfinite(o.held_out_arcsec)) best = std::min(best, o.held_out_arcsec);
   }
-  for (OpenCvCandidate& o : c.candidates) {
+  bool found = false;
+  for (std::size_t k = 0; k < c.candidates.size(); ++k) {
+    OpenCvCandidate& o = c.candidates[k];
     o.within_tolerance = o.held_out_arcsec <= (1.0 + kOpenCvChoiceTolerance) * best;
-    if (c.chosen == nullptr && o.within_tolerance) c.chosen = &o;
+    if (!found && o.within_tolerance) c.chosen_index = k;
+    found = found || o.within_tolerance;
   }
   return c;
 }
 
 nlohmann::json opencv_camera_report(const CalibrationFit& fit, const std::string& path) {
   const OpenCvChoice c = choose_opencv_model(fit);
-  if (c.chosen == nullptr) return nullptr;
-  const OpenCvCamera& cam = c.chosen->model->camera();
+  const OpenCvCandidate* chosen = c.chosen();
+  if (chosen == nullptr) return nullptr;
+  const OpenCvCamera& cam = chosen->model->camera();
   nlohmann::json candidates = nlohmann::json::array();
   for (const OpenCvCandidate& o : c.candidates) {
     const double k = opencv_max_abs_coefficient(o.model->camera());
@@ -50,8 +56,8 @@ nlohmann::json opencv_camera_report(const CalibrationFit& fit, const std::string
   }
   const std::string figure = c.by_3sigma ? "x + y 3 sigma" : "x + y largest |error| (fewer than 10 held-out points)";
   return {{"path", path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path)},
-          {"model", c.chosen->coefficients},
-          {"method", opencv_model_name(c.chosen->coefficients)},
+          {"model", chosen->coefficients},
+          {"method", opencv_model_name(chosen->coefficients)},
           {"chosen_by", c.candidates.size() > 1 ? "held_out" : "requested"},
           {"rule", "the fewest coefficients whose held-out figure (" + figure + ", " + fit.validation_kind +
                        ") is within 10 % of the best candidate's"},
@@ -67,10 +73,11 @@ nlohmann::json opencv_camera_report(const CalibrationFit& fit, const std::string
 
 std::string opencv_summary_text(const CalibrationFit& fit) {
   const OpenCvChoice c = choose_opencv_model(fit);
-  if (c.chosen == nullptr) return "";
+  const OpenCvCandidate* chosen = c.chosen();
+  if (chosen == nullptr) return "";
   char b[400];
   std::string o = "OpenCV camera: ";
-  o += opencv_model_name(c.chosen->coefficients);
+  o += opencv_model_name(chosen->coefficients);
   o += c.candidates.size() > 1 ? " (the fewest coefficients within 10 % of the best held-out figure), validation 3 sigma"
                                : " (as requested), validation 3 sigma";
   for (std::size_t n = 0; n < c.candidates.size(); ++n) {
@@ -80,13 +87,13 @@ std::string opencv_summary_text(const CalibrationFit& fit) {
     o += figures_with_max_text(c.candidates[n].method->validation);
   }
   o += " arcsec\n";
-  const double k = opencv_max_abs_coefficient(c.chosen->model->camera());
+  const double k = opencv_max_abs_coefficient(chosen->model->camera());
   if (k > kOpenCvDegenerateCoefficient) {
     std::snprintf(b, sizeof b,
                   "warning: the OpenCV camera is degenerate (|coefficient| up to %.3g): its %d coefficients cancel "
                   "each other on these %zu nodes; trust it only where methods.%s was validated, or use fewer "
                   "coefficients or more nodes\n",
-                  k, c.chosen->coefficients, fit.train_points.size(), opencv_model_name(c.chosen->coefficients).c_str());
+                  k, chosen->coefficients, fit.train_points.size(), opencv_model_name(chosen->coefficients).c_str());
     o += b;
   }
   return o;

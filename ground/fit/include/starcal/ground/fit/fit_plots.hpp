@@ -19,7 +19,8 @@
 
 namespace starcal::ground {
 
-/// File name → file text.
+/// File name → file text. The plots of every fit, fit_plots() (declared in
+/// fit_report.hpp), are made here too.
 using PlotFiles = std::map<std::string, std::string>;
 
 /// A 3σ pair with its max beside it: "0.52 / 0.61 (max 0.90 / 1.02)", or "n/a".

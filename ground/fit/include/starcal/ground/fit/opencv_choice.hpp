@@ -32,12 +32,14 @@ struct OpenCvCandidate {
 
 struct OpenCvChoice {
   std::vector<OpenCvCandidate> candidates;  ///< every OpenCV model fitted, fewest coefficients first
-  const OpenCvCandidate* chosen = nullptr;  ///< null: no OpenCV model was fitted
+  std::size_t chosen_index = 0;             ///< into candidates (when there are any)
   bool by_3sigma = true;                    ///< false: ranked by the largest errors (too few points)
+  /// The model written; null when no OpenCV model was fitted.
+  const OpenCvCandidate* chosen() const { return candidates.empty() ? nullptr : &candidates[chosen_index]; }
 };
 
 /// The candidates of `fit` (its methods opencv5 ... opencv14) and the choice.
-/// The pointers point into `fit`, and `chosen` into `candidates`: keep both.
+/// The candidates point into `fit`: keep it.
 OpenCvChoice choose_opencv_model(const CalibrationFit& fit);
 
 /// The report's `opencv_camera` section for the chosen model, with
