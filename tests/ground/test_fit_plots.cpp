@@ -236,3 +236,23 @@ TEST(FitPlots, TemperatureModelGivesTheLawOfEveryParameterAndResidualsPerPlateau
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FitPlots, TemperatureModelWithAScanHasBothAndTheTablesResidualsPerPlateauOnly) {
+  TempDir d("plots-thermal-scan");
+  const Mode m = run_mode(d, "--preset thermal --lattice 6 --frames 3 --validation-points 12 --seed 3 --scan",
+                          quote(d / "sim" / "campaign_m20c.csv") + " " + quote(d / "sim" / "campaign_p20c.csv") + " " +
+                              quote(d / "sim" / "campaign_p60c.csv") + " --validation " + quote(d / "sim" / "validation.csv") +
+                              " --scurve-scan " + quote(d / "sim" / "scan.csv"));
+  ASSERT_TRUE(m.why.empty()) << m.why;
+  expect_every_svg_has_its_documented_csv(d, m);
+  const auto report = nlohmann::json::parse(read_text(d / "r.json"));
+  ASSERT_TRUE(report.contains("scurve"));
+  EXPECT_EQ(count_prefix(m.files, "scurve-site-", ".svg"), report.at("scurve").at("sites").size());
+  EXPECT_EQ(count_prefix(m.files, "thermal-", ".svg"), 21u);
+  EXPECT_EQ(count_prefix(m.files, "zone_thermal-residuals-", ".svg"), 3u);
+  EXPECT_EQ(count_prefix(m.files, "zone_scurve-residuals", ".svg"), 0u) << "the table is the temperature model's";
+}
+
+}  // namespace
