@@ -31,6 +31,7 @@ enum class BlockTag : std::uint16_t {
   kScurve = 1,   ///< pixel-phase (S-curve) correction, table_scurve_block.hpp
   kThermal = 2,  ///< temperature model of the optics, table_thermal_block.hpp (optional)
   kRecalibration = 3,  ///< provenance of a recalibration from stars, table_recalibration_block.hpp (optional)
+  kStarSigma = 4,      ///< per-cell 1σ of a star direction (star weights), table_sigma_block.hpp (optional)
 };
 
 /// Block header byte offsets (relative to the block's start).
@@ -53,7 +54,8 @@ static_assert(kMaxBlockRegion % kBlockAlign == 0u, "block region limit aligned")
 /// The tags this version of the code understands.
 constexpr bool block_tag_known(std::uint16_t tag) {
   return tag == static_cast<std::uint16_t>(BlockTag::kScurve) || tag == static_cast<std::uint16_t>(BlockTag::kThermal) ||
-         tag == static_cast<std::uint16_t>(BlockTag::kRecalibration);
+         tag == static_cast<std::uint16_t>(BlockTag::kRecalibration) ||
+         tag == static_cast<std::uint16_t>(BlockTag::kStarSigma);
 }
 
 constexpr std::size_t block_padded_length(std::size_t payload) {

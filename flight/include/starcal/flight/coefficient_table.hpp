@@ -18,6 +18,7 @@
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/scurve_table.hpp"
+#include "starcal/flight/sigma_table.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/thermal_table.hpp"
 
@@ -257,6 +258,11 @@ struct CoefficientTable {
   // (frame_optics.hpp); order == 0 without one.
   typename ThermalRepr<Scalar>::Type thermal{};
 
+  // The per-cell 1σ of a star direction of a version-2 table's star-weight
+  // block (sigma_table.hpp), returned with each star by
+  // weighted_corrector.hpp; cells == 0 without one.
+  SigmaTable<typename SigmaRepr<Scalar>::Type, kMaxCells> sigma{};
+
   // Derived at load (build_lookup_grid, lookup_grid_builder.hpp): a lookup grid over
   // the detector [det_lo, det_hi) in square-ish bins of 2^grid_kx x 2^grid_ky
   // px, so that most stars find their cell with one load. A bin records
@@ -354,6 +360,7 @@ void for_each_member(const CoefficientTable<Scalar, MaxNx, MaxNy>& t, Visitor&& 
   v(t.cell_words, cells * kWords, Table::kMaxCells * kWords); v(t.cell_flags, cells, Table::kMaxCells);
   v(t.scurve);
   v(t.thermal);
+  v(t.sigma);
   v(t.grid_kx); v(t.grid_ky); v(t.grid_nx); v(t.grid_ny);
   v(t.grid_lo_x); v(t.grid_lo_y); v(t.grid_inv_wx); v(t.grid_inv_wy);
   v(t.grid, bins, Table::kGridCapX * Table::kGridCapY);

@@ -152,8 +152,10 @@ namespace detail {
 /// the table-only path 3 instructions per star). The fixed-point path is
 /// left to the compiler: forced inline, it cost 22 more.
 template <typename T, std::size_t NX, std::size_t NY, typename Optics>
+/// cell_out, when given, receives the star's cell (not written for a
+/// non-finite centroid): what weighted_corrector.hpp reads the σ of.
 STARCAL_HOT_INLINE CorrectedStar<T, T> correct_star_with(const CoefficientTable<T, NX, NY>& t, const Optics& o, T x,
-                                                        T y) {
+                                                        T y, std::uint32_t* cell_out = nullptr) {
   using Table = CoefficientTable<T, NX, NY>;
   common::StarStatus st = common::kStarOk;
   std::uint32_t e = Table::kGridSlow;
@@ -179,6 +181,7 @@ STARCAL_HOT_INLINE CorrectedStar<T, T> correct_star_with(const CoefficientTable<
     y = y < t.box_lo_y ? t.box_lo_y : (y > t.box_hi_y ? t.box_hi_y : y);
   }
   const std::uint32_t ci = cell_of(t, e, x, y, st);
+  if (cell_out != nullptr) *cell_out = ci;
   return correct_in_cell(t, o, x, y, ci, st);
 }
 
@@ -285,7 +288,8 @@ inline void fixed_vector(const Optics& o, std::int64_t x, std::int64_t y, std::i
 /// every rounding but the table-scaled ones shifts by a constant.
 template <std::size_t NX, std::size_t NY, typename Optics>
 inline CorrectedStar<FixedPx, FixedUnit> correct_star_with(const CoefficientTable<FixedPx, NX, NY>& t,
-                                                           const Optics& o, FixedPx xin, FixedPx yin) {
+                                                           const Optics& o, FixedPx xin, FixedPx yin,
+                                                           std::uint32_t* cell_out = nullptr) {
   using R = TableRepr<FixedPx>;
   CorrectedStar<FixedPx, FixedUnit> r;
   common::StarStatus st = common::kStarOk;
@@ -297,6 +301,7 @@ inline CorrectedStar<FixedPx, FixedUnit> correct_star_with(const CoefficientTabl
   std::int64_t dpx = 0, dpy = 0, dcx = 0, dcy = 0;
   fixed_polynomial(t, o, xi, yi, dpx, dpy);
   const std::uint32_t ci = cell_of(t, e, xi, yi, st);
+  if (cell_out != nullptr) *cell_out = ci;
   fixed_cell_term(t, ci, xi, yi, dcx, dcy);
   constexpr std::int64_t kCorrClamp = R::kMaxCorrection * R::kOneCoef;
   const std::int64_t dx = fx::clamp_i64(dpx + dcx, -kCorrClamp, kCorrClamp);  // Q20

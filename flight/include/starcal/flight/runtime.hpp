@@ -14,4 +14,5 @@
 #include "starcal/flight/star_vector.hpp"
 #include "starcal/flight/table_decoder.hpp"
 #include "starcal/flight/table_store.hpp"
+#include "starcal/flight/weighted_corrector.hpp"
 #include "starcal/flight/frame_optics.hpp"

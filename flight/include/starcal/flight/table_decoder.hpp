@@ -42,6 +42,7 @@
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/lookup_grid_builder.hpp"
 #include "starcal/flight/scurve_decoder.hpp"
+#include "starcal/flight/sigma_decoder.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_plausibility.hpp"
 #include "starcal/flight/thermal_decoder.hpp"
@@ -600,6 +601,9 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     st = decode_thermal_block(bytes, *thermal, h, t);
     if (st != TableStatus::kOk) return st;
   }
+  // The star weights (optional): checked like every block, returned per star.
+  st = decode_sigma_block(bytes, blocks, t);
+  if (st != TableStatus::kOk) return st;
   build_lookup_grid(t, t.scurve.bins != 0 ? kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }
