@@ -3,6 +3,7 @@
 //   --starcal_out_dir=DIR   write DIR/table_{f64,f32,fixed}.bin (the tables the
 //                           callgrind drivers load), the same tables with an
 //                           S-curve block as DIR/table_scurve_{f64,f32,fixed}.bin,
+//                           with a star-weight block as DIR/table_sigma_{f64,f32,fixed}.bin,
 //                           and DIR/accuracy.json (validation 3σ of every
 //                           model) before timing.
 #include <benchmark/benchmark.h>
@@ -17,6 +18,7 @@
 #include "fixture.hpp"
 #include "starcal/common/scurve_model.hpp"
 #include "starcal/common/table_encoder.hpp"
+#include "starcal/common/table_sigma_encoder.hpp"
 
 namespace {
 
@@ -40,6 +42,26 @@ std::vector<std::uint8_t> with_scurve(std::vector<std::uint8_t> bytes, double w,
   std::size_t size = bytes.size();
   bytes.resize(size + 4096u);
   if (starcal::common::append_scurve_block(bytes.data(), size, bytes.size(), m) != starcal::common::EncodeError::kNone) {
+    return {};
+  }
+  bytes.resize(size);
+  return bytes;
+}
+
+/// The table with a star-weight block (σ varying from cell to cell): what
+/// the σ lookup costs per star does not depend on its values.
+std::vector<std::uint8_t> with_sigma(std::vector<std::uint8_t> bytes) {
+  const std::size_t cells = static_cast<std::size_t>(starcal::common::get_u16(bytes.data() + starcal::common::hdr::kNx) - 1) *
+                            static_cast<std::size_t>(starcal::common::get_u16(bytes.data() + starcal::common::hdr::kNy) - 1);
+  std::vector<double> sx(cells), sy(cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    sx[c] = 1.0 + 0.01 * static_cast<double>(c);
+    sy[c] = 1.2 + 0.01 * static_cast<double>(c);
+  }
+  std::size_t size = bytes.size();
+  bytes.resize(size + starcal::common::sigma_block_size(cells));
+  if (starcal::common::append_sigma_block(bytes.data(), size, bytes.size(), sx.data(), sy.data()) !=
+      starcal::common::EncodeError::kNone) {
     return {};
   }
   bytes.resize(size);
@@ -84,6 +106,15 @@ int main(int argc, char** argv) {
       f.write(reinterpret_cast<const char*>(sb.data()), static_cast<std::streamsize>(sb.size()));
       if (sb.empty() || !f) {
         std::cerr << "starcal_bench: cannot write the S-curve tables into " << out_dir << "\n";
+        return 1;
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      const auto sb = with_sigma(d.tables[static_cast<std::size_t>(k)]);
+      std::ofstream f(out_dir + "/table_sigma_" + kNames[k] + ".bin", std::ios::binary);
+      f.write(reinterpret_cast<const char*>(sb.data()), static_cast<std::streamsize>(sb.size()));
+      if (sb.empty() || !f) {
+        std::cerr << "starcal_bench: cannot write the star-weight tables into " << out_dir << "\n";
         return 1;
       }
     }

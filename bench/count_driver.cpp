@@ -3,11 +3,12 @@
 // flight::correct_batch calls of 1024 ("batch"), or flight::correct_frame
 // calls of 1024 ("frame", the vectorised SoA batch), or one per call with the
 // optics of a frame at 31.5 °C ("thermal": flight::optics_at once, then
-// correct_star(table, frame, x, y)). Run under callgrind with N
+// correct_star(table, frame, x, y)), or one per call with the star's σ
+// ("weighted": correct_star_weighted). Run under callgrind with N
 // and 2N by bench/run_callgrind.py: the difference / N is the per-star cost
 // with every fixed cost (start-up, load, input generation) removed.
 //
-//   starcal_count_{v3,base} call|batch|frame|thermal f64|f32|fixed TABLE.bin N
+//   starcal_count_{v3,base} call|batch|frame|thermal|weighted f64|f32|fixed TABLE.bin N
 //
 // Inputs: a fixed LCG over the detector (the same sequence for every run), so
 // counts are exactly reproducible.
@@ -75,6 +76,19 @@ __attribute__((noinline)) std::uint64_t run_thermal_calls(const Table<S>& t, con
   return acc;
 }
 
+/// One star per call with its σ (flight::correct_star_weighted): on a table
+/// with and without the star-weight block, what the σ lookup adds per star.
+template <typename S>
+__attribute__((noinline)) std::uint64_t run_weighted_calls(const Table<S>& t, const S* x, const S* y, std::size_t n) {
+  std::uint64_t acc = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const starcal::flight::WeightedStar<S> r = starcal::flight::correct_star_weighted(t, x[k], y[k]);
+    acc += r.star.status + (r.has_sigma ? 1u : 0u);
+    asm volatile("" : : "r"(&r) : "memory");
+  }
+  return acc;
+}
+
 template <typename S>
 int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
   auto store = std::make_unique<Store<S>>();
@@ -102,7 +116,8 @@ int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
     std::fprintf(stderr, "optics_at failed\n");
     return 1;
   }
-  const std::uint64_t acc = mode == 3   ? run_thermal_calls(t, optics, x.data(), y.data(), n)
+  const std::uint64_t acc = mode == 4   ? run_weighted_calls(t, x.data(), y.data(), n)
+                            : mode == 3 ? run_thermal_calls(t, optics, x.data(), y.data(), n)
                             : mode == 2 ? run_frames(t, x.data(), y.data(), n, *frame)
                             : mode == 1 ? run_batches(t, x.data(), y.data(), n, out.data())
                                         : run_calls(t, x.data(), y.data(), n);
@@ -114,10 +129,11 @@ int run(int mode, const std::vector<std::uint8_t>& bytes, std::size_t n) {
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    std::fprintf(stderr, "usage: %s call|batch|frame|thermal f64|f32|fixed TABLE.bin N\n", argv[0]);
+    std::fprintf(stderr, "usage: %s call|batch|frame|thermal|weighted f64|f32|fixed TABLE.bin N\n", argv[0]);
     return 2;
   }
-  const int mode = std::strcmp(argv[1], "thermal") == 0 ? 3
+  const int mode = std::strcmp(argv[1], "weighted") == 0  ? 4
+                   : std::strcmp(argv[1], "thermal") == 0 ? 3
                    : std::strcmp(argv[1], "frame") == 0 ? 2
                                                         : (std::strcmp(argv[1], "batch") == 0 ? 1 : 0);
   std::FILE* f = std::fopen(argv[3], "rb");

@@ -15,7 +15,12 @@ with an S-curve block), the call mode runs on it too ("call_scurve") and
 "scurve_step" is the difference: what the S-curve step adds per star.
 "call_thermal" is the call mode with the optics of a frame
 (flight::optics_at once, correct_star(table, frame, x, y) per star), and
-"thermal_ratio" its ratio to "call".
+"thermal_ratio" its ratio to "call". When the folder holds
+table_sigma_KIND.bin (the same table with a star-weight block), "weighted"
+runs flight::correct_star_weighted on both tables, in the same binary:
+"weighted_plain" (no block), "weighted_sigma" (with it), "sigma_lookup" their
+difference and "sigma_ratio" their ratio. --weighted-only counts "call" and
+those alone.
 
 usage: run_callgrind.py --out counts.json --tables DIR --driver v3=PATH --driver base=PATH [--n 8192]
 """
@@ -47,6 +52,7 @@ def count(driver, mode, kind, table, n, workdir):
            # (the walk/rim slow path went uncounted).
            "--toggle-collect=*run_calls*long)", "--toggle-collect=*run_batches*Vec>*)",
            "--toggle-collect=*run_frames*1024ul>&)", "--toggle-collect=*run_thermal_calls*long)",
+           "--toggle-collect=*run_weighted_calls*long)",
            driver, mode, kind, table, str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
@@ -55,19 +61,40 @@ def count(driver, mode, kind, table, n, workdir):
     return total_ir(out)
 
 
+def count_weighted(path, name, args, work, call):
+    """correct_star_weighted per star on the plain table and on the same table
+    with a star-weight block (table_sigma_KIND.bin), and what the block adds."""
+    out = {"weighted_plain": {}, "weighted_sigma": {}, "sigma_lookup": {}, "sigma_ratio": {}}
+    for kind in ("f64", "f32", "fixed"):
+        plain = os.path.join(args.tables, f"table_{kind}.bin")
+        sigma = os.path.join(args.tables, f"table_sigma_{kind}.bin")
+        if not os.path.exists(sigma):
+            continue
+        for key, table in (("weighted_plain", plain), ("weighted_sigma", sigma)):
+            a = count(path, "weighted", kind, table, args.n, work)
+            b = count(path, "weighted", kind, table, 2 * args.n, work)
+            out[key][kind] = round((b - a) / args.n, 2)
+        out["sigma_lookup"][kind] = round(out["weighted_sigma"][kind] - out["weighted_plain"][kind], 2)
+        out["sigma_ratio"][kind] = round(out["weighted_sigma"][kind] / call[kind], 3)
+        print(f"{name:5s} weighted {kind:5s}: {out['weighted_plain'][kind]:8.2f} without the block, "
+              f"{out['weighted_sigma'][kind]:8.2f} with it ({out['sigma_ratio'][kind]:.3f}x call)", flush=True)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
     ap.add_argument("--tables", required=True, help="folder with table_f64.bin, table_f32.bin, table_fixed.bin")
     ap.add_argument("--driver", action="append", required=True, help="NAME=PATH")
     ap.add_argument("--n", type=int, default=8192)
+    ap.add_argument("--weighted-only", action="store_true", help="count call and the star-weight modes only")
     args = ap.parse_args()
     result = {"method": "callgrind Ir, (Ir(2N) - Ir(N)) / N", "n": args.n, "drivers": {}}
     with tempfile.TemporaryDirectory() as work:
         for spec in args.driver:
             name, path = spec.split("=", 1)
             per = {}
-            for mode in ("call", "batch", "frame"):
+            for mode in (("call",) if args.weighted_only else ("call", "batch", "frame")):
                 per[mode] = {}
                 for kind in ("f64", "f32", "fixed"):
                     table = os.path.join(args.tables, f"table_{kind}.bin")
@@ -75,6 +102,10 @@ def main():
                     b = count(path, mode, kind, table, 2 * args.n, work)
                     per[mode][kind] = round((b - a) / args.n, 2)
                     print(f"{name:5s} {mode:5s} {kind:5s}: {per[mode][kind]:8.2f} instructions/star", flush=True)
+            per.update(count_weighted(path, name, args, work, per["call"]))
+            if args.weighted_only:
+                result["drivers"][name] = per
+                continue
             per["call_scurve"], per["scurve_step"] = {}, {}
             for kind in ("f64", "f32", "fixed"):
                 table = os.path.join(args.tables, f"table_scurve_{kind}.bin")

@@ -119,6 +119,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_scurve.cpp
     ground/test_sky.cpp
     ground/test_sky_pipeline.cpp
+    ground/test_star_sigma.cpp
     ground/test_svg_plot.cpp
     ground/test_table_writer.cpp
     ground/test_thermal_fit.cpp

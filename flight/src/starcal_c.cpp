@@ -13,6 +13,7 @@
 
 #include "starcal/common/status.hpp"
 #include "starcal/flight/runtime.hpp"
+#include "starcal/flight/weighted_corrector.hpp"
 
 namespace {
 
@@ -143,6 +144,37 @@ struct CKind<fl::FixedPx> {
   }
 };
 
+/// Per runtime scalar: the C type of a star's σ, and its conversion.
+template <typename Scalar>
+struct CSigma;
+template <>
+struct CSigma<double> {
+  using Type = starcal_sigma_f64;
+  static void out(const fl::WeightedStar<double>& w, Type& o) {
+    o.x_arcsec = w.sigma_x;
+    o.y_arcsec = w.sigma_y;
+    o.has_sigma = w.has_sigma ? 1u : 0u;
+  }
+};
+template <>
+struct CSigma<float> {
+  using Type = starcal_sigma_f32;
+  static void out(const fl::WeightedStar<float>& w, Type& o) {
+    o.x_arcsec = w.sigma_x;
+    o.y_arcsec = w.sigma_y;
+    o.has_sigma = w.has_sigma ? 1u : 0u;
+  }
+};
+template <>
+struct CSigma<fl::FixedPx> {
+  using Type = starcal_sigma_fixed;
+  static void out(const fl::WeightedStar<fl::FixedPx>& w, Type& o) {
+    o.x_q16 = w.sigma_x;
+    o.y_q16 = w.sigma_y;
+    o.has_sigma = w.has_sigma ? 1u : 0u;
+  }
+};
+
 // The store constructed in the caller's bytes by init().
 template <typename S>
 Store<S>* store_in(typename CKind<S>::CStore* s) {
@@ -243,6 +275,28 @@ std::uint8_t correct(const typename CKind<S>::CStore* s, typename CKind<S>::In x
   const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();
   const typename CKind<S>::CStar r = correct_one<S>(reader.table(), x, y);
   if (out != nullptr) *out = r;
+  return r.status;
+}
+
+/// One star and its σ (flight/weighted_corrector.hpp) against the pinned
+/// active table; no table: the zero vector, STARCAL_STAR_NO_TABLE, no σ.
+template <typename S>
+std::uint8_t correct_weighted(const typename CKind<S>::CStore* s, typename CKind<S>::In x, typename CKind<S>::In y,
+                              typename CKind<S>::CStar* out, typename CSigma<S>::Type* sigma) {
+  const Store<S>* st = store_in<S>(s);
+  const auto reader = st == nullptr ? typename Store<S>::Reader{} : st->acquire();
+  typename CKind<S>::CStar r{};
+  typename CSigma<S>::Type g{};
+  if (reader.table() == nullptr) {
+    CKind<S>::echo(x, y, r);
+    r.status = STARCAL_STAR_NO_TABLE;
+  } else {
+    const fl::WeightedStar<S> w = fl::correct_star_weighted(*reader.table(), CKind<S>::in(x), CKind<S>::in(y));
+    CKind<S>::out(w.star, r);
+    CSigma<S>::out(w, g);
+  }
+  if (out != nullptr) *out = r;
+  if (sigma != nullptr) *sigma = g;
   return r.status;
 }
 
@@ -355,6 +409,10 @@ starcal_table_status starcal_f64_table_info(const starcal_store_f64* s, starcal_
 uint8_t starcal_f64_correct(const starcal_store_f64* s, double x, double y, starcal_star_f64* out) {
   return correct<double>(s, x, y, out);
 }
+uint8_t starcal_f64_correct_weighted(const starcal_store_f64* s, double x, double y, starcal_star_f64* out,
+                                   starcal_sigma_f64* sigma) {
+  return correct_weighted<double>(s, x, y, out, sigma);
+}
 size_t starcal_f64_correct_many(const starcal_store_f64* s, const double* x, const double* y, size_t n,
                                 starcal_star_f64* out) {
   return correct_many<double>(s, x, y, n, out);
@@ -383,6 +441,10 @@ starcal_table_status starcal_f32_table_info(const starcal_store_f32* s, starcal_
 }
 uint8_t starcal_f32_correct(const starcal_store_f32* s, float x, float y, starcal_star_f32* out) {
   return correct<float>(s, x, y, out);
+}
+uint8_t starcal_f32_correct_weighted(const starcal_store_f32* s, float x, float y, starcal_star_f32* out,
+                                   starcal_sigma_f32* sigma) {
+  return correct_weighted<float>(s, x, y, out, sigma);
 }
 size_t starcal_f32_correct_many(const starcal_store_f32* s, const float* x, const float* y, size_t n,
                                 starcal_star_f32* out) {
@@ -414,6 +476,10 @@ starcal_table_status starcal_fixed_table_info(const starcal_store_fixed* s, star
 }
 uint8_t starcal_fixed_correct(const starcal_store_fixed* s, int32_t x, int32_t y, starcal_star_fixed* out) {
   return correct<fl::FixedPx>(s, x, y, out);
+}
+uint8_t starcal_fixed_correct_weighted(const starcal_store_fixed* s, int32_t x, int32_t y, starcal_star_fixed* out,
+                                   starcal_sigma_fixed* sigma) {
+  return correct_weighted<fl::FixedPx>(s, x, y, out, sigma);
 }
 size_t starcal_fixed_correct_many(const starcal_store_fixed* s, const int32_t* x, const int32_t* y, size_t n,
                                   starcal_star_fixed* out) {

@@ -12,6 +12,10 @@
 // (flight::optics_at), and status carries temperature_outside_calibration
 // (64) where the temperature was clamped to the table's range. A table
 // without a temperature model ignores the temperature (same answers).
+// A table with a star-weight block also gets sigma_x_arcsec,sigma_y_arcsec
+// after status_names: the 1σ of the star's direction per sensor axis, read
+// from its cell (flight::correct_star_weighted); 0 for a star without a cell
+// (non-finite centroid). A table without the block writes neither column.
 #include <charconv>
 #include <cmath>
 #include <memory>
@@ -46,8 +50,12 @@ void append_number(std::string& out, T v) {
 
 // The columns apply adds after the input's own, in this order. A column of
 // this list that the input already has is written in place (not repeated).
-constexpr std::string_view kAdded[] = {"xc_px", "yc_px", "vx", "vy", "vz", "status", "status_names"};
+constexpr std::string_view kAdded[] = {"xc_px", "yc_px",        "vx",           "vy",
+                                       "vz",    "status",       "status_names", "sigma_x_arcsec",
+                                       "sigma_y_arcsec"};
 constexpr std::size_t kAddedCount = sizeof kAdded / sizeof kAdded[0];
+/// The added columns of a table without a star-weight block (no sigma columns).
+constexpr std::size_t kAddedWithoutSigma = kAddedCount - 2u;
 
 struct StarText {
   std::string fields[kAddedCount];
@@ -63,17 +71,21 @@ std::string number_text(T v) {
 /// One star with the table's own optics (frame == nullptr) or a frame's.
 template <typename Scalar, typename Table>
 auto correct_one(const Table& t, const starcal::flight::FrameOptics<Scalar>* frame, Scalar x, Scalar y) {
-  return frame == nullptr ? starcal::flight::correct_star(t, x, y) : starcal::flight::correct_star(t, *frame, x, y);
+  return frame == nullptr ? starcal::flight::correct_star_weighted(t, x, y)
+                          : starcal::flight::correct_star_weighted(t, *frame, x, y);
 }
 
 template <typename Scalar>
 StarText correct(const auto& t, const starcal::flight::FrameOptics<Scalar>* frame, double x, double y) {
   namespace sf = starcal::flight;
   StarText o;
-  double c[5];
+  double c[7];
   unsigned status = 0;
   if constexpr (std::is_same_v<Scalar, sf::FixedPx>) {
-    const auto r = correct_one<Scalar>(t, frame, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
+    const auto w = correct_one<Scalar>(t, frame, sf::fixed_from_double<16>(x), sf::fixed_from_double<16>(y));
+    const auto& r = w.star;
+    c[5] = static_cast<double>(w.sigma_x) / 65536.0;  // Q16 arcsec
+    c[6] = static_cast<double>(w.sigma_y) / 65536.0;
     c[0] = sf::to_double(r.x_px);
     c[1] = sf::to_double(r.y_px);
     c[2] = sf::to_double(r.v.x);
@@ -82,8 +94,11 @@ StarText correct(const auto& t, const starcal::flight::FrameOptics<Scalar>* fram
     status = r.status;
   } else {
     // Saturating: a finite centroid beyond float's range is off the detector, as in double.
-    const auto r =
+    const auto w =
         correct_one<Scalar>(t, frame, sf::centroid_from_double<Scalar>(x), sf::centroid_from_double<Scalar>(y));
+    const auto& r = w.star;
+    c[5] = static_cast<double>(w.sigma_x);
+    c[6] = static_cast<double>(w.sigma_y);
     c[0] = static_cast<double>(r.x_px);
     c[1] = static_cast<double>(r.y_px);
     c[2] = static_cast<double>(r.v.x);
@@ -97,6 +112,8 @@ StarText correct(const auto& t, const starcal::flight::FrameOptics<Scalar>* fram
   }
   o.fields[5] = std::to_string(status);
   o.fields[6] = starcal::ground::star_status_names(static_cast<starcal::common::StarStatus>(status));
+  o.fields[7] = number_text<double>(c[5]);  // exact: σ is a multiple of 2^-8 arcsec
+  o.fields[8] = number_text<double>(c[6]);
   return o;
 }
 
@@ -136,6 +153,7 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
   }
   auto reader = store->acquire();
   const auto& t = *reader.table();
+  const std::size_t added = t.sigma.cells != 0 ? kAddedCount : kAddedWithoutSigma;
   // Where each added column goes: an input column of the same name, or a new one at the end.
   std::size_t in_place[kAddedCount];
   std::string out;
@@ -143,7 +161,7 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
     if (c) out += ',';
     out += csv_field(rec.header[c]);
   }
-  for (std::size_t k = 0; k < kAddedCount; ++k) {
+  for (std::size_t k = 0; k < added; ++k) {
     in_place[k] = rec.header.size();
     for (std::size_t c = 0; c < rec.header.size(); ++c) {
       if (rec.header[c] == kAdded[k]) in_place[k] = c;
@@ -172,7 +190,7 @@ std::string run(const std::vector<std::uint8_t>& bytes, const std::string& table
     StarText s = correct<Scalar>(t, framed ? &frame : nullptr, csv.columns[0][r], csv.columns[1][r]);
     std::vector<std::string> row = rec.rows[r];
     std::string tail;
-    for (std::size_t k = 0; k < kAddedCount; ++k) {
+    for (std::size_t k = 0; k < added; ++k) {
       if (in_place[k] < row.size()) {
         row[in_place[k]] = std::move(s.fields[k]);
       } else {
@@ -200,7 +218,10 @@ void starcal::app::add_apply_command(CLI::App& app) {
   auto scalar = std::make_shared<std::string>();
   sub->add_option("--table", *table, "packed coefficient table (from fit)")->required();
   sub->add_option("input", *input, "CSV with x_px,y_px columns (other columns are copied to the output)")->required();
-  sub->add_option("--out", *out, "output CSV: the input columns, then xc_px,yc_px,vx,vy,vz,status,status_names")->required();
+  sub->add_option("--out", *out,
+                  "output CSV: the input columns, then xc_px,yc_px,vx,vy,vz,status,status_names (and "
+                  "sigma_x_arcsec,sigma_y_arcsec when the table has a star-weight block)")
+      ->required();
   starcal::app::add_scalar_option(sub, *scalar, "runtime scalar: f64, f32 or fixed (default: the table's stored kind)");
   auto columns = std::make_shared<std::string>();
   constexpr std::string_view kStarColumns[] = {"x_px", "y_px", "temperature_c"};

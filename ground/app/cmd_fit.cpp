@@ -28,6 +28,7 @@ struct FitArgs {
   double node_tolerance_deg = 0.0;  ///< 0: derived from the lattice spacing
   double plateau_width_c = starcal::ground::kPlateauSpreadC;
   bool quiet = false;
+  bool star_sigma = false;
 };
 
 std::vector<std::string> split_methods(const std::string& list) {
@@ -82,6 +83,10 @@ void starcal::app::add_fit_command(CLI::App& app) {
                   "models to compare, comma-separated: zone and polynomial always run; radial and neural_net on request "
                   "(default: all)");
   sub->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  sub->add_flag("--star-sigma", a->star_sigma,
+                "also write the star weights: each cell's 1σ of a star direction (held-out residuals of the table on "
+                "--validation plus the campaign's frame-to-frame scatter) as the table's star-weight block; needs "
+                "--validation, not with a temperature model (report: star_sigma)");
   starcal::app::add_turntable_format_options(sub, a->columns, a->angle_unit);
   sub->add_option("--node-tolerance-deg", a->node_tolerance_deg,
                   "rows whose azimuths (elevations) agree within this are one lattice node (default: a quarter of the "
@@ -106,6 +111,7 @@ void starcal::app::add_fit_command(CLI::App& app) {
     o.scalar = a->scalar;
     o.command_line = starcal::app::invocation();
     o.export_opencv = a->export_opencv;
+    o.star_sigma = a->star_sigma;
     o.format = starcal::app::turntable_format(a->columns, a->angle_unit);
     o.campaign_options.angle_tolerance_deg = a->node_tolerance_deg;
     o.plateau_width_c = a->plateau_width_c;

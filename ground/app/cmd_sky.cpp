@@ -1,10 +1,13 @@
 // starcal sky: the sky test of the paper's §2.2 on the simulated sensor — simulate a
 // turntable campaign of the sensor, fit it, then fly a staring tracker under
 // a drifting synthetic sky and compare each model's low-frequency attitude
-// error with the estimate from calibration (ground/sky/include/starcal/ground/sky/sky_pipeline.hpp).
+// error with the estimate from calibration (ground/sky/include/starcal/ground/sky/sky_pipeline.hpp);
+// then fly the same sky again with the zone table's star weights, equal
+// weights against 1/σ² (ground/sky/include/starcal/ground/sky/sky_weights.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +16,7 @@
 #include "scalar_option.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/sky/sky_pipeline.hpp"
+#include "starcal/ground/sky/sky_weights.hpp"
 
 namespace {
 
@@ -33,9 +37,9 @@ struct SkyArgs {
   bool flat_noise = false;
 };
 
-void run(const SkyArgs& a) {
-  using namespace starcal::ground;
-  SkyPipelineOptions o;
+/// The pipeline's options from the command line (each value checked).
+starcal::ground::SkyPipelineOptions pipeline_options(const SkyArgs& a) {
+  starcal::ground::SkyPipelineOptions o;
   o.preset = a.preset;
   o.campaign_seed = a.campaign_seed;
   o.scalar = starcal::app::scalar_kind(a.scalar);
@@ -53,28 +57,33 @@ void run(const SkyArgs& a) {
   o.sky.drift_axis_deg = a.drift_axis_deg;
   o.sky.trend_window_s = a.trend_window_s;
   o.sky.magnitude_noise = !a.flat_noise;
-  // Tables, plots and report as one set (no two the same file, none a
-  // folder, FIFO, device, link to a descriptor or system file): the folders,
-  // the report and the tables (their names are fixed: sky_<model>.bin) are
-  // checked before the long run, the whole set again under the folder locks
-  // before the first byte is written.
-  const auto output_set = [&](const std::vector<std::string>& tables, const std::vector<std::string>& plots) {
-    std::vector<FileRole> outputs;
-    for (const auto& name : tables) outputs.push_back({std::filesystem::path(a.table_dir) / name, "table"});
-    for (const auto& name : plots) outputs.push_back({std::filesystem::path(a.plots) / name, "plot"});
-    if (!a.report.empty()) outputs.push_back({a.report, "report"});
-    return outputs;
-  };
+  return o;
+}
+
+/// Tables, plots and report as one set (no two the same file, none a
+/// folder, FIFO, device, link to a descriptor or system file).
+std::vector<starcal::ground::FileRole> output_set(const SkyArgs& a, const std::vector<std::string>& tables,
+                                                  const std::vector<std::string>& plots) {
+  std::vector<starcal::ground::FileRole> outputs;
+  for (const auto& name : tables) outputs.push_back({std::filesystem::path(a.table_dir) / name, "table"});
+  for (const auto& name : plots) outputs.push_back({std::filesystem::path(a.plots) / name, "plot"});
+  if (!a.report.empty()) outputs.push_back({a.report, "report"});
+  return outputs;
+}
+
+/// The folders, the report and the tables (their names are fixed:
+/// sky_<model>.bin), checked before the long run; the whole set is checked
+/// again under the folder locks before the first byte is written.
+void check_outputs_before_run(const SkyArgs& a) {
+  using namespace starcal::ground;
   if (!a.table_dir.empty()) check_output_folder({a.table_dir, "table folder"});
   if (!a.plots.empty()) check_output_folder({a.plots, "plot folder"});
-  check_output_paths({}, output_set(a.table_dir.empty() ? std::vector<std::string>{}
-                                                        : std::vector<std::string>{"sky_zone.bin", "sky_polynomial.bin"},
+  check_output_paths({}, output_set(a, a.table_dir.empty() ? std::vector<std::string>{}
+                                                           : std::vector<std::string>{"sky_zone.bin", "sky_polynomial.bin"},
                                     {}));
-  // Everything is computed before anything is written.
-  const SkyPipelineResult r = run_sky_pipeline(o);
-  const auto plots = a.plots.empty() ? std::map<std::string, std::string>{} : sky_plots(r);
-  const std::string report = sky_report_json(r).dump(2) + "\n";
+}
 
+void print_summary(const starcal::ground::SkyPipelineOptions& o, const starcal::ground::SkyPipelineResult& r) {
   std::printf("sky test: %s sensor, %d frames at %.2f s (%.0f s), %.1f stars per frame (%d..%d), m_lim %.2f, "
               "%d distinct stars, trend %.0f s moving average\n",
               o.preset.c_str(), r.sky.frames_solved, o.sky.period_s, o.sky.frames * o.sky.period_s,
@@ -94,26 +103,55 @@ void run(const SkyArgs& a) {
               "S-curve)\n",
               r.sky.mean_stars_per_frame);
   std::printf("time: simulate + fit %.2f s, sky %.2f s\n", r.seconds_simulate_fit, r.seconds_sky);
+}
 
+void print_weights(const starcal::ground::SkyWeightsResult& w) {
+  const auto& u = w.unweighted();
+  const auto& v = w.weighted();
+  std::printf("star weights (zone table, %d frames): attitude error 3 sigma x/y %.3f/%.3f arcsec unweighted, "
+              "%.3f/%.3f weighted by 1/sigma^2 (star sigma %.3f/%.3f arcsec over the field)\n",
+              w.sky.frames_solved, u.total_x_3sigma_arcsec, u.total_y_3sigma_arcsec, v.total_x_3sigma_arcsec,
+              v.total_y_3sigma_arcsec, w.sigma.sigma_x_arcsec, w.sigma.sigma_y_arcsec);
+}
+
+/// Stages every output beside its target, then renames them all.
+void write_outputs(const SkyArgs& a, const starcal::ground::SkyPipelineResult& r,
+                   const std::map<std::string, std::string>& plots, const std::string& report) {
+  using namespace starcal::ground;
   std::vector<std::string> tables_written, plots_written;
   if (!a.table_dir.empty())
     for (const auto& [name, bytes] : r.tables) tables_written.push_back(name);
   for (const auto& [name, svg] : plots) plots_written.push_back(name);
-  const std::vector<FileRole> outputs = output_set(tables_written, plots_written);
-  if (!outputs.empty()) {
-    StagedOutputs set({}, outputs);
-    for (const std::string& folder : {a.table_dir, a.plots}) {
-      if (folder.empty()) continue;
-      std::error_code ec;
-      std::filesystem::create_directories(folder, ec);
-      if (ec) throw starcal::app::CommandError("sky: cannot create " + folder + ": " + ec.message());
-    }
-    if (!a.table_dir.empty())
-      for (const auto& [name, bytes] : r.tables) set.stage(std::filesystem::path(a.table_dir) / name, std::span(bytes));
-    for (const auto& [name, svg] : plots) set.stage(std::filesystem::path(a.plots) / name, svg);
-    if (!a.report.empty()) set.stage(a.report, report);
-    set.commit();
+  const std::vector<FileRole> outputs = output_set(a, tables_written, plots_written);
+  if (outputs.empty()) return;
+  StagedOutputs set({}, outputs);
+  for (const std::string& folder : {a.table_dir, a.plots}) {
+    if (folder.empty()) continue;
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    if (ec) throw starcal::app::CommandError("sky: cannot create " + folder + ": " + ec.message());
   }
+  if (!a.table_dir.empty())
+    for (const auto& [name, bytes] : r.tables) set.stage(std::filesystem::path(a.table_dir) / name, std::span(bytes));
+  for (const auto& [name, svg] : plots) set.stage(std::filesystem::path(a.plots) / name, svg);
+  if (!a.report.empty()) set.stage(a.report, report);
+  set.commit();
+}
+
+void run(const SkyArgs& a) {
+  using namespace starcal::ground;
+  const SkyPipelineOptions o = pipeline_options(a);
+  check_outputs_before_run(a);
+  // Everything is computed before anything is written.
+  const SkyPipelineResult r = run_sky_pipeline(o);
+  const SkyWeightsResult w = run_sky_weights(r);
+  const auto plots = a.plots.empty() ? std::map<std::string, std::string>{} : sky_plots(r);
+  nlohmann::json j = sky_report_json(r);
+  j["star_weights"] = sky_weights_json(w);
+  const std::string report = j.dump(2) + "\n";
+  print_summary(o, r);
+  print_weights(w);
+  write_outputs(a, r, plots, report);
   if (!a.table_dir.empty()) std::printf("tables: %s (%zu files)\n", a.table_dir.c_str(), r.tables.size());
   if (!a.plots.empty()) std::printf("plots: %s (%zu files)\n", a.plots.c_str(), plots.size());
   if (!a.report.empty()) std::printf("report: %s\n", a.report.c_str());
@@ -125,7 +163,9 @@ void starcal::app::add_sky_command(CLI::App& app) {
   auto args = std::make_shared<SkyArgs>();
   auto* sub = app.add_subcommand(
       "sky", "Sky test (the paper's §2.2): calibrate the simulated sensor, then measure each model's low-frequency attitude "
-             "error under a drifting sky and compare it with the calibration estimate");
+             "error under a drifting sky and compare it with the calibration estimate; then the zone table's attitude "
+             "error with and without per-star weights (1/sigma^2 of the table's star-weight block, report "
+             "star_weights)");
   sub->add_option("--report", args->report, "write the sky report JSON here");
   sub->add_option("--plots", args->plots, "write the SVG pictures (star trails, attitude error) into this folder");
   sub->add_option("--table-dir", args->table_dir, "write the packed tables the sky test loaded into this folder");

@@ -8,7 +8,8 @@ starcal_ground_library(fit
     fit_report.cpp
     scurve_fit.cpp
     scurve_report.cpp
+    star_sigma.cpp
     thermal_fit.cpp
     thermal_report.cpp
-  DEPS starcal_ground_table starcal_ground_models starcal_ground_core starcal_ground_io
+  DEPS starcal_ground_table starcal_ground_models starcal_ground_core starcal_ground_io starcal::flight
        Eigen3::Eigen nlohmann_json::nlohmann_json)

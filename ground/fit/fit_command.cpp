@@ -169,6 +169,11 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (!o.validation.empty()) validation = read_temperature_validation(o.validation, point_tolerance_deg(o.campaign_options), o.format,
                                                                           o.plateau_width_c);
   if (plateaus.size() > 1) check_thermal_inputs(o, plateaus, validation);
+  if (o.star_sigma && (o.validation.empty() || plateaus.size() > 1)) {
+    throw std::runtime_error(campaign_files.front().string() +
+                             ": --star-sigma needs --validation (the weights come from held-out residuals) and one "
+                             "temperature plateau (not a temperature model)");
+  }
   // One plateau (or no temperature at all): the paper's calibration, as
   // before. Several: the scan (taken at one temperature) is fitted on the
   // reference plateau's campaign.
@@ -222,6 +227,11 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   } catch (const std::exception& e) {
     throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
   }
+  if (o.star_sigma) {
+    r.star_sigma = estimate_star_sigma(table_model, table, campaign, scan_plateau.rows, validation.points,
+                                       o.validation.string());
+    append_star_sigma(table, *r.star_sigma, o.table.string());
+  }
   const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
   if (with_plots) check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
   ReportContext ctx;
@@ -242,6 +252,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   if (!r.scurve_rejected.is_null()) r.report["scurve_rejected"] = r.scurve_rejected;
   if (!o.scurve_scan.empty()) r.report["scan_short_positions"] = r.scan_short_positions;
   if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
+  if (r.star_sigma) r.report["star_sigma"] = star_sigma_json(*r.star_sigma);
   add_table_geometry(r.report, geometry);
   // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
   const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

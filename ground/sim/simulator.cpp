@@ -55,8 +55,17 @@ DistortionParams paper_distortion() {
 
 }  // namespace
 
+double centroid_noise_px(const SensorModel& sensor, const Eigen::Vector2d& p) {
+  const DistortionParams& d = sensor.distortion;
+  if (!(d.noise_corner_px > 0.0)) return d.noise_px;
+  const double hx = 0.5 * sensor.width_px, hy = 0.5 * sensor.height_px;
+  const double dx = p.x() - sensor.intrinsics.x0_px, dy = p.y() - sensor.intrinsics.y0_px;
+  const double rho2 = (dx * dx + dy * dy) / (hx * hx + hy * hy);
+  return d.noise_px + (d.noise_corner_px - d.noise_px) * rho2;
+}
+
 std::vector<std::string> preset_names() {
-  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical", "thermal", "orbit"};
+  return {"paper", "wide30", "faults", "misaligned", "ideal", "noise_only", "physical", "thermal", "orbit", "field_noise"};
 }
 
 SensorModel sensor_at_temperature(const SensorModel& s, double temperature_c) {
@@ -83,6 +92,13 @@ SensorModel preset_sensor(std::string_view preset) {
     // default coefficients (those of the simulated tracker published with an
     // independent implementation of temperature-dependent calibration).
     s.thermal.enabled = true;
+    return s;
+  }
+  if (preset == "field_noise") {
+    // The paper's sensor, its centroid noise growing from 0.02 px on axis to
+    // 0.20 px in the corners: what per-star weights are for.
+    s.distortion.noise_px = 0.02;
+    s.distortion.noise_corner_px = 0.20;
     return s;
   }
   if (preset == "ideal" || preset == "noise_only") {
@@ -126,7 +142,7 @@ SensorModel preset_sensor(std::string_view preset) {
     return s;
   }
   throw std::invalid_argument("unknown preset '" + std::string(preset) +
-                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal, orbit)");
+                              "' (known: paper, wide30, faults, misaligned, ideal, noise_only, physical, thermal, orbit, field_noise)");
 }
 
 SimulationConfig preset_config(std::string_view preset) {
@@ -254,7 +270,6 @@ struct RowTemperature {
 std::vector<TurntableRow> lattice_rows(const SensorModel& sensor, const SimulationConfig& config, Rng& rng,
                                        const RowTemperature* temperature) {
   std::vector<TurntableRow> rows;
-  const double noise = sensor.distortion.noise_px;
   const SensorModel nominal = temperature ? sensor_at_temperature(sensor, temperature->nominal_c) : sensor;
   const int n = config.lattice;
   const double h = config.half_field_deg;
@@ -265,6 +280,7 @@ std::vector<TurntableRow> lattice_rows(const SensorModel& sensor, const Simulati
       const int node = ia * n + ie;
       const Eigen::Vector2d p = project_turntable(nominal, az, el);
       check_on_detector(sensor, p, az, el);
+      const double noise = centroid_noise_px(sensor, p);
       bool missing = false;
       for (int m : config.missing_nodes) missing = missing || (m == node);
       for (int k = 0; k < config.frames; ++k) {
@@ -293,7 +309,6 @@ std::vector<TurntableRow> lattice_rows(const SensorModel& sensor, const Simulati
 void validation_rows(const SensorModel& sensor, const SimulationConfig& config, Rng& vrng,
                      const RowTemperature* temperature, std::vector<TurntableRow>& rows,
                      std::vector<Eigen::Vector3d>& true_direction) {
-  const double noise = sensor.distortion.noise_px;
   const double h = config.half_field_deg;
   const Eigen::Matrix3d A = alignment_matrix(sensor.alignment);
   for (int k = 0; k < config.validation_points; ++k) {
@@ -304,6 +319,7 @@ void validation_rows(const SensorModel& sensor, const SimulationConfig& config, 
     const Eigen::Vector3d w = A * turntable_direction(az * kDegToRad, el * kDegToRad);
     const Eigen::Vector2d p = temperature ? project(sensor_at_temperature(sensor, t), w) : project(sensor, w);
     check_on_detector(sensor, p, az, el);
+    const double noise = centroid_noise_px(sensor, p);
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     for (int f = 0; f < config.frames; ++f) {
       mean += p + Eigen::Vector2d(noise * vrng.normal(), noise * vrng.normal());
@@ -425,6 +441,8 @@ nlohmann::json sensor_truth(const SensorModel& s, const SimulationConfig& c) {
                      {"k1", d.k1}, {"k2", d.k2}, {"p1", d.p1}, {"p2", d.p2}, {"s1", d.s1}, {"s2", d.s2},
                      {"bumps", bumps}, {"scurve_x_px", d.scurve_x_px}, {"scurve_y_px", d.scurve_y_px},
                      {"noise_px", d.noise_px}};
+  // Field-dependent noise (preset field_noise): noise_px on axis, this in the corners.
+  if (d.noise_corner_px > 0.0) j["distortion"]["noise_corner_px"] = d.noise_corner_px;
   if (s.psf.enabled) {
     j["psf"] = {{"model", "windowed centre of gravity of a pixel-integrated Gaussian at the true image point; "
                           "sigma = sigma_axis + (sigma_corner - sigma_axis) * r^2 / (half detector diagonal)^2, "

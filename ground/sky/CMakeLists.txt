@@ -7,7 +7,8 @@ starcal_ground_library(sky
     sky_catalog.cpp
     sky_pipeline.cpp
     sky_plots.cpp
-    sky_test.cpp
+    sky_session.cpp
     sky_trend.cpp
+    sky_weights.cpp
   DEPS starcal_ground_fit starcal_ground_sim starcal_ground_table starcal_ground_models
        starcal_ground_core starcal_ground_io starcal::flight Eigen3::Eigen nlohmann_json::nlohmann_json)

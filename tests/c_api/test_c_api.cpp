@@ -14,6 +14,7 @@
 
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_header.hpp"
+#include "starcal/common/table_sigma_encoder.hpp"
 #include "starcal/flight/fixed_convert.hpp"
 #include "starcal/flight/runtime.hpp"
 #include "starcal/flight/starcal.h"
@@ -547,3 +548,84 @@ TEST(CApi, TableInfoReportsTheTemperatureModel) {
   }
 }
 
+
+namespace {
+
+/// The golden f64 table with a star-weight block (σ = 1 + cell/8 arcsec in x, 2 + cell/16 in y).
+std::vector<std::uint8_t> golden_with_sigma(std::size_t& cells) {
+  std::vector<std::uint8_t> t(starcal_golden_table_f64, starcal_golden_table_f64 + starcal_golden_table_f64_size);
+  cells = static_cast<std::size_t>(sc::get_u16(t.data() + sc::hdr::kNx) - 1) *
+          static_cast<std::size_t>(sc::get_u16(t.data() + sc::hdr::kNy) - 1);
+  std::vector<double> sx(cells), sy(cells);
+  for (std::size_t c = 0; c < cells; ++c) {
+    sx[c] = 1.0 + static_cast<double>(c) / 8.0;
+    sy[c] = 2.0 + static_cast<double>(c) / 16.0;
+  }
+  std::size_t size = t.size();
+  t.resize(size + sc::sigma_block_size(cells));
+  EXPECT_EQ(sc::append_sigma_block(t.data(), size, t.size(), sx.data(), sy.data()), sc::EncodeError::kNone);
+  t.resize(size);
+  return t;
+}
+
+}  // namespace
+
+TEST(CApi, CorrectWeightedIsCorrectAndTheRuntimesSigma) {
+  std::size_t cells = 0;
+  const std::vector<std::uint8_t> t = golden_with_sigma(cells);
+  auto s64 = make_store<starcal_store_f64>();
+  auto s32 = make_store<starcal_store_f32>();
+  auto sq = make_store<starcal_store_fixed>();
+  ASSERT_EQ(starcal_f64_init(s64.get(), sizeof *s64), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_f32_init(s32.get(), sizeof *s32), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_fixed_init(sq.get(), sizeof *sq), STARCAL_TABLE_OK);
+  // No table yet: no σ, and the flag says so.
+  starcal_star_f64 a{};
+  starcal_sigma_f64 g{};
+  g.has_sigma = 7u;
+  EXPECT_EQ(starcal_f64_correct_weighted(s64.get(), 100.0, 100.0, &a, &g), STARCAL_STAR_NO_TABLE);
+  EXPECT_EQ(g.has_sigma, 0u);
+  EXPECT_EQ(g.x_arcsec, 0.0);
+  ASSERT_EQ(starcal_f64_load_and_activate(s64.get(), t.data(), t.size()), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_f32_load_and_activate(s32.get(), t.data(), t.size()), STARCAL_TABLE_OK);
+  ASSERT_EQ(starcal_fixed_load_and_activate(sq.get(), t.data(), t.size()), STARCAL_TABLE_OK);
+  int with_sigma = 0;
+  for (std::size_t k = 0; k < kStars; ++k) {
+    const double x = starcal_golden_stars_f64[k].x_px, y = starcal_golden_stars_f64[k].y_px;
+    starcal_star_f64 p{}, w{};
+    starcal_sigma_f64 gw{};
+    const std::uint8_t st = starcal_f64_correct(s64.get(), x, y, &p);
+    EXPECT_EQ(starcal_f64_correct_weighted(s64.get(), x, y, &w, &gw), st);
+    EXPECT_EQ(std::memcmp(&p, &w, sizeof p), 0) << "star " << k;
+    starcal_star_f32 w32{};
+    starcal_sigma_f32 g32{};
+    starcal_f32_correct_weighted(s32.get(), static_cast<float>(x), static_cast<float>(y), &w32, &g32);
+    starcal_star_fixed wq{};
+    starcal_sigma_fixed gq{};
+    starcal_fixed_correct_weighted(sq.get(), fl::fixed_from_double<16>(x).raw(), fl::fixed_from_double<16>(y).raw(), &wq, &gq);
+    if (gw.has_sigma == 0u) {
+      EXPECT_EQ(gw.x_arcsec, 0.0);
+      continue;
+    }
+    ++with_sigma;
+    EXPECT_GE(gw.x_arcsec, 1.0);
+    EXPECT_LT(gw.x_arcsec, 1.0 + static_cast<double>(cells) / 8.0);
+    // The same σ in every runtime (the cell is the same for stars off an edge).
+    if (g32.has_sigma != 0u && gq.has_sigma != 0u && gw.x_arcsec == static_cast<double>(g32.x_arcsec)) {
+      EXPECT_EQ(static_cast<double>(gq.x_q16) / 65536.0, gw.x_arcsec) << "star " << k;
+      EXPECT_EQ(static_cast<double>(gq.y_q16) / 65536.0, gw.y_arcsec) << "star " << k;
+    }
+  }
+  EXPECT_GT(with_sigma, static_cast<int>(kStars) / 2);
+  // The plain golden table: no σ, flag 0, and the same star.
+  ASSERT_EQ(starcal_f64_load_and_activate(s64.get(), starcal_golden_table_f64, starcal_golden_table_f64_size),
+            STARCAL_TABLE_OK);
+  starcal_star_f64 p{}, w{};
+  starcal_sigma_f64 gw{};
+  gw.has_sigma = 1u;
+  starcal_f64_correct(s64.get(), 300.0, 400.0, &p);
+  starcal_f64_correct_weighted(s64.get(), 300.0, 400.0, &w, &gw);
+  EXPECT_EQ(std::memcmp(&p, &w, sizeof p), 0);
+  EXPECT_EQ(gw.has_sigma, 0u);
+  EXPECT_EQ(gw.y_arcsec, 0.0);
+}

@@ -2,7 +2,7 @@
 // from the flight tests' table builder: valid tables of each stored kind and a
 // few shapes, version 1 (no block) and version 2 (an S-curve block, a
 // temperature block, both, an unknown optional block, an unknown
-// must-understand block, a recalibration block), each prefixed by the fuzz input's mode byte
+// must-understand block, a recalibration block, a star-weight block), each prefixed by the fuzz input's mode byte
 // (1 = re-seal the CRC).
 //   c++ -std=c++17 -Icommon/include -Iflight/include -Itests tests/fuzz/make_table_seeds.cpp -o /tmp/seeds
 //   /tmp/seeds tests/corpus/table
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "starcal/common/table_recalibration_block.hpp"
+#include "starcal/common/table_sigma_encoder.hpp"
 #include "support/synthetic_table.hpp"
 
 namespace {
@@ -83,6 +84,21 @@ int main(int argc, char** argv) {
     sc::put_f64(recal.data() + sc::recal_blk::kRadial, 0.05);
     seeds.emplace_back("v2_recalibration",
                        with_block(st::pack(both, kind), static_cast<std::uint16_t>(sc::BlockTag::kRecalibration), 0u, recal));
+    // Star weights: every cell's σ, after the S-curve and thermal blocks.
+    {
+      Bytes w = st::pack(both, kind);
+      const std::size_t cells = static_cast<std::size_t>(plain.nx - 1) * static_cast<std::size_t>(plain.ny - 1);
+      std::vector<double> sx(cells), sy(cells);
+      for (std::size_t c = 0; c < cells; ++c) {
+        sx[c] = 1.0 + 0.05 * static_cast<double>(c);
+        sy[c] = 1.5 + 0.03 * static_cast<double>(c);
+      }
+      std::size_t size = w.size();
+      w.resize(size + sc::sigma_block_size(cells));
+      if (sc::append_sigma_block(w.data(), size, w.size(), sx.data(), sy.data()) != sc::EncodeError::kNone) return 1;
+      w.resize(size);
+      seeds.emplace_back("v2_star_sigma", w);
+    }
     for (const auto& [tag, t] : seeds) {
       if (t.empty()) return 1;
       for (unsigned char mode : {0, 1}) {

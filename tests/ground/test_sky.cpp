@@ -4,7 +4,7 @@
 #include "starcal/ground/sim/simulator.hpp"
 #include "starcal/ground/sky/sky_attitude.hpp"
 #include "starcal/ground/sky/sky_catalog.hpp"
-#include "starcal/ground/sky/sky_test.hpp"
+#include "starcal/ground/sky/sky_session.hpp"
 #include "starcal/ground/sky/sky_trend.hpp"
 
 #include <gtest/gtest.h>

@@ -77,8 +77,8 @@ TEST(ThermalSimulator, OtherPresetsWriteTheBytesTheyAlwaysWrote) {
   }
   ASSERT_FALSE(options.empty());
   for (const std::string& preset : sg::preset_names()) {
-    // The thermal and orbit presets came later (their own tests check them).
-    if (preset != "thermal" && preset != "orbit") EXPECT_EQ(expected.count(preset), 1u) << preset << " is not in the list";
+    // The thermal, orbit and field_noise presets came later (their own tests check them).
+    if (preset != "thermal" && preset != "orbit" && preset != "field_noise") EXPECT_EQ(expected.count(preset), 1u) << preset << " is not in the list";
   }
   EXPECT_EQ(expected.count("default"), 1u);
   TempDir tmp("sim-bytes");

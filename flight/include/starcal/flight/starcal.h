@@ -53,15 +53,15 @@ extern "C" {
 
 /* Bytes of one store (sizeof the C++ TableStore<Scalar, N, N>), per capacity;
  * the same on every supported target (x86-64, AArch64, PowerPC, Cortex-M). */
-#define STARCAL_STORE_BYTES_F64_10x10 92664u
-#define STARCAL_STORE_BYTES_F32_10x10 72704u
-#define STARCAL_STORE_BYTES_FIXED_10x10 72616u
-#define STARCAL_STORE_BYTES_F64_16x16 221784u
-#define STARCAL_STORE_BYTES_F32_16x16 177728u
-#define STARCAL_STORE_BYTES_FIXED_16x16 180136u
-#define STARCAL_STORE_BYTES_F64_32x32 464408u
-#define STARCAL_STORE_BYTES_F32_32x32 299776u
-#define STARCAL_STORE_BYTES_FIXED_32x32 314472u
+#define STARCAL_STORE_BYTES_F64_10x10 95272u
+#define STARCAL_STORE_BYTES_F32_10x10 74008u
+#define STARCAL_STORE_BYTES_FIXED_10x10 73912u
+#define STARCAL_STORE_BYTES_F64_16x16 229000u
+#define STARCAL_STORE_BYTES_F32_16x16 181336u
+#define STARCAL_STORE_BYTES_FIXED_16x16 183736u
+#define STARCAL_STORE_BYTES_F64_32x32 495176u
+#define STARCAL_STORE_BYTES_F32_32x32 315160u
+#define STARCAL_STORE_BYTES_FIXED_32x32 329848u
 
 #if STARCAL_C_CAPACITY == 10
 #define STARCAL_STORE_BYTES_F64 STARCAL_STORE_BYTES_F64_10x10
@@ -199,6 +199,30 @@ typedef struct starcal_star_fixed {
   uint8_t reserved[3]; /* 0 */
 } starcal_star_fixed;
 
+/* ---- a star's weight (tables with a star-weight block) --------------------
+ * starcal_<S>_correct_weighted corrects like starcal_<S>_correct (the same
+ * star, bit for bit) and fills `sigma` with the 1 sigma error of the star's
+ * direction per sensor axis, read from the cell it was corrected in: arcsec
+ * (f64, f32) or arcsec in Q16 (fixed); the three agree exactly. Attitude
+ * determination weighs the star by 1/sigma^2 (one weight per star:
+ * sigma^2 = (x^2 + y^2) / 2). No sigma -- a table without the block, a
+ * non-finite centroid, no active table -- gives 0 in both and has_sigma = 0
+ * (never a NaN); with one, has_sigma = 1 and both are > 0. */
+typedef struct starcal_sigma_f64 {
+  double x_arcsec, y_arcsec;
+  uint8_t has_sigma;
+  uint8_t reserved[7]; /* 0 */
+} starcal_sigma_f64;
+typedef struct starcal_sigma_f32 {
+  float x_arcsec, y_arcsec;
+  uint8_t has_sigma;
+  uint8_t reserved[3]; /* 0 */
+} starcal_sigma_f32;
+typedef struct starcal_sigma_fixed {
+  int32_t x_q16, y_q16; /* arcsec, Q16 */
+  uint8_t has_sigma;
+  uint8_t reserved[3]; /* 0 */
+} starcal_sigma_fixed;
 /* ---- per-frame temperature ------------------------------------------------
  * A table with a temperature model (a thermal block) corrects each frame at
  * that frame's temperature. Once per frame, the writer of the frame calls
@@ -284,6 +308,8 @@ starcal_table_status starcal_f64_load_and_activate(starcal_store_f64* store, con
 starcal_table_status starcal_f64_table_info(const starcal_store_f64* store, starcal_table_info* info);
 starcal_table_status starcal_f64_verify(const starcal_store_f64* store);
 uint8_t starcal_f64_correct(const starcal_store_f64* store, double x_px, double y_px, starcal_star_f64* out);
+uint8_t starcal_f64_correct_weighted(const starcal_store_f64* store, double x_px, double y_px,
+                                   starcal_star_f64* out, starcal_sigma_f64* sigma);
 size_t starcal_f64_correct_many(const starcal_store_f64* store, const double* x_px, const double* y_px,
                                 size_t count, starcal_star_f64* out);
 starcal_table_status starcal_f64_optics_at(const starcal_store_f64* store, double t_c, starcal_optics_f64* optics);
@@ -299,6 +325,8 @@ starcal_table_status starcal_f32_load_and_activate(starcal_store_f32* store, con
 starcal_table_status starcal_f32_table_info(const starcal_store_f32* store, starcal_table_info* info);
 starcal_table_status starcal_f32_verify(const starcal_store_f32* store);
 uint8_t starcal_f32_correct(const starcal_store_f32* store, float x_px, float y_px, starcal_star_f32* out);
+uint8_t starcal_f32_correct_weighted(const starcal_store_f32* store, float x_px, float y_px,
+                                   starcal_star_f32* out, starcal_sigma_f32* sigma);
 size_t starcal_f32_correct_many(const starcal_store_f32* store, const float* x_px, const float* y_px,
                                 size_t count, starcal_star_f32* out);
 starcal_table_status starcal_f32_optics_at(const starcal_store_f32* store, float t_c, starcal_optics_f32* optics);
@@ -315,6 +343,8 @@ starcal_table_status starcal_fixed_table_info(const starcal_store_fixed* store, 
 starcal_table_status starcal_fixed_verify(const starcal_store_fixed* store);
 uint8_t starcal_fixed_correct(const starcal_store_fixed* store, int32_t x_q16, int32_t y_q16,
                               starcal_star_fixed* out);
+uint8_t starcal_fixed_correct_weighted(const starcal_store_fixed* store, int32_t x_q16, int32_t y_q16,
+                                   starcal_star_fixed* out, starcal_sigma_fixed* sigma);
 size_t starcal_fixed_correct_many(const starcal_store_fixed* store, const int32_t* x_q16, const int32_t* y_q16,
                                   size_t count, starcal_star_fixed* out);
 starcal_table_status starcal_fixed_optics_at(const starcal_store_fixed* store, int32_t t_q16, starcal_optics_fixed* optics);

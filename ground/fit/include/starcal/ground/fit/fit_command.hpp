@@ -15,6 +15,7 @@
 
 #include "starcal/ground/fit/calibration_fit.hpp"
 #include "starcal/ground/fit/scurve_fit.hpp"
+#include "starcal/ground/fit/star_sigma.hpp"
 #include "starcal/ground/fit/thermal_fit.hpp"
 
 namespace starcal::ground {
@@ -41,6 +42,9 @@ struct FitCommandOptions {
   /// columns and writes its angles (--columns, --angle-unit).
   TurntableFormat format;
   double plateau_width_c = kPlateauSpreadC;  ///< largest spread of one temperature plateau
+  /// Also write the star weights (star_sigma.hpp) as the table's
+  /// star-weight block: needs a validation set, one temperature plateau.
+  bool star_sigma = false;
 };
 
 struct FitCommandResult {
@@ -60,6 +64,7 @@ struct FitCommandResult {
   /// of their site ({line, frames, site_frames}; the report's scan_short_positions).
   nlohmann::json scan_short_positions = nlohmann::json::array();
   std::vector<std::filesystem::path> written;
+  std::optional<StarSigmaEstimate> star_sigma;  ///< with FitCommandOptions::star_sigma
 };
 
 /// The default plot folder for a report path.

@@ -42,6 +42,11 @@ struct DistortionParams {
   std::vector<GaussianBump> bumps;
   double scurve_x_px = 0.0, scurve_y_px = 0.0;
   double noise_px = 0.0;  ///< per-frame centroid noise, 1 sigma, each axis
+  /// > 0: the noise depends on the field position (a wide-field tracker's
+  /// PSF widens off axis), growing linearly in rho2 = r² / (half detector
+  /// diagonal)², r from the principal point, from noise_px on axis to this
+  /// in the corners (centroid_noise_px). 0: noise_px everywhere.
+  double noise_corner_px = 0.0;
 };
 
 /// A physically sampled centroid (preset "physical"): the centroider takes
@@ -154,6 +159,8 @@ struct SimulatedCampaign {
 /// "ideal" / "noise_only" (paper geometry without distortion and S-curve;
 /// without or with noise) for tests, "physical" (paper optics and noise,
 /// the centroid from a sampled PSF, SampledPsf, instead of the sine S-curve),
+/// "field_noise" (the paper preset with a field-dependent noise, 0.02 px on
+/// axis to 0.20 px in the corners: for star weights),
 /// and "thermal" (the paper preset's sensor at 20 °C with the default
 /// ThermalLaw; simulate_thermal() writes its plateau campaigns; simulate()
 /// gives the sensor at its reference temperature), and "orbit" (the paper
@@ -161,6 +168,9 @@ struct SimulatedCampaign {
 /// on orbit with changed optics). Throws
 /// std::invalid_argument on an unknown name.
 SensorModel preset_sensor(std::string_view preset);
+/// The per-frame centroid noise (1σ, each axis) of the sensor at the image
+/// point p: noise_px, or with noise_corner_px the field-dependent noise.
+double centroid_noise_px(const SensorModel& sensor, const Eigen::Vector2d& p);
 SimulationConfig preset_config(std::string_view preset);
 std::vector<std::string> preset_names();
 

@@ -18,7 +18,7 @@
 #include "starcal/common/table_layout.hpp"
 #include "starcal/ground/fit/calibration_fit.hpp"
 #include "starcal/ground/sim/simulator.hpp"
-#include "starcal/ground/sky/sky_test.hpp"
+#include "starcal/ground/sky/sky_session.hpp"
 
 namespace starcal::ground {
 

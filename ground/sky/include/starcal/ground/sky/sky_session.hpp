@@ -20,16 +20,21 @@
 //
 // Centroids. project(sensor, C(t) r) — pinhole, lens distortion, S-curve —
 // plus Gaussian noise of σ = noise_px·10^(0.2 (m − m_ref)) per axis (photon
-// noise), m_ref = m_lim − 1, noise_px the sensor's calibration noise. Each
-// model turns a centroid into a star vector in its fitted sensor frame; the
-// attitude (SVD Wahba, weights 1/σ²) compares to C(t), giving θx, θy, θz
-// about the sensor axes per frame.
+// noise), m_ref = m_lim − 1, noise_px the sensor's calibration noise at the
+// star's place (centroid_noise_px: field-dependent with noise_corner_px).
+// Each model turns a centroid into a star vector in its fitted sensor frame;
+// the attitude (SVD Wahba) compares to C(t), giving θx, θy, θz about the
+// sensor axes per frame.
 //
 // Low-frequency error. The trend of θx, θy over a centred `trend_window_s`
 // moving average (sky_trend.hpp); the simulated LSFE is 3·std(trend) (its mean,
 // a constant boresight offset between the fitted and the true frame, is not
 // low-frequency error and is removed). The estimate it is compared with is the
 // calibration's validation 3σ divided by √N, N = the mean stars per frame.
+//
+// Weights. The attitude of a model is solved with equal weights, or, when
+// the model gives a σ per star (SkyModel::star_sigma, e.g. a table's star
+// weights, flight/weighted_corrector.hpp), with w = 1/σ², σ² = (σx² + σy²)/2.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,6 +42,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "starcal/ground/sim/simulator.hpp"
@@ -62,9 +68,17 @@ struct SkyTestOptions {
 /// for that model in that frame).
 using StarVectorFn = std::function<bool(double x_px, double y_px, Eigen::Vector3d& vector)>;
 
+/// The 1σ error (arcsec, per sensor axis) of the star vector a model gives
+/// for a centroid; false when the model has none for it (the star then
+/// weighs as the frame's mean weight).
+using StarSigmaFn = std::function<bool(double x_px, double y_px, double& sigma_x_arcsec, double& sigma_y_arcsec)>;
+
 struct SkyModel {
+  SkyModel(std::string n, StarVectorFn v, StarSigmaFn s = {})
+      : name(std::move(n)), star_vector(std::move(v)), star_sigma(std::move(s)) {}
   std::string name;
   StarVectorFn star_vector;
+  StarSigmaFn star_sigma;  ///< empty: every star weighs the same
 };
 
 struct SkyModelSeries {
