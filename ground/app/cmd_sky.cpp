@@ -188,6 +188,7 @@ void starcal::app::add_sky_command(CLI::App& app) {
   sub->add_option("--trend-window-s", args->trend_window_s, "moving-average window of the trend, seconds (default 15)")
       ->check(starcal::app::finite_in(0.0, 1e6));
   starcal::app::add_scalar_option(sub, args->scalar, "flight runtime scalar for the table models: f64|f32|fixed (default f64)");
-  sub->add_flag("--flat-noise", args->flat_noise, "same centroid noise for every star (default: grows with magnitude)");
+  sub->add_flag("--flat-noise", args->flat_noise, "centroid noise independent of magnitude (default: grows with magnitude; a preset's field-dependent noise "
+                "stays, e.g. field_noise)");
   sub->callback([args] { run(*args); });
 }

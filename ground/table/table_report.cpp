@@ -176,8 +176,11 @@ void describe_blocks(std::ostringstream& o, const std::uint8_t* b, const common:
     const bool scurve = r.tag == static_cast<std::uint16_t>(common::BlockTag::kScurve);
     const bool thermal = r.tag == static_cast<std::uint16_t>(common::BlockTag::kThermal);
     const bool recal = r.tag == static_cast<std::uint16_t>(common::BlockTag::kRecalibration);
+    const bool sigma = r.tag == static_cast<std::uint16_t>(common::BlockTag::kStarSigma);
     o << "  block " << k << "            tag " << r.tag
-      << (scurve ? " (S-curve)" : (thermal ? " (temperature model)" : (recal ? " (recalibration)" : " (unknown)")))
+      << (scurve ? " (S-curve)"
+                 : (thermal ? " (temperature model)"
+                            : (recal ? " (recalibration)" : (sigma ? " (star weights: per-cell sigma)" : " (unknown)"))))
       << ", " << r.length << " bytes"
       << ((r.flags & common::kBlockMustUnderstand) != 0u ? ", must understand" : ", optional") << "\n";
     if (scurve) describe_scurve(o, b, r, h);
