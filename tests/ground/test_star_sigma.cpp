@@ -145,6 +145,9 @@ TEST(StarSigmaFit, FitWritesTheBlockAndApplyTheColumns) {
   const auto report = nlohmann::json::parse(bi::read_text(dir / "w.json"));
   ASSERT_TRUE(report.contains("star_sigma"));
   EXPECT_GT(report["star_sigma"]["sigma_x_arcsec"].get<double>(), 0.0);
+  const auto inspect = bi::run_cli("inspect " + bi::quote(dir / "w.bin"), dir);
+  EXPECT_EQ(inspect.status, 0) << inspect.all();
+  EXPECT_NE(inspect.output.find("tag 4 (star weights"), std::string::npos) << inspect.output;
   ASSERT_EQ(bi::run_cli("fit " + bi::quote(campaign) + " --validation " + bi::quote(validation) + " --table " +
                             bi::quote(dir / "p.bin"), dir).status, 0);
   for (const char* kind : {"f64", "f32", "fixed"}) {
