@@ -19,11 +19,15 @@ namespace starcal::flight {
 
 namespace detail {
 
-/// A stored σ (u16, 2^-8 arcsec) in the runtime's representation.
-template <typename S>
-S sigma_from_raw(std::uint16_t raw, bool fixed) {
-  if (fixed) return static_cast<S>(static_cast<std::int32_t>(raw) * 256);  // Q16 arcsec
-  return static_cast<S>(static_cast<double>(raw) * (1.0 / 256.0));
+/// A stored σ (u16, 2^-8 arcsec) in the runtime's representation; the
+/// fixed-point runtime in integers only (no floating point at load).
+template <typename S, bool kFixed>
+S sigma_from_raw(std::uint16_t raw) {
+  if constexpr (kFixed) {
+    return static_cast<S>(static_cast<std::int32_t>(raw) * 256);  // Q16 arcsec
+  } else {
+    return static_cast<S>(static_cast<S>(raw) * static_cast<S>(1.0 / 256.0));  // exact: 16 bits times 2^-8
+  }
 }
 
 }  // namespace detail
@@ -44,7 +48,7 @@ common::TableStatus decode_sigma_block(const std::uint8_t* bytes, const common::
   const std::uint8_t* p = bytes + b->payload_offset + common::sigma_blk::kValues;
   constexpr bool kFixed = SigmaRepr<typename Table::RuntimeScalar>::kFixed;
   for (std::size_t c = 0; c < 2u * cells; ++c) {  // bounded by 2·kMaxCells
-    t.sigma.xy[c] = detail::sigma_from_raw<S>(common::get_u16(p + 2u * c), kFixed);
+    t.sigma.xy[c] = detail::sigma_from_raw<S, kFixed>(common::get_u16(p + 2u * c));
   }
   t.sigma.cells = static_cast<std::int32_t>(cells);
   return TableStatus::kOk;
