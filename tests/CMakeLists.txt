@@ -40,6 +40,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_precision.cpp
   flight/test_runtime_agreement.cpp
   flight/test_scurve.cpp
+  flight/test_star_sigma.cpp
   flight/test_table_decoder.cpp
   flight/test_table_members.cpp
   flight/test_table_plausibility.cpp
@@ -119,6 +120,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_scurve.cpp
     ground/test_sky.cpp
     ground/test_sky_pipeline.cpp
+    ground/test_star_sigma.cpp
     ground/test_svg_plot.cpp
     ground/test_table_writer.cpp
     ground/test_thermal_fit.cpp

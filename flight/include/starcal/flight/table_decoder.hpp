@@ -43,6 +43,7 @@
 #include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/lookup_grid_builder.hpp"
 #include "starcal/flight/scurve_decoder.hpp"
+#include "starcal/flight/sigma_decoder.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_plausibility.hpp"
 #include "starcal/flight/thermal_decoder.hpp"
@@ -603,6 +604,9 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
     st = detail::decode_thermal_block(bytes, *thermal, h, t);
     if (st != TableStatus::kOk) return st;
   }
+  // The star weights (optional): checked like every block, returned per star.
+  st = detail::decode_sigma_block(bytes, blocks, t);
+  if (st != TableStatus::kOk) return st;
   build_lookup_grid(t, t.scurve.bins != 0 ? detail::kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }
