@@ -96,52 +96,229 @@ inline std::uint32_t grid_flag_bit(const Table& t, std::int32_t i, std::int32_t 
   return t.cell_flags[j * (t.info.nx - 1) + i] != 0u ? Table::kGridFlagged : 0u;
 }
 
-/// side > margin (sign = +1) or side < -margin (sign = -1) for one edge at
-/// one point; the margin covers the rounding of the float/double edge test.
-template <typename Table>
-inline bool edge_clear(const typename Table::Edge& e, typename Table::Px px, typename Table::Px py, int sign) {
-  using Acc = LookupAcc<Table>;
-  const Acc v = edge_line_side<Acc>(e, px, py);
-  Acc tol = Acc(0);
-  if constexpr (!Table::Repr::kFixed) {
-    auto absv = [](Acc a) { return a < Acc(0) ? -a : a; };
-    tol = static_cast<Acc>(1e-5) * (absv(e.a * px) + absv(e.b * py) + absv(e.c));
-  }
-  return sign > 0 ? (v > tol) : (v < -tol);
+/// Bins [lo, hi] of one grid row (lo > hi: none).
+struct BinSpan {
+  std::int32_t lo;
+  std::int32_t hi;
+};
+inline BinSpan meet(BinSpan p, BinSpan q) {
+  return BinSpan{p.lo > q.lo ? p.lo : q.lo, p.hi < q.hi ? p.hi : q.hi};
 }
 
-/// Every corner of the bin strictly inside cell (i, j)'s edges, but for its
-/// edge `skip` (0 left, 1 right, 2 bottom, 3 top; -1: all four).
+/// One row of grid bins: its enlarged y extent and, float/double only, the
+/// largest |x| and |y| of any corner of the grid (for the edge tolerance).
 template <typename Table>
-inline bool bin_inside(const Table& t, std::int32_t i, std::int32_t j, const typename Table::Px* cxs,
-                       const typename Table::Px* cys, std::int32_t skip) {
+struct GridRow {
+  typename Table::Px y0, y1;
+  typename Table::Px xmax, ymax;
+  std::int32_t nbx;
+};
+
+/// Floating runtimes: the bins of the row whose enlarged rectangle has
+/// sigma·side(e) > tol at every corner, tol = 2e-5·(|a|·xmax + |b|·ymax + |c|).
+/// Why it is sound: side is linear, so its least value over the rectangle is
+/// at the corner picked by the signs of a and b, and the least corner passing
+/// means all four pass; tol is at least twice the margin that covers the
+/// rounding of the star-time edge test (1e-5 of the terms' magnitudes, which
+/// |a|·xmax + |b|·ymax + |c| bounds anywhere on the grid), and the rounding
+/// of this threshold's own arithmetic (a few ulps of the same magnitudes) is
+/// far below the other half.
+template <typename Table>
+inline BinSpan edge_span_float(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
+  using Px = typename Table::Px;
+  const Px s = static_cast<Px>(sign);
+  const Px a = s * e.a, b = s * e.b, c = s * e.c;
+  auto absv = [](Px v) { return v < Px(0) ? -v : v; };
+  const Px tol = static_cast<Px>(2e-5) * (absv(a) * row.xmax + absv(b) * row.ymax + absv(c));
+  const Px k = b * (b > Px(0) ? row.y0 : row.y1) + c - tol;  // need a·x + k > 0 at the least corner
+  if (a == Px(0)) return k > Px(0) ? BinSpan{0, row.nbx - 1} : BinSpan{0, -1};
+  const Px xt = -k / a;
+  const Px q0 = (xt - t.grid_lo_x) * t.grid_inv_wx;
+  const Px lim = static_cast<Px>(row.nbx + 2);
+  if (a > Px(0)) {
+    // x0(b) = lo + (b - 1/64)·w > xt  <=>  b > q0 + 1/64
+    Px q = q0 + Px(1) / Px(64);
+    q = q < -lim ? -lim : (q > lim ? lim : q);
+    std::int32_t f = static_cast<std::int32_t>(q);
+    f -= static_cast<Px>(f) > q ? 1 : 0;  // floor
+    return BinSpan{f + 1 > 0 ? f + 1 : 0, row.nbx - 1};
+  }
+  // x1(b) = lo + (b + 1 + 1/64)·w < xt  <=>  b < q0 - 1 - 1/64
+  Px q = q0 - Px(1) - Px(1) / Px(64);
+  q = q < -lim ? -lim : (q > lim ? lim : q);
+  std::int32_t c_ = static_cast<std::int32_t>(q);
+  c_ += static_cast<Px>(c_) < q ? 1 : 0;  // ceil
+  return BinSpan{0, c_ - 1 < row.nbx - 1 ? c_ - 1 : row.nbx - 1};
+}
+
+/// floor(n / d) for d > 0.
+inline std::int64_t floor_div(std::int64_t n, std::int64_t d) {
+  const std::int64_t q = n / d;
+  return (q * d > n) ? q - 1 : q;
+}
+
+/// Fixed point: the same condition with tol = 0, exactly (sigma·side at the
+/// least corner is P + Q·b in the bin index b; |a·x| < 2^61, |b·y| + |c| <
+/// 2^62 as in edge_line_side, so P fits 63 bits; |Q| = |a|·2^(k+16) < 2^60).
+template <typename Table>
+inline BinSpan edge_span_fixed(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
+  const std::int64_t a = sign * static_cast<std::int64_t>(e.a);
+  const std::int64_t b = sign * static_cast<std::int64_t>(e.b);
+  const std::int64_t c = sign * static_cast<std::int64_t>(e.c);
+  const std::int64_t k = b * static_cast<std::int64_t>(b > 0 ? row.y0 : row.y1) + c;
+  if (a == 0) return k > 0 ? BinSpan{0, row.nbx - 1} : BinSpan{0, -1};
+  const std::int64_t w64 = static_cast<std::int64_t>(1) << (t.grid_kx + 10);  // 1/64 bin, Q16
+  const std::int64_t lo = static_cast<std::int64_t>(t.grid_lo_x);
+  const std::int64_t q = a * (w64 * 64);
+  std::int64_t bound = 0;
+  if (a > 0) {
+    // a·(lo + (64b - 1)·w64) + k > 0  <=>  b > -p / q
+    const std::int64_t p = a * (lo - w64) + k;
+    bound = floor_div(-p, q) + 1;
+    return BinSpan{bound > 0 ? static_cast<std::int32_t>(bound < row.nbx ? bound : row.nbx) : 0, row.nbx - 1};
+  }
+  // a·(lo + (64b + 65)·w64) + k > 0, a < 0  <=>  b < p / -q
+  const std::int64_t p = a * (lo + 65 * w64) + k;
+  bound = -floor_div(-p, -q) - 1;  // ceil(p / -q) - 1
+  return BinSpan{0, bound < row.nbx - 1 ? static_cast<std::int32_t>(bound > -1 ? bound : -1) : row.nbx - 1};
+}
+
+template <typename Table>
+inline BinSpan edge_span(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
+  if constexpr (Table::Repr::kFixed) {
+    return edge_span_fixed(t, e, sign, row);
+  } else {
+    return edge_span_float(t, e, sign, row);
+  }
+}
+
+/// For one cell row j and one bin row: per cell i, the bins strictly inside
+/// each of its four edges (left: right of v(i, j); right: left of v(i+1, j);
+/// bottom: left of h(i, j); top: right of h(i, j+1)).
+template <typename Table>
+struct CellRowSpans {
+  BinSpan left[Table::kMaxNx];
+  BinSpan right[Table::kMaxNx];
+  BinSpan bottom[Table::kMaxNx];
+  BinSpan top[Table::kMaxNx];
+};
+
+template <typename Table>
+inline void cell_row_spans(const Table& t, std::int32_t j, const GridRow<Table>& row, CellRowSpans<Table>& s) {
   const std::int32_t nx = t.info.nx;
-  const std::int32_t v = j * nx + i;
-  const std::int32_t h = v - j;
-  bool ok = true;
-  for (int c = 0; c < 4 && ok; ++c) {
-    ok = (skip == 0 || edge_clear<Table>(t.vedge(v), cxs[c], cys[c], -1)) &&
-         (skip == 1 || edge_clear<Table>(t.vedge(v + 1), cxs[c], cys[c], 1)) &&
-         (skip == 2 || edge_clear<Table>(t.hedge(h), cxs[c], cys[c], 1)) &&
-         (skip == 3 || edge_clear<Table>(t.hedge(h + nx - 1), cxs[c], cys[c], -1));
+  for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    const std::int32_t v = j * nx + i;
+    const std::int32_t h = v - j;
+    s.left[i] = edge_span(t, t.vedge(v), -1, row);
+    s.right[i] = edge_span(t, t.vedge(v + 1), 1, row);
+    s.bottom[i] = edge_span(t, t.hedge(h), 1, row);
+    s.top[i] = edge_span(t, t.hedge(h + nx - 1), -1, row);
   }
-  return ok;
 }
 
-/// Rim-rule indices of the bin's two x edges (ci0, ci1) and two y edges (cj0, cj1).
+/// Cell row j's node band [lo, hi] in y meets the bin row.
 template <typename Table>
-inline void rim_indices(const Table& t, typename Table::Px x0, typename Table::Px x1, typename Table::Px y0,
-                        typename Table::Px y1, std::int32_t (&c)[4]) {
-  const std::int32_t imax = t.info.nx - 2;
-  const std::int32_t jmax = t.info.ny - 2;
-  c[0] = c[1] = c[2] = c[3] = 0;
-  for (std::int32_t k = 1; k + 1 < static_cast<std::int32_t>(Table::kMaxNx) && k <= imax; ++k) {
-    c[0] += (t.col_mean_x[k] <= x0) ? 1 : 0;
-    c[1] += (t.col_mean_x[k] <= x1) ? 1 : 0;
+inline bool band_meets(const Table& t, std::int32_t j, const GridRow<Table>& row) {
+  const auto lo = t.row_lo_y[j] < t.row_lo_y[j + 1] ? t.row_lo_y[j] : t.row_lo_y[j + 1];
+  const auto hi = t.row_hi_y[j] > t.row_hi_y[j + 1] ? t.row_hi_y[j] : t.row_hi_y[j + 1];
+  return !(hi < row.y0 || lo > row.y1);
+}
+
+/// Writes entry e into bins [s.lo, s.hi] of the row: always (whole-cell
+/// entries, which no other cell's can contradict), or only over kGridSlow
+/// (splits: a bin inside a cell takes the cell).
+template <typename Table>
+inline void write_span(Table& t, std::int32_t by, BinSpan s, typename Table::GridEntry e, bool over_slow_only) {
+  for (std::int32_t bx = s.lo; bx <= s.hi && bx < static_cast<std::int32_t>(Table::kGridCapX); ++bx) {
+    auto& g = t.grid[by * t.grid_nx + bx];
+    if (!over_slow_only || g == Table::kGridSlow) g = e;
   }
-  for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= jmax; ++r) {
-    c[2] += (t.row_mean_y[r] <= y0) ? 1 : 0;
-    c[3] += (t.row_mean_y[r] <= y1) ? 1 : 0;
+}
+
+/// Split entry across mesh edge `edge` with base cell (bi, bj) (left of a
+/// vertical edge, above a horizontal one; see split_cell()).
+template <typename Table>
+inline typename Table::GridEntry split_entry(const Table& t, std::int32_t bi, std::int32_t bj, std::int32_t edge) {
+  return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(bj * (t.info.nx - 1) + bi) |
+                                                grid_flag_bit(t, bi, bj) | Table::kGridSplit |
+                                                (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
+}
+
+/// The whole-cell and split bins of cell row j in one bin row: a bin inside
+/// cell c's four edges (c and its neighbours enabled) records c; a bin inside
+/// the union of c and its right (or upper) neighbour n, crossing only the
+/// edge between them (both neighbourhoods enabled, same flag), records the
+/// split. `up`: the spans of cell row j + 1, or nullptr when it is not
+/// reached by this bin row or does not exist.
+template <typename Table>
+inline void fill_cell_row(Table& t, std::int32_t by, std::int32_t j, const CellRowSpans<Table>& s,
+                          const CellRowSpans<Table>* up) {
+  const std::int32_t nx = t.info.nx;
+  for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    if (!neighbourhood_enabled(t, i, j)) continue;
+    const BinSpan lbt = meet(meet(s.left[i], s.bottom[i]), s.top[i]);
+    const std::uint32_t flag = grid_flag_bit(t, i, j);
+    write_span(t, by, meet(lbt, s.right[i]),
+               static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(j * (nx - 1) + i) | flag), false);
+    if (i + 2 < nx && neighbourhood_enabled(t, i + 1, j) && grid_flag_bit(t, i + 1, j) == flag) {
+      const BinSpan n = meet(meet(s.right[i + 1], s.bottom[i + 1]), s.top[i + 1]);
+      write_span(t, by, meet(lbt, n), split_entry(t, i, j, j * nx + i + 1), true);
+    }
+    if (up != nullptr && neighbourhood_enabled(t, i, j + 1) && grid_flag_bit(t, i, j + 1) == flag) {
+      const BinSpan lrb = meet(meet(s.left[i], s.right[i]), s.bottom[i]);
+      const BinSpan n = meet(meet(up->left[i], up->right[i]), up->top[i]);
+      write_span(t, by, meet(lrb, n),
+                 split_entry(t, i, j + 1, static_cast<std::int32_t>(Table::kHEdge0) + (j + 1) * (nx - 1) + i), true);
+    }
+  }
+}
+
+/// Rim-rule counts of the two x edges of every bin column (first, second)
+/// and of the two y edges of every bin row: computed once per axis instead
+/// of once per bin.
+template <typename Table>
+struct RimCounts {
+  std::int16_t x0[Table::kGridCapX], x1[Table::kGridCapX];
+  std::int16_t y0[Table::kGridCapY], y1[Table::kGridCapY];
+};
+
+template <typename Table>
+inline std::int16_t rim_count(const typename Table::Px* means, std::int32_t last, std::int32_t cap,
+                              typename Table::Px v) {
+  std::int16_t n = 0;
+  for (std::int32_t k = 1; k + 1 < cap && k <= last; ++k) n = static_cast<std::int16_t>(n + (means[k] <= v ? 1 : 0));
+  return n;
+}
+
+template <typename Table>
+inline void rim_counts(const Table& t, RimCounts<Table>& r) {
+  const std::int32_t cx = static_cast<std::int32_t>(Table::kMaxNx), cy = static_cast<std::int32_t>(Table::kMaxNy);
+  for (std::int32_t b = 0; b < t.grid_nx && b < static_cast<std::int32_t>(Table::kGridCapX); ++b) {
+    r.x0[b] = rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b, -1));
+    r.x1[b] = rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b + 1, 1));
+  }
+  for (std::int32_t b = 0; b < t.grid_ny && b < static_cast<std::int32_t>(Table::kGridCapY); ++b) {
+    r.y0[b] = rim_count<Table>(t.row_mean_y, t.info.ny - 2, cy, grid_coord<Table>(t.grid_lo_y, t.grid_ky, b, -1));
+    r.y1[b] = rim_count<Table>(t.row_mean_y, t.info.ny - 2, cy, grid_coord<Table>(t.grid_lo_y, t.grid_ky, b + 1, 1));
+  }
+}
+
+/// sigma·side(e) > tol at every corner of [x0, x1] x [y0, y1]: at the least
+/// corner, with the tolerance of edge_span_float (0 in fixed point).
+template <typename Table>
+inline bool rect_clear(const typename Table::Edge& e, int sign, typename Table::Px x0, typename Table::Px x1,
+                       typename Table::Px y0, typename Table::Px y1, typename Table::Px xmax, typename Table::Px ymax) {
+  using Acc = LookupAcc<Table>;
+  const Acc s = static_cast<Acc>(sign);
+  const Acc a = s * static_cast<Acc>(e.a), b = s * static_cast<Acc>(e.b), c = s * static_cast<Acc>(e.c);
+  const Acc v = a * static_cast<Acc>(a > Acc(0) ? x0 : x1) + b * static_cast<Acc>(b > Acc(0) ? y0 : y1) + c;
+  if constexpr (Table::Repr::kFixed) {
+    (void)xmax;
+    (void)ymax;
+    return v > 0;
+  } else {
+    auto absv = [](Acc q) { return q < Acc(0) ? -q : q; };
+    return v > static_cast<Acc>(2e-5) * (absv(a) * xmax + absv(b) * ymax + absv(c));
   }
 }
 
@@ -158,15 +335,21 @@ inline P max4(P p, P q, P r, P s) {
   return m > s ? m : s;
 }
 
-/// True when no cell can contain any point of the bin: for every cell whose
-/// node bounding box meets the bin, one of its edges has the whole bin
-/// strictly outside, and no disabled cell is nearby.
+/// The node bounding box of the whole mesh, and the largest |x|, |y| of the grid.
 template <typename Table>
-inline bool bin_outside_mesh(const Table& t, typename Table::Px x0, typename Table::Px x1, typename Table::Px y0,
-                             typename Table::Px y1) {
+struct MeshBox {
+  typename Table::Px lo_x, hi_x, lo_y, hi_y, xmax, ymax;
+};
+
+/// True when no cell can contain any point of the bin: the bin misses the
+/// mesh's bounding box, or, for every cell whose node bounding box meets the
+/// bin, one of its edges has the whole bin strictly outside, and no disabled
+/// cell is nearby.
+template <typename Table>
+inline bool bin_outside_mesh(const Table& t, const MeshBox<Table>& m, typename Table::Px x0, typename Table::Px x1,
+                             typename Table::Px y0, typename Table::Px y1) {
+  if (m.lo_x > x1 || m.hi_x < x0 || m.lo_y > y1 || m.hi_y < y0) return true;
   const std::int32_t nx = t.info.nx;
-  const typename Table::Px cxs[4] = {x0, x1, x0, x1};
-  const typename Table::Px cys[4] = {y0, y0, y1, y1};
   const auto& X = t.node_x;
   const auto& Y = t.node_y;
   for (std::int32_t j = 0; j <= t.info.ny - 2; ++j) {
@@ -181,14 +364,12 @@ inline bool bin_outside_mesh(const Table& t, typename Table::Px x0, typename Tab
       }
       if ((t.cell_flags[j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
       const std::int32_t h = a - j;
-      bool out_l = true, out_r = true, out_b = true, out_t = true;
-      for (int k = 0; k < 4; ++k) {
-        out_l = out_l && edge_clear<Table>(t.vedge(a), cxs[k], cys[k], 1);
-        out_r = out_r && edge_clear<Table>(t.vedge(a + 1), cxs[k], cys[k], -1);
-        out_b = out_b && edge_clear<Table>(t.hedge(h), cxs[k], cys[k], -1);
-        out_t = out_t && edge_clear<Table>(t.hedge(h + nx - 1), cxs[k], cys[k], 1);
+      if (!(rect_clear<Table>(t.vedge(a), 1, x0, x1, y0, y1, m.xmax, m.ymax) ||
+            rect_clear<Table>(t.vedge(a + 1), -1, x0, x1, y0, y1, m.xmax, m.ymax) ||
+            rect_clear<Table>(t.hedge(h), -1, x0, x1, y0, y1, m.xmax, m.ymax) ||
+            rect_clear<Table>(t.hedge(h + nx - 1), 1, x0, x1, y0, y1, m.xmax, m.ymax))) {
+        return false;
       }
-      if (!(out_l || out_r || out_b || out_t)) return false;
     }
   }
   return true;
@@ -224,75 +405,79 @@ inline typename Table::GridEntry rim_split_entry(const Table& t, typename Table:
                                                 (static_cast<std::uint32_t>(line) << Table::kGridEdgeShift));
 }
 
-/// Grid entry of a bin [x0, x1] x [y0, y1] whose centre lies outside the
-/// mesh: the rim cell, extrapolated, when no cell can contain any point of
+/// Grid entry of bin (bx, by) that no cell's whole-cell or split span
+/// took: the rim cell, extrapolated, when no cell can contain any point of
 /// the bin (bin_outside_mesh) and every point of the bin gets the same
 /// rim-rule index (no column / row mean within the bin), or a split across
 /// the one threshold inside it. Then locate_cell answers that: a point in no
 /// cell's four half-planes never settles, so it is flagged and given the
-/// rim-rule cell. Otherwise kGridSlow.
+/// rim-rule cell. Otherwise kGridSlow (a bin whose centre lies in a cell is
+/// never outside the mesh, so it stays kGridSlow here).
 template <typename Table>
-inline typename Table::GridEntry rim_bin_entry(const Table& t, typename Table::Px x0, typename Table::Px x1,
-                                               typename Table::Px y0, typename Table::Px y1) {
-  std::int32_t c[4] = {0, 0, 0, 0};  // ci0, ci1, cj0, cj1
-  rim_indices(t, x0, x1, y0, y1, c);
+inline typename Table::GridEntry rim_bin_entry(const Table& t, const MeshBox<Table>& m, const RimCounts<Table>& r,
+                                               std::int32_t bx, std::int32_t by) {
+  using Px = typename Table::Px;
+  const std::int32_t c[4] = {r.x0[bx], r.x1[bx], r.y0[by], r.y1[by]};  // ci0, ci1, cj0, cj1
   // One rim-rule interval, or exactly one threshold inside the bin (a split
   // across that threshold line); more than one goes to the exact lookup.
   const bool col_split = c[1] == c[0] + 1 && c[2] == c[3];
   const bool row_split = c[3] == c[2] + 1 && c[0] == c[1];
   if ((c[0] != c[1] || c[2] != c[3]) && !col_split && !row_split) return Table::kGridSlow;
-  if (!bin_outside_mesh(t, x0, x1, y0, y1)) return Table::kGridSlow;
+  const Px x0 = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx, -1), x1 = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx + 1, 1);
+  const Px y0 = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1), y1 = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1);
+  if (!bin_outside_mesh(t, m, x0, x1, y0, y1)) return Table::kGridSlow;
   if (col_split || row_split) return rim_split_entry(t, x0, x1, y0, y1, c, col_split);
   const std::int32_t rim = c[2] * (t.info.nx - 1) + c[0];
   const std::uint32_t flagged = t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u;
   return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated | flagged);
 }
 
-/// Grid entry of a bin whose centre lies in cell `hit` (not extrapolated):
-/// that cell, or a split across one of its edges, or kGridSlow.
-template <typename Table>
-inline typename Table::GridEntry inner_bin_entry(const Table& t, const CellHit& hit, const typename Table::Px* cxs,
-                                                 const typename Table::Px* cys) {
-  const std::int32_t nx = t.info.nx;
-  if (!neighbourhood_enabled(t, hit.i, hit.j)) return Table::kGridSlow;
-  if (bin_inside(t, hit.i, hit.j, cxs, cys, -1)) {
-    return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(hit.cell_index) |
-                                                  grid_flag_bit(t, hit.i, hit.j));
-  }
-  // A split across one edge of the centre's cell: the neighbour n across
-  // edge side `e` (0 left, 1 right, 2 bottom, 3 top), whose edge back to this
-  // cell is side `back`.
-  const std::int32_t di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1}, back[4] = {1, 0, 3, 2};
-  for (std::int32_t e = 0; e < 4; ++e) {
-    const std::int32_t ni = hit.i + di[e], nj = hit.j + dj[e];
-    if (ni < 0 || nj < 0 || ni > nx - 2 || nj > t.info.ny - 2) continue;
-    if (!neighbourhood_enabled(t, ni, nj) || grid_flag_bit(t, ni, nj) != grid_flag_bit(t, hit.i, hit.j)) continue;
-    if (!bin_inside(t, hit.i, hit.j, cxs, cys, e) || !bin_inside(t, ni, nj, cxs, cys, back[e])) continue;
-    // Base cell: left of a vertical edge (step +1), above a horizontal one
-    // (step -(nx-1)); see split_cell().
-    const std::int32_t bi = e == 0 ? ni : hit.i;
-    const std::int32_t bj = e == 3 ? nj : hit.j;
-    const std::int32_t edge =
-        e < 2 ? bj * nx + bi + 1 : static_cast<std::int32_t>(Table::kHEdge0) + bj * (nx - 1) + bi;
-    return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(bj * (nx - 1) + bi) |
-                                                  grid_flag_bit(t, hit.i, hit.j) | Table::kGridSplit |
-                                                  (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
-  }
-  return Table::kGridSlow;
+template <typename P>
+inline P abs_px(P v) {
+  return v < P(0) ? -v : v;
 }
 
-/// Grid entry of bin (bx, by).
+/// The mesh's node bounding box and the largest |x|, |y| of any grid corner.
 template <typename Table>
-inline typename Table::GridEntry grid_bin_entry(const Table& t, std::int32_t bx, std::int32_t by) {
+inline MeshBox<Table> mesh_box(const Table& t) {
   using Px = typename Table::Px;
-  const Px x0 = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx, -1), x1 = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx + 1, 1);
-  const Px y0 = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1), y1 = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1);
-  const Px xm = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx, 32), ym = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, 32);
-  const CellHit hit = locate_cell(t, xm, ym);
-  if (hit.extrapolated) return rim_bin_entry(t, x0, x1, y0, y1);
-  const Px cxs[4] = {x0, x1, x0, x1};
-  const Px cys[4] = {y0, y0, y1, y1};
-  return inner_bin_entry(t, hit, cxs, cys);
+  const std::int32_t nodes = t.info.nx * t.info.ny;
+  MeshBox<Table> m{t.node_x[0], t.node_x[0], t.node_y[0], t.node_y[0], Px(0), Px(0)};
+  for (std::int32_t k = 1; k < nodes && k < static_cast<std::int32_t>(Table::kMaxNodes); ++k) {
+    m.lo_x = t.node_x[k] < m.lo_x ? t.node_x[k] : m.lo_x;
+    m.hi_x = t.node_x[k] > m.hi_x ? t.node_x[k] : m.hi_x;
+    m.lo_y = t.node_y[k] < m.lo_y ? t.node_y[k] : m.lo_y;
+    m.hi_y = t.node_y[k] > m.hi_y ? t.node_y[k] : m.hi_y;
+  }
+  const Px xa = abs_px(grid_coord<Table>(t.grid_lo_x, t.grid_kx, 0, -1));
+  const Px xb = abs_px(grid_coord<Table>(t.grid_lo_x, t.grid_kx, t.grid_nx, 1));
+  const Px ya = abs_px(grid_coord<Table>(t.grid_lo_y, t.grid_ky, 0, -1));
+  const Px yb = abs_px(grid_coord<Table>(t.grid_lo_y, t.grid_ky, t.grid_ny, 1));
+  m.xmax = xa > xb ? xa : xb;
+  m.ymax = ya > yb ? ya : yb;
+  return m;
+}
+
+/// Whole-cell and split entries of bin row `by`, from the cell rows whose
+/// band it meets (cell rows in ascending order; the spans of row j + 1 are
+/// computed once and reused as row j's when the loop gets there).
+template <typename Table>
+inline void fill_bin_row(Table& t, const MeshBox<Table>& m, std::int32_t by) {
+  const GridRow<Table> row{grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1),
+                           grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1), m.xmax, m.ymax, t.grid_nx};
+  CellRowSpans<Table> spans[2];
+  std::int32_t have = -1;  // the cell row held in spans[cur], if any
+  std::int32_t cur = 0;
+  const std::int32_t jmax = t.info.ny - 2;
+  for (std::int32_t j = 0; j <= jmax && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
+    if (!band_meets(t, j, row)) continue;
+    if (have != j) cell_row_spans(t, j, row, spans[cur]);
+    const bool up = j + 1 <= jmax && band_meets(t, j + 1, row);
+    if (up) cell_row_spans(t, j + 1, row, spans[1 - cur]);
+    fill_cell_row(t, by, j, spans[cur], up ? &spans[1 - cur] : nullptr);
+    have = up ? j + 1 : -1;
+    cur = up ? 1 - cur : cur;
+  }
 }
 
 }  // namespace detail
@@ -322,8 +507,22 @@ inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
     t.grid_inv_wx = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_kx);
     t.grid_inv_wy = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_ky);
   }
+  // Every bin starts with the exact lookup; the spans of the cells and their
+  // shared edges claim whole-cell and split bins row by row; what is left
+  // gets the rim entry when it lies wholly outside the mesh.
+  const std::int32_t bins = t.grid_nx * t.grid_ny;
+  for (std::int32_t k = 0; k < bins && k < static_cast<std::int32_t>(Table::kGridCapX * Table::kGridCapY); ++k) {
+    t.grid[k] = Table::kGridSlow;
+  }
+  const detail::MeshBox<Table> box = detail::mesh_box(t);
+  for (std::int32_t by = 0; by < t.grid_ny; ++by) detail::fill_bin_row(t, box, by);
+  detail::RimCounts<Table> rim{};
+  detail::rim_counts(t, rim);
   for (std::int32_t by = 0; by < t.grid_ny; ++by) {
-    for (std::int32_t bx = 0; bx < t.grid_nx; ++bx) t.grid[by * t.grid_nx + bx] = detail::grid_bin_entry(t, bx, by);
+    for (std::int32_t bx = 0; bx < t.grid_nx; ++bx) {
+      auto& g = t.grid[by * t.grid_nx + bx];
+      if (g == Table::kGridSlow) g = detail::rim_bin_entry(t, box, rim, bx, by);
+    }
   }
 }
 

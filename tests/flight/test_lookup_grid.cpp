@@ -1,0 +1,126 @@
+// The lookup grid builder (lookup_grid_builder.hpp) is a pure accelerator:
+// a bin that names a cell (whole, split or rim) must name, for every point
+// it can receive, the cell and the status flags of the exact lookup
+// (locate_cell). Checked on sample points of every bin, for meshes with
+// jitter, disabled and flagged cells, an S-curve margin and every scalar;
+// and against the per-bin builder it replaced (support/reference_lookup_grid.hpp):
+// the same grid in fixed point, in float/double the same but for a few bins.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "starcal/flight/runtime.hpp"
+#include "support/reference_lookup_grid.hpp"
+#include "support/synthetic_table.hpp"
+
+namespace {
+
+namespace sf = starcal::flight;
+namespace sc = starcal::common;
+namespace st = starcal::testing;
+
+template <typename T>
+using Table = sf::CoefficientTable<T, 12, 12>;
+
+template <typename T>
+typename Table<T>::Px to_px(double v) {
+  if constexpr (Table<T>::Repr::kFixed) {
+    return static_cast<std::int32_t>(v * 65536.0 + (v < 0 ? -0.5 : 0.5));
+  } else {
+    return static_cast<T>(v);
+  }
+}
+
+/// Sample points of bin (bx, by): a 6 x 6 lattice including points within
+/// a hair of the bin's edges.
+template <typename T>
+int check_bin(const Table<T>& t, int bx, int by) {
+  using Tb = Table<T>;
+  const double w = static_cast<double>(1 << t.grid_kx), h = static_cast<double>(1 << t.grid_ky);
+  double lo_x = 0, lo_y = 0;
+  if constexpr (Tb::Repr::kFixed) {
+    lo_x = t.grid_lo_x / 65536.0;
+    lo_y = t.grid_lo_y / 65536.0;
+  } else {
+    lo_x = static_cast<double>(t.grid_lo_x);
+    lo_y = static_cast<double>(t.grid_lo_y);
+  }
+  const double fr[6] = {0.0, 1e-4, 0.31, 0.5, 0.77, 1.0 - 1e-4};
+  int checked = 0;
+  const std::uint32_t e = t.grid[by * t.grid_nx + bx];
+  for (double fx : fr) {
+    for (double fy : fr) {
+      const auto x = to_px<T>(lo_x + (bx + fx) * w), y = to_px<T>(lo_y + (by + fy) * h);
+      const std::uint32_t ci = sf::grid_cell(t, e, x, y);
+      if (ci == Tb::kGridSlow) continue;
+      const sf::CellHit hit = sf::locate_cell(t, x, y);
+      const std::uint32_t flags = (hit.extrapolated ? 1u : 0u) | (t.cell_flags[hit.cell_index] != 0u ? 2u : 0u);
+      EXPECT_EQ(ci, static_cast<std::uint32_t>(hit.cell_index)) << "bin " << bx << "," << by << " entry " << e;
+      EXPECT_EQ((e >> Tb::kGridStatusShift) & 3u, flags) << "bin " << bx << "," << by << " entry " << e;
+      ++checked;
+    }
+  }
+  return checked;
+}
+
+template <typename T>
+void check_model(const st::SyntheticModel& m, sc::ScalarKind kind) {
+  static Table<T> t, ref;
+  const auto bytes = st::pack(m, kind);
+  ASSERT_EQ(sf::decode_table(bytes.data(), bytes.size(), t), sc::TableStatus::kOk);
+  int checked = 0;
+  for (int by = 0; by < t.grid_ny; ++by) {
+    for (int bx = 0; bx < t.grid_nx; ++bx) checked += check_bin(t, bx, by);
+  }
+  EXPECT_GT(checked, t.grid_nx * t.grid_ny * 20);
+  ref = t;
+  sf::reference_grid::build_lookup_grid(ref, t.scurve.bins != 0 ? sf::kScurveGridMarginPx : 0);
+  int differ = 0, fewer = 0;
+  for (int k = 0; k < t.grid_nx * t.grid_ny; ++k) {
+    differ += t.grid[k] != ref.grid[k] ? 1 : 0;
+    fewer += (t.grid[k] == Table<T>::kGridSlow && ref.grid[k] != Table<T>::kGridSlow) ? 1 : 0;
+  }
+  if constexpr (Table<T>::Repr::kFixed) {
+    EXPECT_EQ(differ, 0) << "fixed point: exact edge tests, the same grid";
+  } else {
+    EXPECT_LE(differ, t.grid_nx * t.grid_ny / 200) << differ << " bins differ from the per-bin builder";
+    EXPECT_LE(fewer, t.grid_nx * t.grid_ny / 200);
+  }
+}
+
+std::vector<st::SyntheticModel> models() {
+  std::vector<st::SyntheticModel> out;
+  out.push_back(st::default_model());
+  for (std::uint32_t seed : {3u, 7u}) {
+    st::MeshShape shape;
+    shape.jitter = 4.0;
+    shape.rotation = 0.05 * seed;
+    out.push_back(st::make_model(10, 10, shape, seed));
+  }
+  st::SyntheticModel d = st::default_model(5u);
+  d.flags[40] = sc::kCellDisabled;
+  d.flags[41] = static_cast<std::uint8_t>(sc::kCellSynthesizedCorner | sc::kCellDisabled);
+  d.flags[d.cells() - 1] = sc::kCellDisabled;
+  d.flags[12] = sc::kCellSynthesizedCorner;
+  out.push_back(d);
+  st::RegularMesh r;
+  r.nx = 7;
+  r.ny = 6;
+  r.flagged_cell = 8;
+  out.push_back(st::regular_model(r));
+  out.push_back(st::default_scurve_model());
+  return out;
+}
+
+TEST(LookupGrid, EveryResolvedBinAgreesWithTheExactLookupF64) {
+  for (const auto& m : models()) check_model<double>(m, sc::ScalarKind::kF64);
+}
+TEST(LookupGrid, EveryResolvedBinAgreesWithTheExactLookupF32) {
+  for (const auto& m : models()) check_model<float>(m, sc::ScalarKind::kF32);
+}
+TEST(LookupGrid, EveryResolvedBinAgreesWithTheExactLookupFixed) {
+  for (const auto& m : models()) check_model<sf::FixedPx>(m, sc::ScalarKind::kFixed);
+}
+
+}  // namespace
