@@ -96,11 +96,15 @@ inline std::uint32_t grid_flag_bit(const Table& t, std::int32_t i, std::int32_t 
   return t.cell_flags[j * (t.info.nx - 1) + i] != 0u ? Table::kGridFlagged : 0u;
 }
 
-/// Bins [lo, hi] of one grid row (lo > hi: none).
+/// Bins [lo, hi] of one grid row (lo > hi: none); 16 bits, as a grid row
+/// has at most kGridCapX <= 129 bins.
 struct BinSpan {
-  std::int32_t lo;
-  std::int32_t hi;
+  std::int16_t lo;
+  std::int16_t hi;
 };
+inline BinSpan make_span(std::int32_t lo, std::int32_t hi) {
+  return BinSpan{static_cast<std::int16_t>(lo), static_cast<std::int16_t>(hi)};
+}
 inline BinSpan meet(BinSpan p, BinSpan q) {
   return BinSpan{p.lo > q.lo ? p.lo : q.lo, p.hi < q.hi ? p.hi : q.hi};
 }
@@ -131,7 +135,7 @@ inline BinSpan edge_span_float(const Table& t, const typename Table::Edge& e, in
   auto absv = [](Px v) { return v < Px(0) ? -v : v; };
   const Px tol = static_cast<Px>(2e-5) * (absv(a) * row.xmax + absv(b) * row.ymax + absv(c));
   const Px k = b * (b > Px(0) ? row.y0 : row.y1) + c - tol;  // need a·x + k > 0 at the least corner
-  if (a == Px(0)) return k > Px(0) ? BinSpan{0, row.nbx - 1} : BinSpan{0, -1};
+  if (a == Px(0)) return k > Px(0) ? make_span(0, row.nbx - 1) : make_span(0, -1);
   const Px xt = -k / a;
   const Px q0 = (xt - t.grid_lo_x) * t.grid_inv_wx;
   const Px lim = static_cast<Px>(row.nbx + 2);
@@ -141,14 +145,14 @@ inline BinSpan edge_span_float(const Table& t, const typename Table::Edge& e, in
     q = q < -lim ? -lim : (q > lim ? lim : q);
     std::int32_t f = static_cast<std::int32_t>(q);
     f -= static_cast<Px>(f) > q ? 1 : 0;  // floor
-    return BinSpan{f + 1 > 0 ? f + 1 : 0, row.nbx - 1};
+    return make_span(f + 1 > 0 ? f + 1 : 0, row.nbx - 1);
   }
   // x1(b) = lo + (b + 1 + 1/64)·w < xt  <=>  b < q0 - 1 - 1/64
   Px q = q0 - Px(1) - Px(1) / Px(64);
   q = q < -lim ? -lim : (q > lim ? lim : q);
   std::int32_t c_ = static_cast<std::int32_t>(q);
   c_ += static_cast<Px>(c_) < q ? 1 : 0;  // ceil
-  return BinSpan{0, c_ - 1 < row.nbx - 1 ? c_ - 1 : row.nbx - 1};
+  return make_span(0, c_ - 1 < row.nbx - 1 ? c_ - 1 : row.nbx - 1);
 }
 
 /// floor(n / d) for d > 0.
@@ -166,7 +170,7 @@ inline BinSpan edge_span_fixed(const Table& t, const typename Table::Edge& e, in
   const std::int64_t b = sign * static_cast<std::int64_t>(e.b);
   const std::int64_t c = sign * static_cast<std::int64_t>(e.c);
   const std::int64_t k = b * static_cast<std::int64_t>(b > 0 ? row.y0 : row.y1) + c;
-  if (a == 0) return k > 0 ? BinSpan{0, row.nbx - 1} : BinSpan{0, -1};
+  if (a == 0) return k > 0 ? make_span(0, row.nbx - 1) : make_span(0, -1);
   const std::int64_t w64 = static_cast<std::int64_t>(1) << (t.grid_kx + 10);  // 1/64 bin, Q16
   const std::int64_t lo = static_cast<std::int64_t>(t.grid_lo_x);
   const std::int64_t q = a * (w64 * 64);
@@ -175,12 +179,12 @@ inline BinSpan edge_span_fixed(const Table& t, const typename Table::Edge& e, in
     // a·(lo + (64b - 1)·w64) + k > 0  <=>  b > -p / q
     const std::int64_t p = a * (lo - w64) + k;
     bound = floor_div(-p, q) + 1;
-    return BinSpan{bound > 0 ? static_cast<std::int32_t>(bound < row.nbx ? bound : row.nbx) : 0, row.nbx - 1};
+    return make_span(bound > 0 ? static_cast<std::int32_t>(bound < row.nbx ? bound : row.nbx) : 0, row.nbx - 1);
   }
   // a·(lo + (64b + 65)·w64) + k > 0, a < 0  <=>  b < p / -q
   const std::int64_t p = a * (lo + 65 * w64) + k;
   bound = -floor_div(-p, -q) - 1;  // ceil(p / -q) - 1
-  return BinSpan{0, bound < row.nbx - 1 ? static_cast<std::int32_t>(bound > -1 ? bound : -1) : row.nbx - 1};
+  return make_span(0, bound < row.nbx - 1 ? static_cast<std::int32_t>(bound > -1 ? bound : -1) : row.nbx - 1);
 }
 
 template <typename Table>
@@ -195,12 +199,16 @@ inline BinSpan edge_span(const Table& t, const typename Table::Edge& e, int sign
 /// For one cell row j and one bin row: per cell i, the bins strictly inside
 /// each of its four edges (left: right of v(i, j); right: left of v(i+1, j);
 /// bottom: left of h(i, j); top: right of h(i, j+1)).
+/// With, per cell, whether it and its neighbours are enabled and its grid
+/// flag bit (the same for every bin row: computed once per cell row).
 template <typename Table>
 struct CellRowSpans {
   BinSpan left[Table::kMaxNx];
   BinSpan right[Table::kMaxNx];
   BinSpan bottom[Table::kMaxNx];
   BinSpan top[Table::kMaxNx];
+  bool usable[Table::kMaxNx];
+  std::uint32_t flag[Table::kMaxNx];
 };
 
 template <typename Table>
@@ -209,6 +217,9 @@ inline void cell_row_spans(const Table& t, std::int32_t j, const GridRow<Table>&
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     const std::int32_t v = j * nx + i;
     const std::int32_t h = v - j;
+    s.usable[i] = neighbourhood_enabled(t, i, j);
+    s.flag[i] = grid_flag_bit(t, i, j);
+    if (!s.usable[i]) continue;  // no span of this cell is read
     s.left[i] = edge_span(t, t.vedge(v), -1, row);
     s.right[i] = edge_span(t, t.vedge(v + 1), 1, row);
     s.bottom[i] = edge_span(t, t.hedge(h), 1, row);
@@ -255,16 +266,16 @@ inline void fill_cell_row(Table& t, std::int32_t by, std::int32_t j, const CellR
                           const CellRowSpans<Table>* up) {
   const std::int32_t nx = t.info.nx;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
-    if (!neighbourhood_enabled(t, i, j)) continue;
+    if (!s.usable[i]) continue;
     const BinSpan lbt = meet(meet(s.left[i], s.bottom[i]), s.top[i]);
-    const std::uint32_t flag = grid_flag_bit(t, i, j);
+    const std::uint32_t flag = s.flag[i];
     write_span(t, by, meet(lbt, s.right[i]),
                static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(j * (nx - 1) + i) | flag), false);
-    if (i + 2 < nx && neighbourhood_enabled(t, i + 1, j) && grid_flag_bit(t, i + 1, j) == flag) {
+    if (i + 2 < nx && s.usable[i + 1] && s.flag[i + 1] == flag) {
       const BinSpan n = meet(meet(s.right[i + 1], s.bottom[i + 1]), s.top[i + 1]);
       write_span(t, by, meet(lbt, n), split_entry(t, i, j, j * nx + i + 1), true);
     }
-    if (up != nullptr && neighbourhood_enabled(t, i, j + 1) && grid_flag_bit(t, i, j + 1) == flag) {
+    if (up != nullptr && up->usable[i] && up->flag[i] == flag) {
       const BinSpan lrb = meet(meet(s.left[i], s.right[i]), s.bottom[i]);
       const BinSpan n = meet(meet(up->left[i], up->right[i]), up->top[i]);
       write_span(t, by, meet(lrb, n),

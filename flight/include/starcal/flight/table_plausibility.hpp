@@ -141,40 +141,51 @@ inline std::int64_t edge_length(const StoredTable& v, std::int32_t a, std::int32
   return dx > dy ? dx : dy;
 }
 
-/// Mean max-norm length of all mesh edges (Q16); 0 if none can be read.
-inline std::int64_t mesh_spacing(const StoredTable& v) {
+/// Whether cell (i, j) exists and is enabled.
+inline bool cell_in_use(const StoredTable& v, std::int32_t i, std::int32_t j) {
+  return i >= 0 && j >= 0 && i + 1 < v.h->nx && j + 1 < v.h->ny && v.enabled(j * (v.h->nx - 1) + i);
+}
+
+/// The mesh's edge lengths in one pass (each node read once per edge):
+/// their mean (max-norm, Q16; 0 if a node cannot be read) and the shortest
+/// edge of an enabled cell (-1: no enabled cell).
+struct EdgeLengths {
+  std::int64_t spacing = 0;
+  std::int64_t shortest_enabled = -1;
+};
+
+inline EdgeLengths mesh_edge_lengths(const StoredTable& v) {
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
   std::int64_t sum = 0;
   std::int64_t count = 0;
+  EdgeLengths out;
+  auto take_enabled = [&out](std::int64_t len) {
+    out.shortest_enabled = (out.shortest_enabled < 0 || len < out.shortest_enabled) ? len : out.shortest_enabled;
+  };
   for (std::int32_t j = 0; j < ny; ++j) {  // bounded by kMaxMeshDim²
     for (std::int32_t i = 0; i < nx; ++i) {
       const std::int32_t a = j * nx + i;
       const std::int64_t lh = i + 1 < nx ? edge_length(v, a, a + 1) : 0;
       const std::int64_t lv = j + 1 < ny ? edge_length(v, a, a + nx) : 0;
-      if (lh < 0 || lv < 0) return 0;
+      if (lh < 0 || lv < 0) return EdgeLengths{};
       sum += lh + lv;
       count += (i + 1 < nx ? 1 : 0) + (j + 1 < ny ? 1 : 0);
+      // (i, j)-(i+1, j): bottom of cell (i, j), top of (i, j-1);
+      // (i, j)-(i, j+1): left of cell (i, j), right of (i-1, j).
+      if (i + 1 < nx && (cell_in_use(v, i, j) || cell_in_use(v, i, j - 1))) take_enabled(lh);
+      if (j + 1 < ny && (cell_in_use(v, i, j) || cell_in_use(v, i - 1, j))) take_enabled(lv);
     }
   }
-  return count > 0 ? sum / count : 0;
+  out.spacing = count > 0 ? sum / count : 0;
+  return out;
 }
 
 /// Every edge of an enabled cell at least spacing / kMinEdgeFraction long.
-inline common::TableStatus check_node_separation(const StoredTable& v, std::int64_t spacing) {
-  const std::int32_t nx = v.h->nx, ny = v.h->ny;
-  const std::int64_t min_len = spacing / kMinEdgeFraction;
+inline common::TableStatus check_node_separation(const EdgeLengths& e) {
+  const std::int64_t min_len = e.spacing / kMinEdgeFraction;
   if (!(min_len > 0)) return common::TableStatus::kBadMesh;
-  for (std::int32_t j = 0; j + 1 < ny; ++j) {
-    for (std::int32_t i = 0; i + 1 < nx; ++i) {
-      if (!v.enabled(j * (nx - 1) + i)) continue;
-      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;
-      if (edge_length(v, a, b) < min_len || edge_length(v, b, d) < min_len || edge_length(v, c, d) < min_len ||
-          edge_length(v, a, c) < min_len) {
-        return common::TableStatus::kBadMesh;
-      }
-    }
-  }
-  return common::TableStatus::kOk;
+  return (e.shortest_enabled >= 0 && e.shortest_enabled < min_len) ? common::TableStatus::kBadMesh
+                                                                   : common::TableStatus::kOk;
 }
 
 /// inv_cell·spacing in [1/2, 2] (max-norm spacing: within √2 of the ground's
@@ -212,18 +223,28 @@ inline bool line_mean(const StoredTable& v, std::int32_t first, std::int32_t str
   return true;
 }
 
+/// The last two column means and the last two row means cell_region read
+/// (slot = index parity: a cell reads columns i and i + 1, rows j and j + 1),
+/// so that the rim cells, visited row by row, read each line once or twice
+/// instead of four times per cell.
+struct LineMeanMemo {
+  std::int32_t key[2][2] = {{-1, -1}, {-1, -1}};  // [column / row][parity]
+  std::int64_t mean[2][2] = {{0, 0}, {0, 0}};
+};
+
 /// Where a star on the detector can use cell (i, j): its corners and, for
 /// a cell on the rim of the mesh (the only ones the rim rule gives a star
 /// outside the mesh), the rim rule's interval beyond them: column means i and
 /// i+1 (the detector edge for the first and last column), rows likewise.
 /// Clipped to the detector. False if the cell lies wholly off the detector.
-inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Span& sx, Span& sy) {
+inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Span& sx, Span& sy,
+                        LineMeanMemo& memo) {
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
   constexpr std::int64_t det_lo = TableRepr<FixedPx>::kDetLoQ16;
   const std::int64_t det_w = v.width_q16() + det_lo, det_h = v.height_q16() + det_lo;
   const std::int32_t a = j * nx + i;
   std::int64_t px = 0, py = 0;
-  (void)v.node(a, px, py);  // readable: checked by mesh_spacing
+  (void)v.node(a, px, py);  // readable: checked by mesh_edge_lengths
   sx = Span{px, px};
   sy = Span{py, py};
   const std::int32_t corners[3] = {a + 1, a + nx, a + nx + 1};
@@ -233,16 +254,18 @@ inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Sp
     sy.take(py);
   }
   if (i == 0 || j == 0 || i + 2 == nx || j + 2 == ny) {
-    auto column = [&](std::int32_t c) {
-      std::int64_t m = 0;
-      (void)line_mean(v, c, nx, ny, true, m);
-      return m;
+    auto mean_of = [&](int axis, std::int32_t n) {
+      const int slot = static_cast<int>(n & 1);
+      if (memo.key[axis][slot] != n) {
+        std::int64_t m = 0;
+        (void)(axis == 0 ? line_mean(v, n, nx, ny, true, m) : line_mean(v, n * nx, 1, nx, false, m));
+        memo.key[axis][slot] = n;
+        memo.mean[axis][slot] = m;
+      }
+      return memo.mean[axis][slot];
     };
-    auto row = [&](std::int32_t r) {
-      std::int64_t m = 0;
-      (void)line_mean(v, r * nx, 1, nx, false, m);
-      return m;
-    };
+    auto column = [&](std::int32_t c) { return mean_of(0, c); };
+    auto row = [&](std::int32_t r) { return mean_of(1, r); };
     sx.take(i == 0 ? det_lo : column(i));
     sx.take(i + 2 == nx ? det_w : column(i + 1));
     sy.take(j == 0 ? det_lo : row(j));
@@ -272,7 +295,7 @@ inline std::int64_t bilinear_bound(const std::int64_t g[4], const std::int64_t s
 
 /// Largest |Δx_cell|, |Δy_cell| (Q20) of cell c = (i, j) over cell_region.
 inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i, std::int32_t j, std::int64_t& bx,
-                                           std::int64_t& by) {
+                                           std::int64_t& by, LineMeanMemo& memo) {
   bx = by = 0;
   const std::int32_t c = j * (v.h->nx - 1) + i;
   if (!v.enabled(c)) return common::TableStatus::kOk;  // no bilinear term
@@ -280,7 +303,7 @@ inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i,
   std::int64_t ax = 0, ay = 0;
   ScaledMul inv_cell{};
   if (!v.mul(common::sc::kInvCell, inv_cell) || !v.node(j * v.h->nx + i, ax, ay)) return common::TableStatus::kOutOfRange;
-  if (!cell_region(v, i, j, sx, sy)) return common::TableStatus::kOk;  // off the detector
+  if (!cell_region(v, i, j, sx, sy, memo)) return common::TableStatus::kOk;  // off the detector
   std::int64_t s[2], t[2];
   if (!scale_q16(sx.lo - ax, inv_cell, 20, s[0]) || !scale_q16(sx.hi - ax, inv_cell, 20, s[1]) ||
       !scale_q16(sy.lo - ay, inv_cell, 20, t[0]) || !scale_q16(sy.hi - ay, inv_cell, 20, t[1])) {
@@ -349,10 +372,11 @@ inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& 
   common::TableStatus st = polynomial_bound(v, bx, by, abs_r);
   if (st != common::TableStatus::kOk) return st;
   std::int64_t cell_x = 0, cell_y = 0;
+  LineMeanMemo memo;
   for (std::int32_t j = 0; j + 1 < v.h->ny; ++j) {  // bounded by the format's mesh limit
     for (std::int32_t i = 0; i + 1 < v.h->nx; ++i) {
       std::int64_t cbx = 0, cby = 0;
-      st = cell_term_bound(v, i, j, cbx, cby);
+      st = cell_term_bound(v, i, j, cbx, cby, memo);
       if (st != common::TableStatus::kOk) return st;
       cell_x = cbx > cell_x ? cbx : cell_x;
       cell_y = cby > cell_y ? cby : cell_y;
@@ -386,10 +410,10 @@ inline common::TableStatus check_table_plausible(const std::uint8_t* bytes, cons
   const plausibility::StoredTable v{bytes, &h};
   TableStatus st = plausibility::check_focal_length(v);
   if (st != TableStatus::kOk) return st;
-  const std::int64_t spacing = plausibility::mesh_spacing(v);
-  st = plausibility::check_node_separation(v, spacing);
+  const plausibility::EdgeLengths edges = plausibility::mesh_edge_lengths(v);
+  st = plausibility::check_node_separation(edges);
   if (st != TableStatus::kOk) return st;
-  st = plausibility::check_cell_scale(v, spacing);
+  st = plausibility::check_cell_scale(v, edges.spacing);
   if (st != TableStatus::kOk) return st;
   return plausibility::check_correction_bound(v);
 }
