@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "starcal/common/cell_flags.hpp"
 #include "starcal/flight/cell_lookup.hpp"
@@ -96,6 +97,9 @@ inline std::uint32_t grid_flag_bit(const Table& t, std::int32_t i, std::int32_t 
   return t.cell_flags[j * (t.info.nx - 1) + i] != 0u ? Table::kGridFlagged : 0u;
 }
 
+/// Relative margin of the floating edge tests (edge_span_float).
+inline constexpr double kGridEdgeTolerance = 1.1e-5;
+
 /// Bins [lo, hi] of one grid row (lo > hi: none); 16 bits, as a grid row
 /// has at most kGridCapX <= 129 bins.
 struct BinSpan {
@@ -119,39 +123,40 @@ struct GridRow {
 };
 
 /// Floating runtimes: the bins of the row whose enlarged rectangle has
-/// sigma·side(e) > tol at every corner, tol = 2e-5·(|a|·xmax + |b|·ymax + |c|).
-/// Why it is sound: side is linear, so its least value over the rectangle is
-/// at the corner picked by the signs of a and b, and the least corner passing
-/// means all four pass; tol is at least twice the margin that covers the
-/// rounding of the star-time edge test (1e-5 of the terms' magnitudes, which
+/// sigma·side(e) > tol at every corner, tol = 1.1e-5·(|a|·xmax + |b|·ymax +
+/// |c|), evaluated in double whatever the table's scalar. Why it is sound:
+/// side is linear, so its least value over the rectangle is at the corner
+/// picked by the signs of a and b, and the least corner passing means all
+/// four pass; tol is at least the margin that covers the rounding of the
+/// star-time edge test (1e-5 of the terms' magnitudes at the corner, which
 /// |a|·xmax + |b|·ymax + |c| bounds anywhere on the grid), and the rounding
-/// of this threshold's own arithmetic (a few ulps of the same magnitudes) is
-/// far below the other half.
+/// of this threshold's double arithmetic (a few 1e-16 of the same
+/// magnitudes) is far below the other 0.1e-5.
 template <typename Table>
 inline BinSpan edge_span_float(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
-  using Px = typename Table::Px;
-  const Px s = static_cast<Px>(sign);
-  const Px a = s * e.a, b = s * e.b, c = s * e.c;
-  auto absv = [](Px v) { return v < Px(0) ? -v : v; };
-  const Px tol = static_cast<Px>(2e-5) * (absv(a) * row.xmax + absv(b) * row.ymax + absv(c));
-  const Px k = b * (b > Px(0) ? row.y0 : row.y1) + c - tol;  // need a·x + k > 0 at the least corner
-  if (a == Px(0)) return k > Px(0) ? make_span(0, row.nbx - 1) : make_span(0, -1);
-  const Px xt = -k / a;
-  const Px q0 = (xt - t.grid_lo_x) * t.grid_inv_wx;
-  const Px lim = static_cast<Px>(row.nbx + 2);
-  if (a > Px(0)) {
+  using D = double;
+  const D s = static_cast<D>(sign);
+  const D a = s * static_cast<D>(e.a), b = s * static_cast<D>(e.b), c = s * static_cast<D>(e.c);
+  auto absv = [](D v) { return v < D(0) ? -v : v; };
+  const D tol = kGridEdgeTolerance * (absv(a) * static_cast<D>(row.xmax) + absv(b) * static_cast<D>(row.ymax) + absv(c));
+  const D k = b * static_cast<D>(b > D(0) ? row.y0 : row.y1) + c - tol;  // need a·x + k > 0 at the least corner
+  if (a == D(0)) return k > D(0) ? make_span(0, row.nbx - 1) : make_span(0, -1);
+  const D xt = -k / a;
+  const D q0 = (xt - static_cast<D>(t.grid_lo_x)) * static_cast<D>(t.grid_inv_wx);
+  const D lim = static_cast<D>(row.nbx + 2);
+  if (a > D(0)) {
     // x0(b) = lo + (b - 1/64)·w > xt  <=>  b > q0 + 1/64
-    Px q = q0 + Px(1) / Px(64);
+    D q = q0 + D(1) / D(64);
     q = q < -lim ? -lim : (q > lim ? lim : q);
     std::int32_t f = static_cast<std::int32_t>(q);
-    f -= static_cast<Px>(f) > q ? 1 : 0;  // floor
+    f -= static_cast<D>(f) > q ? 1 : 0;  // floor
     return make_span(f + 1 > 0 ? f + 1 : 0, row.nbx - 1);
   }
   // x1(b) = lo + (b + 1 + 1/64)·w < xt  <=>  b < q0 - 1 - 1/64
-  Px q = q0 - Px(1) - Px(1) / Px(64);
+  D q = q0 - D(1) - D(1) / D(64);
   q = q < -lim ? -lim : (q > lim ? lim : q);
   std::int32_t c_ = static_cast<std::int32_t>(q);
-  c_ += static_cast<Px>(c_) < q ? 1 : 0;  // ceil
+  c_ += static_cast<D>(c_) < q ? 1 : 0;  // ceil
   return make_span(0, c_ - 1 < row.nbx - 1 ? c_ - 1 : row.nbx - 1);
 }
 
@@ -315,11 +320,11 @@ inline void rim_counts(const Table& t, RimCounts<Table>& r) {
 }
 
 /// sigma·side(e) > tol at every corner of [x0, x1] x [y0, y1]: at the least
-/// corner, with the tolerance of edge_span_float (0 in fixed point).
+/// corner, with the tolerance of edge_span_float (0 in fixed point), in double.
 template <typename Table>
 inline bool rect_clear(const typename Table::Edge& e, int sign, typename Table::Px x0, typename Table::Px x1,
                        typename Table::Px y0, typename Table::Px y1, typename Table::Px xmax, typename Table::Px ymax) {
-  using Acc = LookupAcc<Table>;
+  using Acc = std::conditional_t<Table::Repr::kFixed, std::int64_t, double>;
   const Acc s = static_cast<Acc>(sign);
   const Acc a = s * static_cast<Acc>(e.a), b = s * static_cast<Acc>(e.b), c = s * static_cast<Acc>(e.c);
   const Acc v = a * static_cast<Acc>(a > Acc(0) ? x0 : x1) + b * static_cast<Acc>(b > Acc(0) ? y0 : y1) + c;
@@ -329,7 +334,7 @@ inline bool rect_clear(const typename Table::Edge& e, int sign, typename Table::
     return v > 0;
   } else {
     auto absv = [](Acc q) { return q < Acc(0) ? -q : q; };
-    return v > static_cast<Acc>(2e-5) * (absv(a) * xmax + absv(b) * ymax + absv(c));
+    return v > kGridEdgeTolerance * (absv(a) * static_cast<Acc>(xmax) + absv(b) * static_cast<Acc>(ymax) + absv(c));
   }
 }
 
