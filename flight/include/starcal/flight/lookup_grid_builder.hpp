@@ -20,6 +20,7 @@
 #include "starcal/common/cell_flags.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/config.hpp"
 
 namespace starcal::flight {
 
@@ -430,7 +431,7 @@ inline typename Table::GridEntry rim_split_entry(const Table& t, typename Table:
 /// rim-rule cell. Otherwise kGridSlow (a bin whose centre lies in a cell is
 /// never outside the mesh, so it stays kGridSlow here).
 template <typename Table>
-inline typename Table::GridEntry rim_bin_entry(const Table& t, const MeshBox<Table>& m, const RimCounts<Table>& r,
+STARCAL_COLD typename Table::GridEntry rim_bin_entry(const Table& t, const MeshBox<Table>& m, const RimCounts<Table>& r,
                                                std::int32_t bx, std::int32_t by) {
   using Px = typename Table::Px;
   const std::int32_t c[4] = {r.x0[bx], r.x1[bx], r.y0[by], r.y1[by]};  // ci0, ci1, cj0, cj1
@@ -474,11 +475,14 @@ inline MeshBox<Table> mesh_box(const Table& t) {
   return m;
 }
 
+/// Load-time code, kept out of line (STARCAL_COLD) so that inlining it does
+/// not use up the compiler's growth budget of a unit that also holds the
+/// per-star path (seen on the Cortex-M7: correct_star stopped being inlined).
 /// Whole-cell and split entries of bin row `by`, from the cell rows whose
 /// band it meets (cell rows in ascending order; the spans of row j + 1 are
 /// computed once and reused as row j's when the loop gets there).
 template <typename Table>
-inline void fill_bin_row(Table& t, const MeshBox<Table>& m, std::int32_t by) {
+STARCAL_COLD void fill_bin_row(Table& t, const MeshBox<Table>& m, std::int32_t by) {
   const GridRow<Table> row{grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1),
                            grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1), m.xmax, m.ymax, t.grid_nx};
   CellRowSpans<Table> spans[2];
