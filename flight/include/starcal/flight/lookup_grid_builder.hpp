@@ -11,6 +11,18 @@
 // crossed by exactly one edge between two such cells records a split; a bin
 // wholly outside the mesh records the rim cell (rim_bin_entry); every other
 // bin sends its stars to the exact lookup (kGridSlow).
+//
+// How, in time linear in the bins plus the cells' edges per bin row: an
+// edge's side is linear, so "the whole bin strictly on one side" is a test
+// of the bin's one least corner, and along a bin row it holds for a
+// half-line of bin columns, found with one division (edge_span). A cell's
+// whole-cell bins in a row are the meet of its four edges' spans, a split's
+// the meet of the six other edges of the two cells (fill_cell_row); a bin
+// inside a cell's edges has its centre there, so this is what testing the
+// cell of each bin's centre corner by corner gave, which the tests check
+// (tests/flight/test_lookup_grid.cpp). The bins left over get the rim
+// entry when they lie wholly outside the mesh (the rim-rule counts computed
+// once per bin column and row, the mesh's bounding box tested first).
 #pragma once
 
 #include <cstddef>
@@ -218,7 +230,7 @@ struct CellRowSpans {
 };
 
 template <typename Table>
-inline void cell_row_spans(const Table& t, std::int32_t j, const GridRow<Table>& row, CellRowSpans<Table>& s) {
+STARCAL_COLD void cell_row_spans(const Table& t, std::int32_t j, const GridRow<Table>& row, CellRowSpans<Table>& s) {
   const std::int32_t nx = t.info.nx;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     const std::int32_t v = j * nx + i;
@@ -308,7 +320,7 @@ inline std::int16_t rim_count(const typename Table::Px* means, std::int32_t last
 }
 
 template <typename Table>
-inline void rim_counts(const Table& t, RimCounts<Table>& r) {
+STARCAL_COLD void rim_counts(const Table& t, RimCounts<Table>& r) {
   const std::int32_t cx = static_cast<std::int32_t>(Table::kMaxNx), cy = static_cast<std::int32_t>(Table::kMaxNy);
   for (std::int32_t b = 0; b < t.grid_nx && b < static_cast<std::int32_t>(Table::kGridCapX); ++b) {
     r.x0[b] = rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b, -1));
@@ -363,7 +375,7 @@ struct MeshBox {
 /// bin, one of its edges has the whole bin strictly outside, and no disabled
 /// cell is nearby.
 template <typename Table>
-inline bool bin_outside_mesh(const Table& t, const MeshBox<Table>& m, typename Table::Px x0, typename Table::Px x1,
+STARCAL_COLD bool bin_outside_mesh(const Table& t, const MeshBox<Table>& m, typename Table::Px x0, typename Table::Px x1,
                              typename Table::Px y0, typename Table::Px y1) {
   if (m.lo_x > x1 || m.hi_x < x0 || m.lo_y > y1 || m.hi_y < y0) return true;
   const std::int32_t nx = t.info.nx;
@@ -456,7 +468,7 @@ inline P abs_px(P v) {
 
 /// The mesh's node bounding box and the largest |x|, |y| of any grid corner.
 template <typename Table>
-inline MeshBox<Table> mesh_box(const Table& t) {
+STARCAL_COLD MeshBox<Table> mesh_box(const Table& t) {
   using Px = typename Table::Px;
   const std::int32_t nodes = t.info.nx * t.info.ny;
   MeshBox<Table> m{t.node_x[0], t.node_x[0], t.node_y[0], t.node_y[0], Px(0), Px(0)};
