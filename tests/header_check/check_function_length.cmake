@@ -1,4 +1,4 @@
-# Every function of the flight runtime and of common/ fits on a screen: no
+# Every function of the flight runtime, of common/ and of ground/ fits on a screen: no
 # body (opening brace to its matching closing brace) of a function longer
 # than MAX_LINES lines, so that each can be reviewed on its own.
 #
@@ -10,10 +10,21 @@
 # the same way; they are never longer than the function around them.
 #
 #   cmake "-DFILES=a.hpp|b.hpp" -DMAX_LINES=80 -P check_function_length.cmake
+#
+# EXEMPT (optional, "|"-separated) names functions the check lets through:
+# `path/file.cpp:function_name`, where the path is the end of the file's
+# path and the name that of the outermost function around the long block
+# (qualified or not, as the definition spells it, e.g. `run` or
+# `starcal::app::add_fit_command`); every block inside it is exempt too.
+# An entry is an error once its function is gone or no longer too long, so
+# the list only ever holds functions that still need a split.
 
 cmake_minimum_required(VERSION 3.25)
 
 string(REPLACE "|" ";" files "${FILES}")
+string(REPLACE "|" ";" exempt "${EXEMPT}")
+set(exempt_seen "")   # entries whose function was found
+set(exempt_used "")   # entries whose function had a block over MAX_LINES
 set(head_end "\\)[ \t]*((const|noexcept|override|final)[ \t]*)*(->[^{};]*)?[ \t]*$")
 set(errors "")
 set(checked 0)
@@ -21,7 +32,7 @@ foreach(f ${files})
   file(READ ${f} text)
   # Lines as a CMake list: protect the characters lists treat specially.
   string(REPLACE "\\" "/" text "${text}")
-  string(REPLACE ";" "," text "${text}")
+  string(REPLACE ";" "`" text "${text}")  # a backtick ends a statement
   string(REPLACE "[" "(" text "${text}")
   string(REPLACE "]" ")" text "${text}")
   string(REPLACE "\n" ";" lines "${text}")
@@ -31,6 +42,9 @@ foreach(f ${files})
   set(prev "")
   set(stack "")        # line numbers of the open braces
   set(stack_fn "")     # 1 when that brace opens a function body
+  set(stmt "")         # code since the last brace or statement end
+  set(fn_depth 0)      # open function bodies
+  set(owner "")        # the EXEMPT entry of the outermost open function, if any
   foreach(line IN LISTS lines)
     math(EXPR n "${n} + 1")
     set(code "${line}")
@@ -51,6 +65,10 @@ foreach(f ${files})
     if(b GREATER_EQUAL 0)
       string(SUBSTRING "${code}" 0 ${b} code)
       set(in_block_comment TRUE)
+    endif()
+    if(code MATCHES "^[ \t]*#")
+      set(stmt "")
+      continue()
     endif()
     set(rest "${code}")
     while(rest MATCHES "[{}]")
@@ -75,9 +93,49 @@ foreach(f ${files})
         if(head MATCHES "${head_end}")
           set(is_fn 1)
         endif()
+        if(is_fn)
+          if(fn_depth EQUAL 0)
+            set(owner "")
+            set(decl "${stmt} ${before}")
+            string(FIND "${decl}" "`" semi REVERSE)
+            if(semi GREATER_EQUAL 0)
+              math(EXPR semi "${semi} + 1")
+              string(SUBSTRING "${decl}" ${semi} -1 decl)
+            endif()
+            if(decl MATCHES "([A-Za-z_~][A-Za-z0-9_:~]*)[ \t]*\\(")
+              set(fn_name "${CMAKE_MATCH_1}")
+              foreach(entry IN LISTS exempt)
+                string(REGEX MATCH "^(.*):([^:]+(::[^:]+)*)$" parts "${entry}")
+                set(e_file "${CMAKE_MATCH_1}")
+                set(e_name "${CMAKE_MATCH_2}")
+                string(LENGTH "/${e_file}" e_len)
+                string(LENGTH "/${f}" f_len)
+                if(e_len GREATER f_len)
+                  continue()
+                endif()
+                math(EXPR from "${f_len} - ${e_len}")
+                string(SUBSTRING "/${f}" ${from} -1 f_tail)
+                string(LENGTH "::${e_name}" n_len)
+                string(LENGTH "::${fn_name}" fn_len)
+                set(name_tail "")
+                if(n_len LESS_EQUAL fn_len)
+                  math(EXPR from "${fn_len} - ${n_len}")
+                  string(SUBSTRING "::${fn_name}" ${from} -1 name_tail)
+                endif()
+                if(f_tail STREQUAL "/${e_file}" AND name_tail STREQUAL "::${e_name}")
+                  set(owner "${entry}")
+                  list(APPEND exempt_seen "${entry}")
+                endif()
+              endforeach()
+            endif()
+          endif()
+          math(EXPR fn_depth "${fn_depth} + 1")
+        endif()
+        set(stmt "")
         list(APPEND stack ${n})
         list(APPEND stack_fn ${is_fn})
       else()
+        set(stmt "")
         list(LENGTH stack depth)
         if(depth EQUAL 0)
           list(APPEND errors "${f}:${n}: unmatched closing brace (the check cannot read this file)")
@@ -87,13 +145,22 @@ foreach(f ${files})
         list(POP_BACK stack_fn is_fn)
         math(EXPR len "${n} - ${open} + 1")
         if(is_fn AND len GREATER MAX_LINES)
-          list(APPEND errors "${f}:${open}: a function body of ${len} lines (at most ${MAX_LINES}): split it into named steps")
+          if(owner)
+            list(APPEND exempt_used "${owner}")
+          else()
+            list(APPEND errors "${f}:${open}: a function body of ${len} lines (at most ${MAX_LINES}): split it into named steps")
+          endif()
         endif()
         if(is_fn)
           math(EXPR checked "${checked} + 1")
+          math(EXPR fn_depth "${fn_depth} - 1")
+          if(fn_depth EQUAL 0)
+            set(owner "")
+          endif()
         endif()
       endif()
     endwhile()
+    string(APPEND stmt " ${rest}")
     if(NOT code MATCHES "^[ \t]*$")
       set(prev "${code}")
     endif()
@@ -104,6 +171,13 @@ foreach(f ${files})
   endif()
 endforeach()
 
+foreach(entry IN LISTS exempt)
+  if(NOT entry IN_LIST exempt_seen)
+    list(APPEND errors "EXEMPT entry ${entry}: no such function (remove the entry)")
+  elseif(NOT entry IN_LIST exempt_used)
+    list(APPEND errors "EXEMPT entry ${entry}: no block over ${MAX_LINES} lines any more (remove the entry)")
+  endif()
+endforeach()
 if(checked LESS 100)
   list(APPEND errors "only ${checked} function bodies found: the check no longer reads these files")
 endif()
