@@ -141,30 +141,43 @@ std::size_t Campaign::present_count() const {
   return static_cast<std::size_t>(std::count_if(nodes.begin(), nodes.end(), [](const CampaignNode& n) { return n.present; }));
 }
 
-Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std::size_t> lines,
-                        std::string_view source, const CampaignOptions& opt) {
-  if (rows.size() != lines.size()) throw std::invalid_argument("build_campaign: rows and lines differ in size");
-  if (rows.empty()) fail_at(source, 0, "no frames");
-  Campaign c;
-  c.source = std::string(source);
-  c.total_frames = rows.size();
+namespace {
+
+/// The rows grouped into lattice values: each row's azimuth and elevation
+/// index, and the hint every grouping error ends with.
+struct LatticeGrouping {
+  std::vector<int> ia_of, ie_of;
+  std::string hint;
+};
+
+/// What the steps of build_campaign read: the rows, their lines and file.
+struct CampaignRows {
+  std::span<const TurntableRow> rows;
+  std::span<const std::size_t> lines;
+  std::string_view source;
+};
+
+/// Step 1: the distinct azimuths and elevations (clusters within the node
+/// tolerance), refused unless they can form a lattice of at least 3 x 3.
+LatticeGrouping group_lattice_values(Campaign& c, const CampaignRows& in, const CampaignOptions& opt) {
+  const auto& rows = in.rows;
   std::vector<double> az(rows.size()), el(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     az[k] = rows[k].azimuth_deg;
     el[k] = rows[k].elevation_deg;
   }
-  std::vector<int> ia_of, ie_of;
+  LatticeGrouping g;
   const bool derived = !(opt.angle_tolerance_deg > 0.0);
   c.azimuth_tolerance_deg = derived ? derived_tolerance(az) : opt.angle_tolerance_deg;
   c.elevation_tolerance_deg = derived ? derived_tolerance(el) : opt.angle_tolerance_deg;
-  c.azimuths_deg = cluster(az, c.azimuth_tolerance_deg, ia_of);
-  c.elevations_deg = cluster(el, c.elevation_tolerance_deg, ie_of);
-  const std::string hint = grouping_hint(c.azimuth_tolerance_deg, c.elevation_tolerance_deg, derived);
+  c.azimuths_deg = cluster(az, c.azimuth_tolerance_deg, g.ia_of);
+  c.elevations_deg = cluster(el, c.elevation_tolerance_deg, g.ie_of);
+  g.hint = grouping_hint(c.azimuth_tolerance_deg, c.elevation_tolerance_deg, derived);
   const int naz = c.n_az(), nel = c.n_el();
   if (naz < 3 || nel < 3) {
-    fail_at(source, lines[0],
+    fail_at(in.source, in.lines[0],
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuth(s) and " + std::to_string(nel) +
-             " distinct elevation(s); a campaign needs a lattice of at least 3 x 3" + hint);
+             " distinct elevation(s); a campaign needs a lattice of at least 3 x 3" + g.hint);
   }
   // A lattice uses every azimuth at at least half the elevations (checked
   // below), so it has at least naz*nel/2 distinct nodes, each with a frame:
@@ -172,23 +185,29 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
   // before the naz x nel grid is allocated and before naz*nel can overflow
   // (reliability finding: 50 000 scattered points exhausted the memory).
   if (static_cast<std::size_t>(naz) * static_cast<std::size_t>(nel) > 2u * rows.size()) {
-    fail_at(source, lines[0],
+    fail_at(in.source, in.lines[0],
          "no lattice: the frames use " + std::to_string(naz) + " distinct azimuths and " + std::to_string(nel) +
              " distinct elevations, more than " + std::to_string(rows.size()) +
-             " frames can cover; the points are off any lattice" + hint);
+             " frames can cover; the points are off any lattice" + g.hint);
   }
-  // Occupancy of the lattice, from the distinct (az, el) pairs only: a
-  // scatter of points has as many distinct values as points, and a dense
-  // naz × nel table of it would not fit in memory.
+  return g;
+}
+
+/// Step 2: occupancy of the lattice, from the distinct (az, el) pairs only
+/// (a scatter of points has as many distinct values as points, and a dense
+/// naz × nel table of it would not fit in memory). A point off the lattice
+/// shows up as an azimuth (or elevation) value that only a few nodes use.
+void check_lattice_occupancy(const Campaign& c, const LatticeGrouping& g, const CampaignRows& in) {
+  const int naz = c.n_az(), nel = c.n_el();
   std::vector<std::size_t> first_line_az(static_cast<std::size_t>(naz), SIZE_MAX);
   std::vector<std::size_t> first_line_el(static_cast<std::size_t>(nel), SIZE_MAX);
-  std::vector<std::uint64_t> keys(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    keys[k] = static_cast<std::uint64_t>(ia_of[k]) * static_cast<std::uint64_t>(nel) + static_cast<std::uint64_t>(ie_of[k]);
-    auto& fa = first_line_az[static_cast<std::size_t>(ia_of[k])];
-    auto& fe = first_line_el[static_cast<std::size_t>(ie_of[k])];
-    fa = std::min(fa, lines[k]);
-    fe = std::min(fe, lines[k]);
+  std::vector<std::uint64_t> keys(in.rows.size());
+  for (std::size_t k = 0; k < in.rows.size(); ++k) {
+    keys[k] = static_cast<std::uint64_t>(g.ia_of[k]) * static_cast<std::uint64_t>(nel) + static_cast<std::uint64_t>(g.ie_of[k]);
+    auto& fa = first_line_az[static_cast<std::size_t>(g.ia_of[k])];
+    auto& fe = first_line_el[static_cast<std::size_t>(g.ie_of[k])];
+    fa = std::min(fa, in.lines[k]);
+    fe = std::min(fe, in.lines[k]);
   }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
@@ -197,27 +216,31 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
     ++used_az[static_cast<std::size_t>(key / static_cast<std::uint64_t>(nel))];
     ++used_el[static_cast<std::size_t>(key % static_cast<std::uint64_t>(nel))];
   }
-  // A point off the lattice shows up as an azimuth (or elevation) value that
-  // only a few nodes use.
   for (int a = 0; a < naz; ++a) {
     const int used = used_az[static_cast<std::size_t>(a)];
     if (2 * used < nel || used < 2) {
-      fail_at(source, first_line_az[static_cast<std::size_t>(a)],
+      fail_at(in.source, first_line_az[static_cast<std::size_t>(a)],
            "point off the lattice: azimuth " + number_text(c.azimuths_deg[static_cast<std::size_t>(a)]) + " deg is used by only " +
-               std::to_string(used) + " of " + std::to_string(nel) + " elevations" + hint);
+               std::to_string(used) + " of " + std::to_string(nel) + " elevations" + g.hint);
     }
   }
   for (int e = 0; e < nel; ++e) {
     const int used = used_el[static_cast<std::size_t>(e)];
     if (2 * used < naz || used < 2) {
-      fail_at(source, first_line_el[static_cast<std::size_t>(e)],
+      fail_at(in.source, first_line_el[static_cast<std::size_t>(e)],
            "point off the lattice: elevation " + number_text(c.elevations_deg[static_cast<std::size_t>(e)]) +
-               " deg is used by only " + std::to_string(used) + " of " + std::to_string(naz) + " azimuths" + hint);
+               " deg is used by only " + std::to_string(used) + " of " + std::to_string(naz) + " azimuths" + g.hint);
     }
   }
+}
+
+/// Step 3: the lattice nodes and the frames of each (indexed a·nel + e);
+/// refused when a node holds a single frame or fewer than 9 nodes hold any.
+std::vector<std::vector<std::size_t>> assign_frames_to_nodes(Campaign& c, const LatticeGrouping& g, const CampaignRows& in) {
+  const int naz = c.n_az(), nel = c.n_el();
   // Now naz·nel ≤ 2·(distinct nodes) ≤ 2·rows: the dense table is bounded.
   std::vector<std::vector<std::size_t>> frames_of(static_cast<std::size_t>(naz * nel));
-  for (std::size_t k = 0; k < rows.size(); ++k) frames_of[static_cast<std::size_t>(ia_of[k] * nel + ie_of[k])].push_back(k);
+  for (std::size_t k = 0; k < in.rows.size(); ++k) frames_of[static_cast<std::size_t>(g.ia_of[k] * nel + g.ie_of[k])].push_back(k);
   c.nodes.resize(frames_of.size());
   std::size_t present = 0;
   for (int a = 0; a < naz; ++a) {
@@ -230,22 +253,34 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
       const auto& f = frames_of[static_cast<std::size_t>(a * nel + e)];
       n.frames = static_cast<int>(f.size());
       if (!f.empty()) {
-        n.first_line = lines[f.front()];
+        n.first_line = in.lines[f.front()];
         ++present;
       }
       if (f.size() == 1) {
-        fail_at(source, lines[f.front()],
+        fail_at(in.source, in.lines[f.front()],
              "node (azimuth " + number_text(n.azimuth_deg) + ", elevation " + number_text(n.elevation_deg) +
                  " deg) has a single frame: the robust average and the noise estimate need at least 2 "
-                 "frames per node" + hint);
+                 "frames per node" + g.hint);
       }
     }
   }
   if (present < 9) {
-    fail_at(source, lines[0], "too few nodes: " + std::to_string(present) + " lattice nodes hold frames, at least 9 are needed" + hint);
+    fail_at(in.source, in.lines[0],
+            "too few nodes: " + std::to_string(present) + " lattice nodes hold frames, at least 9 are needed" + g.hint);
   }
-  // Pooled robust clip (median ± k·σ, σ = 1.4826·MAD over all nodes' deviations).
-  std::vector<double> med_x(frames_of.size()), med_y(frames_of.size());
+  return frames_of;
+}
+
+/// Each node's median centroid, the centre of its frames' robust clip.
+struct NodeMedians {
+  std::vector<double> x, y;
+};
+
+/// Step 4: the pooled robust clip scale (σ = 1.4826·MAD over all nodes'
+/// deviations from their node's median), into c.clip_sigma_{x,y}_px.
+NodeMedians pooled_clip_scale(Campaign& c, std::span<const TurntableRow> rows,
+                              const std::vector<std::vector<std::size_t>>& frames_of) {
+  NodeMedians med{std::vector<double>(frames_of.size()), std::vector<double>(frames_of.size())};
   std::vector<double> dev_x, dev_y;
   dev_x.reserve(rows.size());
   dev_y.reserve(rows.size());
@@ -256,84 +291,130 @@ Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std:
       xs.push_back(rows[k].x_px);
       ys.push_back(rows[k].y_px);
     }
-    med_x[n] = median(xs);
-    med_y[n] = median(ys);
+    med.x[n] = median(xs);
+    med.y[n] = median(ys);
     for (std::size_t k : frames_of[n]) {
-      dev_x.push_back(std::abs(rows[k].x_px - med_x[n]));
-      dev_y.push_back(std::abs(rows[k].y_px - med_y[n]));
+      dev_x.push_back(std::abs(rows[k].x_px - med.x[n]));
+      dev_y.push_back(std::abs(rows[k].y_px - med.y[n]));
     }
   }
   c.clip_sigma_x_px = 1.4826 * median(dev_x);
   c.clip_sigma_y_px = 1.4826 * median(dev_y);
+  return med;
+}
+
+/// Each axis value's mean offset of its frames from the value itself (a
+/// rounding residue: the value is their mean), so that a node's measured
+/// direction is exactly the lattice value when its frames all carry it.
+struct AxisResidues {
+  std::vector<double> az, el;
+};
+
+/// Step 5: the rounding residue of every azimuth and elevation value.
+AxisResidues axis_residues(const Campaign& c, std::span<const TurntableRow> rows, const LatticeGrouping& g) {
+  const int naz = c.n_az(), nel = c.n_el();
+  AxisResidues r{std::vector<double>(static_cast<std::size_t>(naz), 0.0), std::vector<double>(static_cast<std::size_t>(nel), 0.0)};
+  std::vector<int> az_count(static_cast<std::size_t>(naz), 0), el_count(static_cast<std::size_t>(nel), 0);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto a = static_cast<std::size_t>(g.ia_of[k]), e = static_cast<std::size_t>(g.ie_of[k]);
+    r.az[a] += rows[k].azimuth_deg - c.azimuths_deg[a];
+    r.el[e] += rows[k].elevation_deg - c.elevations_deg[e];
+    ++az_count[a];
+    ++el_count[e];
+  }
+  for (int a = 0; a < naz; ++a) r.az[static_cast<std::size_t>(a)] /= az_count[static_cast<std::size_t>(a)];
+  for (int e = 0; e < nel; ++e) r.el[static_cast<std::size_t>(e)] /= el_count[static_cast<std::size_t>(e)];
+  return r;
+}
+
+/// The sum of a node's kept centroids overflowed (frames near 1e308): the
+/// mean as the median plus the mean deviation, so the node keeps its
+/// (absurd) place and the fit refuses it at its line instead of the node
+/// passing as missing.
+void overflow_safe_mean(CampaignNode& node, std::span<const TurntableRow> rows, const std::vector<std::size_t>& kept,
+                        double med_x, double med_y, std::string_view source) {
+  double dx = 0.0, dy = 0.0;
+  for (std::size_t k : kept) {
+    dx += (rows[k].x_px - med_x) / static_cast<double>(kept.size());
+    dy += (rows[k].y_px - med_y) / static_cast<double>(kept.size());
+  }
+  node.x_px = med_x + dx;
+  node.y_px = med_y + dy;
+  if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
+    fail_at(source, node.first_line,
+         "node (azimuth " + number_text(node.azimuth_deg) + ", elevation " + number_text(node.elevation_deg) +
+             " deg): the mean centroid overflows");
+  }
+}
+
+/// Step 6 for one node: clip its frames about their median (the rejected
+/// ones go to c.rejected), then its direction and centroid as the means of
+/// the kept frames. Returns the kept frames.
+std::vector<std::size_t> average_node(Campaign& c, int a, int e, const CampaignRows& in,
+                                      const std::vector<std::size_t>& frames, double med_x, double med_y,
+                                      double lim_x, double lim_y, const AxisResidues& residue) {
+  const auto& rows = in.rows;
+  CampaignNode& node = c.node(a, e);
+  double sx = 0.0, sy = 0.0;
+  std::vector<std::size_t> kept;
+  for (std::size_t k : frames) {
+    const double dx = rows[k].x_px - med_x, dy = rows[k].y_px - med_y;
+    if (std::abs(dx) > lim_x || std::abs(dy) > lim_y) {
+      c.rejected.push_back({in.lines[k], a, e, dx, dy});
+      continue;
+    }
+    kept.push_back(k);
+    sx += rows[k].x_px;
+    sy += rows[k].y_px;
+  }
+  node.frames_used = static_cast<int>(kept.size());
+  node.present = !kept.empty();
+  if (!node.present) return kept;
+  // The node's direction is that of its measured angles (the mean over
+  // the kept frames), not the lattice value: a turntable logs the angle
+  // its encoders read, which scatters about the commanded pose.
+  double daz = 0.0, del = 0.0;
+  for (std::size_t k : kept) {
+    daz += rows[k].azimuth_deg - node.azimuth_deg;
+    del += rows[k].elevation_deg - node.elevation_deg;
+  }
+  node.azimuth_deg += daz / static_cast<double>(kept.size()) - residue.az[static_cast<std::size_t>(a)];
+  node.elevation_deg += del / static_cast<double>(kept.size()) - residue.el[static_cast<std::size_t>(e)];
+  node.x_px = sx / static_cast<double>(kept.size());
+  node.y_px = sy / static_cast<double>(kept.size());
+  if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) overflow_safe_mean(node, rows, kept, med_x, med_y, in.source);
+  return kept;
+}
+
+}  // namespace
+
+Campaign build_campaign(std::span<const TurntableRow> rows, std::span<const std::size_t> lines,
+                        std::string_view source, const CampaignOptions& opt) {
+  if (rows.size() != lines.size()) throw std::invalid_argument("build_campaign: rows and lines differ in size");
+  if (rows.empty()) fail_at(source, 0, "no frames");
+  Campaign c;
+  c.source = std::string(source);
+  c.total_frames = rows.size();
+  const CampaignRows in{rows, lines, source};
+  const LatticeGrouping g = group_lattice_values(c, in, opt);
+  check_lattice_occupancy(c, g, in);
+  const auto frames_of = assign_frames_to_nodes(c, g, in);
+  const NodeMedians med = pooled_clip_scale(c, rows, frames_of);
   // Noise-free data has σ = 0; a floor keeps exact repeats from being rejected.
   const double lim_x = std::max(opt.clip_sigmas * c.clip_sigma_x_px, 1e-9);
   const double lim_y = std::max(opt.clip_sigmas * c.clip_sigma_y_px, 1e-9);
-  // Each axis value's mean offset of its frames from the value itself (a
-  // rounding residue: the value is their mean), so that a node's measured
-  // direction below is exactly the lattice value when its frames all carry it.
-  std::vector<double> az_residue(static_cast<std::size_t>(naz), 0.0), el_residue(static_cast<std::size_t>(nel), 0.0);
-  {
-    std::vector<int> az_count(static_cast<std::size_t>(naz), 0), el_count(static_cast<std::size_t>(nel), 0);
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      const auto a = static_cast<std::size_t>(ia_of[k]), e = static_cast<std::size_t>(ie_of[k]);
-      az_residue[a] += rows[k].azimuth_deg - c.azimuths_deg[a];
-      el_residue[e] += rows[k].elevation_deg - c.elevations_deg[e];
-      ++az_count[a];
-      ++el_count[e];
-    }
-    for (int a = 0; a < naz; ++a) az_residue[static_cast<std::size_t>(a)] /= az_count[static_cast<std::size_t>(a)];
-    for (int e = 0; e < nel; ++e) el_residue[static_cast<std::size_t>(e)] /= el_count[static_cast<std::size_t>(e)];
-  }
+  const AxisResidues residue = axis_residues(c, rows, g);
+  // Step 6: every node's clipped mean, and the pooled noise of the kept
+  // frames about their node's mean.
   double ss_x = 0.0, ss_y = 0.0;
   std::size_t dof = 0;
+  const int naz = c.n_az(), nel = c.n_el();
   for (int a = 0; a < naz; ++a) {
     for (int e = 0; e < nel; ++e) {
       const std::size_t n = static_cast<std::size_t>(a * nel + e);
-      CampaignNode& node = c.node(a, e);
-      double sx = 0.0, sy = 0.0;
-      std::vector<std::size_t> kept;
-      for (std::size_t k : frames_of[n]) {
-        const double dx = rows[k].x_px - med_x[n], dy = rows[k].y_px - med_y[n];
-        if (std::abs(dx) > lim_x || std::abs(dy) > lim_y) {
-          c.rejected.push_back({lines[k], a, e, dx, dy});
-          continue;
-        }
-        kept.push_back(k);
-        sx += rows[k].x_px;
-        sy += rows[k].y_px;
-      }
-      node.frames_used = static_cast<int>(kept.size());
-      node.present = !kept.empty();
-      if (!node.present) continue;
-      // The node's direction is that of its measured angles (the mean over
-      // the kept frames), not the lattice value: a turntable logs the angle
-      // its encoders read, which scatters about the commanded pose.
-      double daz = 0.0, del = 0.0;
-      for (std::size_t k : kept) {
-        daz += rows[k].azimuth_deg - node.azimuth_deg;
-        del += rows[k].elevation_deg - node.elevation_deg;
-      }
-      node.azimuth_deg += daz / static_cast<double>(kept.size()) - az_residue[static_cast<std::size_t>(a)];
-      node.elevation_deg += del / static_cast<double>(kept.size()) - el_residue[static_cast<std::size_t>(e)];
-      node.x_px = sx / static_cast<double>(kept.size());
-      node.y_px = sy / static_cast<double>(kept.size());
-      if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
-        // The sum overflowed (frames near 1e308): the mean as the median plus
-        // the mean deviation, so the node keeps its (absurd) place and the
-        // fit refuses it at its line instead of the node passing as missing.
-        double dx = 0.0, dy = 0.0;
-        for (std::size_t k : kept) {
-          dx += (rows[k].x_px - med_x[n]) / static_cast<double>(kept.size());
-          dy += (rows[k].y_px - med_y[n]) / static_cast<double>(kept.size());
-        }
-        node.x_px = med_x[n] + dx;
-        node.y_px = med_y[n] + dy;
-        if (!std::isfinite(node.x_px) || !std::isfinite(node.y_px)) {
-          fail_at(source, node.first_line,
-               "node (azimuth " + number_text(node.azimuth_deg) + ", elevation " + number_text(node.elevation_deg) +
-                   " deg): the mean centroid overflows");
-        }
-      }
+      const auto kept = average_node(c, a, e, in, frames_of[n], med.x[n], med.y[n], lim_x, lim_y, residue);
+      if (kept.empty()) continue;
+      const CampaignNode& node = c.node(a, e);
       for (std::size_t k : kept) {
         ss_x += (rows[k].x_px - node.x_px) * (rows[k].x_px - node.x_px);
         ss_y += (rows[k].y_px - node.y_px) * (rows[k].y_px - node.y_px);
