@@ -454,9 +454,11 @@ std::vector<TurntablePoint> scurve_corrected(const std::vector<TurntablePoint>& 
   return out;
 }
 
-ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOptions& opt, const ScurveFitOptions& so) {
-  if (scan.sites.empty()) refuse(scan, 0, "the scan holds no site");
-  if (so.folds < 2) throw std::invalid_argument("fit_scurve: at least 2 folds");
+namespace {
+
+/// Refuses a scan position off the detector and a site with too few
+/// positions, before anything is fitted.
+void check_scan_sites(const Scan& scan, const FitOptions& opt, const ScurveFitOptions& so) {
   const double w = opt.detector_width_px, h = opt.detector_height_px;
   for (const auto& site : scan.sites) {
     for (const auto& p : site.points) {
@@ -473,6 +475,301 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
                  std::to_string(so.min_positions) + " are needed");
     }
   }
+}
+
+/// d(ideal − measured)/d(position) at a site, from the campaign's zone
+/// model (central differences 2 px either side).
+Eigen::Matrix2d campaign_gradient(const CalibrationModel& zone, const Eigen::Vector2d& at) {
+  const double d = 2.0;
+  const ZoneCorrection xp = zone_correction(zone, at.x() + d, at.y());
+  const ZoneCorrection xm = zone_correction(zone, at.x() - d, at.y());
+  const ZoneCorrection yp = zone_correction(zone, at.x(), at.y() + d);
+  const ZoneCorrection ym = zone_correction(zone, at.x(), at.y() - d);
+  Eigen::Matrix2d G;
+  G << (xp.dx - xm.dx) / (2 * d), (yp.dx - ym.dx) / (2 * d), (xp.dy - xm.dy) / (2 * d), (yp.dy - ym.dy) / (2 * d);
+  return G;
+}
+
+/// What one round of the S-curve fit works from: the round's core fit and
+/// the campaign's zone model from it, and the scaling of rho2.
+struct RoundFrame {
+  const InteriorOrientationFit& io;
+  const CalibrationModel& zone;
+  double inv_radius2 = 0.0;
+  double w = 0.0, h = 0.0;
+};
+
+/// The observations of one scan site: each position's ideal point by the
+/// round's alignment and interior orientation, less the measured one and
+/// the site's affine trend (its gradient from the campaign). Fills the
+/// site's figures; refuses a site off the detector or spanning too little.
+void site_observations(const Scan& scan, std::size_t s, const RoundFrame& rf, const ScurveFitOptions& so,
+                       ScurveSiteFigures& f, std::vector<Obs>& obs) {
+  const auto& site = scan.sites[s];
+  const auto& io = rf.io;
+  const Eigen::Matrix3d A = alignment_matrix(io.alignment);
+  std::vector<Eigen::Vector2d> ideal;
+  Eigen::Vector2d mean_ideal = Eigen::Vector2d::Zero(), mean_meas = Eigen::Vector2d::Zero();
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+  for (const auto& p : site.points) {
+    const Eigen::Vector3d v = A * turntable_direction(p.azimuth_deg * kDegToRad, p.elevation_deg * kDegToRad);
+    const Eigen::Vector2d q = v.z() > 0 ? pinhole_project(io.intrinsics, v) : Eigen::Vector2d::Constant(1e300);
+    if (!(q.x() >= -0.5 - 1.0 && q.x() < rf.w + 0.5 && q.y() >= -1.5 && q.y() < rf.h + 0.5)) {
+      refuse(scan, p.line, "scan position (azimuth " + fmt(p.azimuth_deg) + ", elevation " + fmt(p.elevation_deg) +
+                               " deg) lies off the detector by the campaign's alignment and interior orientation");
+    }
+    ideal.push_back(q);
+    mean_ideal += q;
+    mean_meas += Eigen::Vector2d(p.x_px, p.y_px);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const double count = static_cast<double>(site.points.size());
+  mean_ideal /= count;
+  mean_meas /= count;
+  f.azimuth_deg = site.azimuth_deg;
+  f.elevation_deg = site.elevation_deg;
+  f.x_px = mean_meas.x();
+  f.y_px = mean_meas.y();
+  f.positions = site.points.size();
+  f.first_line = site.first_line;
+  f.span_x_px = hi.x() - lo.x();
+  f.span_y_px = hi.y() - lo.y();
+  if (f.span_x_px < so.min_span_px || f.span_y_px < so.min_span_px) {
+    refuse(scan, site.first_line,
+           "the scan cannot determine the S-curve: the site at azimuth " + fmt(site.azimuth_deg) + ", elevation " +
+               fmt(site.elevation_deg) + " deg spans " + fmt(f.span_x_px, "%.3f") + " x " + fmt(f.span_y_px, "%.3f") +
+               " px; the S-curve repeats every pixel, so each site must span at least " + fmt(so.min_span_px) +
+               " px on both axes (e.g. 12 steps of 1/12 px)");
+  }
+  const Eigen::Matrix2d G = campaign_gradient(rf.zone, mean_meas);
+  const double dx0 = mean_meas.x() - io.intrinsics.x0_px, dy0 = mean_meas.y() - io.intrinsics.y0_px;
+  f.rho2 = (dx0 * dx0 + dy0 * dy0) * rf.inv_radius2;
+  for (std::size_t k = 0; k < site.points.size(); ++k) {
+    const auto& p = site.points[k];
+    Obs o;
+    o.site = static_cast<int>(s);
+    o.x = p.x_px;
+    o.y = p.y_px;
+    const double dx = p.x_px - io.intrinsics.x0_px, dy = p.y_px - io.intrinsics.y0_px;
+    o.rho2 = (dx * dx + dy * dy) * rf.inv_radius2;
+    o.tx = ideal[k].x() - mean_ideal.x();
+    o.ty = ideal[k].y() - mean_ideal.y();
+    const Eigen::Vector2d trend = G * Eigen::Vector2d(o.tx, o.ty);
+    o.rx = ideal[k].x() - p.x_px - trend.x();
+    o.ry = ideal[k].y() - p.y_px - trend.y();
+    o.fold[0] = fold_of(o.x, so.folds);
+    o.fold[1] = fold_of(o.y, so.folds);
+    obs.push_back(o);
+  }
+}
+
+/// The shape's size (number of harmonics) by held-out phase strips: the
+/// candidate with the smallest held-out rms. Every candidate's figure goes
+/// into `candidates`; -1 when every candidate is singular.
+int choose_harmonics(const std::vector<Obs>& obs, bool slope, int nsites, const ScurveFitOptions& so,
+                     std::vector<ScurveCandidate>& candidates, double& best) {
+  candidates.clear();
+  int best_h = -1;
+  best = std::numeric_limits<double>::infinity();
+  for (int harmonics : so.harmonic_candidates) {
+    const Layout L{harmonics, slope, nsites};
+    double ss = 0.0;
+    std::size_t n = 0;
+    bool ok = true;
+    for (int fold = 0; fold < so.folds && ok; ++fold) {
+      for (int axis = 0; axis < 2 && ok; ++axis) {
+        AxisSolution sol;
+        ok = solve_axis(L, obs, axis, [&](const Obs& o) { return o.fold[axis] != fold; }, sol);
+        if (!ok) break;
+        Eigen::RowVectorXd row(L.unknowns());
+        for (const auto& o : obs) {
+          if (o.fold[axis] != fold) continue;
+          design_row(L, o, axis, row);
+          const double e = target(o, axis) - row.dot(sol.x);
+          ss += e * e;
+          ++n;
+        }
+      }
+    }
+    if (!ok || n == 0) continue;
+    const double rms = std::sqrt(ss / static_cast<double>(n));
+    candidates.push_back({harmonics, rms});
+    if (rms < best) {
+      best = rms;
+      best_h = harmonics;
+    }
+  }
+  return best_h;
+}
+
+/// The table: the fewest bins that reproduce the fitted shape at every
+/// scan position to well below the noise (the half-pixel jump must fall
+/// between two nodes inside the measured-phase gap). Sets
+/// tabulation_rms to that of the bins returned.
+int choose_bins(const Layout& L, const std::vector<Obs>& obs, const AxisSolution& sx, const AxisSolution& sy,
+                const ScurveFitOptions& so, double& tabulation_rms) {
+  int best_bins = 0;
+  tabulation_rms = 0.0;
+  for (int bins : so.bin_candidates) {
+    if (bins < common::kScurveMinBins || bins > common::kScurveMaxBins) continue;
+    std::array<double, common::kScurveMaxBins> bx{}, sxl{}, by{}, syl{};
+    fill_axis(L, bins, sx.x, bx, sxl);
+    fill_axis(L, bins, sy.x, by, syl);
+    double ss = 0.0;
+    Eigen::RowVectorXd row(L.unknowns());
+    const int tb = L.table();
+    for (const auto& o : obs) {
+      design_row(L, o, 0, row);
+      const double ex = row.head(tb).dot(sx.x.head(tb)) -
+                        common::scurve_axis_correction(bx, sxl, static_cast<std::uint16_t>(bins), o.x, o.rho2);
+      design_row(L, o, 1, row);
+      const double ey = row.head(tb).dot(sy.x.head(tb)) -
+                        common::scurve_axis_correction(by, syl, static_cast<std::uint16_t>(bins), o.y, o.rho2);
+      ss += ex * ex + ey * ey;
+    }
+    best_bins = bins;
+    tabulation_rms = std::sqrt(ss / (2.0 * static_cast<double>(obs.size())));
+    if (tabulation_rms <= so.max_tabulation_rms_px) break;
+  }
+  if (best_bins == 0) throw std::invalid_argument("fit_scurve: no usable bin count among the candidates");
+  return best_bins;
+}
+
+/// Standard errors of the table values, through the tabulation's linear map.
+void table_standard_errors(const Layout& L, int bins, const AxisSolution& sx, const AxisSolution& sy, ScurveFit& fit) {
+  const Eigen::MatrixXd T = tabulation(L, bins);
+  const int tb = L.table();
+  const Eigen::MatrixXd Vx = T * sx.covariance.topLeftCorner(tb, tb) * T.transpose();
+  const Eigen::MatrixXd Vy = T * sy.covariance.topLeftCorner(tb, tb) * T.transpose();
+  fit.se_x_base.assign(static_cast<std::size_t>(bins), 0.0);
+  fit.se_y_base = fit.se_x_base;
+  fit.se_x_slope = fit.se_x_base;
+  fit.se_y_slope = fit.se_x_base;
+  for (int k = 0; k < bins; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    fit.se_x_base[i] = std::sqrt(std::max(0.0, Vx(k, k)));
+    fit.se_y_base[i] = std::sqrt(std::max(0.0, Vy(k, k)));
+    fit.se_x_slope[i] = std::sqrt(std::max(0.0, Vx(bins + k, bins + k)));
+    fit.se_y_slope[i] = std::sqrt(std::max(0.0, Vy(bins + k, bins + k)));
+  }
+}
+
+/// Residuals and per-site figures of the tabulated model; refuses residuals
+/// too large for a pixel-phase bias.
+void residual_figures(const Scan& scan, const Layout& L, const std::vector<Obs>& obs, const AxisSolution& sx,
+                      const AxisSolution& sy, const ScurveFitOptions& so, std::vector<ScurveSiteFigures>& figs,
+                      ScurveFit& fit) {
+  const common::ScurveModel& model = fit.model;
+  const int tb = L.table();
+  double ssx_all = 0.0, ssy_all = 0.0;
+  for (std::size_t s = 0; s < figs.size(); ++s) {
+    auto& f = figs[s];
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, ssx = 0.0, ssy = 0.0, vx = 0.0, vy = 0.0;
+    std::size_t n = 0;
+    Eigen::RowVectorXd row(L.unknowns());
+    for (const auto& o : obs) {
+      if (o.site != static_cast<int>(s)) continue;
+      const double cx = common::scurve_axis_correction(model.x_base, model.x_slope, model.bins, o.x, o.rho2);
+      const double cy = common::scurve_axis_correction(model.y_base, model.y_slope, model.bins, o.y, o.rho2);
+      lo_x = std::min(lo_x, cx);
+      hi_x = std::max(hi_x, cx);
+      lo_y = std::min(lo_y, cy);
+      hi_y = std::max(hi_y, cy);
+      const double ex = o.rx - cx - sx.x(tb + o.site), ey = o.ry - cy - sy.x(tb + o.site);
+      ssx += ex * ex;
+      ssy += ey * ey;
+      // Standard error of the correction where the site's stars fall.
+      design_row(L, o, 0, row);
+      vx += row.head(tb).dot(sx.covariance.topLeftCorner(tb, tb) * row.head(tb).transpose());
+      design_row(L, o, 1, row);
+      vy += row.head(tb).dot(sy.covariance.topLeftCorner(tb, tb) * row.head(tb).transpose());
+      ++n;
+    }
+    ssx_all += ssx;
+    ssy_all += ssy;
+    f.amplitude_x_px = 0.5 * (hi_x - lo_x);
+    f.amplitude_y_px = 0.5 * (hi_y - lo_y);
+    f.residual_rms_x_px = std::sqrt(ssx / static_cast<double>(n));
+    f.residual_rms_y_px = std::sqrt(ssy / static_cast<double>(n));
+    f.correction_se_x_px = std::sqrt(std::max(0.0, vx / static_cast<double>(n)));
+    f.correction_se_y_px = std::sqrt(std::max(0.0, vy / static_cast<double>(n)));
+  }
+  fit.residual_rms_x_px = std::sqrt(ssx_all / static_cast<double>(obs.size()));
+  fit.residual_rms_y_px = std::sqrt(ssy_all / static_cast<double>(obs.size()));
+  if (fit.residual_rms_x_px > so.max_residual_rms_px || fit.residual_rms_y_px > so.max_residual_rms_px) {
+    refuse(scan, scan.sites.front().first_line,
+           "the scan residuals (rms " + fmt(fit.residual_rms_x_px, "%.3f") + " / " + fmt(fit.residual_rms_y_px, "%.3f") +
+               " px after each site's affine trend and the S-curve) are not a pixel-phase bias: is the scan from "
+               "this sensor and turntable?");
+  }
+}
+
+/// One round of the S-curve fit from the round's core fit: observations,
+/// shape size, centre, both axes' least squares, the table and its
+/// figures. Sets fit (model, figures; last_change_px against the previous
+/// model when have_model).
+void fit_scurve_round(const Scan& scan, const RoundFrame& rf, const ScurveFitOptions& so, bool have_model,
+                      std::vector<ScurveSiteFigures>& figs, ScurveFit& fit) {
+  // Observations from this round's alignment and interior orientation. The
+  // gradient of each site's affine trend is the campaign's: the zone model
+  // of (ideal − measured) over the nodes, differentiated at the site. Left
+  // free, it would trade against the shape's ramp (a sawtooth whose jump
+  // falls in the measured-phase gap is a linear trend over a site that
+  // does not cross the gap); nodes degrees apart give it to ~1e-3 px/px.
+  std::vector<Obs> obs;
+  double rho2_min = std::numeric_limits<double>::infinity(), rho2_max = -rho2_min;
+  for (std::size_t s = 0; s < scan.sites.size(); ++s) {
+    site_observations(scan, s, rf, so, figs[s], obs);
+    rho2_min = std::min(rho2_min, figs[s].rho2);
+    rho2_max = std::max(rho2_max, figs[s].rho2);
+  }
+  const bool slope = rho2_max - rho2_min >= so.min_rho2_spread;
+  const int nsites = static_cast<int>(scan.sites.size());
+  double best = 0.0;
+  const int best_h = choose_harmonics(obs, slope, nsites, so, fit.candidates, best);
+  if (best_h < 0) {
+    refuse(scan, scan.sites.front().first_line,
+           "the scan cannot determine the S-curve: the least-squares problem is singular for every shape size");
+  }
+  const Layout L{best_h, slope, nsites};
+  fit.held_out_rms_px = best;
+  const Eigen::Vector2d principal(rf.io.intrinsics.x0_px, rf.io.intrinsics.y0_px);
+  const Eigen::Vector2d centre = choose_centre(L, obs, principal, rf.inv_radius2, rf.w, rf.h, so, fit.centre);
+  if (fit.centre.fitted) {
+    fit.held_out_rms_px = fit.centre.held_out_rms_fitted_px;
+    for (auto& o : obs) o.rho2 = rho2_about(o.x, o.y, centre, rf.inv_radius2);
+    for (auto& f : figs) f.rho2 = rho2_about(f.x_px, f.y_px, centre, rf.inv_radius2);
+  }
+  AxisSolution sx, sy;
+  const auto all = [](const Obs&) { return true; };
+  if (!solve_axis(L, obs, 0, all, sx) || !solve_axis(L, obs, 1, all, sy)) {
+    refuse(scan, scan.sites.front().first_line, "the scan cannot determine the S-curve: the least-squares problem is singular");
+  }
+  const int best_bins = choose_bins(L, obs, sx, sy, so, fit.tabulation_rms_px);
+  common::ScurveModel model;
+  model.bins = static_cast<std::uint16_t>(best_bins);
+  model.centre_x_px = centre.x();
+  model.centre_y_px = centre.y();
+  model.inv_radius2 = rf.inv_radius2;
+  fill_axis(L, best_bins, sx.x, model.x_base, model.x_slope);
+  fill_axis(L, best_bins, sy.x, model.y_base, model.y_slope);
+  fit.last_change_px = have_model ? model_change(model, fit.model, figs) : std::numeric_limits<double>::infinity();
+  fit.model = model;
+  fit.field_dependence = slope;
+  fit.harmonics = best_h;
+  fit.positions = obs.size();
+  table_standard_errors(L, best_bins, sx, sy, fit);
+  residual_figures(scan, L, obs, sx, sy, so, figs, fit);
+}
+
+}  // namespace
+
+ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOptions& opt, const ScurveFitOptions& so) {
+  if (scan.sites.empty()) refuse(scan, 0, "the scan holds no site");
+  if (so.folds < 2) throw std::invalid_argument("fit_scurve: at least 2 folds");
+  check_scan_sites(scan, opt, so);
+  const double w = opt.detector_width_px, h = opt.detector_height_px;
   const double hx = (w - 1.0) / 2.0, hy = (h - 1.0) / 2.0;
   const double inv_radius2 = 1.0 / (hx * hx + hy * hy);
   ScurveFit fit;
@@ -480,237 +777,10 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
   Campaign corrected = campaign;
   InteriorOrientationFit io = core_fit(corrected, opt);
   std::vector<ScurveSiteFigures> figs(scan.sites.size());
-  bool have_model = false;
   for (int round = 1; round <= so.max_rounds; ++round) {
-    // Observations from this round's alignment and interior orientation. The
-    // gradient of each site's affine trend is the campaign's: the zone model
-    // of (ideal − measured) over the nodes, differentiated at the site. Left
-    // free, it would trade against the shape's ramp (a sawtooth whose jump
-    // falls in the measured-phase gap is a linear trend over a site that
-    // does not cross the gap); nodes degrees apart give it to ~1e-3 px/px.
     const CalibrationModel zone = fit_zone_model(compute_residual_field(corrected, io.intrinsics, io.alignment));
-    std::vector<Obs> obs;
-    const Eigen::Matrix3d A = alignment_matrix(io.alignment);
-    double rho2_min = std::numeric_limits<double>::infinity(), rho2_max = -rho2_min;
-    for (std::size_t s = 0; s < scan.sites.size(); ++s) {
-      const auto& site = scan.sites[s];
-      std::vector<Eigen::Vector2d> ideal;
-      Eigen::Vector2d mean_ideal = Eigen::Vector2d::Zero(), mean_meas = Eigen::Vector2d::Zero();
-      Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
-      for (const auto& p : site.points) {
-        const Eigen::Vector3d v = A * turntable_direction(p.azimuth_deg * kDegToRad, p.elevation_deg * kDegToRad);
-        const Eigen::Vector2d q = v.z() > 0 ? pinhole_project(io.intrinsics, v) : Eigen::Vector2d::Constant(1e300);
-        if (!(q.x() >= -0.5 - 1.0 && q.x() < w + 0.5 && q.y() >= -1.5 && q.y() < h + 0.5)) {
-          refuse(scan, p.line, "scan position (azimuth " + fmt(p.azimuth_deg) + ", elevation " + fmt(p.elevation_deg) +
-                                   " deg) lies off the detector by the campaign's alignment and interior orientation");
-        }
-        ideal.push_back(q);
-        mean_ideal += q;
-        mean_meas += Eigen::Vector2d(p.x_px, p.y_px);
-        lo = lo.cwiseMin(q);
-        hi = hi.cwiseMax(q);
-      }
-      const double count = static_cast<double>(site.points.size());
-      mean_ideal /= count;
-      mean_meas /= count;
-      auto& f = figs[s];
-      f.azimuth_deg = site.azimuth_deg;
-      f.elevation_deg = site.elevation_deg;
-      f.x_px = mean_meas.x();
-      f.y_px = mean_meas.y();
-      f.positions = site.points.size();
-      f.first_line = site.first_line;
-      f.span_x_px = hi.x() - lo.x();
-      f.span_y_px = hi.y() - lo.y();
-      if (f.span_x_px < so.min_span_px || f.span_y_px < so.min_span_px) {
-        refuse(scan, site.first_line,
-               "the scan cannot determine the S-curve: the site at azimuth " + fmt(site.azimuth_deg) + ", elevation " +
-                   fmt(site.elevation_deg) + " deg spans " + fmt(f.span_x_px, "%.3f") + " x " + fmt(f.span_y_px, "%.3f") +
-                   " px; the S-curve repeats every pixel, so each site must span at least " + fmt(so.min_span_px) +
-                   " px on both axes (e.g. 12 steps of 1/12 px)");
-      }
-      Eigen::Matrix2d G;  // d(ideal − measured)/d(position) at the site, from the campaign
-      {
-        const double d = 2.0;
-        const ZoneCorrection xp = zone_correction(zone, mean_meas.x() + d, mean_meas.y());
-        const ZoneCorrection xm = zone_correction(zone, mean_meas.x() - d, mean_meas.y());
-        const ZoneCorrection yp = zone_correction(zone, mean_meas.x(), mean_meas.y() + d);
-        const ZoneCorrection ym = zone_correction(zone, mean_meas.x(), mean_meas.y() - d);
-        G << (xp.dx - xm.dx) / (2 * d), (yp.dx - ym.dx) / (2 * d), (xp.dy - xm.dy) / (2 * d), (yp.dy - ym.dy) / (2 * d);
-      }
-      const double dx0 = mean_meas.x() - io.intrinsics.x0_px, dy0 = mean_meas.y() - io.intrinsics.y0_px;
-      f.rho2 = (dx0 * dx0 + dy0 * dy0) * inv_radius2;
-      rho2_min = std::min(rho2_min, f.rho2);
-      rho2_max = std::max(rho2_max, f.rho2);
-      for (std::size_t k = 0; k < site.points.size(); ++k) {
-        const auto& p = site.points[k];
-        Obs o;
-        o.site = static_cast<int>(s);
-        o.x = p.x_px;
-        o.y = p.y_px;
-        const double dx = p.x_px - io.intrinsics.x0_px, dy = p.y_px - io.intrinsics.y0_px;
-        o.rho2 = (dx * dx + dy * dy) * inv_radius2;
-        o.tx = ideal[k].x() - mean_ideal.x();
-        o.ty = ideal[k].y() - mean_ideal.y();
-        const Eigen::Vector2d trend = G * Eigen::Vector2d(o.tx, o.ty);
-        o.rx = ideal[k].x() - p.x_px - trend.x();
-        o.ry = ideal[k].y() - p.y_px - trend.y();
-        o.fold[0] = fold_of(o.x, so.folds);
-        o.fold[1] = fold_of(o.y, so.folds);
-        obs.push_back(o);
-      }
-    }
-    const bool slope = rho2_max - rho2_min >= so.min_rho2_spread;
-    // The shape's size by held-out phase strips.
-    fit.candidates.clear();
-    int best_h = -1;
-    double best = std::numeric_limits<double>::infinity();
-    const int nsites = static_cast<int>(scan.sites.size());
-    for (int harmonics : so.harmonic_candidates) {
-      const Layout L{harmonics, slope, nsites};
-      double ss = 0.0;
-      std::size_t n = 0;
-      bool ok = true;
-      for (int fold = 0; fold < so.folds && ok; ++fold) {
-        for (int axis = 0; axis < 2 && ok; ++axis) {
-          AxisSolution sol;
-          ok = solve_axis(L, obs, axis, [&](const Obs& o) { return o.fold[axis] != fold; }, sol);
-          if (!ok) break;
-          Eigen::RowVectorXd row(L.unknowns());
-          for (const auto& o : obs) {
-            if (o.fold[axis] != fold) continue;
-            design_row(L, o, axis, row);
-            const double e = target(o, axis) - row.dot(sol.x);
-            ss += e * e;
-            ++n;
-          }
-        }
-      }
-      if (!ok || n == 0) continue;
-      const double rms = std::sqrt(ss / static_cast<double>(n));
-      fit.candidates.push_back({harmonics, rms});
-      if (rms < best) {
-        best = rms;
-        best_h = harmonics;
-      }
-    }
-    if (best_h < 0) {
-      refuse(scan, scan.sites.front().first_line,
-             "the scan cannot determine the S-curve: the least-squares problem is singular for every shape size");
-    }
-    const Layout L{best_h, slope, nsites};
-    fit.held_out_rms_px = best;
-    const Eigen::Vector2d principal(io.intrinsics.x0_px, io.intrinsics.y0_px);
-    const Eigen::Vector2d centre = choose_centre(L, obs, principal, inv_radius2, w, h, so, fit.centre);
-    if (fit.centre.fitted) {
-      fit.held_out_rms_px = fit.centre.held_out_rms_fitted_px;
-      for (auto& o : obs) o.rho2 = rho2_about(o.x, o.y, centre, inv_radius2);
-      for (auto& f : figs) f.rho2 = rho2_about(f.x_px, f.y_px, centre, inv_radius2);
-    }
-    AxisSolution sx, sy;
-    const auto all = [](const Obs&) { return true; };
-    if (!solve_axis(L, obs, 0, all, sx) || !solve_axis(L, obs, 1, all, sy)) {
-      refuse(scan, scan.sites.front().first_line, "the scan cannot determine the S-curve: the least-squares problem is singular");
-    }
-    // The table: the fewest bins that reproduce the fitted shape at every
-    // scan position to well below the noise (the half-pixel jump must fall
-    // between two nodes inside the measured-phase gap).
-    int best_bins = 0;
-    fit.tabulation_rms_px = 0.0;
-    for (int bins : so.bin_candidates) {
-      if (bins < common::kScurveMinBins || bins > common::kScurveMaxBins) continue;
-      std::array<double, common::kScurveMaxBins> bx{}, sxl{}, by{}, syl{};
-      fill_axis(L, bins, sx.x, bx, sxl);
-      fill_axis(L, bins, sy.x, by, syl);
-      double ss = 0.0;
-      Eigen::RowVectorXd row(L.unknowns());
-      const int tb = L.table();
-      for (const auto& o : obs) {
-        design_row(L, o, 0, row);
-        const double ex = row.head(tb).dot(sx.x.head(tb)) -
-                          common::scurve_axis_correction(bx, sxl, static_cast<std::uint16_t>(bins), o.x, o.rho2);
-        design_row(L, o, 1, row);
-        const double ey = row.head(tb).dot(sy.x.head(tb)) -
-                          common::scurve_axis_correction(by, syl, static_cast<std::uint16_t>(bins), o.y, o.rho2);
-        ss += ex * ex + ey * ey;
-      }
-      best_bins = bins;
-      fit.tabulation_rms_px = std::sqrt(ss / (2.0 * static_cast<double>(obs.size())));
-      if (fit.tabulation_rms_px <= so.max_tabulation_rms_px) break;
-    }
-    if (best_bins == 0) throw std::invalid_argument("fit_scurve: no usable bin count among the candidates");
-    common::ScurveModel model;
-    model.bins = static_cast<std::uint16_t>(best_bins);
-    model.centre_x_px = centre.x();
-    model.centre_y_px = centre.y();
-    model.inv_radius2 = inv_radius2;
-    fill_axis(L, best_bins, sx.x, model.x_base, model.x_slope);
-    fill_axis(L, best_bins, sy.x, model.y_base, model.y_slope);
-    fit.last_change_px = have_model ? model_change(model, fit.model, figs) : std::numeric_limits<double>::infinity();
-    fit.model = model;
-    have_model = true;
-    fit.field_dependence = slope;
-    fit.harmonics = best_h;
+    fit_scurve_round(scan, RoundFrame{io, zone, inv_radius2, w, h}, so, round > 1, figs, fit);
     fit.rounds = round;
-    fit.positions = obs.size();
-    // Standard errors of the table values, through the tabulation's linear map.
-    const Eigen::MatrixXd T = tabulation(L, best_bins);
-    const int tb = L.table();
-    const Eigen::MatrixXd Vx = T * sx.covariance.topLeftCorner(tb, tb) * T.transpose();
-    const Eigen::MatrixXd Vy = T * sy.covariance.topLeftCorner(tb, tb) * T.transpose();
-    fit.se_x_base.assign(static_cast<std::size_t>(best_bins), 0.0);
-    fit.se_y_base = fit.se_x_base;
-    fit.se_x_slope = fit.se_x_base;
-    fit.se_y_slope = fit.se_x_base;
-    for (int k = 0; k < best_bins; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      fit.se_x_base[i] = std::sqrt(std::max(0.0, Vx(k, k)));
-      fit.se_y_base[i] = std::sqrt(std::max(0.0, Vy(k, k)));
-      fit.se_x_slope[i] = std::sqrt(std::max(0.0, Vx(best_bins + k, best_bins + k)));
-      fit.se_y_slope[i] = std::sqrt(std::max(0.0, Vy(best_bins + k, best_bins + k)));
-    }
-    // Residuals and per-site figures, of the tabulated model.
-    double ssx_all = 0.0, ssy_all = 0.0;
-    for (std::size_t s = 0; s < figs.size(); ++s) {
-      auto& f = figs[s];
-      double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, ssx = 0.0, ssy = 0.0, vx = 0.0, vy = 0.0;
-      std::size_t n = 0;
-      Eigen::RowVectorXd row(L.unknowns());
-      for (const auto& o : obs) {
-        if (o.site != static_cast<int>(s)) continue;
-        const double cx = common::scurve_axis_correction(model.x_base, model.x_slope, model.bins, o.x, o.rho2);
-        const double cy = common::scurve_axis_correction(model.y_base, model.y_slope, model.bins, o.y, o.rho2);
-        lo_x = std::min(lo_x, cx);
-        hi_x = std::max(hi_x, cx);
-        lo_y = std::min(lo_y, cy);
-        hi_y = std::max(hi_y, cy);
-        const double ex = o.rx - cx - sx.x(tb + o.site), ey = o.ry - cy - sy.x(tb + o.site);
-        ssx += ex * ex;
-        ssy += ey * ey;
-        // Standard error of the correction where the site's stars fall.
-        design_row(L, o, 0, row);
-        vx += row.head(tb).dot(sx.covariance.topLeftCorner(tb, tb) * row.head(tb).transpose());
-        design_row(L, o, 1, row);
-        vy += row.head(tb).dot(sy.covariance.topLeftCorner(tb, tb) * row.head(tb).transpose());
-        ++n;
-      }
-      ssx_all += ssx;
-      ssy_all += ssy;
-      f.amplitude_x_px = 0.5 * (hi_x - lo_x);
-      f.amplitude_y_px = 0.5 * (hi_y - lo_y);
-      f.residual_rms_x_px = std::sqrt(ssx / static_cast<double>(n));
-      f.residual_rms_y_px = std::sqrt(ssy / static_cast<double>(n));
-      f.correction_se_x_px = std::sqrt(std::max(0.0, vx / static_cast<double>(n)));
-      f.correction_se_y_px = std::sqrt(std::max(0.0, vy / static_cast<double>(n)));
-    }
-    fit.residual_rms_x_px = std::sqrt(ssx_all / static_cast<double>(obs.size()));
-    fit.residual_rms_y_px = std::sqrt(ssy_all / static_cast<double>(obs.size()));
-    if (fit.residual_rms_x_px > so.max_residual_rms_px || fit.residual_rms_y_px > so.max_residual_rms_px) {
-      refuse(scan, scan.sites.front().first_line,
-             "the scan residuals (rms " + fmt(fit.residual_rms_x_px, "%.3f") + " / " + fmt(fit.residual_rms_y_px, "%.3f") +
-                 " px after each site's affine trend and the S-curve) are not a pixel-phase bias: is the scan from "
-                 "this sensor and turntable?");
-    }
     fit.intrinsics = io.intrinsics;
     fit.alignment = io.alignment;
     if (fit.last_change_px < so.convergence_px) break;
