@@ -12,19 +12,10 @@ nlohmann::json table_values(const std::array<double, common::kScurveMaxBins>& v,
   return std::vector<double>(v.begin(), v.begin() + bins);
 }
 
-}  // namespace
-
-void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std::string& scan_path) {
-  const ScurveFit& s = c.scurve;
-  const CalibrationFit& cf = c.corrected;
-  nlohmann::json v = figures_json(c.zone_scurve.validation);
-  v["kind"] = cf.validation_kind;
-  j["methods"]["zone_scurve"] = {{"description", c.zone_scurve.description},
-                                 {"train", figures_json(c.zone_scurve.train)},
-                                 {"validation", v}};
-  const common::ScurveModel& m = s.model;
+/// scurve.sites: each scan site's place, span and figures.
+nlohmann::json sites_json(const std::vector<ScurveSiteFigures>& figures) {
   nlohmann::json sites = nlohmann::json::array();
-  for (const auto& f : s.sites) {
+  for (const auto& f : figures) {
     sites.push_back({{"azimuth_deg", f.azimuth_deg}, {"elevation_deg", f.elevation_deg}, {"x_px", f.x_px},
                      {"y_px", f.y_px}, {"rho2", f.rho2}, {"positions", f.positions}, {"first_line", f.first_line},
                      {"span_px", {{"x", f.span_x_px}, {"y", f.span_y_px}}},
@@ -32,10 +23,12 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
                      {"residual_rms_px", {{"x", f.residual_rms_x_px}, {"y", f.residual_rms_y_px}}},
                      {"correction_standard_error_px", {{"x", f.correction_se_x_px}, {"y", f.correction_se_y_px}}}});
   }
-  nlohmann::json candidates = nlohmann::json::array();
-  for (const auto& k : s.candidates) candidates.push_back({{"harmonics", k.harmonics}, {"held_out_rms_px", k.held_out_rms_px}});
-  const MethodResult* poly = cf.method("polynomial");
-  const ScurveCentreFigures& ce = s.centre;
+  return sites;
+}
+
+/// scurve.centre_candidates: the principal point and the fitted centre with
+/// their held-out figures (empty when the centre was not evaluated).
+nlohmann::json centre_candidates_json(const ScurveCentreFigures& ce) {
   nlohmann::json centre_candidates = nlohmann::json::array();
   if (ce.candidates_evaluated) {
     centre_candidates.push_back({{"centre", "principal_point"},
@@ -48,6 +41,36 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
                                  {"standard_error_px", {{"x", ce.fitted_se_x_px}, {"y", ce.fitted_se_y_px}}},
                                  {"held_out_rms_px", ce.held_out_rms_fitted_px}});
   }
+  return centre_candidates;
+}
+
+/// scurve.corrected_fit: the core fit and figures on S-curve-corrected nodes.
+nlohmann::json corrected_fit_json(const CalibrationFit& cf) {
+  const MethodResult* poly = cf.method("polynomial");
+  return {{"intrinsics", {{"f_px", cf.interior.intrinsics.f_px}, {"x0_px", cf.interior.intrinsics.x0_px}, {"y0_px", cf.interior.intrinsics.y0_px}}},
+          {"alignment_rad", {{"phi1", cf.interior.alignment.phi1}, {"phi2", cf.interior.alignment.phi2}, {"phi3", cf.interior.alignment.phi3}}},
+          {"core_rms_px", cf.interior.rms_px},
+          {"polynomial_validation", poly != nullptr ? figures_json(poly->validation) : nlohmann::json(nullptr)},
+          {"boundary_jump_3sigma_arcsec", cf.jump.three_sigma_arcsec},
+          {"note", "the polynomial and zone mesh of the table are fitted on S-curve-corrected nodes; this core fit's "
+                   "alignment is the report's alignment_rad (and without a temperature model its intrinsics the report's "
+                   "intrinsics); the fit before the S-curve is removed is pre_correction_fit"}};
+}
+
+}  // namespace
+
+void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std::string& scan_path) {
+  const ScurveFit& s = c.scurve;
+  const CalibrationFit& cf = c.corrected;
+  nlohmann::json v = figures_json(c.zone_scurve.validation);
+  v["kind"] = cf.validation_kind;
+  j["methods"]["zone_scurve"] = {{"description", c.zone_scurve.description},
+                                 {"train", figures_json(c.zone_scurve.train)},
+                                 {"validation", v}};
+  const common::ScurveModel& m = s.model;
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const auto& k : s.candidates) candidates.push_back({{"harmonics", k.harmonics}, {"held_out_rms_px", k.held_out_rms_px}});
+  const ScurveCentreFigures& ce = s.centre;
   const nlohmann::json centre_se = ce.fitted ? nlohmann::json{{"x", ce.fitted_se_x_px}, {"y", ce.fitted_se_y_px}}
                                              : nlohmann::json(nullptr);
   j["scurve"] = {
@@ -79,7 +102,7 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
       {"centre_chosen_by", "held-out scan data (the same folds, the centre refitted on each fold's training part): the "
                            "fitted centre when it lowers the held-out rms and lies on the detector, else the principal "
                            "point; here: " + ce.reason},
-      {"centre_candidates", centre_candidates},
+      {"centre_candidates", centre_candidates_json(ce)},
       {"inv_radius2_per_px2", m.inv_radius2},
       {"x_base_px", table_values(m.x_base, m.bins)},
       {"x_slope_px", table_values(m.x_slope, m.bins)},
@@ -90,18 +113,10 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
         {"definition", "sqrt(diag) of the table values' covariance: the tabulation applied to sigma^2 (A^T A)^-1, sigma^2 = SSR/(n - p)"}}},
       {"positions", s.positions},
       {"residual_rms_px", {{"x", s.residual_rms_x_px}, {"y", s.residual_rms_y_px}}},
-      {"sites", sites},
+      {"sites", sites_json(s.sites)},
       {"rounds", s.rounds},
       {"last_change_px", s.last_change_px},
-      {"corrected_fit",
-       {{"intrinsics", {{"f_px", cf.interior.intrinsics.f_px}, {"x0_px", cf.interior.intrinsics.x0_px}, {"y0_px", cf.interior.intrinsics.y0_px}}},
-        {"alignment_rad", {{"phi1", cf.interior.alignment.phi1}, {"phi2", cf.interior.alignment.phi2}, {"phi3", cf.interior.alignment.phi3}}},
-        {"core_rms_px", cf.interior.rms_px},
-        {"polynomial_validation", poly != nullptr ? figures_json(poly->validation) : nlohmann::json(nullptr)},
-        {"boundary_jump_3sigma_arcsec", cf.jump.three_sigma_arcsec},
-        {"note", "the polynomial and zone mesh of the table are fitted on S-curve-corrected nodes; this core fit's "
-                 "alignment is the report's alignment_rad (and without a temperature model its intrinsics the report's "
-                 "intrinsics); the fit before the S-curve is removed is pre_correction_fit"}}}};
+      {"corrected_fit", corrected_fit_json(cf)}};
   j["table"]["contents"] = "zone division + S-curve (fitted on S-curve-corrected nodes)";
 }
 
