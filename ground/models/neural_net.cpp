@@ -183,6 +183,114 @@ Eigen::VectorXd nguyen_widrow(const std::vector<int>& sizes, std::mt19937_64& rn
   return p;
 }
 
+/// Refuses samples the training cannot use and options out of range.
+void check_training_inputs(const std::vector<Eigen::Vector2d>& inputs, const std::vector<Eigen::Vector2d>& targets,
+                           const NeuralNetOptions& opt) {
+  if (inputs.size() != targets.size())
+    throw std::invalid_argument("neural net: " + std::to_string(inputs.size()) + " inputs but " +
+                                std::to_string(targets.size()) + " targets");
+  if (!(opt.holdout_fraction >= 0.0 && opt.holdout_fraction < 0.5))
+    throw std::invalid_argument("neural net: holdout fraction must be in [0, 0.5)");
+  if (opt.restarts < 1 || opt.max_epochs < 1 || opt.max_fail < 1)
+    throw std::invalid_argument("neural net: restarts, max_epochs and max_fail must be positive");
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    if (!inputs[i].allFinite() || !targets[i].allFinite())
+      throw std::invalid_argument("neural net: non-finite sample " + std::to_string(i));
+}
+
+/// mapminmax scaling over all samples: per coordinate, scaled = (v − off)·gain − 1.
+struct MinMaxScaling {
+  double in_off[2], in_gain[2], out_off[2], out_gain[2];
+};
+
+MinMaxScaling minmax_scaling(const std::vector<Eigen::Vector2d>& inputs, const std::vector<Eigen::Vector2d>& targets) {
+  MinMaxScaling sc{};
+  const int n = static_cast<int>(inputs.size());
+  for (int k = 0; k < 2; ++k) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, tlo = lo, thi = -lo;
+    for (int i = 0; i < n; ++i) {
+      lo = std::min(lo, inputs[static_cast<std::size_t>(i)](k));
+      hi = std::max(hi, inputs[static_cast<std::size_t>(i)](k));
+      tlo = std::min(tlo, targets[static_cast<std::size_t>(i)](k));
+      thi = std::max(thi, targets[static_cast<std::size_t>(i)](k));
+    }
+    sc.in_off[k] = lo;
+    sc.in_gain[k] = hi > lo ? 2.0 / (hi - lo) : 1.0;
+    sc.out_off[k] = tlo;
+    sc.out_gain[k] = thi > tlo ? 2.0 / (thi - tlo) : 1.0;
+  }
+  return sc;
+}
+
+void scale_samples(const MinMaxScaling& sc, const std::vector<Eigen::Vector2d>& inputs,
+                   const std::vector<Eigen::Vector2d>& targets, std::vector<Eigen::Vector2d>& xs,
+                   std::vector<Eigen::Vector2d>& ts) {
+  const int n = static_cast<int>(inputs.size());
+  for (int i = 0; i < n; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    for (int k = 0; k < 2; ++k) {
+      xs[u](k) = (inputs[u](k) - sc.in_off[k]) * sc.in_gain[k] - 1.0;
+      ts[u](k) = (targets[u](k) - sc.out_off[k]) * sc.out_gain[k] - 1.0;
+    }
+  }
+}
+
+/// The scaled samples and their split, as every restart trains on them.
+struct TrainingSet {
+  const std::vector<int>& sizes;
+  const std::vector<Eigen::Vector2d>& xs;  ///< scaled inputs
+  const std::vector<Eigen::Vector2d>& ts;  ///< scaled targets
+  const std::vector<int>& train_rows;
+  const std::vector<int>& hold;            ///< hold-out rows (early stopping)
+  int params = 0;
+};
+
+/// One restart (trainlm-like): Levenberg-Marquardt from a Nguyen-Widrow
+/// start, one step per epoch, stopped early after max_fail epochs without a
+/// better hold-out MSE. Returns the restart's best weights; ri gets its
+/// curve, epochs and MSEs.
+Eigen::VectorXd train_restart(const TrainingSet& set, const NeuralNetOptions& opt, std::mt19937_64& rng,
+                              NeuralNetTrainingInfo& ri) {
+  const bool have_hold = !set.hold.empty();
+  const auto score_of = [&](const Eigen::VectorXd& w) {
+    return have_hold ? mse_on(set.sizes, w, set.xs, set.ts, set.hold) : mse_on(set.sizes, w, set.xs, set.ts, set.train_rows);
+  };
+  Eigen::VectorXd p = nguyen_widrow(set.sizes, rng);
+  NetFunctor functor(set.sizes, set.xs, set.ts, set.train_rows, set.params);
+  Eigen::LevenbergMarquardt<NetFunctor> lm(functor);
+  lm.setMaxfev(50 * opt.max_epochs);
+  lm.setFtol(1e-12);
+  lm.setXtol(1e-12);
+  lm.setGtol(1e-12);
+
+  ri.holdout_curve.push_back(score_of(p));
+  Eigen::VectorXd rbest = p;
+  double rbest_score = ri.holdout_curve.back();
+  int fails = 0;
+  auto status = lm.minimizeInit(p);
+  if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters)
+    throw std::runtime_error("neural net: Levenberg-Marquardt rejected its input");
+  for (int epoch = 1; epoch <= opt.max_epochs; ++epoch) {
+    status = lm.minimizeOneStep(p);
+    ri.epochs = epoch;
+    const double score = score_of(p);
+    ri.holdout_curve.push_back(score);
+    if (std::isfinite(score) && score < rbest_score) {
+      rbest_score = score;
+      rbest = p;
+      ri.best_epoch = epoch;
+      fails = 0;
+    } else if (have_hold && ++fails >= opt.max_fail) {
+      ri.early_stopped = true;
+      break;
+    }
+    if (status != Eigen::LevenbergMarquardtSpace::Running) break;
+  }
+  ri.holdout_mse = rbest_score;
+  ri.train_mse = mse_on(set.sizes, rbest, set.xs, set.ts, set.train_rows);
+  return rbest;
+}
+
 }  // namespace
 
 int NeuralNet::param_count(const std::vector<int>& hidden) {
@@ -297,17 +405,7 @@ std::string NeuralNet::describe() const {
 NeuralNet NeuralNet::train(const std::vector<Eigen::Vector2d>& inputs, const std::vector<Eigen::Vector2d>& targets,
                            const NeuralNetOptions& opt, NeuralNetTrainingInfo* info) {
   check_shape(opt.hidden);
-  if (inputs.size() != targets.size())
-    throw std::invalid_argument("neural net: " + std::to_string(inputs.size()) + " inputs but " +
-                                std::to_string(targets.size()) + " targets");
-  if (!(opt.holdout_fraction >= 0.0 && opt.holdout_fraction < 0.5))
-    throw std::invalid_argument("neural net: holdout fraction must be in [0, 0.5)");
-  if (opt.restarts < 1 || opt.max_epochs < 1 || opt.max_fail < 1)
-    throw std::invalid_argument("neural net: restarts, max_epochs and max_fail must be positive");
-  for (std::size_t i = 0; i < inputs.size(); ++i)
-    if (!inputs[i].allFinite() || !targets[i].allFinite())
-      throw std::invalid_argument("neural net: non-finite sample " + std::to_string(i));
-
+  check_training_inputs(inputs, targets, opt);
   const int n = static_cast<int>(inputs.size());
   const int P = param_count(opt.hidden);
   const int n_hold = static_cast<int>(std::lround(opt.holdout_fraction * n));
@@ -316,29 +414,9 @@ NeuralNet NeuralNet::train(const std::vector<Eigen::Vector2d>& inputs, const std
     throw std::invalid_argument("neural net: " + std::to_string(n_train) + " training samples are too few for " +
                                 std::to_string(P) + " weights");
 
-  // mapminmax scaling over all samples.
-  double in_off[2], in_gain[2], out_off[2], out_gain[2];
-  for (int k = 0; k < 2; ++k) {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo, tlo = lo, thi = -lo;
-    for (int i = 0; i < n; ++i) {
-      lo = std::min(lo, inputs[static_cast<std::size_t>(i)](k));
-      hi = std::max(hi, inputs[static_cast<std::size_t>(i)](k));
-      tlo = std::min(tlo, targets[static_cast<std::size_t>(i)](k));
-      thi = std::max(thi, targets[static_cast<std::size_t>(i)](k));
-    }
-    in_off[k] = lo;
-    in_gain[k] = hi > lo ? 2.0 / (hi - lo) : 1.0;
-    out_off[k] = tlo;
-    out_gain[k] = thi > tlo ? 2.0 / (thi - tlo) : 1.0;
-  }
+  MinMaxScaling sc = minmax_scaling(inputs, targets);
   std::vector<Eigen::Vector2d> xs(inputs.size()), ts(targets.size());
-  for (int i = 0; i < n; ++i) {
-    const auto u = static_cast<std::size_t>(i);
-    for (int k = 0; k < 2; ++k) {
-      xs[u](k) = (inputs[u](k) - in_off[k]) * in_gain[k] - 1.0;
-      ts[u](k) = (targets[u](k) - out_off[k]) * out_gain[k] - 1.0;
-    }
-  }
+  scale_samples(sc, inputs, targets, xs, ts);
 
   // Hold-out split (dividerand-like), deterministic in the seed.
   std::mt19937_64 rng(opt.seed);
@@ -349,48 +427,18 @@ NeuralNet NeuralNet::train(const std::vector<Eigen::Vector2d>& inputs, const std
   std::sort(hold.begin(), hold.end());
   std::sort(train_rows.begin(), train_rows.end());
 
+  // Restarts from fresh random weights (the one generator, continued): the
+  // restart with the best hold-out score wins.
   const auto sizes = layer_sizes(opt.hidden);
+  const TrainingSet set{sizes, xs, ts, train_rows, hold, P};
   Eigen::VectorXd best_p;
   double best_score = std::numeric_limits<double>::infinity();
   NeuralNetTrainingInfo best_info;
-
   for (int r = 0; r < opt.restarts; ++r) {
-    Eigen::VectorXd p = nguyen_widrow(sizes, rng);
-    NetFunctor functor(sizes, xs, ts, train_rows, P);
-    Eigen::LevenbergMarquardt<NetFunctor> lm(functor);
-    lm.setMaxfev(50 * opt.max_epochs);
-    lm.setFtol(1e-12);
-    lm.setXtol(1e-12);
-    lm.setGtol(1e-12);
-
     NeuralNetTrainingInfo ri;
-    ri.holdout_curve.push_back(n_hold > 0 ? mse_on(sizes, p, xs, ts, hold) : mse_on(sizes, p, xs, ts, train_rows));
-    Eigen::VectorXd rbest = p;
-    double rbest_score = ri.holdout_curve.back();
-    int fails = 0;
-    auto status = lm.minimizeInit(p);
-    if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters)
-      throw std::runtime_error("neural net: Levenberg-Marquardt rejected its input");
-    for (int epoch = 1; epoch <= opt.max_epochs; ++epoch) {
-      status = lm.minimizeOneStep(p);
-      ri.epochs = epoch;
-      const double score = n_hold > 0 ? mse_on(sizes, p, xs, ts, hold) : mse_on(sizes, p, xs, ts, train_rows);
-      ri.holdout_curve.push_back(score);
-      if (std::isfinite(score) && score < rbest_score) {
-        rbest_score = score;
-        rbest = p;
-        ri.best_epoch = epoch;
-        fails = 0;
-      } else if (n_hold > 0 && ++fails >= opt.max_fail) {
-        ri.early_stopped = true;
-        break;
-      }
-      if (status != Eigen::LevenbergMarquardtSpace::Running) break;
-    }
-    ri.holdout_mse = rbest_score;
-    ri.train_mse = mse_on(sizes, rbest, xs, ts, train_rows);
-    if (rbest_score < best_score) {
-      best_score = rbest_score;
+    const Eigen::VectorXd rbest = train_restart(set, opt, rng, ri);
+    if (ri.holdout_mse < best_score) {
+      best_score = ri.holdout_mse;
       best_p = rbest;
       best_info = ri;
       best_info.best_restart = r;
@@ -400,7 +448,7 @@ NeuralNet NeuralNet::train(const std::vector<Eigen::Vector2d>& inputs, const std
 
   NeuralNet net(opt.hidden);
   std::copy(best_p.data(), best_p.data() + P, net.params_.begin());
-  net.set_scaling(in_off, in_gain, out_off, out_gain);
+  net.set_scaling(sc.in_off, sc.in_gain, sc.out_off, sc.out_gain);
   if (info) {
     *info = std::move(best_info);
     info->restarts = opt.restarts;
