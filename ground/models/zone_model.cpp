@@ -127,19 +127,13 @@ Eigen::Vector2d synthesize_node(const PolynomialModel& poly, double ix, double i
   return x;
 }
 
-ZoneMesh build_zone_mesh(const ResidualField& f, const PolynomialModel& poly, MeshBuild* info) {
-  const MeshOrientation o = find_mesh_orientation(f);
-  ZoneMesh m;
-  m.nx = o.transpose ? f.n_el : f.n_az;
-  m.ny = o.transpose ? f.n_az : f.n_el;
-  if (m.nx < 2 || m.ny < 2) throw std::runtime_error("zone mesh: needs at least 2 x 2 nodes");
-  const std::size_t nn = static_cast<std::size_t>(m.nx * m.ny);
-  m.node_x.resize(nn);
-  m.node_y.resize(nn);
-  m.node_synthesized.assign(nn, 0);
-  std::vector<double> ex(nn), ey(nn);  // post-polynomial residual at each node
-  MeshBuild build;
-  build.orientation = o;
+namespace {
+
+/// The mesh nodes in mesh order, and each node's residual after the
+/// polynomial (ex, ey). A node missing from the campaign is synthesized on
+/// the polynomial (zero residual) and listed in build.synthesized_nodes.
+void place_nodes(const ResidualField& f, const MeshOrientation& o, const PolynomialModel& poly, ZoneMesh& m,
+                 std::vector<double>& ex, std::vector<double>& ey, MeshBuild& build) {
   for (int j = 0; j < m.ny; ++j) {
     for (int i = 0; i < m.nx; ++i) {
       const int li = lattice_index(f, o, i, j);
@@ -162,7 +156,10 @@ ZoneMesh build_zone_mesh(const ResidualField& f, const PolynomialModel& poly, Me
       }
     }
   }
-  // Cell size: the mean distance between neighbouring nodes.
+}
+
+/// The inverse cell size: one over the mean distance between neighbouring nodes.
+double inverse_cell_size(const ZoneMesh& m) {
   double sum = 0.0;
   int count = 0;
   for (int j = 0; j < m.ny; ++j) {
@@ -178,48 +175,77 @@ ZoneMesh build_zone_mesh(const ResidualField& f, const PolynomialModel& poly, Me
     }
   }
   if (!(sum > 0.0)) throw std::runtime_error("zone mesh: all nodes coincide");
-  m.inv_cell_size = count / sum;
+  return count / sum;
+}
+
+/// A cell must be a proper convex quadrilateral: the orientation of its 4
+/// corners (in the order around the cell) agrees.
+bool is_convex_cell(const ZoneMesh& m, const std::size_t (&corners)[4]) {
+  const std::size_t q[4] = {corners[0], corners[1], corners[3], corners[2]};
+  int pos = 0, neg = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t a = q[k], b = q[(k + 1) % 4], d = q[(k + 2) % 4];
+    const double z = cross(m.node_x[b] - m.node_x[a], m.node_y[b] - m.node_y[a], m.node_x[d] - m.node_x[b], m.node_y[d] - m.node_y[b]);
+    pos += z > 0.0;
+    neg += z < 0.0;
+  }
+  return pos == 4 || neg == 4;
+}
+
+/// Cell (i, j)'s bilinear correction (eq. 8) through the residuals at its 4
+/// corners; the cell is disabled (listed in build.disabled_cells) when it is
+/// not convex or the 4 corners do not determine the terms.
+void fit_cell(ZoneMesh& m, int i, int j, const std::vector<double>& ex, const std::vector<double>& ey, MeshBuild& build) {
+  const std::size_t c = cell_at(m, i, j);
+  const std::size_t corners[4] = {node_at(m, i, j), node_at(m, i + 1, j), node_at(m, i, j + 1), node_at(m, i + 1, j + 1)};
+  const std::size_t origin = corners[0];
+  Eigen::Matrix4d M;
+  Eigen::Vector4d bx, by;
+  bool synthesized = false;
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t n = corners[k];
+    const double s = (m.node_x[n] - m.node_x[origin]) * m.inv_cell_size;
+    const double t = (m.node_y[n] - m.node_y[origin]) * m.inv_cell_size;
+    M.row(k) << 1.0, s, t, s * t;  // eq. 8's [x y xy 1] in local coordinates
+    bx[k] = ex[n];
+    by[k] = ey[n];
+    synthesized = synthesized || m.node_synthesized[n] != 0;
+  }
+  if (synthesized) m.cell_flags[c] |= kCellSynthesizedCorner;
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(M);
+  if (!is_convex_cell(m, corners) || !lu.isInvertible()) {
+    m.cell_flags[c] |= kCellDisabled;
+    build.disabled_cells.push_back(static_cast<int>(c));
+    return;
+  }
+  const Eigen::Vector4d gx = lu.solve(bx), gy = lu.solve(by);
+  m.gx[c] = {gx[0], gx[1], gx[2], gx[3]};
+  m.gy[c] = {gy[0], gy[1], gy[2], gy[3]};
+}
+
+}  // namespace
+
+ZoneMesh build_zone_mesh(const ResidualField& f, const PolynomialModel& poly, MeshBuild* info) {
+  const MeshOrientation o = find_mesh_orientation(f);
+  ZoneMesh m;
+  m.nx = o.transpose ? f.n_el : f.n_az;
+  m.ny = o.transpose ? f.n_az : f.n_el;
+  if (m.nx < 2 || m.ny < 2) throw std::runtime_error("zone mesh: needs at least 2 x 2 nodes");
+  const std::size_t nn = static_cast<std::size_t>(m.nx * m.ny);
+  m.node_x.resize(nn);
+  m.node_y.resize(nn);
+  m.node_synthesized.assign(nn, 0);
+  std::vector<double> ex(nn), ey(nn);  // post-polynomial residual at each node
+  MeshBuild build;
+  build.orientation = o;
+  place_nodes(f, o, poly, m, ex, ey, build);
+  m.inv_cell_size = inverse_cell_size(m);
   const std::size_t nc = static_cast<std::size_t>((m.nx - 1) * (m.ny - 1));
   m.gx.assign(nc, {0.0, 0.0, 0.0, 0.0});
   m.gy.assign(nc, {0.0, 0.0, 0.0, 0.0});
   m.cell_flags.assign(nc, 0);
   for (int j = 0; j + 1 < m.ny; ++j) {
-    for (int i = 0; i + 1 < m.nx; ++i) {
-      const std::size_t c = cell_at(m, i, j);
-      const std::size_t corners[4] = {node_at(m, i, j), node_at(m, i + 1, j), node_at(m, i, j + 1), node_at(m, i + 1, j + 1)};
-      const std::size_t origin = corners[0];
-      Eigen::Matrix4d M;
-      Eigen::Vector4d bx, by;
-      bool synthesized = false;
-      for (int k = 0; k < 4; ++k) {
-        const std::size_t n = corners[k];
-        const double s = (m.node_x[n] - m.node_x[origin]) * m.inv_cell_size;
-        const double t = (m.node_y[n] - m.node_y[origin]) * m.inv_cell_size;
-        M.row(k) << 1.0, s, t, s * t;  // eq. 8's [x y xy 1] in local coordinates
-        bx[k] = ex[n];
-        by[k] = ey[n];
-        synthesized = synthesized || m.node_synthesized[n] != 0;
-      }
-      if (synthesized) m.cell_flags[c] |= kCellSynthesizedCorner;
-      // A cell must be a proper convex quadrilateral (orientation of the 4 corners agrees).
-      const std::size_t q[4] = {corners[0], corners[1], corners[3], corners[2]};
-      int pos = 0, neg = 0;
-      for (int k = 0; k < 4; ++k) {
-        const std::size_t a = q[k], b = q[(k + 1) % 4], d = q[(k + 2) % 4];
-        const double z = cross(m.node_x[b] - m.node_x[a], m.node_y[b] - m.node_y[a], m.node_x[d] - m.node_x[b], m.node_y[d] - m.node_y[b]);
-        pos += z > 0.0;
-        neg += z < 0.0;
-      }
-      const Eigen::FullPivLU<Eigen::Matrix4d> lu(M);
-      if (!(pos == 4 || neg == 4) || !lu.isInvertible()) {
-        m.cell_flags[c] |= kCellDisabled;
-        build.disabled_cells.push_back(static_cast<int>(c));
-        continue;
-      }
-      const Eigen::Vector4d gx = lu.solve(bx), gy = lu.solve(by);
-      m.gx[c] = {gx[0], gx[1], gx[2], gx[3]};
-      m.gy[c] = {gy[0], gy[1], gy[2], gy[3]};
-    }
+    for (int i = 0; i + 1 < m.nx; ++i) fit_cell(m, i, j, ex, ey, build);
   }
   if (info != nullptr) *info = build;
   return m;
