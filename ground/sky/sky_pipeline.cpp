@@ -87,13 +87,11 @@ const SkyMethodSummary* SkyPipelineResult::method(std::string_view name) const {
   return nullptr;
 }
 
-SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
-  SkyPipelineResult r;
-  r.options = opt;
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
 
-  // 1. The calibration campaign of the same sensor, simulated and fitted in-process.
-  const SensorModel sensor = preset_sensor(opt.preset);
+/// Step 1: the calibration campaign of the same sensor, simulated and
+/// fitted in-process (into r.sim and r.fit).
+void simulate_and_fit(const SkyPipelineOptions& opt, const SensorModel& sensor, SkyPipelineResult& r) {
   SimulationConfig cfg = preset_config(opt.preset);
   cfg.seed = opt.campaign_seed;
   cfg.validation_points = opt.validation_points;
@@ -109,9 +107,12 @@ SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
   fo.detector_height_px = sensor.height_px;
   fo.stars = static_cast<int>(std::lround(opt.sky.mean_stars));
   r.fit = fit_calibration(campaign, &validation, fo);
-  const auto t1 = std::chrono::steady_clock::now();
+}
 
-  // 2. One star-vector function per model.
+/// Step 2: one star-vector function per fitted model (the table models
+/// through the flight runtime, the others on the ground), and each model's
+/// summary with its calibration validation figure (into r.methods).
+std::vector<SkyModel> star_vector_models(const SkyPipelineOptions& opt, SkyPipelineResult& r) {
   const Intrinsics& in = r.fit.interior.intrinsics;
   std::vector<SkyModel> models;
   for (std::size_t k = 0; k < r.fit.methods.size(); ++k) {
@@ -138,31 +139,37 @@ SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
     s.validation_y_3sigma_arcsec = r.fit.methods[k].validation.y_3sigma_arcsec;
     r.methods.push_back(s);
   }
+  return models;
+}
 
-  // Error budget of each validation figure from the truth (see SkyMethodSummary).
-  {
-    std::vector<EvalPoint> no_noise, frozen;
-    for (std::size_t i = 0; i < r.sim.validation.size(); ++i) {
-      const auto& row = r.sim.validation[i];
-      const Eigen::Vector3d& w = r.sim.validation_true_direction[i];
-      const Eigen::Vector2d a = project(sensor, w, true), b = project(sensor, w, false);
-      no_noise.push_back({row.azimuth_deg, row.elevation_deg, a.x(), a.y()});
-      frozen.push_back({row.azimuth_deg, row.elevation_deg, b.x(), b.y()});
-    }
-    for (auto& s : r.methods) {
-      const DistortionModel* m = r.fit.fitted(s.name);
-      const auto e1 = three_sigma(angle_errors(*m, in, r.fit.interior.alignment, no_noise));
-      const auto e2 = three_sigma(angle_errors(*m, in, r.fit.interior.alignment, frozen));
-      s.no_noise_x_3sigma_arcsec = e1.x_3sigma_arcsec;
-      s.no_noise_y_3sigma_arcsec = e1.y_3sigma_arcsec;
-      s.frozen_x_3sigma_arcsec = e2.x_3sigma_arcsec;
-      s.frozen_y_3sigma_arcsec = e2.y_3sigma_arcsec;
-    }
+/// Error budget of each validation figure from the truth (see
+/// SkyMethodSummary): the same validation points without centroid noise,
+/// and without noise and S-curve (frozen).
+void add_error_budget(const SensorModel& sensor, SkyPipelineResult& r) {
+  const Intrinsics& in = r.fit.interior.intrinsics;
+  std::vector<EvalPoint> no_noise, frozen;
+  for (std::size_t i = 0; i < r.sim.validation.size(); ++i) {
+    const auto& row = r.sim.validation[i];
+    const Eigen::Vector3d& w = r.sim.validation_true_direction[i];
+    const Eigen::Vector2d a = project(sensor, w, true), b = project(sensor, w, false);
+    no_noise.push_back({row.azimuth_deg, row.elevation_deg, a.x(), a.y()});
+    frozen.push_back({row.azimuth_deg, row.elevation_deg, b.x(), b.y()});
   }
+  for (auto& s : r.methods) {
+    const DistortionModel* m = r.fit.fitted(s.name);
+    const auto e1 = three_sigma(angle_errors(*m, in, r.fit.interior.alignment, no_noise));
+    const auto e2 = three_sigma(angle_errors(*m, in, r.fit.interior.alignment, frozen));
+    s.no_noise_x_3sigma_arcsec = e1.x_3sigma_arcsec;
+    s.no_noise_y_3sigma_arcsec = e1.y_3sigma_arcsec;
+    s.frozen_x_3sigma_arcsec = e2.x_3sigma_arcsec;
+    s.frozen_y_3sigma_arcsec = e2.y_3sigma_arcsec;
+  }
+}
 
-  // 3. The sky.
-  r.sky = run_sky_test(sensor, models, opt.sky);
-  const auto t2 = std::chrono::steady_clock::now();
+/// Step 3 (after the sky test): each model's low-frequency error estimated
+/// from its calibration figure (validation / sqrt(stars per frame)) beside
+/// the one the sky test measured.
+void compare_with_sky(SkyPipelineResult& r) {
   const double sqrt_n = std::sqrt(r.sky.mean_stars_per_frame);
   for (std::size_t k = 0; k < r.methods.size(); ++k) {
     auto& s = r.methods[k];
@@ -177,6 +184,22 @@ SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
     s.total_y_3sigma_arcsec = m.total_y_3sigma_arcsec;
     s.stars_dropped = m.stars_dropped;
   }
+}
+
+}  // namespace
+
+SkyPipelineResult run_sky_pipeline(const SkyPipelineOptions& opt) {
+  SkyPipelineResult r;
+  r.options = opt;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SensorModel sensor = preset_sensor(opt.preset);
+  simulate_and_fit(opt, sensor, r);
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::vector<SkyModel> models = star_vector_models(opt, r);
+  add_error_budget(sensor, r);
+  r.sky = run_sky_test(sensor, models, opt.sky);
+  const auto t2 = std::chrono::steady_clock::now();
+  compare_with_sky(r);
   r.seconds_simulate_fit = std::chrono::duration<double>(t1 - t0).count();
   r.seconds_sky = std::chrono::duration<double>(t2 - t1).count();
   return r;
