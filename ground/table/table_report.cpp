@@ -276,15 +276,10 @@ TableCheck check_table(std::span<const std::uint8_t> bytes) {
   return c;
 }
 
-std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check) {
-  std::ostringstream o;
-  const std::uint8_t* b = bytes.data();
-  o << "file size            " << bytes.size() << " bytes\n";
-  if (bytes.size() < common::kHeaderSize) {
-    o << "verdict              " << common::table_status_name(check.status) << " (shorter than the "
-      << common::kHeaderSize << "-byte header)\n";
-    return o.str();
-  }
+namespace {
+
+/// The header's fields as stored, whether or not the header is valid.
+void describe_header_fields(std::ostringstream& o, const std::uint8_t* b) {
   namespace hd = common::hdr;
   char buf[160];
   std::snprintf(buf, sizeof buf, "magic                0x%08" PRIX32 " (%s)\n", common::get_u32(b + hd::kMagic),
@@ -306,65 +301,102 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
     << ", guess offset " << int(b[hd::kQGuessOff]) << "\n";
   o << "lookup steps         " << int(b[hd::kLookupSteps]) << "\n";
   o << "reserved             " << int(b[hd::kReserved8]) << ", " << common::get_u32(b + hd::kReserved32) << "\n";
+}
 
+/// The stored scalar at an index of a table whose header parsed, as a double.
+struct StoredValue {
+  const std::uint8_t* b;
+  const common::TableHeader& h;
+  double operator()(std::size_t index) const {
+    const int q = common::header_q(h, common::q_class_of(index, h.geometry.nodes));
+    return flight::number_to_double(
+        flight::read_stored(b + common::scalar_offset(h.geometry, index), static_cast<common::ScalarKind>(h.kind), q));
+  }
+};
+
+/// The polynomial, interior orientation and mesh lookup scalars.
+void describe_global_terms(std::ostringstream& o, const StoredValue& value) {
+  namespace sc = common::sc;
+  o << "polynomial centre    (" << fmt("%.6f", value(sc::kCentreX)) << ", " << fmt("%.6f", value(sc::kCentreY))
+    << ") px, inv_scale " << fmt("%.9g", value(sc::kInvScale)) << " 1/px\n";
+  o << "polynomial rx        ";
+  for (std::size_t k = 0; k < 9; ++k) o << fmt("% .6g", value(sc::kRx + k)) << (k < 8 ? " " : " px\n");
+  o << "polynomial ry        ";
+  for (std::size_t k = 0; k < 9; ++k) o << fmt("% .6g", value(sc::kRy + k)) << (k < 8 ? " " : " px\n");
+  o << "f, x0, y0            " << fmt("%.6f", value(sc::kF)) << ", " << fmt("%.6f", value(sc::kX0)) << ", "
+    << fmt("%.6f", value(sc::kY0)) << " px\n";
+  o << "index guess          u = " << fmt("%.6g", value(sc::kGuessUx)) << " x + " << fmt("%.6g", value(sc::kGuessUy))
+    << " y + " << fmt("%.6g", value(sc::kGuessU0)) << ",  v = " << fmt("%.6g", value(sc::kGuessVx)) << " x + "
+    << fmt("%.6g", value(sc::kGuessVy)) << " y + " << fmt("%.6g", value(sc::kGuessV0)) << "\n";
+  o << "inv_cell_size        " << fmt("%.9g", value(sc::kInvCell)) << " 1/px\n";
+}
+
+/// The nodes' extent, then every node row.
+void describe_nodes(std::ostringstream& o, const StoredValue& value, unsigned nx, unsigned ny) {
+  const auto& g = value.h.geometry;
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (std::size_t k = 0; k < g.nodes; ++k) {
+    const double x = value(g.node_x_index + k), y = value(g.node_y_index + k);
+    xmin = std::min(xmin, x);
+    xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+  }
+  o << "nodes                x " << fmt("%.3f", xmin) << " .. " << fmt("%.3f", xmax) << ", y " << fmt("%.3f", ymin)
+    << " .. " << fmt("%.3f", ymax) << " px\n";
+  o << "node rows (j, then x,y per i):\n";
+  for (unsigned j = 0; j < ny; ++j) {
+    o << "  j=" << j << ":";
+    for (unsigned i = 0; i < nx; ++i) {
+      const std::size_t k = j * nx + i;
+      o << " (" << fmt("%.2f", value(g.node_x_index + k)) << "," << fmt("%.2f", value(g.node_y_index + k)) << ")";
+    }
+    o << "\n";
+  }
+}
+
+/// The largest cell term of each kind and the cell flags counted.
+void describe_cells(std::ostringstream& o, const StoredValue& value) {
+  const auto& g = value.h.geometry;
+  double gmax[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::size_t flagged = 0, synthesized = 0, disabled = 0;
+  for (std::size_t c = 0; c < g.cells; ++c) {
+    for (std::size_t m = 0; m < 8; ++m) gmax[m] = std::max(gmax[m], std::fabs(value(g.cell_index + 8 * c + m)));
+    const std::uint8_t f = value.b[g.flags_offset + c];
+    flagged += f != 0;
+    synthesized += (f & common::kCellSynthesizedCorner) != 0;
+    disabled += (f & common::kCellDisabled) != 0;
+  }
+  o << "cell terms max |g|   gx " << fmt("%.4g", gmax[0]) << " " << fmt("%.4g", gmax[1]) << " "
+    << fmt("%.4g", gmax[2]) << " " << fmt("%.4g", gmax[3]) << ", gy " << fmt("%.4g", gmax[4]) << " "
+    << fmt("%.4g", gmax[5]) << " " << fmt("%.4g", gmax[6]) << " " << fmt("%.4g", gmax[7]) << " px\n";
+  o << "cell flags           " << flagged << " flagged (" << synthesized << " synthesised corner, " << disabled
+    << " disabled)\n";
+}
+
+}  // namespace
+
+std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck& check) {
+  std::ostringstream o;
+  const std::uint8_t* b = bytes.data();
+  o << "file size            " << bytes.size() << " bytes\n";
+  if (bytes.size() < common::kHeaderSize) {
+    o << "verdict              " << common::table_status_name(check.status) << " (shorter than the "
+      << common::kHeaderSize << "-byte header)\n";
+    return o.str();
+  }
+  describe_header_fields(o, b);
   common::TableHeader h;
   const common::TableStatus hs = common::parse_table_header(b, bytes.size(), h);
   if (hs == common::TableStatus::kOk) {
+    char buf[160];
     std::snprintf(buf, sizeof buf, "CRC-32               %08" PRIx32 " stored, %08" PRIx32 " computed\n",
                   h.stored_crc, common::crc32(b, h.geometry.crc_offset));
     o << buf;
-    const auto kind = static_cast<common::ScalarKind>(h.kind);
-    const auto& g = h.geometry;
-    auto value = [&](std::size_t index) {
-      const int q = common::header_q(h, common::q_class_of(index, g.nodes));
-      return flight::number_to_double(flight::read_stored(b + common::scalar_offset(g, index), kind, q));
-    };
-    namespace sc = common::sc;
-    o << "polynomial centre    (" << fmt("%.6f", value(sc::kCentreX)) << ", " << fmt("%.6f", value(sc::kCentreY))
-      << ") px, inv_scale " << fmt("%.9g", value(sc::kInvScale)) << " 1/px\n";
-    o << "polynomial rx        ";
-    for (std::size_t k = 0; k < 9; ++k) o << fmt("% .6g", value(sc::kRx + k)) << (k < 8 ? " " : " px\n");
-    o << "polynomial ry        ";
-    for (std::size_t k = 0; k < 9; ++k) o << fmt("% .6g", value(sc::kRy + k)) << (k < 8 ? " " : " px\n");
-    o << "f, x0, y0            " << fmt("%.6f", value(sc::kF)) << ", " << fmt("%.6f", value(sc::kX0)) << ", "
-      << fmt("%.6f", value(sc::kY0)) << " px\n";
-    o << "index guess          u = " << fmt("%.6g", value(sc::kGuessUx)) << " x + " << fmt("%.6g", value(sc::kGuessUy))
-      << " y + " << fmt("%.6g", value(sc::kGuessU0)) << ",  v = " << fmt("%.6g", value(sc::kGuessVx)) << " x + "
-      << fmt("%.6g", value(sc::kGuessVy)) << " y + " << fmt("%.6g", value(sc::kGuessV0)) << "\n";
-    o << "inv_cell_size        " << fmt("%.9g", value(sc::kInvCell)) << " 1/px\n";
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    for (std::size_t k = 0; k < g.nodes; ++k) {
-      const double x = value(g.node_x_index + k), y = value(g.node_y_index + k);
-      xmin = std::min(xmin, x);
-      xmax = std::max(xmax, x);
-      ymin = std::min(ymin, y);
-      ymax = std::max(ymax, y);
-    }
-    o << "nodes                x " << fmt("%.3f", xmin) << " .. " << fmt("%.3f", xmax) << ", y " << fmt("%.3f", ymin)
-      << " .. " << fmt("%.3f", ymax) << " px\n";
-    o << "node rows (j, then x,y per i):\n";
-    for (unsigned j = 0; j < ny; ++j) {
-      o << "  j=" << j << ":";
-      for (unsigned i = 0; i < nx; ++i) {
-        const std::size_t k = j * nx + i;
-        o << " (" << fmt("%.2f", value(g.node_x_index + k)) << "," << fmt("%.2f", value(g.node_y_index + k)) << ")";
-      }
-      o << "\n";
-    }
-    double gmax[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    std::size_t flagged = 0, synthesized = 0, disabled = 0;
-    for (std::size_t c = 0; c < g.cells; ++c) {
-      for (std::size_t m = 0; m < 8; ++m) gmax[m] = std::max(gmax[m], std::fabs(value(g.cell_index + 8 * c + m)));
-      const std::uint8_t f = b[g.flags_offset + c];
-      flagged += f != 0;
-      synthesized += (f & common::kCellSynthesizedCorner) != 0;
-      disabled += (f & common::kCellDisabled) != 0;
-    }
-    o << "cell terms max |g|   gx " << fmt("%.4g", gmax[0]) << " " << fmt("%.4g", gmax[1]) << " "
-      << fmt("%.4g", gmax[2]) << " " << fmt("%.4g", gmax[3]) << ", gy " << fmt("%.4g", gmax[4]) << " "
-      << fmt("%.4g", gmax[5]) << " " << fmt("%.4g", gmax[6]) << " " << fmt("%.4g", gmax[7]) << " px\n";
-    o << "cell flags           " << flagged << " flagged (" << synthesized << " synthesised corner, " << disabled
-      << " disabled)\n";
+    const StoredValue value{b, h};
+    describe_global_terms(o, value);
+    describe_nodes(o, value, common::get_u16(b + common::hdr::kNx), common::get_u16(b + common::hdr::kNy));
+    describe_cells(o, value);
     describe_blocks(o, b, h);
   }
   o << "loads as f64 / f32 / fixed runtime: " << common::table_status_name(check.as_f64) << " / "
