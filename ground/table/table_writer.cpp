@@ -125,9 +125,9 @@ void require_loads(const CalibrationModel& model, const std::vector<std::uint8_t
   check_lookup(model, *t);
 }
 
-}  // namespace
-
-std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::ScalarKind kind) {
+/// Refuses a scalar kind, mesh or detector the format cannot hold, and
+/// arrays that do not match the mesh.
+void check_table_shape(const CalibrationModel& model, common::ScalarKind kind) {
   const ZoneMesh& m = model.mesh;
   if (kind != common::ScalarKind::kF64 && kind != common::ScalarKind::kF32 && kind != common::ScalarKind::kFixed) {
     fail("unknown scalar kind " + std::to_string(static_cast<int>(kind)));
@@ -148,6 +148,12 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   if (m.gx.size() != cells || m.gy.size() != cells || m.cell_flags.size() != cells) {
     fail("cell arrays do not have (nx-1)*(ny-1) entries");
   }
+}
+
+/// Refuses a non-finite global term (polynomial, interior orientation, cell
+/// size) or node.
+void check_finite_terms(const CalibrationModel& model) {
+  const ZoneMesh& m = model.mesh;
   const PolynomialModel& p = model.polynomial;
   require_finite(p.centre_x, "polynomial centre_x");
   require_finite(p.centre_y, "polynomial centre_y");
@@ -158,11 +164,18 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   require_finite(model.intrinsics.x0_px, "x0");
   require_finite(model.intrinsics.y0_px, "y0");
   require_finite(m.inv_cell_size, "inv_cell_size");
-  for (std::size_t k = 0; k < nodes; ++k) {
+  for (std::size_t k = 0; k < m.node_x.size(); ++k) {
     require_finite(m.node_x[k], "a node x");
     require_finite(m.node_y[k], "a node y");
   }
-  std::vector<double> gx(4 * cells), gy(4 * cells);
+}
+
+/// The cell terms as the format stores them (4 per cell and axis), refused
+/// when non-finite or when a cell carries unknown flag bits.
+void flat_cell_terms(const ZoneMesh& m, std::vector<double>& gx, std::vector<double>& gy) {
+  const std::size_t cells = m.gx.size();
+  gx.assign(4 * cells, 0.0);
+  gy.assign(4 * cells, 0.0);
   for (std::size_t c = 0; c < cells; ++c) {
     for (std::size_t k = 0; k < 4; ++k) {
       gx[4 * c + k] = m.gx[c][k];
@@ -172,7 +185,13 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
     }
     if ((m.cell_flags[c] & ~common::kCellFlagsKnown) != 0) fail("cell " + std::to_string(c) + " has unknown flag bits");
   }
+}
 
+/// What the encoder packs: the model's terms, the flat cell terms and the
+/// affine index guess fitted to the nodes.
+common::TableSource table_source(const CalibrationModel& model, const std::vector<double>& gx, const std::vector<double>& gy) {
+  const ZoneMesh& m = model.mesh;
+  const PolynomialModel& p = model.polynomial;
   common::TableSource src;
   src.detector_width = static_cast<std::uint16_t>(model.detector_width_px);
   src.detector_height = static_cast<std::uint16_t>(model.detector_height_px);
@@ -202,6 +221,17 @@ std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::Scal
   if (model.scurve) src.scurve = &*model.scurve;
   // The temperature model, when the fit has one: a thermal block.
   if (model.thermal) src.thermal = &*model.thermal;
+  return src;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> pack_table(const CalibrationModel& model, common::ScalarKind kind) {
+  check_table_shape(model, kind);
+  check_finite_terms(model);
+  std::vector<double> gx, gy;
+  flat_cell_terms(model.mesh, gx, gy);
+  const common::TableSource src = table_source(model, gx, gy);
 
   std::vector<std::uint8_t> bytes(std::max<std::size_t>(common::encoded_table_size(src, kind), 1u));
   std::size_t written = 0;
