@@ -40,3 +40,27 @@ add_test(NAME header_check.function_length
   COMMAND ${CMAKE_COMMAND} "-DFILES=${STARCAL_FL_FILES}" -DMAX_LINES=80
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.cmake)
 set_tests_properties(header_check.function_length PROPERTIES LABELS header_check)
+
+# No function of ground/ longer than 80 lines either (every .cpp and .hpp
+# under ground/, new files included).
+# TEMPORARY: the functions below are being split on other branches; delete
+# each entry when its split is merged (the check fails on an entry whose
+# function is gone or short), and delete the list and the -DEXEMPT argument
+# with the last one.
+set(STARCAL_GROUND_FL_EXEMPT
+  ground/app/cmd_fit.cpp:add_fit_command
+  ground/app/cmd_sky.cpp:run
+  ground/fit/fit_command.cpp:run_fit_command
+  ground/fit/fit_report.cpp:fit_report_json
+  ground/sky/sky_test.cpp:run_sky_test)
+file(GLOB_RECURSE STARCAL_GROUND_FL_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/ground/*.cpp
+  ${PROJECT_SOURCE_DIR}/ground/*.hpp)
+list(SORT STARCAL_GROUND_FL_SOURCES)
+string(JOIN "|" STARCAL_GROUND_FL_FILES ${STARCAL_GROUND_FL_SOURCES})
+string(JOIN "|" STARCAL_GROUND_FL_EXEMPT_ARG ${STARCAL_GROUND_FL_EXEMPT})
+add_test(NAME header_check.ground_function_length
+  COMMAND ${CMAKE_COMMAND} "-DFILES=${STARCAL_GROUND_FL_FILES}" -DMAX_LINES=80
+          "-DEXEMPT=${STARCAL_GROUND_FL_EXEMPT_ARG}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.cmake)
+set_tests_properties(header_check.ground_function_length PROPERTIES LABELS header_check)
