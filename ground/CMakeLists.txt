@@ -29,7 +29,10 @@ function(starcal_ground_library concern)
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${target} PUBLIC ${L_DEPS})
   target_compile_features(${target} PUBLIC cxx_std_20)
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  # The flight side's warnings (-Werror only when starcal is the top-level
+  # project). Eigen, CLI11 and nlohmann-json come in as imported targets,
+  # whose headers are SYSTEM includes: their warnings are not ours.
+  target_compile_options(${target} PRIVATE ${STARCAL_LIBRARY_WARNINGS})
 endfunction()
 
 # Lowest first: each folder may use only the folders added before it.

@@ -14,7 +14,7 @@ add_executable(starcal
 target_link_libraries(starcal PRIVATE
   starcal_ground_recal starcal_ground_sky starcal_ground_fit starcal_ground_sim starcal_ground_table
   starcal_ground_models starcal_ground_core starcal_ground_io starcal::flight CLI11::CLI11)
-target_compile_options(starcal PRIVATE -Wall -Wextra)
+target_compile_options(starcal PRIVATE ${STARCAL_LIBRARY_WARNINGS})
 install(TARGETS starcal RUNTIME DESTINATION bin)
 # The built tool stays at <build>/ground/starcal, where scripts and the
 # README's commands find it, whichever folder its sources live in.
