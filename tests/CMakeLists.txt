@@ -107,6 +107,7 @@ if(STARCAL_BUILD_GROUND)
     ground/test_evaluation.cpp
     ground/test_export_c.cpp
     ground/test_fit_cli.cpp
+    ground/test_fit_command.cpp
     ground/test_interior_orientation.cpp
     ground/test_neural_net.cpp
     ground/test_orbit_simulation.cpp

@@ -3,6 +3,8 @@
 add_executable(starcal
   cmd_apply.cpp
   cmd_demo.cpp
+  cmd_diff.cpp
+  cmd_evaluate.cpp
   cmd_export_c.cpp
   cmd_fit.cpp
   cmd_inspect.cpp

@@ -48,9 +48,11 @@ std::vector<std::string> split_methods(const std::string& list) {
 
 }  // namespace
 
-void starcal::app::add_fit_command(CLI::App& app) {
-  auto a = std::make_shared<FitArgs>();
-  auto* sub = app.add_subcommand("fit", "Fit a turntable campaign: alignment, pinhole, polynomial, zone mesh; write table, report, plots");
+namespace {
+
+/// The command's options, into `a`.
+void add_fit_options(CLI::App* sub, FitArgs& args) {
+  FitArgs* a = &args;
   sub->add_option("campaign", a->campaigns,
                   "campaign CSV(s) (azimuth_deg,elevation_deg,x_px,y_px; one row per frame; optional temperature_c, degC: "
                   "rows of two or more temperature plateaus fit the temperature model)")
@@ -94,42 +96,59 @@ void starcal::app::add_fit_command(CLI::App& app) {
   sub->add_option("--export-opencv", a->export_opencv,
                   "also write OpenCV's 14-coefficient camera model (FileStorage YAML), fitted to the same nodes; "
                   "its figures are methods.opencv14 of the report");
-  sub->callback([a] {
-    starcal::ground::FitCommandOptions o;
-    for (const auto& c : a->campaigns) o.campaigns.emplace_back(c);
-    o.campaign = o.campaigns.front();
-    o.validation = a->validation;
-    o.table = a->table;
-    o.report = a->report;
-    o.plots = a->plots;
-    o.scurve_scan = a->scurve_scan;
-    o.scalar = a->scalar;
-    o.command_line = starcal::app::invocation();
-    o.export_opencv = a->export_opencv;
-    o.format = starcal::app::turntable_format(a->columns, a->angle_unit);
-    o.campaign_options.angle_tolerance_deg = a->node_tolerance_deg;
-    o.plateau_width_c = a->plateau_width_c;
-    o.fit.core_half_deg = a->core_deg;
-    o.fit.stars = a->stars;
-    o.fit.detector_width_px = a->width;
-    o.fit.detector_height_px = a->height;
-    if (!a->methods.empty()) o.fit.methods = split_methods(a->methods);
-    auto progress = std::make_shared<starcal::app::ProgressLine>("starcal fit");
-    if (!a->quiet) o.fit.progress = [progress](std::string_view s, std::size_t d, std::size_t t) { (*progress)(s, d, t); };
-    if (!(a->core_deg > 0.0)) throw starcal::app::CommandError("fit: --core-deg must be positive");
-    if (a->stars < 1) throw starcal::app::CommandError("fit: --stars must be at least 1");
-    const auto r = starcal::ground::run_fit_command(o);
-    for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
-    std::cout << r.summary;
-    const std::size_t named = 1 + (a->report.empty() ? 0 : 1) + (a->export_opencv.empty() ? 0 : 1);
-    std::cout << "wrote " << a->table << (a->report.empty() ? std::string() : ", " + a->report)
-              << (a->export_opencv.empty() ? std::string() : ", " + a->export_opencv) << " and "
-              << (r.written.size() - named) << " plot files" << (a->report.empty() ? " (no report)" : "") << "\n";
-    // The store the flight software needs for this table (inspect prints the same).
-    const auto bytes = starcal::ground::read_table_file(a->table);
-    starcal::common::TableHeader h;
-    if (starcal::common::parse_table_header(bytes.data(), bytes.size(), h) == starcal::common::TableStatus::kOk) {
-      std::cout << "store capacity: " << starcal::ground::store_capacity_text(h.nx, h.ny) << "\n";
-    }
-  });
+}
+
+/// The library call's options from the command line's.
+starcal::ground::FitCommandOptions fit_options(const std::shared_ptr<FitArgs>& a) {
+  starcal::ground::FitCommandOptions o;
+  for (const auto& c : a->campaigns) o.campaigns.emplace_back(c);
+  o.campaign = o.campaigns.front();
+  o.validation = a->validation;
+  o.table = a->table;
+  o.report = a->report;
+  o.plots = a->plots;
+  o.scurve_scan = a->scurve_scan;
+  o.scalar = a->scalar;
+  o.command_line = starcal::app::invocation();
+  o.export_opencv = a->export_opencv;
+  o.format = starcal::app::turntable_format(a->columns, a->angle_unit);
+  o.campaign_options.angle_tolerance_deg = a->node_tolerance_deg;
+  o.plateau_width_c = a->plateau_width_c;
+  o.fit.core_half_deg = a->core_deg;
+  o.fit.stars = a->stars;
+  o.fit.detector_width_px = a->width;
+  o.fit.detector_height_px = a->height;
+  if (!a->methods.empty()) o.fit.methods = split_methods(a->methods);
+  auto progress = std::make_shared<starcal::app::ProgressLine>("starcal fit");
+  if (!a->quiet) o.fit.progress = [progress](std::string_view s, std::size_t d, std::size_t t) { (*progress)(s, d, t); };
+  if (!(a->core_deg > 0.0)) throw starcal::app::CommandError("fit: --core-deg must be positive");
+  if (a->stars < 1) throw starcal::app::CommandError("fit: --stars must be at least 1");
+  return o;
+}
+
+/// Fits, prints the summary, what was written and the store the table needs.
+void run_fit(const std::shared_ptr<FitArgs>& a) {
+  const starcal::ground::FitCommandOptions o = fit_options(a);
+  const auto r = starcal::ground::run_fit_command(o);
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  std::cout << r.summary;
+  const std::size_t named = 1 + (a->report.empty() ? 0 : 1) + (a->export_opencv.empty() ? 0 : 1);
+  std::cout << "wrote " << a->table << (a->report.empty() ? std::string() : ", " + a->report)
+            << (a->export_opencv.empty() ? std::string() : ", " + a->export_opencv) << " and "
+            << (r.written.size() - named) << " plot files" << (a->report.empty() ? " (no report)" : "") << "\n";
+  // The store the flight software needs for this table (inspect prints the same).
+  const auto bytes = starcal::ground::read_table_file(a->table);
+  starcal::common::TableHeader h;
+  if (starcal::common::parse_table_header(bytes.data(), bytes.size(), h) == starcal::common::TableStatus::kOk) {
+    std::cout << "store capacity: " << starcal::ground::store_capacity_text(h.nx, h.ny) << "\n";
+  }
+}
+
+}  // namespace
+
+void starcal::app::add_fit_command(CLI::App& app) {
+  auto a = std::make_shared<FitArgs>();
+  auto* sub = app.add_subcommand("fit", "Fit a turntable campaign: alignment, pinhole, polynomial, zone mesh; write table, report, plots");
+  add_fit_options(sub, *a);
+  sub->callback([a] { run_fit(a); });
 }

@@ -19,6 +19,8 @@ namespace starcal::app {
 /// Adds its subcommand (options and callback) to the application.
 void add_apply_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_diff_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
 void add_export_c_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);

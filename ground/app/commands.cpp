@@ -11,10 +11,10 @@ namespace {
 
 using CommandSetup = void (*)(CLI::App&);
 
-constexpr std::array<CommandSetup, 8> kCommands{
+constexpr std::array<CommandSetup, 10> kCommands{
     add_apply_command,    add_demo_command,     add_export_c_command, add_fit_command,
     add_inspect_command,  add_simulate_command, add_sky_command,
-    add_recalibrate_command,
+    add_recalibrate_command, add_evaluate_command, add_diff_command,
 };
 
 }  // namespace

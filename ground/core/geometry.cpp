@@ -1,6 +1,10 @@
 #include "starcal/ground/core/geometry.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
 
 namespace starcal::ground {
 
@@ -43,6 +47,23 @@ Eigen::Vector3d star_vector(const Intrinsics& in, double x, double y) {
 
 Eigen::Vector2d angle_error(const Eigen::Vector3d& r, const Eigen::Vector3d& c) {
   return {(c.y() - r.y()) / r.z(), (c.x() - r.x()) / r.z()};
+}
+
+Eigen::Matrix3d best_rotation(std::span<const Eigen::Vector3d> from, std::span<const Eigen::Vector3d> to,
+                              std::span<const double> weights) {
+  if (from.size() != to.size() || from.empty()) throw std::invalid_argument("best_rotation: sizes differ or empty");
+  if (!weights.empty() && weights.size() != from.size()) throw std::invalid_argument("best_rotation: weight count differs");
+  Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    const double w = weights.empty() ? 1.0 : weights[k];
+    if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("best_rotation: a weight is negative or not finite");
+    B += w * to[k] * from[k].transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d& U = svd.matrixU();
+  const Eigen::Matrix3d& V = svd.matrixV();
+  const Eigen::Vector3d d(1.0, 1.0, U.determinant() * V.determinant());
+  return U * d.asDiagonal() * V.transpose();
 }
 
 }  // namespace starcal::ground

@@ -8,6 +8,8 @@ starcal_ground_library(fit
     fit_report.cpp
     scurve_fit.cpp
     scurve_report.cpp
+    table_diff.cpp
+    table_scoring.cpp
     thermal_fit.cpp
     thermal_report.cpp
   DEPS starcal_ground_table starcal_ground_models starcal_ground_core starcal_ground_io

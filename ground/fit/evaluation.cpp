@@ -52,17 +52,6 @@ std::vector<Eigen::Vector2d> angle_errors(const DistortionModel& model, const In
   return out;
 }
 
-Eigen::Matrix3d best_rotation(std::span<const Eigen::Vector3d> from, std::span<const Eigen::Vector3d> to) {
-  if (from.size() != to.size() || from.empty()) throw std::invalid_argument("best_rotation: sizes differ or empty");
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (std::size_t k = 0; k < from.size(); ++k) H += from[k] * to[k].transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d V = svd.matrixV(), U = svd.matrixU();
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((V * U.transpose()).determinant() < 0.0) D(2, 2) = -1.0;
-  return V * D * U.transpose();
-}
-
 BoundaryJump boundary_jump(const CalibrationModel& model, int per_edge) {
   const ZoneMesh& m = model.mesh;
   BoundaryJump out;

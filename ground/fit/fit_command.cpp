@@ -130,45 +130,132 @@ nlohmann::json short_scan_positions(const Scan& scan, std::vector<std::string>& 
 
 }  // namespace
 
-FitCommandResult run_fit_command(const FitCommandOptions& o) {
+namespace {
+
+/// Step 1, before anything is read: the outputs, the inputs they must not
+/// be, and the scalar kind; no output may be an input or another output, or
+/// exist as anything but a regular file (the plot files are checked again
+/// with the rest once their names are known, still before writing).
+struct FitPlan {
+  bool with_report = false;
+  bool with_plots = false;
+  common::ScalarKind kind = common::ScalarKind::kF64;
+  std::vector<std::filesystem::path> campaign_files;
+  std::vector<FileRole> inputs;
+  std::vector<FileRole> outputs;
+};
+
+FitPlan plan_fit(const FitCommandOptions& o) {
   if (o.table.empty()) throw std::invalid_argument("fit: --table is required");
+  FitPlan p;
   // Without a report (its path empty) there are plots only when a plot
   // folder is named: the default folder is named after the report.
-  const bool with_report = !o.report.empty();
-  const bool with_plots = with_report || !o.plots.empty();
-  const common::ScalarKind kind = scalar_kind(o.scalar);
-  // Before reading anything: no output may be an input or another output,
-  // or exist as anything but a regular file (the plot files are checked
-  // again with the rest once their names are known, still before writing).
-  const std::vector<std::filesystem::path> campaign_files =
-      o.campaigns.empty() ? std::vector<std::filesystem::path>{o.campaign} : o.campaigns;
-  std::vector<FileRole> inputs;
-  for (const auto& c : campaign_files) inputs.push_back({c, "campaign"});
-  if (!o.validation.empty()) inputs.push_back({o.validation, "validation set"});
-  if (!o.scurve_scan.empty()) inputs.push_back({o.scurve_scan, "sub-pixel scan"});
-  std::vector<FileRole> outputs{{o.table, "table"}};
-  if (with_report) outputs.push_back({o.report, "report"});
-  if (!o.export_opencv.empty()) outputs.push_back({o.export_opencv, "OpenCV camera file"});
-  check_output_paths(inputs, outputs);
-  refuse_repeated_campaigns(campaign_files);
-  FitCommandResult r;
+  p.with_report = !o.report.empty();
+  p.with_plots = p.with_report || !o.plots.empty();
+  p.kind = scalar_kind(o.scalar);
+  p.campaign_files = o.campaigns.empty() ? std::vector<std::filesystem::path>{o.campaign} : o.campaigns;
+  for (const auto& c : p.campaign_files) p.inputs.push_back({c, "campaign"});
+  if (!o.validation.empty()) p.inputs.push_back({o.validation, "validation set"});
+  if (!o.scurve_scan.empty()) p.inputs.push_back({o.scurve_scan, "sub-pixel scan"});
+  p.outputs.push_back({o.table, "table"});
+  if (p.with_report) p.outputs.push_back({o.report, "report"});
+  if (!o.export_opencv.empty()) p.outputs.push_back({o.export_opencv, "OpenCV camera file"});
+  check_output_paths(p.inputs, p.outputs);
+  refuse_repeated_campaigns(p.campaign_files);
+  return p;
+}
+
+/// The file an input is read from: itself, or what `read_from` names for it.
+std::filesystem::path read_path(const FitCommandOptions& o, const std::filesystem::path& input) {
+  const auto it = o.read_from.find(input);
+  return it == o.read_from.end() ? input : it->second;
+}
+
+/// Step 2: the campaigns grouped into temperature plateaus, and the
+/// validation set (with its temperatures).
+struct FitInputs {
+  std::vector<Plateau> plateaus;
+  TemperatureValidation validation;
+};
+
+FitInputs read_fit_inputs(const FitCommandOptions& o, const FitPlan& p) {
+  FitInputs in;
   std::vector<TemperatureRows> files;
-  for (const auto& c : campaign_files) {
-    files.push_back(read_temperature_rows(c, o.format));
+  for (const auto& c : p.campaign_files) {
+    files.push_back(read_temperature_rows(read_path(o, c), o.format));
+    files.back().source = c.string();
     check_angles_in_degrees(files.back().rows, files.back().lines, files.back().source);
   }
-  const std::vector<Plateau> plateaus = group_plateaus(files, o.plateau_width_c);
-  FitOptions fo = o.fit;
-  // With a scan or a temperature model the table holds another alignment
-  // than the paper's core fit: the OpenCV camera is then fitted under the
-  // table's, once the table is known.
-  const bool table_geometry_differs = plateaus.size() > 1 || !o.scurve_scan.empty();
-  const bool want_opencv = fo.opencv14 || !o.export_opencv.empty();
-  fo.opencv14 = want_opencv && !table_geometry_differs;
-  TemperatureValidation validation;
-  if (!o.validation.empty()) validation = read_temperature_validation(o.validation, point_tolerance_deg(o.campaign_options), o.format,
-                                                                          o.plateau_width_c);
-  if (plateaus.size() > 1) check_thermal_inputs(o, plateaus, validation);
+  in.plateaus = group_plateaus(files, o.plateau_width_c);
+  if (!o.validation.empty()) {
+    in.validation = read_temperature_validation(read_path(o, o.validation), point_tolerance_deg(o.campaign_options),
+                                                o.format, o.plateau_width_c);
+  }
+  if (in.plateaus.size() > 1) check_thermal_inputs(o, in.plateaus, in.validation);
+  return in;
+}
+
+/// With a scan or a temperature model the table holds another alignment
+/// than the paper's core fit: the OpenCV camera is then fitted under the
+/// table's, once the table is known (add_opencv_under).
+bool table_geometry_differs(const FitCommandOptions& o, const FitInputs& in) {
+  return in.plateaus.size() > 1 || !o.scurve_scan.empty();
+}
+
+bool wants_opencv(const FitCommandOptions& o) { return o.fit.opencv14 || !o.export_opencv.empty(); }
+
+/// What the report records as scurve_rejected, under the keys of `method`
+/// (zone or zone_thermal) without and with the S-curve.
+nlohmann::json scurve_rejected_json(const std::string& scan, const std::string& why, const std::string& method,
+                                    const AxisFigures& without, const AxisFigures& with) {
+  return nlohmann::json{{"scan", scan},
+                        {"reason", why},
+                        {method + "_x_3sigma_arcsec", without.x_3sigma_arcsec},
+                        {method + "_y_3sigma_arcsec", without.y_3sigma_arcsec},
+                        {method + "_scurve_x_3sigma_arcsec", with.x_3sigma_arcsec},
+                        {method + "_scurve_y_3sigma_arcsec", with.y_3sigma_arcsec}};
+}
+
+/// Step 3a: the scan's S-curve, left out (and the report and stderr say
+/// why) when it makes the held-out figure worse (a scan from another sensor).
+void fit_scurve_step(const FitCommandOptions& o, const Campaign& campaign, const std::vector<TurntablePoint>* validation,
+                     const FitOptions& fo, bool one_plateau, FitCommandResult& r) {
+  Scan scan = read_scan_csv(read_path(o, o.scurve_scan), o.campaign_options, o.format);
+  scan.source = o.scurve_scan.string();
+  r.scan_short_positions = short_scan_positions(scan, r.warnings);
+  r.scurve = compensate_scurve(campaign, scan, validation, fo);
+  if (!one_plateau) return;  // judged on the temperature model (fit_thermal_step)
+  if (auto why = scurve_rejection(r.fit, *r.scurve)) {
+    r.warnings.push_back(o.scurve_scan.string() + ": " + *why);
+    r.scurve_rejected = scurve_rejected_json(o.scurve_scan.string(), *why, "zone", r.fit.method("zone")->validation,
+                                             r.scurve->zone_scurve.validation);
+    r.scurve.reset();
+  }
+}
+
+/// Step 3b: the temperature model. With a scan, the S-curve (fitted on the
+/// reference plateau) is kept only when it lowers the temperature model's
+/// held-out figure: the model is then fitted without it too, and the one
+/// without is the table otherwise (byte for byte the fit without a scan).
+void fit_thermal_step(const FitCommandOptions& o, const FitInputs& in, const FitOptions& fo, FitCommandResult& r) {
+  r.thermal = fit_thermal(in.plateaus, in.validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
+  if (r.scurve) {
+    ThermalFit plain = fit_thermal(in.plateaus, in.validation, fo, o.campaign_options, nullptr);
+    const AxisFigures& without = plain.zone_thermal.validation;
+    const AxisFigures& with = r.thermal->zone_thermal.validation;
+    if (auto why = scurve_rejection(without, with, plain.reference_fit.validation_kind, "temperature model")) {
+      r.warnings.push_back(o.scurve_scan.string() + ": " + *why);
+      r.scurve_rejected = scurve_rejected_json(o.scurve_scan.string(), *why, "zone_thermal", without, with);
+      r.scurve.reset();
+      r.thermal = std::move(plain);
+    }
+  }
+  r.fit = std::move(r.thermal->reference_fit);
+}
+
+/// Step 3: the paper's fit (one plateau), the S-curve, the temperature model.
+void fit_models(const FitCommandOptions& o, const FitInputs& in, const FitOptions& fo, FitCommandResult& r) {
+  const std::vector<Plateau>& plateaus = in.plateaus;
   // One plateau (or no temperature at all): the paper's calibration, as
   // before. Several: the scan (taken at one temperature) is fitted on the
   // reference plateau's campaign.
@@ -177,55 +264,35 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
                                 ? build_campaign(scan_plateau.rows, scan_plateau.lines, scan_plateau.source(),
                                                  o.campaign_options)
                                 : Campaign{};
-  const std::vector<TurntablePoint>* validation_points = o.validation.empty() ? nullptr : &validation.points;
+  const std::vector<TurntablePoint>* validation_points = o.validation.empty() ? nullptr : &in.validation.points;
   if (plateaus.size() == 1) r.fit = fit_calibration(campaign, validation_points, fo);
-  if (!o.scurve_scan.empty()) {
-    const Scan scan = read_scan_csv(o.scurve_scan, o.campaign_options, o.format);
-    r.scan_short_positions = short_scan_positions(scan, r.warnings);
-    r.scurve = compensate_scurve(campaign, scan, validation_points, fo);
-    // An S-curve that makes the held-out figure worse (a scan from another
-    // sensor) is left out of the table, and the report and stderr say why.
-    if (plateaus.size() == 1) {
-      if (auto why = scurve_rejection(r.fit, *r.scurve)) {
-        r.warnings.push_back(o.scurve_scan.string() + ": " + *why);
-        const AxisFigures& with = r.scurve->zone_scurve.validation;
-        const AxisFigures& without = r.fit.method("zone")->validation;
-        r.scurve_rejected = nlohmann::json{{"scan", o.scurve_scan.string()},
-                                           {"reason", *why},
-                                           {"zone_x_3sigma_arcsec", without.x_3sigma_arcsec},
-                                           {"zone_y_3sigma_arcsec", without.y_3sigma_arcsec},
-                                           {"zone_scurve_x_3sigma_arcsec", with.x_3sigma_arcsec},
-                                           {"zone_scurve_y_3sigma_arcsec", with.y_3sigma_arcsec}};
-        r.scurve.reset();
-      }
-    }
-  }
-  if (plateaus.size() > 1) {
-    r.thermal = fit_thermal(plateaus, validation, fo, o.campaign_options, r.scurve ? &*r.scurve : nullptr);
-    r.fit = std::move(r.thermal->reference_fit);
-  }
-  const CalibrationModel& table_model = r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model;
-  if (want_opencv && table_geometry_differs) add_opencv_under(r.fit, table_model, fo);
-  if (r.thermal) r.fit.methods.push_back(r.thermal->zone_thermal);
-  std::string opencv_yaml;
-  if (!o.export_opencv.empty()) {
-    const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"));
-    if (cv == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
-    opencv_yaml = opencv_camera_yaml(cv->camera());
-  }
-  if (r.scurve) r.fit.methods.push_back(r.scurve->zone_scurve);
-  const TableGeometry geometry = table_geometry(r, table_model);
-  r.fit.set_table_method(geometry.method);
-  std::vector<std::uint8_t> table;
+  if (!o.scurve_scan.empty()) fit_scurve_step(o, campaign, validation_points, fo, plateaus.size() == 1, r);
+  if (plateaus.size() > 1) fit_thermal_step(o, in, fo, r);
+}
+
+/// The OpenCV camera file's text (empty without --export-opencv).
+std::string opencv_file_text(const FitCommandOptions& o, const CalibrationFit& fit) {
+  if (o.export_opencv.empty()) return "";
+  const auto* cv = dynamic_cast<const OpenCvDistortion*>(fit.fitted("opencv14"));
+  if (cv == nullptr) throw std::logic_error("fit: the OpenCV model was not fitted");
+  return opencv_camera_yaml(cv->camera());
+}
+
+std::vector<std::uint8_t> pack_fitted_table(const CalibrationModel& model, const FitCommandOptions& o,
+                                            const FitPlan& p) {
   try {
-    table = pack_table(table_model, kind);
+    return pack_table(model, p.kind);
   } catch (const std::exception& e) {
-    throw std::runtime_error(campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar + ": " + e.what());
+    throw std::runtime_error(p.campaign_files.front().string() + ": the fitted model cannot be packed as " + o.scalar +
+                             ": " + e.what());
   }
-  const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
-  if (with_plots) check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
+}
+
+/// Names of the inputs and outputs, as the report records them.
+ReportContext report_context(const FitCommandOptions& o, const FitPlan& p, const std::filesystem::path& plots_dir,
+                             std::span<const std::uint8_t> table) {
   ReportContext ctx;
-  for (const auto& c : campaign_files) ctx.campaign_path += (ctx.campaign_path.empty() ? "" : ", ") + c.string();
+  for (const auto& c : p.campaign_files) ctx.campaign_path += (ctx.campaign_path.empty() ? "" : ", ") + c.string();
   ctx.validation_path = o.validation.string();
   ctx.table_path = o.table.string();
   ctx.scalar = o.scalar;
@@ -234,23 +301,36 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
   ctx.opencv_path = o.export_opencv.string();
   ctx.command_line = o.command_line;
   ctx.table_data = table;
-  for (const auto& c : campaign_files) ctx.inputs.push_back(input_file_facts(c));
-  if (!o.validation.empty()) ctx.inputs.push_back(input_file_facts(o.validation));
-  if (!o.scurve_scan.empty()) ctx.inputs.push_back(input_file_facts(o.scurve_scan));
-  r.report = fit_report_json(r.fit, ctx);
-  if (r.scurve) add_scurve_report(r.report, *r.scurve, o.scurve_scan.string());
-  if (!r.scurve_rejected.is_null()) r.report["scurve_rejected"] = r.scurve_rejected;
-  if (!o.scurve_scan.empty()) r.report["scan_short_positions"] = r.scan_short_positions;
-  if (r.thermal) add_thermal_report(r.report, *r.thermal, r.fit);
-  add_table_geometry(r.report, geometry);
-  // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
-  const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  const auto plots = with_plots ? fit_plots(r.fit) : decltype(fit_plots(r.fit)){};
-  r.summary = fit_summary_text(r.fit);
-  if (r.scurve) r.summary += scurve_summary_text(*r.scurve);
-  if (!r.scurve_rejected.is_null()) r.summary += "S-curve left out of the table (see the report's scurve_rejected)\n";
-  if (r.thermal) r.summary += thermal_summary_text(*r.thermal);
-  r.summary += table_geometry_text(geometry);
+  const auto facts = [&](const std::filesystem::path& input) {
+    InputFileFacts f = input_file_facts(read_path(o, input));
+    f.path = input.string();
+    return f;
+  };
+  for (const auto& c : p.campaign_files) ctx.inputs.push_back(facts(c));
+  if (!o.validation.empty()) ctx.inputs.push_back(facts(o.validation));
+  if (!o.scurve_scan.empty()) ctx.inputs.push_back(facts(o.scurve_scan));
+  return ctx;
+}
+
+/// Step 4b: the report, every section of what was fitted.
+nlohmann::json fit_command_report(const FitCommandOptions& o, const FitCommandResult& r, const ReportContext& ctx,
+                                  const TableGeometry& geometry) {
+  nlohmann::json report = fit_report_json(r.fit, ctx);
+  if (r.scurve) add_scurve_report(report, *r.scurve, o.scurve_scan.string());
+  if (!r.scurve_rejected.is_null()) report["scurve_rejected"] = r.scurve_rejected;
+  if (!o.scurve_scan.empty()) report["scan_short_positions"] = r.scan_short_positions;
+  if (r.thermal) add_thermal_report(report, *r.thermal, r.fit);
+  add_table_geometry(report, geometry);
+  return report;
+}
+
+/// Step 4c: what stdout shows.
+std::string fit_command_summary(const FitCommandResult& r, const TableGeometry& geometry) {
+  std::string summary = fit_summary_text(r.fit);
+  if (r.scurve) summary += scurve_summary_text(*r.scurve);
+  if (!r.scurve_rejected.is_null()) summary += "S-curve left out of the table (see the report's scurve_rejected)\n";
+  if (r.thermal) summary += thermal_summary_text(*r.thermal);
+  summary += table_geometry_text(geometry);
   if (const auto* cv = dynamic_cast<const OpenCvDistortion*>(r.fit.fitted("opencv14"))) {
     const double k = opencv_max_abs_coefficient(cv->camera());
     if (k > kOpenCvDegenerateCoefficient) {
@@ -259,12 +339,17 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
                     "warning: the OpenCV camera is degenerate (|coefficient| up to %.3g): its 14 coefficients cancel "
                     "each other on these %zu nodes; trust it only where methods.opencv14 was validated, or use more nodes\n",
                     k, r.fit.train_points.size());
-      r.summary += b;
+      summary += b;
     }
   }
-  // Before writing anything: every output must have a folder to go into, so
-  // that a bad report path cannot leave a new table (or destroy an old one).
-  for (const auto& target : outputs) {
+  return summary;
+}
+
+/// Step 5, before writing anything: every output must have a folder to go
+/// into, so that a bad report path cannot leave a new table (or destroy an
+/// old one); the plot folder must exist as a folder or be creatable.
+void check_output_folders(const FitCommandOptions& o, const FitPlan& p, const std::filesystem::path& plots_dir) {
+  for (const auto& target : p.outputs) {
     const std::filesystem::path& out = target.path;
     const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
     std::error_code ec;
@@ -272,7 +357,7 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
       throw std::runtime_error(out.string() + ": cannot write: " + parent.string() + " is not a folder");
     }
   }
-  if (with_plots) {
+  if (p.with_plots) {
     std::error_code ec;
     const std::filesystem::path pp = plots_dir.has_parent_path() ? plots_dir.parent_path() : std::filesystem::path(".");
     if (std::filesystem::exists(plots_dir, ec) ? !std::filesystem::is_directory(plots_dir, ec)
@@ -280,26 +365,78 @@ FitCommandResult run_fit_command(const FitCommandOptions& o) {
       throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder (report " + o.report.string() + ")");
     }
   }
+}
+
+/// Step 4: the table, report, summary and plots of what was fitted, as the
+/// files to write (staging order: table, plots, OpenCV file, report).
+void build_outputs(const FitCommandOptions& o, const FitPlan& p, const FitOptions& fo, FitCommandResult& r,
+                   FitOutputFiles& files) {
+  const CalibrationModel& table_model = r.thermal ? r.thermal->model : r.scurve ? r.scurve->corrected.model : r.fit.model;
+  if (wants_opencv(o) && (r.thermal || !o.scurve_scan.empty())) add_opencv_under(r.fit, table_model, fo);
+  if (r.thermal) r.fit.methods.push_back(r.thermal->zone_thermal);
+  const std::string opencv_yaml = opencv_file_text(o, r.fit);
+  if (r.scurve) r.fit.methods.push_back(r.scurve->zone_scurve);
+  const TableGeometry geometry = table_geometry(r, table_model);
+  r.fit.set_table_method(geometry.method);
+  const std::vector<std::uint8_t> table = pack_fitted_table(table_model, o, p);
+  const std::filesystem::path plots_dir = o.plots.empty() ? default_plots_dir(o.report) : o.plots;
+  if (p.with_plots) check_output_folder({plots_dir, "plot folder"});  // never /dev, /etc, ... nor a file
+  r.report = fit_command_report(o, r, report_context(o, p, plots_dir, table), geometry);
+  // Invalid UTF-8 in a file name becomes U+FFFD instead of an exception from the JSON writer.
+  const std::string report_text = r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  const auto plots = p.with_plots ? fit_plots(r.fit) : decltype(fit_plots(r.fit)){};
+  r.summary = fit_command_summary(r, geometry);
+  check_output_folders(o, p, plots_dir);
+  files.inputs = p.inputs;
+  files.outputs = p.outputs;
+  for (const auto& [name, svg] : plots) files.outputs.push_back({plots_dir / name, "plot"});
+  files.plots_dir = p.with_plots ? plots_dir : std::filesystem::path();
+  files.staged.emplace_back(o.table, std::string(table.begin(), table.end()));
+  for (const auto& [name, svg] : plots) files.staged.emplace_back(plots_dir / name, svg);
+  if (!o.export_opencv.empty()) files.staged.emplace_back(o.export_opencv, opencv_yaml);
+  if (p.with_report) files.staged.emplace_back(o.report, report_text);
+}
+
+}  // namespace
+
+FitCommandResult prepare_fit_command(const FitCommandOptions& o, FitOutputFiles& files) {
+  const FitPlan plan = plan_fit(o);
+  FitCommandResult r;
+  const FitInputs in = read_fit_inputs(o, plan);
+  FitOptions fo = o.fit;
+  fo.opencv14 = wants_opencv(o) && !table_geometry_differs(o, in);
+  fit_models(o, in, fo, r);
+  build_outputs(o, plan, fo, r, files);
+  return r;
+}
+
+void stage_fit_outputs(const FitOutputFiles& files, StagedOutputs& set,
+                       std::vector<std::filesystem::path>& created_folders) {
+  for (std::size_t k = 0; k < files.staged.size(); ++k) {
+    set.stage(files.staged[k].first, std::string_view(files.staged[k].second));
+    // The plot folder is created (when new) once the table is staged, before the plots.
+    if (k == 0 && !files.plots_dir.empty() && !std::filesystem::exists(files.plots_dir)) {
+      std::error_code ec;
+      if (std::filesystem::create_directories(files.plots_dir, ec)) created_folders.push_back(files.plots_dir);
+      if (ec) throw std::runtime_error(files.plots_dir.string() + ": cannot create the plot folder: " + ec.message());
+    }
+  }
+}
+
+FitCommandResult run_fit_command(const FitCommandOptions& o) {
+  FitOutputFiles files;
+  FitCommandResult r = prepare_fit_command(o, files);
   // Stage every output completely beside its target, then rename them all:
   // a failure before the renames (full disk, a folder in the way) leaves
   // every earlier file exactly as it was.
-  for (const auto& [name, svg] : plots) outputs.push_back({plots_dir / name, "plot"});
-  bool created_dir = false;
+  std::vector<std::filesystem::path> created;
   try {
-    StagedOutputs out(inputs, outputs);
-    out.stage(o.table, std::span<const std::uint8_t>(table));
-    std::error_code ec;
-    if (with_plots && !std::filesystem::exists(plots_dir)) {
-      created_dir = std::filesystem::create_directories(plots_dir, ec);
-      if (ec) throw std::runtime_error(plots_dir.string() + ": cannot create the plot folder: " + ec.message());
-    }
-    for (const auto& [name, svg] : plots) out.stage(plots_dir / name, svg);
-    if (!o.export_opencv.empty()) out.stage(o.export_opencv, opencv_yaml);
-    if (with_report) out.stage(o.report, report_text);
+    StagedOutputs out(files.inputs, files.outputs);
+    stage_fit_outputs(files, out, created);
     r.written = out.commit();
   } catch (...) {
     std::error_code ec;
-    if (created_dir) std::filesystem::remove_all(plots_dir, ec);
+    for (const auto& dir : created) std::filesystem::remove_all(dir, ec);
     throw;
   }
   return r;

@@ -81,10 +81,32 @@ nlohmann::json figures_json(const AxisFigures& f) {
   return j;
 }
 
-nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx) {
-  const auto& io = fit.interior;
-  const auto& c = fit.campaign;
-  nlohmann::json j;
+nlohmann::json method_validation_json(const AxisFigures& f, const std::string& kind, int folds) {
+  nlohmann::json v = figures_json(f);
+  v["kind"] = kind;
+  if (kind == "cross_validation") v["scheme"] = folds > 0 ? std::to_string(folds) + "_fold" : "leave_one_node_out";
+  return v;
+}
+
+nlohmann::json validation_section_json(const std::string& kind, std::size_t points, std::size_t extrapolated,
+                                       const std::string& source) {
+  nlohmann::json v = {{"kind", kind}, {"points", points}, {"extrapolated_points", extrapolated}};
+  if (kind == "cross_validation") {
+    v["note"] =
+        "no validation set: each model refitted without the nodes it is evaluated on (alignment kept): one node at a "
+        "time (leave_one_node_out), or k folds of interleaved nodes for the iterative fits (methods.*.validation.scheme); "
+        "the zone model then synthesises the left-out node from its polynomial, so its figure is close to the "
+        "polynomial's and pessimistic: pass a validation set for the zone model's accuracy";
+  } else {
+    v["source"] = source;
+  }
+  return v;
+}
+
+namespace {
+
+/// What ties the report to its run: versions, command line, time, inputs.
+void write_provenance(nlohmann::json& j, const ReportContext& ctx) {
   j["schema_version"] = kReportSchemaVersion;
   j["starcal_version"] = std::string(starcal_version());
   j["generator"] = "starcal fit " + std::string(starcal_version());
@@ -94,8 +116,11 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   for (const auto& f : ctx.inputs) inputs.push_back(to_json(f));
   j["inputs"] = inputs;
   j["input"] = {{"campaign", ctx.campaign_path}, {"validation", ctx.validation_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.validation_path)}};
-  j["detector"] = {{"width_px", fit.model.detector_width_px}, {"height_px", fit.model.detector_height_px}};
-  write_geometry(j, io.intrinsics, io.alignment, io);
+}
+
+/// The core pinhole fit (the paper's eq. 6).
+void write_core(nlohmann::json& j, const CalibrationFit& fit) {
+  const auto& io = fit.interior;
   j["core"] = {{"requested_half_deg", fit.core.requested_half_deg},
                {"used_half_deg", fit.core.used_half_deg},
                {"widened", fit.core.widened},
@@ -109,6 +134,10 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
   if (fit.core.widened) {
     j["core"]["note"] = "the requested core held fewer than 3 azimuths x 3 elevations (or 9 nodes); widened to the smallest block that does";
   }
+}
+
+/// The campaign: frames, lattice, missing nodes, clipped frames, noise.
+void write_campaign(nlohmann::json& j, const Campaign& c) {
   nlohmann::json missing = nlohmann::json::array();
   for (const auto& n : c.nodes) {
     if (!n.present) missing.push_back({{"azimuth_deg", n.azimuth_deg}, {"elevation_deg", n.elevation_deg}, {"frames_in_file", n.frames}});
@@ -127,6 +156,10 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                    {"clip", {{"rule", "median +- 5 sigma per axis, sigma = 1.4826 * MAD pooled over all nodes"},
                              {"sigma_x_px", c.clip_sigma_x_px}, {"sigma_y_px", c.clip_sigma_y_px}}},
                    {"noise_per_frame_px", {{"x", c.noise_x_px}, {"y", c.noise_y_px}}}};
+}
+
+/// The zone mesh: orientation, synthesised nodes, flagged cells.
+void write_mesh(nlohmann::json& j, const CalibrationFit& fit) {
   const auto& mb = fit.mesh_build;
   nlohmann::json synth = nlohmann::json::array();
   for (int li : mb.synthesized_nodes) synth.push_back(node_ref(fit.field, li));
@@ -144,28 +177,23 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                {"synthesized_nodes", synth},
                {"synthesized_node_rule", "a missing node is placed where the polynomial-corrected residual is zero (x + poly(x) = ideal point)"},
                {"flagged_cells", flagged}};
+}
+
+/// Every method's figures, and the validation section.
+void write_methods(nlohmann::json& j, const CalibrationFit& fit, const ReportContext& ctx) {
   nlohmann::json methods = nlohmann::json::object();
   for (const auto& mr : fit.methods) {
-    nlohmann::json v = figures_json(mr.validation);
-    v["kind"] = fit.validation_kind;
-    if (fit.validation_kind == "cross_validation") {
-      v["scheme"] = mr.cross_validation_folds > 0 ? std::to_string(mr.cross_validation_folds) + "_fold" : "leave_one_node_out";
-    }
-    methods[mr.name] = {{"description", mr.description}, {"train", figures_json(mr.train)}, {"validation", v}};
+    methods[mr.name] = {{"description", mr.description},
+                        {"train", figures_json(mr.train)},
+                        {"validation", method_validation_json(mr.validation, fit.validation_kind, mr.cross_validation_folds)}};
   }
   j["methods"] = methods;
-  j["validation"] = {{"kind", fit.validation_kind},
-                     {"points", fit.validation_points.size()},
-                     {"extrapolated_points", fit.validation_extrapolated}};
-  if (fit.validation_kind == "cross_validation") {
-    j["validation"]["note"] =
-        "no validation set: each model refitted without the nodes it is evaluated on (alignment kept): one node at a "
-        "time (leave_one_node_out), or k folds of interleaved nodes for the iterative fits (methods.*.validation.scheme); "
-        "the zone model then synthesises the left-out node from its polynomial, so its figure is close to the "
-        "polynomial's and pessimistic: pass a validation set for the zone model's accuracy";
-  } else {
-    j["validation"]["source"] = ctx.validation_path;
-  }
+  j["validation"] = validation_section_json(fit.validation_kind, fit.validation_points.size(), fit.validation_extrapolated,
+                                            ctx.validation_path);
+}
+
+/// The boundary jump (the paper's §2.1) and the attitude estimate (§1.3).
+void write_jump_and_attitude(nlohmann::json& j, const CalibrationFit& fit) {
   j["boundary_jump_3sigma_arcsec"] = fit.jump.three_sigma_arcsec;
   j["boundary_jump"] = {{"definition", "3 * RMS (sigma about zero) of the angle between the star vectors computed with "
                                        "either neighbouring cell, at points strictly inside every interior edge"},
@@ -181,6 +209,10 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
     j["attitude_estimate"]["y_3sigma_arcsec"] = nullptr;
     j["attitude_estimate"]["note"] = kTooFewPoints;
   }
+}
+
+/// The table written, the plot folder and the OpenCV camera.
+void write_outputs(nlohmann::json& j, const CalibrationFit& fit, const ReportContext& ctx) {
   if (!ctx.table_data.empty()) {
     j["table"] = table_facts_json(ctx.table_path, ctx.table_data);
   } else {
@@ -198,6 +230,21 @@ nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& c
                           {"max_abs_coefficient", opencv_max_abs_coefficient(cam)},
                           {"degenerate", opencv_max_abs_coefficient(cam) > kOpenCvDegenerateCoefficient}};
   }
+}
+
+}  // namespace
+
+nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx) {
+  nlohmann::json j;
+  write_provenance(j, ctx);
+  j["detector"] = {{"width_px", fit.model.detector_width_px}, {"height_px", fit.model.detector_height_px}};
+  write_geometry(j, fit.interior.intrinsics, fit.interior.alignment, fit.interior);
+  write_core(j, fit);
+  write_campaign(j, fit.campaign);
+  write_mesh(j, fit);
+  write_methods(j, fit, ctx);
+  write_jump_and_attitude(j, fit);
+  write_outputs(j, fit, ctx);
   return j;
 }
 

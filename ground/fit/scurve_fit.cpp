@@ -743,16 +743,28 @@ AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const Turnta
 std::optional<std::string> scurve_rejection(const CalibrationFit& plain, const ScurveCompensation& compensation) {
   const MethodResult* zone = plain.method("zone");
   if (zone == nullptr) return std::nullopt;
-  const AxisFigures& without = zone->validation;
-  const AxisFigures& with = compensation.zone_scurve.validation;
+  return scurve_rejection(zone->validation, compensation.zone_scurve.validation, plain.validation_kind, "zone model");
+}
+
+namespace {
+
+/// "x / y (max x / y)", two decimals.
+std::string figures_text(const AxisFigures& f) {
+  return fmt(f.x_3sigma_arcsec, "%.2f") + " / " + fmt(f.y_3sigma_arcsec, "%.2f") + " (max " + fmt(f.x_max_arcsec, "%.2f") +
+         " / " + fmt(f.y_max_arcsec, "%.2f") + ")";
+}
+
+}  // namespace
+
+std::optional<std::string> scurve_rejection(const AxisFigures& without, const AxisFigures& with,
+                                            std::string_view validation_kind, std::string_view model) {
   if (!without.has_3sigma() || !with.has_3sigma()) return std::nullopt;
   const double a = without.x_3sigma_arcsec + without.y_3sigma_arcsec;
   const double b = with.x_3sigma_arcsec + with.y_3sigma_arcsec;
   if (b < a) return std::nullopt;
-  return "the S-curve from the scan does not lower the zone model's held-out figure (" +
-         std::string(plain.validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation") +
-         ", x / y 3 sigma: " + fmt(without.x_3sigma_arcsec, "%.2f") + " / " + fmt(without.y_3sigma_arcsec, "%.2f") +
-         " arcsec without it, " + fmt(with.x_3sigma_arcsec, "%.2f") + " / " + fmt(with.y_3sigma_arcsec, "%.2f") +
+  return "the S-curve from the scan does not lower the " + std::string(model) + "'s held-out figure (" +
+         std::string(validation_kind == "validation_set" ? "validation set" : "nodes by cross-validation") +
+         ", x / y 3 sigma: " + figures_text(without) + " arcsec without it, " + figures_text(with) +
          " arcsec with it): is the scan from this sensor? The table is written without the S-curve";
 }
 

@@ -147,16 +147,19 @@ void add_thermal_report(nlohmann::json& j, const ThermalFit& t, const Calibratio
 }
 
 std::string thermal_summary_text(const ThermalFit& t) {
-  char b[256];
+  char b[384];
   std::string o;
   std::snprintf(b, sizeof b, "temperature model: %zu plateaus, order %d, reference %.2f degC\n", t.plateaus.size(),
                 static_cast<int>(t.model.thermal->order), t.model.thermal->reference_c);
   o += b;
   for (const auto& f : t.by_temperature) {
     if (!f.zone_thermal.has_3sigma()) continue;
-    std::snprintf(b, sizeof b, "  %7.2f degC: zone_thermal %.2f / %.2f, single table %.2f / %.2f (3 sigma, arcsec)%s\n",
+    std::snprintf(b, sizeof b,
+                  "  %7.2f degC: zone_thermal %.2f / %.2f (max %.2f / %.2f), single table %.2f / %.2f (max %.2f / %.2f) "
+                  "(3 sigma, arcsec)%s\n",
                   f.temperature_c, f.zone_thermal.x_3sigma_arcsec, f.zone_thermal.y_3sigma_arcsec,
-                  f.zone.x_3sigma_arcsec, f.zone.y_3sigma_arcsec,
+                  f.zone_thermal.x_max_arcsec, f.zone_thermal.y_max_arcsec, f.zone.x_3sigma_arcsec,
+                  f.zone.y_3sigma_arcsec, f.zone.x_max_arcsec, f.zone.y_max_arcsec,
                   outside_calibrated_range(t, f.temperature_c) ? ", outside the calibrated range" : "");
     o += b;
   }

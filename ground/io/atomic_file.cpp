@@ -465,6 +465,12 @@ std::vector<fs::path> StagedOutputs::commit() {
   return done;
 }
 
+const fs::path& StagedOutputs::staged_file(const fs::path& path) const {
+  const auto it = std::find_if(staged_.begin(), staged_.end(), [&](const Staged& s) { return s.shown == path; });
+  if (it == staged_.end()) throw std::logic_error(path.string() + ": not staged");
+  return it->temporary;
+}
+
 void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> bytes,
                            std::span<const FileRole> inputs) {
   const FileRole out[] = {{path, "output"}};

@@ -2,9 +2,10 @@
 #include "starcal/ground/sky/sky_attitude.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
 
 #include <stdexcept>
+
+#include "starcal/ground/core/geometry.hpp"
 
 namespace starcal::ground {
 namespace {
@@ -27,12 +28,8 @@ Eigen::Matrix3d attitude_profile(std::span<const Eigen::Vector3d> body, std::spa
 
 Eigen::Matrix3d solve_attitude_svd(std::span<const Eigen::Vector3d> body, std::span<const Eigen::Vector3d> ref,
                                    std::span<const double> weights) {
-  const Eigen::Matrix3d B = attitude_profile(body, ref, weights);
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Matrix3d& U = svd.matrixU();
-  const Eigen::Matrix3d& V = svd.matrixV();
-  Eigen::Vector3d d(1.0, 1.0, U.determinant() * V.determinant());
-  return U * d.asDiagonal() * V.transpose();
+  attitude_profile(body, ref, weights);  // the sky test's checks: counts, two pairs, not all parallel
+  return best_rotation(ref, body, weights);  // C·r ≈ b
 }
 
 Eigen::Quaterniond solve_attitude_davenport(std::span<const Eigen::Vector3d> body,

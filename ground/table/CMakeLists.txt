@@ -4,6 +4,7 @@ starcal_ground_library(table
   SOURCES
     report_trace.cpp
     table_report.cpp
+    table_vectors.cpp
     table_writer.cpp
   DEPS starcal_ground_models starcal_ground_core starcal_ground_io starcal::flight nlohmann_json::nlohmann_json)
 # The version a report records and `starcal --version` prints, given to the

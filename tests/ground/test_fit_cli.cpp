@@ -151,7 +151,7 @@ TEST(FitCli, DemoPrintsTable1) {
   const auto at = out.find("ground table on orbit");
   ASSERT_NE(at, std::string::npos) << out;
   double gx = 0, gy = 0, rx = 0, ry = 0, truth = 0, got = 0, se = 0, nov = 0;
-  ASSERT_EQ(std::sscanf(out.c_str() + at, "ground table on orbit %lf / %lf recalibrated %lf / %lf", &gx, &gy, &rx, &ry), 4);
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "ground table on orbit %lf / %lf (max %*f / %*f) recalibrated %lf / %lf", &gx, &gy, &rx, &ry), 4);
   const auto fc = out.find("focal change:");
   ASSERT_NE(fc, std::string::npos);
   ASSERT_EQ(std::sscanf(out.c_str() + fc,

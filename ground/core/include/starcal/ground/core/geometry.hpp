@@ -2,6 +2,8 @@
 // conventions starcal uses everywhere (the paper's eqs. 1, 2, 4, 9, 10, 11-12).
 #pragma once
 
+#include <span>
+
 #include <Eigen/Core>
 
 #include "starcal/ground/core/calibration_model.hpp"
@@ -34,5 +36,14 @@ Eigen::Vector3d star_vector(const Intrinsics& in, double x_corrected, double y_c
 /// The angle error of a computed vector against a reference (the paper's eqs. 11-12):
 /// x = (Lc2 - Lr2)/Lr3, y = (Lc1 - Lr1)/Lr3, radians.
 Eigen::Vector2d angle_error(const Eigen::Vector3d& reference, const Eigen::Vector3d& computed);
+
+/// The proper rotation R minimising Σ w_k |R·from_k − to_k|² (Wahba's
+/// problem, solved by the SVD of B = Σ w_k to_k from_kᵀ: R = U·diag(1, 1,
+/// det U·det V)·Vᵀ, Markley 1988). Empty weights mean all ones. The one
+/// solver of the fitter (true-frame figures, `evaluate`, `diff`) and of the
+/// sky test's attitudes. Throws std::invalid_argument when the counts differ,
+/// the sets are empty, or a weight is negative or not finite.
+Eigen::Matrix3d best_rotation(std::span<const Eigen::Vector3d> from, std::span<const Eigen::Vector3d> to,
+                              std::span<const double> weights = {});
 
 }  // namespace starcal::ground

@@ -1,7 +1,8 @@
 // Accuracy evaluation of the paper's §1.3: reference vectors Lr from the fitted
 // alignment (eq. 9), computed vectors Lc from corrected centroids (eq. 10),
 // angle errors (eqs. 11-12), figures 3·std in arcseconds. Also the
-// boundary jump (the paper's §2.1) and the best rotation between two vector sets.
+// boundary jump (the paper's §2.1). The best rotation between two vector sets
+// is core/geometry.hpp's best_rotation.
 #pragma once
 
 #include <cstddef>
@@ -51,9 +52,6 @@ Eigen::Vector3d reference_vector(const Alignment& a, double azimuth_deg, double 
 /// The angle errors (radians, (ΔLx, ΔLy)) of `model` on the points.
 std::vector<Eigen::Vector2d> angle_errors(const DistortionModel& model, const Intrinsics& in, const Alignment& a,
                                           std::span<const EvalPoint> points);
-
-/// Rotation R minimising Σ|R·from_k − to_k|² (Kabsch, via SVD; proper rotation).
-Eigen::Matrix3d best_rotation(std::span<const Eigen::Vector3d> from, std::span<const Eigen::Vector3d> to);
 
 /// One sample of the boundary jump: a point on an interior edge and the angle
 /// between the star vectors computed with either neighbouring cell.

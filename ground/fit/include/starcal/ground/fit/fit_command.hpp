@@ -6,7 +6,9 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@
 #include "starcal/ground/fit/calibration_fit.hpp"
 #include "starcal/ground/fit/scurve_fit.hpp"
 #include "starcal/ground/fit/thermal_fit.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
 
 namespace starcal::ground {
 
@@ -41,6 +44,10 @@ struct FitCommandOptions {
   /// columns and writes its angles (--columns, --angle-unit).
   TurntableFormat format;
   double plateau_width_c = kPlateauSpreadC;  ///< largest spread of one temperature plateau
+  /// Inputs that are not yet at their path: input path -> the file holding
+  /// its bytes (`demo` fits the files it has staged but not yet committed).
+  /// The report and the summary name the input's own path.
+  std::map<std::filesystem::path, std::filesystem::path> read_from;
 };
 
 struct FitCommandResult {
@@ -65,6 +72,26 @@ struct FitCommandResult {
 /// The default plot folder for a report path.
 std::filesystem::path default_plots_dir(const std::filesystem::path& report);
 
+/// Everything `fit` writes, computed and checked but not written.
+struct FitOutputFiles {
+  std::vector<FileRole> inputs;   ///< what no output may be
+  std::vector<FileRole> outputs;  ///< table, report, OpenCV file, every plot
+  /// Path and bytes of each output, in staging order (table, plots, OpenCV file, report).
+  std::vector<std::pair<std::filesystem::path, std::string>> staged;
+  std::filesystem::path plots_dir;  ///< empty: no plots
+};
+
+/// Reads, fits, packs and renders; writes nothing (the seam `demo` uses to
+/// put a fit's outputs into its own output set).
+FitCommandResult prepare_fit_command(const FitCommandOptions& options, FitOutputFiles& files);
+
+/// Stages `files` into `set` (declared with files.inputs and files.outputs),
+/// creating the plot folder when it is new (appended to `created_folders`,
+/// for the caller to remove should the set not be committed).
+void stage_fit_outputs(const FitOutputFiles& files, StagedOutputs& set,
+                       std::vector<std::filesystem::path>& created_folders);
+
+/// prepare_fit_command, then every output staged and committed as one set.
 FitCommandResult run_fit_command(const FitCommandOptions& options);
 
 }  // namespace starcal::ground

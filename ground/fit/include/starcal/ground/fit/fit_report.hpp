@@ -34,6 +34,15 @@ struct ReportContext {
 /// means; null 3 sigma with a note below 10 points).
 nlohmann::json figures_json(const AxisFigures& f);
 
+/// methods.METHOD.validation: the figures with the kind ("validation_set",
+/// "cross_validation") and, for cross-validation, the scheme. One writer for
+/// `fit` and `evaluate`.
+nlohmann::json method_validation_json(const AxisFigures& figures, const std::string& kind, int folds = 0);
+/// The report's `validation` section (kind, points, extrapolated_points,
+/// source or, for cross-validation, the note). One writer for `fit` and `evaluate`.
+nlohmann::json validation_section_json(const std::string& kind, std::size_t points, std::size_t extrapolated,
+                                       const std::string& source);
+
 nlohmann::json fit_report_json(const CalibrationFit& fit, const ReportContext& ctx);
 
 /// The geometry of the table that was written, when it is not the paper's

@@ -39,6 +39,7 @@
 #include <span>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "starcal/common/scurve_model.hpp"
@@ -165,6 +166,10 @@ AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const Turnta
 /// 3-sigma figures (fewer than 10 points) there is nothing to compare:
 /// nothing is returned.
 std::optional<std::string> scurve_rejection(const CalibrationFit& plain, const ScurveCompensation& compensation);
+/// The same rule for any model's held-out figures without and with the
+/// S-curve (`model`: "zone model", "temperature model" in the sentence).
+std::optional<std::string> scurve_rejection(const AxisFigures& without, const AxisFigures& with,
+                                            std::string_view validation_kind, std::string_view model);
 
 ScurveCompensation compensate_scurve(const Campaign& campaign, const Scan& scan,
                                      const std::vector<TurntablePoint>* validation, const FitOptions& fit_options,

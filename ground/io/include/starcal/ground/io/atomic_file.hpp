@@ -80,6 +80,11 @@ class StagedOutputs {
   /// targets. A rename that fails (rare once the bytes are written beside the
   /// target) throws, naming the outputs already in place.
   std::vector<std::filesystem::path> commit();
+  /// The temporary holding what was staged for `path` until commit(), so
+  /// that a later step of the same command can read it (`demo` fits the
+  /// files it has simulated before any of them is in place). Throws
+  /// std::logic_error when `path` is not staged.
+  const std::filesystem::path& staged_file(const std::filesystem::path& path) const;
 
  private:
   struct Staged {

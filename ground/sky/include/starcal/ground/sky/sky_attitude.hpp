@@ -15,8 +15,9 @@
 namespace starcal::ground {
 
 /// Optimal C minimising Σ w_i |b_i − C r_i|² by SVD of B = Σ w_i b_i r_iᵀ
-/// (Markley 1988). Needs at least two non-parallel pairs; throws
-/// std::invalid_argument otherwise. Empty weights mean all ones.
+/// (Markley 1988): core/geometry.hpp's best_rotation(ref, body, weights),
+/// after the checks of an attitude. Needs at least two non-parallel pairs;
+/// throws std::invalid_argument otherwise. Empty weights mean all ones.
 Eigen::Matrix3d solve_attitude_svd(std::span<const Eigen::Vector3d> body, std::span<const Eigen::Vector3d> ref,
                                    std::span<const double> weights = {});
 
