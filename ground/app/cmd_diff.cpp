@@ -1,4 +1,4 @@
-// starcal diff A.bin B.bin [--report R.json] [--grid N] [--temperature T]
+// starcal diff A.bin B.bin [--report R.json] [--plots DIR] [--grid N] [--temperature T]
 // Two tables' star vectors over the field, the common rotation removed: see
 // starcal/ground/fit/table_diff.hpp.
 #include <iostream>
@@ -17,6 +17,8 @@ void starcal::app::add_diff_command(CLI::App& app) {
   sub->add_option("a", *a, "the reference table")->required();
   sub->add_option("b", *b, "the table compared with it (same detector)")->required();
   sub->add_option("--report", *report, "output report JSON");
+  auto plots = std::make_shared<std::string>();
+  sub->add_option("--plots", *plots, "plot folder: diff.svg and diff.csv (the difference at every grid centroid)");
   sub->add_option("--grid", o->grid, "centroids per detector side (grid x grid over the detector)")
       ->check(starcal::app::integer_in(2, 4096))
       ->capture_default_str();
@@ -28,6 +30,7 @@ void starcal::app::add_diff_command(CLI::App& app) {
     o->a = *a;
     o->b = *b;
     o->report = *report;
+    o->plots = *plots;
     o->has_temperature = temp->count() > 0;
     o->command_line = starcal::app::invocation();
     const auto r = starcal::ground::run_diff_command(*o);

@@ -1,4 +1,4 @@
-// starcal evaluate --table T.bin VALIDATION.csv [--fit-report FIT.json] [--report R.json]
+// starcal evaluate --table T.bin VALIDATION.csv [--fit-report FIT.json] [--report R.json] [--plots DIR]
 //   [--columns azimuth_deg=AZ,...] [--angle-unit deg|rad|arcsec] [--node-tolerance-deg D] [--plateau-width-c W]
 // An existing table scored on new turntable points: see starcal/ground/fit/table_scoring.hpp.
 #include <iostream>
@@ -11,7 +11,7 @@
 
 void starcal::app::add_evaluate_command(CLI::App& app) {
   struct Args {
-    std::string table, validation, fit_report, report, columns, angle_unit = "deg";
+    std::string table, validation, fit_report, report, plots, columns, angle_unit = "deg";
     double node_tolerance_deg = 0.0;
     double plateau_width_c = starcal::ground::kPlateauSpreadC;
   };
@@ -25,6 +25,7 @@ void starcal::app::add_evaluate_command(CLI::App& app) {
                   "the table's fit report: its alignment_rad is used (the table holds no alignment); without it the "
                   "alignment is solved on the validation points (best rotation) and the report says so");
   sub->add_option("--report", a->report, "output report JSON (the fit report's validation keys)");
+  sub->add_option("--plots", a->plots, "plot folder: evaluate-residuals.svg and .csv (the error at every point)");
   starcal::app::add_turntable_format_options(sub, a->columns, a->angle_unit);
   sub->add_option("--node-tolerance-deg", a->node_tolerance_deg,
                   "rows whose azimuths (elevations) agree within this are one point (default as fit)")
@@ -38,6 +39,7 @@ void starcal::app::add_evaluate_command(CLI::App& app) {
     o.validation = a->validation;
     o.fit_report = a->fit_report;
     o.report = a->report;
+    o.plots = a->plots;
     o.format = starcal::app::turntable_format(a->columns, a->angle_unit);
     o.campaign_options.angle_tolerance_deg = a->node_tolerance_deg;
     o.plateau_width_c = a->plateau_width_c;

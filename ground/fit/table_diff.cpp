@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
 #include "starcal/ground/core/geometry.hpp"
 #include "starcal/ground/fit/fit_report.hpp"
+#include "starcal/ground/fit/table_scoring.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
+#include "starcal/ground/io/svg_plot.hpp"
 #include "starcal/ground/table/report_trace.hpp"
 #include "starcal/ground/table/table_report.hpp"
 #include "starcal/ground/table/table_vectors.hpp"
@@ -34,7 +37,7 @@ void check_same_detector(const DiffOptions& o, const TableVectors& a, const Tabl
 
 /// Both tables' vectors at the centres of a grid x grid tiling of the detector.
 void field_vectors(const DiffOptions& o, const TableVectors& a, const TableVectors& b, std::vector<Eigen::Vector3d>& va,
-                   std::vector<Eigen::Vector3d>& vb) {
+                   std::vector<Eigen::Vector3d>& vb, std::vector<Eigen::Vector2d>& pixels) {
   const double w = a.detector_width(), h = a.detector_height();
   for (int j = 0; j < o.grid; ++j) {
     for (int i = 0; i < o.grid; ++i) {
@@ -43,16 +46,17 @@ void field_vectors(const DiffOptions& o, const TableVectors& a, const TableVecto
       if (sa.v.isZero() || sb.v.isZero()) continue;  // no vector (a table that refuses the point)
       va.push_back(sa.v);
       vb.push_back(sb.v);
+      pixels.emplace_back(x, y);
     }
   }
 }
 
-void compare(const std::vector<Eigen::Vector3d>& va, const std::vector<Eigen::Vector3d>& vb, DiffResult& r) {
+void compare(const std::vector<Eigen::Vector3d>& va, const std::vector<Eigen::Vector3d>& vb, DiffResult& r,
+             std::vector<Eigen::Vector2d>& e) {
   const Eigen::Matrix3d rot = best_rotation(vb, va);
   const Eigen::AngleAxisd aa(rot);
   r.rotation_angle_arcsec = aa.angle() * kArcsecPerRad;
   r.rotation_axis = aa.axis();
-  std::vector<Eigen::Vector2d> e;
   double ss = 0.0;
   for (std::size_t k = 0; k < va.size(); ++k) {
     const Eigen::Vector3d b = rot * vb[k];
@@ -88,6 +92,38 @@ nlohmann::json diff_report(const DiffOptions& o, const DiffResult& r, const std:
   return j;
 }
 
+std::string csv_number(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+/// The difference at each grid centroid as arrows (ΔLy along x, ΔLx along
+/// y, scaled so that the largest is about one grid step), and as CSV.
+std::map<std::string, std::string> diff_plots(const DiffOptions& o, const DiffResult& r, const TableVectors& a,
+                                              const std::vector<Eigen::Vector2d>& pixels,
+                                              const std::vector<Eigen::Vector2d>& e) {
+  const double w = a.detector_width(), h = a.detector_height();
+  const double step = w / o.grid, largest = std::max(r.total_max_arcsec, 1e-9);
+  const double scale = step / largest;  // px per arcsec
+  SvgPlot p(760, 800, "difference of the star vectors, " + o.b.filename().string() + " against " + o.a.filename().string());
+  char b[240];
+  std::snprintf(b, sizeof b, "rotation removed %.3f\"; 3 sigma x/y %.4f / %.4f\" (max %.4f / %.4f); 1 arcsec = %.3g px",
+                r.rotation_angle_arcsec, r.axes.x_3sigma_arcsec, r.axes.y_3sigma_arcsec, r.axes.x_max_arcsec,
+                r.axes.y_max_arcsec, scale);
+  p.note(b);
+  p.set_axes(-0.5, w - 0.5, -0.5, h - 0.5, "x (px)", "y (px, down)", true);
+  std::string csv = "x_px,y_px,error_x_arcsec,error_y_arcsec\n";
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    const Eigen::Vector2d d = e[k] * kArcsecPerRad;
+    p.arrow(pixels[k].x(), pixels[k].y(), -d.y() * scale, -d.x() * scale, "#bf5f1f");
+    csv += csv_number(pixels[k].x()) + "," + csv_number(pixels[k].y()) + "," + csv_number(d.x()) + "," +
+           csv_number(d.y()) + "\n";
+  }
+  p.legend("difference (B rotated onto A)", "#bf5f1f");
+  return {{"diff.svg", p.str()}, {"diff.csv", csv}};
+}
+
 std::string diff_summary(const DiffOptions& o, const DiffResult& r) {
   char b[512];
   std::string s;
@@ -113,21 +149,22 @@ DiffResult run_diff_command(const DiffOptions& o) {
   std::vector<FileRole> outputs;
   if (!o.report.empty()) outputs.push_back({o.report, "report"});
   check_output_paths(inputs, outputs);
+  if (!o.plots.empty()) check_output_folder({o.plots, "plot folder"});
   const std::vector<std::uint8_t> bytes_a = read_table_file(o.a), bytes_b = read_table_file(o.b);
   const TableVectors a(bytes_a, o.a.string()), b(bytes_b, o.b.string());
   check_same_detector(o, a, b);
   std::vector<Eigen::Vector3d> va, vb;
-  field_vectors(o, a, b, va, vb);
+  std::vector<Eigen::Vector2d> pixels, errors;
+  field_vectors(o, a, b, va, vb, pixels);
   if (va.size() < 3) throw std::runtime_error(o.a.string() + ": fewer than 3 centroids of the field give a star vector");
   DiffResult r;
-  compare(va, vb, r);
+  compare(va, vb, r, errors);
   r.report = diff_report(o, r, bytes_a, bytes_b);
   r.summary = diff_summary(o, r);
-  if (!o.report.empty()) {
-    StagedOutputs out(inputs, outputs);
-    out.stage(o.report, r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    r.written = out.commit();
-  }
+  const auto plots = o.plots.empty() ? std::map<std::string, std::string>{} : diff_plots(o, r, a, pixels, errors);
+  r.written = write_report_and_plots(inputs, o.report,
+                                     r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", o.plots,
+                                     plots);
   return r;
 }
 

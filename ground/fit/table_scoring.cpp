@@ -10,6 +10,7 @@
 #include "starcal/ground/fit/fit_report.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/io/input_file.hpp"
+#include "starcal/ground/io/svg_plot.hpp"
 #include "starcal/ground/table/report_trace.hpp"
 #include "starcal/ground/table/table_report.hpp"
 #include "starcal/ground/table/table_vectors.hpp"
@@ -141,7 +142,66 @@ std::string evaluate_summary(const EvaluateOptions& o, const EvaluateResult& r, 
   return s + b;
 }
 
+std::string csv_number(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+/// The errors at the points as arrows on the detector (ΔLy along x, ΔLx
+/// along y, 1 arcsec drawn as 5 px), and the same as CSV.
+std::map<std::string, std::string> evaluate_plots(const EvaluateResult& r, const TemperatureValidation& v,
+                                                  const std::vector<Eigen::Vector2d>& errors, int width, int height) {
+  SvgPlot p(760, 800, "residual error of the table (" + r.method + ") on the validation points");
+  const double scale = 5.0 * kArcsecPerRad;  // px per radian
+  char b[200];
+  std::snprintf(b, sizeof b, "3 sigma x/y %.2f / %.2f\" (max %.2f / %.2f); arrows = error, 1 arcsec = 5 px",
+                r.figures.x_3sigma_arcsec, r.figures.y_3sigma_arcsec, r.figures.x_max_arcsec, r.figures.y_max_arcsec);
+  p.note(b);
+  p.set_axes(-0.5, width - 0.5, -0.5, height - 0.5, "x (px)", "y (px, down)", true);
+  std::string csv = "azimuth_deg,elevation_deg,x_px,y_px,error_x_arcsec,error_y_arcsec\n";
+  for (std::size_t k = 0; k < errors.size(); ++k) {
+    const TurntablePoint& q = v.points[k];
+    p.arrow(q.x_px, q.y_px, -errors[k].y() * scale, -errors[k].x() * scale, "#1f5fbf");
+    csv += csv_number(q.azimuth_deg) + "," + csv_number(q.elevation_deg) + "," + csv_number(q.x_px) + "," +
+           csv_number(q.y_px) + "," + csv_number(errors[k].x() * kArcsecPerRad) + "," +
+           csv_number(errors[k].y() * kArcsecPerRad) + "\n";
+  }
+  p.legend("validation point error", "#1f5fbf");
+  return {{"evaluate-residuals.svg", p.str()}, {"evaluate-residuals.csv", csv}};
+}
+
 }  // namespace
+
+std::vector<std::filesystem::path> write_report_and_plots(std::span<const FileRole> inputs,
+                                                          const std::filesystem::path& report,
+                                                          const std::string& report_text,
+                                                          const std::filesystem::path& plots,
+                                                          const std::map<std::string, std::string>& plot_files) {
+  std::vector<FileRole> outputs;
+  if (!report.empty()) outputs.push_back({report, "report"});
+  if (!plots.empty()) {
+    check_output_folder({plots, "plot folder"});
+    for (const auto& [name, text] : plot_files) outputs.push_back({plots / name, "plot"});
+  }
+  if (outputs.empty()) return {};
+  bool created = false;
+  try {
+    StagedOutputs out(inputs, outputs);
+    if (!report.empty()) out.stage(report, report_text);
+    if (!plots.empty()) {
+      std::error_code ec;
+      if (!std::filesystem::exists(plots)) created = std::filesystem::create_directories(plots, ec);
+      if (ec) throw std::runtime_error(plots.string() + ": cannot create the plot folder: " + ec.message());
+      for (const auto& [name, text] : plot_files) out.stage(plots / name, text);
+    }
+    return out.commit();
+  } catch (...) {
+    std::error_code ec;
+    if (created) std::filesystem::remove_all(plots, ec);
+    throw;
+  }
+}
 
 EvaluateResult run_evaluate_command(const EvaluateOptions& o) {
   if (o.table.empty()) throw std::invalid_argument("evaluate: --table is required");
@@ -150,6 +210,7 @@ EvaluateResult run_evaluate_command(const EvaluateOptions& o) {
   std::vector<FileRole> outputs;
   if (!o.report.empty()) outputs.push_back({o.report, "report"});
   check_output_paths(inputs, outputs);
+  if (!o.plots.empty()) check_output_folder({o.plots, "plot folder"});
   const std::vector<std::uint8_t> bytes = read_table_file(o.table);
   const TableVectors table(bytes, o.table.string());
   const nlohmann::json facts = table_facts_json(o.table.string(), bytes);
@@ -172,11 +233,11 @@ EvaluateResult run_evaluate_command(const EvaluateOptions& o) {
   r.figures = three_sigma(errors);
   r.report = evaluate_report(o, r, facts, v.points.size());
   r.summary = evaluate_summary(o, r, v.points.size());
-  if (!o.report.empty()) {
-    StagedOutputs out(inputs, outputs);
-    out.stage(o.report, r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    r.written = out.commit();
-  }
+  const auto plots = o.plots.empty() ? std::map<std::string, std::string>{}
+                                     : evaluate_plots(r, v, errors, table.detector_width(), table.detector_height());
+  r.written = write_report_and_plots(inputs, o.report,
+                                     r.report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", o.plots,
+                                     plots);
   return r;
 }
 

@@ -178,8 +178,10 @@ TEST_F(ThermalScan, EvaluateWithoutAFitReportSolvesTheAlignmentAndSaysSo) {
   const fs::path d = dir_->path() / "demo";
   const fs::path out = dir_->path() / "evaluate-solved.json";
   const auto r = run_cli("evaluate --table " + quote(d / "table.bin") + " " + quote(d / "validation.csv") + " --report " +
-                             quote(out),
+                             quote(out) + " --plots " + quote(dir_->path() / "evaluate-plots"),
                          dir_->path());
+  EXPECT_TRUE(fs::exists(dir_->path() / "evaluate-plots" / "evaluate-residuals.svg"));
+  EXPECT_EQ(starcal::badinput::lines_of(read_text(dir_->path() / "evaluate-plots" / "evaluate-residuals.csv")).size(), 201u);
   ASSERT_EQ(r.status, 0) << r.all();
   EXPECT_NE(r.output.find("best rotation"), std::string::npos) << r.output;
   const auto ev = nlohmann::json::parse(read_text(out));
@@ -289,8 +291,10 @@ TEST_F(ThermalScan, DiffOfAPerturbedFocalLengthGivesThePinholeFigure) {
     max_total = std::max(max_total, std::atan2(a[k].cross(r).norm(), a[k].dot(r)) * kArcsec);
   }
   const auto r = run_cli("diff " + quote(d / "table.bin") + " " + quote(t / "f.bin") + " --grid 16 --report " +
-                             quote(t / "diff.json"),
+                             quote(t / "diff.json") + " --plots " + quote(t / "plots"),
                          t.path());
+  EXPECT_TRUE(fs::exists(t / "plots" / "diff.svg"));
+  EXPECT_EQ(starcal::badinput::lines_of(read_text(t / "plots" / "diff.csv")).size(), static_cast<std::size_t>(n * n + 1));
   ASSERT_EQ(r.status, 0) << r.all();
   EXPECT_NE(r.output.find("(max "), std::string::npos) << r.output;
   const auto j = nlohmann::json::parse(read_text(t / "diff.json"));

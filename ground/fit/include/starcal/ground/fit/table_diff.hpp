@@ -25,6 +25,7 @@ namespace starcal::ground {
 struct DiffOptions {
   std::filesystem::path a, b;
   std::filesystem::path report;  ///< empty: no report
+  std::filesystem::path plots;   ///< empty: no plots
   int grid = 64;                 ///< pixels per detector side (grid x grid centroids)
   double temperature_c = 0.0;    ///< for a table with a temperature model
   bool has_temperature = false;  ///< false: each table's own (reference) optics

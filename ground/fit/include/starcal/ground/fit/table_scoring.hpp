@@ -11,6 +11,8 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "starcal/ground/core/campaign.hpp"
 #include "starcal/ground/core/thermal_plateaus.hpp"
 #include "starcal/ground/fit/evaluation.hpp"
+#include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/io/turntable_rows.hpp"
 
 namespace starcal::ground {
@@ -29,6 +32,7 @@ struct EvaluateOptions {
   std::filesystem::path validation;
   std::filesystem::path fit_report;  ///< empty: the alignment is solved on the validation points
   std::filesystem::path report;      ///< empty: no report
+  std::filesystem::path plots;       ///< empty: no plots
   TurntableFormat format;
   CampaignOptions campaign_options;
   double plateau_width_c = kPlateauSpreadC;
@@ -49,6 +53,15 @@ struct EvaluateResult {
 /// Reads, scores and writes the report (all or nothing); throws
 /// std::runtime_error ("FILE[:LINE]: reason") on bad input, nothing written.
 EvaluateResult run_evaluate_command(const EvaluateOptions& options);
+
+/// Writes `report_text` (when `report` is named) and the plot files (when
+/// `plots` is named: the folder is checked, created when new and removed
+/// again on failure) as one output set; returns what was written.
+std::vector<std::filesystem::path> write_report_and_plots(std::span<const FileRole> inputs,
+                                                          const std::filesystem::path& report,
+                                                          const std::string& report_text,
+                                                          const std::filesystem::path& plots,
+                                                          const std::map<std::string, std::string>& plot_files);
 
 /// φ1, φ2, φ3 of a rotation A = Rz(φ3)·Ry(φ2)·Rx(φ1) (the paper's eq. 1).
 Alignment alignment_of(const Eigen::Matrix3d& a);
