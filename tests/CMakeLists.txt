@@ -100,35 +100,35 @@ gtest_discover_tests(starcal_c_api_tests TEST_PREFIX "c_api." DISCOVERY_TIMEOUT 
 # Ground tests: fitter, simulator, CLI contracts.
 if(STARCAL_BUILD_GROUND)
   set(STARCAL_GROUND_TEST_SOURCES
-    ground/test_bad_input_apply.cpp
-    ground/test_bad_input_fit.cpp
-    ground/test_bad_input_outputs.cpp
-    ground/test_bad_input_reading.cpp
-    ground/test_campaign.cpp
-    ground/test_csv.cpp
-    ground/test_evaluation.cpp
-    ground/test_export_c.cpp
-    ground/test_fit_cli.cpp
-    ground/test_fit_plots.cpp
-    ground/test_fit_command.cpp
-    ground/test_interior_orientation.cpp
-    ground/test_neural_net.cpp
-    ground/test_orbit_simulation.cpp
-    ground/test_paper_figures.cpp
-    ground/test_radial_model.cpp
-    ground/test_report_geometry.cpp
-    ground/test_recalibrate.cpp
-    ground/test_residual_field.cpp
-    ground/test_scurve.cpp
-    ground/test_sky.cpp
-    ground/test_sky_pipeline.cpp
-    ground/test_star_sigma.cpp
-    ground/test_svg_plot.cpp
-    ground/test_table_writer.cpp
-    ground/test_thermal_fit.cpp
-    ground/test_thermal_simulation.cpp
-    ground/test_user_outputs.cpp
-    ground/test_zone_model.cpp)
+    ground/app/test_bad_input_apply.cpp
+    ground/app/test_bad_input_fit.cpp
+    ground/io/test_bad_input_outputs.cpp
+    ground/io/test_bad_input_reading.cpp
+    ground/core/test_campaign.cpp
+    ground/io/test_csv.cpp
+    ground/fit/test_evaluation.cpp
+    ground/app/test_export_c.cpp
+    ground/app/test_fit_cli.cpp
+    ground/fit/test_fit_plots.cpp
+    ground/fit/test_fit_command.cpp
+    ground/core/test_interior_orientation.cpp
+    ground/models/test_neural_net.cpp
+    ground/sim/test_orbit_simulation.cpp
+    ground/fit/test_paper_figures.cpp
+    ground/models/test_radial_model.cpp
+    ground/fit/test_report_geometry.cpp
+    ground/recal/test_recalibrate.cpp
+    ground/core/test_residual_field.cpp
+    ground/fit/test_scurve.cpp
+    ground/sky/test_sky.cpp
+    ground/sky/test_sky_pipeline.cpp
+    ground/fit/test_star_sigma.cpp
+    ground/io/test_svg_plot.cpp
+    ground/table/test_table_writer.cpp
+    ground/fit/test_thermal_fit.cpp
+    ground/sim/test_thermal_simulation.cpp
+    ground/app/test_user_outputs.cpp
+    ground/models/test_zone_model.cpp)
   add_executable(starcal_ground_tests ${STARCAL_GROUND_TEST_SOURCES})
   target_include_directories(starcal_ground_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(starcal_ground_tests PRIVATE starcal::ground GTest::gtest_main)

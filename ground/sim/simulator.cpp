@@ -29,7 +29,7 @@ SensorModel paper_geometry() {
 }
 
 DistortionParams paper_distortion() {
-  // Tuned (tests/ground/test_paper_figures.cpp) so that the validation figures
+  // Tuned (tests/ground/fit/test_paper_figures.cpp) so that the validation figures
   // land near the paper's Table 1: the zone division's 7.3/8.6" come mostly from
   // the S-curve and the noise (no model can follow a 1-px-period bias); the
   // bumps are what the cubic polynomial misses and the cells follow.

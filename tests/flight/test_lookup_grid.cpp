@@ -52,9 +52,9 @@ int check_bin(const Table<T>& t, int bx, int by) {
   for (double fx : fr) {
     for (double fy : fr) {
       const auto x = to_px<T>(lo_x + (bx + fx) * w), y = to_px<T>(lo_y + (by + fy) * h);
-      const std::uint32_t ci = sf::grid_cell(t, e, x, y);
+      const std::uint32_t ci = sf::detail::grid_cell(t, e, x, y);
       if (ci == Tb::kGridSlow) continue;
-      const sf::CellHit hit = sf::locate_cell(t, x, y);
+      const sf::detail::CellHit hit = sf::detail::locate_cell(t, x, y);
       const std::uint32_t flags = (hit.extrapolated ? 1u : 0u) | (t.cell_flags[hit.cell_index] != 0u ? 2u : 0u);
       EXPECT_EQ(ci, static_cast<std::uint32_t>(hit.cell_index)) << "bin " << bx << "," << by << " entry " << e;
       EXPECT_EQ((e >> Tb::kGridStatusShift) & 3u, flags) << "bin " << bx << "," << by << " entry " << e;
@@ -75,7 +75,7 @@ void check_model(const st::SyntheticModel& m, sc::ScalarKind kind) {
   }
   EXPECT_GT(checked, t.grid_nx * t.grid_ny * 20);
   ref = t;
-  sf::reference_grid::build_lookup_grid(ref, t.scurve.bins != 0 ? sf::kScurveGridMarginPx : 0);
+  sf::reference_grid::build_lookup_grid(ref, t.scurve.bins != 0 ? sf::detail::kScurveGridMarginPx : 0);
   int differ = 0, fewer = 0;
   for (int k = 0; k < t.grid_nx * t.grid_ny; ++k) {
     differ += t.grid[k] != ref.grid[k] ? 1 : 0;

@@ -17,6 +17,9 @@ namespace starcal::flight::reference_grid {
 
 namespace detail {
 
+// The lookup's own helpers (edge tests, the accumulator type, the hit).
+using namespace starcal::flight::detail;
+
 /// The x extent of each node column and the y extent of each node row, so
 /// that a grid bin is tested only against the cells whose bands it meets.
 template <typename Table>

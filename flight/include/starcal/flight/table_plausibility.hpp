@@ -56,7 +56,7 @@ namespace detail {
 // The total correction may be at most max(W, H) / premise::kCorrectionLensDivisor,
 // on each axis, over the detector (128 px for a 1024-px detector): the
 // bound of the widest simulated lens (the 30° preset, about 45 px) stays
-// below half the cap (tests/ground/test_table_writer.cpp prints the bound of
+// below half the cap (tests/ground/table/test_table_writer.cpp prints the bound of
 // every preset).
 
 namespace plausibility {
