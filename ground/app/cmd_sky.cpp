@@ -102,16 +102,22 @@ void print_summary(const starcal::ground::SkyPipelineOptions& o, const starcal::
               "test; frozen/val = share of the validation figure left without the validation points' own noise and "
               "S-curve)\n",
               r.sky.mean_stars_per_frame);
+  for (const auto& s : r.methods)
+    std::printf("%-11s max |error|: calib. val %.2f/%.2f, sky attitude %.2f/%.2f (3 sigma %.2f/%.2f) arcsec\n",
+                s.name.c_str(), s.validation_x_max_arcsec, s.validation_y_max_arcsec, s.total_x_max_arcsec,
+                s.total_y_max_arcsec, s.total_x_3sigma_arcsec, s.total_y_3sigma_arcsec);
   std::printf("time: simulate + fit %.2f s, sky %.2f s\n", r.seconds_simulate_fit, r.seconds_sky);
 }
 
 void print_weights(const starcal::ground::SkyWeightsResult& w) {
   const auto& u = w.unweighted();
   const auto& v = w.weighted();
-  std::printf("star weights (zone table, %d frames): attitude error 3 sigma x/y %.3f/%.3f arcsec unweighted, "
-              "%.3f/%.3f weighted by 1/sigma^2 (star sigma %.3f/%.3f arcsec over the field)\n",
-              w.sky.frames_solved, u.total_x_3sigma_arcsec, u.total_y_3sigma_arcsec, v.total_x_3sigma_arcsec,
-              v.total_y_3sigma_arcsec, w.sigma.sigma_x_arcsec, w.sigma.sigma_y_arcsec);
+  std::printf("star weights (zone table, %d frames): attitude error 3 sigma x/y %.3f/%.3f arcsec (max %.3f/%.3f) "
+              "unweighted, %.3f/%.3f (max %.3f/%.3f) weighted by 1/sigma^2 (star sigma %.3f/%.3f arcsec over the "
+              "field)\n",
+              w.sky.frames_solved, u.total_x_3sigma_arcsec, u.total_y_3sigma_arcsec, u.total_x_max_arcsec,
+              u.total_y_max_arcsec, v.total_x_3sigma_arcsec, v.total_y_3sigma_arcsec, v.total_x_max_arcsec,
+              v.total_y_max_arcsec, w.sigma.sigma_x_arcsec, w.sigma.sigma_y_arcsec);
 }
 
 /// Stages every output beside its target, then renames them all.

@@ -137,6 +137,8 @@ std::vector<SkyModel> star_vector_models(const SkyPipelineOptions& opt, SkyPipel
     }
     s.validation_x_3sigma_arcsec = r.fit.methods[k].validation.x_3sigma_arcsec;
     s.validation_y_3sigma_arcsec = r.fit.methods[k].validation.y_3sigma_arcsec;
+    s.validation_x_max_arcsec = r.fit.methods[k].validation.x_max_arcsec;
+    s.validation_y_max_arcsec = r.fit.methods[k].validation.y_max_arcsec;
     r.methods.push_back(s);
   }
   return models;
@@ -182,6 +184,8 @@ void compare_with_sky(SkyPipelineResult& r) {
     s.ratio_y = s.estimated_lsfe_y_arcsec > 0 ? s.simulated_lsfe_y_arcsec / s.estimated_lsfe_y_arcsec : 0.0;
     s.total_x_3sigma_arcsec = m.total_x_3sigma_arcsec;
     s.total_y_3sigma_arcsec = m.total_y_3sigma_arcsec;
+    s.total_x_max_arcsec = m.total_x_max_arcsec;
+    s.total_y_max_arcsec = m.total_y_max_arcsec;
     s.stars_dropped = m.stars_dropped;
   }
 }
@@ -242,6 +246,8 @@ nlohmann::json sky_report_json(const SkyPipelineResult& r) {
     methods[s.name] = {{"applied_by", s.applied_by},
                        {"validation_x_3sigma_arcsec", s.validation_x_3sigma_arcsec},
                        {"validation_y_3sigma_arcsec", s.validation_y_3sigma_arcsec},
+                       {"validation_x_max_arcsec", s.validation_x_max_arcsec},
+                       {"validation_y_max_arcsec", s.validation_y_max_arcsec},
                        {"estimated_lsfe_x_arcsec", s.estimated_lsfe_x_arcsec},
                        {"estimated_lsfe_y_arcsec", s.estimated_lsfe_y_arcsec},
                        {"simulated_lsfe_x_arcsec", s.simulated_lsfe_x_arcsec},
@@ -250,6 +256,8 @@ nlohmann::json sky_report_json(const SkyPipelineResult& r) {
                        {"simulated_over_estimated_y", s.ratio_y},
                        {"total_error_x_3sigma_arcsec", s.total_x_3sigma_arcsec},
                        {"total_error_y_3sigma_arcsec", s.total_y_3sigma_arcsec},
+                       {"total_error_x_max_arcsec", s.total_x_max_arcsec},
+                       {"total_error_y_max_arcsec", s.total_y_max_arcsec},
                        {"stars_dropped", s.stars_dropped},
                        {"error_budget",
                         {{"validation_without_noise_x_3sigma_arcsec", s.no_noise_x_3sigma_arcsec},

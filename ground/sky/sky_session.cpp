@@ -166,6 +166,8 @@ void summarise_series(SkyTestResult& res) {
     m.lsfe_y_arcsec = 3.0 * std_of(m.trend_y_arcsec);
     m.mean_x_arcsec = mean_of(m.err_x_arcsec);
     m.mean_y_arcsec = mean_of(m.err_y_arcsec);
+    for (double e : m.err_x_arcsec) m.total_x_max_arcsec = std::max(m.total_x_max_arcsec, std::fabs(e - m.mean_x_arcsec));
+    for (double e : m.err_y_arcsec) m.total_y_max_arcsec = std::max(m.total_y_max_arcsec, std::fabs(e - m.mean_y_arcsec));
   }
 }
 

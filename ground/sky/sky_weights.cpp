@@ -84,6 +84,8 @@ nlohmann::json sky_weights_json(const SkyWeightsResult& w) {
   const auto series = [](const SkyModelSeries& s) {
     return nlohmann::json{{"total_x_3sigma_arcsec", s.total_x_3sigma_arcsec},
                           {"total_y_3sigma_arcsec", s.total_y_3sigma_arcsec},
+                          {"total_x_max_arcsec", s.total_x_max_arcsec},
+                          {"total_y_max_arcsec", s.total_y_max_arcsec},
                           {"lsfe_x_arcsec", s.lsfe_x_arcsec},
                           {"lsfe_y_arcsec", s.lsfe_y_arcsec}};
   };

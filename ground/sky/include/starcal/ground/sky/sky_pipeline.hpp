@@ -34,10 +34,12 @@ struct SkyMethodSummary {
   std::string name;
   std::string applied_by;  ///< "flight runtime (f64)" or "ground correction"
   double validation_x_3sigma_arcsec = 0.0, validation_y_3sigma_arcsec = 0.0;
+  double validation_x_max_arcsec = 0.0, validation_y_max_arcsec = 0.0;  ///< largest |error| there
   double estimated_lsfe_x_arcsec = 0.0, estimated_lsfe_y_arcsec = 0.0;  ///< validation 3σ / √N
   double simulated_lsfe_x_arcsec = 0.0, simulated_lsfe_y_arcsec = 0.0;  ///< 3σ of the trend
   double ratio_x = 0.0, ratio_y = 0.0;  ///< simulated / estimated
   double total_x_3sigma_arcsec = 0.0, total_y_3sigma_arcsec = 0.0;
+  double total_x_max_arcsec = 0.0, total_y_max_arcsec = 0.0;  ///< largest |attitude error − offset|
   long stars_dropped = 0;
   /// Error budget of the validation figure (same points, same model), from
   /// the simulator's truth: the centroids re-projected without noise

@@ -88,6 +88,7 @@ struct SkyModelSeries {
   double total_x_3sigma_arcsec = 0.0, total_y_3sigma_arcsec = 0.0;  ///< 3σ of the total error
   double lsfe_x_arcsec = 0.0, lsfe_y_arcsec = 0.0;                  ///< 3σ of the trend
   double mean_x_arcsec = 0.0, mean_y_arcsec = 0.0;                  ///< removed constant offset
+  double total_x_max_arcsec = 0.0, total_y_max_arcsec = 0.0;        ///< largest |error − offset| (beside the 3σ)
   long stars_dropped = 0;
 };
 
