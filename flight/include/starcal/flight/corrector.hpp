@@ -371,7 +371,7 @@ inline CorrectedStar<Scalar, typename TableRepr<Scalar>::Vec> correct_star(const
                                                                           const FrameOptics<Scalar>& o, Scalar x,
                                                                           Scalar y) {
   using Vec = typename TableRepr<Scalar>::Vec;
-  if (!optics_match(t, o)) return detail::optics_mismatch_star<Scalar, Vec>(x, y);
+  if (!detail::optics_match(t, o)) return detail::optics_mismatch_star<Scalar, Vec>(x, y);
   CorrectedStar<Scalar, Vec> r = detail::correct_star_with(t, o, x, y);
   r.status = static_cast<common::StarStatus>(r.status | o.status);
   return r;

@@ -164,7 +164,7 @@ inline std::size_t correct_frame(const CoefficientTable<Scalar, NX, NY>& t, cons
   out.count = 0u;
   if (x == nullptr || y == nullptr) return 0u;
   const std::size_t n = count < Capacity ? count : Capacity;
-  if (optics_match(t, o)) {
+  if (detail::optics_match(t, o)) {
     detail::correct_frame_with(t, o, o.status, x, y, n, out);
   } else {
     using Vec = typename TableRepr<Scalar>::Vec;

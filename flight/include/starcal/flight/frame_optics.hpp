@@ -56,6 +56,8 @@ struct FrameOptics {
   std::uint32_t table_crc = 0;                  ///< the CRC of that table
 };
 
+namespace detail {
+
 /// Whether optics o were made from this load of table t (one compare per star,
 /// or per batch): the load identity, not the content, so that optics kept
 /// across a reload never corrects a table it was not made from.
@@ -63,8 +65,6 @@ template <typename Scalar, std::size_t NX, std::size_t NY>
 inline bool optics_match(const CoefficientTable<Scalar, NX, NY>& t, const FrameOptics<Scalar>& o) {
   return o.ready != 0u && o.table_load == t.info.load_id && o.table_crc == t.info.stored_crc;
 }
-
-namespace detail {
 
 /// Copies the table's own optics (the thermal model's base values).
 template <typename Scalar, std::size_t NX, std::size_t NY>

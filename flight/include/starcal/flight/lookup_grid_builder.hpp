@@ -512,8 +512,6 @@ STARCAL_COLD void fill_bin_row(Table& t, const MeshBox<Table>& m, std::int32_t b
   }
 }
 
-}  // namespace detail
-
 /// Builds the lookup grid (load time; bounded by the grid capacity) over
 /// [grid_lo, grid_lo + span) per axis, span = the detector plus `margin_px`
 /// on each side (0 unless the table corrects centroids before the lookup,
@@ -521,7 +519,7 @@ STARCAL_COLD void fill_bin_row(Table& t, const MeshBox<Table>& m, std::int32_t b
 template <typename Table>
 inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
   using Px = typename Table::Px;
-  detail::build_band_extents(t);
+  build_band_extents(t);
   const std::int32_t W = t.info.detector_width + 2 * margin_px;
   const std::int32_t H = t.info.detector_height + 2 * margin_px;
   if constexpr (Table::Repr::kFixed) {
@@ -557,5 +555,7 @@ inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
     }
   }
 }
+
+}  // namespace detail
 
 }  // namespace starcal::flight

@@ -607,7 +607,7 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   // The star weights (optional): checked like every block, returned per star.
   st = detail::decode_sigma_block(bytes, blocks, t);
   if (st != TableStatus::kOk) return st;
-  build_lookup_grid(t, t.scurve.bins != 0 ? detail::kScurveGridMarginPx : 0);
+  detail::build_lookup_grid(t, t.scurve.bins != 0 ? detail::kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }
 

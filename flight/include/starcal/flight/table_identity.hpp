@@ -47,8 +47,6 @@ inline std::int32_t celsius_q16(T c) {
 }
 inline std::int32_t celsius_q16(std::int32_t q16) { return q16; }
 
-}  // namespace detail
-
 /// The identity of a decoded table (slot and activations left 0).
 template <typename Scalar, std::size_t NX, std::size_t NY>
 inline TableIdentity identity_of(const CoefficientTable<Scalar, NX, NY>& t) {
@@ -72,5 +70,7 @@ inline TableIdentity identity_of(const CoefficientTable<Scalar, NX, NY>& t) {
   }
   return id;
 }
+
+}  // namespace detail
 
 }  // namespace starcal::flight

@@ -137,7 +137,7 @@ class TableStore {
   common::TableStatus identity(TableIdentity& out) const {
     const Reader r = acquire();
     if (r.table() == nullptr) return common::TableStatus::kNoActiveTable;
-    TableIdentity id = identity_of(*r.table());
+    TableIdentity id = detail::identity_of(*r.table());
     const std::uint8_t slot = r.table() == &slots_[1].table ? 1u : 0u;
     id.slot = slot;
     id.activations = slots_[slot].activation;

@@ -67,7 +67,7 @@ inline WeightedStar<Scalar> correct_star_weighted(const CoefficientTable<Scalar,
                                                   const FrameOptics<Scalar>& o, Scalar x, Scalar y) {
   using Vec = typename TableRepr<Scalar>::Vec;
   WeightedStar<Scalar> r;
-  if (!optics_match(t, o)) {
+  if (!detail::optics_match(t, o)) {
     r.star = detail::optics_mismatch_star<Scalar, Vec>(x, y);
     return r;
   }
