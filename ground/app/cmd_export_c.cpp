@@ -1,5 +1,6 @@
 // starcal export-c T.bin --out table.h --symbol NAME [--source table.c]
-//                [--section SECTION] [--align N]: the (validated) table as C
+//                [--section SECTION] [--align N] [--scalar KIND]: the table,
+// validated by the runtime the firmware loads it with, as C
 // for firmware builds, linkable from any number of C and C++ translation
 // units with exactly one copy of the bytes. The header always only DECLARES
 //   extern const uint8_t NAME[NAME_LEN];  extern const size_t NAME_size;
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "scalar_option.hpp"
 #include "starcal/common/table_header.hpp"
 #include "starcal/ground/io/atomic_file.hpp"
 #include "starcal/ground/table/table_report.hpp"
@@ -268,8 +270,21 @@ std::string header(const std::string& n, const starcal::common::TableHeader& h, 
   return s;
 }
 
+/// The decoder's verdict in the runtime the firmware loads the table with:
+/// `scalar` when given (a table of one kind may be loaded by a runtime of
+/// another, e.g. an f64 table by fixed point, whose premises are narrower),
+/// else the table's own kind's runtime.
+starcal::common::TableStatus verdict_for(const starcal::ground::TableCheck& check, const std::string& scalar) {
+  if (scalar.empty()) return check.status;
+  switch (starcal::app::scalar_kind(scalar)) {
+    case starcal::common::ScalarKind::kF32: return check.as_f32;
+    case starcal::common::ScalarKind::kFixed: return check.as_fixed;
+    default: return check.as_f64;
+  }
+}
+
 void export_c(const std::string& path, const std::string& out, const std::string& symbol, const std::string& source,
-              const Placement& p) {
+              const Placement& p, const std::string& scalar) {
   if (const std::string why = symbol_problem(symbol); !why.empty()) {
     throw starcal::app::CommandError("--symbol '" + symbol + "' is not usable: " + why);
   }
@@ -287,6 +302,10 @@ void export_c(const std::string& path, const std::string& out, const std::string
   const auto check = starcal::ground::check_table(bytes);
   if (check.status != starcal::common::TableStatus::kOk) {
     throw std::runtime_error(path + ": bad table: " + starcal::common::table_status_name(check.status));
+  }
+  if (const auto st = verdict_for(check, scalar); st != starcal::common::TableStatus::kOk) {
+    throw std::runtime_error(path + ": the " + scalar + " runtime (--scalar " + scalar + ") refuses this table: " +
+                             starcal::common::table_status_name(st) + "; nothing written");
   }
   starcal::common::TableHeader h;
   (void)starcal::common::parse_table_header(bytes.data(), bytes.size(), h);
@@ -327,6 +346,13 @@ constexpr const char* kFooter = R"(Output
                          #define NAME_IMPLEMENTATION
                          #include "table.h"
                        in exactly one translation unit.
+Runtime
+  --scalar KIND      the runtime the firmware loads the table with: f64, f32 or
+                     fixed. A table of one kind can be loaded by a runtime of
+                     another; the table is checked by that runtime's decoder
+                     and refused (nothing written) if it would not load, e.g.
+                     an f64 table of a detector wider than fixed point's 8192 px.
+                     Default: the runtime of the table's own kind.
 Placement
   --section SECTION  puts the array in that linker section (GCC/Clang
                      __attribute__((section)); letters, digits, _ . $ -).
@@ -351,12 +377,15 @@ void starcal::app::add_export_c_command(CLI::App& app) {
   auto source = std::make_shared<std::string>();
   auto section = std::make_shared<std::string>();
   auto align = std::make_shared<std::string>();
+  auto scalar = std::make_shared<std::string>();
   sub->add_option("table", *path, "packed coefficient table")->required();
   sub->add_option("--out", *out, "header to write (declarations)")->required();
   sub->add_option("--symbol", *symbol, "C identifier of the array")->required();
   sub->add_option("--source", *source, "C source to write with the one definition (else: single-header form)");
   auto* section_opt = sub->add_option("--section", *section, "linker section of the array");
   auto* align_opt = sub->add_option("--align", *align, "alignment of the array in bytes (power of two, default 8)");
+  add_scalar_option(sub, *scalar,
+                    "the firmware's runtime (f64|f32|fixed): the table must load in it (default: its own kind's)");
   sub->footer(kFooter);
   sub->callback([=] {
     Placement p;
@@ -372,6 +401,6 @@ void starcal::app::add_export_c_command(CLI::App& app) {
     if (section_opt->count() > 0 && section->empty()) {
       throw starcal::app::CommandError("--section '' is not usable: it is empty");
     }
-    export_c(*path, *out, *symbol, *source, p);
+    export_c(*path, *out, *symbol, *source, p, *scalar);
   });
 }

@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "starcal/ground/table/table_report.hpp"
 #include "support/cli_contract.hpp"
+#include "support/synthetic_table.hpp"
 
 #define starcal_golden_table_f32_IMPLEMENTATION  // this file holds the golden table's one definition here
 #include "firmware/golden/table_f32.h"
@@ -162,3 +164,28 @@ TEST_F(ExportC, ASourceThatCannotBeWrittenLeavesNoHeader) {
 }
 
 }  // namespace
+
+// A table of one kind can be loaded by a runtime of another: an f64 table of
+// a 9000-px detector loads in double and float, but fixed point's premises
+// stop at 8192 px. Asked for the fixed-point firmware, export-c refuses it and
+// writes nothing; asked for double (or by default, the table's own kind), it
+// writes it.
+TEST_F(ExportC, RefusesATableTheNamedRuntimeWouldNotLoad) {
+  starcal::testing::RegularMesh wide;
+  wide.width = wide.height = 9000;
+  wide.f = 27000.0;
+  wide.x0 = wide.y0 = 4500.25;
+  const auto bytes = starcal::testing::pack(starcal::testing::regular_model(wide), starcal::common::ScalarKind::kF64);
+  ASSERT_FALSE(bytes.empty());
+  const auto check = starcal::ground::check_table(bytes);
+  ASSERT_EQ(check.as_f64, starcal::common::TableStatus::kOk);
+  ASSERT_EQ(check.as_fixed, starcal::common::TableStatus::kOutOfRange);
+  write_bytes(table_, bytes);
+  expect_refused("--symbol cal --scalar fixed", "--scalar fixed", "out_of_range");
+  expect_refused("--symbol cal --scalar q16", "--scalar", "f64, f32 or fixed");
+  for (const char* ok : {"--scalar f64", "--scalar f32", ""}) {
+    const RunResult r = export_c("--out " + quote(dir_ / "cal.h") + " --symbol cal " + ok);
+    EXPECT_EQ(r.status, 0) << ok << ": " << r.all();
+    EXPECT_TRUE(fs::exists(dir_ / "cal.h")) << ok;
+  }
+}
