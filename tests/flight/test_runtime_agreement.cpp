@@ -5,7 +5,10 @@
 // (tests/fuzz/fuzz_table_diff.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -193,4 +196,69 @@ TEST(RuntimeAgreement, TemperatureOutsideBitAgreesAtTheExactEnds) {
       }
     }
   }
+}
+
+namespace {
+
+template <typename S>
+void vector_of(const sf::CoefficientTable<S, 16, 16>& t, double x, double y, double v[3], std::uint32_t& status) {
+  const auto r = sf::correct_star(t, scalar<S>(x), scalar<S>(y));
+  auto d = [](auto c) {
+    if constexpr (std::is_same<S, sf::FixedPx>::value) {
+      return sf::to_double(c);
+    } else {
+      return static_cast<double>(c);
+    }
+  };
+  v[0] = d(r.v.x);
+  v[1] = d(r.v.y);
+  v[2] = d(r.v.z);
+  status = r.status;
+}
+
+double arcsec_between(const double a[3], const double b[3]) {
+  const double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+  return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) *
+         206264.80624709636;
+}
+
+}  // namespace
+
+// A table whose normalisation maps the detector inside ±1.5 but the clamp box
+// around it (a quarter of the detector beyond each edge) beyond: the
+// fixed-point corrector clamps the normalised coordinates to ±1.5, double and
+// float did not, so an off-detector star 60 px left of the detector got
+// vectors 50″ apart with the same status bits (found by fuzz_table_diff on a
+// 2 × 2 mesh). Every runtime now clamps such a star into the box narrowed to
+// the ±1.5 zone, and the vectors agree off the detector as on it.
+TEST(RuntimeAgreement, OffDetectorStarsGetOneVectorWhereTheBoxExceedsTheNormalisation) {
+  st::RegularMesh r;
+  st::SyntheticModel m = st::regular_model(r);
+  m.inv_scale = 2.9 / 1024.0;  // the detector's far corner at |x - centre|·inv_scale = 1.46
+  const Bytes b = st::pack(m, sc::ScalarKind::kF64);
+  ASSERT_FALSE(b.empty());
+  const Decisions dd = load_three(b);
+  ASSERT_EQ(dd.d, sc::TableStatus::kOk);
+  ASSERT_EQ(dd.f, sc::TableStatus::kOk);
+  ASSERT_EQ(dd.q, sc::TableStatus::kOk);
+  double worst_fixed = 0.0, worst_float = 0.0;
+  int off = 0;
+  for (int k = 0; k <= 64; ++k) {
+    const double s = -256.0 + 1536.0 * k / 64.0;  // across the whole box, on a 2^-8 px grid
+    for (const auto& [x, y] : {std::pair{s, 300.0}, std::pair{300.0, s}, std::pair{s, s}}) {
+      double vd[3], vf[3], vq[3];
+      std::uint32_t sd = 0, sfl = 0, sq = 0;
+      vector_of(slot<double>(), x, y, vd, sd);
+      vector_of(slot<float>(), x, y, vf, sfl);
+      vector_of(slot<sf::FixedPx>(), x, y, vq, sq);
+      EXPECT_EQ(sd, sfl) << x << ", " << y;
+      EXPECT_EQ(sd, sq) << x << ", " << y;
+      off += (sd & sc::kStarOffDetector) != 0 ? 1 : 0;
+      worst_fixed = std::max(worst_fixed, arcsec_between(vd, vq));
+      worst_float = std::max(worst_float, arcsec_between(vd, vf));
+    }
+  }
+  EXPECT_GT(off, 50);  // the probes do reach the box beyond the detector
+  EXPECT_LE(worst_fixed, 0.005);
+  EXPECT_LE(worst_float, 0.02);
 }

@@ -572,6 +572,40 @@ TableStatus decode_blocks(const std::uint8_t* bytes, const common::TableHeader& 
   return TableStatus::kOk;
 }
 
+/// The clamp box of off-detector stars, narrowed to where the polynomial's
+/// normalised coordinates stay within the ±1.5 that the fixed-point corrector
+/// clamps them to (corrector.hpp): |x - centre|·inv_scale <= 1.5. The
+/// detector itself maps inside ±1.5 (check_premises), so only the box's rim
+/// beyond it can shrink; with it, every runtime corrects an off-detector star
+/// at the same point, and their vectors agree there as they do on the
+/// detector. Done after every premise check (they are made on the whole box),
+/// in each runtime's own arithmetic: a rounding of the narrowed edge moves a
+/// star's clamp point by far less than a pixel's rounding, and the
+/// correction is continuous there.
+template <typename Table>
+void narrow_clamp_box(Table& t) {
+  using Px = typename Table::Px;
+  auto narrow = [](Px centre, Px half, Px& lo, Px& hi) {
+    lo = centre - half > lo ? static_cast<Px>(centre - half) : lo;
+    hi = centre + half < hi ? static_cast<Px>(centre + half) : hi;
+  };
+  if constexpr (Table::Repr::kFixed) {
+    // 1.5 / (m·2^-shift) px in Q16 = 3·2^(shift + 15) / m, rounded down (inside
+    // the ±1.5); beyond 2^61 it exceeds every box (m < 2^31), nothing to narrow.
+    const std::int32_t e = t.inv_scale.shift + 15;
+    if (t.inv_scale.m <= 0 || e < 0 || e > 61) return;
+    const std::int64_t half = (std::int64_t{3} << e) / t.inv_scale.m;
+    if (half > std::int64_t{1} << 30) return;  // beyond every box (|box| < 2^30 raw)
+    const Px h = static_cast<Px>(half);
+    narrow(t.centre_x, h, t.box_lo_x, t.box_hi_x);
+    narrow(t.centre_y, h, t.box_lo_y, t.box_hi_y);
+  } else {
+    const Px h = static_cast<Px>(Px(1.5) / t.inv_scale);
+    narrow(t.centre_x, h, t.box_lo_x, t.box_hi_x);
+    narrow(t.centre_y, h, t.box_lo_y, t.box_hi_y);
+  }
+}
+
 /// Margin of the lookup grid beyond the detector when the table corrects the
 /// centroid before the lookup: the S-curve moves an on-detector centroid by
 /// at most kScurveMaxCorrectionPx (plus rounding), never off the grid.
@@ -607,6 +641,7 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   // The star weights (optional): checked like every block, returned per star.
   st = detail::decode_sigma_block(bytes, blocks, t);
   if (st != TableStatus::kOk) return st;
+  detail::narrow_clamp_box(t);
   detail::build_lookup_grid(t, t.scurve.bins != 0 ? detail::kScurveGridMarginPx : 0);
   return TableStatus::kOk;
 }
