@@ -94,6 +94,8 @@ static_assert(STARCAL_STAR_FLAG_COUNT == sc::kStarStatusBitCount,
 // The table info is the C++ TableIdentity, field for field.
 static_assert(sizeof(starcal_table_info) == sizeof(fl::TableIdentity), "starcal_table_info == TableIdentity");
 static_assert(offsetof(starcal_table_info, reserved) == offsetof(fl::TableIdentity, reserved), "same layout");
+static_assert(offsetof(starcal_table_info, scurve_phase_slope_q8) == offsetof(fl::TableIdentity, scurve_phase_slope_q8),
+              "same layout");
 
 /// Per runtime scalar: the C storage and result types, and the conversions
 /// between the C values and the runtime's.
@@ -241,6 +243,7 @@ starcal_table_status table_info(const typename CKind<S>::CStore* s, starcal_tabl
   c.detector_width = id.detector_width;
   c.detector_height = id.detector_height;
   c.scurve_bins = id.scurve_bins;
+  c.scurve_phase_slope_q8 = id.scurve_phase_slope_q8;
   c.scalar_kind = id.scalar_kind;
   c.slot = id.slot;
   c.thermal_order = id.thermal_order;

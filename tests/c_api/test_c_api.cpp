@@ -376,7 +376,8 @@ TEST(CApi, TableInfoIdentifiesTheActiveTable) {
   EXPECT_EQ(info.thermal_lo_q16, 0);
   EXPECT_EQ(info.slot, 0u);
   EXPECT_EQ(info.activations, 1u);
-  EXPECT_EQ(info.reserved[0] | info.reserved[1] | info.reserved[2], 0);
+  EXPECT_EQ(info.reserved[0], 0);
+  EXPECT_EQ(info.scurve_phase_slope_q8, 0u);
   // A version-2 table with an S-curve block.
   auto d = make_store<starcal_store_f64>();
   ASSERT_EQ(starcal_f64_init(d.get(), sizeof *d), STARCAL_TABLE_OK);
@@ -386,6 +387,9 @@ TEST(CApi, TableInfoIdentifiesTheActiveTable) {
   EXPECT_EQ(info.format_version, 2u);
   EXPECT_GT(info.scurve_bins, 0u);
   EXPECT_EQ(info.scalar_kind, static_cast<std::uint8_t>(sc::ScalarKind::kF64));
+  // The golden S-curve's phase slope, as the runtime decided it at load.
+  EXPECT_GT(info.scurve_phase_slope_q8, 0u);
+  EXPECT_LE(info.scurve_phase_slope_q8, 16u * 256u);
 }
 
 TEST(CApi, VersionMacrosAreOneVersion) {

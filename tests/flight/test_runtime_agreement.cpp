@@ -1,7 +1,9 @@
 // The three runtimes (double, float, FixedPx) on tables at the edges of the
 // load limits: one load decision from all three (decided in integers on the
 // stored numbers), the same temperature-outside bit at the exact ends of the
-// usable range. Cases found by the differential fuzz target
+// usable range, the S-curve's phase slope bounded at load, and float and
+// fixed point within their bounds of double on every S-curve table that
+// loads. Cases found by the differential fuzz target
 // (tests/fuzz/fuzz_table_diff.cpp).
 #include <gtest/gtest.h>
 
@@ -142,6 +144,180 @@ TEST(RuntimeAgreement, ScurveEdgeTablesGetOneDecision) {
               16.0 / corner2 * (1.0 + 1e-12));
   st::reseal(e);
   EXPECT_ONE_DECISION(e, "max rho2 a hair above 16");
+}
+
+namespace {
+
+/// A 64-bin S-curve on x alone, bases alternating +a, -a (phase slope 128·a
+/// px/px), slopes `b` alternating likewise (field term), y zero; f at its
+/// smallest (1.5·max(W, H): the most arcseconds per pixel).
+st::SyntheticModel alternating_scurve(double a, double b = 0.0) {
+  st::SyntheticModel m = st::without_cell_terms(st::default_scurve_model());
+  m.f = 1536.0;
+  m.scurve.bins = 64;
+  for (std::size_t k = 0; k < 64u; ++k) {
+    m.scurve.x_base[k] = (k % 2u == 0u) ? a : -a;
+    m.scurve.x_slope[k] = (k % 2u == 0u) ? b : -b;
+    m.scurve.y_base[k] = m.scurve.y_slope[k] = 0.0;
+  }
+  return m;
+}
+
+/// Every runtime's decision on model m packed in every stored kind.
+void expect_decision_in_every_kind(const st::SyntheticModel& m, sc::TableStatus want, const char* what) {
+  for (sc::ScalarKind kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+    const Bytes b = st::pack(m, kind);
+    ASSERT_FALSE(b.empty()) << what;
+    const Decisions d = load_three(b);
+    EXPECT_EQ(d.d, want) << what << ", double, kind " << int(kind);
+    EXPECT_EQ(d.f, want) << what << ", float, kind " << int(kind);
+    EXPECT_EQ(d.q, want) << what << ", fixed, kind " << int(kind);
+    if (want == sc::TableStatus::kOk && d.d == want && d.f == want && d.q == want) {
+      EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, slot<float>().info.scurve_phase_slope_q8) << what;
+      EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, slot<sf::FixedPx>().info.scurve_phase_slope_q8) << what;
+    }
+  }
+}
+
+}  // namespace
+
+// Within every other limit of the S-curve block, bases of ±0.5 px
+// alternating over 64 bins (64 px of correction per px of centroid) loaded
+// with status 0, and float and double then differed by 1.33″. Refused now,
+// by every runtime, whatever the stored kind.
+TEST(RuntimeAgreement, SteepScurveIsRefusedByEveryRuntime) {
+  expect_decision_in_every_kind(alternating_scurve(0.5), sc::TableStatus::kOutOfRange, "64 px/px");
+  // The same through the field term alone: no phase slope on axis, 25.6 px/px
+  // at the largest rho2 (slopes alternating, |slope|·max rho2 = 0.2 px).
+  const st::SyntheticModel m = alternating_scurve(0.0);
+  const double r2 = sc::scurve_max_rho2(m.scurve, m.width, m.height);
+  expect_decision_in_every_kind(alternating_scurve(0.0, 0.2 / r2), sc::TableStatus::kOutOfRange, "25.6 px/px far out");
+  expect_decision_in_every_kind(alternating_scurve(0.0, 0.1 / r2), sc::TableStatus::kOk, "12.8 px/px far out");
+}
+
+// At the limit: bases of ±1/8 px over 64 bins make exactly 16 px/px and load
+// in every runtime (the table's phase slope 16 in Q8); 2^-23 px more on
+// every base (exact in every stored kind) is beyond it and refused by every
+// runtime, and so is 2^-30 px more in an f64 table (beyond it in Q30).
+TEST(RuntimeAgreement, ScurveAtThePhaseSlopeLimitGetsOneDecision) {
+  ASSERT_EQ(sc::kScurveMaxPhaseSlope, 16.0);
+  const st::SyntheticModel at = alternating_scurve(0.125);
+  EXPECT_EQ(sc::scurve_phase_slope(at.scurve, at.width, at.height), 16.0);
+  expect_decision_in_every_kind(at, sc::TableStatus::kOk, "16 px/px");
+  EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, 16u * 256u);
+  expect_decision_in_every_kind(alternating_scurve(0.125 + std::ldexp(1.0, -23)), sc::TableStatus::kOutOfRange,
+                                "16 px/px and 2^-17");
+  const Bytes hair = st::pack(alternating_scurve(0.125 + std::ldexp(1.0, -30)), sc::ScalarKind::kF64);
+  const Decisions d = load_three(hair);
+  EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(d.f, sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(d.q, sc::TableStatus::kOutOfRange);
+  expect_decision_in_every_kind(alternating_scurve(15.9 / 128.0), sc::TableStatus::kOk, "15.9 px/px");
+  EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, static_cast<std::uint16_t>(std::ceil(15.9 * 256.0)));
+}
+
+namespace {
+
+/// The largest angles (arcsec) over centroids on the detector of one loaded
+/// S-curve table: float on float(x) and fixed point on Q16(x) against double
+/// on the same rounded centroid (the runtimes' own arithmetic), and float on
+/// float(x) against double on x (with the input's rounding).
+struct AgreementMaxima {
+  double float_same_input = 0.0, fixed_same_input = 0.0, float_unrounded = 0.0;
+};
+
+void compare_on_centroids(std::mt19937_64& rng, int stars, AgreementMaxima& mx) {
+  const double W = slot<double>().info.detector_width, H = slot<double>().info.detector_height;
+  std::uniform_real_distribution<double> ux(-0.5, W - 0.5), uy(-0.5, H - 0.5);
+  for (int k = 0; k < stars; ++k) {
+    double x = ux(rng), y = uy(rng);
+    if (k % 5 == 0) x = std::floor(x) + (k % 2 == 0 ? 1e-7 : -1e-7);  // at the phase's wrap
+    if (k % 7 == 0) y = std::floor(y) + 0.5;
+    if (!(x >= -0.5 && x < W - 0.5 && y >= -0.5 && y < H - 0.5)) continue;
+    const float xf = static_cast<float>(x), yf = static_cast<float>(y);
+    const sf::FixedPx xq = sf::fixed_from_double<16>(x), yq = sf::fixed_from_double<16>(y);
+    const auto rd = sf::correct_star(slot<double>(), x, y);
+    const auto rdf = sf::correct_star(slot<double>(), static_cast<double>(xf), static_cast<double>(yf));
+    const auto rdq = sf::correct_star(slot<double>(), sf::to_double(xq), sf::to_double(yq));
+    const auto rf = sf::correct_star(slot<float>(), xf, yf);
+    const auto rq = sf::correct_star(slot<sf::FixedPx>(), xq, yq);
+    ASSERT_EQ(rdf.status, rf.status) << x << ", " << y;
+    ASSERT_EQ(rdq.status, rq.status) << x << ", " << y;
+    if (rd.status != 0u) continue;
+    const double vd[3] = {rd.v.x, rd.v.y, rd.v.z}, vdf[3] = {rdf.v.x, rdf.v.y, rdf.v.z};
+    const double vdq[3] = {rdq.v.x, rdq.v.y, rdq.v.z}, vf[3] = {rf.v.x, rf.v.y, rf.v.z};
+    const double vq[3] = {sf::to_double(rq.v.x), sf::to_double(rq.v.y), sf::to_double(rq.v.z)};
+    mx.float_same_input = std::fmax(mx.float_same_input, st::angle_arcsec(vdf, vf));
+    mx.fixed_same_input = std::fmax(mx.fixed_same_input, st::angle_arcsec(vdq, vq));
+    mx.float_unrounded = std::fmax(mx.float_unrounded, st::angle_arcsec(vd, vf));
+  }
+}
+
+}  // namespace
+
+// Property: over random S-curve tables (bins 4..64, random bases and field
+// slopes scaled to a phase slope between half the limit and the limit), f at
+// its smallest (1.5·max(W, H)), on every table that loads: float within
+// 0.02″ and fixed point within 0.005″ of double on the same rounded
+// centroid, and float within 0.02″ plus centroid_rounding_arcsec of the
+// table's phase slope of double on the unrounded centroid. The three
+// runtimes decide alike on every table.
+TEST(RuntimeAgreement, FloatAndFixedWithinTheirBoundsOnEveryScurveTableThatLoads) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), share(0.5, 1.0);
+  std::uniform_int_distribution<int> nbins(4, 64);
+  int loaded = 0, refused = 0;
+  AgreementMaxima worst;
+  double worst_excess = -1.0, steepest = 0.0;
+  for (int table = 0; table < 300; ++table) {
+    st::SyntheticModel m = st::without_cell_terms(st::default_scurve_model(static_cast<std::uint32_t>(table)));
+    m.f = 1536.0;
+    m.scurve.bins = static_cast<std::uint16_t>(nbins(rng));
+    const double field = std::pow(10.0, -2.0 + 2.0 * share(rng));  // field slopes relative to the bases
+    for (std::size_t k = 0; k < m.scurve.bins; ++k) {
+      m.scurve.x_base[k] = u(rng);
+      m.scurve.y_base[k] = u(rng);
+      m.scurve.x_slope[k] = field * u(rng);
+      m.scurve.y_slope[k] = field * u(rng);
+    }
+    // Scaled to a phase slope of `share` of the limit (a hair below: the
+    // double scaling may round up).
+    const double target = sc::kScurveMaxPhaseSlope * share(rng) * (1.0 - 1e-9);
+    const double scale = target / sc::scurve_phase_slope(m.scurve, m.width, m.height);
+    for (auto* t : {&m.scurve.x_base, &m.scurve.y_base, &m.scurve.x_slope, &m.scurve.y_slope}) {
+      for (double& v : *t) v *= scale;
+    }
+    const Bytes b = st::pack(m, sc::ScalarKind::kF64);
+    ASSERT_FALSE(b.empty()) << table;
+    const Decisions d = load_three(b);
+    ASSERT_EQ(d.d, d.f) << table;
+    ASSERT_EQ(d.d, d.q) << table;
+    if (d.d != sc::TableStatus::kOk) {  // a correction beyond a pixel (few bins, steep)
+      EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange) << table;
+      ++refused;
+      continue;
+    }
+    ++loaded;
+    AgreementMaxima mx;
+    compare_on_centroids(rng, 3000, mx);
+    ASSERT_LE(mx.float_same_input, 0.02) << "table " << table;
+    ASSERT_LE(mx.fixed_same_input, 0.005) << "table " << table;
+    const double s = slot<double>().info.scurve_phase_slope_q8 / 256.0;
+    const double rounding = sc::centroid_rounding_arcsec(sc::float_centroid_half_step_px(m.width, m.height), s, m.f);
+    ASSERT_LE(mx.float_unrounded, 0.02 + rounding) << "table " << table << ", phase slope " << s;
+    worst.float_same_input = std::fmax(worst.float_same_input, mx.float_same_input);
+    worst.fixed_same_input = std::fmax(worst.fixed_same_input, mx.fixed_same_input);
+    worst.float_unrounded = std::fmax(worst.float_unrounded, mx.float_unrounded);
+    worst_excess = std::fmax(worst_excess, mx.float_unrounded - rounding);
+    steepest = std::fmax(steepest, s);
+  }
+  std::printf("  S-curve tables: %d loaded, %d refused, steepest %.3f px/px; largest angle to double on the same "
+              "input: float %.5f\", fixed %.5f\"; float to double on the unrounded centroid %.5f\" (at most %.5f\" "
+              "beyond the rounding term)\n",
+              loaded, refused, steepest, worst.float_same_input, worst.fixed_same_input, worst.float_unrounded,
+              worst_excess);
+  EXPECT_GE(loaded, 150);
+  EXPECT_GE(steepest, 15.0);
 }
 
 // The outside-calibration bit at the exact ends of the usable range: a

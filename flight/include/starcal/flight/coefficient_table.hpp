@@ -146,11 +146,17 @@ static_assert(TableRepr<FixedPx>::kDetLoQ16 == -fx::pow2(TableRepr<FixedPx>::kQP
 struct TableInfo {
   std::uint16_t format_version = 0;
   common::ScalarKind stored_kind{};  // zero until decoded (keeps static tables in .bss)
+  std::uint8_t lookup_steps = 0;
   std::uint16_t detector_width = 0;
   std::uint16_t detector_height = 0;
   std::int32_t nx = 0;
   std::int32_t ny = 0;
-  std::uint8_t lookup_steps = 0;
+  /// The S-curve's largest phase slope (px of correction per px of centroid,
+  /// Q8, rounded up; 0 without an S-curve), decided in integers on the stored
+  /// numbers, so the same in every runtime: the centroid's rounding before
+  /// the correction is amplified by at most 1 + this (docs/table-format.md).
+  /// Sits in what was padding.
+  std::uint16_t scurve_phase_slope_q8 = 0;
   /// A new value at every decode (next_table_load_id): what a frame's optics
   /// are tied to (frame_optics.hpp), so that a frame never outlives the load
   /// it was made from, whatever the content. Sits in what was padding.
@@ -360,11 +366,12 @@ template <typename Visitor>
 void for_each_member(const TableInfo& i, Visitor&& v) {
   v(i.format_version);
   v(i.stored_kind);
+  v(i.lookup_steps);
   v(i.detector_width);
   v(i.detector_height);
   v(i.nx);
   v(i.ny);
-  v(i.lookup_steps);
+  v(i.scurve_phase_slope_q8);
   v(i.load_id);
   v(i.total_size);
   v(i.stored_crc);

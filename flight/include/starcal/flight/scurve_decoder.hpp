@@ -9,7 +9,10 @@
 //   centre outside the clamp box, inv_radius2 < kScurveMinInvRadius2,
 //   max rho2 over the detector corners > kScurveMaxRho2,
 //   |slope| > kScurveMaxSlopePx, |base| + |slope|·max rho2 >
-//   kScurveMaxCorrectionPx                                                -> kOutOfRange
+//   kScurveMaxCorrectionPx, a phase slope bins·max(|Δbase|, |Δbase +
+//   Δslope·max rho2|) to the next bin > kScurveMaxPhaseSlope              -> kOutOfRange
+// The largest phase slope of a block that loads is kept in
+// TableInfo::scurve_phase_slope_q8 (the same integer in every runtime).
 // Every runtime decides in integers on the stored numbers (scurve_decide,
 // the fixed-point runtime's forms), so that all accept the same blocks; the
 // fixed-point runtime has no floating point at load.
@@ -74,39 +77,64 @@ inline bool scurve_raw(const ScurveScalars& s, std::size_t k, std::int32_t q, st
   return number_to_fixed_raw(s(k), q, lim, v);
 }
 
+/// The phase slope of one bin in Q30 px/px: bins·max(|Δb|, |Δb + Δs·r2max|)
+/// from the raw values v = {base k, slope k, base k+1, slope k+1} (Q30, Q24,
+/// Q30, Q24) and r2max (Q26). |Δs|·r2max < 2^31·2^30: no overflow.
+inline std::int64_t scurve_bin_phase_slope(std::int64_t bins, const std::int64_t v[4], std::int64_t r2max) {
+  const std::int64_t db = v[2] - v[0];
+  const std::int64_t far = db + fx::round_shift((v[3] - v[1]) * r2max, 20);
+  const std::int64_t a = db < 0 ? -db : db, b = far < 0 ? -far : far;
+  return bins * (a > b ? a : b);
+}
+
 /// Every bin and axis: |base| <= 1 px and |slope| <= kScurveMaxSlopePx in
-/// their Q forms, and |base| + |slope|·r2max <= kScurveMaxCorrectionPx.
-/// r2max: the largest rho2 over the detector, Q26.
-inline TableStatus scurve_decide_tables(const ScurveScalars& s, std::int64_t r2max) {
+/// their Q forms, |base| + |slope|·r2max <= kScurveMaxCorrectionPx, and the
+/// phase slope to the next bin (cyclic) <= kScurveMaxPhaseSlope.
+/// r2max: the largest rho2 over the detector, Q26. phase_slope: the
+/// largest phase slope, Q30 px/px.
+inline TableStatus scurve_decide_tables(const ScurveScalars& s, std::int64_t r2max, std::int64_t& phase_slope) {
   namespace scb = common::scb;
   using S = FixedScurveTable;
   static_assert(common::kScurveMaxCorrectionPx == 1.0, "1 px in Q30");
   static_assert(common::kScurveMaxSlopePx == 64.0, "slope limit in Q24");
+  static_assert(common::kScurveMaxPhaseSlope == 16.0, "phase slope limit in Q30");
   constexpr std::int64_t kOnePx = fx::pow2(S::kQBase);
   const std::size_t n = s.bins;
   const std::int64_t lim[2] = {kOnePx, 64 * fx::pow2(S::kQSlope)};
+  phase_slope = 0;
   for (std::size_t axis = 0; axis < 2u; ++axis) {
     const std::size_t base0 = scb::kTables + 2u * n * axis;
     for (std::size_t k = 0; k < n; ++k) {  // bounded by kScurveMaxBins
-      std::int64_t v[2] = {};  // base k, slope k
-      const std::size_t at[2] = {base0 + k, base0 + n + k};
-      for (std::size_t e = 0; e < 2u; ++e) {
+      const std::size_t k1 = (k + 1u) % n;
+      std::int64_t v[4] = {};  // base k, slope k, base k1, slope k1
+      const std::size_t at[4] = {base0 + k, base0 + n + k, base0 + k1, base0 + n + k1};
+      for (std::size_t e = 0; e < 4u; ++e) {
         if (!scurve_raw(s, at[e], e % 2u == 0u ? S::kQBase : S::kQSlope, lim[e % 2u], v[e])) {
           return TableStatus::kOutOfRange;
         }
       }
       const std::int64_t b = v[0] < 0 ? -v[0] : v[0], sl = v[1] < 0 ? -v[1] : v[1];
       if (b + fx::round_shift(sl * r2max, 20) > kOnePx) return TableStatus::kOutOfRange;
+      const std::int64_t p = scurve_bin_phase_slope(static_cast<std::int64_t>(n), v, r2max);
+      if (p > 16 * kOnePx) return TableStatus::kOutOfRange;
+      phase_slope = p > phase_slope ? p : phase_slope;
     }
   }
   return TableStatus::kOk;
+}
+
+/// Q30 px/px to TableInfo::scurve_phase_slope_q8 (Q8, rounded up: the bound
+/// a flight engineer reads is never below the table's).
+inline std::uint16_t scurve_phase_slope_q8(std::int64_t q30) {
+  return static_cast<std::uint16_t>((q30 + fx::pow2(22) - 1) >> 22);  // <= 16·2^8
 }
 
 /// The block's range decision for every runtime, in integers on the stored
 /// numbers (the forms of FixedScurveTable: centre Q16, inv_radius2 a 25-bit
 /// mantissa, rho2 Q26, base Q30, slope Q24), so that double, float and
 /// FixedPx accept exactly the same blocks. W, H: the detector in px.
-inline TableStatus scurve_decide(const ScurveScalars& s, std::int64_t W, std::int64_t H) {
+/// phase_slope: the block's largest phase slope, Q30 px/px (when kOk).
+inline TableStatus scurve_decide(const ScurveScalars& s, std::int64_t W, std::int64_t H, std::int64_t& phase_slope) {
   namespace scb = common::scb;
   using S = FixedScurveTable;
   constexpr std::int64_t kOne = fx::pow2(16);
@@ -134,15 +162,17 @@ inline TableStatus scurve_decide(const ScurveScalars& s, std::int64_t W, std::in
     }
   }
   if (r2max > 16 * fx::pow2(S::kQRho2)) return TableStatus::kOutOfRange;
-  return scurve_decide_tables(s, r2max);
+  return scurve_decide_tables(s, r2max, phase_slope);
 }
 
 /// Floating runtimes: the integer decision, then the line form per bin.
 template <typename T, typename Table>
 TableStatus scurve_decode_float(const ScurveScalars& s, Table& t) {
   namespace scb = common::scb;
-  const TableStatus st = scurve_decide(s, t.info.detector_width, t.info.detector_height);
+  std::int64_t phase_slope = 0;
+  const TableStatus st = scurve_decide(s, t.info.detector_width, t.info.detector_height, phase_slope);
   if (st != TableStatus::kOk) return st;
+  t.info.scurve_phase_slope_q8 = scurve_phase_slope_q8(phase_slope);
   const double cx = number_to_double(s(scb::kCentreX)), cy = number_to_double(s(scb::kCentreY));
   const double ir2 = number_to_double(s(scb::kInvRadius2));
   const std::size_t n = s.bins;
@@ -210,8 +240,10 @@ common::TableStatus decode_scurve_block(const std::uint8_t* bytes, const common:
   if (st != TableStatus::kOk) return st;
   if constexpr (Table::Repr::kFixed) {
     t.scurve.bins = 0;
-    st = scurve_decide(s, t.info.detector_width, t.info.detector_height);
+    std::int64_t phase_slope = 0;
+    st = scurve_decide(s, t.info.detector_width, t.info.detector_height, phase_slope);
     if (st != TableStatus::kOk) return st;
+    t.info.scurve_phase_slope_q8 = scurve_phase_slope_q8(phase_slope);
     st = scurve_convert_fixed(s, t);
     if (st != TableStatus::kOk) return st;
     t.scurve.bins = static_cast<std::int32_t>(s.bins);

@@ -264,7 +264,9 @@ typedef struct starcal_table_info {
   uint8_t scalar_kind;            /* 1 f64, 2 f32, 3 fixed */
   uint8_t slot;                   /* the store slot holding it (0 or 1) */
   uint8_t thermal_order;          /* 0: no temperature model; 1 or 2 */
-  uint8_t reserved[3];            /* 0 */
+  uint8_t reserved[1];            /* 0 */
+  uint16_t scurve_phase_slope_q8; /* S-curve's largest phase slope s, px per px in Q8 (rounded up; 0: none):
+                                     a centroid's rounding before the correction costs at most (1 + s) times it */
 } starcal_table_info;
 
 /* ---- functions, per scalar ------------------------------------------------

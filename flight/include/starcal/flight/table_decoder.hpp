@@ -186,6 +186,7 @@ void decode_info(const common::TableHeader& h, Table& t) {
   t.info.nx = h.nx;
   t.info.ny = h.ny;
   t.info.lookup_steps = h.lookup_steps;
+  t.info.scurve_phase_slope_q8 = 0;  // set by the S-curve block's decoder
   t.info.total_size = h.total_size;
   t.info.stored_crc = h.stored_crc;
   t.info.load_id = next_table_load_id();
