@@ -244,6 +244,14 @@ void fit_scurve_step(const FitCommandOptions& o, const Campaign& campaign, const
   scan.source = o.scurve_scan.string();
   r.scan_short_positions = short_scan_positions(scan, r.warnings);
   r.scurve = compensate_scurve(campaign, scan, validation, fo);
+  if (auto why = scurve_phase_slope_rejection(r.scurve->scurve)) {  // no runtime would load it
+    r.warnings.push_back(o.scurve_scan.string() + ": " + *why);
+    r.scurve_rejected = nlohmann::json{{"scan", o.scurve_scan.string()},
+                                       {"reason", *why},
+                                       {"phase_slope_px_per_px", r.scurve->scurve.phase_slope_px_per_px}};
+    r.scurve.reset();
+    return;
+  }
   if (one_plateau) {  // else judged on the temperature model (fit_thermal_step)
     if (auto why = scurve_rejection(r.fit, *r.scurve)) {
       r.warnings.push_back(o.scurve_scan.string() + ": " + *why);

@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/LevenbergMarquardt>
 
+#include "starcal/common/table_scurve_block.hpp"
 #include "starcal/ground/core/geometry.hpp"
 #include "starcal/ground/core/interior_orientation.hpp"
 #include "starcal/ground/core/residual_field.hpp"
@@ -789,7 +790,16 @@ ScurveFit fit_scurve(const Campaign& campaign, const Scan& scan, const FitOption
     io = core_fit(corrected, opt);
   }
   fit.sites = figs;
+  fit.phase_slope_px_per_px = common::scurve_phase_slope(fit.model, w, h);
   return fit;
+}
+
+std::optional<std::string> scurve_phase_slope_rejection(const ScurveFit& fit) {
+  if (!(fit.phase_slope_px_per_px > common::kScurveMaxPhaseSlope)) return std::nullopt;
+  return "the S-curve from the scan changes by " + fmt(fit.phase_slope_px_per_px, "%.2f") +
+         " px of correction per px of centroid, above the " + fmt(common::kScurveMaxPhaseSlope, "%.0f") +
+         " px/px every runtime accepts (a rounding of the centroid would be amplified that much): the table is "
+         "written without the S-curve";
 }
 
 AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const TurntableRow> measured,

@@ -92,6 +92,7 @@ void add_scurve_report(nlohmann::json& j, const ScurveCompensation& c, const std
            "-fold over strips of 1/24 px of measured phase (each axis), the smallest held-out rms"},
       {"bins_chosen_by", "the fewest bins whose table reproduces the fitted shape at every scan position to 0.001 px rms"},
       {"tabulation_rms_px", s.tabulation_rms_px},
+      {"phase_slope_px_per_px", s.phase_slope_px_per_px},
       {"candidates", candidates},
       {"held_out_rms_px", s.held_out_rms_px},
       {"harmonics", s.harmonics},

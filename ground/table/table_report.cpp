@@ -40,6 +40,23 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+/// The S-curve's phase slope as the runtimes decided it at load (the
+/// decoded table's TableInfo, the same in every runtime), and what it makes
+/// of the float and fixed-point bounds against double on an unrounded
+/// centroid (docs/table-format.md, "The float bound, with an S-curve").
+void describe_phase_slope(std::ostringstream& o, const std::uint8_t* b, const common::TableHeader& h) {
+  auto t = std::make_unique<flight::CoefficientTable<double, kCap, kCap>>();
+  if (flight::decode_table(b, h.total_size, *t) != common::TableStatus::kOk) return;  // the status line says why
+  const double s = t->info.scurve_phase_slope_q8 / 256.0, f = t->f;
+  const double W = h.detector_width, H = h.detector_height;
+  const double fl = common::centroid_rounding_arcsec(common::float_centroid_half_step_px(W, H), s, f);
+  const double fx = common::centroid_rounding_arcsec(std::ldexp(1.0, -17), s, f);
+  o << "  S-curve slope      " << fmt("%.3f", s) << " px per px of centroid (limit "
+    << fmt("%.0f", common::kScurveMaxPhaseSlope) << ")\n"
+    << "  float bound        0.02\" against double on the same float centroid; " << fmt("%.4f", 0.02 + fl)
+    << "\" against double on the unrounded centroid (fixed point: 0.005\", " << fmt("%.4f", 0.005 + fx) << "\")\n";
+}
+
 /// The S-curve block: bins, centre, radius, and per axis the amplitude (the
 /// largest |correction| over the phase) on axis (rho2 = 0) and at rho2 = 1.
 void describe_scurve(std::ostringstream& o, const std::uint8_t* b, const common::BlockRef& ref,
@@ -72,6 +89,7 @@ void describe_scurve(std::ostringstream& o, const std::uint8_t* b, const common:
     o << "  S-curve amplitude  " << (axis == 0 ? "x" : "y") << " " << fmt("%.4f", a0) << " px on axis, "
       << fmt("%.4f", a1) << " px at rho2 = 1\n";
   }
+  describe_phase_slope(o, b, h);
 }
 
 /// The thermal block as a model (no range checks: the decoder's verdict

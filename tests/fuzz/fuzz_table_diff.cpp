@@ -9,9 +9,13 @@
 //    fields all runtimes make; such a table is not compared further);
 //  - for a loaded table, a probe star (cell interiors, away from the cell
 //    edges where a rounding may pick the neighbouring cell, and the
-//    detector's corners) gets different status bits, or a vector farther
-//    from double's than the documented bounds (float 0.02″, fixed point
-//    0.005″; docs/design.md), with the table's own optics and with the optics
+//    detector's corners, and two centroids that no scalar holds exactly)
+//    gets different status bits, or a vector farther from double's than the
+//    documented bounds of the runtimes' own arithmetic (float 0.02″, fixed
+//    point 0.005″; docs/table-format.md, "The float bound, with an S-curve"):
+//    double is fed the centroid the other runtime was fed (float(x), or the
+//    Q16 value), so that the input's rounding, amplified by the S-curve's
+//    phase slope, is neither excused nor counted, with the table's own optics and with the optics
 //    of frames at temperatures inside, at the exact ends of and beyond the
 //    usable range (temperatures exact in every scalar: multiples of 2^-16 °C).
 #include <cmath>
@@ -59,7 +63,8 @@ double angle_arcsec(const double a[3], const double b[3]) {
 void probes(std::vector<double>& xs, std::vector<double>& ys) {
   const double W = g_d.info.detector_width, H = g_d.info.detector_height;
   const double fixed_pts[][2] = {{0.25, 0.25}, {W / 2 + 0.125, H / 2 + 0.375}, {W - 0.75, H - 0.75},
-                                 {W - 0.75, 0.25}, {0.25, H - 0.75}};
+                                 {W - 0.75, 0.25}, {0.25, H - 0.75}, {W / 3.0, H / 3.0},
+                                 {2.0 * W / 3.0 + 1.0 / 7.0, 2.0 * H / 3.0 - 1.0 / 9.0}};
   for (const auto& p : fixed_pts) {
     xs.push_back(p[0]);
     ys.push_back(p[1]);
@@ -91,15 +96,17 @@ void compare(const std::vector<double>& xs, const std::vector<double>& ys, const
     const double x = xs[k], y = ys[k];
     const float xf = static_cast<float>(x), yf = static_cast<float>(y);
     const flight::FixedPx xq = flight::fixed_from_double<16>(x), yq = flight::fixed_from_double<16>(y);
-    const auto rd = od ? flight::correct_star(g_d, *od, x, y) : flight::correct_star(g_d, x, y);
+    const double xdf = xf, ydf = yf, xdq = flight::to_double(xq), ydq = flight::to_double(yq);
+    const auto rdf = od ? flight::correct_star(g_d, *od, xdf, ydf) : flight::correct_star(g_d, xdf, ydf);
+    const auto rdq = od ? flight::correct_star(g_d, *od, xdq, ydq) : flight::correct_star(g_d, xdq, ydq);
     const auto rf = of ? flight::correct_star(g_f, *of, xf, yf) : flight::correct_star(g_f, xf, yf);
     const auto rx = ox ? flight::correct_star(g_x, *ox, xq, yq) : flight::correct_star(g_x, xq, yq);
-    if (rd.status != rf.status) finding("status bits, double vs float", rd.status, rf.status, tc);
-    if (rd.status != rx.status) finding("status bits, double vs fixed", rd.status, rx.status, tc);
-    const double vd[3] = {rd.v.x, rd.v.y, rd.v.z};
+    if (rdf.status != rf.status) finding("status bits, double vs float", rdf.status, rf.status, tc);
+    if (rdq.status != rx.status) finding("status bits, double vs fixed", rdq.status, rx.status, tc);
+    const double vdf[3] = {rdf.v.x, rdf.v.y, rdf.v.z}, vdq[3] = {rdq.v.x, rdq.v.y, rdq.v.z};
     const double vf[3] = {rf.v.x, rf.v.y, rf.v.z};
     const double vx[3] = {flight::to_double(rx.v.x), flight::to_double(rx.v.y), flight::to_double(rx.v.z)};
-    const double af = angle_arcsec(vd, vf), ax = angle_arcsec(vd, vx);
+    const double af = angle_arcsec(vdf, vf), ax = angle_arcsec(vdq, vx);
     if (!(af <= kFloatBoundArcsec)) finding("vector, float vs double (arcsec; x, y)", af, x, y);
     if (!(ax <= kFixedBoundArcsec)) finding("vector, fixed vs double (arcsec; x, y)", ax, x, y);
   }

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "starcal/common/table_scurve_block.hpp"
+#include "starcal/flight/table_decoder.hpp"
 #include "starcal/ground/fit/fit_command.hpp"
 #include "starcal/ground/core/geometry.hpp"
 #include "starcal/ground/fit/scurve_fit.hpp"
@@ -519,6 +522,79 @@ TEST(ScurveCli, FitWithAScanAndItsRefusals) {
     }
   }
   expect_refused("three", small, "2: the scan cannot determine the S-curve");
+}
+
+/// The decision of each runtime on the table at p.
+template <typename S>
+starcal::common::TableStatus load_as(const fs::path& p) {
+  const std::string b = slurp(p);
+  auto t = std::make_unique<starcal::flight::CoefficientTable<S, 16, 16>>();
+  const auto st = starcal::flight::decode_table(reinterpret_cast<const std::uint8_t*>(b.data()), b.size(), *t);
+  if (st == starcal::common::TableStatus::kOk) {
+    EXPECT_LE(t->info.scurve_phase_slope_q8, 16u * 256u) << p;
+  }
+  return st;
+}
+
+// The fitter never writes a table the runtime refuses: the tables it fits
+// from simulated scans of every preset (two seeds each; the physical
+// preset's undersampled PSF gives the steepest S-curves, about 2.5-5 px/px)
+// load in every runtime, in every stored kind, and the phase slope the
+// report gives is within the runtimes' limit.
+TEST(ScurveCli, TablesFittedFromEveryPresetLoadInEveryRuntime) {
+  Scratch s("presets");
+  const fs::path d = s.dir;
+  using starcal::common::TableStatus;
+  double steepest = 0.0;
+  for (const char* preset : {"paper", "wide30", "noise_only", "physical"}) {
+    for (int seed : {2, 3}) {
+      const fs::path sim = d / (std::string(preset) + std::to_string(seed));
+      ASSERT_EQ(run(std::string("simulate --preset ") + preset + " --seed " + std::to_string(seed) + " --out '" +
+                        sim.string() + "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                    d),
+                0)
+          << slurp(d / "stderr");
+      for (const char* kind : {"f64", "f32", "fixed"}) {
+        const fs::path t = sim / (std::string(kind) + ".bin"), r = sim / (std::string(kind) + ".json");
+        ASSERT_EQ(run("fit '" + (sim / "campaign.csv").string() + "' --validation '" + (sim / "validation.csv").string() +
+                          "' --scurve-scan '" + (sim / "scan.csv").string() + "' --scalar " + kind + " --table '" +
+                          t.string() + "' --report '" + r.string() + "' --quiet",
+                      d),
+                  0)
+            << preset << " " << seed << " " << kind << ": " << slurp(d / "stderr");
+        EXPECT_EQ(load_as<double>(t), TableStatus::kOk) << preset << " " << seed << " " << kind;
+        EXPECT_EQ(load_as<float>(t), TableStatus::kOk) << preset << " " << seed << " " << kind;
+        EXPECT_EQ(load_as<starcal::flight::FixedPx>(t), TableStatus::kOk) << preset << " " << seed << " " << kind;
+        const auto j = nlohmann::json::parse(slurp(r));
+        if (j.contains("scurve")) {
+          const double slope = j["scurve"]["phase_slope_px_per_px"].get<double>();
+          EXPECT_LE(slope, starcal::common::kScurveMaxPhaseSlope) << preset << " " << seed;
+          steepest = std::max(steepest, slope);
+        }
+      }
+    }
+  }
+  std::printf("  steepest fitted S-curve: %.3f px/px\n", steepest);
+  EXPECT_GT(steepest, 1.0);  // the physical preset's S-curves are in the table
+}
+
+// A fitted S-curve steeper than the runtimes accept is left out of the
+// table (with the reason), by the same limit the runtimes check at load.
+TEST(ScurveFitCheck, AScurveSteeperThanTheRuntimesAcceptIsLeftOut) {
+  ScurveFit f;
+  f.model.bins = 64;
+  f.model.inv_radius2 = 1.0 / (512.0 * 512.0 * 2.0);
+  f.model.centre_x_px = f.model.centre_y_px = 511.5;
+  for (std::size_t k = 0; k < 64u; ++k) f.model.x_base[k] = (k % 2u == 0u) ? 0.125 : -0.125;
+  f.phase_slope_px_per_px = starcal::common::scurve_phase_slope(f.model, 1024.0, 1024.0);
+  EXPECT_EQ(f.phase_slope_px_per_px, starcal::common::kScurveMaxPhaseSlope);
+  EXPECT_FALSE(scurve_phase_slope_rejection(f).has_value());
+  for (std::size_t k = 0; k < 64u; ++k) f.model.x_base[k] *= 1.01;
+  f.phase_slope_px_per_px = starcal::common::scurve_phase_slope(f.model, 1024.0, 1024.0);
+  const auto why = scurve_phase_slope_rejection(f);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("16.16 px of correction per px of centroid"), std::string::npos) << *why;
+  EXPECT_NE(why->find("written without the S-curve"), std::string::npos) << *why;
 }
 
 }  // namespace

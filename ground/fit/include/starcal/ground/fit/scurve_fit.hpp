@@ -119,6 +119,9 @@ struct ScurveFit {
   /// Standard errors (px, px per rho2) of the table values, bins used.
   std::vector<double> se_x_base, se_x_slope, se_y_base, se_y_slope;
   std::vector<ScurveSiteFigures> sites;
+  /// common::scurve_phase_slope of the model on the detector (px/px): what
+  /// the runtimes bound at load (common::kScurveMaxPhaseSlope).
+  double phase_slope_px_per_px = 0.0;
   int rounds = 0;
   double last_change_px = 0.0;
   std::size_t positions = 0;
@@ -166,6 +169,10 @@ AxisFigures true_frame_figures(const CalibrationFit& fit, std::span<const Turnta
 /// 3-sigma figures (fewer than 10 points) there is nothing to compare:
 /// nothing is returned.
 std::optional<std::string> scurve_rejection(const CalibrationFit& plain, const ScurveCompensation& compensation);
+/// Why the S-curve must not go into the table because no runtime would load
+/// it, or nothing: its phase slope above common::kScurveMaxPhaseSlope (the
+/// one limit the runtimes check at load).
+std::optional<std::string> scurve_phase_slope_rejection(const ScurveFit& fit);
 /// The same rule for any model's held-out figures without and with the
 /// S-curve (`model`: "zone model", "temperature model" in the sentence).
 std::optional<std::string> scurve_rejection(const AxisFigures& without, const AxisFigures& with,
