@@ -195,27 +195,6 @@ TEST(RuntimeAgreement, SteepScurveIsRefusedByEveryRuntime) {
   expect_decision_in_every_kind(alternating_scurve(0.0, 0.1 / r2), sc::TableStatus::kOk, "12.8 px/px far out");
 }
 
-// At the limit: bases of ±1/8 px over 64 bins make exactly 16 px/px and load
-// in every runtime (the table's phase slope 16 in Q8); 2^-23 px more on
-// every base (exact in every stored kind) is beyond it and refused by every
-// runtime, and so is 2^-30 px more in an f64 table (beyond it in Q30).
-TEST(RuntimeAgreement, ScurveAtThePhaseSlopeLimitGetsOneDecision) {
-  ASSERT_EQ(sc::kScurveMaxPhaseSlope, 16.0);
-  const st::SyntheticModel at = alternating_scurve(0.125);
-  EXPECT_EQ(sc::scurve_phase_slope(at.scurve, at.width, at.height), 16.0);
-  expect_decision_in_every_kind(at, sc::TableStatus::kOk, "16 px/px");
-  EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, 16u * 256u);
-  expect_decision_in_every_kind(alternating_scurve(0.125 + std::ldexp(1.0, -23)), sc::TableStatus::kOutOfRange,
-                                "16 px/px and 2^-17");
-  const Bytes hair = st::pack(alternating_scurve(0.125 + std::ldexp(1.0, -30)), sc::ScalarKind::kF64);
-  const Decisions d = load_three(hair);
-  EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange);
-  EXPECT_EQ(d.f, sc::TableStatus::kOutOfRange);
-  EXPECT_EQ(d.q, sc::TableStatus::kOutOfRange);
-  expect_decision_in_every_kind(alternating_scurve(15.9 / 128.0), sc::TableStatus::kOk, "15.9 px/px");
-  EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, static_cast<std::uint16_t>(std::ceil(15.9 * 256.0)));
-}
-
 namespace {
 
 /// The largest angles (arcsec) over centroids on the detector of one loaded
@@ -254,6 +233,39 @@ void compare_on_centroids(std::mt19937_64& rng, int stars, AgreementMaxima& mx) 
 }
 
 }  // namespace
+
+// At the limit: bases of ±1/8 px over 64 bins make exactly 16 px/px and load
+// in every runtime (the table's phase slope 16 in Q8); 2^-23 px more on
+// every base (exact in every stored kind) is beyond it and refused by every
+// runtime, and so is 2^-30 px more in an f64 table (beyond it in Q30).
+TEST(RuntimeAgreement, ScurveAtThePhaseSlopeLimitGetsOneDecision) {
+  ASSERT_EQ(sc::kScurveMaxPhaseSlope, 16.0);
+  const st::SyntheticModel at = alternating_scurve(0.125);
+  EXPECT_EQ(sc::scurve_phase_slope(at.scurve, at.width, at.height), 16.0);
+  expect_decision_in_every_kind(at, sc::TableStatus::kOk, "16 px/px");
+  EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, 16u * 256u);
+  expect_decision_in_every_kind(alternating_scurve(0.125 + std::ldexp(1.0, -23)), sc::TableStatus::kOutOfRange,
+                                "16 px/px and 2^-17");
+  const Bytes hair = st::pack(alternating_scurve(0.125 + std::ldexp(1.0, -30)), sc::ScalarKind::kF64);
+  const Decisions d = load_three(hair);
+  EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(d.f, sc::TableStatus::kOutOfRange);
+  EXPECT_EQ(d.q, sc::TableStatus::kOutOfRange);
+  expect_decision_in_every_kind(alternating_scurve(15.9 / 128.0), sc::TableStatus::kOk, "15.9 px/px");
+  EXPECT_EQ(slot<double>().info.scurve_phase_slope_q8, static_cast<std::uint16_t>(std::ceil(15.9 * 256.0)));
+  // Just below the limit, loaded from the f64 table in every runtime: float
+  // and fixed point within their bounds of double on the same centroid.
+  ASSERT_EQ(load_three(st::pack(alternating_scurve(15.9 / 128.0), sc::ScalarKind::kF64)).q, sc::TableStatus::kOk);
+  std::mt19937_64 rng(16);
+  AgreementMaxima mx;
+  compare_on_centroids(rng, 20000, mx);
+  EXPECT_LE(mx.float_same_input, 0.02);
+  EXPECT_LE(mx.fixed_same_input, 0.005);
+  std::printf("  at 15.9 px/px: float %.5f\", fixed %.5f\" from double on the same centroid; float %.5f\" from "
+              "double on the unrounded one\n",
+              mx.float_same_input, mx.fixed_same_input, mx.float_unrounded);
+}
+
 
 // Property: over random S-curve tables (bins 4..64, random bases and field
 // slopes scaled to a phase slope between half the limit and the limit), f at
