@@ -539,8 +539,8 @@ starcal::common::TableStatus load_as(const fs::path& p) {
 // The fitter never writes a table the runtime refuses: the tables it fits
 // from simulated scans of every preset (two seeds each; the physical
 // preset's undersampled PSF gives the steepest S-curves, about 2.5-5 px/px)
-// load in every runtime, in every stored kind, and the phase slope the
-// report gives is within the runtimes' limit.
+// load in every runtime (the physical preset's in every stored kind), and
+// the phase slope the report gives is within the runtimes' limit.
 TEST(ScurveCli, TablesFittedFromEveryPresetLoadInEveryRuntime) {
   Scratch s("presets");
   const fs::path d = s.dir;
@@ -554,7 +554,10 @@ TEST(ScurveCli, TablesFittedFromEveryPresetLoadInEveryRuntime) {
                     d),
                 0)
           << slurp(d / "stderr");
+      // Every stored kind for the steepest preset, f64 for the others.
+      const bool physical = std::string(preset) == "physical";
       for (const char* kind : {"f64", "f32", "fixed"}) {
+        if (!physical && std::string(kind) != "f64") continue;
         const fs::path t = sim / (std::string(kind) + ".bin"), r = sim / (std::string(kind) + ".json");
         ASSERT_EQ(run("fit '" + (sim / "campaign.csv").string() + "' --validation '" + (sim / "validation.csv").string() +
                           "' --scurve-scan '" + (sim / "scan.csv").string() + "' --scalar " + kind + " --table '" +
@@ -576,6 +579,66 @@ TEST(ScurveCli, TablesFittedFromEveryPresetLoadInEveryRuntime) {
   }
   std::printf("  steepest fitted S-curve: %.3f px/px\n", steepest);
   EXPECT_GT(steepest, 1.0);  // the physical preset's S-curves are in the table
+}
+
+// A centroider that pulls every centroid to a quarter of its distance from
+// the pixel centre (a PSF far narrower than a pixel): the S-curve fitted from
+// its scan changes by about 60 px per px of centroid, which no runtime
+// loads. The fit leaves it out (stderr and scurve_rejected say why, with
+// the phase slope), and the table is the one without a scan, byte for byte.
+// (This S-curve also makes the held-out figures worse, so the held-out rule
+// alone would leave it out too, without saying that no runtime loads it; the
+// phase-slope check runs first. On the fit without that check the test
+// fails on the reason and the phase slope, not on the table.)
+TEST(ScurveCli, AScanWhoseScurveIsTooSteepIsLeftOutOfTheTable) {
+  Scratch s("steep");
+  const fs::path d = s.dir, sim = d / "sim";
+  ASSERT_EQ(run("simulate --preset physical --seed 3 --out '" + sim.string() +
+                    "' --lattice 6 --frames 6 --validation-points 60 --scan --scan-frames 4",
+                d),
+            0)
+      << slurp(d / "stderr");
+  std::istringstream in(slurp(sim / "scan.csv"));
+  std::string line, text;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("azimuth", 0) == 0) {
+      text += line + "\n";
+      continue;
+    }
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    ASSERT_EQ(f.size(), 4u) << line;
+    for (std::size_t i : {std::size_t{2}, std::size_t{3}}) {
+      const double v = std::stod(f[i]), n = std::floor(v + 0.5);
+      char b[64];
+      std::snprintf(b, sizeof b, "%.10f", n + 0.25 * (v - n));
+      f[i] = b;
+    }
+    text += f[0] + "," + f[1] + "," + f[2] + "," + f[3] + "\n";
+  }
+  std::ofstream(d / "steep.csv") << text;
+  const std::string base = "fit '" + (sim / "campaign.csv").string() + "' --validation '" +
+                           (sim / "validation.csv").string() + "' --quiet";
+  ASSERT_EQ(run(base + " --table '" + (d / "t.bin").string() + "' --report '" + (d / "r.json").string() +
+                    "' --scurve-scan '" + (d / "steep.csv").string() + "'",
+                d),
+            0)
+      << slurp(d / "stderr");
+  const std::string err = slurp(d / "stderr");
+  EXPECT_NE(err.find("steep.csv: the S-curve from the scan changes by"), std::string::npos) << err;
+  EXPECT_NE(err.find("px/px every runtime accepts"), std::string::npos) << err;
+  const auto r = nlohmann::json::parse(slurp(d / "r.json"));
+  EXPECT_FALSE(r.contains("scurve"));
+  ASSERT_TRUE(r.contains("scurve_rejected"));
+  EXPECT_GT(r["scurve_rejected"]["phase_slope_px_per_px"].get<double>(), starcal::common::kScurveMaxPhaseSlope);
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  for (auto it = r["scurve_rejected"].begin(); it != r["scurve_rejected"].end(); ++it) {
+    const std::string k = "scurve_rejected." + it.key();
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
+  }
+  ASSERT_EQ(run(base + " --table '" + (d / "plain.bin").string() + "' --report '" + (d / "plain.json").string() + "'", d), 0);
+  EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the steep S-curve";
 }
 
 // A fitted S-curve steeper than the runtimes accept is left out of the
