@@ -34,6 +34,7 @@ endfunction()
 set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_allocation.cpp
   flight/test_corrector.cpp
+  flight/test_crc32.cpp
   flight/test_faults.cpp
   flight/test_faults_threads.cpp
   flight/test_golden_bits.cpp

@@ -1,7 +1,16 @@
 // CRC-32 of IEEE 802.3 (zlib, PNG): reflected polynomial 0xEDB88320, initial
 // value 0xFFFFFFFF, final XOR 0xFFFFFFFF; check value crc32("123456789") =
-// 0xCBF43926. The 256-entry table is built at compile time (1 KiB of
-// read-only data), so the scrub of a table costs one lookup per byte.
+// 0xCBF43926. The packed table's CRC is part of the file format, and the
+// ground and the flight runtime compute it with this one function.
+//
+// Slice-by-4: four 256-entry tables built at compile time (4 KiB of
+// read-only data; the byte-at-a-time form needs the first table only, 1 KiB),
+// so that four bytes cost four lookups and one exclusive-or with the state
+// instead of four dependent table steps. The word is assembled from the bytes
+// in their stream order (byte k at bits 8k, the reflected CRC's order), never
+// read through a wider pointer: the result is defined by the bytes alone, on
+// little- and big-endian processors, at any alignment. The last len % 4
+// bytes go byte by byte.
 #pragma once
 
 #include <array>
@@ -11,26 +20,52 @@
 namespace starcal::common {
 
 namespace detail {
-constexpr std::array<std::uint32_t, 256> make_crc32_table() {
-  std::array<std::uint32_t, 256> t{};
+
+/// kCrc32Tables[0] is the byte-at-a-time table: the CRC of one byte n.
+/// kCrc32Tables[k][n] is the CRC step of byte n followed by k zero bytes, so
+/// that the four bytes of a word are looked up independently.
+using Crc32Tables = std::array<std::array<std::uint32_t, 256>, 4>;
+
+constexpr Crc32Tables make_crc32_tables() {
+  Crc32Tables t{};
   for (std::uint32_t n = 0; n < 256u; ++n) {
     std::uint32_t c = n;
     for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-    t[n] = c;
+    t[0][n] = c;
+  }
+  for (std::size_t k = 1; k < 4u; ++k) {
+    for (std::size_t n = 0; n < 256u; ++n) {
+      const std::uint32_t prev = t[k - 1][n];
+      t[k][n] = t[0][prev & 0xFFu] ^ (prev >> 8);
+    }
   }
   return t;
 }
-inline constexpr std::array<std::uint32_t, 256> kCrc32Table = make_crc32_table();
+inline constexpr Crc32Tables kCrc32Tables = make_crc32_tables();
+
+/// One byte at a time (the definition; also the tail of crc32_update).
+constexpr std::uint32_t crc32_update_bytewise(std::uint32_t state, const std::uint8_t* data, std::size_t len) {
+  for (std::size_t k = 0; k < len; ++k) {
+    state = kCrc32Tables[0][(state ^ data[k]) & 0xFFu] ^ (state >> 8);
+  }
+  return state;
+}
+
 }  // namespace detail
 
 /// Running CRC: start with kCrc32Init, feed bytes with crc32_update, finish with crc32_final.
 inline constexpr std::uint32_t kCrc32Init = 0xFFFFFFFFu;
 
 constexpr std::uint32_t crc32_update(std::uint32_t state, const std::uint8_t* data, std::size_t len) {
-  for (std::size_t k = 0; k < len; ++k) {
-    state = detail::kCrc32Table[(state ^ data[k]) & 0xFFu] ^ (state >> 8);
+  const auto& t = detail::kCrc32Tables;
+  const std::size_t words = len / 4u;
+  for (std::size_t w = 0; w < words; ++w) {  // bounded by len
+    const std::uint8_t* p = data + 4u * w;
+    const std::uint32_t v = state ^ (static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+                                     (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24));
+    state = t[3][v & 0xFFu] ^ t[2][(v >> 8) & 0xFFu] ^ t[1][(v >> 16) & 0xFFu] ^ t[0][v >> 24];
   }
-  return state;
+  return detail::crc32_update_bytewise(state, data + 4u * words, len - 4u * words);
 }
 
 constexpr std::uint32_t crc32_final(std::uint32_t state) { return state ^ 0xFFFFFFFFu; }
