@@ -43,6 +43,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_runtime_agreement.cpp
   flight/test_scurve.cpp
   flight/test_star_sigma.cpp
+  flight/test_stored_number.cpp
   flight/test_table_decoder.cpp
   flight/test_table_members.cpp
   flight/test_table_plausibility.cpp

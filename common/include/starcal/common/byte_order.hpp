@@ -33,16 +33,16 @@ inline std::uint16_t get_u16(const std::uint8_t* p) {
                                     static_cast<std::uint16_t>(static_cast<std::uint16_t>(p[1]) << 8));
 }
 
+// Written out byte by byte (not as a loop): compilers recognise the pattern
+// and emit one word load where the processor allows unaligned loads (x86,
+// Cortex-M3/M7), and the loop form they do not.
 inline std::uint32_t get_u32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (std::size_t k = 0; k < 4u; ++k) v |= static_cast<std::uint32_t>(p[k]) << (8u * k);
-  return v;
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
 }
 
 inline std::uint64_t get_u64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (std::size_t k = 0; k < 8u; ++k) v |= static_cast<std::uint64_t>(p[k]) << (8u * k);
-  return v;
+  return static_cast<std::uint64_t>(get_u32(p)) | (static_cast<std::uint64_t>(get_u32(p + 4)) << 32);
 }
 
 /// Two's complement reinterpretation without implementation-defined casts.

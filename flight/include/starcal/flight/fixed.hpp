@@ -43,14 +43,18 @@ constexpr std::int64_t round_shift(std::int64_t v, int s) {
   return (v + pow2(s - 1)) >> s;
 }
 
-/// Number of significant bits of a non-negative value (0 for 0).
+/// Number of significant bits of a non-negative value (0 for 0): a binary
+/// search in six halvings, not a loop of up to 64 shifts (the table load
+/// calls it for each of its stored numbers).
 constexpr int bit_length(std::uint64_t v) {
   int n = 0;
-  for (int k = 0; k < 64 && v != 0u; ++k) {  // bounded: at most 64 halvings
-    v >>= 1;
-    ++n;
+  for (int half = 32; half > 0; half /= 2) {  // bounded: six steps
+    if ((v >> half) != 0u) {
+      v >>= half;
+      n += half;
+    }
   }
-  return n;
+  return n + static_cast<int>(v);  // v is now 0 or 1
 }
 
 /// floor(sqrt(v)) for any 64-bit value: the digit-by-digit method, exactly

@@ -95,8 +95,49 @@ inline StoredNumber body_number(const std::uint8_t* bytes, const common::TableHe
   return body_run(bytes, h).at(index, common::header_q(h, common::q_class_of(index, h.geometry.nodes)));
 }
 
-/// Exact for f64 (|mant| < 2^53); float gets one correct rounding.
-inline double number_to_double(const StoredNumber& n) { return std::ldexp(static_cast<double>(n.mant), n.exp); }
+/// Whether the scalar at p in the given stored kind is finite: the exponent
+/// field alone (read_stored(p, kind, q).finite, without decoding the rest).
+inline bool stored_finite(const std::uint8_t* p, common::ScalarKind kind) {
+  switch (kind) {
+    case common::ScalarKind::kF64: return ((common::get_u32(p + 4) >> 20) & 0x7FFu) != 0x7FFu;
+    case common::ScalarKind::kF32: return ((common::get_u32(p) >> 23) & 0xFFu) != 0xFFu;
+    case common::ScalarKind::kFixed: return true;
+  }
+  return false;
+}
+
+/// mant · 2^exp as a double, exactly (|mant| < 2^53: every stored value is a
+/// double), +0 for zero. A normal result is assembled from its bits with
+/// integer operations (no floating-point instruction, no library call: the
+/// load on a processor without an FPU); only a result outside the normal
+/// range (a subnormal stored f64) goes through std::ldexp, which is exact there too.
+inline double number_to_double(const StoredNumber& n) {
+  if (n.mant == 0) return 0.0;
+  const bool neg = n.mant < 0;
+  const std::uint64_t mag = static_cast<std::uint64_t>(neg ? -n.mant : n.mant);
+  // 53 (a normal stored f64) and 24 (a normal f32) without counting.
+  const int len = (mag >> 52) == 1u ? 53 : ((mag >> 23) == 1u ? 24 : fx::bit_length(mag));  // 1..53
+  const std::int64_t e = static_cast<std::int64_t>(n.exp) + len - 1;  // value = 1.f · 2^e
+  if (len > 53 || e < -1022 || e > 1023) return std::ldexp(static_cast<double>(n.mant), n.exp);
+  const std::uint64_t frac = (mag << (53 - len)) & 0xFFFFFFFFFFFFFull;  // the leading 1 is implicit
+  const std::uint64_t bits = (neg ? (1ull << 63) : 0u) | (static_cast<std::uint64_t>(e + 1023) << 52) | frac;
+  return common::f64_from_bits(bits);
+}
+
+/// |value| <= limit (0 <= limit < 2^62), compared exactly on the integers:
+/// the decision of number_to_double(n) against ±limit (that double is exact),
+/// without floating-point arithmetic.
+inline bool number_within(const StoredNumber& n, std::int64_t limit) {
+  if (n.mant == 0) return true;
+  const std::uint64_t mag = static_cast<std::uint64_t>(n.mant < 0 ? -n.mant : n.mant);
+  const std::uint64_t lim = static_cast<std::uint64_t>(limit);
+  if (n.exp >= 0) return n.exp < 63 && mag <= (lim >> n.exp);  // mag·2^e <= L  <=>  mag <= floor(L / 2^e)
+  // mag·2^-d <= L with q = floor(mag / 2^d), r the remainder: q < L, or q == L and r == 0.
+  const std::int32_t d = -n.exp;
+  if (d >= 53) return lim > 0u;  // 0 < value < 1 (mag < 2^53)
+  const std::uint64_t q = mag >> d;
+  return q < lim || (q == lim && (mag & ((std::uint64_t{1} << d) - 1u)) == 0u);
+}
 
 /// round(value * 2^q) into out; false when |result| > max_abs (or on overflow).
 inline bool number_to_fixed_raw(const StoredNumber& n, std::int32_t q, std::int64_t max_abs, std::int64_t& out) {
@@ -107,7 +148,8 @@ inline bool number_to_fixed_raw(const StoredNumber& n, std::int32_t q, std::int6
   const std::uint64_t mag = static_cast<std::uint64_t>(n.mant < 0 ? -n.mant : n.mant);
   std::int64_t v = 0;
   if (s >= 0) {
-    if (fx::bit_length(mag) + s > 62) return false;
+    // bit_length(mag) + s > 62, without counting the bits: mag >= 2^(62 - s).
+    if (s > 62 || mag >= (std::uint64_t{1} << (62 - s))) return false;
     v = n.mant * fx::pow2(s);
   } else if (s < -62) {
     v = 0;  // |mant| < 2^53: rounds to zero

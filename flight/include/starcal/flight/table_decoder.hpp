@@ -60,23 +60,19 @@ using common::TableStatus;
 template <typename T>
 struct FieldCodec {
   using F = TableRepr<FixedPx>;
-  static TableStatus real(const StoredNumber& n, T& out, double max_abs) {
+  static TableStatus real(const StoredNumber& n, T& out, std::int64_t max_abs) {
     if (!n.finite) return TableStatus::kNonFinite;
-    const double d = number_to_double(n);
-    // Range first: converting a double beyond float's range is undefined.
-    if (!(d <= max_abs && d >= -max_abs)) return TableStatus::kOutOfRange;
-    out = static_cast<T>(d);
+    // Range first (exactly, on the integers: no soft-float compare without
+    // an FPU): converting a double beyond float's range is undefined.
+    if (!number_within(n, max_abs)) return TableStatus::kOutOfRange;
+    out = static_cast<T>(number_to_double(n));
     return TableStatus::kOk;
   }
-  static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxStoredPx)); }
-  static TableStatus poly_coef(const StoredNumber& n, T& out) {
-    return real(n, out, static_cast<double>(F::kMaxPolyCoef));
-  }
-  static TableStatus cell_coef(const StoredNumber& n, T& out) {
-    return real(n, out, static_cast<double>(F::kMaxCellCoef));
-  }
-  static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxGuessLin)); }
-  static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, static_cast<double>(F::kMaxGuessOff)); }
+  static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, F::kMaxStoredPx); }
+  static TableStatus poly_coef(const StoredNumber& n, T& out) { return real(n, out, F::kMaxPolyCoef); }
+  static TableStatus cell_coef(const StoredNumber& n, T& out) { return real(n, out, F::kMaxCellCoef); }
+  static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, F::kMaxGuessLin); }
+  static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, F::kMaxGuessOff); }
   /// Positive, and within the fixed-point runtime's shift range (the same
   /// decision on the stored number in every runtime: a tiny factor that
   /// float would flush to zero, or that FixedPx cannot shift, is refused by all).
@@ -156,6 +152,11 @@ struct StoredScalars {
   const std::uint8_t* bytes;
   const common::TableHeader& h;
   StoredNumber operator()(std::size_t index) const { return body_number(bytes, h, index); }
+  /// Scalar `index` of a known class, read with that class's Q byte q.
+  StoredNumber in_class(std::size_t index, std::uint8_t q) const {
+    return read_stored(bytes + h.geometry.scalars_offset + h.geometry.width * index,
+                       static_cast<common::ScalarKind>(h.kind), q);
+  }
 };
 
 /// Header fields covered by the CRC: reserved bytes, Q bytes, lookup steps,
@@ -225,14 +226,14 @@ TableStatus decode_mesh_scalars(const StoredScalars& num, const std::uint8_t* by
   const common::TableGeometry& g = num.h.geometry;
   FirstFailure ff;
   for (std::size_t k = 0; k < g.nodes; ++k) {
-    ff(Codec::px(num(g.node_x_index + k), t.node_x[k]));
-    ff(Codec::px(num(g.node_y_index + k), t.node_y[k]));
+    ff(Codec::px(num.in_class(g.node_x_index + k, num.h.q_px), t.node_x[k]));
+    ff(Codec::px(num.in_class(g.node_y_index + k, num.h.q_px), t.node_y[k]));
   }
   for (std::size_t c = 0; c < g.cells && ff.status == TableStatus::kOk; ++c) {
     for (std::int32_t m = 0; m < 4; ++m) {
       const std::size_t k = g.cell_index + 8u * c + static_cast<std::size_t>(m);
-      ff(Codec::cell_coef(num(k), t.cell(c)[CellWord::gx(m)]));
-      ff(Codec::cell_coef(num(k + 4u), t.cell(c)[CellWord::gy(m)]));
+      ff(Codec::cell_coef(num.in_class(k, num.h.q_coef), t.cell(c)[CellWord::gx(m)]));
+      ff(Codec::cell_coef(num.in_class(k + 4u, num.h.q_coef), t.cell(c)[CellWord::gy(m)]));
     }
     const std::uint8_t flags = bytes[g.flags_offset + c];
     if ((flags & ~common::kCellFlagsKnown) != 0) ff(TableStatus::kOutOfRange);
@@ -512,8 +513,9 @@ TableStatus decode_fields(const std::uint8_t* bytes, std::size_t len, Table& t, 
   if (st != TableStatus::kOk) return st;
   const StoredScalars num{bytes, h};
   // Finite first (so a NaN anywhere reports kNonFinite), then convert.
+  const StoredRun run = body_run(bytes, h);
   for (std::size_t k = 0; k < h.geometry.scalar_count; ++k) {  // bounded by the capacity's scalar count
-    if (!num(k).finite) return TableStatus::kNonFinite;
+    if (!stored_finite(run.first + run.width * k, run.kind)) return TableStatus::kNonFinite;
   }
   decode_info(h, t);
   st = decode_head_scalars(num, t);

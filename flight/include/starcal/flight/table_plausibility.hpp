@@ -71,9 +71,20 @@ struct StoredTable {
   const common::TableHeader* h = nullptr;
 
   StoredNumber number(std::size_t index) const { return body_number(bytes, *h, index); }
-  bool px(std::size_t index, std::int64_t& out) const { return number_to_fixed_raw(number(index), TableRepr<FixedPx>::kQPx, fx::kI32Max, out); }
+  /// Body scalar `index` read with the Q byte q (kFixed only), for callers
+  /// that know the scalar's class (body_number finds it from the index).
+  StoredNumber number_in(std::size_t index, std::int32_t q) const {
+    return read_stored(bytes + h->geometry.scalars_offset + h->geometry.width * index,
+                       static_cast<common::ScalarKind>(h->kind), q);
+  }
+  /// index: a pixel-valued scalar (centre, f, x0, y0, a node coordinate).
+  bool px(std::size_t index, std::int64_t& out) const {
+    return number_to_fixed_raw(number_in(index, h->q_px), TableRepr<FixedPx>::kQPx, fx::kI32Max, out);
+  }
+  /// index: a coefficient (rx, ry, a cell's g).
   bool coef(std::size_t index, std::int64_t& out) const {
-    return number_to_fixed_raw(number(index), TableRepr<FixedPx>::kQCoef, TableRepr<FixedPx>::kMaxCellCoef * TableRepr<FixedPx>::kOneCoef, out);
+    return number_to_fixed_raw(number_in(index, h->q_coef), TableRepr<FixedPx>::kQCoef,
+                               TableRepr<FixedPx>::kMaxCellCoef * TableRepr<FixedPx>::kOneCoef, out);
   }
   bool mul(std::size_t index, ScaledMul& out) const { return number_to_scaled(number(index), 30, out); }
   bool node(std::int32_t k, std::int64_t& x, std::int64_t& y) const {
@@ -133,10 +144,8 @@ inline common::TableStatus check_focal_length(const StoredTable& v) {
   return common::TableStatus::kOk;
 }
 
-/// Max-norm length of the edge between nodes a and b (Q16), -1 if unreadable.
-inline std::int64_t edge_length(const StoredTable& v, std::int32_t a, std::int32_t b) {
-  std::int64_t ax = 0, ay = 0, bx = 0, by = 0;
-  if (!v.node(a, ax, ay) || !v.node(b, bx, by)) return -1;
+/// Max-norm length of the edge between nodes (ax, ay) and (bx, by) (Q16).
+inline std::int64_t edge_length(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by) {
   const std::int64_t dx = bx > ax ? bx - ax : ax - bx;
   const std::int64_t dy = by > ay ? by - ay : ay - by;
   return dx > dy ? dx : dy;
@@ -147,9 +156,9 @@ inline bool cell_in_use(const StoredTable& v, std::int32_t i, std::int32_t j) {
   return i >= 0 && j >= 0 && i + 1 < v.h->nx && j + 1 < v.h->ny && v.enabled(j * (v.h->nx - 1) + i);
 }
 
-/// The mesh's edge lengths in one pass (each node read once per edge):
-/// their mean (max-norm, Q16; 0 if a node cannot be read) and the shortest
-/// edge of an enabled cell (-1: no enabled cell).
+/// The mesh's edge lengths in one pass (each node read once, row by row,
+/// the row below kept): their mean (max-norm, Q16; 0 if a node cannot be
+/// read) and the shortest edge of an enabled cell (-1: no enabled cell).
 struct EdgeLengths {
   std::int64_t spacing = 0;
   std::int64_t shortest_enabled = -1;
@@ -157,6 +166,8 @@ struct EdgeLengths {
 
 inline EdgeLengths mesh_edge_lengths(const StoredTable& v) {
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
+  if (nx > static_cast<std::int32_t>(common::kMaxMeshDim)) return EdgeLengths{};  // parse_table_header's bound
+  std::int32_t below_x[common::kMaxMeshDim], below_y[common::kMaxMeshDim];  // row j - 1, Q16 (|px| <= kI32Max)
   std::int64_t sum = 0;
   std::int64_t count = 0;
   EdgeLengths out;
@@ -164,17 +175,28 @@ inline EdgeLengths mesh_edge_lengths(const StoredTable& v) {
     out.shortest_enabled = (out.shortest_enabled < 0 || len < out.shortest_enabled) ? len : out.shortest_enabled;
   };
   for (std::int32_t j = 0; j < ny; ++j) {  // bounded by kMaxMeshDim²
+    std::int64_t left_x = 0, left_y = 0;
     for (std::int32_t i = 0; i < nx; ++i) {
-      const std::int32_t a = j * nx + i;
-      const std::int64_t lh = i + 1 < nx ? edge_length(v, a, a + 1) : 0;
-      const std::int64_t lv = j + 1 < ny ? edge_length(v, a, a + nx) : 0;
-      if (lh < 0 || lv < 0) return EdgeLengths{};
-      sum += lh + lv;
-      count += (i + 1 < nx ? 1 : 0) + (j + 1 < ny ? 1 : 0);
-      // (i, j)-(i+1, j): bottom of cell (i, j), top of (i, j-1);
-      // (i, j)-(i, j+1): left of cell (i, j), right of (i-1, j).
-      if (i + 1 < nx && (cell_in_use(v, i, j) || cell_in_use(v, i, j - 1))) take_enabled(lh);
-      if (j + 1 < ny && (cell_in_use(v, i, j) || cell_in_use(v, i - 1, j))) take_enabled(lv);
+      std::int64_t x = 0, y = 0;
+      if (!v.node(j * nx + i, x, y)) return EdgeLengths{};
+      // (i-1, j)-(i, j): bottom of cell (i-1, j), top of (i-1, j-1);
+      // (i, j-1)-(i, j): left of cell (i, j-1), right of (i-1, j-1).
+      if (i > 0) {
+        const std::int64_t lh = edge_length(left_x, left_y, x, y);
+        sum += lh;
+        ++count;
+        if (cell_in_use(v, i - 1, j) || cell_in_use(v, i - 1, j - 1)) take_enabled(lh);
+      }
+      if (j > 0) {
+        const std::int64_t lv = edge_length(below_x[i], below_y[i], x, y);
+        sum += lv;
+        ++count;
+        if (cell_in_use(v, i, j - 1) || cell_in_use(v, i - 1, j - 1)) take_enabled(lv);
+      }
+      left_x = x;
+      left_y = y;
+      below_x[i] = static_cast<std::int32_t>(x);
+      below_y[i] = static_cast<std::int32_t>(y);
     }
   }
   out.spacing = count > 0 ? sum / count : 0;
@@ -211,14 +233,16 @@ struct Span {
   }
 };
 
-/// Mean x of node column c (stride 1: x of column c; rows otherwise), Q16.
+/// Mean of the nodes' x (x: true) or y from node `first` on, `count` nodes
+/// `stride` apart (a column: stride nx; a row: stride 1), Q16.
 inline bool line_mean(const StoredTable& v, std::int32_t first, std::int32_t stride, std::int32_t count, bool x,
                       std::int64_t& out) {
+  const std::size_t base = x ? v.h->geometry.node_x_index : v.h->geometry.node_y_index;
   std::int64_t sum = 0;
   for (std::int32_t k = 0; k < count; ++k) {  // bounded by kMaxMeshDim
-    std::int64_t nxv = 0, nyv = 0;
-    if (!v.node(first + k * stride, nxv, nyv)) return false;
-    sum += x ? nxv : nyv;
+    std::int64_t c = 0;
+    if (!v.px(base + static_cast<std::size_t>(first + k * stride), c)) return false;
+    sum += c;
   }
   out = sum / count;
   return true;
@@ -233,26 +257,29 @@ struct LineMeanMemo {
   std::int64_t mean[2][2] = {{0, 0}, {0, 0}};
 };
 
+/// A cell's four nodes (Q16): A = (i, j), B = (i+1, j), C = (i, j+1),
+/// D = (i+1, j+1), in that order; ok: all four were readable.
+struct CellCorners {
+  std::int64_t x[4] = {0, 0, 0, 0};
+  std::int64_t y[4] = {0, 0, 0, 0};
+  bool ok = false;
+};
+
 /// Where a star on the detector can use cell (i, j): its corners and, for
 /// a cell on the rim of the mesh (the only ones the rim rule gives a star
 /// outside the mesh), the rim rule's interval beyond them: column means i and
 /// i+1 (the detector edge for the first and last column), rows likewise.
 /// Clipped to the detector. False if the cell lies wholly off the detector.
-inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Span& sx, Span& sy,
-                        LineMeanMemo& memo) {
+inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, const CellCorners& q, Span& sx,
+                        Span& sy, LineMeanMemo& memo) {
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
   constexpr std::int64_t det_lo = TableRepr<FixedPx>::kDetLoQ16;
   const std::int64_t det_w = v.width_q16() + det_lo, det_h = v.height_q16() + det_lo;
-  const std::int32_t a = j * nx + i;
-  std::int64_t px = 0, py = 0;
-  (void)v.node(a, px, py);  // readable: checked by mesh_edge_lengths
-  sx = Span{px, px};
-  sy = Span{py, py};
-  const std::int32_t corners[3] = {a + 1, a + nx, a + nx + 1};
-  for (std::int32_t k = 0; k < 3; ++k) {
-    (void)v.node(corners[k], px, py);
-    sx.take(px);
-    sy.take(py);
+  sx = Span{q.x[0], q.x[0]};
+  sy = Span{q.y[0], q.y[0]};
+  for (std::int32_t k = 1; k < 4; ++k) {
+    sx.take(q.x[k]);
+    sy.take(q.y[k]);
   }
   if (i == 0 || j == 0 || i + 2 == nx || j + 2 == ny) {
     auto mean_of = [&](int axis, std::int32_t n) {
@@ -281,12 +308,14 @@ inline bool cell_region(const StoredTable& v, std::int32_t i, std::int32_t j, Sp
 
 /// Largest |g0 + g1·s + g2·t + g3·s·t| over the (s, t) rectangle (Q20; |s|,
 /// |t| <= kMaxLocal cells, checked by the caller): at one of its corners.
-inline std::int64_t bilinear_bound(const std::int64_t g[4], const std::int64_t s[2], const std::int64_t t[2]) {
+/// st[a][b] = round(s[a]·t[b] / 2^20), shared by the two axes.
+inline std::int64_t bilinear_bound(const std::int64_t g[4], const std::int64_t s[2], const std::int64_t t[2],
+                                   const std::int64_t st[2][2]) {
   std::int64_t worst = 0;
   for (int a = 0; a < 2; ++a) {
+    const std::int64_t gs = g[1] * s[a];
     for (int b = 0; b < 2; ++b) {
-      const std::int64_t st = fx::round_shift(s[a] * t[b], 20);
-      std::int64_t d = g[0] + fx::round_shift(g[1] * s[a] + g[2] * t[b] + g[3] * st, 20);
+      std::int64_t d = g[0] + fx::round_shift(gs + g[2] * t[b] + g[3] * st[a][b], 20);
       d = d < 0 ? -d : d;
       worst = d > worst ? d : worst;
     }
@@ -294,20 +323,23 @@ inline std::int64_t bilinear_bound(const std::int64_t g[4], const std::int64_t s
   return worst;
 }
 
-/// Largest |Δx_cell|, |Δy_cell| (Q20) of cell c = (i, j) over cell_region.
-inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i, std::int32_t j, std::int64_t& bx,
-                                           std::int64_t& by, LineMeanMemo& memo) {
+/// Largest |Δx_cell|, |Δy_cell| (Q20) of cell c = (i, j) over cell_region;
+/// inv_cell: the stored inv_cell, nullptr if it cannot be read (refused at
+/// the first enabled cell).
+inline common::TableStatus cell_term_bound(const StoredTable& v, const ScaledMul* inv_cell, std::int32_t i,
+                                           std::int32_t j, const CellCorners& q, std::int64_t& bx, std::int64_t& by,
+                                           LineMeanMemo& memo) {
   bx = by = 0;
   const std::int32_t c = j * (v.h->nx - 1) + i;
   if (!v.enabled(c)) return common::TableStatus::kOk;  // no bilinear term
+  // Every node is readable here (mesh_edge_lengths refused the table otherwise).
+  if (inv_cell == nullptr || !q.ok) return common::TableStatus::kOutOfRange;
   Span sx, sy;
-  std::int64_t ax = 0, ay = 0;
-  ScaledMul inv_cell{};
-  if (!v.mul(common::sc::kInvCell, inv_cell) || !v.node(j * v.h->nx + i, ax, ay)) return common::TableStatus::kOutOfRange;
-  if (!cell_region(v, i, j, sx, sy, memo)) return common::TableStatus::kOk;  // off the detector
+  if (!cell_region(v, i, j, q, sx, sy, memo)) return common::TableStatus::kOk;  // off the detector
+  const std::int64_t ax = q.x[0], ay = q.y[0];
   std::int64_t s[2], t[2];
-  if (!scale_q16(sx.lo - ax, inv_cell, 20, s[0]) || !scale_q16(sx.hi - ax, inv_cell, 20, s[1]) ||
-      !scale_q16(sy.lo - ay, inv_cell, 20, t[0]) || !scale_q16(sy.hi - ay, inv_cell, 20, t[1])) {
+  if (!scale_q16(sx.lo - ax, *inv_cell, 20, s[0]) || !scale_q16(sx.hi - ax, *inv_cell, 20, s[1]) ||
+      !scale_q16(sy.lo - ay, *inv_cell, 20, t[0]) || !scale_q16(sy.hi - ay, *inv_cell, 20, t[1])) {
     return common::TableStatus::kOutOfRange;
   }
   constexpr std::int64_t kLocal = TableRepr<FixedPx>::kMaxLocal * TableRepr<FixedPx>::kOneCoef;
@@ -319,8 +351,40 @@ inline common::TableStatus cell_term_bound(const StoredTable& v, std::int32_t i,
   for (std::size_t m = 0; m < 4u; ++m) {
     if (!v.coef(base + m, gx[m]) || !v.coef(base + 4u + m, gy[m])) return common::TableStatus::kOutOfRange;
   }
-  bx = bilinear_bound(gx, s, t);
-  by = bilinear_bound(gy, s, t);
+  const std::int64_t st[2][2] = {{fx::round_shift(s[0] * t[0], 20), fx::round_shift(s[0] * t[1], 20)},
+                                  {fx::round_shift(s[1] * t[0], 20), fx::round_shift(s[1] * t[1], 20)}};
+  bx = bilinear_bound(gx, s, t, st);
+  by = bilinear_bound(gy, s, t, st);
+  return common::TableStatus::kOk;
+}
+
+/// The largest cell term over the mesh (Q20), each axis: the cells visited
+/// row by row, each node read once per row of cells (a cell's right-hand
+/// nodes are the next cell's left-hand ones).
+inline common::TableStatus largest_cell_term(const StoredTable& v, std::int64_t& cell_x, std::int64_t& cell_y) {
+  const std::int32_t nx = v.h->nx;
+  ScaledMul inv_cell{};
+  const ScaledMul* inv = v.mul(common::sc::kInvCell, inv_cell) ? &inv_cell : nullptr;
+  LineMeanMemo memo;
+  cell_x = cell_y = 0;
+  for (std::int32_t j = 0; j + 1 < v.h->ny; ++j) {  // bounded by the format's mesh limit
+    CellCorners q;
+    bool left_ok = v.node(j * nx, q.x[0], q.y[0]) && v.node((j + 1) * nx, q.x[2], q.y[2]);
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      const bool right_ok = v.node(j * nx + i + 1, q.x[1], q.y[1]) && v.node((j + 1) * nx + i + 1, q.x[3], q.y[3]);
+      q.ok = left_ok && right_ok;
+      std::int64_t cbx = 0, cby = 0;
+      const common::TableStatus st = cell_term_bound(v, inv, i, j, q, cbx, cby, memo);
+      if (st != common::TableStatus::kOk) return st;
+      cell_x = cbx > cell_x ? cbx : cell_x;
+      cell_y = cby > cell_y ? cby : cell_y;
+      q.x[0] = q.x[1];
+      q.y[0] = q.y[1];
+      q.x[2] = q.x[3];
+      q.y[2] = q.y[3];
+      left_ok = right_ok;
+    }
+  }
   return common::TableStatus::kOk;
 }
 
@@ -373,16 +437,8 @@ inline common::TableStatus correction_bound(const StoredTable& v, std::int64_t& 
   common::TableStatus st = polynomial_bound(v, bx, by, abs_r);
   if (st != common::TableStatus::kOk) return st;
   std::int64_t cell_x = 0, cell_y = 0;
-  LineMeanMemo memo;
-  for (std::int32_t j = 0; j + 1 < v.h->ny; ++j) {  // bounded by the format's mesh limit
-    for (std::int32_t i = 0; i + 1 < v.h->nx; ++i) {
-      std::int64_t cbx = 0, cby = 0;
-      st = cell_term_bound(v, i, j, cbx, cby, memo);
-      if (st != common::TableStatus::kOk) return st;
-      cell_x = cbx > cell_x ? cbx : cell_x;
-      cell_y = cby > cell_y ? cby : cell_y;
-    }
-  }
+  st = largest_cell_term(v, cell_x, cell_y);
+  if (st != common::TableStatus::kOk) return st;
   bx += cell_x;
   by += cell_y;
   return common::TableStatus::kOk;
