@@ -34,6 +34,7 @@ endfunction()
 set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_allocation.cpp
   flight/test_corrector.cpp
+  flight/test_crc32.cpp
   flight/test_faults.cpp
   flight/test_faults_threads.cpp
   flight/test_golden_bits.cpp
@@ -42,6 +43,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_runtime_agreement.cpp
   flight/test_scurve.cpp
   flight/test_star_sigma.cpp
+  flight/test_stored_number.cpp
   flight/test_table_decoder.cpp
   flight/test_table_members.cpp
   flight/test_table_plausibility.cpp
