@@ -25,6 +25,7 @@
 // once per bin column and row, the mesh's bounding box tested first).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -110,7 +111,7 @@ inline std::uint32_t grid_flag_bit(const Table& t, std::int32_t i, std::int32_t 
   return t.cell_flags[j * (t.info.nx - 1) + i] != 0u ? Table::kGridFlagged : 0u;
 }
 
-/// Relative margin of the floating edge tests (edge_span_float).
+/// Relative margin of the floating edge tests (edge_bins_float).
 inline constexpr double kGridEdgeTolerance = 1.1e-5;
 
 /// Bins [lo, hi] of one grid row (lo > hi: none); 16 bits, as a grid row
@@ -126,101 +127,231 @@ inline BinSpan meet(BinSpan p, BinSpan q) {
   return BinSpan{p.lo > q.lo ? p.lo : q.lo, p.hi < q.hi ? p.hi : q.hi};
 }
 
-/// One row of grid bins: its enlarged y extent and, float/double only, the
-/// largest |x| and |y| of any corner of the grid (for the edge tolerance).
+template <typename P>
+inline P abs_px(P v) {
+  return v < P(0) ? -v : v;
+}
+
+/// The node bounding box of the whole mesh, and the largest |x|, |y| of the grid.
 template <typename Table>
-struct GridRow {
-  typename Table::Px y0, y1;
-  typename Table::Px xmax, ymax;
-  std::int32_t nbx;
+struct MeshBox {
+  typename Table::Px lo_x, hi_x, lo_y, hi_y, xmax, ymax;
 };
 
-/// Floating runtimes: the bins of the row whose enlarged rectangle has
-/// sigma·side(e) > tol at every corner, tol = 1.1e-5·(|a|·xmax + |b|·ymax +
-/// |c|), evaluated in double whatever the table's scalar. Why it is sound:
-/// side is linear, so its least value over the rectangle is at the corner
-/// picked by the signs of a and b, and the least corner passing means all
-/// four pass; tol is at least the margin that covers the rounding of the
-/// star-time edge test (1e-5 of the terms' magnitudes at the corner, which
-/// |a|·xmax + |b|·ymax + |c| bounds anywhere on the grid), and the rounding
-/// of this threshold's double arithmetic (a few 1e-16 of the same
-/// magnitudes) is far below the other 0.1e-5.
+/// The mesh's node bounding box and the largest |x|, |y| of any grid corner.
 template <typename Table>
-inline BinSpan edge_span_float(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
+STARCAL_COLD MeshBox<Table> mesh_box(const Table& t) {
+  using Px = typename Table::Px;
+  const std::int32_t nodes = t.info.nx * t.info.ny;
+  MeshBox<Table> m{t.node_x[0], t.node_x[0], t.node_y[0], t.node_y[0], Px(0), Px(0)};
+  for (std::int32_t k = 1; k < nodes && k < static_cast<std::int32_t>(Table::kMaxNodes); ++k) {
+    m.lo_x = t.node_x[k] < m.lo_x ? t.node_x[k] : m.lo_x;
+    m.hi_x = t.node_x[k] > m.hi_x ? t.node_x[k] : m.hi_x;
+    m.lo_y = t.node_y[k] < m.lo_y ? t.node_y[k] : m.lo_y;
+    m.hi_y = t.node_y[k] > m.hi_y ? t.node_y[k] : m.hi_y;
+  }
+  const Px xa = abs_px(grid_coord<Table>(t.grid_lo_x, t.grid_kx, 0, -1));
+  const Px xb = abs_px(grid_coord<Table>(t.grid_lo_x, t.grid_kx, t.grid_nx, 1));
+  const Px ya = abs_px(grid_coord<Table>(t.grid_lo_y, t.grid_ky, 0, -1));
+  const Px yb = abs_px(grid_coord<Table>(t.grid_lo_y, t.grid_ky, t.grid_ny, 1));
+  m.xmax = xa > xb ? xa : xb;
+  m.ymax = ya > yb ? ya : yb;
+  return m;
+}
+
+/// One mesh edge in grid units, so that testing a whole bin against it is
+/// integer arithmetic. For sign s (+1: the edge's positive side, -1: its
+/// negative side) and bin (bx, by),
+///   L = s·64·(alpha·bx + beta·by) + (s > 0 ? k_pos : k_neg)
+/// is, times a positive scale S, a lower bound on s·side(e) less the edge
+/// tolerance over the bin's rectangle enlarged by 1/64 bin: alpha and beta
+/// are a and b times S per 1/64 bin, and k_pos, k_neg hold s·side at the
+/// grid origin, the offset of the least corner (side is linear, so its least
+/// value over the rectangle is at the corner picked by the signs of s·a and
+/// s·b: 1/64 bin below the bin or 65/64 above its low edge) and the
+/// tolerance. L > 0 means every point the bin can receive is strictly on
+/// the s side. Fixed point: S = 1 and L is exactly the old corner test, so
+/// the grid is the same; float/double: see edge_bins_float.
+struct EdgeBins {
+  std::int64_t alpha;
+  std::int64_t beta;
+  std::int64_t k_pos;
+  std::int64_t k_neg;
+};
+
+inline EdgeBins edge_bins_from(std::int64_t alpha, std::int64_t beta, std::int64_t gamma, std::int64_t tau) {
+  const std::int64_t ua = alpha < 0 ? -alpha : alpha;
+  const std::int64_t ub = beta < 0 ? -beta : beta;
+  // s·alpha > 0: least corner 1/64 bin below the bin (-|alpha|); s·alpha < 0: 65/64 above (-65·|alpha|).
+  const std::int64_t k_pos = gamma - tau - ua * (alpha > 0 ? 1 : 65) - ub * (beta > 0 ? 1 : 65);
+  const std::int64_t k_neg = -gamma - tau - ua * (alpha < 0 ? 1 : 65) - ub * (beta < 0 ? 1 : 65);
+  return EdgeBins{alpha, beta, k_pos, k_neg};
+}
+
+/// Fixed point: a·x + b·y + c at x = lo_x + (64·bx + d)·2^(k+10) (Q16) is
+/// a·lo_x + b·lo_y + c + a·2^(k+10)·(64·bx + d) + ...: exact in int64 (|a·x|
+/// < 2^61, |b·y| + |c| < 2^62 as in edge_line_side; |alpha| = |a|·2^(k+10)).
+template <typename Table>
+inline EdgeBins edge_bins_fixed(const Table& t, const typename Table::Edge& e) {
+  const std::int64_t a = static_cast<std::int64_t>(e.a), b = static_cast<std::int64_t>(e.b);
+  const std::int64_t gamma = a * static_cast<std::int64_t>(t.grid_lo_x) + b * static_cast<std::int64_t>(t.grid_lo_y) +
+                             static_cast<std::int64_t>(e.c);
+  return edge_bins_from(a * (static_cast<std::int64_t>(1) << (t.grid_kx + 10)),
+                        b * (static_cast<std::int64_t>(1) << (t.grid_ky + 10)), gamma, 0);
+}
+
+/// The rounding slack of edge_bins_float in units of S: truncating alpha,
+/// beta, the origin term and the tolerance to integers errs by less than 1
+/// each, times |64·bx + d| <= 64·nbx + 1 (and likewise y), 65 and 1.
+inline std::int64_t edge_bins_slack(std::int32_t nbx, std::int32_t nby) {
+  return 64 * (static_cast<std::int64_t>(nbx) + nby) + 132;
+}
+
+/// Floating runtimes, once per edge and load: S = 2^p with mag·S < 2^50,
+/// mag = |a|·xmax + |b|·ymax + |c| (xmax, ymax: the largest |x|, |y| of any
+/// grid corner, so mag bounds the terms of side anywhere on the grid), and
+/// the tolerance tau = 1.1e-5·mag·S plus the rounding slack. Why L > 0 is
+/// sound: scaling by a power of two is exact, every truncation errs by less
+/// than the slack accounts for, so L > 0 implies s·side > 1.1e-5·mag at
+/// every corner less the double rounding of mag and of the origin term (a
+/// few 1e-16·mag); that is above 1e-5·mag, the margin that covers the
+/// rounding of the star-time edge test (a few 1e-7 of the same magnitudes in
+/// float). All values stay below 2^60 (|alpha|·64·nbx <= 2·|a|·xmax·S).
+/// A non-finite magnitude gives an edge no bin is ever clear of.
+template <typename Table>
+inline EdgeBins edge_bins_float(const Table& t, const typename Table::Edge& e, const MeshBox<Table>& m,
+                                std::int64_t slack) {
   using D = double;
-  const D s = static_cast<D>(sign);
-  const D a = s * static_cast<D>(e.a), b = s * static_cast<D>(e.b), c = s * static_cast<D>(e.c);
-  auto absv = [](D v) { return v < D(0) ? -v : v; };
-  const D tol = kGridEdgeTolerance * (absv(a) * static_cast<D>(row.xmax) + absv(b) * static_cast<D>(row.ymax) + absv(c));
-  const D k = b * static_cast<D>(b > D(0) ? row.y0 : row.y1) + c - tol;  // need a·x + k > 0 at the least corner
-  if (a == D(0)) return k > D(0) ? make_span(0, row.nbx - 1) : make_span(0, -1);
-  const D xt = -k / a;
-  const D q0 = (xt - static_cast<D>(t.grid_lo_x)) * static_cast<D>(t.grid_inv_wx);
-  const D lim = static_cast<D>(row.nbx + 2);
-  if (a > D(0)) {
-    // x0(b) = lo + (b - 1/64)·w > xt  <=>  b > q0 + 1/64
-    D q = q0 + D(1) / D(64);
-    q = q < -lim ? -lim : (q > lim ? lim : q);
-    std::int32_t f = static_cast<std::int32_t>(q);
-    f -= static_cast<D>(f) > q ? 1 : 0;  // floor
-    return make_span(f + 1 > 0 ? f + 1 : 0, row.nbx - 1);
-  }
-  // x1(b) = lo + (b + 1 + 1/64)·w < xt  <=>  b < q0 - 1 - 1/64
-  D q = q0 - D(1) - D(1) / D(64);
-  q = q < -lim ? -lim : (q > lim ? lim : q);
-  std::int32_t c_ = static_cast<std::int32_t>(q);
-  c_ += static_cast<D>(c_) < q ? 1 : 0;  // ceil
-  return make_span(0, c_ - 1 < row.nbx - 1 ? c_ - 1 : row.nbx - 1);
-}
-
-/// floor(n / d) for d > 0.
-inline std::int64_t floor_div(std::int64_t n, std::int64_t d) {
-  const std::int64_t q = n / d;
-  return (q * d > n) ? q - 1 : q;
-}
-
-/// Fixed point: the same condition with tol = 0, exactly (sigma·side at the
-/// least corner is P + Q·b in the bin index b; |a·x| < 2^61, |b·y| + |c| <
-/// 2^62 as in edge_line_side, so P fits 63 bits; |Q| = |a|·2^(k+16) < 2^60).
-template <typename Table>
-inline BinSpan edge_span_fixed(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
-  const std::int64_t a = sign * static_cast<std::int64_t>(e.a);
-  const std::int64_t b = sign * static_cast<std::int64_t>(e.b);
-  const std::int64_t c = sign * static_cast<std::int64_t>(e.c);
-  const std::int64_t k = b * static_cast<std::int64_t>(b > 0 ? row.y0 : row.y1) + c;
-  if (a == 0) return k > 0 ? make_span(0, row.nbx - 1) : make_span(0, -1);
-  const std::int64_t w64 = static_cast<std::int64_t>(1) << (t.grid_kx + 10);  // 1/64 bin, Q16
-  const std::int64_t lo = static_cast<std::int64_t>(t.grid_lo_x);
-  const std::int64_t q = a * (w64 * 64);
-  std::int64_t bound = 0;
-  if (a > 0) {
-    // a·(lo + (64b - 1)·w64) + k > 0  <=>  b > -p / q
-    const std::int64_t p = a * (lo - w64) + k;
-    bound = floor_div(-p, q) + 1;
-    return make_span(bound > 0 ? static_cast<std::int32_t>(bound < row.nbx ? bound : row.nbx) : 0, row.nbx - 1);
-  }
-  // a·(lo + (64b + 65)·w64) + k > 0, a < 0  <=>  b < p / -q
-  const std::int64_t p = a * (lo + 65 * w64) + k;
-  bound = -floor_div(-p, -q) - 1;  // ceil(p / -q) - 1
-  return make_span(0, bound < row.nbx - 1 ? static_cast<std::int32_t>(bound > -1 ? bound : -1) : row.nbx - 1);
+  const D a = static_cast<D>(e.a), b = static_cast<D>(e.b), c = static_cast<D>(e.c);
+  const D mag = abs_px(a) * static_cast<D>(m.xmax) + abs_px(b) * static_cast<D>(m.ymax) + abs_px(c);
+  if (!(mag < D(1e300))) return EdgeBins{0, 0, -1, -1};
+  int ex = 0;
+  static_cast<void>(std::frexp(mag, &ex));  // mag < 2^ex
+  const int p = 50 - ex;
+  const D origin = a * static_cast<D>(t.grid_lo_x) + b * static_cast<D>(t.grid_lo_y) + c;
+  return edge_bins_from(static_cast<std::int64_t>(std::ldexp(a, p + t.grid_kx - 6)),
+                        static_cast<std::int64_t>(std::ldexp(b, p + t.grid_ky - 6)),
+                        static_cast<std::int64_t>(std::ldexp(origin, p)),
+                        static_cast<std::int64_t>(std::ldexp(kGridEdgeTolerance * mag, p)) + 1 + slack);
 }
 
 template <typename Table>
-inline BinSpan edge_span(const Table& t, const typename Table::Edge& e, int sign, const GridRow<Table>& row) {
+inline EdgeBins edge_bins(const Table& t, const typename Table::Edge& e, const MeshBox<Table>& m, std::int64_t slack) {
   if constexpr (Table::Repr::kFixed) {
-    return edge_span_fixed(t, e, sign, row);
+    static_cast<void>(m);
+    static_cast<void>(slack);
+    return edge_bins_fixed(t, e);
   } else {
-    return edge_span_float(t, e, sign, row);
+    return edge_bins_float(t, e, m, slack);
   }
 }
 
-/// For one cell row j and one bin row: per cell i, the bins strictly inside
-/// each of its four edges (left: right of v(i, j); right: left of v(i+1, j);
-/// bottom: left of h(i, j); top: right of h(i, j+1)).
-/// With, per cell, whether it and its neighbours are enabled and its grid
-/// flag bit (the same for every bin row: computed once per cell row).
+/// The whole enlarged bin (bx, by) strictly on the `sign` side of the edge.
+inline bool bin_clear(const EdgeBins& l, int sign, std::int32_t bx, std::int32_t by) {
+  const std::int64_t d = l.alpha * bx + l.beta * by;
+  return (sign > 0 ? d : -d) * 64 + (sign > 0 ? l.k_pos : l.k_neg) > 0;
+}
+
+/// The least b in [0, n] with b == n or slope·b + r > 0 (slope > 0, so the
+/// condition holds from some b on; n >= 1). `guess`: a likely answer (this
+/// edge's in the previous bin row: a steep edge's boundary moves little from
+/// row to row), or -1; it is checked, and one step either way; then both
+/// ends (a flat edge's rows are mostly all or nothing), then a bounded
+/// bisection.
+STARCAL_HOT_INLINE std::int32_t first_clear(std::int64_t slope, std::int64_t r, std::int32_t n, std::int32_t guess) {
+  auto clear = [slope, r](std::int32_t b) { return slope * b + r > 0; };
+  std::int32_t g = guess;
+  for (std::int32_t step = 0; step < 2 && g >= 0 && g <= n; ++step) {
+    const bool at = g == n || clear(g);
+    const bool below = g > 0 && clear(g - 1);
+    if (at && !below) return g;
+    g += at ? -1 : 1;
+  }
+  if (clear(0)) return 0;
+  if (!clear(n - 1)) return n;
+  std::int32_t lo = 1, hi = n - 1;  // the answer is in [lo, hi]
+  for (std::int32_t it = 0; it < 16 && lo < hi; ++it) {  // n <= kGridCapX < 2^16
+    const std::int32_t mid = lo + (hi - lo) / 2;
+    if (clear(mid)) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return lo;
+}
+
+/// The bins of row `by` (of nbx) whose whole enlarged rectangle is strictly
+/// on the `Sign` side of the edge: a half-line of columns, as L is linear in
+/// bx. `prev`: the same span in an earlier bin row, if `have_prev`.
+template <int Sign>
+STARCAL_HOT_INLINE BinSpan edge_span(const EdgeBins& l, std::int32_t by, std::int32_t nbx, BinSpan prev, bool have_prev) {
+  const std::int64_t slope = (Sign > 0 ? l.alpha : -l.alpha) * 64;  // per bin column
+  const std::int64_t r = (Sign > 0 ? l.beta : -l.beta) * 64 * by + (Sign > 0 ? l.k_pos : l.k_neg);
+  if (slope == 0) return r > 0 ? make_span(0, nbx - 1) : make_span(0, -1);
+  if (slope > 0) return make_span(first_clear(slope, r, nbx, have_prev ? prev.lo : -1), nbx - 1);
+  // Decreasing in bx: mirrored, b' = nbx - 1 - bx.
+  const std::int32_t m = first_clear(-slope, r + slope * (nbx - 1), nbx, have_prev ? nbx - 1 - prev.hi : -1);
+  return make_span(0, nbx - 1 - m);
+}
+
+/// The bins whose enlarged extent on one axis can meet coordinate v: from
+/// bin_reach(.., false) (the first whose high end lo + (b + 65/64)·w is >= v)
+/// to bin_reach(.., true) (the last whose low end lo + (b - 1/64)·w is <= v),
+/// both monotone in v; clamped to [-2, n + 1]. Exact in fixed point (what
+/// comparing v with grid_coord gave). Float/double: with u = (v - lo)/w the
+/// exact range is ceil(u - 65/64) .. floor(u + 1/64); it is taken 1/64 bin
+/// wider on each side, which covers the rounding of u (below 2^-24·|u|, and
+/// |u| <= n + 4 after the clamp that also catches a NaN).
 template <typename Table>
-struct CellRowSpans {
+inline std::int32_t bin_reach(typename Table::Px lo, std::int32_t k, typename Table::Px inv_w, std::int32_t n,
+                              typename Table::Px v, bool high) {
+  std::int64_t b = 0;
+  if constexpr (Table::Repr::kFixed) {
+    static_cast<void>(inv_w);
+    const std::int64_t d = static_cast<std::int64_t>(v) - static_cast<std::int64_t>(lo);  // Q16
+    auto floor_shift = [](std::int64_t q, std::int32_t s) {
+      return q >= 0 ? q >> s : -((-q + (static_cast<std::int64_t>(1) << s) - 1) >> s);
+    };
+    if (high) {
+      b = floor_shift(floor_shift(d, k + 10) + 1, 6);  // 64·b - 1 <= floor(d / w64)
+    } else {
+      b = -floor_shift(-(-floor_shift(-d, k + 10) - 65), 6);  // 64·b + 65 >= ceil(d / w64)
+    }
+  } else {
+    using Px = typename Table::Px;
+    static_cast<void>(k);
+    Px u = (v - lo) * inv_w;  // inv_w = 2^-k exactly
+    u = u >= Px(-4) ? u : Px(-4);  // also a NaN
+    u = u <= static_cast<Px>(n + 4) ? u : static_cast<Px>(n + 4);
+    // high: floor(u + 2/64); low: ceil(u - 66/64) = -floor(66/64 - u)
+    const Px q = high ? u + Px(2) / Px(64) : Px(66) / Px(64) - u;
+    std::int32_t f = static_cast<std::int32_t>(q);
+    f -= static_cast<Px>(f) > q ? 1 : 0;  // floor
+    b = high ? f : -f;
+  }
+  b = b < -2 ? -2 : (b > n + 1 ? n + 1 : b);
+  return static_cast<std::int32_t>(b);
+}
+
+/// Everything a cell row needs while bin rows are filled, prepared once per
+/// cell row (prep_cell_row) and kept while the bin rows meeting its band
+/// are filled: its edges in grid units (left/right vertical edges v(i, j),
+/// bottom h(i, j), top h(i, j + 1)), per cell whether it and its neighbours
+/// are enabled, its grid flag bit and the bins its node bounding box can
+/// meet (bx0..bx1, by0..by1), the hull of those in x; and the spans of the
+/// bin row `by` (per cell, the bins strictly inside each of its four
+/// edges: left: right of v(i, j); right: left of v(i+1, j); bottom: above
+/// h(i, j); top: below h(i, j+1)).
+template <typename Table>
+struct CellRowCache {
+  std::int32_t j = -1;   ///< the cell row held, -1: none
+  std::int32_t by = -1;  ///< the bin row of the spans, -1: none yet
+  std::int32_t hull_lo = 0, hull_hi = -1;
+  EdgeBins v[Table::kMaxNx];
+  EdgeBins hb[Table::kMaxNx];
+  EdgeBins ht[Table::kMaxNx];
+  std::int16_t bx0[Table::kMaxNx], bx1[Table::kMaxNx], by0[Table::kMaxNx], by1[Table::kMaxNx];
   BinSpan left[Table::kMaxNx];
   BinSpan right[Table::kMaxNx];
   BinSpan bottom[Table::kMaxNx];
@@ -229,28 +360,109 @@ struct CellRowSpans {
   std::uint32_t flag[Table::kMaxNx];
 };
 
+/// The per-load constants of the build: the mesh box, the rounding slack of
+/// the float edges, and per cell row the bin rows its node band can meet.
 template <typename Table>
-STARCAL_COLD void cell_row_spans(const Table& t, std::int32_t j, const GridRow<Table>& row, CellRowSpans<Table>& s) {
+struct GridBuild {
+  MeshBox<Table> box;
+  std::int64_t slack;
+  std::int16_t band_lo[Table::kMaxNy];
+  std::int16_t band_hi[Table::kMaxNy];
+};
+
+template <typename Table>
+inline bool band_meets(const GridBuild<Table>& g, std::int32_t j, std::int32_t by) {
+  return by >= g.band_lo[j] && by <= g.band_hi[j];
+}
+
+/// The bin ranges a node's x and y can reach (bin_reach): x low, x high, y low, y high.
+template <typename Table>
+inline void node_reach(const Table& t, std::int32_t k, std::int16_t (&r)[4]) {
+  r[0] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_x, t.grid_kx, t.grid_inv_wx, t.grid_nx, t.node_x[k], false));
+  r[1] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_x, t.grid_kx, t.grid_inv_wx, t.grid_nx, t.node_x[k], true));
+  r[2] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_y, t.grid_ky, t.grid_inv_wy, t.grid_ny, t.node_y[k], false));
+  r[3] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_y, t.grid_ky, t.grid_inv_wy, t.grid_ny, t.node_y[k], true));
+}
+
+/// The bin ranges of each cell of the cell row: min and max of its four
+/// nodes' reaches (monotone, so this is the reach of the node bounding box),
+/// and their hull in x.
+template <typename Table>
+inline void cell_reaches(const Table& t, std::int32_t j, CellRowCache<Table>& c) {
   const std::int32_t nx = t.info.nx;
+  std::int16_t lower[Table::kMaxNx][4], upper[Table::kMaxNx][4];  // node rows j and j + 1
+  for (std::int32_t i = 0; i < nx && i < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    node_reach(t, j * nx + i, lower[i]);
+    node_reach(t, (j + 1) * nx + i, upper[i]);
+  }
+  c.hull_lo = t.grid_nx + 1;
+  c.hull_hi = -2;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
-    const std::int32_t v = j * nx + i;
-    const std::int32_t h = v - j;
-    s.usable[i] = neighbourhood_enabled(t, i, j);
-    s.flag[i] = grid_flag_bit(t, i, j);
-    if (!s.usable[i]) continue;  // no span of this cell is read
-    s.left[i] = edge_span(t, t.vedge(v), -1, row);
-    s.right[i] = edge_span(t, t.vedge(v + 1), 1, row);
-    s.bottom[i] = edge_span(t, t.hedge(h), 1, row);
-    s.top[i] = edge_span(t, t.hedge(h + nx - 1), -1, row);
+    const std::int16_t* q[4] = {lower[i], lower[i + 1], upper[i], upper[i + 1]};
+    std::int16_t r[4] = {q[0][0], q[0][1], q[0][2], q[0][3]};
+    for (std::int32_t k = 1; k < 4; ++k) {
+      r[0] = q[k][0] < r[0] ? q[k][0] : r[0];
+      r[1] = q[k][1] > r[1] ? q[k][1] : r[1];
+      r[2] = q[k][2] < r[2] ? q[k][2] : r[2];
+      r[3] = q[k][3] > r[3] ? q[k][3] : r[3];
+    }
+    c.bx0[i] = r[0];
+    c.bx1[i] = r[1];
+    c.by0[i] = r[2];
+    c.by1[i] = r[3];
+    c.hull_lo = r[0] < c.hull_lo ? r[0] : c.hull_lo;
+    c.hull_hi = r[1] > c.hull_hi ? r[1] : c.hull_hi;
   }
 }
 
-/// Cell row j's node band [lo, hi] in y meets the bin row.
+/// Prepares cache c for cell row j. A horizontal edge is the top of one cell
+/// row and the bottom of the next: taken from the other slot when it holds
+/// the neighbouring row.
 template <typename Table>
-inline bool band_meets(const Table& t, std::int32_t j, const GridRow<Table>& row) {
-  const auto lo = t.row_lo_y[j] < t.row_lo_y[j + 1] ? t.row_lo_y[j] : t.row_lo_y[j + 1];
-  const auto hi = t.row_hi_y[j] > t.row_hi_y[j + 1] ? t.row_hi_y[j] : t.row_hi_y[j + 1];
-  return !(hi < row.y0 || lo > row.y1);
+STARCAL_COLD void prep_cell_row(const Table& t, const GridBuild<Table>& g, std::int32_t j, CellRowCache<Table>& c,
+                                const CellRowCache<Table>& other) {
+  const std::int32_t nx = t.info.nx;
+  const bool below = other.j >= 0 && other.j == j - 1, above = other.j >= 0 && other.j == j + 1;
+  c.j = j;
+  c.by = -1;
+  for (std::int32_t i = 0; i < nx && i < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    c.v[i] = edge_bins(t, t.vedge(j * nx + i), g.box, g.slack);
+  }
+  for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    const std::int32_t h = j * (nx - 1) + i;
+    c.hb[i] = below ? other.ht[i] : edge_bins(t, t.hedge(h), g.box, g.slack);
+    c.ht[i] = above ? other.hb[i] : edge_bins(t, t.hedge(h + nx - 1), g.box, g.slack);
+    c.usable[i] = neighbourhood_enabled(t, i, j);
+    c.flag[i] = grid_flag_bit(t, i, j);
+  }
+  cell_reaches(t, j, c);
+}
+
+/// The spans of the usable cells of the cached cell row for bin row `by`,
+/// each edge's boundary guessed from the row before.
+template <typename Table>
+STARCAL_COLD void cell_row_spans(const Table& t, std::int32_t by, CellRowCache<Table>& c) {
+  const std::int32_t nx = t.info.nx, nbx = t.grid_nx;
+  const bool have = c.by >= 0;
+  for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    if (!c.usable[i]) continue;  // no span of this cell is read
+    c.left[i] = edge_span<-1>(c.v[i], by, nbx, c.left[i], have);
+    c.right[i] = edge_span<1>(c.v[i + 1], by, nbx, c.right[i], have);
+    c.bottom[i] = edge_span<1>(c.hb[i], by, nbx, c.bottom[i], have);
+    c.top[i] = edge_span<-1>(c.ht[i], by, nbx, c.top[i], have);
+  }
+  c.by = by;
+}
+
+/// Cell row j's cache (slot j mod 2, so that rows j and j + 1 are held
+/// together), prepared if it holds another row, with the spans of bin row by.
+template <typename Table>
+inline CellRowCache<Table>& cached_row(const Table& t, const GridBuild<Table>& g, CellRowCache<Table> (&cache)[2],
+                                       std::int32_t j, std::int32_t by) {
+  CellRowCache<Table>& c = cache[j & 1];
+  if (c.j != j) prep_cell_row(t, g, j, c, cache[(j + 1) & 1]);
+  if (c.by != by) cell_row_spans(t, by, c);
+  return c;
 }
 
 /// Writes entry e into bins [s.lo, s.hi] of the row: always (whole-cell
@@ -280,8 +492,8 @@ inline typename Table::GridEntry split_entry(const Table& t, std::int32_t bi, st
 /// split. `up`: the spans of cell row j + 1, or nullptr when it is not
 /// reached by this bin row or does not exist.
 template <typename Table>
-inline void fill_cell_row(Table& t, std::int32_t by, std::int32_t j, const CellRowSpans<Table>& s,
-                          const CellRowSpans<Table>* up) {
+inline void fill_cell_row(Table& t, std::int32_t by, std::int32_t j, const CellRowCache<Table>& s,
+                          const CellRowCache<Table>* up) {
   const std::int32_t nx = t.info.nx;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     if (!s.usable[i]) continue;
@@ -303,37 +515,48 @@ inline void fill_cell_row(Table& t, std::int32_t by, std::int32_t j, const CellR
 }
 
 /// Rim-rule counts of the two x edges of every bin column (first, second)
-/// and of the two y edges of every bin row: computed once per axis instead
-/// of once per bin.
+/// and of the two y edges of every bin row, and the threshold between them
+/// (the last column or row mean m with edge0 < m <= edge1; -1: none), so
+/// that a rim bin needs neither: computed once per axis instead of once per
+/// bin.
 template <typename Table>
 struct RimCounts {
-  std::int16_t x0[Table::kGridCapX], x1[Table::kGridCapX];
-  std::int16_t y0[Table::kGridCapY], y1[Table::kGridCapY];
+  std::int16_t x0[Table::kGridCapX], x1[Table::kGridCapX], x_line[Table::kGridCapX];
+  std::int16_t y0[Table::kGridCapY], y1[Table::kGridCapY], y_line[Table::kGridCapY];
 };
 
+/// The counts of means <= e0 and <= e1 (means[1..last]) and the last k with e0 < means[k] <= e1.
 template <typename Table>
-inline std::int16_t rim_count(const typename Table::Px* means, std::int32_t last, std::int32_t cap,
-                              typename Table::Px v) {
-  std::int16_t n = 0;
-  for (std::int32_t k = 1; k + 1 < cap && k <= last; ++k) n = static_cast<std::int16_t>(n + (means[k] <= v ? 1 : 0));
-  return n;
+inline void rim_count(const typename Table::Px* means, std::int32_t last, std::int32_t cap, typename Table::Px e0,
+                      typename Table::Px e1, std::int16_t& n0, std::int16_t& n1, std::int16_t& line) {
+  std::int32_t c0 = 0, c1 = 0, l = -1;
+  for (std::int32_t k = 1; k + 1 < cap && k <= last; ++k) {
+    const bool le0 = means[k] <= e0, le1 = means[k] <= e1;
+    c0 += le0 ? 1 : 0;
+    c1 += le1 ? 1 : 0;
+    l = (!le0 && le1) ? k : l;
+  }
+  n0 = static_cast<std::int16_t>(c0);
+  n1 = static_cast<std::int16_t>(c1);
+  line = static_cast<std::int16_t>(l);
 }
 
 template <typename Table>
 STARCAL_COLD void rim_counts(const Table& t, RimCounts<Table>& r) {
   const std::int32_t cx = static_cast<std::int32_t>(Table::kMaxNx), cy = static_cast<std::int32_t>(Table::kMaxNy);
   for (std::int32_t b = 0; b < t.grid_nx && b < static_cast<std::int32_t>(Table::kGridCapX); ++b) {
-    r.x0[b] = rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b, -1));
-    r.x1[b] = rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b + 1, 1));
+    rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b, -1),
+                     grid_coord<Table>(t.grid_lo_x, t.grid_kx, b + 1, 1), r.x0[b], r.x1[b], r.x_line[b]);
   }
   for (std::int32_t b = 0; b < t.grid_ny && b < static_cast<std::int32_t>(Table::kGridCapY); ++b) {
-    r.y0[b] = rim_count<Table>(t.row_mean_y, t.info.ny - 2, cy, grid_coord<Table>(t.grid_lo_y, t.grid_ky, b, -1));
-    r.y1[b] = rim_count<Table>(t.row_mean_y, t.info.ny - 2, cy, grid_coord<Table>(t.grid_lo_y, t.grid_ky, b + 1, 1));
+    rim_count<Table>(t.row_mean_y, t.info.ny - 2, cy, grid_coord<Table>(t.grid_lo_y, t.grid_ky, b, -1),
+                     grid_coord<Table>(t.grid_lo_y, t.grid_ky, b + 1, 1), r.y0[b], r.y1[b], r.y_line[b]);
   }
 }
 
 /// sigma·side(e) > tol at every corner of [x0, x1] x [y0, y1]: at the least
-/// corner, with the tolerance of edge_span_float (0 in fixed point), in double.
+/// corner, with the tolerance of edge_bins_float (0 in fixed point), in
+/// double. Only for a cell row no longer cached (cell_row_clear_of_bin).
 template <typename Table>
 inline bool rect_clear(const typename Table::Edge& e, int sign, typename Table::Px x0, typename Table::Px x1,
                        typename Table::Px y0, typename Table::Px y1, typename Table::Px xmax, typename Table::Px ymax) {
@@ -364,74 +587,105 @@ inline P max4(P p, P q, P r, P s) {
   return m > s ? m : s;
 }
 
-/// The node bounding box of the whole mesh, and the largest |x|, |y| of the grid.
+/// Cell row j cannot contain any point of bin [x0, x1] x [y0, y1]: for every
+/// cell whose node bounding box meets the bin, one of its edges has the
+/// whole bin strictly outside, and the cell is enabled. From the table's
+/// edges, for a cell row that is no longer cached.
 template <typename Table>
-struct MeshBox {
-  typename Table::Px lo_x, hi_x, lo_y, hi_y, xmax, ymax;
-};
-
-/// True when no cell can contain any point of the bin: the bin misses the
-/// mesh's bounding box, or, for every cell whose node bounding box meets the
-/// bin, one of its edges has the whole bin strictly outside, and no disabled
-/// cell is nearby.
-template <typename Table>
-STARCAL_COLD bool bin_outside_mesh(const Table& t, const MeshBox<Table>& m, typename Table::Px x0, typename Table::Px x1,
-                             typename Table::Px y0, typename Table::Px y1) {
-  if (m.lo_x > x1 || m.hi_x < x0 || m.lo_y > y1 || m.hi_y < y0) return true;
+STARCAL_COLD bool cell_row_clear_of_rect(const Table& t, const MeshBox<Table>& m, std::int32_t j, typename Table::Px x0,
+                                         typename Table::Px x1, typename Table::Px y0, typename Table::Px y1) {
   const std::int32_t nx = t.info.nx;
   const auto& X = t.node_x;
   const auto& Y = t.node_y;
-  for (std::int32_t j = 0; j <= t.info.ny - 2; ++j) {
-    // Row band of cells j (node rows j and j+1): a superset of every cell box.
-    if ((t.row_hi_y[j] < y0 && t.row_hi_y[j + 1] < y0) || (t.row_lo_y[j] > y1 && t.row_lo_y[j + 1] > y1)) continue;
-    for (std::int32_t i = 0; i <= nx - 2; ++i) {
-      if ((t.col_hi_x[i] < x0 && t.col_hi_x[i + 1] < x0) || (t.col_lo_x[i] > x1 && t.col_lo_x[i + 1] > x1)) continue;
-      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
-      if (min4(X[a], X[b], X[c], X[d]) > x1 || max4(X[a], X[b], X[c], X[d]) < x0 ||
-          min4(Y[a], Y[b], Y[c], Y[d]) > y1 || max4(Y[a], Y[b], Y[c], Y[d]) < y0) {
-        continue;  // bounding boxes apart
-      }
-      if ((t.cell_flags[j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
-      const std::int32_t h = a - j;
-      if (!(rect_clear<Table>(t.vedge(a), 1, x0, x1, y0, y1, m.xmax, m.ymax) ||
-            rect_clear<Table>(t.vedge(a + 1), -1, x0, x1, y0, y1, m.xmax, m.ymax) ||
-            rect_clear<Table>(t.hedge(h), -1, x0, x1, y0, y1, m.xmax, m.ymax) ||
-            rect_clear<Table>(t.hedge(h + nx - 1), 1, x0, x1, y0, y1, m.xmax, m.ymax))) {
-        return false;
-      }
+  for (std::int32_t i = 0; i <= nx - 2 && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
+    if (min4(X[a], X[b], X[c], X[d]) > x1 || max4(X[a], X[b], X[c], X[d]) < x0 ||
+        min4(Y[a], Y[b], Y[c], Y[d]) > y1 || max4(Y[a], Y[b], Y[c], Y[d]) < y0) {
+      continue;  // bounding boxes apart
+    }
+    if ((t.cell_flags[j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
+    const std::int32_t h = a - j;
+    if (!(rect_clear<Table>(t.vedge(a), 1, x0, x1, y0, y1, m.xmax, m.ymax) ||
+          rect_clear<Table>(t.vedge(a + 1), -1, x0, x1, y0, y1, m.xmax, m.ymax) ||
+          rect_clear<Table>(t.hedge(h), -1, x0, x1, y0, y1, m.xmax, m.ymax) ||
+          rect_clear<Table>(t.hedge(h + nx - 1), 1, x0, x1, y0, y1, m.xmax, m.ymax))) {
+      return false;
     }
   }
   return true;
 }
 
-/// The split entry of a rim bin crossed by exactly one rim-rule threshold
-/// (thresholds need not be sorted: the one between the bin's edges); both
-/// rim cells must carry the same flags, since a split entry has one set.
+/// The same for bin (bx, by) from the cached cell row: the node bounding
+/// boxes as bin ranges, the edges in grid units (integer arithmetic).
 template <typename Table>
-inline typename Table::GridEntry rim_split_entry(const Table& t, typename Table::Px x0, typename Table::Px x1,
-                                                 typename Table::Px y0, typename Table::Px y1,
-                                                 const std::int32_t (&c)[4], bool col_split) {
+inline bool cell_row_clear_of_bin(const Table& t, const CellRowCache<Table>& c, std::int32_t bx, std::int32_t by) {
+  const std::int32_t nx = t.info.nx;
+  for (std::int32_t i = 0; i <= nx - 2 && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    if (bx < c.bx0[i] || bx > c.bx1[i] || by < c.by0[i] || by > c.by1[i]) continue;  // boxes apart
+    if ((t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
+    if (!(bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) || bin_clear(c.hb[i], -1, bx, by) ||
+          bin_clear(c.ht[i], 1, bx, by))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The bin's rectangle [x0, x1] x [y0, y1], enlarged by 1/64 bin.
+template <typename Table>
+struct BinRect {
+  typename Table::Px x0, x1, y0, y1;
+};
+template <typename Table>
+inline BinRect<Table> bin_rect(const Table& t, std::int32_t bx, std::int32_t by) {
+  return BinRect<Table>{grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx, -1),
+                        grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx + 1, 1),
+                        grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1),
+                        grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1)};
+}
+
+/// True when no cell can contain any point of the bin: every cell whose node
+/// bounding box meets the bin is enabled and has the whole bin strictly
+/// outside one of its edges. Only the cell rows whose band meets the bin row
+/// can hold such a cell; `hull`: the bins their boxes can meet in x (a bin
+/// beyond it meets none).
+template <typename Table>
+STARCAL_COLD bool bin_outside_mesh(const Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
+                                   BinSpan hull, std::int32_t bx, std::int32_t by) {
+  if (bx < hull.lo || bx > hull.hi) return true;
+  const std::int32_t jmax = t.info.ny - 2;
+  for (std::int32_t j = 0; j <= jmax && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
+    if (!band_meets(g, j, by)) continue;
+    const CellRowCache<Table>& c = cache[j & 1];
+    if (c.j == j) {
+      if (!cell_row_clear_of_bin(t, c, bx, by)) return false;
+    } else {
+      const BinRect<Table> r = bin_rect(t, bx, by);
+      if (!cell_row_clear_of_rect(t, g.box, j, r.x0, r.x1, r.y0, r.y1)) return false;
+    }
+  }
+  return true;
+}
+
+/// The split entry of a rim bin crossed by exactly one rim-rule threshold,
+/// `line` (the one between the bin's edges: thresholds need not be sorted);
+/// both rim cells must carry the same flags, since a split entry has one set.
+template <typename Table>
+inline typename Table::GridEntry rim_split_entry(const Table& t, const std::int32_t (&c)[4], std::int32_t line,
+                                                 bool col_split) {
   const std::int32_t nx = t.info.nx;
   const std::int32_t rim = c[2] * (nx - 1) + c[0];
-  std::int32_t line = -1;
-  std::int32_t base = rim;
-  if (col_split) {
-    for (std::int32_t k = 1; k + 1 < static_cast<std::int32_t>(Table::kMaxNx) && k <= nx - 2; ++k) {
-      if (t.col_mean_x[k] > x0 && t.col_mean_x[k] <= x1) line = static_cast<std::int32_t>(Table::kMaxVEdges) + k;
-    }
-    // base: left of the line (side > 0), step +1
-  } else {
-    for (std::int32_t r = 1; r + 1 < static_cast<std::int32_t>(Table::kMaxNy) && r <= t.info.ny - 2; ++r) {
-      if (t.row_mean_y[r] > y0 && t.row_mean_y[r] <= y1) line = static_cast<std::int32_t>(Table::kRowThreshold0) + r;
-    }
-    base = c[3] * (nx - 1) + c[0];  // above the line (side > 0), step -(nx-1)
-  }
+  // base: left of a column line (side > 0, step +1), above a row line (step -(nx-1))
+  const std::int32_t base = col_split ? rim : c[3] * (nx - 1) + c[0];
+  const std::int32_t edge = line < 0 ? -1
+                            : col_split ? static_cast<std::int32_t>(Table::kMaxVEdges) + line
+                                        : static_cast<std::int32_t>(Table::kRowThreshold0) + line;
   const std::int32_t other = col_split ? rim + 1 : rim;
-  if (line < 0 || (t.cell_flags[base] != 0u) != (t.cell_flags[other] != 0u)) return Table::kGridSlow;
+  if (edge < 0 || (t.cell_flags[base] != 0u) != (t.cell_flags[other] != 0u)) return Table::kGridSlow;
   const std::uint32_t flagged = t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u;
   return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(base) | Table::kGridExtrapolated |
                                                 flagged | Table::kGridSplit |
-                                                (static_cast<std::uint32_t>(line) << Table::kGridEdgeShift));
+                                                (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
 }
 
 /// Grid entry of bin (bx, by) that no cell's whole-cell or split span
@@ -443,72 +697,61 @@ inline typename Table::GridEntry rim_split_entry(const Table& t, typename Table:
 /// rim-rule cell. Otherwise kGridSlow (a bin whose centre lies in a cell is
 /// never outside the mesh, so it stays kGridSlow here).
 template <typename Table>
-STARCAL_COLD typename Table::GridEntry rim_bin_entry(const Table& t, const MeshBox<Table>& m, const RimCounts<Table>& r,
-                                               std::int32_t bx, std::int32_t by) {
-  using Px = typename Table::Px;
+STARCAL_COLD typename Table::GridEntry rim_bin_entry(const Table& t, const GridBuild<Table>& g,
+                                                     const CellRowCache<Table> (&cache)[2], const RimCounts<Table>& r,
+                                                     BinSpan hull, std::int32_t bx, std::int32_t by) {
   const std::int32_t c[4] = {r.x0[bx], r.x1[bx], r.y0[by], r.y1[by]};  // ci0, ci1, cj0, cj1
   // One rim-rule interval, or exactly one threshold inside the bin (a split
   // across that threshold line); more than one goes to the exact lookup.
   const bool col_split = c[1] == c[0] + 1 && c[2] == c[3];
   const bool row_split = c[3] == c[2] + 1 && c[0] == c[1];
   if ((c[0] != c[1] || c[2] != c[3]) && !col_split && !row_split) return Table::kGridSlow;
-  const Px x0 = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx, -1), x1 = grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx + 1, 1);
-  const Px y0 = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1), y1 = grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1);
-  if (!bin_outside_mesh(t, m, x0, x1, y0, y1)) return Table::kGridSlow;
-  if (col_split || row_split) return rim_split_entry(t, x0, x1, y0, y1, c, col_split);
+  if (!bin_outside_mesh(t, g, cache, hull, bx, by)) return Table::kGridSlow;
+  if (col_split || row_split) return rim_split_entry(t, c, col_split ? r.x_line[bx] : r.y_line[by], col_split);
   const std::int32_t rim = c[2] * (t.info.nx - 1) + c[0];
   const std::uint32_t flagged = t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u;
   return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated | flagged);
 }
 
-template <typename P>
-inline P abs_px(P v) {
-  return v < P(0) ? -v : v;
-}
-
-/// The mesh's node bounding box and the largest |x|, |y| of any grid corner.
-template <typename Table>
-STARCAL_COLD MeshBox<Table> mesh_box(const Table& t) {
-  using Px = typename Table::Px;
-  const std::int32_t nodes = t.info.nx * t.info.ny;
-  MeshBox<Table> m{t.node_x[0], t.node_x[0], t.node_y[0], t.node_y[0], Px(0), Px(0)};
-  for (std::int32_t k = 1; k < nodes && k < static_cast<std::int32_t>(Table::kMaxNodes); ++k) {
-    m.lo_x = t.node_x[k] < m.lo_x ? t.node_x[k] : m.lo_x;
-    m.hi_x = t.node_x[k] > m.hi_x ? t.node_x[k] : m.hi_x;
-    m.lo_y = t.node_y[k] < m.lo_y ? t.node_y[k] : m.lo_y;
-    m.hi_y = t.node_y[k] > m.hi_y ? t.node_y[k] : m.hi_y;
-  }
-  const Px xa = abs_px(grid_coord<Table>(t.grid_lo_x, t.grid_kx, 0, -1));
-  const Px xb = abs_px(grid_coord<Table>(t.grid_lo_x, t.grid_kx, t.grid_nx, 1));
-  const Px ya = abs_px(grid_coord<Table>(t.grid_lo_y, t.grid_ky, 0, -1));
-  const Px yb = abs_px(grid_coord<Table>(t.grid_lo_y, t.grid_ky, t.grid_ny, 1));
-  m.xmax = xa > xb ? xa : xb;
-  m.ymax = ya > yb ? ya : yb;
-  return m;
-}
-
 /// Load-time code, kept out of line (STARCAL_COLD) so that inlining it does
 /// not use up the compiler's growth budget of a unit that also holds the
 /// per-star path (seen on the Cortex-M7: correct_star stopped being inlined).
-/// Whole-cell and split entries of bin row `by`, from the cell rows whose
-/// band it meets (cell rows in ascending order; the spans of row j + 1 are
-/// computed once and reused as row j's when the loop gets there).
+/// Bin row `by`: the whole-cell and split entries from the cell rows whose
+/// band it meets (in ascending order, each from its cache, row j + 1's
+/// spans computed once and reused as row j's when the loop gets there),
+/// then the rim entries of the bins left over (the row is final by then:
+/// no other bin row writes into it).
 template <typename Table>
-STARCAL_COLD void fill_bin_row(Table& t, const MeshBox<Table>& m, std::int32_t by) {
-  const GridRow<Table> row{grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1),
-                           grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1), m.xmax, m.ymax, t.grid_nx};
-  CellRowSpans<Table> spans[2];
-  std::int32_t have = -1;  // the cell row held in spans[cur], if any
-  std::int32_t cur = 0;
+STARCAL_COLD void fill_bin_row(Table& t, const GridBuild<Table>& g, CellRowCache<Table> (&cache)[2],
+                               const RimCounts<Table>& rim, std::int32_t by) {
+  BinSpan hull = make_span(t.grid_nx + 1, -2);
   const std::int32_t jmax = t.info.ny - 2;
   for (std::int32_t j = 0; j <= jmax && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
-    if (!band_meets(t, j, row)) continue;
-    if (have != j) cell_row_spans(t, j, row, spans[cur]);
-    const bool up = j + 1 <= jmax && band_meets(t, j + 1, row);
-    if (up) cell_row_spans(t, j + 1, row, spans[1 - cur]);
-    fill_cell_row(t, by, j, spans[cur], up ? &spans[1 - cur] : nullptr);
-    have = up ? j + 1 : -1;
-    cur = up ? 1 - cur : cur;
+    if (!band_meets(g, j, by)) continue;
+    const CellRowCache<Table>& s = cached_row(t, g, cache, j, by);
+    hull = BinSpan{s.hull_lo < hull.lo ? static_cast<std::int16_t>(s.hull_lo) : hull.lo,
+                   s.hull_hi > hull.hi ? static_cast<std::int16_t>(s.hull_hi) : hull.hi};
+    const bool up = j + 1 <= jmax && band_meets(g, j + 1, by);
+    const CellRowCache<Table>* u = up ? &cached_row(t, g, cache, j + 1, by) : nullptr;
+    fill_cell_row(t, by, j, s, u);
+  }
+  for (std::int32_t bx = 0; bx < t.grid_nx && bx < static_cast<std::int32_t>(Table::kGridCapX); ++bx) {
+    auto& e = t.grid[by * t.grid_nx + bx];
+    if (e == Table::kGridSlow) e = rim_bin_entry(t, g, cache, rim, hull, bx, by);
+  }
+}
+
+/// The per-load constants: the bin rows each cell row's node band (node
+/// rows j and j + 1) can meet, as bin_reach gives them.
+template <typename Table>
+STARCAL_COLD void grid_build_setup(const Table& t, GridBuild<Table>& g) {
+  g.box = mesh_box(t);
+  g.slack = edge_bins_slack(t.grid_nx, t.grid_ny);
+  for (std::int32_t j = 0; j + 1 < t.info.ny && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
+    const auto lo = t.row_lo_y[j] < t.row_lo_y[j + 1] ? t.row_lo_y[j] : t.row_lo_y[j + 1];
+    const auto hi = t.row_hi_y[j] > t.row_hi_y[j + 1] ? t.row_hi_y[j] : t.row_hi_y[j + 1];
+    g.band_lo[j] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_y, t.grid_ky, t.grid_inv_wy, t.grid_ny, lo, false));
+    g.band_hi[j] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_y, t.grid_ky, t.grid_inv_wy, t.grid_ny, hi, true));
   }
 }
 
@@ -537,23 +780,19 @@ inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
     t.grid_inv_wx = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_kx);
     t.grid_inv_wy = Px(1) / static_cast<Px>(static_cast<std::int64_t>(1) << t.grid_ky);
   }
-  // Every bin starts with the exact lookup; the spans of the cells and their
-  // shared edges claim whole-cell and split bins row by row; what is left
-  // gets the rim entry when it lies wholly outside the mesh.
+  // Every bin starts with the exact lookup; row by row, the spans of the
+  // cells and their shared edges claim whole-cell and split bins, then what
+  // is left gets the rim entry when it lies wholly outside the mesh.
   const std::int32_t bins = t.grid_nx * t.grid_ny;
   for (std::int32_t k = 0; k < bins && k < static_cast<std::int32_t>(Table::kGridCapX * Table::kGridCapY); ++k) {
     t.grid[k] = Table::kGridSlow;
   }
-  const detail::MeshBox<Table> box = detail::mesh_box(t);
-  for (std::int32_t by = 0; by < t.grid_ny; ++by) detail::fill_bin_row(t, box, by);
+  detail::GridBuild<Table> g;
+  detail::grid_build_setup(t, g);
   detail::RimCounts<Table> rim{};
   detail::rim_counts(t, rim);
-  for (std::int32_t by = 0; by < t.grid_ny; ++by) {
-    for (std::int32_t bx = 0; bx < t.grid_nx; ++bx) {
-      auto& g = t.grid[by * t.grid_nx + bx];
-      if (g == Table::kGridSlow) g = detail::rim_bin_entry(t, box, rim, bx, by);
-    }
-  }
+  detail::CellRowCache<Table> cache[2];
+  for (std::int32_t by = 0; by < t.grid_ny; ++by) detail::fill_bin_row(t, g, cache, rim, by);
 }
 
 }  // namespace detail
