@@ -217,22 +217,23 @@ inline std::int64_t edge_bins_slack(std::int32_t nbx, std::int32_t nby) {
 /// few 1e-16·mag); that is above 1e-5·mag, the margin that covers the
 /// rounding of the star-time edge test (a few 1e-7 of the same magnitudes in
 /// float). All values stay below 2^60 (|alpha|·64·nbx <= 2·|a|·xmax·S).
-/// A non-finite magnitude gives an edge no bin is ever clear of.
+/// A non-finite or zero (or below 1e-300) magnitude gives an edge no bin is
+/// ever clear of.
 template <typename Table>
 inline EdgeBins edge_bins_float(const Table& t, const typename Table::Edge& e, const MeshBox<Table>& m,
                                 std::int64_t slack) {
   using D = double;
   const D a = static_cast<D>(e.a), b = static_cast<D>(e.b), c = static_cast<D>(e.c);
   const D mag = abs_px(a) * static_cast<D>(m.xmax) + abs_px(b) * static_cast<D>(m.ymax) + abs_px(c);
-  if (!(mag < D(1e300))) return EdgeBins{0, 0, -1, -1};
+  if (!(mag < D(1e300) && mag > D(1e-300))) return EdgeBins{0, 0, -1, -1};
   int ex = 0;
   static_cast<void>(std::frexp(mag, &ex));  // mag < 2^ex
-  const int p = 50 - ex;
+  const D scale = std::ldexp(D(1), 50 - ex);  // S; times bin / 64 = 2^(k - 6) exactly
   const D origin = a * static_cast<D>(t.grid_lo_x) + b * static_cast<D>(t.grid_lo_y) + c;
-  return edge_bins_from(static_cast<std::int64_t>(std::ldexp(a, p + t.grid_kx - 6)),
-                        static_cast<std::int64_t>(std::ldexp(b, p + t.grid_ky - 6)),
-                        static_cast<std::int64_t>(std::ldexp(origin, p)),
-                        static_cast<std::int64_t>(std::ldexp(kGridEdgeTolerance * mag, p)) + 1 + slack);
+  return edge_bins_from(static_cast<std::int64_t>(a * (scale * static_cast<D>(std::int64_t{1} << t.grid_kx) / D(64))),
+                        static_cast<std::int64_t>(b * (scale * static_cast<D>(std::int64_t{1} << t.grid_ky) / D(64))),
+                        static_cast<std::int64_t>(origin * scale),
+                        static_cast<std::int64_t>(kGridEdgeTolerance * mag * scale) + 1 + slack);
 }
 
 template <typename Table>
@@ -252,21 +253,13 @@ inline bool bin_clear(const EdgeBins& l, int sign, std::int32_t bx, std::int32_t
   return (sign > 0 ? d : -d) * 64 + (sign > 0 ? l.k_pos : l.k_neg) > 0;
 }
 
-/// The least b in [0, n] with b == n or slope·b + r > 0 (slope > 0, so the
-/// condition holds from some b on; n >= 1). `guess`: a likely answer (this
-/// edge's in the previous bin row: a steep edge's boundary moves little from
-/// row to row), or -1; it is checked, and one step either way; then both
-/// ends (a flat edge's rows are mostly all or nothing), then a bounded
+/// first_clear without a usable guess: one step either way of `guess`, then
+/// both ends (a flat edge's rows are mostly all or nothing), then a bounded
 /// bisection.
-STARCAL_HOT_INLINE std::int32_t first_clear(std::int64_t slope, std::int64_t r, std::int32_t n, std::int32_t guess) {
+inline std::int32_t first_clear_search(std::int64_t slope, std::int64_t r, std::int32_t n, std::int32_t guess) {
   auto clear = [slope, r](std::int32_t b) { return slope * b + r > 0; };
-  std::int32_t g = guess;
-  for (std::int32_t step = 0; step < 2 && g >= 0 && g <= n; ++step) {
-    const bool at = g == n || clear(g);
-    const bool below = g > 0 && clear(g - 1);
-    if (at && !below) return g;
-    g += at ? -1 : 1;
-  }
+  if (guess > 0 && guess <= n && clear(guess - 1) && (guess == 1 || !clear(guess - 2))) return guess - 1;
+  if (guess >= 0 && guess < n && !clear(guess) && (guess + 1 == n || clear(guess + 1))) return guess + 1;
   if (clear(0)) return 0;
   if (!clear(n - 1)) return n;
   std::int32_t lo = 1, hi = n - 1;  // the answer is in [lo, hi]
@@ -279,6 +272,19 @@ STARCAL_HOT_INLINE std::int32_t first_clear(std::int64_t slope, std::int64_t r, 
     }
   }
   return lo;
+}
+
+/// The least b in [0, n] with b == n or slope·b + r > 0 (slope > 0, so the
+/// condition holds from some b on; n >= 1). `guess`: a likely answer (this
+/// edge's in the previous bin row: a steep edge's boundary moves little from
+/// row to row), or -1; checked first.
+STARCAL_HOT_INLINE std::int32_t first_clear(std::int64_t slope, std::int64_t r, std::int32_t n, std::int32_t guess) {
+  if (guess >= 0 && guess <= n) {
+    const bool at = guess == n || slope * guess + r > 0;
+    const bool below = guess > 0 && slope * (guess - 1) + r > 0;
+    if (at && !below) return guess;
+  }
+  return first_clear_search(slope, r, n, guess);
 }
 
 /// The bins of row `by` (of nbx) whose whole enlarged rectangle is strictly
@@ -468,11 +474,13 @@ inline CellRowCache<Table>& cached_row(const Table& t, const GridBuild<Table>& g
 /// Writes entry e into bins [s.lo, s.hi] of the row: always (whole-cell
 /// entries, which no other cell's can contradict), or only over kGridSlow
 /// (splits: a bin inside a cell takes the cell).
-template <typename Table>
-inline void write_span(Table& t, std::int32_t by, BinSpan s, typename Table::GridEntry e, bool over_slow_only) {
-  for (std::int32_t bx = s.lo; bx <= s.hi && bx < static_cast<std::int32_t>(Table::kGridCapX); ++bx) {
-    auto& g = t.grid[by * t.grid_nx + bx];
-    if (!over_slow_only || g == Table::kGridSlow) g = e;
+template <bool kOverSlowOnly, typename Table>
+inline void write_span(Table& t, std::int32_t by, BinSpan s, typename Table::GridEntry e) {
+  const std::int32_t cap = static_cast<std::int32_t>(Table::kGridCapX);
+  const std::int32_t lo = s.lo > 0 ? s.lo : 0, hi = s.hi < cap ? s.hi : cap - 1;
+  typename Table::GridEntry* row = t.grid + by * t.grid_nx;
+  for (std::int32_t bx = lo; bx <= hi; ++bx) {
+    if (!kOverSlowOnly || row[bx] == Table::kGridSlow) row[bx] = e;
   }
 }
 
@@ -485,31 +493,42 @@ inline typename Table::GridEntry split_entry(const Table& t, std::int32_t bi, st
                                                 (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
 }
 
+/// The bins of the row outside one edge's span s (a prefix [0, hi] or a
+/// suffix [lo, n - 1] of the row, possibly empty or full).
+inline BinSpan outside_of(BinSpan s, std::int32_t n) {
+  return s.lo <= 0 ? make_span(s.hi + 1, n - 1) : make_span(0, s.lo - 1);
+}
+
 /// The whole-cell and split bins of cell row j in one bin row: a bin inside
 /// cell c's four edges (c and its neighbours enabled) records c; a bin inside
 /// the union of c and its right (or upper) neighbour n, crossing only the
 /// edge between them (both neighbourhoods enabled, same flag), records the
 /// split. `up`: the spans of cell row j + 1, or nullptr when it is not
-/// reached by this bin row or does not exist.
+/// reached by this bin row or does not exist. A split is written only over
+/// the bins inside neither cell: those inside c already hold c, those inside
+/// n get n when n is filled (later in this loop, or in cell row j + 1 of
+/// this bin row), which overwrites whatever a split wrote.
 template <typename Table>
 inline void fill_cell_row(Table& t, std::int32_t by, std::int32_t j, const CellRowCache<Table>& s,
                           const CellRowCache<Table>* up) {
-  const std::int32_t nx = t.info.nx;
+  const std::int32_t nx = t.info.nx, nbx = t.grid_nx;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     if (!s.usable[i]) continue;
     const BinSpan lbt = meet(meet(s.left[i], s.bottom[i]), s.top[i]);
     const std::uint32_t flag = s.flag[i];
-    write_span(t, by, meet(lbt, s.right[i]),
-               static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(j * (nx - 1) + i) | flag), false);
+    write_span<false>(t, by, meet(lbt, s.right[i]),
+                      static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(j * (nx - 1) + i) | flag));
     if (i + 2 < nx && s.usable[i + 1] && s.flag[i + 1] == flag) {
       const BinSpan n = meet(meet(s.right[i + 1], s.bottom[i + 1]), s.top[i + 1]);
-      write_span(t, by, meet(lbt, n), split_entry(t, i, j, j * nx + i + 1), true);
+      const BinSpan between = meet(outside_of(s.right[i], nbx), outside_of(s.left[i + 1], nbx));
+      write_span<true>(t, by, meet(meet(lbt, n), between), split_entry(t, i, j, j * nx + i + 1));
     }
     if (up != nullptr && up->usable[i] && up->flag[i] == flag) {
       const BinSpan lrb = meet(meet(s.left[i], s.right[i]), s.bottom[i]);
       const BinSpan n = meet(meet(up->left[i], up->right[i]), up->top[i]);
-      write_span(t, by, meet(lrb, n),
-                 split_entry(t, i, j + 1, static_cast<std::int32_t>(Table::kHEdge0) + (j + 1) * (nx - 1) + i), true);
+      const BinSpan between = meet(outside_of(s.top[i], nbx), outside_of(up->bottom[i], nbx));
+      write_span<true>(t, by, meet(meet(lrb, n), between),
+                       split_entry(t, i, j + 1, static_cast<std::int32_t>(Table::kHEdge0) + (j + 1) * (nx - 1) + i));
     }
   }
 }
@@ -647,12 +666,10 @@ inline BinRect<Table> bin_rect(const Table& t, std::int32_t bx, std::int32_t by)
 /// True when no cell can contain any point of the bin: every cell whose node
 /// bounding box meets the bin is enabled and has the whole bin strictly
 /// outside one of its edges. Only the cell rows whose band meets the bin row
-/// can hold such a cell; `hull`: the bins their boxes can meet in x (a bin
-/// beyond it meets none).
+/// can hold such a cell.
 template <typename Table>
 STARCAL_COLD bool bin_outside_mesh(const Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
-                                   BinSpan hull, std::int32_t bx, std::int32_t by) {
-  if (bx < hull.lo || bx > hull.hi) return true;
+                                   std::int32_t bx, std::int32_t by) {
   const std::int32_t jmax = t.info.ny - 2;
   for (std::int32_t j = 0; j <= jmax && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
     if (!band_meets(g, j, by)) continue;
@@ -688,29 +705,40 @@ inline typename Table::GridEntry rim_split_entry(const Table& t, const std::int3
                                                 (static_cast<std::uint32_t>(edge) << Table::kGridEdgeShift));
 }
 
-/// Grid entry of bin (bx, by) that no cell's whole-cell or split span
-/// took: the rim cell, extrapolated, when no cell can contain any point of
-/// the bin (bin_outside_mesh) and every point of the bin gets the same
+/// The rim entry of bin (bx, by) if it lies wholly outside the mesh: the
+/// rim cell, extrapolated, when every point of the bin gets the same
 /// rim-rule index (no column / row mean within the bin), or a split across
-/// the one threshold inside it. Then locate_cell answers that: a point in no
-/// cell's four half-planes never settles, so it is flagged and given the
-/// rim-rule cell. Otherwise kGridSlow (a bin whose centre lies in a cell is
-/// never outside the mesh, so it stays kGridSlow here).
+/// the one threshold inside it; kGridSlow when more than one threshold
+/// crosses the bin (the exact lookup).
 template <typename Table>
-STARCAL_COLD typename Table::GridEntry rim_bin_entry(const Table& t, const GridBuild<Table>& g,
-                                                     const CellRowCache<Table> (&cache)[2], const RimCounts<Table>& r,
-                                                     BinSpan hull, std::int32_t bx, std::int32_t by) {
+inline typename Table::GridEntry rim_entry(const Table& t, const RimCounts<Table>& r, std::int32_t bx, std::int32_t by) {
   const std::int32_t c[4] = {r.x0[bx], r.x1[bx], r.y0[by], r.y1[by]};  // ci0, ci1, cj0, cj1
-  // One rim-rule interval, or exactly one threshold inside the bin (a split
-  // across that threshold line); more than one goes to the exact lookup.
   const bool col_split = c[1] == c[0] + 1 && c[2] == c[3];
   const bool row_split = c[3] == c[2] + 1 && c[0] == c[1];
-  if ((c[0] != c[1] || c[2] != c[3]) && !col_split && !row_split) return Table::kGridSlow;
-  if (!bin_outside_mesh(t, g, cache, hull, bx, by)) return Table::kGridSlow;
   if (col_split || row_split) return rim_split_entry(t, c, col_split ? r.x_line[bx] : r.y_line[by], col_split);
+  if (c[0] != c[1] || c[2] != c[3]) return Table::kGridSlow;
   const std::int32_t rim = c[2] * (t.info.nx - 1) + c[0];
   const std::uint32_t flagged = t.cell_flags[rim] != 0u ? Table::kGridFlagged : 0u;
   return static_cast<typename Table::GridEntry>(static_cast<std::uint32_t>(rim) | Table::kGridExtrapolated | flagged);
+}
+
+/// The bins of row `by` that no cell's whole-cell or split span took get
+/// their rim entry when no cell can contain any point of them
+/// (bin_outside_mesh; beyond the x hull of the cell rows met, at once).
+/// Then locate_cell answers that: a point in no cell's four half-planes
+/// never settles, so it is flagged and given the rim-rule cell. (A bin whose
+/// centre lies in a cell is never outside the mesh, so it stays kGridSlow.)
+template <typename Table>
+STARCAL_COLD void rim_bin_row(Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
+                              const RimCounts<Table>& r, BinSpan hull, std::int32_t by) {
+  const std::int32_t nbx = t.grid_nx < static_cast<std::int32_t>(Table::kGridCapX) ? t.grid_nx
+                                                                               : static_cast<std::int32_t>(Table::kGridCapX);
+  typename Table::GridEntry* row = t.grid + by * t.grid_nx;
+  for (std::int32_t bx = 0; bx < nbx; ++bx) {
+    if (row[bx] != Table::kGridSlow) continue;
+    const typename Table::GridEntry e = rim_entry(t, r, bx, by);
+    if (e != Table::kGridSlow && (bx < hull.lo || bx > hull.hi || bin_outside_mesh(t, g, cache, bx, by))) row[bx] = e;
+  }
 }
 
 /// Load-time code, kept out of line (STARCAL_COLD) so that inlining it does
@@ -735,10 +763,7 @@ STARCAL_COLD void fill_bin_row(Table& t, const GridBuild<Table>& g, CellRowCache
     const CellRowCache<Table>* u = up ? &cached_row(t, g, cache, j + 1, by) : nullptr;
     fill_cell_row(t, by, j, s, u);
   }
-  for (std::int32_t bx = 0; bx < t.grid_nx && bx < static_cast<std::int32_t>(Table::kGridCapX); ++bx) {
-    auto& e = t.grid[by * t.grid_nx + bx];
-    if (e == Table::kGridSlow) e = rim_bin_entry(t, g, cache, rim, hull, bx, by);
-  }
+  rim_bin_row(t, g, cache, rim, hull, by);
 }
 
 /// The per-load constants: the bin rows each cell row's node band (node
