@@ -14,6 +14,16 @@
 #define STARCAL_COLD
 #endif
 
+// Load-time work that must stay out of line (so that it does not use up the
+// inlining budget of a unit that also holds the per-star path) but runs
+// long enough per load to be optimised for speed, unlike STARCAL_COLD (the
+// lookup-grid build).
+#if defined(__GNUC__) || defined(__clang__)
+#define STARCAL_OUT_OF_LINE __attribute__((noinline))
+#else
+#define STARCAL_OUT_OF_LINE
+#endif
+
 // Pointers that alias nothing else in the function (the frame batch's
 // outputs): without it a compiler cannot vectorise the pass-1 loop.
 #if defined(__GNUC__) || defined(__clang__)

@@ -140,7 +140,7 @@ struct MeshBox {
 
 /// The mesh's node bounding box and the largest |x|, |y| of any grid corner.
 template <typename Table>
-STARCAL_COLD MeshBox<Table> mesh_box(const Table& t) {
+STARCAL_OUT_OF_LINE MeshBox<Table> mesh_box(const Table& t) {
   using Px = typename Table::Px;
   const std::int32_t nodes = t.info.nx * t.info.ny;
   MeshBox<Table> m{t.node_x[0], t.node_x[0], t.node_y[0], t.node_y[0], Px(0), Px(0)};
@@ -425,7 +425,7 @@ inline void cell_reaches(const Table& t, std::int32_t j, CellRowCache<Table>& c)
 /// row and the bottom of the next: taken from the other slot when it holds
 /// the neighbouring row.
 template <typename Table>
-STARCAL_COLD void prep_cell_row(const Table& t, const GridBuild<Table>& g, std::int32_t j, CellRowCache<Table>& c,
+STARCAL_OUT_OF_LINE void prep_cell_row(const Table& t, const GridBuild<Table>& g, std::int32_t j, CellRowCache<Table>& c,
                                 const CellRowCache<Table>& other) {
   const std::int32_t nx = t.info.nx;
   const bool below = other.j >= 0 && other.j == j - 1, above = other.j >= 0 && other.j == j + 1;
@@ -447,7 +447,7 @@ STARCAL_COLD void prep_cell_row(const Table& t, const GridBuild<Table>& g, std::
 /// The spans of the usable cells of the cached cell row for bin row `by`,
 /// each edge's boundary guessed from the row before.
 template <typename Table>
-STARCAL_COLD void cell_row_spans(const Table& t, std::int32_t by, CellRowCache<Table>& c) {
+STARCAL_OUT_OF_LINE void cell_row_spans(const Table& t, std::int32_t by, CellRowCache<Table>& c) {
   const std::int32_t nx = t.info.nx, nbx = t.grid_nx;
   const bool have = c.by >= 0;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
@@ -561,7 +561,7 @@ inline void rim_count(const typename Table::Px* means, std::int32_t last, std::i
 }
 
 template <typename Table>
-STARCAL_COLD void rim_counts(const Table& t, RimCounts<Table>& r) {
+STARCAL_OUT_OF_LINE void rim_counts(const Table& t, RimCounts<Table>& r) {
   const std::int32_t cx = static_cast<std::int32_t>(Table::kMaxNx), cy = static_cast<std::int32_t>(Table::kMaxNy);
   for (std::int32_t b = 0; b < t.grid_nx && b < static_cast<std::int32_t>(Table::kGridCapX); ++b) {
     rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b, -1),
@@ -611,7 +611,7 @@ inline P max4(P p, P q, P r, P s) {
 /// whole bin strictly outside, and the cell is enabled. From the table's
 /// edges, for a cell row that is no longer cached.
 template <typename Table>
-STARCAL_COLD bool cell_row_clear_of_rect(const Table& t, const MeshBox<Table>& m, std::int32_t j, typename Table::Px x0,
+STARCAL_OUT_OF_LINE bool cell_row_clear_of_rect(const Table& t, const MeshBox<Table>& m, std::int32_t j, typename Table::Px x0,
                                          typename Table::Px x1, typename Table::Px y0, typename Table::Px y1) {
   const std::int32_t nx = t.info.nx;
   const auto& X = t.node_x;
@@ -668,7 +668,7 @@ inline BinRect<Table> bin_rect(const Table& t, std::int32_t bx, std::int32_t by)
 /// outside one of its edges. Only the cell rows whose band meets the bin row
 /// can hold such a cell.
 template <typename Table>
-STARCAL_COLD bool bin_outside_mesh(const Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
+STARCAL_OUT_OF_LINE bool bin_outside_mesh(const Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
                                    std::int32_t bx, std::int32_t by) {
   const std::int32_t jmax = t.info.ny - 2;
   for (std::int32_t j = 0; j <= jmax && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
@@ -729,7 +729,7 @@ inline typename Table::GridEntry rim_entry(const Table& t, const RimCounts<Table
 /// never settles, so it is flagged and given the rim-rule cell. (A bin whose
 /// centre lies in a cell is never outside the mesh, so it stays kGridSlow.)
 template <typename Table>
-STARCAL_COLD void rim_bin_row(Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
+STARCAL_OUT_OF_LINE void rim_bin_row(Table& t, const GridBuild<Table>& g, const CellRowCache<Table> (&cache)[2],
                               const RimCounts<Table>& r, BinSpan hull, std::int32_t by) {
   const std::int32_t nbx = t.grid_nx < static_cast<std::int32_t>(Table::kGridCapX) ? t.grid_nx
                                                                                : static_cast<std::int32_t>(Table::kGridCapX);
@@ -741,8 +741,8 @@ STARCAL_COLD void rim_bin_row(Table& t, const GridBuild<Table>& g, const CellRow
   }
 }
 
-/// Load-time code, kept out of line (STARCAL_COLD) so that inlining it does
-/// not use up the compiler's growth budget of a unit that also holds the
+/// Load-time code, kept out of line (STARCAL_OUT_OF_LINE) so that inlining it
+/// does not use up the compiler's growth budget of a unit that also holds the
 /// per-star path (seen on the Cortex-M7: correct_star stopped being inlined).
 /// Bin row `by`: the whole-cell and split entries from the cell rows whose
 /// band it meets (in ascending order, each from its cache, row j + 1's
@@ -750,7 +750,7 @@ STARCAL_COLD void rim_bin_row(Table& t, const GridBuild<Table>& g, const CellRow
 /// then the rim entries of the bins left over (the row is final by then:
 /// no other bin row writes into it).
 template <typename Table>
-STARCAL_COLD void fill_bin_row(Table& t, const GridBuild<Table>& g, CellRowCache<Table> (&cache)[2],
+STARCAL_OUT_OF_LINE void fill_bin_row(Table& t, const GridBuild<Table>& g, CellRowCache<Table> (&cache)[2],
                                const RimCounts<Table>& rim, std::int32_t by) {
   BinSpan hull = make_span(t.grid_nx + 1, -2);
   const std::int32_t jmax = t.info.ny - 2;
@@ -769,7 +769,7 @@ STARCAL_COLD void fill_bin_row(Table& t, const GridBuild<Table>& g, CellRowCache
 /// The per-load constants: the bin rows each cell row's node band (node
 /// rows j and j + 1) can meet, as bin_reach gives them.
 template <typename Table>
-STARCAL_COLD void grid_build_setup(const Table& t, GridBuild<Table>& g) {
+STARCAL_OUT_OF_LINE void grid_build_setup(const Table& t, GridBuild<Table>& g) {
   g.box = mesh_box(t);
   g.slack = edge_bins_slack(t.grid_nx, t.grid_ny);
   for (std::int32_t j = 0; j + 1 < t.info.ny && j + 1 < static_cast<std::int32_t>(Table::kMaxNy); ++j) {
