@@ -9,20 +9,28 @@
 // cell's (neighbours share the very same edge expressions), i.e. the exact
 // point-in-quadrilateral search answers c, and so does locate_cell. A bin
 // crossed by exactly one edge between two such cells records a split; a bin
-// wholly outside the mesh records the rim cell (rim_bin_entry); every other
+// wholly outside the mesh records the rim cell (rim_entry); every other
 // bin sends its stars to the exact lookup (kGridSlow).
 //
 // How, in time linear in the bins plus the cells' edges per bin row: an
 // edge's side is linear, so "the whole bin strictly on one side" is a test
 // of the bin's one least corner, and along a bin row it holds for a
-// half-line of bin columns, found with one division (edge_span). A cell's
+// half-line of bin columns (edge_span). Each edge is converted once per cell
+// row, in integers, into its side per 1/64 bin (EdgeBins: exact in fixed
+// point, a lower bound with the tolerance folded in for float/double), so a
+// bin's test is one integer multiply-add and a floating table pays no float
+// arithmetic per bin row (soft float on a processor without an FPU). A
+// half-line's end moves little from one bin row to the next: it is checked
+// where it was, and searched for only when it moved (first_clear). A cell's
 // whole-cell bins in a row are the meet of its four edges' spans, a split's
 // the meet of the six other edges of the two cells (fill_cell_row); a bin
 // inside a cell's edges has its centre there, so this is what testing the
 // cell of each bin's centre corner by corner gave, which the tests check
 // (tests/flight/test_lookup_grid.cpp). The bins left over get the rim
-// entry when they lie wholly outside the mesh (the rim-rule counts computed
-// once per bin column and row, the mesh's bounding box tested first).
+// entry when they lie wholly outside the mesh (rim_bin_row: the rim-rule
+// counts made once per bin column and row; a bin beyond the bins the met
+// cell rows' node boxes reach needs no cell; the others are tested against
+// the cells of the cached rows in integers).
 #pragma once
 
 #include <cmath>
@@ -634,22 +642,6 @@ STARCAL_OUT_OF_LINE bool cell_row_clear_of_rect(const Table& t, const MeshBox<Ta
   return true;
 }
 
-/// The same for bin (bx, by) from the cached cell row: the node bounding
-/// boxes as bin ranges, the edges in grid units (integer arithmetic).
-template <typename Table>
-inline bool cell_row_clear_of_bin(const Table& t, const CellRowCache<Table>& c, std::int32_t bx, std::int32_t by) {
-  const std::int32_t nx = t.info.nx;
-  for (std::int32_t i = 0; i <= nx - 2 && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
-    if (bx < c.bx0[i] || bx > c.bx1[i] || by < c.by0[i] || by > c.by1[i]) continue;  // boxes apart
-    if ((t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
-    if (!(bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) || bin_clear(c.hb[i], -1, bx, by) ||
-          bin_clear(c.ht[i], 1, bx, by))) {
-      return false;
-    }
-  }
-  return true;
-}
-
 /// The bin's rectangle [x0, x1] x [y0, y1], enlarged by 1/64 bin.
 template <typename Table>
 struct BinRect {
@@ -661,6 +653,48 @@ inline BinRect<Table> bin_rect(const Table& t, std::int32_t bx, std::int32_t by)
                         grid_coord<Table>(t.grid_lo_x, t.grid_kx, bx + 1, 1),
                         grid_coord<Table>(t.grid_lo_y, t.grid_ky, by, -1),
                         grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1)};
+}
+
+/// Float/double: bin (bx, by) at the edge of cell i's reach (bin_reach
+/// may take one bin more on each side there) really meets the cell's node
+/// bounding box, compared as the table's coordinates (what the per-bin
+/// builder compared); within the reach's edges it always does.
+template <typename Table>
+inline bool box_meets_bin(const Table& t, const CellRowCache<Table>& c, std::int32_t i, std::int32_t bx,
+                          std::int32_t by) {
+  if constexpr (Table::Repr::kFixed) {
+    static_cast<void>(t);
+    static_cast<void>(c);
+    static_cast<void>(i);
+    static_cast<void>(bx);
+    static_cast<void>(by);
+    return true;
+  } else {
+    if (bx != c.bx0[i] && bx != c.bx1[i] && by != c.by0[i] && by != c.by1[i]) return true;
+    const std::int32_t nx = t.info.nx, a = c.j * nx + i, b = a + 1, d = a + nx, e = a + nx + 1;
+    const auto& X = t.node_x;
+    const auto& Y = t.node_y;
+    const BinRect<Table> r = bin_rect(t, bx, by);
+    return !(min4(X[a], X[b], X[d], X[e]) > r.x1 || max4(X[a], X[b], X[d], X[e]) < r.x0 ||
+             min4(Y[a], Y[b], Y[d], Y[e]) > r.y1 || max4(Y[a], Y[b], Y[d], Y[e]) < r.y0);
+  }
+}
+
+/// The same for bin (bx, by) from the cached cell row: the node bounding
+/// boxes as bin ranges, the edges in grid units (integer arithmetic).
+template <typename Table>
+inline bool cell_row_clear_of_bin(const Table& t, const CellRowCache<Table>& c, std::int32_t bx, std::int32_t by) {
+  const std::int32_t nx = t.info.nx;
+  for (std::int32_t i = 0; i <= nx - 2 && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
+    if (bx < c.bx0[i] || bx > c.bx1[i] || by < c.by0[i] || by > c.by1[i]) continue;  // boxes apart
+    if (!box_meets_bin(t, c, i, bx, by)) continue;
+    if ((t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
+    if (!(bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) || bin_clear(c.hb[i], -1, bx, by) ||
+          bin_clear(c.ht[i], 1, bx, by))) {
+      return false;
+    }
+  }
+  return true;
 }
 
 /// True when no cell can contain any point of the bin: every cell whose node
@@ -808,10 +842,9 @@ inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
   // Every bin starts with the exact lookup; row by row, the spans of the
   // cells and their shared edges claim whole-cell and split bins, then what
   // is left gets the rim entry when it lies wholly outside the mesh.
-  const std::int32_t bins = t.grid_nx * t.grid_ny;
-  for (std::int32_t k = 0; k < bins && k < static_cast<std::int32_t>(Table::kGridCapX * Table::kGridCapY); ++k) {
-    t.grid[k] = Table::kGridSlow;
-  }
+  constexpr std::int32_t kCap = static_cast<std::int32_t>(Table::kGridCapX * Table::kGridCapY);
+  const std::int32_t bins = t.grid_nx * t.grid_ny < kCap ? t.grid_nx * t.grid_ny : kCap;
+  for (std::int32_t k = 0; k < bins; ++k) t.grid[k] = Table::kGridSlow;
   detail::GridBuild<Table> g;
   detail::grid_build_setup(t, g);
   detail::RimCounts<Table> rim{};
