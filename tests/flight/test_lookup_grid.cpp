@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "starcal/flight/runtime.hpp"
@@ -112,6 +113,75 @@ std::vector<st::SyntheticModel> models() {
   out.push_back(st::default_scurve_model());
   return out;
 }
+
+// The half-line search of the span builder against testing every bin: for
+// any line and any guess (right, off by some bins, out of range, none).
+TEST(LookupGrid, EdgeSpanIsEveryClearBinOfTheRowWhateverTheGuess) {
+  std::mt19937_64 rng(11u);
+  std::uniform_int_distribution<std::int64_t> coef(-(std::int64_t{1} << 40), std::int64_t{1} << 40);
+  std::uniform_int_distribution<std::int32_t> pick(-3, 70);
+  const std::int32_t nbx = 65;
+  int partial = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    sf::detail::EdgeBins l{coef(rng) >> (trial % 40), coef(rng) >> (trial % 23), 0, 0};
+    l.k_pos = coef(rng) * 64;
+    l.k_neg = coef(rng) * 64;
+    const std::int32_t by = pick(rng) & 63;
+    for (int sign : {1, -1}) {
+      const sf::detail::BinSpan guess = sf::detail::make_span(pick(rng), pick(rng));
+      const bool have = (trial & 3) != 0;
+      const sf::detail::BinSpan s = sign > 0 ? sf::detail::edge_span<1>(l, by, nbx, guess, have)
+                                             : sf::detail::edge_span<-1>(l, by, nbx, guess, have);
+      int clear = 0;
+      for (std::int32_t bx = 0; bx < nbx; ++bx) {
+        const bool in = bx >= s.lo && bx <= s.hi;
+        ASSERT_EQ(in, sf::detail::bin_clear(l, sign, bx, by)) << "trial " << trial << " bin " << bx;
+        clear += in ? 1 : 0;
+      }
+      partial += (clear > 0 && clear < nbx) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(partial, 400) << "the lines must cross the row often enough to test the search";
+}
+
+// The bins a coordinate can reach: in fixed point exactly the bins whose
+// enlarged extent meets it (grid_coord), in float/double those and at most
+// one more on each side.
+template <typename T>
+void check_bin_reach() {
+  using Tb = Table<T>;
+  using Px = typename Tb::Px;
+  const std::int32_t k = 4, n = 65;
+  const Px lo = to_px<T>(-0.5);
+  const Px inv = Tb::Repr::kFixed ? Px{} : static_cast<Px>(1.0 / 16.0);
+  for (double v = -80.0; v < 1120.0; v += 0.37) {
+    const Px p = to_px<T>(v);
+    const std::int32_t first = sf::detail::bin_reach<Tb>(lo, k, inv, n, p, false);
+    const std::int32_t last = sf::detail::bin_reach<Tb>(lo, k, inv, n, p, true);
+    std::int32_t exact_first = n + 1, exact_last = -2;
+    for (std::int32_t b = -2; b <= n + 1; ++b) {
+      const bool meets = !(sf::detail::grid_coord<Tb>(lo, k, b, -1) > p) && !(sf::detail::grid_coord<Tb>(lo, k, b + 1, 1) < p);
+      if (meets && b < exact_first) exact_first = b;
+      if (meets) exact_last = b;
+    }
+    if (exact_first > exact_last) {
+      exact_first = v < 0 ? -2 : n + 1;  // beyond the grid: clamped
+      exact_last = v < 0 ? -2 : n + 1;
+    }
+    if constexpr (Tb::Repr::kFixed) {
+      EXPECT_EQ(first, exact_first) << v;
+      EXPECT_EQ(last, exact_last) << v;
+    } else {
+      EXPECT_LE(first, exact_first) << v;
+      EXPECT_GE(first, exact_first - 1) << v;
+      EXPECT_GE(last, exact_last) << v;
+      EXPECT_LE(last, exact_last + 1) << v;
+    }
+  }
+}
+TEST(LookupGrid, BinReachF64) { check_bin_reach<double>(); }
+TEST(LookupGrid, BinReachF32) { check_bin_reach<float>(); }
+TEST(LookupGrid, BinReachFixed) { check_bin_reach<sf::FixedPx>(); }
 
 TEST(LookupGrid, EveryResolvedBinAgreesWithTheExactLookupF64) {
   for (const auto& m : models()) check_model<double>(m, sc::ScalarKind::kF64);

@@ -687,12 +687,12 @@ inline bool cell_row_clear_of_bin(const Table& t, const CellRowCache<Table>& c, 
   const std::int32_t nx = t.info.nx;
   for (std::int32_t i = 0; i <= nx - 2 && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     if (bx < c.bx0[i] || bx > c.bx1[i] || by < c.by0[i] || by > c.by1[i]) continue;  // boxes apart
-    if (!box_meets_bin(t, c, i, bx, by)) continue;
-    if ((t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
-    if (!(bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) || bin_clear(c.hb[i], -1, bx, by) ||
-          bin_clear(c.ht[i], 1, bx, by))) {
-      return false;
+    const bool enabled = (t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) == 0;
+    if (enabled && (bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) ||
+                    bin_clear(c.hb[i], -1, bx, by) || bin_clear(c.ht[i], 1, bx, by))) {
+      continue;  // outside one of its edges, whether or not the boxes meet
     }
+    if (box_meets_bin(t, c, i, bx, by)) return false;
   }
   return true;
 }
