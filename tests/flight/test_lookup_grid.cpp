@@ -144,9 +144,8 @@ TEST(LookupGrid, EdgeSpanIsEveryClearBinOfTheRowWhateverTheGuess) {
   EXPECT_GT(partial, 400) << "the lines must cross the row often enough to test the search";
 }
 
-// The bins a coordinate can reach: in fixed point exactly the bins whose
-// enlarged extent meets it (grid_coord), in float/double those and at most
-// one more on each side.
+// The bins a coordinate can reach: exactly the bins whose enlarged extent
+// meets it (grid_coord), in every scalar.
 template <typename T>
 void check_bin_reach() {
   using Tb = Table<T>;
@@ -154,7 +153,7 @@ void check_bin_reach() {
   const std::int32_t k = 4, n = 65;
   const Px lo = to_px<T>(-0.5);
   const Px inv = Tb::Repr::kFixed ? Px{} : static_cast<Px>(1.0 / 16.0);
-  for (double v = -80.0; v < 1120.0; v += 0.37) {
+  for (double v = -80.0; v < 1120.0; v += 0.37 / 4) {
     const Px p = to_px<T>(v);
     const std::int32_t first = sf::detail::bin_reach<Tb>(lo, k, inv, n, p, false);
     const std::int32_t last = sf::detail::bin_reach<Tb>(lo, k, inv, n, p, true);
@@ -168,15 +167,8 @@ void check_bin_reach() {
       exact_first = v < 0 ? -2 : n + 1;  // beyond the grid: clamped
       exact_last = v < 0 ? -2 : n + 1;
     }
-    if constexpr (Tb::Repr::kFixed) {
-      EXPECT_EQ(first, exact_first) << v;
-      EXPECT_EQ(last, exact_last) << v;
-    } else {
-      EXPECT_LE(first, exact_first) << v;
-      EXPECT_GE(first, exact_first - 1) << v;
-      EXPECT_GE(last, exact_last) << v;
-      EXPECT_LE(last, exact_last + 1) << v;
-    }
+    EXPECT_EQ(first, exact_first) << v;
+    EXPECT_EQ(last, exact_last) << v;
   }
 }
 TEST(LookupGrid, BinReachF64) { check_bin_reach<double>(); }

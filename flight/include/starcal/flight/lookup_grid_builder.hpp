@@ -310,13 +310,14 @@ STARCAL_HOT_INLINE BinSpan edge_span(const EdgeBins& l, std::int32_t by, std::in
 }
 
 /// The bins whose enlarged extent on one axis can meet coordinate v: from
-/// bin_reach(.., false) (the first whose high end lo + (b + 65/64)·w is >= v)
-/// to bin_reach(.., true) (the last whose low end lo + (b - 1/64)·w is <= v),
-/// both monotone in v; clamped to [-2, n + 1]. Exact in fixed point (what
-/// comparing v with grid_coord gave). Float/double: with u = (v - lo)/w the
-/// exact range is ceil(u - 65/64) .. floor(u + 1/64); it is taken 1/64 bin
-/// wider on each side, which covers the rounding of u (below 2^-24·|u|, and
-/// |u| <= n + 4 after the clamp that also catches a NaN).
+/// bin_reach(.., false) (the first whose high end grid_coord(b + 1, +1) is
+/// >= v) to bin_reach(.., true) (the last whose low end grid_coord(b, -1) is
+/// <= v), both monotone in v; clamped to [-2, n + 1]. Exactly what comparing
+/// v with grid_coord gives: in fixed point by shifts; in float/double from
+/// u = (v - lo)/w the bound ceil(u - 65/64) (or floor(u + 1/64)) taken 1/64
+/// bin wider, which covers the rounding of u (below 2^-24·|u|, |u| <= n + 4
+/// after the clamp that also catches a NaN), so it is the answer or one bin
+/// beyond it, and one comparison with grid_coord decides.
 template <typename Table>
 inline std::int32_t bin_reach(typename Table::Px lo, std::int32_t k, typename Table::Px inv_w, std::int32_t n,
                               typename Table::Px v, bool high) {
@@ -334,7 +335,6 @@ inline std::int32_t bin_reach(typename Table::Px lo, std::int32_t k, typename Ta
     }
   } else {
     using Px = typename Table::Px;
-    static_cast<void>(k);
     Px u = (v - lo) * inv_w;  // inv_w = 2^-k exactly
     u = u >= Px(-4) ? u : Px(-4);  // also a NaN
     u = u <= static_cast<Px>(n + 4) ? u : static_cast<Px>(n + 4);
@@ -342,7 +342,15 @@ inline std::int32_t bin_reach(typename Table::Px lo, std::int32_t k, typename Ta
     const Px q = high ? u + Px(2) / Px(64) : Px(66) / Px(64) - u;
     std::int32_t f = static_cast<std::int32_t>(q);
     f -= static_cast<Px>(f) > q ? 1 : 0;  // floor
-    b = high ? f : -f;
+    std::int32_t c = high ? f : -f;
+    if (c >= -3 && c <= n + 2) {
+      if (high) {
+        c -= grid_coord<Table>(lo, k, c, -1) <= v ? 0 : 1;
+      } else {
+        c += grid_coord<Table>(lo, k, c + 1, 1) >= v ? 0 : 1;
+      }
+    }
+    b = c;
   }
   b = b < -2 ? -2 : (b > n + 1 ? n + 1 : b);
   return static_cast<std::int32_t>(b);
@@ -655,31 +663,6 @@ inline BinRect<Table> bin_rect(const Table& t, std::int32_t bx, std::int32_t by)
                         grid_coord<Table>(t.grid_lo_y, t.grid_ky, by + 1, 1)};
 }
 
-/// Float/double: bin (bx, by) at the edge of cell i's reach (bin_reach
-/// may take one bin more on each side there) really meets the cell's node
-/// bounding box, compared as the table's coordinates (what the per-bin
-/// builder compared); within the reach's edges it always does.
-template <typename Table>
-inline bool box_meets_bin(const Table& t, const CellRowCache<Table>& c, std::int32_t i, std::int32_t bx,
-                          std::int32_t by) {
-  if constexpr (Table::Repr::kFixed) {
-    static_cast<void>(t);
-    static_cast<void>(c);
-    static_cast<void>(i);
-    static_cast<void>(bx);
-    static_cast<void>(by);
-    return true;
-  } else {
-    if (bx != c.bx0[i] && bx != c.bx1[i] && by != c.by0[i] && by != c.by1[i]) return true;
-    const std::int32_t nx = t.info.nx, a = c.j * nx + i, b = a + 1, d = a + nx, e = a + nx + 1;
-    const auto& X = t.node_x;
-    const auto& Y = t.node_y;
-    const BinRect<Table> r = bin_rect(t, bx, by);
-    return !(min4(X[a], X[b], X[d], X[e]) > r.x1 || max4(X[a], X[b], X[d], X[e]) < r.x0 ||
-             min4(Y[a], Y[b], Y[d], Y[e]) > r.y1 || max4(Y[a], Y[b], Y[d], Y[e]) < r.y0);
-  }
-}
-
 /// The same for bin (bx, by) from the cached cell row: the node bounding
 /// boxes as bin ranges, the edges in grid units (integer arithmetic).
 template <typename Table>
@@ -687,12 +670,11 @@ inline bool cell_row_clear_of_bin(const Table& t, const CellRowCache<Table>& c, 
   const std::int32_t nx = t.info.nx;
   for (std::int32_t i = 0; i <= nx - 2 && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     if (bx < c.bx0[i] || bx > c.bx1[i] || by < c.by0[i] || by > c.by1[i]) continue;  // boxes apart
-    const bool enabled = (t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) == 0;
-    if (enabled && (bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) ||
-                    bin_clear(c.hb[i], -1, bx, by) || bin_clear(c.ht[i], 1, bx, by))) {
-      continue;  // outside one of its edges, whether or not the boxes meet
+    if ((t.cell_flags[c.j * (nx - 1) + i] & common::kCellDisabled) != 0) return false;
+    if (!(bin_clear(c.v[i], 1, bx, by) || bin_clear(c.v[i + 1], -1, bx, by) || bin_clear(c.hb[i], -1, bx, by) ||
+          bin_clear(c.ht[i], 1, bx, by))) {
+      return false;
     }
-    if (box_meets_bin(t, c, i, bx, by)) return false;
   }
   return true;
 }
