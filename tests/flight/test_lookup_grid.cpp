@@ -5,6 +5,8 @@
 // jitter, disabled and flagged cells, an S-curve margin and every scalar;
 // and against the per-bin builder it replaced (support/reference_lookup_grid.hpp):
 // the same grid in fixed point, in float/double the same but for a few bins.
+// Its parts on their own: the half-line search of an edge's bins in a row
+// and the bins a coordinate can reach, against testing every bin.
 #include <gtest/gtest.h>
 
 #include <cstdint>
