@@ -194,3 +194,125 @@ TEST(RuntimeAgreement, TemperatureOutsideBitAgreesAtTheExactEnds) {
     }
   }
 }
+
+namespace {
+
+/// The regular 5 x 5 mesh with the bottom-right cell's corner at B = (4, 0)
+/// a straight angle in Q16 but not in double or float: A = (3, 0) and B on
+/// y = 12 px, D = (4, 1) pulled down to 40 px beyond B on that line and
+/// `offset` px above it (2^-20 px: exact in double and in float at 12 px,
+/// below half a Q16 step). D stays a convex corner of the cell above.
+st::SyntheticModel straight_corner_model(double offset) {
+  st::SyntheticModel m = st::regular_model(st::RegularMesh{});
+  const std::size_t a = 3, b = 4, d = 4 + m.nx;
+  m.node_y[a] = m.node_y[b] = 12.0;
+  m.node_x[d] = m.node_x[b] + 40.0;
+  m.node_y[d] = 12.0 + offset;
+  (void)a;
+  return m;
+}
+
+/// The f64 table of m with inv_cell v written into the body (then resealed).
+Bytes with_inv_cell(const st::SyntheticModel& m, sc::ScalarKind kind, double v) {
+  st::SyntheticModel c = m;
+  c.inv_cell = v;
+  return st::pack_beyond_limits(c, kind);
+}
+
+}  // namespace
+
+// A cell corner within Q16 rounding of a straight angle (strictly convex in
+// double and float, straight for the fixed-point runtime's Q16 nodes): each
+// runtime decided the convexity on its own rounded nodes, so the table
+// loaded in double and float and was refused (bad_mesh) in fixed point;
+// with an absurd inv_cell (1.64e6 per px, found so by fuzz_table_diff) the
+// floating runtimes went on to the plausibility check's out_of_range. Now
+// decided once on the stored nodes in Q16: bad_mesh from all three.
+TEST(RuntimeAgreement, CornerStraightWithinRoundingGetsOneDecision) {
+  const double offset = std::ldexp(1.0, -20);
+  const st::SyntheticModel m = straight_corner_model(offset);
+  for (double v : {m.inv_cell, 1.64e6}) {
+    const Bytes b = with_inv_cell(m, sc::ScalarKind::kF64, v);
+    ASSERT_FALSE(b.empty());
+    EXPECT_ONE_DECISION(b, v);
+    EXPECT_EQ(load_three(b).d, sc::TableStatus::kBadMesh) << v;
+  }
+  // The same mesh with the corner a Q16 step (2^-16 px) convex loads
+  // everywhere: the refusal above is the straight corner's.
+  const Bytes ok = with_inv_cell(straight_corner_model(std::ldexp(1.0, -16)), sc::ScalarKind::kF64, m.inv_cell);
+  const Decisions d = load_three(ok);
+  EXPECT_EQ(d.d, sc::TableStatus::kOk);
+  EXPECT_EQ(d.f, sc::TableStatus::kOk);
+  EXPECT_EQ(d.q, sc::TableStatus::kOk);
+}
+
+// inv_cell at both ends of its accepted range (the fixed-point runtime's
+// shift range: [2^-36, 2^26) per px) and just beyond them, over the decades
+// around the fuzzer's 1.64e6, on a plain mesh, a folded one (two nodes
+// swapped) and one with a corner straight within Q16 rounding, stored in
+// every kind: one decision from the three runtimes, and the expected one.
+TEST(RuntimeAgreement, InvCellSweepOverMeshesAndKindsGetsOneDecision) {
+  st::SyntheticModel folded = st::regular_model(st::RegularMesh{});
+  std::swap(folded.node_x[6], folded.node_x[7]);
+  const st::SyntheticModel meshes[3] = {st::regular_model(st::RegularMesh{}), folded,
+                                        straight_corner_model(std::ldexp(1.0, -20))};
+  const char* names[3] = {"plain", "folded", "straight corner"};
+  const double nominal = meshes[0].inv_cell;
+  // Exact in every kind (f32: 24 bits; fixed: a 30-bit raw value).
+  const double refused[2] = {std::ldexp(1.0, -37), std::ldexp(1.0, 26)};
+  const double accepted_ends[2] = {std::ldexp(1.0, -36), std::ldexp(1.0, 26) - 4.0};
+  const double decades[5] = {1e5, 1e6, 1.640625e6, 3e6, 1e7};
+  for (sc::ScalarKind kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+    for (int k = 0; k < 3; ++k) {
+      const sc::TableStatus mesh_status = k == 0 ? sc::TableStatus::kOutOfRange : sc::TableStatus::kBadMesh;
+      auto check = [&](double v, sc::TableStatus want) {
+        const Bytes b = with_inv_cell(meshes[k], kind, v);
+        ASSERT_FALSE(b.empty()) << names[k] << " " << v;
+        const Decisions d = load_three(b);
+        EXPECT_EQ(d.d, want) << names[k] << ", kind " << int(kind) << ", inv_cell " << v;
+        EXPECT_EQ(d.f, want) << names[k] << ", kind " << int(kind) << ", inv_cell " << v;
+        EXPECT_EQ(d.q, want) << names[k] << ", kind " << int(kind) << ", inv_cell " << v;
+      };
+      check(nominal, k == 0 ? sc::TableStatus::kOk : sc::TableStatus::kBadMesh);
+      for (double v : refused) check(v, sc::TableStatus::kOutOfRange);  // at conversion, before the mesh
+      for (double v : accepted_ends) check(v, mesh_status);            // the mesh, or the plausibility's scale
+      for (double v : decades) check(v, mesh_status);
+    }
+  }
+}
+
+// A node or the principal point 2^-18 px beyond
+// the end of its range (exact in f64; float and Q16 round it onto the end):
+// refused by double, loaded by float and fixed point before (found with the
+// sweep that reproduced the case above). Now decided on the stored value in
+// Q16: loaded by all three. f 2^-18 px below its limit is refused by all
+// (compared exactly on the stored value).
+TEST(RuntimeAgreement, ValuesWithinRoundingOfTheirRangeEndsGetOneDecision) {
+  const double tiny = std::ldexp(1.0, -18);
+  const st::SyntheticModel base = st::regular_model(st::RegularMesh{});
+  const double W = base.width;
+  struct Case {
+    const char* what;
+    double st::SyntheticModel::*field;  // or nullptr: node 0's x
+    double value;
+    sc::TableStatus want;
+  };
+  const Case cases[] = {
+      {"node x below -W/2", nullptr, -0.5 * W - tiny, sc::TableStatus::kOk},
+      {"x0 below -W/4", &st::SyntheticModel::x0, -0.25 * W - tiny, sc::TableStatus::kOk},
+      {"y0 above 1.25 H", &st::SyntheticModel::y0, 1.25 * W + tiny, sc::TableStatus::kOk},
+      {"f below 1.5 W", &st::SyntheticModel::f, 1.5 * W - tiny, sc::TableStatus::kOutOfRange},
+  };
+  for (const Case& c : cases) {
+    st::SyntheticModel m = base;
+    if (c.field == nullptr) {
+      m.node_x[0] = c.value;
+    } else {
+      m.*c.field = c.value;
+    }
+    const Bytes b = st::pack_beyond_limits(m, sc::ScalarKind::kF64);
+    ASSERT_FALSE(b.empty()) << c.what;
+    EXPECT_ONE_DECISION(b, c.what);
+    EXPECT_EQ(load_three(b).d, c.want) << c.what;
+  }
+}

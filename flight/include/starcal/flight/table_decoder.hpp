@@ -18,13 +18,16 @@
 //   [-H/4, 1.25H]; f >= 1.5·max(W, H); the detector inside |xn|,|yn| <= 1.5;
 //   cell flags known; fixed point only: W, H <= 8192                   -> kOutOfRange
 //   every enabled cell strictly convex, counter-clockwise A->B->D->C    -> kBadMesh
+//   (the nodes' range, the box, f, |xn|,|yn| and the convexity are decided
+//   on the stored numbers in Q16, the same for every runtime:
+//   stored_geometry.hpp)
 //   index guess within kMaxLookupSteps-1 cells at every cell centre    -> kLookupUnbounded
 //   version 2: the blocks (common/table_blocks.hpp), then the S-curve
 //   block's own checks (scurve_decoder.hpp)
 //
 // The steps, in that order: decode_fields (structure, CRC, header fields,
-// stored scalars), derive_geometry (bounds, edges, means, premises, mesh,
-// bounded lookup), decode_blocks, then build_lookup_grid.
+// stored scalars), derive_geometry (premises and mesh on the stored
+// numbers, bounds, edges, means, 1/f, bounded lookup), decode_blocks, then build_lookup_grid.
 #pragma once
 
 #include <cmath>
@@ -44,6 +47,7 @@
 #include "starcal/flight/lookup_grid_builder.hpp"
 #include "starcal/flight/scurve_decoder.hpp"
 #include "starcal/flight/sigma_decoder.hpp"
+#include "starcal/flight/stored_geometry.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_plausibility.hpp"
 #include "starcal/flight/thermal_decoder.hpp"
@@ -268,10 +272,11 @@ typename Repr::Px px_frac(std::int32_t dim, const DimFraction& b) {
   return px_frac<Repr>(dim, static_cast<std::int32_t>(b.numer), static_cast<std::int32_t>(b.denom));
 }
 
-/// The detector [lo, hi) and the clamp box [-W/4, 1.25W] x [-H/4, 1.25H];
-/// then f > 0 and every node in [-W/2, 1.5W] x [-H/2, 1.5H].
+/// The detector [lo, hi) and the clamp box [-W/4, 1.25W] x [-H/4, 1.25H]
+/// (the nodes' range and f are decided on the stored numbers,
+/// check_stored_geometry).
 template <typename Table>
-TableStatus derive_bounds(Table& t) {
+void derive_bounds(Table& t) {
   using Repr = typename Table::Repr;
   using Px = typename Table::Px;
   const std::int32_t W = t.info.detector_width;
@@ -284,17 +289,6 @@ TableStatus derive_bounds(Table& t) {
   t.box_hi_x = px_frac<Repr>(W, premise::kBoxHi);
   t.box_lo_y = px_frac<Repr>(H, premise::kBoxLo);
   t.box_hi_y = px_frac<Repr>(H, premise::kBoxHi);
-  const Px node_lo_x = px_frac<Repr>(W, premise::kNodeLo), node_hi_x = px_frac<Repr>(W, premise::kNodeHi);
-  const Px node_lo_y = px_frac<Repr>(H, premise::kNodeLo), node_hi_y = px_frac<Repr>(H, premise::kNodeHi);
-  if (!(t.f > Px{})) return TableStatus::kOutOfRange;
-  const std::size_t nodes = static_cast<std::size_t>(t.info.nx * t.info.ny);
-  for (std::size_t k = 0; k < nodes; ++k) {
-    if (!(t.node_x[k] >= node_lo_x && t.node_x[k] <= node_hi_x && t.node_y[k] >= node_lo_y &&
-          t.node_y[k] <= node_hi_y)) {
-      return TableStatus::kOutOfRange;
-    }
-  }
-  return TableStatus::kOk;
 }
 
 /// Edge line A -> B: side = a·x + b·y + c with a = -(By-Ay), b = Bx-Ax,
@@ -366,76 +360,19 @@ void derive_means(Table& t) {
   for (std::int32_t r = 0; r < ny; ++r) t.row_mean_y[r] = node_mean<Repr>(t.node_y, r * nx, 1, nx);
 }
 
-/// Fixed point: 1/f, and the detector inside the ±1.5 clamp of the
-/// normalised coordinates.
+/// 1/f in the runtime's form (fixed point: a ScaledMul within the
+/// corrector's shift range). The premises of the fixed-point range analysis
+/// (corrector.hpp) are decided for every runtime on the stored numbers
+/// (check_stored_geometry), so that all accept and refuse the same tables.
 template <typename Table>
-TableStatus check_fixed_premises(Table& t) {
-  using Repr = typename Table::Repr;
-  if (!fixed_inv_f(t.f, t.inv_f)) return TableStatus::kOutOfRange;
-  if (t.inv_f.shift < Repr::kMinShiftInvF || t.inv_f.shift > Repr::kMaxShiftInvF) return TableStatus::kOutOfRange;
-  const std::int32_t sh_n = t.inv_scale.shift - Repr::kShiftNorm;
-  const std::int64_t corner_dx[2] = {t.det_lo_x - static_cast<std::int64_t>(t.centre_x),
-                                     t.det_hi_x - static_cast<std::int64_t>(t.centre_x)};
-  const std::int64_t corner_dy[2] = {t.det_lo_y - static_cast<std::int64_t>(t.centre_y),
-                                     t.det_hi_y - static_cast<std::int64_t>(t.centre_y)};
-  for (int k = 0; k < 2; ++k) {
-    const std::int64_t xn = fx::round_shift(corner_dx[k] * t.inv_scale.m, sh_n);
-    const std::int64_t yn = fx::round_shift(corner_dy[k] * t.inv_scale.m, sh_n);
-    constexpr std::int64_t kLim = TableRepr<FixedPx>::kMaxNormQ29;
-    if (xn > kLim || xn < -kLim || yn > kLim || yn < -kLim) return TableStatus::kOutOfRange;
-  }
-  return TableStatus::kOk;
-}
-
-/// Premises of the fixed-point range analysis (corrector.hpp), checked for
-/// every runtime so that all accept and refuse the same tables.
-template <typename Table>
-TableStatus check_premises(Table& t) {
+TableStatus derive_inv_f(Table& t) {
   using Repr = typename Table::Repr;
   using Px = typename Table::Px;
-  auto in_box = [&](Px xv, Px yv) {
-    return xv >= t.box_lo_x && xv <= t.box_hi_x && yv >= t.box_lo_y && yv <= t.box_hi_y;
-  };
-  if (!in_box(t.centre_x, t.centre_y) || !in_box(t.x0, t.y0)) return TableStatus::kOutOfRange;
-  const std::int32_t W = t.info.detector_width;
-  const std::int32_t H = t.info.detector_height;
-  const std::int32_t maxdim = W > H ? W : H;
-  if (!(t.f >= px_frac<Repr>(maxdim, premise::kFocalMin))) return TableStatus::kOutOfRange;  // field of view <= 37 degrees
   if constexpr (Repr::kFixed) {
-    return check_fixed_premises(t);
+    if (!fixed_inv_f(t.f, t.inv_f)) return TableStatus::kOutOfRange;
+    if (t.inv_f.shift < Repr::kMinShiftInvF || t.inv_f.shift > Repr::kMaxShiftInvF) return TableStatus::kOutOfRange;
   } else {
     t.inv_f = static_cast<Px>(1) / t.f;
-    const Px lim = static_cast<Px>(1.5);
-    const Px cxs[2] = {(t.det_lo_x - t.centre_x) * t.inv_scale, (t.det_hi_x - t.centre_x) * t.inv_scale};
-    const Px cys[2] = {(t.det_lo_y - t.centre_y) * t.inv_scale, (t.det_hi_y - t.centre_y) * t.inv_scale};
-    for (int k = 0; k < 2; ++k) {
-      if (!(cxs[k] <= lim && cxs[k] >= -lim && cys[k] <= lim && cys[k] >= -lim)) return TableStatus::kOutOfRange;
-    }
-    return TableStatus::kOk;
-  }
-}
-
-/// Every enabled cell strictly convex and counter-clockwise A -> B -> D -> C.
-template <typename Table>
-TableStatus check_mesh_convex(const Table& t) {
-  using Acc = LookupAcc<Table>;
-  const std::int32_t nx = t.info.nx;
-  const std::int32_t ny = t.info.ny;
-  const auto& X = t.node_x;
-  const auto& Y = t.node_y;
-  for (std::int32_t j = 0; j + 1 < ny; ++j) {
-    for (std::int32_t i = 0; i + 1 < nx; ++i) {
-      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
-      // A disabled cell (the fitter found it degenerate) adds no term and is
-      // exempt; the packer's dense lookup check covers the walk around it.
-      if ((t.cell_flags[static_cast<std::size_t>(j * (nx - 1) + i)] & common::kCellDisabled) != 0) continue;
-      if (!(edge_side<Acc>(X[a], Y[a], X[b], Y[b], X[d], Y[d]) > Acc(0)) ||
-          !(edge_side<Acc>(X[b], Y[b], X[d], Y[d], X[c], Y[c]) > Acc(0)) ||
-          !(edge_side<Acc>(X[d], Y[d], X[c], Y[c], X[a], Y[a]) > Acc(0)) ||
-          !(edge_side<Acc>(X[c], Y[c], X[a], Y[a], X[b], Y[b]) > Acc(0))) {
-        return TableStatus::kBadMesh;
-      }
-    }
   }
   return TableStatus::kOk;
 }
@@ -533,14 +470,13 @@ TableStatus decode_fields(const std::uint8_t* bytes, std::size_t len, Table& t, 
 
 /// Geometry derived from the fields, and the premises it must satisfy.
 template <typename Table>
-TableStatus derive_geometry(Table& t) {
-  TableStatus st = derive_bounds(t);
+TableStatus derive_geometry(const std::uint8_t* bytes, const common::TableHeader& h, Table& t) {
+  TableStatus st = check_stored_geometry(bytes, h);
   if (st != TableStatus::kOk) return st;
+  derive_bounds(t);
   derive_edges(t);
   derive_means(t);
-  st = check_premises(t);
-  if (st != TableStatus::kOk) return st;
-  st = check_mesh_convex(t);
+  st = derive_inv_f(t);
   if (st != TableStatus::kOk) return st;
   st = check_lookup_bounded(t);
   if (st != TableStatus::kOk) return st;
@@ -589,7 +525,7 @@ common::TableStatus decode_table(const std::uint8_t* bytes, std::size_t len, Coe
   common::TableHeader h;
   TableStatus st = detail::decode_fields(bytes, len, t, h);
   if (st != TableStatus::kOk) return st;
-  st = detail::derive_geometry(t);
+  st = detail::derive_geometry(bytes, h, t);
   if (st != TableStatus::kOk) return st;
   common::BlockList blocks;
   st = detail::decode_blocks(bytes, h, t, blocks);

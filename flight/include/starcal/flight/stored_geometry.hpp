@@ -1,0 +1,126 @@
+// The decoder's premises on the table's geometry (table_decoder.hpp,
+// derive_geometry), decided once on the STORED numbers in the fixed-point
+// runtime's canonical forms (pixel values rounded to Q16, integer
+// arithmetic only), for every runtime alike.
+//
+// Why not on each runtime's own fields: double keeps a stored f64 node
+// exactly, float rounds it to 24 bits (coarser than Q16 above 256 px),
+// FixedPx to Q16. A cell corner within that rounding of a straight angle is
+// then strictly convex for one runtime and folded for another, and a node or
+// a principal point within it of a range's end is inside for one and outside
+// for another: one runtime loaded a table that another refused (kOk against
+// kBadMesh or kOutOfRange), or the first refusal of one was a later check's
+// of another (a folded cell with an absurd inv_cell: kBadMesh against the
+// plausibility check's kOutOfRange). The fixed-point runtime's Q16 nodes are
+// exactly the values decided on here, so its range analysis (corrector.hpp)
+// keeps its premises; a floating runtime's nodes differ from them by its own
+// rounding only, which the floating arithmetic does not amplify.
+//
+// Checks, in order (the first failure is reported):
+//   f >= 1.5·max(W, H), exactly on the stored value (table_plausibility.hpp)  -> kOutOfRange
+//   every node in [-W/2, 1.5W] x [-H/2, 1.5H]                               -> kOutOfRange
+//   centre and (x0, y0) in the box [-W/4, 1.25W] x [-H/4, 1.25H]           -> kOutOfRange
+//   the detector inside |xn|, |yn| <= 1.5 (table_plausibility.hpp)        -> kOutOfRange
+//   every enabled cell strictly convex, counter-clockwise A -> B -> D -> C   -> kBadMesh
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "starcal/common/status.hpp"
+#include "starcal/common/table_header.hpp"
+#include "starcal/flight/coefficient_table.hpp"
+#include "starcal/flight/fixed.hpp"
+#include "starcal/flight/load_premises.hpp"
+#include "starcal/flight/table_plausibility.hpp"
+
+namespace starcal::flight::detail {
+
+namespace stored_geometry {
+
+using plausibility::StoredTable;
+
+/// Whether a·b > c·d, exactly, for |a|, |b|, |c|, |d| < 2^32: each product's
+/// magnitude fits 64 unsigned bits (Q16 node differences of a 32768-px
+/// detector reach 2^32, whose products would overflow a signed 64-bit side).
+inline bool product_greater(std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d) {
+  auto sign = [](std::int64_t v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); };
+  auto mag = [](std::int64_t v) { return static_cast<std::uint64_t>(v < 0 ? -v : v); };
+  const int sp = sign(a) * sign(b);
+  const int sq = sign(c) * sign(d);
+  if (sp != sq) return sp > sq;
+  if (sp == 0) return false;  // both products zero
+  const std::uint64_t p = mag(a) * mag(b);
+  const std::uint64_t q = mag(c) * mag(d);
+  return sp > 0 ? p > q : p < q;
+}
+
+/// Whether p lies strictly left of the directed edge a -> b (Q16, exact).
+inline bool strictly_left(const std::int64_t a[2], const std::int64_t b[2], const std::int64_t p[2]) {
+  return product_greater(b[0] - a[0], p[1] - a[1], b[1] - a[1], p[0] - a[0]);
+}
+
+/// Every node in [-W/2, 1.5W] x [-H/2, 1.5H] (Q16).
+inline bool nodes_in_range(const StoredTable& v) {
+  const std::int64_t W = v.h->detector_width, H = v.h->detector_height;
+  constexpr std::int32_t q = TableRepr<FixedPx>::kQPx;
+  const std::int64_t lo_x = premise::kNodeLo.in_q(W, q), hi_x = premise::kNodeHi.in_q(W, q);
+  const std::int64_t lo_y = premise::kNodeLo.in_q(H, q), hi_y = premise::kNodeHi.in_q(H, q);
+  const std::int32_t nodes = static_cast<std::int32_t>(v.h->geometry.nodes);
+  for (std::int32_t k = 0; k < nodes; ++k) {  // bounded by kMaxMeshDim²
+    std::int64_t x = 0, y = 0;
+    if (!v.node(k, x, y) || x < lo_x || x > hi_x || y < lo_y || y > hi_y) return false;
+  }
+  return true;
+}
+
+/// The point stored at scalars (ix, iy) in the box [-W/4, 1.25W] x [-H/4, 1.25H] (Q16).
+inline bool in_box(const StoredTable& v, std::size_t ix, std::size_t iy) {
+  const std::int64_t W = v.h->detector_width, H = v.h->detector_height;
+  constexpr std::int32_t q = TableRepr<FixedPx>::kQPx;
+  std::int64_t x = 0, y = 0;
+  if (!v.px(ix, x) || !v.px(iy, y)) return false;
+  return x >= premise::kBoxLo.in_q(W, q) && x <= premise::kBoxHi.in_q(W, q) && y >= premise::kBoxLo.in_q(H, q) &&
+         y <= premise::kBoxHi.in_q(H, q);
+}
+
+/// Every enabled cell strictly convex and counter-clockwise A -> B -> D -> C
+/// (a disabled cell adds no term and is exempt, as in the ground's packer).
+inline common::TableStatus check_mesh_convex(const StoredTable& v) {
+  const std::int32_t nx = v.h->nx, ny = v.h->ny;
+  for (std::int32_t j = 0; j + 1 < ny; ++j) {  // bounded by kMaxMeshDim²
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      if (!v.enabled(j * (nx - 1) + i)) continue;
+      const std::int32_t a = j * nx + i;
+      const std::int32_t ring[4] = {a, a + 1, a + nx + 1, a + nx};  // A, B, D, C
+      std::int64_t p[4][2];
+      for (int k = 0; k < 4; ++k) {
+        if (!v.node(ring[k], p[k][0], p[k][1])) return common::TableStatus::kOutOfRange;
+      }
+      for (int k = 0; k < 4; ++k) {
+        if (!strictly_left(p[k], p[(k + 1) % 4], p[(k + 2) % 4])) return common::TableStatus::kBadMesh;
+      }
+    }
+  }
+  return common::TableStatus::kOk;
+}
+
+}  // namespace stored_geometry
+
+/// All the checks above, in order; kOk or the first failure. `bytes` is a
+/// table whose header `h` parsed kOk, whose CRC matched and whose scalars
+/// all converted (decode_fields).
+inline common::TableStatus check_stored_geometry(const std::uint8_t* bytes, const common::TableHeader& h) {
+  using common::TableStatus;
+  namespace sc = common::sc;
+  const plausibility::StoredTable v{bytes, &h};
+  if (plausibility::check_focal_length(v) != TableStatus::kOk || !stored_geometry::nodes_in_range(v) ||
+      !stored_geometry::in_box(v, sc::kCentreX, sc::kCentreY) || !stored_geometry::in_box(v, sc::kX0, sc::kY0)) {
+    return TableStatus::kOutOfRange;
+  }
+  std::int64_t poly_x = 0, poly_y = 0;  // the bound itself is the plausibility check's
+  if (plausibility::polynomial_bound(v, poly_x, poly_y) != TableStatus::kOk) return TableStatus::kOutOfRange;
+  return stored_geometry::check_mesh_convex(v);
+}
+
+}  // namespace starcal::flight::detail
