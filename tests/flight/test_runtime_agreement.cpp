@@ -316,3 +316,40 @@ TEST(RuntimeAgreement, ValuesWithinRoundingOfTheirRangeEndsGetOneDecision) {
     EXPECT_EQ(load_three(b).d, c.want) << c.what;
   }
 }
+
+// The index guess at a cell centre within rounding of kMaxLookupSteps - 1
+// cells off (a regular 250-px lattice, the guess's offset pushed to
+// 2.5 - 12/250 - 2^-e cells: cell 0's centre guessed 3 - 2^-e cells on):
+// each runtime evaluated the guess in its own scalar, so double loaded
+// tables that float and fixed point refused (lookup_unbounded), 148 of these
+// 258 before. Now the guess is evaluated as the fixed-point runtime does, on
+// the stored numbers, for every runtime.
+TEST(RuntimeAgreement, IndexGuessWithinRoundingOfItsBoundGetsOneDecision) {
+  st::SyntheticModel m = st::regular_model(st::RegularMesh{});
+  for (std::size_t j = 0; j < m.ny; ++j) {
+    for (std::size_t i = 0; i < m.nx; ++i) {
+      m.node_x[j * m.nx + i] = 12.0 + 250.0 * static_cast<double>(i);
+      m.node_y[j * m.nx + i] = 12.0 + 250.0 * static_cast<double>(j);
+    }
+  }
+  const double guess[6] = {1.0 / 250.0, 0.0, 0.0, 0.0, 1.0 / 250.0, -12.0 / 250.0};
+  for (int k = 0; k < 6; ++k) m.guess[k] = guess[k];
+  m.inv_cell = 1.0 / 250.0;
+  int refused = 0, loaded = 0;
+  for (sc::ScalarKind kind : {sc::ScalarKind::kF64, sc::ScalarKind::kF32, sc::ScalarKind::kFixed}) {
+    for (int e = 8; e <= 50; ++e) {
+      for (double sign : {-1.0, 1.0}) {
+        st::SyntheticModel c = m;
+        c.guess[2] = 2.5 - 12.0 / 250.0 + sign * std::ldexp(1.0, -e);
+        const Bytes b = st::pack_beyond_limits(c, kind);
+        ASSERT_FALSE(b.empty());
+        EXPECT_ONE_DECISION(b, c.guess[2]);
+        const sc::TableStatus d = load_three(b).d;
+        refused += d == sc::TableStatus::kLookupUnbounded ? 1 : 0;
+        loaded += d == sc::TableStatus::kOk ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(refused, 0);  // the sweep crosses the bound
+  EXPECT_GT(loaded, 0);
+}

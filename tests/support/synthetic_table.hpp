@@ -295,7 +295,7 @@ inline int exact_cell(const SyntheticModel& m, double x, double y, int* count = 
   int first = -1, n = 0;
   for (int j = 0; j + 1 < m.ny; ++j) {
     for (int i = 0; i + 1 < m.nx; ++i) {
-      const int a = j * m.nx + i, b = a + 1, c = a + m.nx, d = c + 1;
+      const std::size_t a = static_cast<std::size_t>(j * m.nx + i), b = a + 1, c = a + m.nx, d = c + 1;
       const auto& X = m.node_x;
       const auto& Y = m.node_y;
       if (side(X[a], Y[a], X[c], Y[c], x, y) <= 0 && side(X[b], Y[b], X[d], Y[d], x, y) >= 0 &&
@@ -315,12 +315,12 @@ inline int rim_cell(const SyntheticModel& m, double x, double y) {
   int ci = 0, cj = 0;
   for (int c = 1; c <= m.nx - 2; ++c) {
     double s = 0.0;
-    for (int j = 0; j < m.ny; ++j) s += m.node_x[j * m.nx + c];
+    for (int j = 0; j < m.ny; ++j) s += m.node_x[static_cast<std::size_t>(j * m.nx + c)];
     if (s / m.ny <= x) ++ci;
   }
   for (int r = 1; r <= m.ny - 2; ++r) {
     double s = 0.0;
-    for (int i = 0; i < m.nx; ++i) s += m.node_y[r * m.nx + i];
+    for (int i = 0; i < m.nx; ++i) s += m.node_y[static_cast<std::size_t>(r * m.nx + i)];
     if (s / m.nx <= y) ++cj;
   }
   return cj * (m.nx - 1) + ci;
@@ -329,7 +329,7 @@ inline int rim_cell(const SyntheticModel& m, double x, double y) {
 /// Whether cell index ci contains (x, y) (edges inclusive).
 inline bool cell_contains(const SyntheticModel& m, int ci, double x, double y) {
   const int i = ci % (m.nx - 1), j = ci / (m.nx - 1);
-  const int a = j * m.nx + i, b = a + 1, c = a + m.nx, d = c + 1;
+  const std::size_t a = static_cast<std::size_t>(j * m.nx + i), b = a + 1, c = a + m.nx, d = c + 1;
   const auto& X = m.node_x;
   const auto& Y = m.node_y;
   return side(X[a], Y[a], X[c], Y[c], x, y) <= 0 && side(X[b], Y[b], X[d], Y[d], x, y) >= 0 &&
@@ -346,11 +346,11 @@ inline void reference_correct(const SyntheticModel& m, int ci, double x, double 
     dy += m.ry[k] * mono[k];
   }
   const int i = ci % (m.nx - 1), j = ci / (m.nx - 1);
-  const int a = j * m.nx + i;
+  const std::size_t a = static_cast<std::size_t>(j * m.nx + i), cell = static_cast<std::size_t>(ci);
   const double s = (x - m.node_x[a]) * m.inv_cell, t = (y - m.node_y[a]) * m.inv_cell;
-  const double* gx = &m.gx[4 * ci];
-  const double* gy = &m.gy[4 * ci];
-  const bool disabled = (m.flags[ci] & starcal::common::kCellDisabled) != 0;
+  const double* gx = &m.gx[4 * cell];
+  const double* gy = &m.gy[4 * cell];
+  const bool disabled = (m.flags[cell] & starcal::common::kCellDisabled) != 0;
   if (!disabled) {
     dx += gx[0] + gx[1] * s + gx[2] * t + gx[3] * s * t;
     dy += gy[0] + gy[1] * s + gy[2] * t + gy[3] * s * t;

@@ -6,9 +6,10 @@
 // Why not on each runtime's own fields: double keeps a stored f64 node
 // exactly, float rounds it to 24 bits (coarser than Q16 above 256 px),
 // FixedPx to Q16. A cell corner within that rounding of a straight angle is
-// then strictly convex for one runtime and folded for another, and a node or
-// a principal point within it of a range's end is inside for one and outside
-// for another: one runtime loaded a table that another refused (kOk against
+// then strictly convex for one runtime and folded for another, a node or a
+// principal point within it of a range's end is inside for one and outside
+// for another, and a cell centre's index guess within it of a whole cell is
+// K - 1 cells off for one and K for another: one runtime loaded a table that another refused (kOk against
 // kBadMesh or kOutOfRange), or the first refusal of one was a later check's
 // of another (a folded cell with an absurd inv_cell: kBadMesh against the
 // plausibility check's kOutOfRange). The fixed-point runtime's Q16 nodes are
@@ -22,13 +23,17 @@
 //   centre and (x0, y0) in the box [-W/4, 1.25W] x [-H/4, 1.25H]           -> kOutOfRange
 //   the detector inside |xn|, |yn| <= 1.5 (table_plausibility.hpp)        -> kOutOfRange
 //   every enabled cell strictly convex, counter-clockwise A -> B -> D -> C   -> kBadMesh
+//   the index guess within kMaxLookupSteps - 1 cells at every cell centre,
+//   computed as the fixed-point runtime does (guess_cell)                -> kLookupUnbounded
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "starcal/common/status.hpp"
+#include "starcal/common/table_layout.hpp"
 #include "starcal/common/table_header.hpp"
+#include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/load_premises.hpp"
@@ -105,6 +110,73 @@ inline common::TableStatus check_mesh_convex(const StoredTable& v) {
   return common::TableStatus::kOk;
 }
 
+/// The index guess in the fixed-point runtime's forms (slopes Q30, offsets
+/// Q16), shaped as the table guess_cell reads (cell_lookup.hpp), so that the
+/// check below computes the guess exactly as the fixed-point runtime does.
+struct StoredGuess {
+  using Repr = TableRepr<FixedPx>;
+  using Px = Repr::Px;
+  struct {
+    std::int32_t nx = 0;
+    std::int32_t ny = 0;
+  } info;
+  Repr::GuessLin ux = 0, uy = 0, vx = 0, vy = 0;
+  Repr::GuessOff u0 = 0, v0 = 0;
+};
+
+/// The stored index guess; false if a value is out of its range (refused at
+/// conversion already).
+inline bool read_guess(const StoredTable& v, StoredGuess& g) {
+  namespace sc = common::sc;
+  using R = StoredGuess::Repr;
+  const std::size_t lin[4] = {sc::kGuessUx, sc::kGuessUy, sc::kGuessVx, sc::kGuessVy};
+  std::int32_t* lin_out[4] = {&g.ux, &g.uy, &g.vx, &g.vy};
+  for (int k = 0; k < 4; ++k) {
+    std::int64_t raw = 0;
+    if (!number_to_fixed_raw(v.number(lin[k]), R::kQGuessLin, R::kMaxGuessLin * fx::pow2(R::kQGuessLin), raw)) return false;
+    *lin_out[k] = static_cast<std::int32_t>(raw);
+  }
+  std::int64_t u0 = 0, v0 = 0;
+  if (!number_to_fixed_raw(v.number(sc::kGuessU0), R::kQGuessOff, R::kMaxGuessOff * fx::pow2(R::kQGuessOff), u0) ||
+      !number_to_fixed_raw(v.number(sc::kGuessV0), R::kQGuessOff, R::kMaxGuessOff * fx::pow2(R::kQGuessOff), v0)) {
+    return false;
+  }
+  g.u0 = static_cast<std::int32_t>(u0);
+  g.v0 = static_cast<std::int32_t>(v0);
+  g.info.nx = v.h->nx;
+  g.info.ny = v.h->ny;
+  return true;
+}
+
+/// Bounded lookup: the guess at each cell centre (the mean of its corners,
+/// Q16) within kMaxLookupSteps - 1 cells of that cell.
+inline common::TableStatus check_lookup_bounded(const StoredTable& v) {
+  StoredGuess g;
+  if (!read_guess(v, g)) return common::TableStatus::kOutOfRange;
+  const std::int32_t nx = v.h->nx, ny = v.h->ny;
+  for (std::int32_t j = 0; j + 1 < ny; ++j) {  // bounded by kMaxMeshDim²
+    for (std::int32_t i = 0; i + 1 < nx; ++i) {
+      const std::int32_t a = j * nx + i;
+      const std::int32_t corners[4] = {a, a + 1, a + nx, a + nx + 1};
+      std::int64_t sx = 0, sy = 0;
+      for (int k = 0; k < 4; ++k) {
+        std::int64_t x = 0, y = 0;
+        if (!v.node(corners[k], x, y)) return common::TableStatus::kOutOfRange;
+        sx += x;
+        sy += y;
+      }
+      std::int32_t gi = 0, gj = 0;
+      guess_cell(g, static_cast<StoredGuess::Px>(sx / 4), static_cast<StoredGuess::Px>(sy / 4), gi, gj);
+      const std::int32_t di = gi > i ? gi - i : i - gi;
+      const std::int32_t dj = gj > j ? gj - j : j - gj;
+      if (di > common::kMaxLookupSteps - 1 || dj > common::kMaxLookupSteps - 1) {
+        return common::TableStatus::kLookupUnbounded;
+      }
+    }
+  }
+  return common::TableStatus::kOk;
+}
+
 }  // namespace stored_geometry
 
 /// All the checks above, in order; kOk or the first failure. `bytes` is a
@@ -120,7 +192,9 @@ inline common::TableStatus check_stored_geometry(const std::uint8_t* bytes, cons
   }
   std::int64_t poly_x = 0, poly_y = 0;  // the bound itself is the plausibility check's
   if (plausibility::polynomial_bound(v, poly_x, poly_y) != TableStatus::kOk) return TableStatus::kOutOfRange;
-  return stored_geometry::check_mesh_convex(v);
+  const TableStatus st = stored_geometry::check_mesh_convex(v);
+  if (st != TableStatus::kOk) return st;
+  return stored_geometry::check_lookup_bounded(v);
 }
 
 }  // namespace starcal::flight::detail

@@ -18,16 +18,17 @@
 //   [-H/4, 1.25H]; f >= 1.5·max(W, H); the detector inside |xn|,|yn| <= 1.5;
 //   cell flags known; fixed point only: W, H <= 8192                   -> kOutOfRange
 //   every enabled cell strictly convex, counter-clockwise A->B->D->C    -> kBadMesh
-//   (the nodes' range, the box, f, |xn|,|yn| and the convexity are decided
-//   on the stored numbers in Q16, the same for every runtime:
-//   stored_geometry.hpp)
 //   index guess within kMaxLookupSteps-1 cells at every cell centre    -> kLookupUnbounded
+//   (the nodes' range, the box, f, |xn|,|yn|, the convexity and the bounded
+//   lookup are decided on the stored numbers in Q16, the same for every
+//   runtime: stored_geometry.hpp)
 //   version 2: the blocks (common/table_blocks.hpp), then the S-curve
 //   block's own checks (scurve_decoder.hpp)
 //
 // The steps, in that order: decode_fields (structure, CRC, header fields,
-// stored scalars), derive_geometry (premises and mesh on the stored
-// numbers, bounds, edges, means, 1/f, bounded lookup), decode_blocks, then build_lookup_grid.
+// stored scalars), derive_geometry (premises, mesh and bounded lookup on
+// the stored numbers, then bounds, edges, means, 1/f), decode_blocks, then
+// build_lookup_grid.
 #pragma once
 
 #include <cmath>
@@ -377,33 +378,6 @@ TableStatus derive_inv_f(Table& t) {
   return TableStatus::kOk;
 }
 
-/// Bounded lookup: the guess at each cell centre is within K-1 cells.
-template <typename Table>
-TableStatus check_lookup_bounded(const Table& t) {
-  using Px = typename Table::Px;
-  const std::int32_t nx = t.info.nx;
-  const std::int32_t ny = t.info.ny;
-  for (std::int32_t j = 0; j + 1 < ny; ++j) {
-    for (std::int32_t i = 0; i + 1 < nx; ++i) {
-      const std::int32_t a = j * nx + i, b = a + 1, c = a + nx, d = a + nx + 1;
-      Px cx{}, cy{};
-      if constexpr (Table::Repr::kFixed) {
-        cx = static_cast<Px>((static_cast<std::int64_t>(t.node_x[a]) + t.node_x[b] + t.node_x[c] + t.node_x[d]) / 4);
-        cy = static_cast<Px>((static_cast<std::int64_t>(t.node_y[a]) + t.node_y[b] + t.node_y[c] + t.node_y[d]) / 4);
-      } else {
-        cx = static_cast<Px>((t.node_x[a] + t.node_x[b] + t.node_x[c] + t.node_x[d]) * static_cast<Px>(0.25));
-        cy = static_cast<Px>((t.node_y[a] + t.node_y[b] + t.node_y[c] + t.node_y[d]) * static_cast<Px>(0.25));
-      }
-      std::int32_t gi = 0, gj = 0;
-      guess_cell(t, cx, cy, gi, gj);
-      const std::int32_t di = gi > i ? gi - i : i - gi;
-      const std::int32_t dj = gj > j ? gj - j : j - gj;
-      if (di > common::kMaxLookupSteps - 1 || dj > common::kMaxLookupSteps - 1) return TableStatus::kLookupUnbounded;
-    }
-  }
-  return TableStatus::kOk;
-}
-
 /// The rim rule's thresholds as lines, for the grid's threshold splits:
 /// side = X - x (column c: positive left of x = X) and y - Y (row r:
 /// positive above y = Y); exact in every representation (one subtraction).
@@ -477,8 +451,6 @@ TableStatus derive_geometry(const std::uint8_t* bytes, const common::TableHeader
   derive_edges(t);
   derive_means(t);
   st = derive_inv_f(t);
-  if (st != TableStatus::kOk) return st;
-  st = check_lookup_bounded(t);
   if (st != TableStatus::kOk) return st;
   derive_lines_and_products(t);
   return TableStatus::kOk;
