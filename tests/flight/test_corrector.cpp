@@ -162,7 +162,7 @@ TEST(Corrector, FlagsNonFiniteOffDetectorAndFlaggedCells) {
   const double px = 0.25 * (m.node_x[a] + m.node_x[a + 1] + m.node_x[a + m.nx] + m.node_x[a + m.nx + 1]);
   const double py = 0.25 * (m.node_y[a] + m.node_y[a + 1] + m.node_y[a + m.nx] + m.node_y[a + m.nx + 1]);
   EXPECT_EQ(sf::correct_star(t, px, py).status, sc::kStarFlaggedCell);
-  const int l = (m.ny - 2) * m.nx + (m.nx - 2);
+  const std::size_t l = static_cast<std::size_t>((m.ny - 2) * m.nx + (m.nx - 2));
   const double lx = 0.25 * (m.node_x[l] + m.node_x[l + 1] + m.node_x[l + m.nx] + m.node_x[l + m.nx + 1]);
   const double ly = 0.25 * (m.node_y[l] + m.node_y[l + 1] + m.node_y[l + m.nx] + m.node_y[l + m.nx + 1]);
   const auto rl = sf::correct_star(t, lx, ly);

@@ -353,3 +353,20 @@ TEST(RuntimeAgreement, IndexGuessWithinRoundingOfItsBoundGetsOneDecision) {
   EXPECT_GT(refused, 0);  // the sweep crosses the bound
   EXPECT_GT(loaded, 0);
 }
+
+// The convexity test's product comparison at its limits (Q16 node
+// differences of a 32768-px detector reach 2^32): exact where a signed
+// 64-bit side would overflow.
+TEST(RuntimeAgreement, StoredConvexityComparesProductsExactlyAtTheLimits) {
+  using sf::detail::stored_geometry::product_greater;
+  const std::int64_t big = (std::int64_t{1} << 32) - 1;
+  EXPECT_TRUE(product_greater(big, big, big, big - 1));
+  EXPECT_FALSE(product_greater(big, big - 1, big, big));
+  EXPECT_FALSE(product_greater(big, big, big, big));
+  EXPECT_FALSE(product_greater(-big, big, -big, big - 1));  // -big² < -big·(big - 1)
+  EXPECT_TRUE(product_greater(-big, big - 1, -big, big));
+  EXPECT_TRUE(product_greater(-big, -big, big, -big));      // big² > -big²
+  EXPECT_FALSE(product_greater(0, big, 0, -big));
+  EXPECT_TRUE(product_greater(0, big, 1, -1));
+  EXPECT_FALSE(product_greater(1, -1, 0, 5));
+}

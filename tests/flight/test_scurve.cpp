@@ -207,7 +207,7 @@ TEST(TableVersion2, ScurveBlockRefusals) {
   // slopes; the largest slope about 0.027 px, max rho2 about 1.02: 0.99
   // fails, 0.95 passes).
   auto every_x_base = [&](double v) {
-    return [v, x_base0](Bytes& p) {
+    return [v](Bytes& p) {  // x_base0: a constant, not captured
       for (std::size_t k = 0; k < 12u; ++k) sc::put_f64(p.data() + x_base0 + 8u * k, v);
     };
   };

@@ -66,7 +66,7 @@ std::vector<double> probe_points(const st::SyntheticModel& m, std::uint32_t seed
   for (int k = 0; k < 300; ++k) {  // on the segment between two neighbouring nodes
     const int i = static_cast<int>(rng() % static_cast<unsigned>(m.nx - 1));
     const int j = static_cast<int>(rng() % static_cast<unsigned>(m.ny));
-    const int a = j * m.nx + i, b = (k & 1) ? a + 1 : (j + 1 < m.ny ? a + m.nx : a + 1);
+    const std::size_t a = static_cast<std::size_t>(j * m.nx + i), b = (k & 1) ? a + 1 : (j + 1 < m.ny ? a + m.nx : a + 1);
     const double t = t01(rng);
     add(m.node_x[a] + t * (m.node_x[b] - m.node_x[a]), m.node_y[a] + t * (m.node_y[b] - m.node_y[a]));
   }

@@ -9,8 +9,8 @@
 //    fields all runtimes make; such a table is not compared further);
 //  - for a loaded table, a probe star (cell interiors, away from the cell
 //    edges where a rounding may pick the neighbouring cell, and the
-//    detector's corners) gets different status bits, or a vector farther
-//    from double's than the documented bounds (float 0.02″, fixed point
+//    detector's corners) gets different status bits, or, on the detector, a
+//    vector farther from double's than the documented bounds (float 0.02″, fixed point
 //    0.005″; docs/design.md), with the table's own optics and with the optics
 //    of frames at temperatures inside, at the exact ends of and beyond the
 //    usable range (temperatures exact in every scalar: multiples of 2^-16 °C).
@@ -96,6 +96,10 @@ void compare(const std::vector<double>& xs, const std::vector<double>& ys, const
     const auto rx = ox ? flight::correct_star(g_x, *ox, xq, yq) : flight::correct_star(g_x, xq, yq);
     if (rd.status != rf.status) finding("status bits, double vs float", rd.status, rf.status, tc);
     if (rd.status != rx.status) finding("status bits, double vs fixed", rd.status, rx.status, tc);
+    // Off the detector only the status and a finite unit vector are
+    // promised: the fixed-point corrector clamps the normalised coordinates
+    // to ±1.5, which the detector (not the whole mesh) lies inside.
+    if ((rd.status & common::kStarOffDetector) != 0u) continue;
     const double vd[3] = {rd.v.x, rd.v.y, rd.v.z};
     const double vf[3] = {rf.v.x, rf.v.y, rf.v.z};
     const double vx[3] = {flight::to_double(rx.v.x), flight::to_double(rx.v.y), flight::to_double(rx.v.z)};

@@ -49,6 +49,15 @@ inline void store_star(Frame& out, std::size_t k, const Star& r) {
   out.status[k] = r.status;
 }
 
+// The loop's vectorisation hint (STARCAL_INDEPENDENT_LOOP) is a request:
+// where clang's loop vectoriser does not run (-O1, the fuzz build) clang
+// reports it as a failed transformation (-Wpass-failed), an error under
+// -Werror. The code generated is the same with or without the report.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
+
 /// Pass 1 of correct_frame() (floating point). Its own function so that the
 /// restrict-qualified parameters tell the compiler that the outputs alias
 /// neither the inputs nor the table (else it cannot vectorise the loop).
@@ -111,6 +120,10 @@ inline void frame_pass(const CoefficientTable<T, NX, NY>* STARCAL_RESTRICT tp, c
     ost[k] = redo ? kFrameRedo : r.status;
   }
 }
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 }  // namespace detail
 

@@ -9,10 +9,11 @@
 // then strictly convex for one runtime and folded for another, a node or a
 // principal point within it of a range's end is inside for one and outside
 // for another, and a cell centre's index guess within it of a whole cell is
-// K - 1 cells off for one and K for another: one runtime loaded a table that another refused (kOk against
-// kBadMesh or kOutOfRange), or the first refusal of one was a later check's
-// of another (a folded cell with an absurd inv_cell: kBadMesh against the
-// plausibility check's kOutOfRange). The fixed-point runtime's Q16 nodes are
+// K - 1 cells off for one and K for another: one runtime loaded a table that
+// another refused (kOk against kBadMesh, kOutOfRange or kLookupUnbounded),
+// or the first refusal of one was a later check's of another (a folded cell
+// with an absurd inv_cell: kBadMesh against the plausibility check's
+// kOutOfRange). The fixed-point runtime's Q16 nodes are
 // exactly the values decided on here, so its range analysis (corrector.hpp)
 // keeps its premises; a floating runtime's nodes differ from them by its own
 // rounding only, which the floating arithmetic does not amplify.
