@@ -64,7 +64,7 @@ void probes(std::vector<double>& xs, std::vector<double>& ys) {
     xs.push_back(p[0]);
     ys.push_back(p[1]);
   }
-  const std::size_t nx = g_d.info.nx, ny = g_d.info.ny;
+  const std::size_t nx = static_cast<std::size_t>(g_d.info.nx), ny = static_cast<std::size_t>(g_d.info.ny);
   for (std::size_t j = 0; j + 1 < ny && j < 8; ++j) {
     for (std::size_t i = 0; i + 1 < nx && i < 8; ++i) {
       const std::size_t a = j * nx + i, b = a + 1, c = a + nx, d = c + 1;

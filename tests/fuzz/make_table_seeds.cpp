@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& [tag, t] : seeds) {
       if (t.empty()) return 1;
-      for (unsigned char mode : {0, 1}) {
+      for (unsigned char mode : {static_cast<unsigned char>(0), static_cast<unsigned char>(1)}) {
         const std::string path =
             std::string(argv[1]) + "/" + names[static_cast<int>(kind)] + "_" + tag + (mode ? "_reseal" : "") + ".bin";
         if (!write_seed(path, mode, t)) return 1;
