@@ -208,11 +208,10 @@ st::SyntheticModel straight_corner_model(double offset) {
   m.node_y[a] = m.node_y[b] = 12.0;
   m.node_x[d] = m.node_x[b] + 40.0;
   m.node_y[d] = 12.0 + offset;
-  (void)a;
   return m;
 }
 
-/// The f64 table of m with inv_cell v written into the body (then resealed).
+/// The table of m with inv_cell v, packed in `kind` (folded meshes included).
 Bytes with_inv_cell(const st::SyntheticModel& m, sc::ScalarKind kind, double v) {
   st::SyntheticModel c = m;
   c.inv_cell = v;
