@@ -470,6 +470,7 @@ TEST(RuntimeAgreement, OffDetectorStarsGetOneVectorWhereTheBoxExceedsTheNormalis
   EXPECT_GT(off, 50);  // the probes do reach the box beyond the detector
   EXPECT_LE(worst_fixed, 0.005);
   EXPECT_LE(worst_float, 0.02);
+}
 
 // A cell corner within Q16 rounding of a straight angle (strictly convex in
 // double and float, straight for the fixed-point runtime's Q16 nodes): each
