@@ -22,6 +22,13 @@ set(STARCAL_PERF_FLAGS -fno-math-errno -fno-trapping-math)
 get_target_property(starcal_ground_libraries starcal_ground INTERFACE_LINK_LIBRARIES)
 foreach(lib ${starcal_ground_libraries})
   target_compile_options(${lib} PUBLIC -march=${STARCAL_BENCH_MARCH})
+  # GCC 12 reports its own AVX-512 intrinsics (the `__m512d __Y = __Y;` of
+  # _mm512_undefined_pd, inlined into Eigen's packet code) as (maybe)
+  # uninitialised: a false positive in the compiler's header, not ours, that
+  # -Werror would turn into a failed bench build on an AVX-512 host.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${lib} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
 endforeach()
 
 add_executable(starcal_bench
