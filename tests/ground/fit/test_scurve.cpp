@@ -344,6 +344,19 @@ struct Scratch {
   }
 };
 
+/// A fit whose S-curve was left out: every `scurve_rejected` key of report r
+/// is documented, and the table t.bin in d is the one `base` writes without a
+/// scan (plain.bin), byte for byte.
+void expect_left_out_of_the_table(const nlohmann::json& r, const std::string& base, const fs::path& d) {
+  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
+  for (auto it = r["scurve_rejected"].begin(); it != r["scurve_rejected"].end(); ++it) {
+    const std::string k = "scurve_rejected." + it.key();
+    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
+  }
+  ASSERT_EQ(run(base + " --table '" + (d / "plain.bin").string() + "' --report '" + (d / "plain.json").string() + "'", d), 0);
+  EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the S-curve that was left out";
+}
+
 TEST(ScurveCli, EarlierPresetsAndTablesAreUnchanged) {
   Scratch s("unchanged");
   const fs::path d = s.dir;
@@ -397,13 +410,7 @@ TEST(ScurveCli, AScanFromAnotherSensorIsLeftOutOfTheTable) {
                 r["scurve_rejected"]["zone_scurve_y_3sigma_arcsec"].get<double>(),
             r["scurve_rejected"]["zone_x_3sigma_arcsec"].get<double>() +
                 r["scurve_rejected"]["zone_y_3sigma_arcsec"].get<double>());
-  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
-  for (auto it = r["scurve_rejected"].begin(); it != r["scurve_rejected"].end(); ++it) {
-    const std::string k = "scurve_rejected." + it.key();
-    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
-  }
-  ASSERT_EQ(run(base + " --table '" + (d / "plain.bin").string() + "' --report '" + (d / "plain.json").string() + "'", d), 0);
-  EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the rejected S-curve";
+  expect_left_out_of_the_table(r, base, d);
 }
 
 TEST(ScurveCli, AScanPositionWithADroppedFrameIsReported) {
@@ -632,13 +639,7 @@ TEST(ScurveCli, AScanWhoseScurveIsTooSteepIsLeftOutOfTheTable) {
   EXPECT_FALSE(r.contains("scurve"));
   ASSERT_TRUE(r.contains("scurve_rejected"));
   EXPECT_GT(r["scurve_rejected"]["phase_slope_px_per_px"].get<double>(), starcal::common::kScurveMaxPhaseSlope);
-  const std::string doc = slurp(fs::path(STARCAL_SOURCE_DIR) / "docs" / "conventions.md");
-  for (auto it = r["scurve_rejected"].begin(); it != r["scurve_rejected"].end(); ++it) {
-    const std::string k = "scurve_rejected." + it.key();
-    EXPECT_NE(doc.find("`" + k + "`"), std::string::npos) << "docs/conventions.md lacks `" << k << "`";
-  }
-  ASSERT_EQ(run(base + " --table '" + (d / "plain.bin").string() + "' --report '" + (d / "plain.json").string() + "'", d), 0);
-  EXPECT_EQ(slurp(d / "t.bin"), slurp(d / "plain.bin")) << "the table carries the steep S-curve";
+  expect_left_out_of_the_table(r, base, d);
 }
 
 // A fitted S-curve steeper than the runtimes accept is left out of the
