@@ -39,6 +39,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_faults_threads.cpp
   flight/test_golden_bits.cpp
   flight/test_lookup_grid.cpp
+  flight/test_stored_geometry.cpp
   flight/test_precision.cpp
   flight/test_runtime_agreement.cpp
   flight/test_scurve.cpp

@@ -9,6 +9,7 @@
 // and the bins a coordinate can reach, against testing every bin.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -144,6 +145,39 @@ TEST(LookupGrid, EdgeSpanIsEveryClearBinOfTheRowWhateverTheGuess) {
     }
   }
   EXPECT_GT(partial, 400) << "the lines must cross the row often enough to test the search";
+}
+
+// The edge conversion's bit-level replacements for the library calls it
+// used (a 64-bit conversion and frexp / ldexp are library calls on a 32-bit
+// processor): the same value as the cast and as ldexp(1, p - frexp's
+// exponent), over the whole range of magnitudes, signs and mantissas.
+TEST(LookupGrid, TruncationFromTheBitsIsTheCast) {
+  std::mt19937_64 rng(5u);
+  std::uniform_int_distribution<int> ex(-1080, 61);
+  std::uniform_real_distribution<double> mant(1.0, 2.0);
+  std::vector<double> vs = {0.0, -0.0, 0.5, -0.5, 0.999999, -0.999999, 1.0, -1.0, 1.5, -2.5,
+                            4503599627370495.5, 9007199254740993.0, std::ldexp(1.0, 62), -std::ldexp(1.0, 62),
+                            std::ldexp(1.99999, 61), 5e-324, -5e-324, 2.2e-308};
+  for (int k = 0; k < 200000; ++k) {
+    const double v = std::ldexp(mant(rng), ex(rng));
+    vs.push_back((k & 1) != 0 ? -v : v);
+  }
+  for (double v : vs) ASSERT_EQ(sf::detail::trunc_i64(v), static_cast<std::int64_t>(v)) << v;
+}
+
+TEST(LookupGrid, PowerOfTwoScaleFromTheBitsIsLdexpOfFrexp) {
+  std::mt19937_64 rng(6u);
+  std::uniform_int_distribution<int> ex(-1074, 1023);
+  std::uniform_real_distribution<double> mant(1.0, 2.0);
+  std::vector<double> mags = {1e-300, 1e300, 1.0, 0.75, 2.0, 5e-324, 2.2e-308, 1.7e308};
+  for (int k = 0; k < 200000; ++k) mags.push_back(std::ldexp(mant(rng), ex(rng)));
+  for (double m : mags) {
+    for (std::int32_t p : {50, 0, -3}) {
+      int fe = 0;
+      static_cast<void>(std::frexp(m, &fe));
+      ASSERT_EQ(sf::detail::pow2_scale_below(m, p), std::ldexp(1.0, p - fe)) << m << " p " << p;
+    }
+  }
 }
 
 // The bins a coordinate can reach: exactly the bins whose enlarged extent

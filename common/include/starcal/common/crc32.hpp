@@ -57,14 +57,23 @@ constexpr std::uint32_t crc32_update_bytewise(std::uint32_t state, const std::ui
 inline constexpr std::uint32_t kCrc32Init = 0xFFFFFFFFu;
 
 constexpr std::uint32_t crc32_update(std::uint32_t state, const std::uint8_t* data, std::size_t len) {
-  const auto& t = detail::kCrc32Tables;
+  // One base pointer per table: the index then scales inside the load
+  // (one instruction per lookup on ARMv7-M instead of an add and a load).
+  const std::uint32_t* t0 = detail::kCrc32Tables[0].data();
+  const std::uint32_t* t1 = detail::kCrc32Tables[1].data();
+  const std::uint32_t* t2 = detail::kCrc32Tables[2].data();
+  const std::uint32_t* t3 = detail::kCrc32Tables[3].data();
   const std::size_t words = len / 4u;
-  for (std::size_t w = 0; w < words; ++w) {  // bounded by len
-    const std::uint8_t* p = data + 4u * w;
-    const std::uint32_t v = state ^ (static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
-                                     (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24));
-    state = t[3][v & 0xFFu] ^ t[2][(v >> 8) & 0xFFu] ^ t[1][(v >> 16) & 0xFFu] ^ t[0][v >> 24];
+  auto word = [t0, t1, t2, t3](std::uint32_t st, const std::uint8_t* p) {
+    const std::uint32_t v = st ^ (static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+                                  (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24));
+    return t3[v & 0xFFu] ^ t2[(v >> 8) & 0xFFu] ^ t1[(v >> 16) & 0xFFu] ^ t0[v >> 24];
+  };
+  // Two words per pass: half the loop's own compare and branch.
+  for (std::size_t w = 0; w + 1u < words; w += 2u) {  // bounded by len
+    state = word(word(state, data + 4u * w), data + 4u * w + 4u);
   }
+  if ((words & 1u) != 0u) state = word(state, data + 4u * (words - 1u));
   return detail::crc32_update_bytewise(state, data + 4u * words, len - 4u * words);
 }
 

@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "starcal/common/byte_order.hpp"
 #include "starcal/common/cell_flags.hpp"
 #include "starcal/flight/cell_lookup.hpp"
 #include "starcal/flight/coefficient_table.hpp"
@@ -91,8 +92,10 @@ inline typename Table::Px grid_coord(typename Table::Px lo, std::int32_t k, std:
     return static_cast<Px>(static_cast<std::int64_t>(lo) +
                            (static_cast<std::int64_t>(b) * 64 + sixty4ths) * (static_cast<std::int64_t>(1) << (k + 10)));
   } else {
-    return static_cast<Px>(lo + static_cast<Px>(static_cast<std::int64_t>(b) * 64 + sixty4ths) *
-                                    static_cast<Px>(static_cast<std::int64_t>(1) << k) / static_cast<Px>(64));
+    // 32-bit integers (|b| <= kGridCap + 3, k <= 23): converting a 64-bit one
+    // is a library call on a 32-bit processor; the value is the same.
+    return static_cast<Px>(lo + static_cast<Px>(b * 64 + sixty4ths) * static_cast<Px>(std::int32_t{1} << k) /
+                                    static_cast<Px>(64));
   }
 }
 
@@ -215,6 +218,33 @@ inline std::int64_t edge_bins_slack(std::int32_t nbx, std::int32_t nby) {
   return 64 * (static_cast<std::int64_t>(nbx) + nby) + 132;
 }
 
+/// static_cast<std::int64_t>(v) for |v| < 2^63, from the bits: on a 32-bit
+/// processor the cast is a library call costing as much as the rest of an
+/// edge's conversion (edge_bins_float converts four values per edge).
+inline std::int64_t trunc_i64(double v) {
+  const std::uint64_t u = common::f64_bits(v);
+  const std::int32_t e = static_cast<std::int32_t>((u >> 52) & 0x7FFu) - 1075;  // v = ±m·2^e, m < 2^53
+  if (e < -52) return 0;  // |v| < 1 (zero and subnormals included)
+  const std::uint64_t m = (u & 0xFFFFFFFFFFFFFull) | (std::uint64_t{1} << 52);
+  const std::uint64_t mag = e >= 0 ? m << (e < 10 ? e : 10) : m >> -e;
+  const std::int64_t r = static_cast<std::int64_t>(mag);
+  return (u >> 63) != 0u ? -r : r;
+}
+
+/// 2^(p - ex) for the ex with 2^(ex-1) <= mag < 2^ex (frexp's exponent):
+/// from the bits for a normal mag and a normal result, else by ldexp.
+inline double pow2_scale_below(double mag, std::int32_t p) {
+  const std::int32_t biased = static_cast<std::int32_t>((common::f64_bits(mag) >> 52) & 0x7FFu);
+  const std::int32_t ex = biased - 1022;
+  const std::int32_t out = p - ex + 1023;
+  if (biased == 0 || biased == 0x7FF || out <= 0 || out >= 0x7FF) {
+    int fe = 0;
+    static_cast<void>(std::frexp(mag, &fe));
+    return std::ldexp(1.0, p - fe);
+  }
+  return common::f64_from_bits(static_cast<std::uint64_t>(out) << 52);
+}
+
 /// Floating runtimes, once per edge and load: S = 2^p with mag·S < 2^50,
 /// mag = |a|·xmax + |b|·ymax + |c| (xmax, ymax: the largest |x|, |y| of any
 /// grid corner, so mag bounds the terms of side anywhere on the grid), and
@@ -234,14 +264,11 @@ inline EdgeBins edge_bins_float(const Table& t, const typename Table::Edge& e, c
   const D a = static_cast<D>(e.a), b = static_cast<D>(e.b), c = static_cast<D>(e.c);
   const D mag = abs_px(a) * static_cast<D>(m.xmax) + abs_px(b) * static_cast<D>(m.ymax) + abs_px(c);
   if (!(mag < D(1e300) && mag > D(1e-300))) return EdgeBins{0, 0, -1, -1};
-  int ex = 0;
-  static_cast<void>(std::frexp(mag, &ex));  // mag < 2^ex
-  const D scale = std::ldexp(D(1), 50 - ex);  // S; times bin / 64 = 2^(k - 6) exactly
+  const D scale = pow2_scale_below(mag, 50);  // S; times bin / 64 = 2^(k - 6) exactly
   const D origin = a * static_cast<D>(t.grid_lo_x) + b * static_cast<D>(t.grid_lo_y) + c;
-  return edge_bins_from(static_cast<std::int64_t>(a * (scale * static_cast<D>(std::int64_t{1} << t.grid_kx) / D(64))),
-                        static_cast<std::int64_t>(b * (scale * static_cast<D>(std::int64_t{1} << t.grid_ky) / D(64))),
-                        static_cast<std::int64_t>(origin * scale),
-                        static_cast<std::int64_t>(kGridEdgeTolerance * mag * scale) + 1 + slack);
+  return edge_bins_from(trunc_i64(a * (scale * static_cast<D>(std::int32_t{1} << t.grid_kx) / D(64))),
+                        trunc_i64(b * (scale * static_cast<D>(std::int32_t{1} << t.grid_ky) / D(64))),
+                        trunc_i64(origin * scale), trunc_i64(kGridEdgeTolerance * mag * scale) + 1 + slack);
 }
 
 template <typename Table>

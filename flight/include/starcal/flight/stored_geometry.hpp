@@ -66,20 +66,6 @@ inline bool strictly_left(const std::int64_t a[2], const std::int64_t b[2], cons
   return product_greater(b[0] - a[0], p[1] - a[1], b[1] - a[1], p[0] - a[0]);
 }
 
-/// Every node in [-W/2, 1.5W] x [-H/2, 1.5H] (Q16).
-inline bool nodes_in_range(const StoredTable& v) {
-  const std::int64_t W = v.h->detector_width, H = v.h->detector_height;
-  constexpr std::int32_t q = TableRepr<FixedPx>::kQPx;
-  const std::int64_t lo_x = premise::kNodeLo.in_q(W, q), hi_x = premise::kNodeHi.in_q(W, q);
-  const std::int64_t lo_y = premise::kNodeLo.in_q(H, q), hi_y = premise::kNodeHi.in_q(H, q);
-  const std::int32_t nodes = static_cast<std::int32_t>(v.h->geometry.nodes);
-  for (std::int32_t k = 0; k < nodes; ++k) {  // bounded by kMaxMeshDim²
-    std::int64_t x = 0, y = 0;
-    if (!v.node(k, x, y) || x < lo_x || x > hi_x || y < lo_y || y > hi_y) return false;
-  }
-  return true;
-}
-
 /// The point stored at scalars (ix, iy) in the box [-W/4, 1.25W] x [-H/4, 1.25H] (Q16).
 inline bool in_box(const StoredTable& v, std::size_t ix, std::size_t iy) {
   const std::int64_t W = v.h->detector_width, H = v.h->detector_height;
@@ -88,27 +74,6 @@ inline bool in_box(const StoredTable& v, std::size_t ix, std::size_t iy) {
   if (!v.px(ix, x) || !v.px(iy, y)) return false;
   return x >= premise::kBoxLo.in_q(W, q) && x <= premise::kBoxHi.in_q(W, q) && y >= premise::kBoxLo.in_q(H, q) &&
          y <= premise::kBoxHi.in_q(H, q);
-}
-
-/// Every enabled cell strictly convex and counter-clockwise A -> B -> D -> C
-/// (a disabled cell adds no term and is exempt, as in the ground's packer).
-inline common::TableStatus check_mesh_convex(const StoredTable& v) {
-  const std::int32_t nx = v.h->nx, ny = v.h->ny;
-  for (std::int32_t j = 0; j + 1 < ny; ++j) {  // bounded by kMaxMeshDim²
-    for (std::int32_t i = 0; i + 1 < nx; ++i) {
-      if (!v.enabled(j * (nx - 1) + i)) continue;
-      const std::int32_t a = j * nx + i;
-      const std::int32_t ring[4] = {a, a + 1, a + nx + 1, a + nx};  // A, B, D, C
-      std::int64_t p[4][2];
-      for (int k = 0; k < 4; ++k) {
-        if (!v.node(ring[k], p[k][0], p[k][1])) return common::TableStatus::kOutOfRange;
-      }
-      for (int k = 0; k < 4; ++k) {
-        if (!strictly_left(p[k], p[(k + 1) % 4], p[(k + 2) % 4])) return common::TableStatus::kBadMesh;
-      }
-    }
-  }
-  return common::TableStatus::kOk;
 }
 
 /// The index guess in the fixed-point runtime's forms (slopes Q30, offsets
@@ -149,33 +114,75 @@ inline bool read_guess(const StoredTable& v, StoredGuess& g) {
   return true;
 }
 
-/// Bounded lookup: the guess at each cell centre (the mean of its corners,
-/// Q16) within kMaxLookupSteps - 1 cells of that cell.
-inline common::TableStatus check_lookup_bounded(const StoredTable& v) {
-  StoredGuess g;
-  if (!read_guess(v, g)) return common::TableStatus::kOutOfRange;
+/// A node in Q16 (|x|, |y| <= kI32Max after conversion).
+struct NodeQ16 {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+};
+
+/// Whether the cell A, B, C, D (A = (i, j), B = (i+1, j), C = (i, j+1),
+/// D = (i+1, j+1)) is strictly convex and counter-clockwise A -> B -> D -> C.
+inline bool cell_convex(const NodeQ16& a, const NodeQ16& b, const NodeQ16& c, const NodeQ16& d) {
+  const std::int64_t p[4][2] = {{a.x, a.y}, {b.x, b.y}, {d.x, d.y}, {c.x, c.y}};  // the ring A, B, D, C
+  for (int k = 0; k < 4; ++k) {
+    if (!strictly_left(p[k], p[(k + 1) % 4], p[(k + 2) % 4])) return false;
+  }
+  return true;
+}
+
+/// Whether the index guess at the cell's centre (the mean of its corners,
+/// Q16) lies within kMaxLookupSteps - 1 cells of cell (i, j).
+inline bool guess_within_reach(const StoredGuess& g, std::int32_t i, std::int32_t j, const NodeQ16& a,
+                               const NodeQ16& b, const NodeQ16& c, const NodeQ16& d) {
+  const std::int64_t sx = static_cast<std::int64_t>(a.x) + b.x + c.x + d.x;
+  const std::int64_t sy = static_cast<std::int64_t>(a.y) + b.y + c.y + d.y;
+  std::int32_t gi = 0, gj = 0;
+  guess_cell(g, static_cast<StoredGuess::Px>(sx / 4), static_cast<StoredGuess::Px>(sy / 4), gi, gj);
+  const std::int32_t di = gi > i ? gi - i : i - gi;
+  const std::int32_t dj = gj > j ? gj - j : j - gj;
+  return di <= common::kMaxLookupSteps - 1 && dj <= common::kMaxLookupSteps - 1;
+}
+
+/// The checks on the nodes, in one pass that reads each node once (row by
+/// row, the row below kept): every node in [-W/2, 1.5W] x [-H/2, 1.5H]
+/// (else kOutOfRange, at once: it ranks first), every enabled cell strictly
+/// convex and counter-clockwise A -> B -> D -> C (a disabled cell adds no
+/// term and is exempt, as in the ground's packer; else kBadMesh), then the
+/// stored index guess readable (else kOutOfRange) and within kMaxLookupSteps
+/// - 1 cells at every cell centre (else kLookupUnbounded). The statuses rank
+/// in that order whichever cell fails first.
+inline common::TableStatus check_mesh_nodes(const StoredTable& v) {
+  using common::TableStatus;
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
-  for (std::int32_t j = 0; j + 1 < ny; ++j) {  // bounded by kMaxMeshDim²
-    for (std::int32_t i = 0; i + 1 < nx; ++i) {
-      const std::int32_t a = j * nx + i;
-      const std::int32_t corners[4] = {a, a + 1, a + nx, a + nx + 1};
-      std::int64_t sx = 0, sy = 0;
-      for (int k = 0; k < 4; ++k) {
-        std::int64_t x = 0, y = 0;
-        if (!v.node(corners[k], x, y)) return common::TableStatus::kOutOfRange;
-        sx += x;
-        sy += y;
+  if (nx > static_cast<std::int32_t>(common::kMaxMeshDim)) return TableStatus::kOutOfRange;  // parse_table_header's bound
+  const std::int64_t W = v.h->detector_width, H = v.h->detector_height;
+  constexpr std::int32_t q = TableRepr<FixedPx>::kQPx;
+  const std::int64_t lo_x = premise::kNodeLo.in_q(W, q), hi_x = premise::kNodeHi.in_q(W, q);
+  const std::int64_t lo_y = premise::kNodeLo.in_q(H, q), hi_y = premise::kNodeHi.in_q(H, q);
+  StoredGuess g;
+  const bool guess_ok = read_guess(v, g);
+  bool folded = false, unbounded = false;
+  NodeQ16 below[common::kMaxMeshDim];  // row j - 1 (row j from column i on once node (i, j) is read)
+  for (std::int32_t j = 0; j < ny; ++j) {  // bounded by kMaxMeshDim²
+    NodeQ16 left{}, below_left{};  // node (i - 1, j) and node (i - 1, j - 1)
+    for (std::int32_t i = 0; i < nx; ++i) {
+      std::int64_t x = 0, y = 0;
+      if (!v.node(j * nx + i, x, y) || x < lo_x || x > hi_x || y < lo_y || y > hi_y) return TableStatus::kOutOfRange;
+      const NodeQ16 here{static_cast<std::int32_t>(x), static_cast<std::int32_t>(y)};
+      const NodeQ16 below_here = below[i];
+      if (i > 0 && j > 0) {  // cell (i - 1, j - 1): A, B below, C, D on this row
+        const std::int32_t ci = i - 1, cj = j - 1;
+        if (v.enabled(cj * (nx - 1) + ci) && !cell_convex(below_left, below_here, left, here)) folded = true;
+        if (guess_ok && !guess_within_reach(g, ci, cj, below_left, below_here, left, here)) unbounded = true;
       }
-      std::int32_t gi = 0, gj = 0;
-      guess_cell(g, static_cast<StoredGuess::Px>(sx / 4), static_cast<StoredGuess::Px>(sy / 4), gi, gj);
-      const std::int32_t di = gi > i ? gi - i : i - gi;
-      const std::int32_t dj = gj > j ? gj - j : j - gj;
-      if (di > common::kMaxLookupSteps - 1 || dj > common::kMaxLookupSteps - 1) {
-        return common::TableStatus::kLookupUnbounded;
-      }
+      below_left = below_here;
+      below[i] = here;
+      left = here;
     }
   }
-  return common::TableStatus::kOk;
+  if (folded) return TableStatus::kBadMesh;
+  if (!guess_ok) return TableStatus::kOutOfRange;
+  return unbounded ? TableStatus::kLookupUnbounded : TableStatus::kOk;
 }
 
 }  // namespace stored_geometry
@@ -187,15 +194,15 @@ inline common::TableStatus check_stored_geometry(const std::uint8_t* bytes, cons
   using common::TableStatus;
   namespace sc = common::sc;
   const plausibility::StoredTable v{bytes, &h};
-  if (plausibility::check_focal_length(v) != TableStatus::kOk || !stored_geometry::nodes_in_range(v) ||
+  // kOutOfRange from any of these and from the node range test ranks above
+  // the mesh's kBadMesh and kLookupUnbounded (check_mesh_nodes).
+  if (plausibility::check_focal_length(v) != TableStatus::kOk ||
       !stored_geometry::in_box(v, sc::kCentreX, sc::kCentreY) || !stored_geometry::in_box(v, sc::kX0, sc::kY0)) {
     return TableStatus::kOutOfRange;
   }
   std::int64_t poly_x = 0, poly_y = 0;  // the bound itself is the plausibility check's
   if (plausibility::polynomial_bound(v, poly_x, poly_y) != TableStatus::kOk) return TableStatus::kOutOfRange;
-  const TableStatus st = stored_geometry::check_mesh_convex(v);
-  if (st != TableStatus::kOk) return st;
-  return stored_geometry::check_lookup_bounded(v);
+  return stored_geometry::check_mesh_nodes(v);
 }
 
 }  // namespace starcal::flight::detail
