@@ -12,9 +12,9 @@ replace_readme_section() {
       !skip { print }' "$_readme" > "$_table.readme"
     if ! cmp -s "$_table.readme" "$_readme"; then cp "$_table.readme" "$_readme"; fi
     rm -f "$_table.readme"
-    echo "$_tag: README.md updated"
+    echo "$_tag: $(basename "$_readme") updated"
   else
     cat "$_table"
-    echo "$_tag: README.md has no $_name markers; table printed above"
+    echo "$_tag: $(basename "$_readme") has no $_name markers; table printed above"
   fi
 }

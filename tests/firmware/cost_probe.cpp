@@ -4,7 +4,11 @@
 //   per star : correct_star() called once per star over the golden query
 //              centroids (tests/firmware/golden/), repeated kRounds times;
 //   load     : load + activate + verify of the golden 10 x 10 node table
-//              into a store of exactly that capacity.
+//              into a store of exactly that capacity;
+//   stages   : where a load goes: the steps of decode_table run one at a
+//              time on the same bytes (the fields, the stored geometry, the
+//              plausibility checks, the lookup grid) and one pass of the
+//              decoded table's CRC (a load makes one, verify() another).
 // Counting: run under `qemu-system-arm -icount shift=0` (one virtual
 // nanosecond per guest instruction), where SysTick on the processor clock
 // (25 MHz on the MPS2 boards) advances one tick per 40 instructions,
@@ -112,6 +116,69 @@ void report(const char* key, std::uint32_t work_ticks, std::uint32_t empty_ticks
               static_cast<unsigned long>(empty_ticks), static_cast<unsigned long>(count));
 }
 
+/// The stages of a load, each alone (decode_table's steps; `scratch` is a
+/// table the stage may write). Not inlined, like load_verify.
+template <typename T>
+using Table = typename Store<T>::Table;
+template <typename T>
+__attribute__((noinline, noipa)) int stage_fields(const std::uint8_t* b, std::size_t n, Table<T>* scratch) {
+  starcal::common::TableHeader h;
+  return static_cast<int>(fl::detail::decode_fields(b, n, *scratch, h));
+}
+template <typename T>
+__attribute__((noinline, noipa)) int stage_geometry(const std::uint8_t* b, const starcal::common::TableHeader* h) {
+  return static_cast<int>(fl::detail::check_stored_geometry(b, *h));
+}
+template <typename T>
+__attribute__((noinline, noipa)) int stage_plausibility(const std::uint8_t* b, const starcal::common::TableHeader* h) {
+  return static_cast<int>(fl::detail::check_table_plausible(b, *h));
+}
+template <typename T>
+__attribute__((noinline, noipa)) int stage_grid(Table<T>* t) {
+  fl::detail::build_lookup_grid(*t, t->scurve.bins != 0 ? fl::detail::kScurveGridMarginPx : 0);
+  return t->grid_nx;
+}
+template <typename T>
+__attribute__((noinline, noipa)) int stage_crc(const Table<T>* t) {
+  return static_cast<int>(fl::decoded_crc(*t) & 1u);
+}
+__attribute__((noinline, noipa)) int stage_none(const void* p) {
+  (void)p;
+  return 0;
+}
+/// Ticks of one call of fn, less those of the empty stage.
+template <typename F>
+std::uint32_t stage_ticks(F fn) {
+  std::uint32_t a = syst_cvr();
+  volatile int r = fn();
+  std::uint32_t b = syst_cvr();
+  const std::uint32_t work = ticks_between(a, b);
+  a = syst_cvr();
+  r = stage_none(nullptr);
+  b = syst_cvr();
+  (void)r;
+  const std::uint32_t empty = ticks_between(a, b);
+  return work > empty ? work - empty : 0u;
+}
+template <typename T>
+void measure_stages(const char* name, const std::uint8_t* bytes, std::size_t len, const Table<T>& active) {
+  static Table<T> scratch;
+  starcal::common::TableHeader h;
+  if (starcal::common::parse_table_header(bytes, len, h) != starcal::common::TableStatus::kOk) return;
+  std::uint32_t ticks[5] = {};
+  ticks[0] = stage_ticks([&] { return stage_fields<T>(bytes, len, &scratch); });
+  ticks[1] = stage_ticks([&] { return stage_geometry<T>(bytes, &h); });
+  ticks[2] = stage_ticks([&] { return stage_plausibility<T>(bytes, &h); });
+  scratch = active;  // the grid is built again on a copy of the loaded table
+  ticks[3] = stage_ticks([&] { return stage_grid<T>(&scratch); });
+  ticks[4] = stage_ticks([&] { return stage_crc<T>(&active); });
+  const char* stage[5] = {"fields", "geometry", "plausibility", "grid", "crc"};
+  char key[64];
+  for (int k = 0; k < 5; ++k) {
+    std::snprintf(key, sizeof key, "load_stage.%s.%s", stage[k], name);
+    report(key, ticks[k], 0u, 1u);
+  }
+}
 template <typename T>
 T to_scalar(double v) {
   if constexpr (fl::TableRepr<T>::kFixed) {
@@ -149,6 +216,7 @@ void measure(starcal::fwtest::Harness& h, const char* name, const std::uint8_t* 
   }
   auto reader = store.acquire();
   if (!h.check(reader.table() != nullptr, "active table")) return;
+  measure_stages<T>(name, bytes, len, *reader.table());
   static Out<T> sink;
   const std::uint32_t w = star_ticks<T>(&correct_one<T>, reader.table(), xs, ys, &sink);
   const std::uint32_t e = star_ticks<T>(&correct_none<T>, reader.table(), xs, ys, &sink);

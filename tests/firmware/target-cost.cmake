@@ -6,7 +6,8 @@ cmake_minimum_required(VERSION 3.25)
 #         -P target-cost.cmake
 # The probe prints `cost <key> <instructions x 10>` per figure; every key of
 # instructions_per_star.{f64,f32,fixed} and load_instructions.{f64,f32,fixed}
-# is written, a kind not in KINDS as null with a note saying it is not built.
+# is written, a kind not in KINDS as null with a note saying it is not built;
+# load_stages.<stage>.<kind> (where a load goes) as the probe printed them.
 # Fails (and writes nothing) if the probe fails or a built kind is missing.
 foreach(v RUNNER MACHINE IMAGE TARGET OUT)
   if(NOT DEFINED ${v})
@@ -48,6 +49,22 @@ foreach(group instructions_per_star load_instructions)
   set(json_${group} "${body}")
 endforeach()
 string(REGEX REPLACE ", $" "" notes "${notes}")
+# Where a load goes (cost_probe.cpp's stages, each run alone): null where
+# the probe printed none.
+set(json_stages "")
+foreach(stage fields geometry plausibility grid crc)
+  set(body "")
+  foreach(kind f64 f32 fixed)
+    set(val "null")
+    if(kind IN_LIST KINDS AND log MATCHES "cost load_stage\\.${stage}\\.${kind} (-?[0-9]+)")
+      tenths_to_decimal(${CMAKE_MATCH_1} val)
+    endif()
+    string(APPEND body "\"${kind}\": ${val}, ")
+  endforeach()
+  string(REGEX REPLACE ", $" "" body "${body}")
+  string(APPEND json_stages "    \"${stage}\": {${body}},\n")
+endforeach()
+string(REGEX REPLACE ",\n$" "\n" json_stages "${json_stages}")
 file(WRITE ${OUT} "{
   \"target\": \"${TARGET}\",
   \"machine\": \"qemu-system-arm -M ${MACHINE} -icount shift=0\",
@@ -56,6 +73,8 @@ file(WRITE ${OUT} "{
 ${json_instructions_per_star}  },
   \"load_instructions\": {
 ${json_load_instructions}  },
+  \"load_stages\": {
+${json_stages}  },
   \"notes\": [${notes}]
 }
 ")
