@@ -7,9 +7,11 @@
 //    documented premise of the fixed-point runtime alone: a detector wider or
 //    taller than 8192 px is kOutOfRange there, after the checks of the
 //    fields all runtimes make; such a table is not compared further);
-//  - for a loaded table, a probe star (cell interiors, away from the cell
-//    edges where a rounding may pick the neighbouring cell, and the
-//    detector's corners, and two centroids that no scalar holds exactly)
+//  - for a loaded table, a probe star (cell interiors, and the detector's
+//    corners, and two centroids that no scalar holds exactly; each at least
+//    kProbeMarginPx from the cell edges, and a probe outside the mesh from
+//    the rim rule's thresholds, where a runtime's own rounding may rightly
+//    pick the neighbouring cell or no cell: a probe nearer is not compared)
 //    gets different status bits, or a vector farther from double's than the
 //    documented bounds of the runtimes' own arithmetic (float 0.02″, fixed
 //    point 0.005″; docs/table-format.md, "The float bound, with an S-curve"):
@@ -58,14 +60,66 @@ double angle_arcsec(const double a[3], const double b[3]) {
          206264.80624709636;
 }
 
+/// How far a probe keeps from a cell edge and a rim threshold (px): far
+/// above each runtime's rounding of a centroid and of an edge test (float
+/// at 8192 px: 5e-4 px; Q16: 1.5e-5 px), and above the probes' own 2^-8 px
+/// grid, so that a cell thinner than this has no probe at all.
+constexpr double kProbeMarginPx = 1.0 / 64.0;
+
+/// Whether (x, y) lies within kProbeMarginPx of the segment from (ax, ay)
+/// to (bx, by) (its bounding box first: most segments are far).
+bool near_segment(double ax, double ay, double bx, double by, double x, double y) {
+  const double m = kProbeMarginPx;
+  if (x < (ax < bx ? ax : bx) - m || x > (ax > bx ? ax : bx) + m || y < (ay < by ? ay : by) - m ||
+      y > (ay > by ? ay : by) + m) {
+    return false;
+  }
+  const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+  double t = len2 > 0.0 ? ((x - ax) * dx + (y - ay) * dy) / len2 : 0.0;
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  const double ex = x - (ax + t * dx), ey = y - (ay + t * dy);
+  return ex * ex + ey * ey < m * m;
+}
+
+/// Whether (x, y) lies within kProbeMarginPx of an edge of cell (i, j) (double's nodes).
+bool near_cell_edge(std::size_t i, std::size_t j, double x, double y) {
+  const std::size_t nx = static_cast<std::size_t>(g_d.info.nx);
+  const std::size_t a = j * nx + i, ring[4] = {a, a + 1, a + nx + 1, a + nx};
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t p = ring[k], q = ring[(k + 1) % 4];
+    if (near_segment(g_d.node_x[p], g_d.node_y[p], g_d.node_x[q], g_d.node_y[q], x, y)) return true;
+  }
+  return false;
+}
+
+/// Whether (x, y) lies within kProbeMarginPx of any cell edge or of a rim
+/// rule threshold (a column or row mean of the nodes).
+bool near_any_boundary(double x, double y) {
+  const std::size_t nx = static_cast<std::size_t>(g_d.info.nx), ny = static_cast<std::size_t>(g_d.info.ny);
+  for (std::size_t j = 0; j + 1 < ny; ++j) {
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      if (near_cell_edge(i, j, x, y)) return true;
+    }
+  }
+  for (std::size_t i = 0; i < nx; ++i) {
+    if (std::fabs(x - g_d.col_mean_x[i]) < kProbeMarginPx) return true;
+  }
+  for (std::size_t j = 0; j < ny; ++j) {
+    if (std::fabs(y - g_d.row_mean_y[j]) < kProbeMarginPx) return true;
+  }
+  return false;
+}
+
 /// Probe centroids: inside each enabled cell at (u, v) in {0.3, 0.7}² of its
-/// corners (double's nodes), and the detector's corners and centre.
+/// corners (double's nodes), and the detector's corners and centre; none
+/// nearer a boundary than kProbeMarginPx.
 void probes(std::vector<double>& xs, std::vector<double>& ys) {
   const double W = g_d.info.detector_width, H = g_d.info.detector_height;
   const double fixed_pts[][2] = {{0.25, 0.25}, {W / 2 + 0.125, H / 2 + 0.375}, {W - 0.75, H - 0.75},
                                  {W - 0.75, 0.25}, {0.25, H - 0.75}, {W / 3.0, H / 3.0},
                                  {2.0 * W / 3.0 + 1.0 / 7.0, 2.0 * H / 3.0 - 1.0 / 9.0}};
   for (const auto& p : fixed_pts) {
+    if (near_any_boundary(p[0], p[1])) continue;
     xs.push_back(p[0]);
     ys.push_back(p[1]);
   }
@@ -80,8 +134,10 @@ void probes(std::vector<double>& xs, std::vector<double>& ys) {
           const double y = (1 - u) * (1 - v) * g_d.node_y[a] + u * (1 - v) * g_d.node_y[b] +
                            (1 - u) * v * g_d.node_y[c] + u * v * g_d.node_y[d];
           // On a 2^-8 px grid: exact in float and in Q16 as well.
-          xs.push_back(std::round(x * 256.0) / 256.0);
-          ys.push_back(std::round(y * 256.0) / 256.0);
+          const double xr = std::round(x * 256.0) / 256.0, yr = std::round(y * 256.0) / 256.0;
+          if (near_cell_edge(i, j, xr, yr)) continue;
+          xs.push_back(xr);
+          ys.push_back(yr);
         }
       }
     }
