@@ -8,7 +8,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "starcal/common/table_header.hpp"
