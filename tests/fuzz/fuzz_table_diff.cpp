@@ -11,7 +11,11 @@
 //    corners, and two centroids that no scalar holds exactly; each at least
 //    kProbeMarginPx from the cell edges, and a probe outside the mesh from
 //    the rim rule's thresholds, where a runtime's own rounding may rightly
-//    pick the neighbouring cell or no cell: a probe nearer is not compared)
+//    pick the neighbouring cell or no cell: a probe nearer is not compared;
+//    nor is any probe of a table with a cell edge shorter than kProbeMarginPx,
+//    which only a disabled cell can have: the side of such an edge is its
+//    nodes' rounding, in each runtime its own, so which cell a star near it
+//    lands in, or whether in none, is not one answer; its load decision is)
 //    gets different status bits, or a vector farther from double's than the
 //    documented bounds of the runtimes' own arithmetic (float 0.02″, fixed
 //    point 0.005″; docs/table-format.md, "The float bound, with an S-curve"):
@@ -110,6 +114,23 @@ bool near_any_boundary(double x, double y) {
   return false;
 }
 
+/// Whether some cell edge is shorter than kProbeMarginPx (double's nodes).
+bool has_short_edge() {
+  const std::size_t nx = static_cast<std::size_t>(g_d.info.nx), ny = static_cast<std::size_t>(g_d.info.ny);
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t a = j * nx + i;
+      const std::size_t next[2] = {i + 1 < nx ? a + 1 : a, j + 1 < ny ? a + nx : a};  // right, up
+      for (std::size_t b : next) {
+        if (b != a && std::hypot(g_d.node_x[b] - g_d.node_x[a], g_d.node_y[b] - g_d.node_y[a]) < kProbeMarginPx) {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 /// Probe centroids: inside each enabled cell at (u, v) in {0.3, 0.7}² of its
 /// corners (double's nodes), and the detector's corners and centre; none
 /// nearer a boundary than kProbeMarginPx.
@@ -195,7 +216,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                                         common::get_u16(t.data() + common::hdr::kDetHeight) > fixed_max);
   if (wide && sx == TableStatus::kOutOfRange) return 0;  // documented: the fixed-point runtime's own premise
   if (sd != sx) finding("load status, double vs fixed", double(sd), double(sx));
-  if (sd != TableStatus::kOk) return 0;
+  if (sd != TableStatus::kOk || has_short_edge()) return 0;
   std::vector<double> xs, ys;
   probes(xs, ys);
   compare<flight::FrameOptics<double>, flight::FrameOptics<float>, flight::FrameOptics<flight::FixedPx>>(
