@@ -19,6 +19,7 @@
 #include "starcal/common/table_thermal_block.hpp"
 #include "starcal/ground/io/input_file.hpp"
 #include "starcal/flight/fixed.hpp"
+#include "starcal/flight/fixed_point_bound.hpp"
 #include "starcal/flight/stored_number.hpp"
 #include "starcal/flight/table_decoder.hpp"
 
@@ -51,10 +52,24 @@ void describe_phase_slope(std::ostringstream& o, const std::uint8_t* b, const co
   const double W = h.detector_width, H = h.detector_height;
   const double fl = common::centroid_rounding_arcsec(common::float_centroid_half_step_px(W, H), s, f);
   const double fx = common::centroid_rounding_arcsec(std::ldexp(1.0, -17), s, f);
+  const double fa = flight::fixed_arithmetic_bound_arcsec(flight::fixed_cell_rounding_px(b, h.total_size), f);
   o << "  S-curve slope      " << fmt("%.3f", s) << " px per px of centroid (limit "
     << fmt("%.0f", common::kScurveMaxPhaseSlope) << ")\n"
     << "  float bound        0.02\" against double on the same float centroid; " << fmt("%.4f", 0.02 + fl)
-    << "\" against double on the unrounded centroid (fixed point: 0.005\", " << fmt("%.4f", 0.005 + fx) << "\")\n";
+    << "\" against double on the unrounded centroid (fixed point: " << fmt("%.4f", fa) << "\", "
+    << fmt("%.4f", fa + fx) << "\")\n";
+}
+
+/// Bound (a) of the fixed-point runtime against double on the same Q16
+/// centroid, with the table's own f (docs/table-format.md, "The float bound,
+/// with an S-curve"): the constant part and the table's cell-term rounding.
+void describe_fixed_bound(std::ostringstream& o, const std::uint8_t* b, const common::TableHeader& h) {
+  const double cell_px = flight::fixed_cell_rounding_px(b, h.total_size);
+  const double f = flight::detail::number_to_double(flight::detail::body_number(b, h, common::sc::kF));
+  if (cell_px < 0.0 || !(f > 0.0)) return;
+  o << "fixed-point bound    " << fmt("%.4f", flight::fixed_arithmetic_bound_arcsec(cell_px, f))
+    << "\" against double on the same Q16 centroid (" << fmt("%.3f", flight::kFixedArithmeticArcsec)
+    << "\" + cell-term rounding " << fmt("%.3g", cell_px) << " px at f = " << fmt("%.1f", f) << " px)\n";
 }
 
 /// The S-curve block: bins, centre, radius, and per axis the amplitude (the
@@ -420,6 +435,7 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
   }
   o << "loads as f64 / f32 / fixed runtime: " << common::table_status_name(check.as_f64) << " / "
     << common::table_status_name(check.as_f32) << " / " << common::table_status_name(check.as_fixed) << "\n";
+  if (hs == common::TableStatus::kOk && check.as_fixed == common::TableStatus::kOk) describe_fixed_bound(o, b, h);
   o << "verdict              " << common::table_status_name(check.status) << "\n";
   return o.str();
 }

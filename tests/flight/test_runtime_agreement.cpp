@@ -19,6 +19,7 @@
 #include "starcal/common/table_blocks.hpp"
 #include "starcal/common/table_scurve_block.hpp"
 #include "starcal/flight/fixed_convert.hpp"
+#include "starcal/flight/fixed_point_bound.hpp"
 #include "starcal/flight/runtime.hpp"
 #include "support/synthetic_table.hpp"
 #include "support/runtime_scalars.hpp"
@@ -333,6 +334,56 @@ TEST(RuntimeAgreement, FloatAndFixedWithinTheirBoundsOnEveryScurveTableThatLoads
               worst_excess);
   EXPECT_GE(loaded, 150);
   EXPECT_GE(steepest, 15.0);
+}
+
+// Property: over random tables whose cell terms reach tens of pixels (meshes
+// of 2 x 2 to 10 x 10 nodes over the detector, every cell coefficient up to
+// `amp` px, amp from 1 to 60), f at its smallest (1.5·max(W, H)), on every
+// table that loads: fixed point within its bound of double on the same Q16
+// centroid, kFixedArithmeticArcsec plus the table's cell-term rounding over f
+// (fixed_point_bound.hpp). The constant alone is not a bound on such tables:
+// the largest measured angle is above it, and the test says so.
+TEST(RuntimeAgreement, FixedWithinItsDerivedBoundOnTablesWithLargeCellTerms) {
+  std::mt19937_64 rng(2027);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), amp_of(0.0, 1.0);
+  std::uniform_int_distribution<int> nodes(2, 10);
+  int loaded = 0, refused = 0;
+  double worst = 0.0, worst_ratio = 0.0;
+  for (int table = 0; table < 240; ++table) {
+    const int n = nodes(rng);
+    st::MeshShape shape;
+    shape.spacing = 1100.0 / (n - 1);
+    shape.jitter = 0.05 * shape.spacing;
+    st::SyntheticModel m = st::make_model(static_cast<std::uint16_t>(n), static_cast<std::uint16_t>(n), shape,
+                                          static_cast<std::uint32_t>(table));
+    m.f = 1536.0;
+    const double amp = 1.0 + 59.0 * amp_of(rng) * amp_of(rng);
+    for (double& g : m.gx) g = amp * u(rng);
+    for (double& g : m.gy) g = amp * u(rng);
+    const Bytes b = st::pack(m, sc::ScalarKind::kF64);
+    ASSERT_FALSE(b.empty()) << table;
+    const Decisions d = load_three(b);
+    ASSERT_EQ(d.d, d.q) << table;
+    if (d.d != sc::TableStatus::kOk) {  // a cell term beyond the correction cap
+      EXPECT_EQ(d.d, sc::TableStatus::kOutOfRange) << table;
+      ++refused;
+      continue;
+    }
+    ++loaded;
+    const double cell_px = sf::fixed_cell_rounding_px(b.data(), b.size());
+    ASSERT_GE(cell_px, 0.0) << table;
+    const double bound = sf::fixed_arithmetic_bound_arcsec(cell_px, m.f);
+    AgreementMaxima mx;
+    compare_on_centroids(rng, 1500, mx);
+    ASSERT_LE(mx.fixed_same_input, bound) << "table " << table << ", cell coefficients up to " << amp << " px";
+    worst = std::fmax(worst, mx.fixed_same_input);
+    worst_ratio = std::fmax(worst_ratio, mx.fixed_same_input / bound);
+  }
+  std::printf("  large cell terms: %d loaded, %d refused; fixed to double on the same centroid at most %.5f\", "
+              "at most %.3f of its bound\n",
+              loaded, refused, worst, worst_ratio);
+  EXPECT_GE(loaded, 100);
+  EXPECT_GT(worst, sf::kFixedArithmeticArcsec) << "no table here needs the cell-term part of the bound";
 }
 
 // The outside-calibration bit at the exact ends of the usable range: a

@@ -18,7 +18,8 @@
 //    lands in, or whether in none, is not one answer; its load decision is)
 //    gets different status bits, or a vector farther from double's than the
 //    documented bounds of the runtimes' own arithmetic (float 0.02″, fixed
-//    point 0.005″; docs/table-format.md, "The float bound, with an S-curve"):
+//    point 0.005″ plus its cell-term rounding over f, fixed_point_bound.hpp;
+//    docs/table-format.md, "The float bound, with an S-curve"):
 //    double is fed the centroid the other runtime was fed (float(x), or the
 //    Q16 value), so that the input's rounding, amplified by the S-curve's
 //    phase slope, is neither excused nor counted, with the table's own optics and with the optics
@@ -36,6 +37,7 @@
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/corrector.hpp"
 #include "starcal/flight/fixed_convert.hpp"
+#include "starcal/flight/fixed_point_bound.hpp"
 #include "starcal/flight/table_decoder.hpp"
 #include "starcal/flight/frame_optics.hpp"
 #include "support/table_seal.hpp"
@@ -51,7 +53,7 @@ flight::CoefficientTable<float, kCap, kCap> g_f;
 flight::CoefficientTable<flight::FixedPx, kCap, kCap> g_x;
 
 constexpr double kFloatBoundArcsec = 0.02;
-constexpr double kFixedBoundArcsec = 0.005;
+double g_cell_rounding_px = 0.0;  // the loaded table's fixed_cell_rounding_px
 
 [[noreturn]] void finding(const char* what, double a = 0.0, double b = 0.0, double c = 0.0) {
   std::fprintf(stderr, "fuzz_table_diff: runtimes disagree: %s (%.17g, %.17g, %.17g)\n", what, a, b, c);
@@ -184,8 +186,9 @@ void compare(const std::vector<double>& xs, const std::vector<double>& ys, const
     const double vf[3] = {rf.v.x, rf.v.y, rf.v.z};
     const double vx[3] = {flight::to_double(rx.v.x), flight::to_double(rx.v.y), flight::to_double(rx.v.z)};
     const double af = angle_arcsec(vdf, vf), ax = angle_arcsec(vdq, vx);
+    const double fixed_bound = flight::fixed_arithmetic_bound_arcsec(g_cell_rounding_px, od ? od->f : g_d.f);
     if (!(af <= kFloatBoundArcsec)) finding("vector, float vs double (arcsec; x, y)", af, x, y);
-    if (!(ax <= kFixedBoundArcsec)) finding("vector, fixed vs double (arcsec; x, y)", ax, x, y);
+    if (!(ax <= fixed_bound)) finding("vector, fixed vs double (arcsec; x, y)", ax, x, y);
   }
 }
 
@@ -217,6 +220,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (wide && sx == TableStatus::kOutOfRange) return 0;  // documented: the fixed-point runtime's own premise
   if (sd != sx) finding("load status, double vs fixed", double(sd), double(sx));
   if (sd != TableStatus::kOk || has_short_edge()) return 0;
+  g_cell_rounding_px = flight::fixed_cell_rounding_px(t.data(), t.size());
+  if (!(g_cell_rounding_px >= 0.0)) finding("a table that loads has no fixed-point bound", g_cell_rounding_px);
   std::vector<double> xs, ys;
   probes(xs, ys);
   compare<flight::FrameOptics<double>, flight::FrameOptics<float>, flight::FrameOptics<flight::FixedPx>>(
