@@ -47,6 +47,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_stored_number.cpp
   flight/test_table_decoder.cpp
   flight/test_table_members.cpp
+  flight/test_scrub_sum.cpp
   flight/test_table_plausibility.cpp
   flight/test_table_store.cpp
   flight/test_thermal.cpp)

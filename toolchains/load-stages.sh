@@ -33,7 +33,7 @@ load_get() {
 round() { echo "$1" | awk '/^[0-9.]+$/ { printf "%.0f", $1; next } { print "-" }'; }
 
 {
-  echo "| target | scalar | fields | stored geometry | plausibility | lookup grid | decoded CRC (one pass) | rest | load + activate + verify |"
+  echo "| target | scalar | fields | stored geometry | plausibility | lookup grid | decoded checksum (one pass) | rest | load + activate + verify |"
   echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
 } > "$tmp/table"
 for preset in cortex-m7 cortex-m3; do
@@ -62,8 +62,8 @@ done
   echo ""
   echo "Each stage is one step of \`decode_table\` run alone on the golden 10 × 10 table's bytes"
   echo "(\`tests/firmware/cost_probe.cpp\`, counted like the load: SysTick under \`qemu-system-arm -icount shift=0\`,"
-  echo "one tick per 40 instructions, less an empty call). A load computes the decoded CRC once and \`verify()\` once more;"
-  echo "\"rest\" is the load less the stages and that second CRC pass (activation, the optional blocks, the derived"
+  echo "one tick per 40 instructions, less an empty call). A load computes the decoded checksum once and \`verify()\` once more;"
+  echo "\"rest\" is the load less the stages and that second checksum pass (activation, the optional blocks, the derived"
   echo "geometry, the calls). Table produced by \`sh toolchains/load-stages.sh\`."
 } >> "$tmp/table"
 . "$here/readme-section.sh"

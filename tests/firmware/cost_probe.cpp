@@ -140,7 +140,7 @@ __attribute__((noinline, noipa)) int stage_grid(Table<T>* t) {
 }
 template <typename T>
 __attribute__((noinline, noipa)) int stage_crc(const Table<T>* t) {
-  return static_cast<int>(fl::decoded_crc(*t) & 1u);
+  return static_cast<int>(fl::decoded_checksum(*t).b & 1u);
 }
 __attribute__((noinline, noipa)) int stage_none(const void* p) {
   (void)p;

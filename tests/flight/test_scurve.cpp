@@ -325,12 +325,12 @@ TEST(ScurveStep, OffDetectorAndNonFiniteStarsAreNotCorrected) {
 TEST(ScurveStep, ScrubCoversTheScurve) {
   ASSERT_EQ(load<double>(st::pack(st::default_scurve_model(), sc::ScalarKind::kF64)), sc::TableStatus::kOk);
   auto& t = slot<double>(0);
-  const std::uint32_t c0 = sf::decoded_crc(t);
+  const sf::ScrubSum c0 = sf::decoded_checksum(t);
   t.scurve.xb1[3] = std::nextafter(t.scurve.xb1[3], 1.0);
-  EXPECT_NE(sf::decoded_crc(t), c0);
+  EXPECT_NE(sf::decoded_checksum(t), c0);
   ASSERT_EQ(load<sf::FixedPx>(st::pack(st::default_scurve_model(), sc::ScalarKind::kFixed)), sc::TableStatus::kOk);
   auto& q = slot<sf::FixedPx>(0);
-  const std::uint32_t q0 = sf::decoded_crc(q);
+  const sf::ScrubSum q0 = sf::decoded_checksum(q);
   q.scurve.y_slope[q.scurve.bins] ^= 1;  // the repeated entry is covered too
-  EXPECT_NE(sf::decoded_crc(q), q0);
+  EXPECT_NE(sf::decoded_checksum(q), q0);
 }

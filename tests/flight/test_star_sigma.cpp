@@ -239,11 +239,11 @@ TEST(StarSigma, ScrubCoversSigma) {
   const SigmaTable t = with_sigma(m, sc::ScalarKind::kF64);
   ASSERT_EQ(load<float>(t.bytes), sc::TableStatus::kOk);
   auto& tab = slot<float>();
-  const std::uint32_t before = sf::decoded_crc(tab);
+  const sf::ScrubSum before = sf::decoded_checksum(tab);
   tab.sigma.xy[5] += 1.0f;
-  EXPECT_NE(sf::decoded_crc(tab), before);
+  EXPECT_NE(sf::decoded_checksum(tab), before);
   tab.sigma.xy[5] -= 1.0f;
-  EXPECT_EQ(sf::decoded_crc(tab), before);
+  EXPECT_EQ(sf::decoded_checksum(tab), before);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 // objects themselves: every direct member listed once, in declaration order,
 // the listed extents (at capacity) spanning the whole object with nothing but
 // padding between them. A member added to a struct but not to its list fails
-// here instead of falling silently outside the RAM scrub (decoded_crc); the
+// here instead of falling silently outside the RAM scrub (decoded_checksum); the
 // scrub itself is checked to see every byte the list says is in use.
 #include <gtest/gtest.h>
 
@@ -221,20 +221,20 @@ void expect_scrub_sees_every_byte_in_use() {
   t.scurve.bins = 5;  // an S-curve in use as well (the scrub does not judge values)
   UsedBytes u{reinterpret_cast<const unsigned char*>(&t), {}};
   for_each_member(t, u);
-  const std::uint32_t crc0 = sf::decoded_crc(t);
+  const sf::ScrubSum sum0 = sf::decoded_checksum(t);
   auto* raw = reinterpret_cast<unsigned char*>(&t);
   std::size_t flips = 0, seen = 0;
   for (const auto& r : u.ranges) {
     for (const std::size_t at : {r.first, r.first + r.second - 1u}) {
       raw[at] ^= 0x10u;
-      seen += sf::decoded_crc(t) != crc0 ? 1u : 0u;
+      seen += sf::decoded_checksum(t) != sum0 ? 1u : 0u;
       raw[at] ^= 0x10u;
       ++flips;
     }
   }
   EXPECT_GT(u.ranges.size(), 50u);
   EXPECT_EQ(seen, flips);
-  EXPECT_EQ(sf::decoded_crc(t), crc0);
+  EXPECT_EQ(sf::decoded_checksum(t), sum0);
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <type_traits>
 
-#include "starcal/common/crc32.hpp"
+#include "starcal/flight/scrub_sum.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
 #include "starcal/flight/fixed.hpp"
@@ -378,8 +378,8 @@ void for_each_member(const TableInfo& i, Visitor&& v) {
 }
 
 /// Every member of the decoded table, in declaration order: the one list of
-/// what the table holds. decoded_crc feeds the elements in use to the scrub's
-/// CRC; the member-coverage test checks, with the capacities, that the list
+/// what the table holds. decoded_checksum feeds the elements in use to the
+/// scrub's sums; the member-coverage test checks, with the capacities, that the list
 /// spans the whole object, so that a member added to CoefficientTable but not
 /// here fails that test instead of silently falling outside the scrub.
 ///
@@ -427,16 +427,16 @@ namespace detail {
 template <typename T>
 constexpr bool kMemberIsNumber = std::is_arithmetic<T>::value || std::is_enum<T>::value;
 
-/// for_each_member visitor: CRC-32 state over the elements in use, number by
-/// number in their object bytes (never the padding between members, whose
-/// bytes are not defined).
-struct MemberCrc {
-  std::uint32_t state = common::kCrc32Init;
+/// for_each_member visitor: the scrub's sums over the elements in use,
+/// number by number in their object bytes (never the padding between
+/// members, whose bytes are not defined).
+struct MemberSum {
+  ScrubSum sum;
   template <typename T>
   void operator()(const T* first, std::size_t used, std::size_t capacity) {
     static_assert(kMemberIsNumber<T>, "arrays of numbers only: a struct lists its own members");
     const std::size_t n = used < capacity ? used : capacity;
-    state = common::crc32_update(state, reinterpret_cast<const std::uint8_t*>(first), sizeof(T) * n);
+    sum.add(reinterpret_cast<const std::uint8_t*>(first), sizeof(T) * n);
   }
   template <typename T>
   void operator()(const T& member) {
@@ -450,15 +450,15 @@ struct MemberCrc {
 
 }  // namespace detail
 
-/// CRC-32 over the decoded table's content in use (for_each_member). The
-/// scrub (TableStore::verify) compares it with the value recorded at load,
-/// so that an upset in the decoded coefficients in RAM is caught, not only
-/// one in the packed bytes.
+/// The scrub's checksum of the decoded table's content in use
+/// (for_each_member; scrub_sum.hpp). TableStore::verify compares it with the
+/// value recorded at load, so that an upset in the decoded coefficients in
+/// RAM is caught, not only one in the packed bytes.
 template <typename Scalar, std::size_t MaxNx, std::size_t MaxNy>
-std::uint32_t decoded_crc(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
-  detail::MemberCrc crc;
-  for_each_member(t, crc);
-  return common::crc32_final(crc.state);
+ScrubSum decoded_checksum(const CoefficientTable<Scalar, MaxNx, MaxNy>& t) {
+  detail::MemberSum s;
+  for_each_member(t, s);
+  return s.sum;
 }
 
 }  // namespace starcal::flight

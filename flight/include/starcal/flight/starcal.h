@@ -21,7 +21,7 @@
  *     load      decodes and validates into the INACTIVE slot (the active table
  *               stays in use and untouched, whatever the bytes are)
  *     activate  makes the loaded table the active one (one atomic store)
- *     verify    the scrub: re-checks the CRC-32 of the active decoded table
+ *     verify    the scrub: re-checks the checksum of the active decoded table
  * Correction (any task or interrupt): correct (one star) and correct_many
  * (a batch, up to STARCAL_MAX_BATCH_STARS per call) pin the active table for
  * the duration of the call, so a load in another task never overwrites it.
@@ -53,15 +53,15 @@ extern "C" {
 
 /* Bytes of one store (sizeof the C++ TableStore<Scalar, N, N>), per capacity;
  * the same on every supported target (x86-64, AArch64, PowerPC, Cortex-M). */
-#define STARCAL_STORE_BYTES_F64_10x10 95272u
-#define STARCAL_STORE_BYTES_F32_10x10 74008u
-#define STARCAL_STORE_BYTES_FIXED_10x10 73912u
-#define STARCAL_STORE_BYTES_F64_16x16 229000u
-#define STARCAL_STORE_BYTES_F32_16x16 181336u
-#define STARCAL_STORE_BYTES_FIXED_16x16 183736u
-#define STARCAL_STORE_BYTES_F64_32x32 495176u
-#define STARCAL_STORE_BYTES_F32_32x32 315160u
-#define STARCAL_STORE_BYTES_FIXED_32x32 329848u
+#define STARCAL_STORE_BYTES_F64_10x10 95304u
+#define STARCAL_STORE_BYTES_F32_10x10 74056u
+#define STARCAL_STORE_BYTES_FIXED_10x10 73944u
+#define STARCAL_STORE_BYTES_F64_16x16 229032u
+#define STARCAL_STORE_BYTES_F32_16x16 181384u
+#define STARCAL_STORE_BYTES_FIXED_16x16 183768u
+#define STARCAL_STORE_BYTES_F64_32x32 495208u
+#define STARCAL_STORE_BYTES_F32_32x32 315208u
+#define STARCAL_STORE_BYTES_FIXED_32x32 329880u
 
 #if STARCAL_C_CAPACITY == 10
 #define STARCAL_STORE_BYTES_F64 STARCAL_STORE_BYTES_F64_10x10

@@ -2,9 +2,9 @@
 // a load decodes and validates into the INACTIVE slot; activate() switches
 // the active index with one atomic store, so a reader never sees a half
 // table and a failed load leaves the active table exactly as it was.
-// verify() is the scrub: it recomputes the CRC-32 of the active slot's
-// DECODED content and compares it with the value recorded when that slot was
-// loaded, catching upsets in the RAM the corrector actually reads.
+// verify() is the scrub: it recomputes the checksum (scrub_sum.hpp) of the
+// active slot's DECODED content and compares it with the value recorded when
+// that slot was loaded, catching upsets in the RAM the corrector actually reads.
 //
 // Concurrency contract (documented choice):
 //   * One writer: load(), activate(), load_and_activate() and verify() are
@@ -96,7 +96,7 @@ class TableStore {
     if (s.readers.load() != 0u) return common::TableStatus::kSlotBusy;
     const common::TableStatus st = decode_table(bytes, len, s.table);
     if (st != common::TableStatus::kOk) return st;
-    s.decoded_crc = decoded_crc(s.table);
+    s.decoded_sum = decoded_checksum(s.table);
     s.valid = true;
     pending_ = target + 1;
     return common::TableStatus::kOk;
@@ -120,13 +120,13 @@ class TableStore {
     return st == common::TableStatus::kOk ? activate() : st;
   }
 
-  /// Scrub: kOk when the active table's decoded content still has the CRC it
-  /// had when loaded; kBadCrc on an upset (the caller reloads the table).
+  /// Scrub: kOk when the active table's decoded content still has the
+  /// checksum it had when loaded; kBadCrc on an upset (the caller reloads the table).
   common::TableStatus verify() const {
     const std::int32_t active = active_.load() - 1;
     if (active < 0) return common::TableStatus::kNoActiveTable;
     const Slot& s = slots_[active];
-    return decoded_crc(s.table) == s.decoded_crc ? common::TableStatus::kOk : common::TableStatus::kBadCrc;
+    return decoded_checksum(s.table) == s.decoded_sum ? common::TableStatus::kOk : common::TableStatus::kBadCrc;
   }
 
   bool has_active() const { return active_.load() > 0; }
@@ -171,7 +171,7 @@ class TableStore {
 
   struct Slot {
     Table table{};
-    std::uint32_t decoded_crc = 0;
+    ScrubSum decoded_sum{};
     bool valid = false;
     std::uint16_t activation = 0;  ///< the store's activation count when this slot became active (in valid's padding)
     mutable std::atomic<std::uint32_t> readers{0u};
