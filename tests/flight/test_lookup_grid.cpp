@@ -9,6 +9,7 @@
 // and the bins a coordinate can reach, against testing every bin.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -16,6 +17,7 @@
 
 #include "starcal/flight/runtime.hpp"
 #include "support/reference_lookup_grid.hpp"
+#include "support/runtime_scalars.hpp"
 #include "support/synthetic_table.hpp"
 
 namespace {
@@ -126,7 +128,7 @@ TEST(LookupGrid, EdgeSpanIsEveryClearBinOfTheRowWhateverTheGuess) {
   const std::int32_t nbx = 65;
   int partial = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    sf::detail::EdgeBins l{coef(rng) >> (trial % 40), coef(rng) >> (trial % 23), 0, 0};
+    sf::detail::EdgeBins l{(coef(rng) >> (trial % 40)) * 64, (coef(rng) >> (trial % 23)) * 64, 0, 0};
     l.k_pos = coef(rng) * 64;
     l.k_neg = coef(rng) * 64;
     const std::int32_t by = pick(rng) & 63;
@@ -222,3 +224,47 @@ TEST(LookupGrid, EveryResolvedBinAgreesWithTheExactLookupFixed) {
 }
 
 }  // namespace
+
+// The rim-rule counts of a whole axis (rim_axis: two forward pointers when
+// the means ascend) against counting each bin anew (rim_count), over random
+// means, ascending, with ties, and out of order, in double and fixed point.
+template <typename Table>
+void expect_rim_axis_is_rim_count(std::uint32_t seed) {
+  using Px = typename Table::Px;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-40.0, 1100.0);
+  constexpr std::int32_t cap = static_cast<std::int32_t>(Table::kMaxNx);
+  constexpr std::int32_t bins = 65;
+  int unsorted = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::int32_t last = static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(cap));  // 0..cap-1
+    std::vector<double> m(cap);
+    for (double& v : m) v = std::round(u(rng) * 4.0) / 4.0;  // quarter pixels: ties with the bin edges
+    if (trial % 3 != 0) std::sort(m.begin() + 1, m.begin() + 1 + std::max(last, 0));
+    if (trial % 5 == 1 && last >= 2) m[2] = m[1];  // a tie between means
+    Px means[cap];
+    for (std::int32_t k = 0; k < cap; ++k) means[k] = st::to_scalar<Px>(m[static_cast<std::size_t>(k)]);
+    const Px lo = st::to_scalar<Px>(-0.5);
+    const std::int32_t k = 4;
+    std::int16_t a0[bins], a1[bins], al[bins];
+    sf::detail::rim_axis<Table>(means, last, cap, lo, k, bins, a0, a1, al);
+    for (std::int32_t b = 0; b < bins; ++b) {
+      std::int16_t n0 = 0, n1 = 0, line = 0;
+      sf::detail::rim_count<Table>(means, last, cap, sf::detail::grid_coord<Table>(lo, k, b, -1),
+                                   sf::detail::grid_coord<Table>(lo, k, b + 1, 1), n0, n1, line);
+      ASSERT_EQ(a0[b], n0) << "trial " << trial << " bin " << b;
+      ASSERT_EQ(a1[b], n1) << "trial " << trial << " bin " << b;
+      ASSERT_EQ(al[b], line) << "trial " << trial << " bin " << b;
+    }
+    bool ascending = true;
+    for (std::int32_t q = 2; q <= std::min(last, cap - 2); ++q) ascending = ascending && !(m[q] < m[q - 1]);
+    unsorted += ascending ? 0 : 1;
+  }
+  EXPECT_GT(unsorted, 50) << "both paths must be taken";
+}
+
+TEST(LookupGrid, RimCountsOfAnAxisAreThoseOfEachBin) {
+  expect_rim_axis_is_rim_count<sf::CoefficientTable<double, 10, 10>>(3u);
+  expect_rim_axis_is_rim_count<sf::CoefficientTable<float, 10, 10>>(4u);
+  expect_rim_axis_is_rim_count<sf::CoefficientTable<sf::FixedPx, 10, 10>>(5u);
+}

@@ -158,4 +158,25 @@ TEST(StoredNumber, FixedRawIsTheRoundedValue) {
   }
 }
 
+// The in-place conversion the load's checks use (stored_to_fixed_raw)
+// against decoding the StoredNumber first, from the stored bytes of every
+// kind, for every Q the checks use and beyond.
+TEST(StoredNumber, FixedRawInPlaceIsTheDecodedOne) {
+  std::mt19937_64 rng(23u);
+  const std::int64_t limits[3] = {sf::fx::kI32Max, std::int64_t{512} << 20, std::int64_t{1} << 61};
+  for (int k = 0; k < 200000; ++k) {
+    std::uint8_t bytes[8] = {};
+    const sc::ScalarKind kind = k % 3 == 0 ? sc::ScalarKind::kF64 : (k % 3 == 1 ? sc::ScalarKind::kF32 : sc::ScalarKind::kFixed);
+    if (kind == sc::ScalarKind::kF64) sc::put_u64(bytes, random_f64_bits(rng));
+    if (kind != sc::ScalarKind::kF64) sc::put_u32(bytes, static_cast<std::uint32_t>(rng()));
+    const std::int32_t q_in = static_cast<std::int32_t>(rng() % 32u);
+    const std::int32_t q = static_cast<std::int32_t>(rng() % 40u);
+    const std::int64_t max_abs = limits[rng() % 3u];
+    std::int64_t got = -1, want = -1;
+    const bool ok = sd::stored_to_fixed_raw(bytes, kind, q_in, q, max_abs, got);
+    ASSERT_EQ(ok, sd::number_to_fixed_raw(sd::read_stored(bytes, kind, q_in), q, max_abs, want)) << k;
+    ASSERT_EQ(got, want) << k;
+  }
+}
+
 }  // namespace

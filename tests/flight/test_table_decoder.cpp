@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <utility>
 
 #include "starcal/common/byte_order.hpp"
@@ -180,4 +182,43 @@ TEST(TableDecoder, LookupStepsFieldDoesNotBoundTheWalk) {
     }
   }
   EXPECT_GT(in_mesh, 1000u);
+}
+
+// The floating runtimes read a stored f64 or f32 from its bits
+// (FieldCodec::real on a StoredRef) instead of decoding mant·2^exp and
+// assembling the same value again: the same status and the same bits of the
+// field as the decode, for random bit patterns (zeros of both signs,
+// subnormals, infinities, NaNs and values around the limits included).
+template <typename T>
+void expect_field_from_bits_is_decoded(std::uint32_t seed) {
+  using Codec = sf::detail::FieldCodec<T>;
+  std::mt19937_64 rng(seed);
+  const double edges[] = {0.0, -0.0, 512.0, -512.0, std::nextafter(512.0, 1e9), 32767.0, 32768.0, 5e-324,
+                          std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN(),
+                          1e-40, 3.4e38, 1e300};
+  for (int k = 0; k < 100000; ++k) {
+    std::uint8_t b[8] = {};
+    const bool f64 = k % 2 == 0;
+    if (k < 26) {
+      const double v = edges[k / 2];
+      if (f64) sc::put_f64(b, v);
+      else sc::put_f32(b, static_cast<float>(v));
+    } else {
+      const std::uint64_t u = rng();
+      const std::uint64_t e = (u >> 8) % 3u == 0u ? u : (u & 0x800FFFFFFFFFFFFFull) | (std::uint64_t{0x3F0 + u % 40u} << 52);
+      if (f64) sc::put_u64(b, e);
+      else sc::put_u32(b, static_cast<std::uint32_t>(e >> 32));
+    }
+    const sf::detail::StoredRef r{b, f64 ? sc::ScalarKind::kF64 : sc::ScalarKind::kF32, 0};
+    T fast{}, slow{};
+    ASSERT_EQ(Codec::px(r, fast), Codec::px(r.number(), slow)) << k;
+    ASSERT_EQ(std::memcmp(&fast, &slow, sizeof(T)), 0) << k;
+    ASSERT_EQ(Codec::cell_coef(r, fast), Codec::cell_coef(r.number(), slow)) << k;
+    ASSERT_EQ(std::memcmp(&fast, &slow, sizeof(T)), 0) << k;
+  }
+}
+
+TEST(TableDecoder, FloatingFieldsFromTheStoredBitsAreTheDecodedOnes) {
+  expect_field_from_bits_is_decoded<double>(7u);
+  expect_field_from_bits_is_decoded<float>(8u);
 }

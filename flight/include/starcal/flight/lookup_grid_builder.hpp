@@ -182,10 +182,12 @@ STARCAL_OUT_OF_LINE MeshBox<Table> mesh_box(const Table& t) {
 /// s·b: 1/64 bin below the bin or 65/64 above its low edge) and the
 /// tolerance. L > 0 means every point the bin can receive is strictly on
 /// the s side. Fixed point: S = 1 and L is exactly the old corner test, so
-/// the grid is the same; float/double: see edge_bins_float.
+/// the grid is the same; float/double: see edge_bins_float. Kept as
+/// alpha64 = 64·alpha and beta64 = 64·beta, L's steps per bin column and
+/// row, so that the span search multiplies once per test and never shifts.
 struct EdgeBins {
-  std::int64_t alpha;
-  std::int64_t beta;
+  std::int64_t alpha64;
+  std::int64_t beta64;
   std::int64_t k_pos;
   std::int64_t k_neg;
 };
@@ -196,7 +198,7 @@ inline EdgeBins edge_bins_from(std::int64_t alpha, std::int64_t beta, std::int64
   // s·alpha > 0: least corner 1/64 bin below the bin (-|alpha|); s·alpha < 0: 65/64 above (-65·|alpha|).
   const std::int64_t k_pos = gamma - tau - ua * (alpha > 0 ? 1 : 65) - ub * (beta > 0 ? 1 : 65);
   const std::int64_t k_neg = -gamma - tau - ua * (alpha < 0 ? 1 : 65) - ub * (beta < 0 ? 1 : 65);
-  return EdgeBins{alpha, beta, k_pos, k_neg};
+  return EdgeBins{alpha * 64, beta * 64, k_pos, k_neg};
 }
 
 /// Fixed point: a·x + b·y + c at x = lo_x + (64·bx + d)·2^(k+10) (Q16) is
@@ -284,8 +286,8 @@ inline EdgeBins edge_bins(const Table& t, const typename Table::Edge& e, const M
 
 /// The whole enlarged bin (bx, by) strictly on the `sign` side of the edge.
 inline bool bin_clear(const EdgeBins& l, int sign, std::int32_t bx, std::int32_t by) {
-  const std::int64_t d = l.alpha * bx + l.beta * by;
-  return (sign > 0 ? d : -d) * 64 + (sign > 0 ? l.k_pos : l.k_neg) > 0;
+  const std::int64_t d = l.alpha64 * bx + l.beta64 * by;
+  return (sign > 0 ? d : -d) + (sign > 0 ? l.k_pos : l.k_neg) > 0;
 }
 
 /// first_clear without a usable guess: one step either way of `guess`, then
@@ -315,8 +317,9 @@ inline std::int32_t first_clear_search(std::int64_t slope, std::int64_t r, std::
 /// row to row), or -1; checked first.
 STARCAL_HOT_INLINE std::int32_t first_clear(std::int64_t slope, std::int64_t r, std::int32_t n, std::int32_t guess) {
   if (guess >= 0 && guess <= n) {
-    const bool at = guess == n || slope * guess + r > 0;
-    const bool below = guess > 0 && slope * (guess - 1) + r > 0;
+    const std::int64_t before = slope * (guess - 1) + r;  // one product for both tests
+    const bool at = guess == n || before + slope > 0;
+    const bool below = guess > 0 && before > 0;
     if (at && !below) return guess;
   }
   return first_clear_search(slope, r, n, guess);
@@ -327,8 +330,9 @@ STARCAL_HOT_INLINE std::int32_t first_clear(std::int64_t slope, std::int64_t r, 
 /// bx. `prev`: the same span in an earlier bin row, if `have_prev`.
 template <int Sign>
 STARCAL_HOT_INLINE BinSpan edge_span(const EdgeBins& l, std::int32_t by, std::int32_t nbx, BinSpan prev, bool have_prev) {
-  const std::int64_t slope = (Sign > 0 ? l.alpha : -l.alpha) * 64;  // per bin column
-  const std::int64_t r = (Sign > 0 ? l.beta : -l.beta) * 64 * by + (Sign > 0 ? l.k_pos : l.k_neg);
+  const std::int64_t slope = Sign > 0 ? l.alpha64 : -l.alpha64;  // per bin column
+  const std::int64_t rise = l.beta64 * by;
+  const std::int64_t r = Sign > 0 ? rise + l.k_pos : l.k_neg - rise;
   if (slope == 0) return r > 0 ? make_span(0, nbx - 1) : make_span(0, -1);
   if (slope > 0) return make_span(first_clear(slope, r, nbx, have_prev ? prev.lo : -1), nbx - 1);
   // Decreasing in bx: mirrored, b' = nbx - 1 - bx.
@@ -401,6 +405,7 @@ struct CellRowCache {
   EdgeBins hb[Table::kMaxNx];
   EdgeBins ht[Table::kMaxNx];
   std::int16_t bx0[Table::kMaxNx], bx1[Table::kMaxNx], by0[Table::kMaxNx], by1[Table::kMaxNx];
+  std::int16_t upper_reach[Table::kMaxNx][4];  ///< node_reach of node row j + 1 (row j + 1's lower row)
   BinSpan left[Table::kMaxNx];
   BinSpan right[Table::kMaxNx];
   BinSpan bottom[Table::kMaxNx];
@@ -410,14 +415,51 @@ struct CellRowCache {
 };
 
 /// The per-load constants of the build: the mesh box, the rounding slack of
-/// the float edges, and per cell row the bin rows its node band can meet.
+/// the float edges, per cell row the bin rows its node band can meet, and
+/// the bins that meet the mesh's inner box (inner_bins).
 template <typename Table>
 struct GridBuild {
   MeshBox<Table> box;
   std::int64_t slack;
   std::int16_t band_lo[Table::kMaxNy];
   std::int16_t band_hi[Table::kMaxNy];
+  BinSpan inner_x, inner_y;
 };
+
+/// The bins [lo, hi] of one axis (n bins) whose extent meets the open
+/// interval (a, b): lo > hi when none.
+template <typename Table>
+inline BinSpan bins_meeting(typename Table::Px grid_lo, std::int32_t k, std::int32_t n, std::int32_t cap,
+                            typename Table::Px a, typename Table::Px b) {
+  std::int32_t lo = 0, hi = -1;
+  for (std::int32_t i = 0; i < n && i < cap; ++i) {  // bounded by the grid capacity
+    const bool meets = grid_coord<Table>(grid_lo, k, i + 1, 0) > a && grid_coord<Table>(grid_lo, k, i, 0) < b;
+    if (meets && hi < lo) lo = i;
+    if (meets) hi = i;
+  }
+  return make_span(lo, hi);
+}
+
+/// The bins that meet the mesh's inner box, (max x of the first node
+/// column, min x of the last) x (max y of the first node row, min y of the
+/// last). No such bin lies outside the mesh: a point p of the open box has
+/// the whole first column to its left, the last to its right, the first row
+/// below and the last above, so a ray from p to the left crosses the mesh
+/// border only on the first column, an odd number of times (that column
+/// runs from below p to above it). The border then winds around p, so
+/// does the border of some cell, and p is inside that cell's node bounding
+/// box and, for an enabled cell (convex), inside the cell: bin_outside_mesh
+/// would answer false for every bin holding such a p, and the rim pass
+/// skips them without asking (most of the bins it is left are on edges
+/// inside the mesh).
+template <typename Table>
+inline void inner_bins(const Table& t, GridBuild<Table>& g) {
+  const std::int32_t nx = t.info.nx, ny = t.info.ny;
+  g.inner_x = bins_meeting<Table>(t.grid_lo_x, t.grid_kx, t.grid_nx, static_cast<std::int32_t>(Table::kGridCapX),
+                                  t.col_hi_x[0], t.col_lo_x[nx - 1]);
+  g.inner_y = bins_meeting<Table>(t.grid_lo_y, t.grid_ky, t.grid_ny, static_cast<std::int32_t>(Table::kGridCapY),
+                                  t.row_hi_y[0], t.row_lo_y[ny - 1]);
+}
 
 template <typename Table>
 inline bool band_meets(const GridBuild<Table>& g, std::int32_t j, std::int32_t by) {
@@ -437,11 +479,17 @@ inline void node_reach(const Table& t, std::int32_t k, std::int16_t (&r)[4]) {
 /// nodes' reaches (monotone, so this is the reach of the node bounding box),
 /// and their hull in x.
 template <typename Table>
-inline void cell_reaches(const Table& t, std::int32_t j, CellRowCache<Table>& c) {
+inline void cell_reaches(const Table& t, std::int32_t j, CellRowCache<Table>& c, const CellRowCache<Table>& other) {
   const std::int32_t nx = t.info.nx;
-  std::int16_t lower[Table::kMaxNx][4], upper[Table::kMaxNx][4];  // node rows j and j + 1
+  std::int16_t lower[Table::kMaxNx][4];  // node row j; row j + 1 in c.upper_reach
+  std::int16_t (&upper)[Table::kMaxNx][4] = c.upper_reach;
+  const bool below = other.j >= 0 && other.j == j - 1;  // its upper row is this one's lower row
   for (std::int32_t i = 0; i < nx && i < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
-    node_reach(t, j * nx + i, lower[i]);
+    if (below) {
+      for (int k = 0; k < 4; ++k) lower[i][k] = other.upper_reach[i][k];
+    } else {
+      node_reach(t, j * nx + i, lower[i]);
+    }
     node_reach(t, (j + 1) * nx + i, upper[i]);
   }
   c.hull_lo = t.grid_nx + 1;
@@ -484,7 +532,7 @@ STARCAL_OUT_OF_LINE void prep_cell_row(const Table& t, const GridBuild<Table>& g
     c.usable[i] = neighbourhood_enabled(t, i, j);
     c.flag[i] = grid_flag_bit(t, i, j);
   }
-  cell_reaches(t, j, c);
+  cell_reaches(t, j, c, other);
 }
 
 /// The spans of the usable cells of the cached cell row for bin row `by`,
@@ -495,10 +543,18 @@ STARCAL_OUT_OF_LINE void cell_row_spans(const Table& t, std::int32_t by, CellRow
   const bool have = c.by >= 0;
   for (std::int32_t i = 0; i + 1 < nx && i + 1 < static_cast<std::int32_t>(Table::kMaxNx); ++i) {
     if (!c.usable[i]) continue;  // no span of this cell is read
-    c.left[i] = edge_span<-1>(c.v[i], by, nbx, c.left[i], have);
-    c.right[i] = edge_span<1>(c.v[i + 1], by, nbx, c.right[i], have);
-    c.bottom[i] = edge_span<1>(c.hb[i], by, nbx, c.bottom[i], have);
-    c.top[i] = edge_span<-1>(c.ht[i], by, nbx, c.top[i], have);
+    if (!have) {
+      // The first bin row of this cell row: guess the spans from the bins
+      // of the cell's node box (its left edge starts the bins inside it,
+      // its right edge ends them), a bin or so off for a steep edge, which
+      // is where a search would cost most. Any guess gives the same spans.
+      const BinSpan inside = make_span(c.bx0[i] + 1, c.bx1[i] - 1);
+      c.left[i] = c.right[i] = c.bottom[i] = c.top[i] = inside;
+    }
+    c.left[i] = edge_span<-1>(c.v[i], by, nbx, c.left[i], true);
+    c.right[i] = edge_span<1>(c.v[i + 1], by, nbx, c.right[i], true);
+    c.bottom[i] = edge_span<1>(c.hb[i], by, nbx, c.bottom[i], true);
+    c.top[i] = edge_span<-1>(c.ht[i], by, nbx, c.top[i], true);
   }
   c.by = by;
 }
@@ -519,6 +575,7 @@ inline CellRowCache<Table>& cached_row(const Table& t, const GridBuild<Table>& g
 /// (splits: a bin inside a cell takes the cell).
 template <bool kOverSlowOnly, typename Table>
 inline void write_span(Table& t, std::int32_t by, BinSpan s, typename Table::GridEntry e) {
+  if (s.hi < s.lo) return;  // empty, as most split spans are
   const std::int32_t cap = static_cast<std::int32_t>(Table::kGridCapX);
   const std::int32_t lo = s.lo > 0 ? s.lo : 0, hi = s.hi < cap ? s.hi : cap - 1;
   typename Table::GridEntry* row = t.grid + by * t.grid_nx;
@@ -603,17 +660,42 @@ inline void rim_count(const typename Table::Px* means, std::int32_t last, std::i
   line = static_cast<std::int16_t>(l);
 }
 
+/// rim_count for every bin of one axis (bins of 2^k px from grid_lo). When
+/// the means are in ascending order, as a mesh's column and row means are,
+/// the counts are two pointers that only move forward as the bin edges do
+/// (the means up to index c are those <= e), and the threshold within a bin
+/// is the last mean counted by e1 and not by e0; otherwise each bin counts
+/// the means anew (rim_count).
+template <typename Table>
+inline void rim_axis(const typename Table::Px* means, std::int32_t last, std::int32_t cap, typename Table::Px grid_lo,
+                     std::int32_t k, std::int32_t bins, std::int16_t* n0, std::int16_t* n1, std::int16_t* line) {
+  const std::int32_t top = last < cap - 2 ? last : cap - 2;  // rim_count reads means[1..top]
+  bool ascending = true;
+  for (std::int32_t m = 2; m <= top; ++m) ascending = ascending && !(means[m] < means[m - 1]);
+  std::int32_t c0 = 0, c1 = 0;
+  for (std::int32_t b = 0; b < bins; ++b) {
+    const typename Table::Px e0 = grid_coord<Table>(grid_lo, k, b, -1), e1 = grid_coord<Table>(grid_lo, k, b + 1, 1);
+    if (!ascending) {
+      rim_count<Table>(means, last, cap, e0, e1, n0[b], n1[b], line[b]);
+      continue;
+    }
+    while (c0 < top && means[c0 + 1] <= e0) ++c0;  // bounded by top, over all bins
+    while (c1 < top && means[c1 + 1] <= e1) ++c1;
+    n0[b] = static_cast<std::int16_t>(c0);
+    n1[b] = static_cast<std::int16_t>(c1);
+    line[b] = static_cast<std::int16_t>(c1 > c0 ? c1 : -1);
+  }
+}
+
 template <typename Table>
 STARCAL_OUT_OF_LINE void rim_counts(const Table& t, RimCounts<Table>& r) {
   const std::int32_t cx = static_cast<std::int32_t>(Table::kMaxNx), cy = static_cast<std::int32_t>(Table::kMaxNy);
-  for (std::int32_t b = 0; b < t.grid_nx && b < static_cast<std::int32_t>(Table::kGridCapX); ++b) {
-    rim_count<Table>(t.col_mean_x, t.info.nx - 2, cx, grid_coord<Table>(t.grid_lo_x, t.grid_kx, b, -1),
-                     grid_coord<Table>(t.grid_lo_x, t.grid_kx, b + 1, 1), r.x0[b], r.x1[b], r.x_line[b]);
-  }
-  for (std::int32_t b = 0; b < t.grid_ny && b < static_cast<std::int32_t>(Table::kGridCapY); ++b) {
-    rim_count<Table>(t.row_mean_y, t.info.ny - 2, cy, grid_coord<Table>(t.grid_lo_y, t.grid_ky, b, -1),
-                     grid_coord<Table>(t.grid_lo_y, t.grid_ky, b + 1, 1), r.y0[b], r.y1[b], r.y_line[b]);
-  }
+  const std::int32_t bx = t.grid_nx < static_cast<std::int32_t>(Table::kGridCapX) ? t.grid_nx
+                                                                                 : static_cast<std::int32_t>(Table::kGridCapX);
+  const std::int32_t by = t.grid_ny < static_cast<std::int32_t>(Table::kGridCapY) ? t.grid_ny
+                                                                                 : static_cast<std::int32_t>(Table::kGridCapY);
+  rim_axis<Table>(t.col_mean_x, t.info.nx - 2, cx, t.grid_lo_x, t.grid_kx, bx, r.x0, r.x1, r.x_line);
+  rim_axis<Table>(t.row_mean_y, t.info.ny - 2, cy, t.grid_lo_y, t.grid_ky, by, r.y0, r.y1, r.y_line);
 }
 
 /// sigma·side(e) > tol at every corner of [x0, x1] x [y0, y1]: at the least
@@ -777,11 +859,16 @@ STARCAL_OUT_OF_LINE void rim_bin_row(Table& t, const GridBuild<Table>& g, const 
   const std::int32_t nbx = t.grid_nx < static_cast<std::int32_t>(Table::kGridCapX) ? t.grid_nx
                                                                                : static_cast<std::int32_t>(Table::kGridCapX);
   typename Table::GridEntry* row = t.grid + by * t.grid_nx;
-  for (std::int32_t bx = 0; bx < nbx; ++bx) {
-    if (row[bx] != Table::kGridSlow) continue;
+  auto visit = [&](std::int32_t bx) {
+    if (row[bx] != Table::kGridSlow) return;
     const typename Table::GridEntry e = rim_entry(t, r, bx, by);
     if (e != Table::kGridSlow && (bx < hull.lo || bx > hull.hi || bin_outside_mesh(t, g, cache, bx, by))) row[bx] = e;
-  }
+  };
+  // A row that meets the inner box: its bins there are not visited at all.
+  const bool inner_row = by >= g.inner_y.lo && by <= g.inner_y.hi && g.inner_x.lo <= g.inner_x.hi;
+  const std::int32_t skip_lo = inner_row ? g.inner_x.lo : nbx, skip_hi = inner_row ? g.inner_x.hi : nbx - 1;
+  for (std::int32_t bx = 0; bx < nbx && bx < skip_lo; ++bx) visit(bx);  // bounded by the grid capacity
+  for (std::int32_t bx = skip_hi + 1; bx < nbx; ++bx) visit(bx);
 }
 
 /// Load-time code, kept out of line (STARCAL_OUT_OF_LINE) so that inlining it
@@ -821,6 +908,7 @@ STARCAL_OUT_OF_LINE void grid_build_setup(const Table& t, GridBuild<Table>& g) {
     g.band_lo[j] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_y, t.grid_ky, t.grid_inv_wy, t.grid_ny, lo, false));
     g.band_hi[j] = static_cast<std::int16_t>(bin_reach<Table>(t.grid_lo_y, t.grid_ky, t.grid_inv_wy, t.grid_ny, hi, true));
   }
+  inner_bins(t, g);
 }
 
 /// Builds the lookup grid (load time; bounded by the grid capacity) over

@@ -70,6 +70,7 @@ struct ScrubSum {
       a = sa;
       carry_into_b(part);
     }
+    if (4u * words == len) return;  // most runs: whole numbers of words
     std::uint64_t part = 0;
     for (std::size_t k = 4u * words; k < len; ++k) {  // at most three
       a += p[k];

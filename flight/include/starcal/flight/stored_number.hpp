@@ -161,6 +161,43 @@ inline bool number_to_fixed_raw(const StoredNumber& n, std::int32_t q, std::int6
   return true;
 }
 
+/// number_to_fixed_raw(read_stored(p, kind, q_in), q, max_abs, out) (kind
+/// one of the three stored kinds), with the stored number taken apart in place: the same arithmetic on the same
+/// mant and exp, without building the StoredNumber and passing it through
+/// memory (the load's checks read some 2 000 numbers of a 10 x 10 table
+/// this way).
+inline bool stored_to_fixed_raw(const std::uint8_t* p, common::ScalarKind kind, std::int32_t q_in, std::int32_t q,
+                                std::int64_t max_abs, std::int64_t& out) {
+  std::int64_t mant = 0;
+  std::int32_t exp = 0;
+  if (kind == common::ScalarKind::kF64) {
+    const std::uint64_t u = common::get_u64(p);
+    const std::int32_t e = static_cast<std::int32_t>((u >> 52) & 0x7FFu);
+    out = 0;
+    if (e == 0x7FF) return false;
+    const std::int64_t frac = static_cast<std::int64_t>(u & 0xFFFFFFFFFFFFFull);
+    mant = e == 0 ? frac : frac + fx::pow2(52);
+    exp = e == 0 ? -1074 : e - 1075;
+    if ((u >> 63) != 0u) mant = -mant;
+  } else if (kind == common::ScalarKind::kF32) {
+    const std::uint32_t u = common::get_u32(p);
+    const std::int32_t e = static_cast<std::int32_t>((u >> 23) & 0xFFu);
+    out = 0;
+    if (e == 0xFF) return false;
+    const std::int64_t frac = static_cast<std::int64_t>(u & 0x7FFFFFu);
+    mant = e == 0 ? frac : frac + fx::pow2(23);
+    exp = e == 0 ? -149 : e - 150;
+    if ((u >> 31) != 0u) mant = -mant;
+  } else {
+    mant = common::get_i32(p);
+    exp = -q_in;
+  }
+  StoredNumber n;
+  n.mant = mant;
+  n.exp = exp;
+  return number_to_fixed_raw(n, q, max_abs, out);
+}
+
 /// A positive multiplier in block floating point: value = m * 2^-shift with
 /// m in [2^(bits-1), 2^bits). Keeps full relative precision for factors such
 /// as inv_scale ~ 2e-3 or 1/f ~ 3e-4 that a plain Q format would starve.

@@ -59,6 +59,26 @@ namespace detail {
 
 using common::TableStatus;
 
+/// One stored scalar where it lies: its bytes, the table's stored kind and
+/// the Q byte of its class (kFixed only).
+struct StoredRef {
+  const std::uint8_t* p;
+  common::ScalarKind kind;
+  std::int32_t q;
+  StoredNumber number() const { return read_stored(p, kind, q); }
+};
+
+/// The bit pattern of the integer v (0 < v < 2^24) as a double (Bits =
+/// uint64_t) or a float (uint32_t), exactly, in integers.
+template <typename Bits>
+constexpr Bits float_bits_of_integer(std::int64_t v) {
+  constexpr int kFrac = sizeof(Bits) == 8 ? 52 : 23;
+  constexpr int kBias = sizeof(Bits) == 8 ? 1023 : 127;
+  const int e = fx::bit_length(static_cast<std::uint64_t>(v)) - 1;  // v = 1.f · 2^e
+  const Bits frac = static_cast<Bits>((static_cast<Bits>(v) << (kFrac - e)) & ((Bits{1} << kFrac) - 1u));
+  return static_cast<Bits>((static_cast<Bits>(e + kBias) << kFrac) | frac);
+}
+
 /// Stored number -> runtime field, floating runtimes. The magnitude limits
 /// are the fixed-point runtime's (TableRepr<FixedPx>), applied to every
 /// runtime so that no runtime accepts a table another one refuses.
@@ -73,9 +93,39 @@ struct FieldCodec {
     out = static_cast<T>(number_to_double(n));
     return TableStatus::kOk;
   }
+  /// real(r.number(), out, kMaxAbs), from the stored bits of a float kind:
+  /// a stored f64 or f32 is its value already, and decomposing it into
+  /// mant·2^exp to assemble the same bits again is most of a table's field
+  /// decoding (880 numbers in a 10 x 10 table). The same decisions, on the
+  /// integers: a float's magnitude bits order like its magnitude, so
+  /// |v| <= kMaxAbs is a comparison with the bits of kMaxAbs; -0 becomes +0
+  /// as in number_to_double.
+  template <std::int64_t kMaxAbs>
+  static TableStatus real(const StoredRef& r, T& out) {
+    constexpr std::uint64_t kLimit64 = float_bits_of_integer<std::uint64_t>(kMaxAbs);
+    constexpr std::uint32_t kLimit32 = float_bits_of_integer<std::uint32_t>(kMaxAbs);
+    if (r.kind == common::ScalarKind::kF64) {
+      const std::uint64_t mag = common::get_u64(r.p) & 0x7FFFFFFFFFFFFFFFull;
+      if (mag >= 0x7FF0000000000000ull) return TableStatus::kNonFinite;
+      if (mag > kLimit64) return TableStatus::kOutOfRange;
+      out = mag == 0u ? T(0) : static_cast<T>(common::f64_from_bits(common::get_u64(r.p)));
+      return TableStatus::kOk;
+    }
+    if (r.kind == common::ScalarKind::kF32) {
+      const std::uint32_t mag = common::get_u32(r.p) & 0x7FFFFFFFu;
+      if (mag >= 0x7F800000u) return TableStatus::kNonFinite;
+      if (mag > kLimit32) return TableStatus::kOutOfRange;
+      out = mag == 0u ? T(0) : static_cast<T>(common::f32_from_bits(common::get_u32(r.p)));
+      return TableStatus::kOk;
+    }
+    return real(r.number(), out, kMaxAbs);
+  }
   static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, F::kMaxStoredPx); }
   static TableStatus poly_coef(const StoredNumber& n, T& out) { return real(n, out, F::kMaxPolyCoef); }
   static TableStatus cell_coef(const StoredNumber& n, T& out) { return real(n, out, F::kMaxCellCoef); }
+  static_assert(F::kMaxStoredPx < (1 << 24) && F::kMaxCellCoef < (1 << 24), "limits exact in float");
+  static TableStatus px(const StoredRef& r, T& out) { return real<F::kMaxStoredPx>(r, out); }
+  static TableStatus cell_coef(const StoredRef& r, T& out) { return real<F::kMaxCellCoef>(r, out); }
   static TableStatus guess_lin(const StoredNumber& n, T& out) { return real(n, out, F::kMaxGuessLin); }
   static TableStatus guess_off(const StoredNumber& n, T& out) { return real(n, out, F::kMaxGuessOff); }
   /// Positive, and within the fixed-point runtime's shift range (the same
@@ -114,6 +164,8 @@ struct FieldCodec<FixedPx> {
     return TableStatus::kOk;
   }
   static TableStatus px(const StoredNumber& n, std::int32_t& out) { return fixed(n, R::kQPx, fx::kI32Max, out); }
+  static TableStatus px(const StoredRef& r, std::int32_t& out) { return px(r.number(), out); }
+  static TableStatus cell_coef(const StoredRef& r, std::int32_t& out) { return cell_coef(r.number(), out); }
   static TableStatus poly_coef(const StoredNumber& n, std::int32_t& out) {
     return fixed(n, R::kQCoef, R::kMaxPolyCoef * fx::pow2(R::kQCoef), out);
   }
@@ -158,9 +210,10 @@ struct StoredScalars {
   const common::TableHeader& h;
   StoredNumber operator()(std::size_t index) const { return body_number(bytes, h, index); }
   /// Scalar `index` of a known class, read with that class's Q byte q.
-  StoredNumber in_class(std::size_t index, std::uint8_t q) const {
-    return read_stored(bytes + h.geometry.scalars_offset + h.geometry.width * index,
-                       static_cast<common::ScalarKind>(h.kind), q);
+  StoredNumber in_class(std::size_t index, std::uint8_t q) const { return ref(index, q).number(); }
+  StoredRef ref(std::size_t index, std::uint8_t q) const {
+    return StoredRef{bytes + h.geometry.scalars_offset + h.geometry.width * index,
+                     static_cast<common::ScalarKind>(h.kind), q};
   }
 };
 
@@ -232,14 +285,14 @@ TableStatus decode_mesh_scalars(const StoredScalars& num, const std::uint8_t* by
   const common::TableGeometry& g = num.h.geometry;
   FirstFailure ff;
   for (std::size_t k = 0; k < g.nodes; ++k) {
-    ff(Codec::px(num.in_class(g.node_x_index + k, num.h.q_px), t.node_x[k]));
-    ff(Codec::px(num.in_class(g.node_y_index + k, num.h.q_px), t.node_y[k]));
+    ff(Codec::px(num.ref(g.node_x_index + k, num.h.q_px), t.node_x[k]));
+    ff(Codec::px(num.ref(g.node_y_index + k, num.h.q_px), t.node_y[k]));
   }
   for (std::size_t c = 0; c < g.cells && ff.status == TableStatus::kOk; ++c) {
     for (std::int32_t m = 0; m < 4; ++m) {
       const std::size_t k = g.cell_index + 8u * c + static_cast<std::size_t>(m);
-      ff(Codec::cell_coef(num.in_class(k, num.h.q_coef), t.cell(c)[CellWord::gx(m)]));
-      ff(Codec::cell_coef(num.in_class(k + 4u, num.h.q_coef), t.cell(c)[CellWord::gy(m)]));
+      ff(Codec::cell_coef(num.ref(k, num.h.q_coef), t.cell(c)[CellWord::gx(m)]));
+      ff(Codec::cell_coef(num.ref(k + 4u, num.h.q_coef), t.cell(c)[CellWord::gy(m)]));
     }
     const std::uint8_t flags = bytes[g.flags_offset + c];
     if ((flags & ~common::kCellFlagsKnown) != 0) ff(TableStatus::kOutOfRange);

@@ -79,13 +79,15 @@ struct StoredTable {
   }
   /// index: a pixel-valued scalar (centre, f, x0, y0, a node coordinate).
   bool px(std::size_t index, std::int64_t& out) const {
-    return number_to_fixed_raw(number_in(index, h->q_px), TableRepr<FixedPx>::kQPx, fx::kI32Max, out);
+    return stored_to_fixed_raw(at(index), kind(), h->q_px, TableRepr<FixedPx>::kQPx, fx::kI32Max, out);
   }
   /// index: a coefficient (rx, ry, a cell's g).
   bool coef(std::size_t index, std::int64_t& out) const {
-    return number_to_fixed_raw(number_in(index, h->q_coef), TableRepr<FixedPx>::kQCoef,
+    return stored_to_fixed_raw(at(index), kind(), h->q_coef, TableRepr<FixedPx>::kQCoef,
                                TableRepr<FixedPx>::kMaxCellCoef * TableRepr<FixedPx>::kOneCoef, out);
   }
+  const std::uint8_t* at(std::size_t index) const { return bytes + h->geometry.scalars_offset + h->geometry.width * index; }
+  common::ScalarKind kind() const { return static_cast<common::ScalarKind>(h->kind); }
   bool mul(std::size_t index, ScaledMul& out) const { return number_to_scaled(number(index), 30, out); }
   bool node(std::int32_t k, std::int64_t& x, std::int64_t& y) const {
     const std::size_t u = static_cast<std::size_t>(k);
