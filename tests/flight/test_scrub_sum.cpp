@@ -30,9 +30,19 @@ sf::ScrubSum sum_of(const std::vector<std::uint8_t>& b) {
 
 }  // namespace
 
+/// An unsigned 128-bit counter from two 64-bit halves (unsigned __int128 is
+/// not there on every target the tests run on).
+struct Wide {
+  std::uint64_t lo = 0, hi = 0;
+  void add(const Wide& v) {
+    lo += v.lo;
+    hi += v.hi + (lo < v.lo ? 1u : 0u);
+  }
+};
+
 // a = Σ w_i, b = Σ a_i over the little-endian words, the tail bytes one by
-// one: computed here the slow way, in unsigned __int128. The last buffer,
-// all ones, takes b past 2^64: its bits 64..95 must carry.
+// one: computed here the slow way, in 128 bits. The last buffer, all ones,
+// takes b past 2^64: its bits 64..95 must carry.
 TEST(ScrubSum, SumsAreExactAndLittleEndian) {
   std::vector<std::vector<std::uint8_t>> cases;
   for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 15u, 16u, 17u, 1021u, 65536u}) {
@@ -41,20 +51,21 @@ TEST(ScrubSum, SumsAreExactAndLittleEndian) {
   cases.emplace_back(4u * 100000u + 3u, std::uint8_t{0xFF});
   for (const auto& b : cases) {
     const std::size_t n = b.size();
-    unsigned __int128 a = 0, s = 0;
+    Wide a, s;
     std::size_t k = 0;
     for (; k + 4u <= n; k += 4u) {
-      a += static_cast<std::uint32_t>(b[k] | (b[k + 1] << 8) | (b[k + 2] << 16) | (std::uint32_t{b[k + 3]} << 24));
-      s += a;
+      a.add(Wide{static_cast<std::uint32_t>(b[k] | (b[k + 1] << 8) | (b[k + 2] << 16) | (std::uint32_t{b[k + 3]} << 24)), 0});
+      s.add(a);
     }
     for (; k < n; ++k) {
-      a += b[k];
-      s += a;
+      a.add(Wide{b[k], 0});
+      s.add(a);
     }
     const sf::ScrubSum got = sum_of(b);
-    EXPECT_EQ(got.a, static_cast<std::uint64_t>(a)) << n;
-    EXPECT_EQ(got.b, static_cast<std::uint64_t>(s)) << n;
-    EXPECT_EQ(got.b_hi, static_cast<std::uint32_t>(s >> 64)) << n;
+    EXPECT_EQ(a.hi, 0u) << n;
+    EXPECT_EQ(got.a, a.lo) << n;
+    EXPECT_EQ(got.b, s.lo) << n;
+    EXPECT_EQ(got.b_hi, s.hi) << n;
   }
   EXPECT_GT(sum_of(cases.back()).b_hi, 0u);
 }
@@ -85,13 +96,13 @@ TEST(ScrubSum, EveryFlipOfOneOrTwoBitsIsSeen) {
   }
   std::mt19937_64 rng(5);
   for (int k = 0; k < 3000; ++k) {
-    const std::size_t total = 8u * b.size();
-    const std::size_t p = rng() % total;
-    const std::size_t reach = k % 3 == 0 ? 32u : (k % 3 == 1 ? 64u : total);
-    std::size_t q = (p + 1u + rng() % (reach - 1u)) % total;
-    for (std::size_t bit : {p, q}) b[bit / 8u] ^= static_cast<std::uint8_t>(1u << (bit % 8u));
+    const std::uint64_t total = 8u * b.size();
+    const std::uint64_t p = rng() % total;
+    const std::uint64_t reach = k % 3 == 0 ? 32u : (k % 3 == 1 ? 64u : total);
+    const std::uint64_t q = (p + 1u + rng() % (reach - 1u)) % total;
+    for (std::uint64_t bit : {p, q}) b[static_cast<std::size_t>(bit / 8u)] ^= static_cast<std::uint8_t>(1u << (bit % 8u));
     missed += sum_of(b) == before ? 1u : 0u;
-    for (std::size_t bit : {p, q}) b[bit / 8u] ^= static_cast<std::uint8_t>(1u << (bit % 8u));
+    for (std::uint64_t bit : {p, q}) b[static_cast<std::size_t>(bit / 8u)] ^= static_cast<std::uint8_t>(1u << (bit % 8u));
   }
   // The worst pair for a wrapping sum: bit 31 of two words an even number of
   // words apart (a modulo 2^32 would not change; a exact does).
