@@ -161,40 +161,23 @@ inline bool number_to_fixed_raw(const StoredNumber& n, std::int32_t q, std::int6
   return true;
 }
 
-/// number_to_fixed_raw(read_stored(p, kind, q_in), q, max_abs, out) (kind
-/// one of the three stored kinds), with the stored number taken apart in place: the same arithmetic on the same
-/// mant and exp, without building the StoredNumber and passing it through
-/// memory (the load's checks read some 2 000 numbers of a 10 x 10 table
-/// this way).
+/// number_to_fixed_raw(read_stored(p, kind, q_in), q, max_abs, out) for
+/// one of the three stored kinds: the load's checks read some 2 000 numbers
+/// of a 10 x 10 table this way, and without read_stored's case of an unknown
+/// kind (which they cannot meet: the header was parsed) the compiler keeps
+/// the number in registers (on the Cortex-M7 the plausibility checks went
+/// from 210 800 to about 182 000 instructions with this and StoredTable's
+/// direct reads).
 inline bool stored_to_fixed_raw(const std::uint8_t* p, common::ScalarKind kind, std::int32_t q_in, std::int32_t q,
                                 std::int64_t max_abs, std::int64_t& out) {
-  std::int64_t mant = 0;
-  std::int32_t exp = 0;
-  if (kind == common::ScalarKind::kF64) {
-    const std::uint64_t u = common::get_u64(p);
-    const std::int32_t e = static_cast<std::int32_t>((u >> 52) & 0x7FFu);
-    out = 0;
-    if (e == 0x7FF) return false;
-    const std::int64_t frac = static_cast<std::int64_t>(u & 0xFFFFFFFFFFFFFull);
-    mant = e == 0 ? frac : frac + fx::pow2(52);
-    exp = e == 0 ? -1074 : e - 1075;
-    if ((u >> 63) != 0u) mant = -mant;
-  } else if (kind == common::ScalarKind::kF32) {
-    const std::uint32_t u = common::get_u32(p);
-    const std::int32_t e = static_cast<std::int32_t>((u >> 23) & 0xFFu);
-    out = 0;
-    if (e == 0xFF) return false;
-    const std::int64_t frac = static_cast<std::int64_t>(u & 0x7FFFFFu);
-    mant = e == 0 ? frac : frac + fx::pow2(23);
-    exp = e == 0 ? -149 : e - 150;
-    if ((u >> 31) != 0u) mant = -mant;
-  } else {
-    mant = common::get_i32(p);
-    exp = -q_in;
-  }
   StoredNumber n;
-  n.mant = mant;
-  n.exp = exp;
+  if (kind == common::ScalarKind::kF64) {
+    n = number_from_f64_bits(common::get_u64(p));
+  } else if (kind == common::ScalarKind::kF32) {
+    n = number_from_f32_bits(common::get_u32(p));
+  } else {
+    n = number_from_fixed(common::get_i32(p), q_in);
+  }
   return number_to_fixed_raw(n, q, max_abs, out);
 }
 

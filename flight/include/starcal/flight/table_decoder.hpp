@@ -102,23 +102,28 @@ struct FieldCodec {
   /// as in number_to_double.
   template <std::int64_t kMaxAbs>
   static TableStatus real(const StoredRef& r, T& out) {
-    constexpr std::uint64_t kLimit64 = float_bits_of_integer<std::uint64_t>(kMaxAbs);
-    constexpr std::uint32_t kLimit32 = float_bits_of_integer<std::uint32_t>(kMaxAbs);
-    if (r.kind == common::ScalarKind::kF64) {
-      const std::uint64_t mag = common::get_u64(r.p) & 0x7FFFFFFFFFFFFFFFull;
-      if (mag >= 0x7FF0000000000000ull) return TableStatus::kNonFinite;
-      if (mag > kLimit64) return TableStatus::kOutOfRange;
-      out = mag == 0u ? T(0) : static_cast<T>(common::f64_from_bits(common::get_u64(r.p)));
-      return TableStatus::kOk;
-    }
-    if (r.kind == common::ScalarKind::kF32) {
-      const std::uint32_t mag = common::get_u32(r.p) & 0x7FFFFFFFu;
-      if (mag >= 0x7F800000u) return TableStatus::kNonFinite;
-      if (mag > kLimit32) return TableStatus::kOutOfRange;
-      out = mag == 0u ? T(0) : static_cast<T>(common::f32_from_bits(common::get_u32(r.p)));
-      return TableStatus::kOk;
-    }
+    if (r.kind == common::ScalarKind::kF64) return from_bits<kMaxAbs>(common::get_u64(r.p), out);
+    if (r.kind == common::ScalarKind::kF32) return from_bits<kMaxAbs>(common::get_u32(r.p), out);
     return real(r.number(), out, kMaxAbs);
+  }
+  /// The value of a stored f64 (Bits = uint64_t) or f32 (uint32_t) u.
+  template <std::int64_t kMaxAbs, typename Bits>
+  static TableStatus from_bits(Bits u, T& out) {
+    constexpr bool kWide = sizeof(Bits) == 8;
+    constexpr Bits kSign = static_cast<Bits>(Bits{1} << (8u * sizeof(Bits) - 1u));
+    constexpr Bits kInf = kWide ? static_cast<Bits>(0x7FF0000000000000ull) : static_cast<Bits>(0x7F800000u);
+    constexpr Bits kLimit = float_bits_of_integer<Bits>(kMaxAbs);
+    const Bits mag = static_cast<Bits>(u & ~kSign);
+    if (mag >= kInf) return TableStatus::kNonFinite;
+    if (mag > kLimit) return TableStatus::kOutOfRange;
+    if (mag == 0u) {
+      out = T(0);
+    } else if constexpr (kWide) {
+      out = static_cast<T>(common::f64_from_bits(static_cast<std::uint64_t>(u)));
+    } else {
+      out = static_cast<T>(common::f32_from_bits(static_cast<std::uint32_t>(u)));
+    }
+    return TableStatus::kOk;
   }
   static TableStatus px(const StoredNumber& n, T& out) { return real(n, out, F::kMaxStoredPx); }
   static TableStatus poly_coef(const StoredNumber& n, T& out) { return real(n, out, F::kMaxPolyCoef); }
