@@ -10,7 +10,7 @@
 // table (tens of kilobytes, mostly the lookup grid) at every load and at
 // every scrub. A slice-by-4 CRC takes four table lookups and their index
 // arithmetic per word; these sums take a load and four adds (on a
-// Cortex-M7, 116 160 against 55 280 instructions for the golden f64
+// Cortex-M7, 116 160 against 55 360 instructions for the golden f64
 // table's pass: the cost probe's load stages).
 // What an upset can do is still caught without exception:
 //   - any change within one word changes a (its word's delta is not 0);

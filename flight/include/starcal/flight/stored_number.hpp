@@ -166,7 +166,7 @@ inline bool number_to_fixed_raw(const StoredNumber& n, std::int32_t q, std::int6
 /// of a 10 x 10 table this way, and without read_stored's case of an unknown
 /// kind (which they cannot meet: the header was parsed) the compiler keeps
 /// the number in registers (on the Cortex-M7 the plausibility checks went
-/// from 210 800 to about 182 000 instructions with this and StoredTable's
+/// from 210 800 to 181 800 instructions with this and StoredTable's
 /// direct reads).
 inline bool stored_to_fixed_raw(const std::uint8_t* p, common::ScalarKind kind, std::int32_t q_in, std::int32_t q,
                                 std::int64_t max_abs, std::int64_t& out) {
