@@ -12,6 +12,10 @@
 //    kProbeMarginPx from the cell edges, and a probe outside the mesh from
 //    the rim rule's thresholds, where a runtime's own rounding may rightly
 //    pick the neighbouring cell or no cell: a probe nearer is not compared;
+//    in a table with a folded cell (not convex, so disabled), nor is a probe
+//    within that margin of the line through any cell edge, of a rim rule
+//    threshold or of a lattice-index guess's cell boundary: there the walk's
+//    steps, and whether it ends in a cell, are each runtime's own rounding;
 //    nor is any probe of a table with a cell edge shorter than kProbeMarginPx,
 //    which only a disabled cell can have: the side of such an edge is its
 //    nodes' rounding, in each runtime its own, so which cell a star near it
@@ -116,33 +120,76 @@ bool near_any_boundary(double x, double y) {
   return false;
 }
 
-/// Whether some cell edge is shorter than kProbeMarginPx (double's nodes).
-bool has_short_edge() {
+/// Whether edge(a, b) holds for some edge of the mesh (a node and its right
+/// or upper neighbour, as node indices).
+template <typename Edge>
+bool any_edge(Edge edge) {
   const std::size_t nx = static_cast<std::size_t>(g_d.info.nx), ny = static_cast<std::size_t>(g_d.info.ny);
   for (std::size_t j = 0; j < ny; ++j) {
     for (std::size_t i = 0; i < nx; ++i) {
       const std::size_t a = j * nx + i;
-      const std::size_t next[2] = {i + 1 < nx ? a + 1 : a, j + 1 < ny ? a + nx : a};  // right, up
-      for (std::size_t b : next) {
-        if (b != a && std::hypot(g_d.node_x[b] - g_d.node_x[a], g_d.node_y[b] - g_d.node_y[a]) < kProbeMarginPx) {
-          return true;
-        }
+      if ((i + 1 < nx && edge(a, a + 1)) || (j + 1 < ny && edge(a, a + nx))) return true;
+    }
+  }
+  return false;
+}
+
+/// Whether some cell of the mesh is not convex (double's nodes; a turn at a
+/// corner below 10^-6 of its edges' lengths counts as a fold too). Only a
+/// disabled cell can be: the load exempts it from the convexity check.
+bool has_nonconvex_cell() {
+  const std::size_t nx = static_cast<std::size_t>(g_d.info.nx), ny = static_cast<std::size_t>(g_d.info.ny);
+  for (std::size_t j = 0; j + 1 < ny; ++j) {
+    for (std::size_t i = 0; i + 1 < nx; ++i) {
+      const std::size_t a = j * nx + i, ring[4] = {a, a + 1, a + nx + 1, a + nx};  // A B D C, counter-clockwise
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t p = ring[k], q = ring[(k + 1) % 4], r = ring[(k + 2) % 4];
+        const double ux = g_d.node_x[q] - g_d.node_x[p], uy = g_d.node_y[q] - g_d.node_y[p];
+        const double vx = g_d.node_x[r] - g_d.node_x[q], vy = g_d.node_y[r] - g_d.node_y[q];
+        if (!(ux * vy - uy * vx > 1e-6 * std::hypot(ux, uy) * std::hypot(vx, vy))) return true;
       }
     }
   }
   return false;
 }
 
+/// Whether (x, y) lies within kProbeMarginPx of the line (not only the
+/// segment) through some cell edge, or of a lattice-index guess's cell
+/// boundary. The walk steps by the sides of those lines: in a convex mesh a
+/// point near a line but far from its segment is far from any decision, but
+/// with a folded cell the line of one of its edges runs through a cell's
+/// inside, so a step there, and where the walk ends, is each runtime's own
+/// rounding of the centroid and of the edge's nodes (amplified by the line's
+/// lever arm from a short edge).
+bool near_walk_decision(double x, double y) {
+  const bool near_line = any_edge([x, y](std::size_t a, std::size_t b) {
+    const double dx = g_d.node_x[b] - g_d.node_x[a], dy = g_d.node_y[b] - g_d.node_y[a];
+    return std::fabs(dx * (y - g_d.node_y[a]) - dy * (x - g_d.node_x[a])) < kProbeMarginPx * std::hypot(dx, dy);
+  });
+  if (near_line) return true;
+  const double u = g_d.ux * x + g_d.uy * y + g_d.u0, v = g_d.vx * x + g_d.vy * y + g_d.v0;
+  constexpr double kGuessMarginCells = 1.0 / 256.0;  // float's and Q16's guess rounding: below 10^-4 cell
+  return std::fabs(u - std::round(u)) < kGuessMarginCells || std::fabs(v - std::round(v)) < kGuessMarginCells;
+}
+
+/// Whether some cell edge is shorter than kProbeMarginPx (double's nodes).
+bool has_short_edge() {
+  return any_edge([](std::size_t a, std::size_t b) {
+    return std::hypot(g_d.node_x[b] - g_d.node_x[a], g_d.node_y[b] - g_d.node_y[a]) < kProbeMarginPx;
+  });
+}
+
 /// Probe centroids: inside each enabled cell at (u, v) in {0.3, 0.7}² of its
 /// corners (double's nodes), and the detector's corners and centre; none
 /// nearer a boundary than kProbeMarginPx.
 void probes(std::vector<double>& xs, std::vector<double>& ys) {
+  const bool folded = has_nonconvex_cell();
   const double W = g_d.info.detector_width, H = g_d.info.detector_height;
   const double fixed_pts[][2] = {{0.25, 0.25}, {W / 2 + 0.125, H / 2 + 0.375}, {W - 0.75, H - 0.75},
                                  {W - 0.75, 0.25}, {0.25, H - 0.75}, {W / 3.0, H / 3.0},
                                  {2.0 * W / 3.0 + 1.0 / 7.0, 2.0 * H / 3.0 - 1.0 / 9.0}};
   for (const auto& p : fixed_pts) {
-    if (near_any_boundary(p[0], p[1])) continue;
+    if (near_any_boundary(p[0], p[1]) || (folded && near_walk_decision(p[0], p[1]))) continue;
     xs.push_back(p[0]);
     ys.push_back(p[1]);
   }
@@ -159,6 +206,7 @@ void probes(std::vector<double>& xs, std::vector<double>& ys) {
           // On a 2^-8 px grid: exact in float and in Q16 as well.
           const double xr = std::round(x * 256.0) / 256.0, yr = std::round(y * 256.0) / 256.0;
           if (near_cell_edge(i, j, xr, yr)) continue;
+          if (folded && (near_any_boundary(xr, yr) || near_walk_decision(xr, yr))) continue;
           xs.push_back(xr);
           ys.push_back(yr);
         }
