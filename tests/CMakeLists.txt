@@ -36,6 +36,7 @@ set(STARCAL_FLIGHT_TEST_SOURCES
   flight/test_corrector.cpp
   flight/test_crc32.cpp
   flight/test_faults.cpp
+  flight/test_exact_lookup.cpp
   flight/test_faults_threads.cpp
   flight/test_golden_bits.cpp
   flight/test_lookup_grid.cpp

@@ -93,7 +93,7 @@ static_assert(STARCAL_STAR_FLAG_COUNT == sc::kStarStatusBitCount,
 
 // The table info is the C++ TableIdentity, field for field.
 static_assert(sizeof(starcal_table_info) == sizeof(fl::TableIdentity), "starcal_table_info == TableIdentity");
-static_assert(offsetof(starcal_table_info, reserved) == offsetof(fl::TableIdentity, reserved), "same layout");
+static_assert(offsetof(starcal_table_info, exact_lookup) == offsetof(fl::TableIdentity, exact_lookup), "same layout");
 static_assert(offsetof(starcal_table_info, scurve_phase_slope_q8) == offsetof(fl::TableIdentity, scurve_phase_slope_q8),
               "same layout");
 
@@ -247,6 +247,7 @@ starcal_table_status table_info(const typename CKind<S>::CStore* s, starcal_tabl
   c.scalar_kind = id.scalar_kind;
   c.slot = id.slot;
   c.thermal_order = id.thermal_order;
+  c.exact_lookup = id.exact_lookup;
   *out = c;
   return STARCAL_TABLE_OK;
 }

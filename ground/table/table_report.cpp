@@ -72,6 +72,20 @@ void describe_fixed_bound(std::ostringstream& o, const std::uint8_t* b, const co
     << "\" + cell-term rounding " << fmt("%.3g", cell_px) << " px at f = " << fmt("%.1f", f) << " px)\n";
 }
 
+/// How the runtimes find a star's cell in this table (TableInfo::exact_lookup,
+/// the same in every runtime): with the lookup grid, or, for a mesh with a
+/// cell that is not well-conditioned, with the exact integer lookup alone.
+void describe_cell_lookup(std::ostringstream& o, const std::uint8_t* b, const common::TableHeader& h) {
+  auto t = std::make_unique<flight::CoefficientTable<double, kCap, kCap>>();
+  if (flight::decode_table(b, h.total_size, *t) != common::TableStatus::kOk) return;
+  if (t->info.exact_lookup != 0u) {
+    o << "cell lookup          exact, in integers (a cell is folded, nearly straight at a corner or has an edge "
+         "under 1/32 px): the same cell in every runtime, no lookup grid\n";
+  } else {
+    o << "cell lookup          lookup grid, then the edge tests in the runtime's own arithmetic\n";
+  }
+}
+
 /// The S-curve block: bins, centre, radius, and per axis the amplitude (the
 /// largest |correction| over the phase) on axis (rho2 = 0) and at rho2 = 1.
 void describe_scurve(std::ostringstream& o, const std::uint8_t* b, const common::BlockRef& ref,
@@ -435,6 +449,7 @@ std::string describe_table(std::span<const std::uint8_t> bytes, const TableCheck
   }
   o << "loads as f64 / f32 / fixed runtime: " << common::table_status_name(check.as_f64) << " / "
     << common::table_status_name(check.as_f32) << " / " << common::table_status_name(check.as_fixed) << "\n";
+  if (hs == common::TableStatus::kOk && check.as_f64 == common::TableStatus::kOk) describe_cell_lookup(o, b, h);
   if (hs == common::TableStatus::kOk && check.as_fixed == common::TableStatus::kOk) describe_fixed_bound(o, b, h);
   o << "verdict              " << common::table_status_name(check.status) << "\n";
   return o.str();

@@ -376,7 +376,7 @@ TEST(CApi, TableInfoIdentifiesTheActiveTable) {
   EXPECT_EQ(info.thermal_lo_q16, 0);
   EXPECT_EQ(info.slot, 0u);
   EXPECT_EQ(info.activations, 1u);
-  EXPECT_EQ(info.reserved[0], 0);
+  EXPECT_EQ(info.exact_lookup, 0u);  // the golden mesh is well-conditioned
   EXPECT_EQ(info.scurve_phase_slope_q8, 0u);
   // A version-2 table with an S-curve block.
   auto d = make_store<starcal_store_f64>();

@@ -12,14 +12,14 @@
 //    kProbeMarginPx from the cell edges, and a probe outside the mesh from
 //    the rim rule's thresholds, where a runtime's own rounding may rightly
 //    pick the neighbouring cell or no cell: a probe nearer is not compared;
-//    in a table with a folded cell (not convex, so disabled), nor is a probe
-//    within that margin of the line through any cell edge, of a rim rule
-//    threshold or of a lattice-index guess's cell boundary: there the walk's
-//    steps, and whether it ends in a cell, are each runtime's own rounding;
-//    nor is any probe of a table with a cell edge shorter than kProbeMarginPx,
-//    which only a disabled cell can have: the side of such an edge is its
-//    nodes' rounding, in each runtime its own, so which cell a star near it
-//    lands in, or whether in none, is not one answer; its load decision is)
+//    but in a table whose mesh has a cell that is not well-conditioned
+//    (TableInfo::exact_lookup: folded, nearly straight at a corner, or with
+//    an edge shorter than about 1/32 px), which every runtime locates with
+//    the one exact integer lookup, every probe is compared, and with an
+//    S-curve (which each runtime applies in its own arithmetic before the
+//    lookup) every probe but those within the margin of the line through
+//    any cell edge, of a rim rule threshold or of a lattice-index guess's
+//    cell boundary)
 //    gets different status bits, or a vector farther from double's than the
 //    documented bounds of the runtimes' own arithmetic (float 0.02″, fixed
 //    point 0.005″ plus its cell-term rounding over f, fixed_point_bound.hpp;
@@ -134,33 +134,15 @@ bool any_edge(Edge edge) {
   return false;
 }
 
-/// Whether some cell of the mesh is not convex (double's nodes; a turn at a
-/// corner below 10^-6 of its edges' lengths counts as a fold too). Only a
-/// disabled cell can be: the load exempts it from the convexity check.
-bool has_nonconvex_cell() {
-  const std::size_t nx = static_cast<std::size_t>(g_d.info.nx), ny = static_cast<std::size_t>(g_d.info.ny);
-  for (std::size_t j = 0; j + 1 < ny; ++j) {
-    for (std::size_t i = 0; i + 1 < nx; ++i) {
-      const std::size_t a = j * nx + i, ring[4] = {a, a + 1, a + nx + 1, a + nx};  // A B D C, counter-clockwise
-      for (int k = 0; k < 4; ++k) {
-        const std::size_t p = ring[k], q = ring[(k + 1) % 4], r = ring[(k + 2) % 4];
-        const double ux = g_d.node_x[q] - g_d.node_x[p], uy = g_d.node_y[q] - g_d.node_y[p];
-        const double vx = g_d.node_x[r] - g_d.node_x[q], vy = g_d.node_y[r] - g_d.node_y[q];
-        if (!(ux * vy - uy * vx > 1e-6 * std::hypot(ux, uy) * std::hypot(vx, vy))) return true;
-      }
-    }
-  }
-  return false;
-}
-
 /// Whether (x, y) lies within kProbeMarginPx of the line (not only the
 /// segment) through some cell edge, or of a lattice-index guess's cell
-/// boundary. The walk steps by the sides of those lines: in a convex mesh a
-/// point near a line but far from its segment is far from any decision, but
-/// with a folded cell the line of one of its edges runs through a cell's
-/// inside, so a step there, and where the walk ends, is each runtime's own
-/// rounding of the centroid and of the edge's nodes (amplified by the line's
-/// lever arm from a short edge).
+/// boundary. The walk steps by the sides of those lines: in a mesh of
+/// well-conditioned cells a point near a line but far from its segment is
+/// far from any decision, but with a folded cell the line of one of its
+/// edges runs through a cell's inside. Such a mesh is located exactly, the
+/// same in every runtime (TableInfo::exact_lookup), at the point each is
+/// given; with an S-curve that point is each runtime's own rounding of the
+/// corrected centroid, so a probe this near a decision is not compared there.
 bool near_walk_decision(double x, double y) {
   const bool near_line = any_edge([x, y](std::size_t a, std::size_t b) {
     const double dx = g_d.node_x[b] - g_d.node_x[a], dy = g_d.node_y[b] - g_d.node_y[a];
@@ -172,24 +154,22 @@ bool near_walk_decision(double x, double y) {
   return std::fabs(u - std::round(u)) < kGuessMarginCells || std::fabs(v - std::round(v)) < kGuessMarginCells;
 }
 
-/// Whether some cell edge is shorter than kProbeMarginPx (double's nodes).
-bool has_short_edge() {
-  return any_edge([](std::size_t a, std::size_t b) {
-    return std::hypot(g_d.node_x[b] - g_d.node_x[a], g_d.node_y[b] - g_d.node_y[a]) < kProbeMarginPx;
-  });
-}
-
 /// Probe centroids: inside each enabled cell at (u, v) in {0.3, 0.7}² of its
-/// corners (double's nodes), and the detector's corners and centre; none
-/// nearer a boundary than kProbeMarginPx.
+/// corners (double's nodes), and the detector's corners and centre. In a
+/// table located exactly (TableInfo::exact_lookup) without an S-curve every
+/// probe is compared: each runtime walks the same integers from the same
+/// point. Otherwise none nearer a boundary than kProbeMarginPx (with the
+/// exact lookup and an S-curve, nor a walk decision).
 void probes(std::vector<double>& xs, std::vector<double>& ys) {
-  const bool folded = has_nonconvex_cell();
+  const bool exact = g_d.info.exact_lookup != 0u;
+  const bool all = exact && g_d.scurve.bins == 0;
+  const bool folded = exact && !all;
   const double W = g_d.info.detector_width, H = g_d.info.detector_height;
   const double fixed_pts[][2] = {{0.25, 0.25}, {W / 2 + 0.125, H / 2 + 0.375}, {W - 0.75, H - 0.75},
                                  {W - 0.75, 0.25}, {0.25, H - 0.75}, {W / 3.0, H / 3.0},
                                  {2.0 * W / 3.0 + 1.0 / 7.0, 2.0 * H / 3.0 - 1.0 / 9.0}};
   for (const auto& p : fixed_pts) {
-    if (near_any_boundary(p[0], p[1]) || (folded && near_walk_decision(p[0], p[1]))) continue;
+    if (!all && (near_any_boundary(p[0], p[1]) || (folded && near_walk_decision(p[0], p[1])))) continue;
     xs.push_back(p[0]);
     ys.push_back(p[1]);
   }
@@ -205,7 +185,7 @@ void probes(std::vector<double>& xs, std::vector<double>& ys) {
                            (1 - u) * v * g_d.node_y[c] + u * v * g_d.node_y[d];
           // On a 2^-8 px grid: exact in float and in Q16 as well.
           const double xr = std::round(x * 256.0) / 256.0, yr = std::round(y * 256.0) / 256.0;
-          if (near_cell_edge(i, j, xr, yr)) continue;
+          if (!all && near_cell_edge(i, j, xr, yr)) continue;
           if (folded && (near_any_boundary(xr, yr) || near_walk_decision(xr, yr))) continue;
           xs.push_back(xr);
           ys.push_back(yr);
@@ -267,7 +247,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                                         common::get_u16(t.data() + common::hdr::kDetHeight) > fixed_max);
   if (wide && sx == TableStatus::kOutOfRange) return 0;  // documented: the fixed-point runtime's own premise
   if (sd != sx) finding("load status, double vs fixed", double(sd), double(sx));
-  if (sd != TableStatus::kOk || has_short_edge()) return 0;
+  if (sd != TableStatus::kOk) return 0;
+  if (g_d.info.exact_lookup != g_f.info.exact_lookup || g_d.info.exact_lookup != g_x.info.exact_lookup) {
+    finding("exact lookup, double / float / fixed", g_d.info.exact_lookup, g_f.info.exact_lookup, g_x.info.exact_lookup);
+  }
   g_cell_rounding_px = flight::fixed_cell_rounding_px(t.data(), t.size());
   if (!(g_cell_rounding_px >= 0.0)) finding("a table that loads has no fixed-point bound", g_cell_rounding_px);
   std::vector<double> xs, ys;

@@ -283,6 +283,33 @@ TEST(TableWriter, RefusesUnrepresentableModels) {
   }
 }
 
+// A mesh with a folded cell, disabled as the fitter disables it: inspect
+// says that the runtimes locate its stars with the exact lookup.
+TEST(TableCommands, InspectSaysWhenTheMeshNeedsTheExactLookup) {
+  auto m = model();
+  auto& z = m.mesh;
+  const int nx = z.nx, c = 5 * nx + 3, a = 4 * nx + 3;  // node (3, 5) moved below node (3, 4)
+  z.node_x[static_cast<std::size_t>(c)] = z.node_x[static_cast<std::size_t>(a)] + 0.4;
+  z.node_y[static_cast<std::size_t>(c)] = z.node_y[static_cast<std::size_t>(a)] - 0.36;
+  for (int j = 0; j + 1 < z.ny; ++j) {
+    for (int i = 0; i + 1 < nx; ++i) {
+      const int p = j * nx + i, ring[4] = {p, p + 1, p + nx + 1, p + nx};
+      bool convex = true;
+      for (int k = 0; k < 4; ++k) {
+        auto at = [&](int n, const std::vector<double>& v) { return v[static_cast<std::size_t>(ring[n % 4])]; };
+        const double ux = at(k + 1, z.node_x) - at(k, z.node_x), uy = at(k + 1, z.node_y) - at(k, z.node_y);
+        const double vx = at(k + 2, z.node_x) - at(k + 1, z.node_x), vy = at(k + 2, z.node_y) - at(k + 1, z.node_y);
+        convex = convex && ux * vy - uy * vx > 0.0;
+      }
+      if (!convex) z.cell_flags[static_cast<std::size_t>(j * (nx - 1) + i)] |= sc::kCellDisabled;
+    }
+  }
+  const auto bytes = sg::pack_table(m, sc::ScalarKind::kF64);
+  const std::string out = sg::describe_table(bytes, sg::check_table(bytes));
+  EXPECT_NE(out.find("verdict              ok"), std::string::npos) << out;
+  EXPECT_NE(out.find("cell lookup          exact, in integers"), std::string::npos) << out;
+}
+
 TEST(TableCommands, InspectExportApply) {
   const fs::path d = temp_dir("cmd");
   for (const char* kind : {"f64", "f32", "fixed"}) {
@@ -293,6 +320,7 @@ TEST(TableCommands, InspectExportApply) {
     ASSERT_EQ(run("inspect " + table.string(), &out), 0) << out;
     EXPECT_NE(out.find("verdict              ok"), std::string::npos) << out;
     EXPECT_NE(out.find(std::string("scalar kind          ") + kind), std::string::npos) << out;
+    EXPECT_NE(out.find("cell lookup          lookup grid"), std::string::npos) << out;
     // The smallest store that holds it (the paper table: 10 x 10 nodes).
     EXPECT_NE(out.find("store capacity       at least 10 x 10 nodes (C++ TableStore<Scalar, 10, 10>; C "
                        "STARCAL_C_CAPACITY=10 or more)"),

@@ -22,6 +22,12 @@
 // nx-2; the thresholds are single comparisons, so float/fixed/double can
 // only disagree for points within rounding of a column/row mean.
 //
+// A table whose mesh has a cell that is not well-conditioned
+// (TableInfo::exact_lookup) is located by every runtime with the
+// fixed-point runtime's lookup on the Q16 nodes (locate_cell_exactly,
+// exact_lookup_mesh.hpp): there a floating runtime's rounding of an edge
+// line could move its answer far from any edge.
+//
 // This header is the per-star query; the lookup grid it reads is built at
 // load time by lookup_grid_builder.hpp.
 #pragma once
@@ -176,9 +182,23 @@ STARCAL_COLD CellHit walk_to_cell(const Table& t, typename Table::Px x, typename
 /// contains the point (the common case: two multiply-adds per edge), else the
 /// bounded walk and the rim rule.
 template <typename Table>
+STARCAL_HOT_INLINE CellHit locate_cell(const Table& t, typename Table::Px x, typename Table::Px y);
+
+/// A floating runtime's lookup in a mesh that needs the exact one
+/// (TableInfo::exact_lookup): the fixed-point runtime's lookup on its
+/// integers (exact_lookup_mesh.hpp), at the centroid truncated to Q16.
+template <typename Table>
+STARCAL_COLD CellHit locate_cell_exactly(const Table& t, typename Table::Px x, typename Table::Px y) {
+  return locate_cell(t.exact_mesh, exact_lookup_q16(x), exact_lookup_q16(y));
+}
+
+template <typename Table>
 STARCAL_HOT_INLINE CellHit locate_cell(const Table& t, typename Table::Px x, typename Table::Px y) {
   using Acc = LookupAcc<Table>;
   const std::int32_t nx = t.info.nx;
+  if constexpr (!Table::Repr::kFixed) {
+    if (t.info.exact_lookup != 0u) return locate_cell_exactly(t, x, y);
+  }
   CellHit hit;
   guess_cell(t, x, y, hit.i, hit.j);
   const std::int32_t v = hit.j * nx + hit.i;

@@ -16,6 +16,8 @@
 #include "starcal/flight/scrub_sum.hpp"
 #include "starcal/common/status.hpp"
 #include "starcal/common/table_layout.hpp"
+#include "starcal/flight/edge_line.hpp"
+#include "starcal/flight/exact_lookup_mesh.hpp"
 #include "starcal/flight/fixed.hpp"
 #include "starcal/flight/load_premises.hpp"
 #include "starcal/flight/scurve_table.hpp"
@@ -140,6 +142,15 @@ inline bool fixed_inv_f(std::int64_t F, ScaledMul& out) {
 }
 }  // namespace detail
 static_assert(TableRepr<FixedPx>::kMaxNormQ29 == 3 * fx::pow2(28), "1.5 in Q29");
+// The exact lookup of a floating runtime is the fixed-point runtime's lookup.
+using ExactRepr = ExactLookupRepr;
+static_assert(std::is_same<ExactRepr::Px, TableRepr<FixedPx>::Px>::value &&
+                  std::is_same<ExactRepr::GuessLin, TableRepr<FixedPx>::GuessLin>::value &&
+                  std::is_same<ExactRepr::GuessOff, TableRepr<FixedPx>::GuessOff>::value &&
+                  std::is_same<ExactLookupMesh<2, 2>::Edge,
+                               EdgeLine<TableRepr<FixedPx>::EdgeA, TableRepr<FixedPx>::EdgeC>>::value &&
+                  ExactRepr::kOnePx == TableRepr<FixedPx>::kOnePx,
+              "the exact lookup's types are the fixed-point runtime's");
 static_assert(TableRepr<FixedPx>::kDetLoQ16 == -fx::pow2(TableRepr<FixedPx>::kQPx - 1), "-0.5 px in Q16");
 
 /// Header facts kept with the decoded table (for telemetry and inspect).
@@ -163,6 +174,13 @@ struct TableInfo {
   std::uint16_t load_id = 0;
   std::uint32_t total_size = 0;
   std::uint32_t stored_crc = 0;  ///< the packed table's CRC-32 (identifies the content)
+  /// 1 when some cell of the mesh is not well-conditioned (folded, nearly
+  /// straight at a corner, or with an edge shorter than about 1/32 px;
+  /// stored_geometry.hpp, decided on the stored numbers, so the same in
+  /// every runtime): then every runtime finds every star's cell with the
+  /// fixed-point runtime's exact lookup (exact_lookup_mesh.hpp), and the
+  /// lookup grid resolves no star. 0 otherwise.
+  std::uint8_t exact_lookup = 0;
 };
 
 namespace detail {
@@ -178,17 +196,6 @@ inline std::uint16_t next_table_load_id() {
 }
 
 }  // namespace detail
-
-/// A mesh edge A -> B as a line: side(p) = a·px + b·py + c = (B - A) x (p - A),
-/// positive when p is left of A -> B. Precomputed at load so that an edge test
-/// costs two multiply-adds, and so that the two cells sharing an edge
-/// evaluate literally the same expression on the same numbers.
-template <typename A, typename C>
-struct EdgeLine {
-  A a;
-  A b;
-  C c;
-};
 
 /// Word offsets of one cell's record in CoefficientTable::cell_words. The x
 /// and y coefficients of each term sit side by side, so that a vectorised
@@ -359,6 +366,11 @@ struct CoefficientTable {
   Px grid_lo_x{}, grid_lo_y{};            ///< the grid's origin: det_lo, less a margin (build_lookup_grid)
   Px grid_inv_wx{}, grid_inv_wy{};        ///< float only: 2^-k exactly
   GridEntry grid[kGridCapX * kGridCapY]{};
+
+  // Float/double only, filled at load when info.exact_lookup is set: the mesh
+  // in the fixed-point runtime's integers, which the exact lookup walks
+  // (exact_lookup_mesh.hpp). The fixed-point runtime walks its own fields.
+  std::conditional_t<Repr::kFixed, NoExactLookupMesh, ExactLookupMesh<MaxNx, MaxNy>> exact_mesh{};
 };
 
 /// Every member of a TableInfo, in declaration order.
@@ -375,6 +387,7 @@ void for_each_member(const TableInfo& i, Visitor&& v) {
   v(i.load_id);
   v(i.total_size);
   v(i.stored_crc);
+  v(i.exact_lookup);
 }
 
 /// Every member of the decoded table, in declaration order: the one list of
@@ -420,6 +433,7 @@ void for_each_member(const CoefficientTable<Scalar, MaxNx, MaxNy>& t, Visitor&& 
   v(t.grid_kx); v(t.grid_ky); v(t.grid_nx); v(t.grid_ny);
   v(t.grid_lo_x); v(t.grid_lo_y); v(t.grid_inv_wx); v(t.grid_inv_wy);
   v(t.grid, bins, Table::kGridCapX * Table::kGridCapY);
+  v(t.exact_mesh);
 }
 
 namespace detail {

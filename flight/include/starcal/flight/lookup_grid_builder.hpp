@@ -942,6 +942,9 @@ inline void build_lookup_grid(Table& t, std::int32_t margin_px = 0) {
   constexpr std::int32_t kCap = static_cast<std::int32_t>(Table::kGridCapX * Table::kGridCapY);
   const std::int32_t bins = t.grid_nx * t.grid_ny < kCap ? t.grid_nx * t.grid_ny : kCap;
   for (std::int32_t k = 0; k < bins; ++k) t.grid[k] = Table::kGridSlow;
+  // A mesh that needs the exact lookup (TableInfo::exact_lookup): no bin
+  // answers, so every runtime's every star takes the one exact computation.
+  if (t.info.exact_lookup != 0u) return;
   detail::GridBuild<Table> g;
   detail::grid_build_setup(t, g);
   detail::RimCounts<Table> rim{};

@@ -53,15 +53,15 @@ extern "C" {
 
 /* Bytes of one store (sizeof the C++ TableStore<Scalar, N, N>), per capacity;
  * the same on every supported target (x86-64, AArch64, PowerPC, Cortex-M). */
-#define STARCAL_STORE_BYTES_F64_10x10 95304u
-#define STARCAL_STORE_BYTES_F32_10x10 74056u
-#define STARCAL_STORE_BYTES_FIXED_10x10 73944u
-#define STARCAL_STORE_BYTES_F64_16x16 229032u
-#define STARCAL_STORE_BYTES_F32_16x16 181384u
-#define STARCAL_STORE_BYTES_FIXED_16x16 183768u
-#define STARCAL_STORE_BYTES_F64_32x32 495208u
-#define STARCAL_STORE_BYTES_F32_32x32 315208u
-#define STARCAL_STORE_BYTES_FIXED_32x32 329880u
+#define STARCAL_STORE_BYTES_F64_10x10 97128u
+#define STARCAL_STORE_BYTES_F32_10x10 75880u
+#define STARCAL_STORE_BYTES_FIXED_10x10 73960u
+#define STARCAL_STORE_BYTES_F64_16x16 233448u
+#define STARCAL_STORE_BYTES_F32_16x16 185800u
+#define STARCAL_STORE_BYTES_FIXED_16x16 183784u
+#define STARCAL_STORE_BYTES_F64_32x32 512168u
+#define STARCAL_STORE_BYTES_F32_32x32 332168u
+#define STARCAL_STORE_BYTES_FIXED_32x32 329896u
 
 #if STARCAL_C_CAPACITY == 10
 #define STARCAL_STORE_BYTES_F64 STARCAL_STORE_BYTES_F64_10x10
@@ -264,7 +264,10 @@ typedef struct starcal_table_info {
   uint8_t scalar_kind;            /* 1 f64, 2 f32, 3 fixed */
   uint8_t slot;                   /* the store slot holding it (0 or 1) */
   uint8_t thermal_order;          /* 0: no temperature model; 1 or 2 */
-  uint8_t reserved[1];            /* 0 */
+  uint8_t exact_lookup;           /* 1: the mesh has a cell that is not well-conditioned (folded, nearly straight
+                                     at a corner, an edge under about 1/32 px), so every star's cell is found by
+                                     the exact integer lookup, the same in every scalar (slower per star; no
+                                     lookup grid); 0: the lookup grid and the floating edge tests */
   uint16_t scurve_phase_slope_q8; /* S-curve's largest phase slope s, px per px in Q8 (rounded up; 0: none):
                                      a centroid's rounding before the correction costs at most (1 + s) times it */
 } starcal_table_info;

@@ -26,6 +26,9 @@
 //   every enabled cell strictly convex, counter-clockwise A -> B -> D -> C   -> kBadMesh
 //   the index guess within kMaxLookupSteps - 1 cells at every cell centre,
 //   computed as the fixed-point runtime does (guess_cell)                -> kLookupUnbounded
+// and, in the same pass, whether every cell (enabled or not) is
+// well-conditioned (well_conditioned_cell): if not, every runtime locates
+// stars with the exact lookup (TableInfo::exact_lookup).
 #pragma once
 
 #include <cstddef>
@@ -130,6 +133,55 @@ inline bool cell_convex(const NodeQ16& a, const NodeQ16& b, const NodeQ16& c, co
   return true;
 }
 
+/// The slack of a well-conditioned cell's corners (well_conditioned_cell):
+/// half of it, 1/128 px, is a move of its nodes that cannot make a corner
+/// straight. That is well above a floating runtime's rounding of a node
+/// (float at 32768 px: 2^-9 px) and of an edge test, so there each
+/// runtime's walk decides as one on the exact nodes would, but within that
+/// distance of an edge, a rim threshold or a guess boundary.
+inline constexpr std::int64_t kNodeSlackQ8 = 4;  // 1/64 px in Q8
+
+/// floor(v / 256): a Q16 value in Q8, by an unsigned shift of the value
+/// offset by 2^31 (so without a right shift of a negative number).
+inline std::int32_t q8_floor(std::int32_t v) {
+  const std::uint32_t u = static_cast<std::uint32_t>(v) ^ 0x80000000u;  // v + 2^31, as unsigned
+  return static_cast<std::int32_t>(u >> 8) - (std::int32_t{1} << 23);
+}
+
+/// Whether every corner of the cell A, B, C, D (the ring A -> B -> D -> C)
+/// turns left by more than a move of its three nodes by half of
+/// kNodeSlackQ8 can undo: e1 x e2 > 2·slack·(|e1|_1 + |e2|_1), on the nodes
+/// in Q8 (q8_floor: a deterministic function of the stored nodes, the same
+/// in every runtime, whose products fit 64 bits for any detector). A move
+/// by δ changes the cross product by at most 2δ·(|e1|_1 + |e2|_1) + 8δ²; the
+/// Q8 flooring moves each difference by less than 2^-8 px, so half the
+/// margin is left for moves (tests/flight/test_exact_lookup.cpp checks
+/// moves up to 1/128 px over random cells). It implies strict convexity in
+/// Q16: the flooring moves the Q32 cross product by less than
+/// 2^8·2^8·(|e1|_1 + |e2|_1) + 2^17, less than its margin of
+/// 2^16·(8·(|e1|_1 + |e2|_1) + 1) there for every nonzero pair.
+/// A cell that fails it is folded, or nearly so, or has an edge shorter than
+/// about 1/32 px: then the line of one of its edges may run through a cell,
+/// or its side be its nodes' rounding, and only an exact lookup gives every
+/// runtime one answer (TableInfo::exact_lookup).
+inline bool well_conditioned_cell(const NodeQ16& a, const NodeQ16& b, const NodeQ16& c, const NodeQ16& d) {
+  const NodeQ16* ring[4] = {&a, &b, &d, &c};
+  std::int32_t ex[4], ey[4], l1[4];  // edge k: ring[k] -> ring[k + 1], Q8; its 1-norm
+  for (int k = 0; k < 4; ++k) {
+    const NodeQ16& p = *ring[k];
+    const NodeQ16& q = *ring[(k + 1) % 4];
+    ex[k] = q8_floor(q.x) - q8_floor(p.x);  // |.| < 2^25
+    ey[k] = q8_floor(q.y) - q8_floor(p.y);
+    l1[k] = (ex[k] < 0 ? -ex[k] : ex[k]) + (ey[k] < 0 ? -ey[k] : ey[k]);
+  }
+  for (int k = 0; k < 4; ++k) {
+    const int n = (k + 1) % 4;
+    const std::int64_t cross = fx::mul_i32(ex[k], ey[n]) - fx::mul_i32(ey[k], ex[n]);
+    if (!(cross > 2 * kNodeSlackQ8 * (static_cast<std::int64_t>(l1[k]) + l1[n]))) return false;
+  }
+  return true;
+}
+
 /// Whether the index guess at the cell's centre (the mean of its corners,
 /// Q16) lies within kMaxLookupSteps - 1 cells of cell (i, j).
 inline bool guess_within_reach(const StoredGuess& g, std::int32_t i, std::int32_t j, const NodeQ16& a,
@@ -150,8 +202,9 @@ inline bool guess_within_reach(const StoredGuess& g, std::int32_t i, std::int32_
 /// term and is exempt, as in the ground's packer; else kBadMesh), then the
 /// stored index guess readable (else kOutOfRange) and within kMaxLookupSteps
 /// - 1 cells at every cell centre (else kLookupUnbounded). The statuses rank
-/// in that order whichever cell fails first.
-inline common::TableStatus check_mesh_nodes(const StoredTable& v) {
+/// in that order whichever cell fails first. `ill_conditioned` tells whether
+/// some cell, enabled or disabled, is not well_conditioned_cell.
+inline common::TableStatus check_mesh_nodes(const StoredTable& v, bool& ill_conditioned) {
   using common::TableStatus;
   const std::int32_t nx = v.h->nx, ny = v.h->ny;
   if (nx > static_cast<std::int32_t>(common::kMaxMeshDim)) return TableStatus::kOutOfRange;  // parse_table_header's bound
@@ -161,7 +214,7 @@ inline common::TableStatus check_mesh_nodes(const StoredTable& v) {
   const std::int64_t lo_y = premise::kNodeLo.in_q(H, q), hi_y = premise::kNodeHi.in_q(H, q);
   StoredGuess g;
   const bool guess_ok = read_guess(v, g);
-  bool folded = false, unbounded = false;
+  bool folded = false, unbounded = false, ill = false;
   NodeQ16 below[common::kMaxMeshDim];  // row j - 1 (row j from column i on once node (i, j) is read)
   for (std::int32_t j = 0; j < ny; ++j) {  // bounded by kMaxMeshDim²
     NodeQ16 left{}, below_left{};  // node (i - 1, j) and node (i - 1, j - 1)
@@ -172,7 +225,11 @@ inline common::TableStatus check_mesh_nodes(const StoredTable& v) {
       const NodeQ16 below_here = below[i];
       if (i > 0 && j > 0) {  // cell (i - 1, j - 1): A, B below, C, D on this row
         const std::int32_t ci = i - 1, cj = j - 1;
-        if (v.enabled(cj * (nx - 1) + ci) && !cell_convex(below_left, below_here, left, here)) folded = true;
+        // A well-conditioned cell is strictly convex: the exact test only for the others.
+        if (!well_conditioned_cell(below_left, below_here, left, here)) {
+          ill = true;
+          if (v.enabled(cj * (nx - 1) + ci) && !cell_convex(below_left, below_here, left, here)) folded = true;
+        }
         if (guess_ok && !guess_within_reach(g, ci, cj, below_left, below_here, left, here)) unbounded = true;
       }
       below_left = below_here;
@@ -180,6 +237,7 @@ inline common::TableStatus check_mesh_nodes(const StoredTable& v) {
       left = here;
     }
   }
+  ill_conditioned = ill;
   if (folded) return TableStatus::kBadMesh;
   if (!guess_ok) return TableStatus::kOutOfRange;
   return unbounded ? TableStatus::kLookupUnbounded : TableStatus::kOk;
@@ -189,8 +247,10 @@ inline common::TableStatus check_mesh_nodes(const StoredTable& v) {
 
 /// All the checks above, in order; kOk or the first failure. `bytes` is a
 /// table whose header `h` parsed kOk, whose CRC matched and whose scalars
-/// all converted (decode_fields).
-inline common::TableStatus check_stored_geometry(const std::uint8_t* bytes, const common::TableHeader& h) {
+/// all converted (decode_fields). With kOk, `ill_conditioned` (when given)
+/// tells whether the mesh needs the exact lookup (well_conditioned_cell).
+inline common::TableStatus check_stored_geometry(const std::uint8_t* bytes, const common::TableHeader& h,
+                                                 bool* ill_conditioned = nullptr) {
   using common::TableStatus;
   namespace sc = common::sc;
   const plausibility::StoredTable v{bytes, &h};
@@ -202,7 +262,10 @@ inline common::TableStatus check_stored_geometry(const std::uint8_t* bytes, cons
   }
   std::int64_t poly_x = 0, poly_y = 0;  // the bound itself is the plausibility check's
   if (plausibility::polynomial_bound(v, poly_x, poly_y) != TableStatus::kOk) return TableStatus::kOutOfRange;
-  return stored_geometry::check_mesh_nodes(v);
+  bool ill = false;
+  const TableStatus st = stored_geometry::check_mesh_nodes(v, ill);
+  if (ill_conditioned != nullptr) *ill_conditioned = ill;
+  return st;
 }
 
 }  // namespace starcal::flight::detail

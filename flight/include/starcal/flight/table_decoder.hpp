@@ -360,11 +360,7 @@ typename Table::Edge make_edge(const Table& t, std::int32_t ia, std::int32_t ib)
   using Px = typename Table::Px;
   typename Table::Edge e{};
   if constexpr (Table::Repr::kFixed) {
-    const std::int64_t dx = static_cast<std::int64_t>(t.node_x[ib]) - t.node_x[ia];
-    const std::int64_t dy = static_cast<std::int64_t>(t.node_y[ib]) - t.node_y[ia];
-    e.a = static_cast<std::int32_t>(-dy);
-    e.b = static_cast<std::int32_t>(dx);
-    e.c = dy * t.node_x[ia] - dx * t.node_y[ia];
+    e = q16_edge_line(t.node_x[ia], t.node_y[ia], t.node_x[ib], t.node_y[ib]);
   } else {
     const double ax = static_cast<double>(t.node_x[ia]), ay = static_cast<double>(t.node_y[ia]);
     const double dx = static_cast<double>(t.node_x[ib]) - ax;
@@ -503,10 +499,57 @@ TableStatus decode_fields(const std::uint8_t* bytes, std::size_t len, Table& t, 
   return TableStatus::kOk;
 }
 
+/// Fills m from the stored table (kOk from check_stored_geometry, so every
+/// node and the guess convert): the fixed-point decoder's values. Bounded by
+/// the capacity (the header's nx, ny were checked against it).
+template <std::size_t MaxNx, std::size_t MaxNy>
+void fill_exact_lookup_mesh(const std::uint8_t* bytes, const common::TableHeader& h, ExactLookupMesh<MaxNx, MaxNy>& m) {
+  const plausibility::StoredTable v{bytes, &h};
+  stored_geometry::StoredGuess g;
+  (void)stored_geometry::read_guess(v, g);  // converts: check_stored_geometry read it
+  m.info.nx = h.nx;
+  m.info.ny = h.ny;
+  m.ux = g.ux;
+  m.uy = g.uy;
+  m.vx = g.vx;
+  m.vy = g.vy;
+  m.u0 = g.u0;
+  m.v0 = g.v0;
+  const std::int32_t nodes = m.info.nx * m.info.ny;
+  for (std::int32_t k = 0; k < nodes && k < static_cast<std::int32_t>(MaxNx * MaxNy); ++k) {
+    std::int64_t x = 0, y = 0;
+    (void)v.node(k, x, y);  // in [-W/2, 1.5 W] (check_stored_geometry)
+    m.node_x[k] = static_cast<std::int32_t>(x);
+    m.node_y[k] = static_cast<std::int32_t>(y);
+  }
+  using R = TableRepr<FixedPx>;
+  for (std::int32_t c = 0; c < m.info.nx; ++c) m.col_mean_x[c] = node_mean<R>(m.node_x, c, m.info.nx, m.info.ny);
+  for (std::int32_t r = 0; r < m.info.ny; ++r) m.row_mean_y[r] = node_mean<R>(m.node_y, r * m.info.nx, 1, m.info.nx);
+}
+
+/// Whether the table's mesh needs the exact lookup and, for a floating
+/// runtime, its integers. The exact lookup's arithmetic is the fixed-point
+/// runtime's, whose ranges hold for a detector of at most 8192 px: a wider
+/// detector with a mesh that needs it is refused (kBadMesh; the fixed-point
+/// runtime refuses every such detector already).
+template <typename Table>
+TableStatus derive_exact_lookup(const std::uint8_t* bytes, const common::TableHeader& h, bool ill, Table& t) {
+  t.info.exact_lookup = ill ? 1u : 0u;
+  if constexpr (!Table::Repr::kFixed) t.exact_mesh.info = {};
+  if (!ill) return TableStatus::kOk;
+  constexpr std::int32_t kMax = TableRepr<FixedPx>::kMaxDetector;
+  if (h.detector_width > kMax || h.detector_height > kMax) return TableStatus::kBadMesh;
+  if constexpr (!Table::Repr::kFixed) fill_exact_lookup_mesh(bytes, h, t.exact_mesh);
+  return TableStatus::kOk;
+}
+
 /// Geometry derived from the fields, and the premises it must satisfy.
 template <typename Table>
 TableStatus derive_geometry(const std::uint8_t* bytes, const common::TableHeader& h, Table& t) {
-  TableStatus st = check_stored_geometry(bytes, h);
+  bool ill = false;
+  TableStatus st = check_stored_geometry(bytes, h, &ill);
+  if (st != TableStatus::kOk) return st;
+  st = derive_exact_lookup(bytes, h, ill, t);
   if (st != TableStatus::kOk) return st;
   derive_bounds(t);
   derive_edges(t);

@@ -31,7 +31,8 @@ struct TableIdentity {
   std::uint8_t scalar_kind = 0;     ///< common::ScalarKind: 1 f64, 2 f32, 3 fixed
   std::uint8_t slot = 0;            ///< the store slot holding the table (0 or 1)
   std::uint8_t thermal_order = 0;   ///< 0: no temperature model; else its order (1 or 2)
-  std::uint8_t reserved[1] = {0};   ///< 0 (keeps the struct free of padding)
+  /// 1: every star's cell is found by the exact lookup (TableInfo::exact_lookup)
+  std::uint8_t exact_lookup = 0;
   /// The S-curve's largest phase slope s, px per px in Q8 (rounded up; 0
   /// without an S-curve): float's rounding of a centroid before the
   /// correction costs at most (1 + s) times that rounding (docs/table-format.md).
@@ -65,6 +66,7 @@ inline TableIdentity identity_of(const CoefficientTable<Scalar, NX, NY>& t) {
   id.scalar_kind = static_cast<std::uint8_t>(t.info.stored_kind);
   id.scurve_bins = static_cast<std::uint16_t>(t.scurve.bins);
   id.scurve_phase_slope_q8 = t.info.scurve_phase_slope_q8;
+  id.exact_lookup = t.info.exact_lookup;
   const auto& m = t.thermal;
   if (m.order != 0) {
     constexpr std::int32_t kMarginQ16 = static_cast<std::int32_t>(common::kThermalMarginC * 65536.0);
