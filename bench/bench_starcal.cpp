@@ -2,6 +2,8 @@
 // loaded from the tables pack_table() writes for the fitted sensor, in double,
 // float and fixed point:
 //   starcal/call/S     one star per call, independent stars (1024 per iteration)
+//   starcal/call_exact/S  the same on the table with one folded (disabled)
+//                      cell, whose stars take the exact lookup
 //   starcal/call_thermal/S  the same with the optics of a frame (optics_at
 //                      once per 1024 stars, then correct_star(table, frame, x, y))
 //   starcal/latency/S  the next input depends on the previous output
@@ -24,6 +26,7 @@
 #include "flight_access.hpp"
 #include "naive.hpp"
 #include "starcal/ground/core/geometry.hpp"
+#include "starcal/common/cell_flags.hpp"
 #include "starcal/common/table_encoder.hpp"
 #include "starcal/ground/table/table_writer.hpp"
 
@@ -79,8 +82,7 @@ void set_stars(benchmark::State& state) {
 }
 
 template <typename S>
-void starcal_call(benchmark::State& state) {
-  const Table<S>& t = active_table<S>();
+void starcal_call_on(benchmark::State& state, const Table<S>& t) {
   const Inputs<S>& in = inputs<S>();
   for (auto _ : state) {
     for (int k = 0; k < kBatch; ++k) {
@@ -89,6 +91,54 @@ void starcal_call(benchmark::State& state) {
     }
   }
   set_stars(state);
+}
+
+template <typename S>
+void starcal_call(benchmark::State& state) {
+  starcal_call_on<S>(state, active_table<S>());
+}
+
+/// The fitted model with one cell folded as a bad calibration point folds it
+/// (node (3, 5) moved a fraction of a pixel below node (3, 4)), every cell
+/// that is then not convex disabled as the fitter disables it: a table whose
+/// stars every runtime locates with the exact lookup (TableInfo::exact_lookup).
+template <typename S>
+const Table<S>& exact_lookup_table() {
+  static const auto store = [] {
+    ground::CalibrationModel m = bench_data_raw().model;
+    auto& z = m.mesh;
+    const std::size_t nx = static_cast<std::size_t>(z.nx), c = 5 * nx + 3, a = 4 * nx + 3;
+    z.node_x[c] = z.node_x[a] + 0.4;
+    z.node_y[c] = z.node_y[a] - 0.36;
+    for (std::size_t j = 0; j + 1 < static_cast<std::size_t>(z.ny); ++j) {
+      for (std::size_t i = 0; i + 1 < nx; ++i) {
+        const std::size_t p = j * nx + i, ring[4] = {p, p + 1, p + nx + 1, p + nx};
+        bool convex = true;
+        for (std::size_t k = 0; k < 4; ++k) {
+          const std::size_t q = ring[(k + 1) % 4], r = ring[(k + 2) % 4], o = ring[k];
+          convex = convex && (z.node_x[q] - z.node_x[o]) * (z.node_y[r] - z.node_y[q]) -
+                                     (z.node_y[q] - z.node_y[o]) * (z.node_x[r] - z.node_x[q]) > 0.0;
+        }
+        if (!convex) z.cell_flags[j * (nx - 1) + i] |= common::kCellDisabled;
+      }
+    }
+    constexpr common::ScalarKind kKinds[3] = {common::ScalarKind::kF64, common::ScalarKind::kF32,
+                                              common::ScalarKind::kFixed};
+    const auto b = ground::pack_table(m, kKinds[kind_index<S>()]);
+    auto s = std::make_unique<Store<S>>();
+    const common::TableStatus st = s->load_and_activate(b.data(), b.size());
+    if (st != common::TableStatus::kOk || s->active_unguarded()->info.exact_lookup == 0u)
+      throw std::runtime_error("bench: the folded table does not load with the exact lookup");
+    return s;
+  }();
+  return *store->active_unguarded();
+}
+
+/// As starcal_call, on exact_lookup_table(): every star takes the exact
+/// lookup (no grid), the cost of a mesh that needs it.
+template <typename S>
+void starcal_call_exact(benchmark::State& state) {
+  starcal_call_on<S>(state, exact_lookup_table<S>());
 }
 
 /// As starcal_call, with the optics of a frame at 31.5 °C (the temperature
@@ -299,6 +349,9 @@ using starcal::flight::FixedPx;
 BENCHMARK(starcal_call<double>)->Name("starcal/call/f64");
 BENCHMARK(starcal_call<float>)->Name("starcal/call/f32");
 BENCHMARK(starcal_call<FixedPx>)->Name("starcal/call/fixed");
+BENCHMARK(starcal_call_exact<double>)->Name("starcal/call_exact/f64");
+BENCHMARK(starcal_call_exact<float>)->Name("starcal/call_exact/f32");
+BENCHMARK(starcal_call_exact<FixedPx>)->Name("starcal/call_exact/fixed");
 BENCHMARK(starcal_call_thermal<double>)->Name("starcal/call_thermal/f64");
 BENCHMARK(starcal_call_thermal<float>)->Name("starcal/call_thermal/f32");
 BENCHMARK(starcal_call_thermal<FixedPx>)->Name("starcal/call_thermal/fixed");
